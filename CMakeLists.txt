@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(steercal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(STEERCAL_WERROR "Treat warnings as errors" OFF)
+option(STEERCAL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(STEERCAL_BUILD_TESTS "Build the test suite" ON)
+
+# Warnings for our own targets only; third-party headers are included as SYSTEM.
+add_library(steercal_warnings INTERFACE)
+target_compile_options(steercal_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                   -Wconversion -Wno-sign-conversion)
+if(STEERCAL_WERROR)
+  target_compile_options(steercal_warnings INTERFACE -Werror)
+endif()
+if(STEERCAL_SANITIZE)
+  target_compile_options(steercal_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(steercal_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+
+configure_file(common/include/steercal/common/version.hpp.in
+               ${CMAKE_BINARY_DIR}/generated/steercal/common/version.hpp @ONLY)
+
+add_subdirectory(common)
+add_subdirectory(kinematics)
+add_subdirectory(apps)
+add_subdirectory(bench)
+
+if(STEERCAL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
