@@ -1,0 +1,36 @@
+#pragma once
+// Reading vehicle files (YAML, schema `steercal.vehicle/1`). The format is documented in
+// docs/vehicle-file.md and exemplified by data/vehicles/reference.yaml.
+//
+// Every problem found is reported, not just the first: a VehicleFileError carries one line
+// per problem, each naming the file, the line, the field, the value and the rule broken.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "steercal/kinematics/vehicle_spec.hpp"
+
+namespace steercal {
+
+class VehicleFileError : public std::runtime_error {
+ public:
+  VehicleFileError(std::string file, std::vector<std::string> problems);
+  const std::string& file() const { return file_; }
+  /// One human-readable line per problem: "FILE:LINE:COL: FIELD: got VALUE; RULE".
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::string file_;
+  std::vector<std::string> problems_;
+};
+
+/// Reads, converts to SI, mirrors the right side and validates. Throws VehicleFileError.
+VehicleSpec loadVehicleFile(const std::filesystem::path& path);
+
+/// As loadVehicleFile, from text; `source_name` is used in messages in place of a path.
+VehicleSpec parseVehicleText(std::string_view yaml_text, const std::string& source_name);
+
+}  // namespace steercal
