@@ -1,0 +1,17 @@
+# Everything but main() lives in a library so that tests can drive the commands.
+add_library(steercal_cli
+  steercal/commands.cpp
+  steercal/quantity.cpp
+  steercal/check.cpp
+  steercal/corner.cpp
+  steercal/sweep.cpp
+  report/gnuplot.cpp
+  report/sweep_report.cpp
+)
+target_include_directories(steercal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(steercal_cli
+  PUBLIC steercal_kinematics CLI11::CLI11
+  PRIVATE steercal_warnings nlohmann_json::nlohmann_json)
+
+add_executable(steercal steercal/main.cpp)
+target_link_libraries(steercal PRIVATE steercal_cli steercal_warnings)

@@ -1,0 +1,268 @@
+#include "report/sweep_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "report/gnuplot.hpp"
+#include "steercal/common/atomic_file.hpp"
+#include "steercal/common/version.hpp"
+
+namespace steercal::report {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kBumpReference = 0.025;  // m: gradients are quoted per 25 mm, as is usual
+
+template <typename... Args>
+std::string format(const char* pattern, Args... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, pattern, args...);
+  return buffer;
+}
+
+/// Index of the grid value nearest to zero, or −1 when the axis does not contain zero.
+int indexOfZero(const SweepAxis& axis) {
+  for (int i = 0; i < axis.count; ++i)
+    if (std::abs(axis.value(i)) <= 1e-12 * std::max(1.0, std::abs(axis.max - axis.min))) return i;
+  return -1;
+}
+
+std::string cell(const SweepPoint& p, double value, double scale, const char* pattern = "%.3f") {
+  return p.status == PoseStatus::Ok ? format(pattern, value * scale) : std::string("–");
+}
+
+void writeDesignTable(std::ostream& md, const SweepPoint& left, const SweepPoint& right) {
+  md << "| quantity | unit | left | right |\n|---|---|---:|---:|\n";
+  struct Row { const char* name; const char* unit; double scale; double CornerCharacteristics<double>::*field; };
+  const Row rows[] = {
+      {"steer angle δ (chassis)", "deg", kDeg, &CornerCharacteristics<double>::delta_chassis},
+      {"camber γ (chassis)", "deg", kDeg, &CornerCharacteristics<double>::gamma_chassis},
+      {"toe (toe-in +)", "deg", kDeg, &CornerCharacteristics<double>::toe},
+      {"caster", "deg", kDeg, &CornerCharacteristics<double>::caster},
+      {"kingpin inclination", "deg", kDeg, &CornerCharacteristics<double>::kingpin_inclination},
+      {"scrub radius (outboard +)", "mm", 1e3, &CornerCharacteristics<double>::scrub_radius},
+      {"mechanical trail", "mm", 1e3, &CornerCharacteristics<double>::trail},
+  };
+  for (const Row& row : rows)
+    md << "| " << row.name << " | " << row.unit << " | " << cell(left, left.values.*row.field, row.scale)
+       << " | " << cell(right, right.values.*row.field, row.scale) << " |\n";
+  md << "| ∂δ/∂r | deg/mm | " << cell(left, left.ddelta_dr, kDeg * 1e-3, "%.4f") << " | "
+     << cell(right, right.ddelta_dr, kDeg * 1e-3, "%.4f") << " |\n";
+  md << "| ∂δ/∂z | deg/mm | " << cell(left, left.ddelta_dz, kDeg * 1e-3, "%.4f") << " | "
+     << cell(right, right.ddelta_dz, kDeg * 1e-3, "%.4f") << " |\n\n";
+}
+
+/// The ideal (Ackermann) outer-wheel angle for an inner-wheel angle: cot δo − cot δi = t/L.
+double ackermannOuter(double inner, double track, double wheelbase) {
+  return std::atan(1.0 / (1.0 / std::tan(inner) + track / wheelbase));
+}
+
+void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult& s, int iz0,
+                   int ir0, int iphi0) {
+  const SweepPoint& centre = s.at(Side::Left, ir0, iz0, iphi0);
+  if (centre.status != PoseStatus::Ok) return;
+  const double gain = centre.ddelta_dr;  // rad/m
+  md << "## Steering\n\n";
+  md << format("- Steer gain at centre: %.4f deg per mm of rack (left wheel). ", gain * kDeg * 1e-3);
+  md << (gain < 0 ? "**Positive r (rack to the left) steers the car to the right**; negative r "
+                    "steers it to the left.\n"
+                  : "**Positive r (rack to the left) steers the car to the left.**\n");
+  const double c = spec.steering.rack_pinion_gain;
+  md << format("- Overall steering ratio at centre: %.2f : 1 (pinion angle per road-wheel angle, "
+               "with the rack-pinion gain c = %.4f m/rad).\n",
+               1.0 / (std::abs(gain) * c), c);
+  const int last = s.grid.rack.count - 1;
+  const SweepPoint& left_at_min = s.at(Side::Left, 0, iz0, iphi0);
+  const SweepPoint& right_at_min = s.at(Side::Right, 0, iz0, iphi0);
+  const SweepPoint& left_at_max = s.at(Side::Left, last, iz0, iphi0);
+  const SweepPoint& right_at_max = s.at(Side::Right, last, iz0, iphi0);
+  md << format("- At r = %.1f mm: δ_left = %s deg, δ_right = %s deg. At r = %.1f mm: δ_left = %s "
+               "deg, δ_right = %s deg.\n",
+               s.grid.rack.min * 1e3, cell(left_at_min, left_at_min.values.delta_chassis, kDeg).c_str(),
+               cell(right_at_min, right_at_min.values.delta_chassis, kDeg).c_str(), s.grid.rack.max * 1e3,
+               cell(left_at_max, left_at_max.values.delta_chassis, kDeg).c_str(),
+               cell(right_at_max, right_at_max.values.delta_chassis, kDeg).c_str());
+  // Ackermann at the lock that turns the car left: the left wheel is the inner one.
+  const bool left_turn_at_min = gain < 0;
+  const SweepPoint& inner = left_turn_at_min ? left_at_min : left_at_max;
+  const SweepPoint& outer = left_turn_at_min ? right_at_min : right_at_max;
+  if (inner.status == PoseStatus::Ok && outer.status == PoseStatus::Ok) {
+    const double track = spec.front.corner(Side::Left)[FrontPoint::SPINDLE].y() -
+                         spec.front.corner(Side::Right)[FrontPoint::SPINDLE].y();
+    const double wheelbase = -spec.rear.corner(Side::Left)[RearPoint::SPINDLE].x();
+    const double di = std::abs(inner.values.delta_chassis), dout = std::abs(outer.values.delta_chassis);
+    const double ideal = ackermannOuter(di, track, wheelbase);
+    md << format("- Ackermann at full lock (left turn): inner %.2f deg, outer %.2f deg; the ideal "
+                 "outer angle for track %.3f m and wheelbase %.3f m is %.2f deg, so this is %.0f %% "
+                 "Ackermann.\n",
+                 di * kDeg, dout * kDeg, track, wheelbase, ideal * kDeg, 100.0 * (di - dout) / (di - ideal));
+  }
+  md << "\n";
+}
+
+void writeTravel(std::ostream& md, const SweepResult& s, int iz0, int ir0, int iphi0) {
+  md << "## Wheel travel (rack centred)\n\n";
+  md << "z is the vertical travel of the LCA ball joint LCA_U (DESIGN §2); the wheel-centre travel "
+        "is given beside it.\n\n";
+  md << "| quantity | unit | left | right |\n|---|---|---:|---:|\n";
+  const SweepPoint& l = s.at(Side::Left, ir0, iz0, iphi0);
+  const SweepPoint& r = s.at(Side::Right, ir0, iz0, iphi0);
+  const double per = kBumpReference * kDeg;
+  md << "| bump steer, toe change per 25 mm of z (toe-in +) | deg | "
+     << cell(l, -l.ddelta_dz, per) << " | " << cell(r, r.ddelta_dz, per) << " |\n";
+  md << "| camber change per 25 mm of z | deg | " << cell(l, l.dgamma_dz, per) << " | "
+     << cell(r, r.dgamma_dz, per) << " |\n";
+  const int last = s.grid.height.count - 1;
+  for (int iz : {0, last}) {
+    const SweepPoint& lz = s.at(Side::Left, ir0, iz, iphi0);
+    const SweepPoint& rz = s.at(Side::Right, ir0, iz, iphi0);
+    const std::string at = format("at z = %.0f mm", s.grid.height.value(iz) * 1e3);
+    md << "| wheel-centre travel " << at << " | mm | " << cell(lz, lz.values.wheel_centre_travel, 1e3, "%.1f")
+       << " | " << cell(rz, rz.values.wheel_centre_travel, 1e3, "%.1f") << " |\n";
+    md << "| toe " << at << " | deg | " << cell(lz, lz.values.toe, kDeg) << " | "
+       << cell(rz, rz.values.toe, kDeg) << " |\n";
+    md << "| camber " << at << " | deg | " << cell(lz, lz.values.gamma_chassis, kDeg) << " | "
+       << cell(rz, rz.values.gamma_chassis, kDeg) << " |\n";
+    md << "| caster " << at << " | deg | " << cell(lz, lz.values.caster, kDeg) << " | "
+       << cell(rz, rz.values.caster, kDeg) << " |\n";
+    md << "| kingpin inclination " << at << " | deg | " << cell(lz, lz.values.kingpin_inclination, kDeg)
+       << " | " << cell(rz, rz.values.kingpin_inclination, kDeg) << " |\n";
+  }
+  md << "\n";
+}
+
+void writeRoll(std::ostream& md, const SweepResult& s, int iz0, int ir0) {
+  if (s.grid.roll.count < 2) return;
+  md << "## Road frame\n\nRoad-frame angles are the chassis-frame ones seen from the road with the "
+        "chassis rolled by φ (DESIGN §2). At design z and r:\n\n";
+  md << "| φ [deg] | δ_road left [deg] | δ_road right [deg] | γ_road left [deg] | γ_road right [deg] |\n"
+        "|---:|---:|---:|---:|---:|\n";
+  for (int iphi : {0, s.grid.roll.count - 1}) {
+    const SweepPoint& l = s.at(Side::Left, ir0, iz0, iphi);
+    const SweepPoint& r = s.at(Side::Right, ir0, iz0, iphi);
+    md << format("| %.2f | ", s.grid.roll.value(iphi) * kDeg) << cell(l, l.values.delta_road, kDeg, "%.4f")
+       << " | " << cell(r, r.values.delta_road, kDeg, "%.4f") << " | " << cell(l, l.values.gamma_road, kDeg)
+       << " | " << cell(r, r.values.gamma_road, kDeg) << " |\n";
+  }
+  md << "\n";
+}
+
+void writeStatusSummary(std::ostream& md, const SweepResult& s) {
+  std::map<std::string, std::pair<std::size_t, std::string>> by_status;
+  for (const SweepPoint& p : s.points) {
+    auto& entry = by_status[std::string(statusWord(p.status))];
+    if (entry.first++ == 0) entry.second = p.reason;
+  }
+  md << "## Assembly\n\n| status | rows | first reason |\n|---|---:|---|\n";
+  for (const auto& [word, entry] : by_status)
+    md << "| " << word << " | " << entry.first << " | " << (entry.second.empty() ? "" : entry.second) << " |\n";
+  md << "\n";
+}
+
+/// Five evenly spread z rows for the steering plot, always including z = 0 when present.
+std::vector<int> plotHeights(const SweepAxis& axis) {
+  std::vector<int> rows;
+  const int n = axis.count;
+  for (int k = 0; k < 5 && k < n; ++k) {
+    const int i = n == 1 ? 0 : static_cast<int>(std::lround(k * (n - 1) / 4.0));
+    if (rows.empty() || rows.back() != i) rows.push_back(i);
+  }
+  return rows;
+}
+
+void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0, int iphi0) {
+  const std::vector<int> heights = plotHeights(s.grid.height);
+  {
+    std::ofstream dat(dir / "steer_vs_rack.dat");
+    for (Side side : kBothSides) {
+      for (int iz : heights) {
+        dat << "# side " << sideName(side) << " z_mm " << s.grid.height.value(iz) * 1e3 << '\n';
+        for (int ir = 0; ir < s.grid.rack.count; ++ir) {
+          const SweepPoint& p = s.at(side, ir, iz, iphi0);
+          dat << gnuplotNumber(p.rack * 1e3) << ' '
+              << gnuplotNumber(p.status == PoseStatus::Ok ? p.values.delta_chassis * kDeg : NAN) << '\n';
+        }
+        dat << "\n\n";
+      }
+    }
+  }
+  {
+    std::ofstream dat(dir / "travel.dat");
+    dat << "# z_mm toe_left toe_right camber_left camber_right wc_travel_left_mm wc_travel_right_mm\n";
+    for (int iz = 0; iz < s.grid.height.count; ++iz) {
+      const SweepPoint& l = s.at(Side::Left, ir0, iz, iphi0);
+      const SweepPoint& r = s.at(Side::Right, ir0, iz, iphi0);
+      auto v = [](const SweepPoint& p, double value) { return gnuplotNumber(p.status == PoseStatus::Ok ? value : NAN); };
+      dat << gnuplotNumber(l.height * 1e3) << ' ' << v(l, l.values.toe * kDeg) << ' ' << v(r, r.values.toe * kDeg)
+          << ' ' << v(l, l.values.gamma_chassis * kDeg) << ' ' << v(r, r.values.gamma_chassis * kDeg) << ' '
+          << v(l, l.values.wheel_centre_travel * 1e3) << ' ' << v(r, r.values.wheel_centre_travel * 1e3) << '\n';
+    }
+  }
+  std::ofstream gp(dir / "plots.gp");
+  gp << "set terminal pngcairo size 900,600 font 'sans,11'\nset datafile missing '?'\nset grid\n"
+        "set key outside right\n";
+  gp << "set output 'steer_vs_rack.png'\nset title 'Steer angle vs rack displacement (chassis frame, "
+        "phi = 0)'\nset xlabel 'rack r [mm] (+ = rack to the left)'\nset ylabel 'steer angle delta [deg] "
+        "(+ = left)'\nplot ";
+  int block = 0;
+  for (Side side : kBothSides) {
+    for (int iz : heights) {
+      gp << (block ? ", \\\n     " : "") << "'steer_vs_rack.dat' index " << block << " with lines lw 2 dt "
+         << (side == Side::Left ? 1 : 2) << " title '" << sideName(side) << ", z = "
+         << format("%.0f", s.grid.height.value(iz) * 1e3) << " mm'";
+      ++block;
+    }
+  }
+  gp << "\nset output 'bump_steer.png'\nset title 'Bump steer (rack centred)'\nset xlabel "
+        "'LCA_U travel z [mm] (+ = bump)'\nset ylabel 'toe [deg] (+ = toe-in)'\n"
+        "plot 'travel.dat' using 1:2 with linespoints lw 2 title 'left', '' using 1:3 with linespoints "
+        "lw 2 dt 2 title 'right'\n";
+  gp << "set output 'camber_vs_z.png'\nset title 'Camber vs wheel height (rack centred)'\nset ylabel "
+        "'camber [deg] (+ = top outward)'\nplot 'travel.dat' using 1:4 with linespoints lw 2 title 'left', '' "
+        "using 1:5 with linespoints lw 2 dt 2 title 'right'\n";
+  gp.close();
+  runGnuplot(dir / "plots.gp");
+}
+
+}  // namespace
+
+std::filesystem::path writeSweepReport(const VehicleSpec& spec, const SweepResult& s,
+                                       const SweepProvenance& provenance,
+                                       const std::filesystem::path& directory) {
+  std::filesystem::create_directories(directory);
+  const int iz0 = indexOfZero(s.grid.height), ir0 = indexOfZero(s.grid.rack), iphi0 = indexOfZero(s.grid.roll);
+  std::ostringstream md;
+  md << "# Front-suspension kinematics: " << spec.name << "\n\n";
+  md << "- vehicle file: `" << provenance.vehicle_file << "` (SHA-256 `" << provenance.vehicle_sha256 << "`)\n";
+  md << "- sweep table: `" << provenance.sweep_csv << "`\n";
+  md << format("- grid: r %.1f…%.1f mm (%d), z %.1f…%.1f mm (%d), φ %.2f…%.2f deg (%d); %zu rows, %zu ok\n",
+               s.grid.rack.min * 1e3, s.grid.rack.max * 1e3, s.grid.rack.count, s.grid.height.min * 1e3,
+               s.grid.height.max * 1e3, s.grid.height.count, s.grid.roll.min * kDeg, s.grid.roll.max * kDeg,
+               s.grid.roll.count, s.points.size(), s.okCount());
+  md << "- steercal " << kToolVersion << "; conventions of DESIGN §2 (ISO 8855; δ + left; γ + top "
+        "outward; toe-in +)\n\n";
+  if (iz0 < 0 || ir0 < 0 || iphi0 < 0) {
+    md << "The grid does not contain the design position (r = 0, z = 0, φ = 0), so the design "
+          "figures are omitted; the plots use the first roll value.\n\n";
+  } else {
+    md << "## Design position\n\n";
+    writeDesignTable(md, s.at(Side::Left, ir0, iz0, iphi0), s.at(Side::Right, ir0, iz0, iphi0));
+    writeSteering(md, spec, s, iz0, ir0, iphi0);
+    writeTravel(md, s, iz0, ir0, iphi0);
+    writeRoll(md, s, iz0, ir0);
+  }
+  writeStatusSummary(md, s);
+  writePlots(s, directory, std::max(ir0, 0), std::max(iphi0, 0));
+  md << "## Figures\n\n![steer vs rack](steer_vs_rack.png)\n\n![bump steer](bump_steer.png)\n\n"
+        "![camber vs z](camber_vs_z.png)\n";
+  const std::filesystem::path page = directory / "characteristics.md";
+  writeFileAtomically(page, md.str());
+  return page;
+}
+
+}  // namespace steercal::report

@@ -1,0 +1,22 @@
+#pragma once
+// The `steercal` subcommands. Each registers itself on the top-level CLI11 app; its
+// callback throws CommandError (or a library error) on failure, which main() reports with a
+// non-zero exit code.
+
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+
+namespace steercal::cli {
+
+class CommandError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void addCheckCommand(CLI::App& app);
+void addCornerCommand(CLI::App& app);
+void addSweepCommand(CLI::App& app);
+
+/// Parses and runs; returns the process exit code. Errors go to stderr.
+int runCommandLine(int argc, const char* const* argv);
+
+}  // namespace steercal::cli

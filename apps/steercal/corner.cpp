@@ -1,0 +1,125 @@
+// steercal corner: the characteristics of both front wheels at one pose.
+
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+
+#include "steercal/commands.hpp"
+#include "steercal/common/sha256.hpp"
+#include "steercal/kinematics/sweep.hpp"
+#include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/quantity.hpp"
+
+namespace steercal::cli {
+namespace {
+
+struct CornerArguments {
+  std::string vehicle;
+  std::string rack = "0";
+  std::string height = "0";
+  std::string roll = "0";
+  bool json = false;
+};
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+struct DisplayRow {
+  const char* label;
+  const char* unit;
+  double scale;  // from SI to the display unit
+};
+
+// Display rows follow the order of sweepValueColumns().
+constexpr DisplayRow kDisplay[kSweepValueCount] = {
+    {"steer angle delta, chassis", "deg", kDeg},
+    {"camber gamma, chassis", "deg", kDeg},
+    {"steer angle delta, road", "deg", kDeg},
+    {"camber gamma, road", "deg", kDeg},
+    {"toe (toe-in +)", "deg", kDeg},
+    {"caster", "deg", kDeg},
+    {"kingpin inclination", "deg", kDeg},
+    {"scrub radius", "mm", 1e3},
+    {"mechanical trail", "mm", 1e3},
+    {"wheel centre x", "mm", 1e3},
+    {"wheel centre y", "mm", 1e3},
+    {"wheel centre z", "mm", 1e3},
+    {"wheel-centre travel", "mm", 1e3},
+    {"d delta / d r", "deg/mm", kDeg * 1e-3},
+    {"d delta / d z", "deg/mm", kDeg * 1e-3},
+    {"d gamma / d r", "deg/mm", kDeg * 1e-3},
+    {"d gamma / d z", "deg/mm", kDeg * 1e-3},
+    {"d delta_road / d r", "deg/mm", kDeg * 1e-3},
+    {"d delta_road / d z", "deg/mm", kDeg * 1e-3},
+    {"d gamma_road / d r", "deg/mm", kDeg * 1e-3},
+    {"d gamma_road / d z", "deg/mm", kDeg * 1e-3},
+};
+
+void printTable(const CornerArguments& args, const VehicleSpec& spec, const SweepResult& result) {
+  const SweepPoint& left = result.at(Side::Left, 0, 0, 0);
+  const SweepPoint& right = result.at(Side::Right, 0, 0, 0);
+  std::printf("vehicle  %s (%s)\n", args.vehicle.c_str(), spec.name.c_str());
+  std::printf("pose     r = %.3f mm, z = %.3f mm, phi = %.3f deg\n\n", left.rack * 1e3,
+              left.height * 1e3, left.roll * kDeg);
+  std::printf("%-30s %-7s %12s %12s\n", "", "unit", "left", "right");
+  std::printf("%-30s %-7s %12s %12s\n", "status", "", std::string(statusWord(left.status)).c_str(),
+              std::string(statusWord(right.status)).c_str());
+  const auto lv = sweepPointValues(left), rv = sweepPointValues(right);
+  for (std::size_t i = 0; i < kSweepValueCount; ++i) {
+    std::printf("%-30s %-7s", kDisplay[i].label, kDisplay[i].unit);
+    for (const auto* p : {&left, &right}) {
+      const double v = (p == &left ? lv : rv)[i];
+      if (p->status == PoseStatus::Ok) std::printf(" %12.4f", v * kDisplay[i].scale);
+      else std::printf(" %12s", "-");
+    }
+    std::printf("\n");
+  }
+  for (const auto* p : {&left, &right})
+    if (!p->reason.empty()) std::printf("\n%s wheel: %s\n", std::string(sideName(p->side)).c_str(), p->reason.c_str());
+}
+
+void printJson(const CornerArguments& args, const SweepResult& result) {
+  nlohmann::json doc;
+  doc["vehicle"] = {{"file", args.vehicle}, {"sha256", sha256OfFile(args.vehicle)}};
+  const SweepPoint& first = result.points.front();
+  doc["pose"] = {{"r_m", first.rack}, {"z_m", first.height}, {"phi_rad", first.roll}};
+  for (Side side : kBothSides) {
+    const SweepPoint& p = result.at(side, 0, 0, 0);
+    nlohmann::json wheel = {{"status", statusWord(p.status)}};
+    if (p.status == PoseStatus::Ok) {
+      const auto values = sweepPointValues(p);
+      for (std::size_t i = 0; i < kSweepValueCount; ++i) wheel[std::string(sweepValueColumns()[i])] = values[i];
+    } else {
+      wheel["reason"] = p.reason;
+    }
+    doc["wheels"][std::string(sideName(side))] = wheel;
+  }
+  std::cout << doc.dump(2) << '\n';
+}
+
+}  // namespace
+
+void addCornerCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("corner", "Characteristics of both front wheels at one pose");
+  auto args = std::make_shared<CornerArguments>();
+  command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
+  command->add_option("--rack", args->rack, "Rack displacement r, +left (m, or with mm)")->required();
+  command->add_option("--height", args->height, "Wheel height z: LCA_U vertical travel, +bump (m, or with mm)")->required();
+  command->add_option("--roll", args->roll, "Chassis roll phi for road-frame angles (rad, or with deg)");
+  command->add_flag("--json", args->json, "Print SI values as JSON");
+  command->callback([args] {
+    const double rack = parseQuantity("--rack", args->rack, Dimension::Length);
+    const double height = parseQuantity("--height", args->height, Dimension::Length);
+    const double roll = parseQuantity("--roll", args->roll, Dimension::Angle);
+    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const SweepGrid grid{{rack, rack, 1}, {height, height, 1}, {roll, roll, 1}};
+    const SweepResult result = runSweep(spec, grid);
+    if (args->json) printJson(*args, result);
+    else printTable(*args, spec, result);
+    if (result.okCount() != result.points.size())
+      throw CommandError("the pose cannot be assembled on every wheel (see the reasons above)");
+  });
+}
+
+}  // namespace steercal::cli

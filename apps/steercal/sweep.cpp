@@ -1,0 +1,132 @@
+// steercal sweep: the Model 1 front corner over a rack × height × roll grid, both wheels,
+// to a CSV table with a JSON sidecar, and optionally the characteristics report.
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "report/sweep_report.hpp"
+#include "steercal/commands.hpp"
+#include "steercal/common/atomic_file.hpp"
+#include "steercal/common/sha256.hpp"
+#include "steercal/common/version.hpp"
+#include "steercal/kinematics/sweep.hpp"
+#include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/quantity.hpp"
+
+namespace steercal::cli {
+namespace {
+
+struct SweepArguments {
+  std::string vehicle, rack, height, roll = "0", out, report;
+  bool ignore_limits = false;
+  bool quiet = false;
+};
+
+/// The sidecar sits beside the table: sweep.csv → sweep.json.
+std::filesystem::path sidecarPath(const std::filesystem::path& csv) {
+  std::filesystem::path sidecar = csv;
+  sidecar.replace_extension(".json");
+  return sidecar;
+}
+
+nlohmann::json axisJson(const SweepAxis& axis) {
+  return {{"min", axis.min}, {"max", axis.max}, {"count", axis.count}};
+}
+
+nlohmann::json sidecarJson(const SweepArguments& args, const std::string& sha, const VehicleSpec& spec,
+                           const SweepResult& result, const CornerSolverOptions& options) {
+  std::map<std::string, std::size_t> counts;
+  for (const SweepPoint& p : result.points) ++counts[std::string(statusWord(p.status))];
+  nlohmann::json doc;
+  doc["schema"] = "steercal.sweep/1";
+  doc["tool"] = {{"name", "steercal"}, {"version", kToolVersion}};
+  doc["vehicle"] = {{"file", args.vehicle}, {"sha256", sha}, {"name", spec.name}};
+  doc["table"] = std::filesystem::path(args.out).filename().string();
+  doc["grid"] = {{"r_m", axisJson(result.grid.rack)},
+                 {"z_m", axisJson(result.grid.height)},
+                 {"phi_rad", axisJson(result.grid.roll)},
+                 {"row_order", "side, r, z, phi (phi fastest)"}};
+  doc["columns"] = sweepCsvColumns();
+  doc["conventions"] = {
+      {"axes", "ISO 8855 chassis frame: x forward, y left, z up"},
+      {"z", "vertical displacement of LCA_U from design, chassis frame, + bump"},
+      {"r", "rack displacement from centre, + to the left"},
+      {"delta", "steer angle, + to the left; delta = atan2(-s_x, s_y)"},
+      {"gamma", "camber, + top of wheel away from the car"},
+      {"road_frame", "angles of Rx(phi)·s"},
+      {"derivatives", "exact (automatic differentiation), rad/m"}};
+  doc["solver"] = {{"residual_tolerance_m", options.residual_tolerance},
+                   {"travel_limits_enforced", options.enforce_travel_limits}};
+  doc["rows"] = {{"total", result.points.size()}, {"by_status", counts}};
+  return doc;
+}
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO)) {}
+  void operator()(std::size_t done, std::size_t total) {
+    if (!enabled_) return;
+    const int percent = static_cast<int>(100 * done / total);
+    if (percent == last_ && done != total) return;
+    last_ = percent;
+    const int filled = percent / 4;
+    std::fprintf(stderr, "\rsweep [%.*s%*s] %3d%% %zu/%zu poses", filled, "#########################",
+                 25 - filled, "", percent, done, total);
+    if (done == total) std::fputc('\n', stderr);
+  }
+
+ private:
+  bool enabled_;
+  int last_ = -1;
+};
+
+}  // namespace
+
+void addSweepCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("sweep", "Solve the front corners over a grid and write a CSV table");
+  auto args = std::make_shared<SweepArguments>();
+  command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
+  command->add_option("--rack", args->rack, "Rack range MIN:MAX:N (m, or with mm)")->required();
+  command->add_option("--height", args->height, "Wheel-height range MIN:MAX:N (m, or with mm)")->required();
+  command->add_option("--roll", args->roll, "Roll range MIN:MAX:N (rad, or with deg)");
+  command->add_option("--out", args->out, "Output table FILE.csv; the sidecar FILE.json goes beside it")->required();
+  command->add_option("--report", args->report, "Also write the characteristics report and plots to this directory");
+  command->add_flag("--ignore-travel-limits", args->ignore_limits,
+                    "Solve beyond the rack travel and LCA rotation range (geometry permitting)");
+  command->add_flag("--quiet", args->quiet, "No progress bar");
+  command->callback([args] {
+    const SweepGrid grid{parseRange("--rack", args->rack, Dimension::Length),
+                         parseRange("--height", args->height, Dimension::Length),
+                         parseRange("--roll", args->roll, Dimension::Angle)};
+    const std::filesystem::path out = args->out;
+    if (out.extension() == ".json")
+      throw CommandError("--out '" + args->out + "': the table is CSV; its JSON sidecar is written beside it");
+    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const std::string sha = sha256OfFile(args->vehicle);
+    CornerSolverOptions options;
+    options.enforce_travel_limits = !args->ignore_limits;
+    ProgressBar bar(!args->quiet);
+    const SweepResult result = runSweep(spec, grid, options, std::ref(bar));
+
+    if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+    AtomicOutputFile table(out);
+    writeSweepCsv(result, table.stream());
+    table.commit();
+    writeFileAtomically(sidecarPath(out), sidecarJson(*args, sha, spec, result, options).dump(2) + "\n");
+    std::cout << "wrote " << out.string() << " (" << result.points.size() << " rows, " << result.okCount()
+              << " ok) and " << sidecarPath(out).string() << '\n';
+    if (!args->report.empty()) {
+      const auto page = report::writeSweepReport(spec, result, {args->vehicle, sha, out.string()}, args->report);
+      std::cout << "wrote " << page.string() << " and its figures\n";
+    }
+    if (result.okCount() != result.points.size())
+      std::cout << "note: " << result.points.size() - result.okCount()
+                << " rows could not be assembled; their status column says why\n";
+  });
+}
+
+}  // namespace steercal::cli

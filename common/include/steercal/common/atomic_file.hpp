@@ -1,0 +1,34 @@
+#pragma once
+// Outputs are written atomically: to a temporary file beside the target, then renamed over
+// it. An interrupted run leaves either the old file or the new one, never half of one.
+
+#include <filesystem>
+#include <fstream>
+#include <string_view>
+
+namespace steercal {
+
+class AtomicOutputFile {
+ public:
+  /// Opens a temporary file in the target's directory. Throws std::runtime_error naming
+  /// the path if it cannot be created.
+  explicit AtomicOutputFile(std::filesystem::path target);
+  ~AtomicOutputFile();  // removes the temporary file unless commit() succeeded
+  AtomicOutputFile(const AtomicOutputFile&) = delete;
+  AtomicOutputFile& operator=(const AtomicOutputFile&) = delete;
+
+  std::ostream& stream() { return stream_; }
+  /// Flushes, syncs and renames onto the target. Throws on any I/O failure.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temporary_;
+  std::ofstream stream_;
+  bool committed_ = false;
+};
+
+/// Convenience for small files.
+void writeFileAtomically(const std::filesystem::path& target, std::string_view contents);
+
+}  // namespace steercal

@@ -1,0 +1,392 @@
+// Physical plausibility checks on a VehicleSpec. Field names are the vehicle file's
+// dotted paths, so the loader can point each problem at its line.
+
+#include "steercal/kinematics/validate.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <optional>
+#include <string_view>
+#include <utility>
+
+namespace steercal {
+
+namespace {
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+constexpr double kMinSeparation = 1e-3;      // m; closer points are taken as one
+constexpr double kLengthTolerance = 1e-4;    // m; given lengths vs the hardpoints
+constexpr double kRelativeTolerance = 1e-9;  // rounding allowance on inertia inequalities
+constexpr double kMaxAlignment = 10.0 * kRadPerDeg;
+constexpr double kMaxLcaRotationRange = 45.0 * kRadPerDeg;
+
+std::string fixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value + 0.0);  // + 0.0: no "-0"
+  return buffer;
+}
+
+std::string general(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
+std::string withUnit(std::string number, std::string_view unit) {
+  return unit.empty() ? number : number + " " + std::string(unit);
+}
+
+std::string metres(double value) {
+  return fixed(value, 4) + " m";
+}
+std::string degrees(double radians) {
+  return fixed(radians / kRadPerDeg, 2) + " deg";
+}
+std::string pointText(const Vec3& p) {
+  return "(" + fixed(p.x(), 4) + ", " + fixed(p.y(), 4) + ", " + fixed(p.z(), 4) + ") m";
+}
+std::string triple(const Vec3& v) {
+  return "(" + general(v.x()) + ", " + general(v.y()) + ", " + general(v.z()) + ")";
+}
+
+double distanceToLine(const Vec3& p, const Vec3& a, const Vec3& b) {
+  return (p - a).cross(b - a).norm() / (b - a).norm();
+}
+
+/// The file key for one side: the left key as is, the right one with `_right` appended.
+std::string sideKey(const std::string& left_key, Side side) {
+  return side == Side::Left ? left_key : left_key + "_right";
+}
+
+/// For bodies, which the file gives for the left only.
+std::string sideNote(Side side) {
+  return side == Side::Left ? "" : " (right side)";
+}
+
+/// A field with its side markers removed, to recognise a right-side problem that only
+/// repeats the mirrored left one.
+std::string sideless(std::string field) {
+  for (const std::string_view marker :
+       {std::string_view(" (right side)"), std::string_view("_right")}) {
+    for (std::size_t at; (at = field.find(marker)) != std::string::npos;) {
+      field.erase(at, marker.size());
+    }
+  }
+  return field;
+}
+
+std::string_view pointName(FrontPoint p) {
+  return kFrontPointNames[static_cast<std::size_t>(p)];
+}
+std::string_view pointName(RearPoint p) {
+  return kRearPointNames[static_cast<std::size_t>(p)];
+}
+
+/// One side's hardpoints with the file key each came from.
+template <typename PointEnum>
+class CornerPoints {
+ public:
+  CornerPoints(const PointSet<PointEnum>& points, std::string prefix)
+      : points_(points), prefix_(std::move(prefix)) {}
+  const Vec3& operator[](PointEnum p) const { return at(points_, p); }
+  std::string field(PointEnum p) const { return prefix_ + "." + std::string(pointName(p)); }
+  const PointSet<PointEnum>& all() const { return points_; }
+
+ private:
+  const PointSet<PointEnum>& points_;
+  std::string prefix_;
+};
+
+class Checks {
+ public:
+  std::vector<ValidationProblem> problems;
+
+  void add(std::string field, std::string value, std::string rule) {
+    problems.push_back({std::move(field), std::move(value), std::move(rule)});
+  }
+
+  void positive(const std::string& field, double value, std::string_view unit) {
+    if (!(std::isfinite(value) && value > 0.0)) {
+      add(field, withUnit(general(value), unit), "a positive finite value");
+    }
+  }
+
+  void nonNegative(const std::string& field, double value, std::string_view unit) {
+    if (!(std::isfinite(value) && value >= 0.0)) {
+      add(field, withUnit(general(value), unit), "a finite value >= 0");
+    }
+  }
+
+  void belowMagnitude(const std::string& field, double angle, double limit) {
+    if (!(std::abs(angle) < limit)) {
+      add(field, degrees(angle), "a magnitude below " + degrees(limit));
+    }
+  }
+
+  void finitePoint(const std::string& field, const Vec3& p) {
+    if (!p.allFinite()) add(field, pointText(p), "finite coordinates");
+  }
+
+  /// Symmetric positive definite, and each principal moment at most the sum of the other
+  /// two, which every real mass distribution satisfies.
+  void inertia(const std::string& field, const Mat3& tensor) {
+    if (!tensor.allFinite()) {
+      add(field, "non-finite elements", "a finite tensor");
+      return;
+    }
+    const double scale = tensor.cwiseAbs().maxCoeff();
+    if ((tensor - tensor.transpose()).cwiseAbs().maxCoeff() > kRelativeTolerance * scale) {
+      add(field, "an asymmetric tensor", "a symmetric tensor");
+      return;
+    }
+    const Vec3 moments =
+        Eigen::SelfAdjointEigenSolver<Mat3>(tensor, Eigen::EigenvaluesOnly).eigenvalues();
+    const std::string value = "principal moments " + triple(moments) + " kg·m²";
+    if (!(moments[0] > 0.0)) {
+      add(field, value, "a positive-definite tensor (all principal moments > 0)");
+    } else if (moments[2] - (moments[0] + moments[1]) > kRelativeTolerance * moments.sum()) {
+      // Eigenvalues come sorted, so only the largest can break the inequality.
+      add(field, value,
+          "each principal moment at most the sum of the other two (triangle inequality)");
+    }
+  }
+
+  void body(const std::string& path, const RigidBodySpec& b, Side side = Side::Left) {
+    positive(path + ".mass" + sideNote(side), b.mass, "kg");
+    finitePoint(path + ".cg" + sideNote(side), b.cg);
+    inertia(path + ".inertia" + sideNote(side), b.inertia);
+  }
+
+  void wheel(const std::string& path, const WheelInertiaSpec& w) {
+    positive(path + ".mass", w.mass, "kg");
+    positive(path + ".spin_inertia", w.spin_inertia, "kg·m²");
+    positive(path + ".transverse_inertia", w.transverse_inertia, "kg·m²");
+    // The triangle inequality of an axisymmetric body.
+    if (w.spin_inertia - 2.0 * w.transverse_inertia > kRelativeTolerance * w.spin_inertia) {
+      add(path + ".transverse_inertia",
+          general(w.transverse_inertia) + " kg·m² with spin_inertia " + general(w.spin_inertia) +
+              " kg·m²",
+          "at least half the spin inertia (2·transverse >= spin, triangle inequality)");
+    }
+  }
+
+  template <typename P>
+  bool finitePoints(const CornerPoints<P>& c) {
+    const std::size_t before = problems.size();
+    for (std::size_t i = 0; i < c.all().size(); ++i) {
+      finitePoint(c.field(static_cast<P>(i)), c.all()[i]);
+    }
+    return problems.size() == before;
+  }
+
+  /// `b` more than 1 mm from `a`; returns whether it is.
+  template <typename P>
+  bool separated(const CornerPoints<P>& c, P a, P b, std::string_view consequence) {
+    const double d = (c[b] - c[a]).norm();
+    if (d > kMinSeparation) return true;
+    add(c.field(b), pointText(c[b]) + ", " + metres(d) + " from " + std::string(pointName(a)),
+        "more than 1 mm from " + std::string(pointName(a)) + ": coincident points " +
+            std::string(consequence));
+    return false;
+  }
+
+  /// A ball joint on its own arm's axis: the arm would be collinear and hold nothing.
+  template <typename P>
+  void offAxis(const CornerPoints<P>& c, P joint, P a, P b, std::string_view arm) {
+    const double d = distanceToLine(c[joint], c[a], c[b]);
+    if (d >= kMinSeparation) return;
+    const std::string axis =
+        std::string(arm) + " axis " + std::string(pointName(a)) + "-" + std::string(pointName(b));
+    add(c.field(joint), pointText(c[joint]) + ", " + metres(d) + " from the " + axis,
+        "at least 1 mm from the " + axis + ": a ball joint on its arm's axis is collinear with it");
+  }
+
+  /// Both ends of the second arm (front, back) on the line of the first (a, b): the two
+  /// arms would share one hinge line.
+  template <typename P>
+  void distinctLines(const CornerPoints<P>& c, P a, P b, P front, P back) {
+    const double d_front = distanceToLine(c[front], c[a], c[b]);
+    const double d_back = distanceToLine(c[back], c[a], c[b]);
+    if (d_front >= kMinSeparation || d_back >= kMinSeparation) return;
+    add(c.field(front),
+        std::string(pointName(front)) + " " + metres(d_front) + " and " +
+            std::string(pointName(back)) + " " + metres(d_back) + " from the " +
+            std::string(pointName(a)) + "-" + std::string(pointName(b)) + " line",
+        "the two arm axes on different lines: collinear arm axes let the upright swing about them");
+  }
+
+  /// A length given in the file has to match its hardpoints at design.
+  template <typename P>
+  void lengthMatches(const CornerPoints<P>& c, P a, P b, const std::string& field,
+                     const std::optional<double>& given, std::string_view element) {
+    if (!given) return;
+    const double design = (c[b] - c[a]).norm();
+    if (std::abs(*given - design) <= kLengthTolerance) return;
+    add(field, metres(*given),
+        "|" + std::string(pointName(b)) + " - " + std::string(pointName(a)) +
+            "| = " + metres(design) + " within 0.1 mm: the " + std::string(element) +
+            " cannot reach at design");
+  }
+
+  void alignment(const std::string& path, const Alignment& a) {
+    belowMagnitude(path + ".toe_deg", a.toe, kMaxAlignment);
+    belowMagnitude(path + ".camber_deg", a.camber, kMaxAlignment);
+  }
+
+  /// Runs a per-side check on both sides. A right-side problem that only repeats the
+  /// left one (the usual mirrored case) is dropped.
+  template <typename CheckFn>
+  void bothSides(CheckFn&& check) {
+    const std::vector<ValidationProblem> left = check(Side::Left);
+    const std::vector<ValidationProblem> right = check(Side::Right);
+    problems.insert(problems.end(), left.begin(), left.end());
+    for (const auto& r : right) {
+      const bool repeats_left =
+          std::any_of(left.begin(), left.end(), [&](const ValidationProblem& l) {
+            return l.rule == r.rule && sideless(l.field) == sideless(r.field);
+          });
+      if (!repeats_left) problems.push_back(r);
+    }
+  }
+};
+
+std::vector<ValidationProblem> checkFrontCorner(const FrontCornerSpec& corner, Side side) {
+  using enum FrontPoint;
+  Checks checks;
+  const CornerPoints<FrontPoint> c(corner.points, sideKey("front.hardpoints", side));
+  checks.alignment(sideKey("front.alignment", side), corner.alignment);
+  if (!checks.finitePoints(c)) return checks.problems;
+
+  const bool lca_axis = checks.separated(c, LCA_F, LCA_B, "leave the LCA axis undefined");
+  const bool uca_axis = checks.separated(c, UCA_F, UCA_B, "leave the UCA axis undefined");
+  if (lca_axis) checks.offAxis(c, LCA_U, LCA_F, LCA_B, "LCA");
+  if (uca_axis) checks.offAxis(c, UCA_U, UCA_F, UCA_B, "UCA");
+  if (lca_axis && uca_axis) checks.distinctLines(c, LCA_F, LCA_B, UCA_F, UCA_B);
+  checks.separated(c, LCA_U, UCA_U, "make the kingpin axis degenerate");
+  if (checks.separated(c, TIEROD_C, TIEROD_U, "leave the tie rod without length")) {
+    checks.lengthMatches(c, TIEROD_C, TIEROD_U, sideKey("front.tie_rod_length", side),
+                         corner.tie_rod_length, "tie rod");
+  }
+  checks.separated(c, SPRING_C, SPRING_A, "leave the coil-over axis undefined");
+  return checks.problems;
+}
+
+std::vector<ValidationProblem> checkRearCorner(const RearCornerSpec& corner, Side side) {
+  using enum RearPoint;
+  Checks checks;
+  const CornerPoints<RearPoint> c(corner.points, sideKey("rear.hardpoints", side));
+  checks.alignment(sideKey("rear.alignment", side), corner.alignment);
+  if (!checks.finitePoints(c)) return checks.problems;
+
+  if (checks.separated(c, LOWER_LINK_C, LOWER_LINK_A, "leave the lower link without length")) {
+    checks.lengthMatches(c, LOWER_LINK_C, LOWER_LINK_A, sideKey("rear.lower_link_length", side),
+                         corner.lower_link_length, "lower link");
+  }
+  if (checks.separated(c, UPPER_LINK_C, UPPER_LINK_A, "leave the upper link without length")) {
+    checks.lengthMatches(c, UPPER_LINK_C, UPPER_LINK_A, sideKey("rear.upper_link_length", side),
+                         corner.upper_link_length, "upper link");
+  }
+  checks.separated(c, SPRING_C, SPRING_A, "leave the spring axis undefined");
+  checks.separated(c, SHOCK_C, SHOCK_A, "leave the damper axis undefined");
+  return checks.problems;
+}
+
+void checkSprings(Checks& checks, const std::string& path, const SpringSpec& spring,
+                  const DamperSpec& damper, const std::optional<BumpStopSpec>& bump_stop) {
+  checks.positive(path + ".spring.stiffness", spring.stiffness, "N/m");
+  checks.positive(path + ".damper.damping", damper.damping, "N·s/m");
+  if (bump_stop) {
+    checks.nonNegative(path + ".bump_stop.clearance", bump_stop->clearance, "m");
+    checks.positive(path + ".bump_stop.stiffness", bump_stop->stiffness, "N/m");
+  }
+}
+
+/// A plain number of a spec struct, its file key and unit.
+template <typename Spec>
+struct NumberField {
+  std::string_view key;
+  std::string_view unit;
+  double Spec::*member;
+};
+
+void checkSteering(Checks& checks, const SteeringSpec& steering) {
+  static constexpr std::array<NumberField<SteeringSpec>, 4> kFields{
+      {{"rack_travel", "m", &SteeringSpec::rack_travel},
+       {"rack_pinion_gain", "m/rad", &SteeringSpec::rack_pinion_gain},
+       {"rack_mass", "kg", &SteeringSpec::rack_mass},
+       {"pinion_polar_inertia", "kg·m²", &SteeringSpec::pinion_polar_inertia}}};
+  for (const auto& [key, unit, member] : kFields) {
+    checks.positive("steering." + std::string(key), steering.*member, unit);
+  }
+}
+
+void checkTyre(Checks& checks, const std::string& path, const TyreSpec& tyre) {
+  static constexpr std::array<NumberField<TyreSpec>, 9> kFields{
+      {{"unloaded_radius", "m", &TyreSpec::unloaded_radius},
+       {"vertical_stiffness", "N/m", &TyreSpec::vertical_stiffness},
+       {"vertical_damping", "N·s/m", &TyreSpec::vertical_damping},
+       {"nominal_load", "N", &TyreSpec::nominal_load},
+       {"cornering_stiffness", "N/rad", &TyreSpec::cornering_stiffness},
+       {"friction_coefficient", "", &TyreSpec::friction_coefficient},
+       {"camber_stiffness", "N/rad", &TyreSpec::camber_stiffness},
+       {"pneumatic_trail", "m", &TyreSpec::pneumatic_trail},
+       {"rolling_resistance", "", &TyreSpec::rolling_resistance}}};
+  for (const auto& [key, unit, member] : kFields) {
+    checks.positive(path + "." + std::string(key), tyre.*member, unit);
+  }
+}
+
+}  // namespace
+
+std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
+  Checks checks;
+
+  const FrontSuspensionSpec& front = spec.front;
+  checks.bothSides([&](Side side) { return checkFrontCorner(front.corner(side), side); });
+  if (!(front.lca_rotation_range > 0.0 && front.lca_rotation_range <= kMaxLcaRotationRange)) {
+    checks.add("front.lca_rotation_range_deg", degrees(front.lca_rotation_range),
+               "more than 0 and at most 45 deg");
+  }
+  checkSprings(checks, "front", front.spring, front.damper, front.bump_stop);
+  // Zero is allowed: a car without a bar.
+  checks.nonNegative("front.anti_roll_bar.stiffness", front.anti_roll_bar.stiffness, "N·m/rad");
+
+  checkSteering(checks, spec.steering);
+
+  const RearSuspensionSpec& rear = spec.rear;
+  checks.bothSides([&](Side side) { return checkRearCorner(rear.corner(side), side); });
+  checkSprings(checks, "rear", rear.spring, rear.damper, rear.bump_stop);
+
+  const MassSpec& m = spec.masses;
+  checks.body("bodies.chassis", m.chassis);
+  struct SideBody {
+    std::string_view key;
+    std::array<RigidBodySpec, 2> MassSpec::*member;
+  };
+  static constexpr std::array<SideBody, 3> kSideBodies{
+      {{"lca", &MassSpec::lca}, {"uca", &MassSpec::uca}, {"knuckle", &MassSpec::knuckle}}};
+  for (const auto& [key, member] : kSideBodies) {
+    checks.bothSides([&](Side side) {
+      Checks one;
+      one.body("bodies." + std::string(key), (m.*member)[sideIndex(side)], side);
+      return one.problems;
+    });
+  }
+  checks.body("bodies.rear_axle", m.rear_axle);
+  checks.wheel("bodies.front_wheel", m.front_wheel);
+  checks.wheel("bodies.rear_wheel", m.rear_wheel);
+
+  checkTyre(checks, "tyres.front", spec.tyres.front);
+  checkTyre(checks, "tyres.rear", spec.tyres.rear);
+
+  // Design-assembly check of the front corners: added with the corner solver.
+
+  return checks.problems;
+}
+
+}  // namespace steercal

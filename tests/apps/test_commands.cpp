@@ -1,0 +1,103 @@
+// The steercal command line, end to end through runCommandLine.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "steercal/commands.hpp"
+
+namespace steercal::cli {
+namespace {
+
+const std::string kReference = STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
+
+struct CommandRun {
+  int code;
+  std::string out, err;
+};
+
+CommandRun run(std::vector<std::string> args) {
+  args.insert(args.begin(), "steercal");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  auto* old_out = std::cout.rdbuf(out.rdbuf());
+  auto* old_err = std::cerr.rdbuf(err.rdbuf());
+  const int code = runCommandLine(static_cast<int>(argv.size()), argv.data());
+  std::cout.rdbuf(old_out);
+  std::cerr.rdbuf(old_err);
+  return {code, out.str(), err.str()};
+}
+
+std::filesystem::path scratchDir() {
+  auto dir = std::filesystem::temp_directory_path() / ("steercal_cmd_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Commands, CheckAcceptsTheReferenceCar) {
+  const CommandRun r = run({"check", "--vehicle", kReference});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ok"), std::string::npos);
+}
+
+TEST(Commands, CheckRejectsABrokenFileWithANonZeroCode) {
+  const auto bad = scratchDir() / "bad.yaml";
+  std::ofstream(bad) << "schema: steercal.vehicle/1\nname: broken\n";
+  const CommandRun r = run({"check", "--vehicle", bad.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(bad.string()), std::string::npos) << r.err;
+}
+
+TEST(Commands, CornerJsonGivesSiValuesForBothWheels) {
+  const CommandRun r = run({"corner", "--vehicle", kReference, "--rack", "0", "--height", "0", "--roll", "2deg", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["wheels"]["left"]["status"], "ok");
+  EXPECT_NEAR(doc["wheels"]["left"]["gamma_chassis_rad"].get<double>(), 0.8 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(doc["wheels"]["right"]["gamma_road_rad"].get<double>(), 2.8 * M_PI / 180, 1e-12);
+  EXPECT_EQ(doc["vehicle"]["sha256"].get<std::string>().size(), 64u);
+}
+
+TEST(Commands, CornerBeyondTravelFailsWithTheReason) {
+  const CommandRun r = run({"corner", "--vehicle", kReference, "--rack", "90mm", "--height", "0", "--json"});
+  EXPECT_EQ(r.code, 1);
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["wheels"]["left"]["status"], "rack_beyond_travel");
+  EXPECT_NE(doc["wheels"]["left"]["reason"].get<std::string>().find("rack travel"), std::string::npos);
+}
+
+TEST(Commands, BadUnitIsAUsageError) {
+  const CommandRun r = run({"corner", "--vehicle", kReference, "--rack", "5deg", "--height", "0"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--rack '5deg'"), std::string::npos) << r.err;
+}
+
+TEST(Commands, SweepWritesTableAndSidecarWithProvenance) {
+  const auto dir = scratchDir();
+  const auto csv = dir / "sweep.csv";
+  const CommandRun r = run({"sweep", "--vehicle", kReference, "--rack", "-20mm:20mm:3", "--height", "-10mm:10mm:3",
+                     "--roll", "-6deg:6deg:5", "--out", csv.string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(csv);
+  std::string line;
+  std::size_t lines = 0;
+  while (std::getline(in, line)) ++lines;
+  EXPECT_EQ(lines, 1u + 2 * 3 * 3 * 5);
+  std::ifstream side(dir / "sweep.json");
+  const auto meta = nlohmann::json::parse(side);
+  EXPECT_EQ(meta["schema"], "steercal.sweep/1");
+  EXPECT_EQ(meta["vehicle"]["sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(meta["grid"]["phi_rad"]["count"], 5);
+  EXPECT_FALSE(meta["tool"]["version"].get<std::string>().empty());
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << "leftover " << entry.path();
+}
+
+}  // namespace
+}  // namespace steercal::cli

@@ -1,0 +1,113 @@
+// Sweeps: grid order, warm-started results equal to cold solves, and the CSV table.
+
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "reference_car.hpp"
+#include "steercal/kinematics/sweep.hpp"
+
+namespace steercal {
+namespace {
+
+using testing::referenceCar;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) { cells.push_back(cell); cell.clear(); }
+    else cell += c;
+  }
+  cells.push_back(cell);
+  return cells;
+}
+
+TEST(Sweep, WarmStartedGridEqualsColdSolvesAtEveryPoint) {
+  const SweepGrid grid{{-0.0745, 0.0745, 9}, {-0.08, 0.08, 5}, {-6 * kDeg, 6 * kDeg, 3}};
+  const SweepResult result = runSweep(referenceCar(), grid);
+  ASSERT_EQ(result.points.size(), 2u * 9 * 5 * 3);
+  for (Side side : kBothSides) {
+    const CornerGeometry g = makeCornerGeometry(referenceCar(), side);
+    for (int ir = 0; ir < 9; ++ir) {
+      for (int iz = 0; iz < 5; ++iz) {
+        CornerSolver cold(g);
+        const CornerPose<double> pose = cold.solve(grid.rack.value(ir), grid.height.value(iz));
+        for (int iphi = 0; iphi < 3; ++iphi) {
+          const SweepPoint& p = result.at(side, ir, iz, iphi);
+          ASSERT_EQ(p.status, pose.status);
+          EXPECT_EQ(p.side, side);
+          EXPECT_EQ(p.rack, grid.rack.value(ir));
+          EXPECT_EQ(p.roll, grid.roll.value(iphi));
+          const auto c = characteristics(g, pose, p.roll);
+          EXPECT_NEAR(p.values.delta_road, c.delta_road, 1e-12);
+          EXPECT_NEAR(p.values.gamma_road, c.gamma_road, 1e-12);
+          EXPECT_NEAR(p.values.trail, c.trail, 1e-12);
+        }
+      }
+    }
+  }
+}
+
+TEST(Sweep, CsvHasTheDocumentedHeaderAndRoundTripsNumbers) {
+  const SweepGrid grid{{-0.0745, 0.0745, 3}, {-0.08, 0.08, 3}, {0.0, 0.0, 1}};
+  const SweepResult result = runSweep(referenceCar(), grid);
+  std::ostringstream out;
+  writeSweepCsv(result, out);
+  std::istringstream in(out.str());
+  std::string line;
+  std::getline(in, line);
+  const std::string required =
+      "side,r_m,z_m,phi_rad,status,delta_chassis_rad,gamma_chassis_rad,delta_road_rad,gamma_road_rad,"
+      "toe_rad,caster_rad,kpi_rad,scrub_radius_m,trail_m,wc_x_m,wc_y_m,wc_z_m,wc_travel_m,ddelta_dr,ddelta_dz";
+  EXPECT_EQ(line.rfind(required, 0), 0u) << line;
+  const auto header = splitCsv(line);
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    const auto cells = splitCsv(line);
+    ASSERT_EQ(cells.size(), header.size()) << line;
+    const SweepPoint& p = result.points[rows++];
+    EXPECT_EQ(cells[0], sideName(p.side));
+    EXPECT_EQ(cells[4], "ok");
+    double delta = 0.0;
+    std::from_chars(cells[5].data(), cells[5].data() + cells[5].size(), delta);
+    EXPECT_EQ(delta, p.values.delta_chassis) << "numbers must read back bit for bit";
+  }
+  EXPECT_EQ(rows, result.points.size());
+}
+
+TEST(Sweep, PosesThatCannotAssembleHaveAStatusAReasonAndNoValues) {
+  const SweepGrid grid{{0.0, 0.09, 2}, {0.0, 0.0, 1}, {0.0, 0.0, 1}};
+  const SweepResult result = runSweep(referenceCar(), grid);
+  std::ostringstream out;
+  writeSweepCsv(result, out);
+  std::istringstream in(out.str());
+  std::string line;
+  std::getline(in, line);
+  const auto header = splitCsv(line);
+  int failures = 0;
+  while (std::getline(in, line)) {
+    const auto cells = splitCsv(line);
+    if (cells[4] == "ok") continue;
+    ++failures;
+    EXPECT_EQ(cells[4], "rack_beyond_travel");
+    for (std::size_t i = 5; i + 1 < cells.size(); ++i) EXPECT_TRUE(cells[i].empty()) << header[i] << " = " << cells[i];
+    EXPECT_NE(cells.back().find("rack travel"), std::string::npos);
+  }
+  EXPECT_EQ(failures, 2);  // r = 90 mm on both sides
+  EXPECT_EQ(result.okCount(), 2u);
+}
+
+TEST(Sweep, RejectsAnEmptyAxis) {
+  EXPECT_THROW(runSweep(referenceCar(), {{0, 0, 0}, {0, 0, 1}, {0, 0, 1}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace steercal

@@ -1,0 +1,454 @@
+// Vehicle file loading: the bundled reference car, unit handling, mirroring, and the
+// messages for malformed files. Malformed files are made by editing the reference text,
+// so each one differs from a valid file in exactly the way the test names.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <fstream>
+#include <initializer_list>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "steercal/kinematics/validate.hpp"
+#include "steercal/kinematics/vehicle_file.hpp"
+
+namespace steercal {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+const std::string kVehicles = std::string(STEERCAL_SOURCE_DIR) + "/data/vehicles/";
+const std::string kSource = "ref.yaml";  // source name of the edited texts
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+const std::string& referenceText() {
+  static const std::string text = readFile(kVehicles + "reference.yaml");
+  return text;
+}
+
+/// `text` with `from` (which must occur exactly once) replaced by `to`.
+std::string edited(const std::string& text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "not in the reference file: " << from;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos)
+      << "not unique in the reference file: " << from;
+  if (at == std::string::npos) return text;
+  return text.substr(0, at) + to + text.substr(at + from.size());
+}
+
+std::string edited(const std::string& from, const std::string& to) {
+  return edited(referenceText(), from, to);
+}
+
+/// "ref.yaml:LINE:" of the first occurrence of `needle`; with `column_offset`, also the
+/// column that many characters into the needle, as "ref.yaml:LINE:COL:".
+std::string at(const std::string& text, const std::string& needle,
+               std::optional<std::size_t> column_offset = std::nullopt) {
+  const std::size_t pos = text.find(needle);
+  EXPECT_NE(pos, std::string::npos) << needle;
+  const std::size_t line_start = text.rfind('\n', pos) + 1;  // npos + 1 == 0 on the first line
+  const auto line =
+      1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n');
+  std::string out = kSource + ":" + std::to_string(line) + ":";
+  if (column_offset) out += std::to_string(pos - line_start + *column_offset + 1) + ":";
+  return out;
+}
+
+/// The problems reported for `text`; fails the test if it loads.
+std::vector<std::string> problemsOf(const std::string& text) {
+  try {
+    parseVehicleText(text, kSource);
+  } catch (const VehicleFileError& e) {
+    return e.problems();
+  }
+  ADD_FAILURE() << "the file loaded without problems";
+  return {};
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& line : lines) out += "  " + line + "\n";
+  return out;
+}
+
+/// Some problem line contains every one of `parts`.
+::testing::AssertionResult hasProblem(const std::vector<std::string>& problems,
+                                      std::initializer_list<std::string> parts) {
+  for (const auto& line : problems) {
+    bool all = true;
+    for (const auto& part : parts) all = all && line.find(part) != std::string::npos;
+    if (all) return ::testing::AssertionSuccess();
+  }
+  std::string wanted;
+  for (const auto& part : parts) wanted += " [" + part + "]";
+  return ::testing::AssertionFailure() << "no problem contains" << wanted << "; got:\n"
+                                       << joined(problems);
+}
+
+/// Exactly one problem, containing all of `parts`.
+void expectSingleProblem(const std::string& text, std::initializer_list<std::string> parts) {
+  const auto problems = problemsOf(text);
+  EXPECT_EQ(problems.size(), 1u) << joined(problems);
+  EXPECT_TRUE(hasProblem(problems, parts));
+}
+
+void expectVec(const Vec3& actual, const Vec3& expected, double tolerance = 1e-15) {
+  EXPECT_LE((actual - expected).norm(), tolerance)
+      << "actual " << actual.transpose() << ", expected " << expected.transpose();
+}
+
+/// Every number in a spec, named, so two specs can be compared completely.
+std::vector<std::pair<std::string, double>> flatten(const VehicleSpec& s) {
+  std::vector<std::pair<std::string, double>> out;
+  const auto add = [&](const std::string& name, double v) { out.emplace_back(name, v); };
+  const auto addVec = [&](const std::string& name, const Vec3& v) {
+    for (int i = 0; i < 3; ++i) add(name + "[" + std::to_string(i) + "]", v[i]);
+  };
+  const auto addBody = [&](const std::string& name, const RigidBodySpec& b) {
+    add(name + ".mass", b.mass);
+    addVec(name + ".cg", b.cg);
+    for (int i = 0; i < 9; ++i) add(name + ".inertia" + std::to_string(i), b.inertia(i / 3, i % 3));
+  };
+  const auto addOptional = [&](const std::string& name, const std::optional<double>& v) {
+    add(name + ".given", v ? 1.0 : 0.0);
+    add(name, v.value_or(0.0));
+  };
+  for (const Side side : kBothSides) {
+    const std::string sn(sideName(side));
+    const auto& f = s.front.corner(side);
+    for (std::size_t i = 0; i < f.points.size(); ++i) {
+      addVec("front." + sn + "." + std::string(kFrontPointNames[i]), f.points[i]);
+    }
+    add("front." + sn + ".toe", f.alignment.toe);
+    add("front." + sn + ".camber", f.alignment.camber);
+    addOptional("front." + sn + ".tie_rod_length", f.tie_rod_length);
+    const auto& r = s.rear.corner(side);
+    for (std::size_t i = 0; i < r.points.size(); ++i) {
+      addVec("rear." + sn + "." + std::string(kRearPointNames[i]), r.points[i]);
+    }
+    add("rear." + sn + ".toe", r.alignment.toe);
+    add("rear." + sn + ".camber", r.alignment.camber);
+    addOptional("rear." + sn + ".lower_link_length", r.lower_link_length);
+    addOptional("rear." + sn + ".upper_link_length", r.upper_link_length);
+    const std::size_t k = sideIndex(side);
+    addBody("lca." + sn, s.masses.lca[k]);
+    addBody("uca." + sn, s.masses.uca[k]);
+    addBody("knuckle." + sn, s.masses.knuckle[k]);
+  }
+  add("front.lca_rotation_range", s.front.lca_rotation_range);
+  add("front.spring", s.front.spring.stiffness);
+  add("front.damper", s.front.damper.damping);
+  add("front.arb", s.front.anti_roll_bar.stiffness);
+  add("front.bump_stop", s.front.bump_stop ? 1.0 : 0.0);
+  add("rear.spring", s.rear.spring.stiffness);
+  add("rear.damper", s.rear.damper.damping);
+  add("rear.bump_stop", s.rear.bump_stop ? 1.0 : 0.0);
+  add("steering.rack_travel", s.steering.rack_travel);
+  add("steering.rack_pinion_gain", s.steering.rack_pinion_gain);
+  add("steering.rack_mass", s.steering.rack_mass);
+  add("steering.pinion_polar_inertia", s.steering.pinion_polar_inertia);
+  addBody("chassis", s.masses.chassis);
+  addBody("rear_axle", s.masses.rear_axle);
+  for (const auto& [name, w] : {std::pair("front_wheel", s.masses.front_wheel),
+                                std::pair("rear_wheel", s.masses.rear_wheel)}) {
+    add(std::string(name) + ".mass", w.mass);
+    add(std::string(name) + ".spin", w.spin_inertia);
+    add(std::string(name) + ".transverse", w.transverse_inertia);
+  }
+  for (const auto& [name, t] :
+       {std::pair("front", s.tyres.front), std::pair("rear", s.tyres.rear)}) {
+    const std::string p = std::string("tyres.") + name;
+    add(p + ".unloaded_radius", t.unloaded_radius);
+    add(p + ".vertical_stiffness", t.vertical_stiffness);
+    add(p + ".vertical_damping", t.vertical_damping);
+    add(p + ".nominal_load", t.nominal_load);
+    add(p + ".cornering_stiffness", t.cornering_stiffness);
+    add(p + ".friction_coefficient", t.friction_coefficient);
+    add(p + ".camber_stiffness", t.camber_stiffness);
+    add(p + ".pneumatic_trail", t.pneumatic_trail);
+    add(p + ".rolling_resistance", t.rolling_resistance);
+  }
+  return out;
+}
+
+// ---- the reference car ----------------------------------------------------------------
+
+TEST(VehicleFile, ReferenceLoadsInSI) {
+  const VehicleSpec spec = loadVehicleFile(kVehicles + "reference.yaml");
+  EXPECT_EQ(spec.name, "steercal reference mid-size car");
+  EXPECT_TRUE(validateVehicle(spec).empty());
+
+  const FrontCornerSpec& left = spec.front.corner(Side::Left);
+  expectVec(left[FrontPoint::LCA_U], {0.013, 0.737, -0.145});
+  expectVec(left[FrontPoint::TIEROD_C], {-0.150, 0.380, -0.048});
+  EXPECT_DOUBLE_EQ(left.alignment.camber, 0.8 * kDeg);
+  EXPECT_EQ(left.alignment.toe, 0.0);
+  EXPECT_FALSE(left.tie_rod_length.has_value());
+  EXPECT_DOUBLE_EQ(spec.front.lca_rotation_range, 12.0 * kDeg);
+  EXPECT_EQ(spec.front.spring.stiffness, 46000.0);
+  EXPECT_EQ(spec.front.anti_roll_bar.stiffness, 1800.0);
+  EXPECT_FALSE(spec.front.bump_stop.has_value());
+  EXPECT_EQ(spec.steering.rack_pinion_gain, 0.008);
+
+  expectVec(spec.rear.corner(Side::Left)[RearPoint::UPPER_LINK_A], {-2.62, 0.20, 0.10});
+  EXPECT_EQ(spec.rear.damper.damping, 3200.0);
+
+  const RigidBodySpec& chassis = spec.masses.chassis;
+  EXPECT_EQ(chassis.mass, 1280.0);
+  expectVec(chassis.cg, {-1.20, 0.0, 0.25});
+  EXPECT_TRUE(
+      chassis.inertia.isApprox(Eigen::Vector3d(480, 1950, 2150).asDiagonal().toDenseMatrix()));
+  EXPECT_EQ(spec.masses.rear_wheel.transverse_inertia, 0.55);
+  EXPECT_EQ(spec.tyres.front.cornering_stiffness, 60000.0);
+  EXPECT_EQ(spec.tyres.rear.rolling_resistance, 0.012);
+}
+
+TEST(VehicleFile, RightSideIsTheMirror) {
+  const VehicleSpec spec = loadVehicleFile(kVehicles + "reference.yaml");
+  const auto& fl = spec.front.corner(Side::Left);
+  const auto& fr = spec.front.corner(Side::Right);
+  for (std::size_t i = 0; i < fl.points.size(); ++i) {
+    expectVec(fr.points[i], mirrorY(fl.points[i]), 0.0);
+  }
+  EXPECT_EQ(fr.alignment.camber, fl.alignment.camber);  // positive away from the car on both sides
+  const auto& rl = spec.rear.corner(Side::Left);
+  const auto& rr = spec.rear.corner(Side::Right);
+  for (std::size_t i = 0; i < rl.points.size(); ++i) {
+    expectVec(rr.points[i], mirrorY(rl.points[i]), 0.0);
+  }
+  expectVec(spec.masses.lca[1].cg, {-0.02, -0.52, -0.11});
+  EXPECT_EQ(spec.masses.knuckle[1].inertia, mirrorY(spec.masses.knuckle[0].inertia));
+}
+
+TEST(VehicleFile, MillimetreFileGivesTheSameSpec) {
+  const auto metres = flatten(loadVehicleFile(kVehicles + "reference.yaml"));
+  const auto millimetres = flatten(loadVehicleFile(kVehicles + "reference_mm.yaml"));
+  ASSERT_EQ(metres.size(), millimetres.size());
+  for (std::size_t i = 0; i < metres.size(); ++i) {
+    EXPECT_NEAR(millimetres[i].second, metres[i].second, 1e-12) << metres[i].first;
+  }
+}
+
+TEST(VehicleFile, ProductsOfInertiaAreMirrored) {
+  const auto spec =
+      parseVehicleText(edited("inertia: {ixx: 0.05, iyy: 0.03, izz: 0.07}",
+                              "inertia: {ixx: 0.05, iyy: 0.03, izz: 0.07, ixy: 0.004, ixz: 0.002}"),
+                       kSource);
+  EXPECT_EQ(spec.masses.lca[0].inertia(0, 1), 0.004);
+  EXPECT_EQ(spec.masses.lca[0].inertia(1, 0), 0.004);
+  EXPECT_EQ(spec.masses.lca[1].inertia(0, 1), -0.004);
+  EXPECT_EQ(spec.masses.lca[1].inertia(0, 2), 0.002);
+}
+
+TEST(VehicleFile, ExplicitRightSideOverridesTheMirror) {
+  const std::string text = edited("  lca_rotation_range_deg: 12\n",
+                                  "  lca_rotation_range_deg: 12\n"
+                                  "  hardpoints_right:\n"
+                                  "    LCA_U: [0.015, -0.740, -0.143]\n"
+                                  "  alignment_right: {camber_deg: 1.1}\n"
+                                  "  tie_rod_length_right: 0.3128402\n");
+  const VehicleSpec spec = parseVehicleText(text, kSource);
+  const auto& left = spec.front.corner(Side::Left);
+  const auto& right = spec.front.corner(Side::Right);
+  expectVec(left[FrontPoint::LCA_U], {0.013, 0.737, -0.145});
+  expectVec(right[FrontPoint::LCA_U], {0.015, -0.740, -0.143});
+  expectVec(right[FrontPoint::UCA_U], mirrorY(left[FrontPoint::UCA_U]), 0.0);
+  EXPECT_DOUBLE_EQ(right.alignment.camber, 1.1 * kDeg);
+  EXPECT_EQ(right.alignment.toe, left.alignment.toe);
+  EXPECT_FALSE(left.tie_rod_length.has_value());
+  ASSERT_TRUE(right.tie_rod_length.has_value());
+  EXPECT_EQ(*right.tie_rod_length, 0.3128402);
+}
+
+TEST(ValidateVehicle, RightSideOnlyProblemsOfABuiltSpec) {
+  VehicleSpec spec = loadVehicleFile(kVehicles + "reference.yaml");
+  spec.masses.lca[sideIndex(Side::Right)].mass = -1.0;
+  spec.front.corners[sideIndex(Side::Right)].alignment.toe = 11.0 * kDeg;
+  const auto problems = validateVehicle(spec);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0].field, "front.alignment_right.toe_deg");
+  EXPECT_EQ(problems[0].value, "11.00 deg");
+  EXPECT_EQ(problems[1].field, "bodies.lca.mass (right side)");
+  EXPECT_EQ(problems[1].value, "-1 kg");
+}
+
+// ---- malformed files ------------------------------------------------------------------
+
+TEST(VehicleFileErrors, MissingFieldPointsAtItsParent) {
+  const std::string text = edited("  rack_mass: 3.0                      # kg\n", "");
+  expectSingleProblem(text, {at(text, "steering:"),
+                             "steering.rack_mass: got nothing (key missing); "
+                             "expected a number in kg"});
+}
+
+TEST(VehicleFileErrors, StringWhereANumberIsExpected) {
+  const std::string text = edited("rack_travel: 0.0745", "rack_travel: long");
+  expectSingleProblem(
+      text, {at(text, "rack_travel"), "steering.rack_travel", "got long", "a number in m"});
+  expectSingleProblem(edited("rack_travel: 0.0745", "rack_travel: \"0.0745\""),
+                      {"steering.rack_travel", "got \"0.0745\"", "a number in m"});
+}
+
+TEST(VehicleFileErrors, TwoElementPoint) {
+  const std::string text = edited("LCA_U:    [ 0.013, 0.737, -0.145]", "LCA_U:    [0.013, 0.737]");
+  expectSingleProblem(text, {at(text, "LCA_U"), "front.hardpoints.LCA_U", "got [0.013, 0.737]",
+                             "expected a point [x, y, z] in m"});
+}
+
+TEST(VehicleFileErrors, NaNAndInfinity) {
+  expectSingleProblem(edited("mass: 2.5,", "mass: .nan,"),
+                      {"bodies.uca.mass", "got .nan", "a finite number in kg"});
+  expectSingleProblem(
+      edited("SPINDLE:  [ 0.000, 0.768,  0.000]", "SPINDLE:  [ 0.000, 0.768, -.inf]"),
+      {"front.hardpoints.SPINDLE", "got z = -.inf", "a finite number in m"});
+  expectSingleProblem(edited("stiffness: 32000", "stiffness: 1e999"),
+                      {"rear.spring.stiffness", "got 1e999", "finite"});
+}
+
+TEST(VehicleFileErrors, NegativeMassIsReportedOnce) {
+  // The right knuckle is mirrored from the left, so the problem is the left one only.
+  const std::string text = edited("mass: 14,", "mass: -14,");
+  expectSingleProblem(
+      text, {at(text, "mass: -14"), "bodies.knuckle.mass: got -14 kg; expected a positive"});
+}
+
+TEST(VehicleFileErrors, InertiaNotPositiveDefinite) {
+  expectSingleProblem(
+      edited("{ixx: 0.05, iyy: 0.03, izz: 0.07}", "{ixx: 0.05, iyy: 0.03, izz: 0.07, ixy: 0.1}"),
+      {"bodies.lca.inertia", "principal moments", "positive-definite"});
+}
+
+TEST(VehicleFileErrors, InertiaBreaksTriangleInequality) {
+  expectSingleProblem(
+      edited("{ixx: 0.02, iyy: 0.01, izz: 0.02}", "{ixx: 0.02, iyy: 0.01, izz: 0.05}"),
+      {"bodies.uca.inertia", "(0.01, 0.02, 0.05)", "triangle inequality"});
+  expectSingleProblem(edited("spin_inertia: 1.0, transverse_inertia: 0.6",
+                             "spin_inertia: 1.0, transverse_inertia: 0.4"),
+                      {"bodies.front_wheel.transverse_inertia", "triangle inequality"});
+}
+
+TEST(VehicleFileErrors, CoincidentLcaAxisPoints) {
+  const std::string text =
+      edited("LCA_B:    [-0.251, 0.320, -0.080]", "LCA_B:    [ 0.148, 0.320, -0.094]");
+  expectSingleProblem(text, {at(text, "LCA_B"), "front.hardpoints.LCA_B", "0.0000 m from LCA_F",
+                             "coincident", "LCA axis"});
+}
+
+TEST(VehicleFileErrors, BallJointOnItsArmAxis) {
+  // Midway between UCA_F and UCA_B.
+  const std::string text =
+      edited("UCA_U:    [-0.025, 0.680,  0.162]", "UCA_U:    [0.0085, 0.435, 0.213]");
+  expectSingleProblem(text, {at(text, "UCA_U"), "front.hardpoints.UCA_U", "UCA axis", "collinear"});
+}
+
+TEST(VehicleFileErrors, TieRodLengthThatCannotReach) {
+  const std::string text = edited("  lca_rotation_range_deg: 12\n",
+                                  "  lca_rotation_range_deg: 12\n  tie_rod_length: 0.35\n");
+  expectSingleProblem(text, {at(text, "tie_rod_length: 0.35"), "front.tie_rod_length: got 0.3500 m",
+                             "|TIEROD_U - TIEROD_C| = 0.3128 m", "cannot reach at design"});
+}
+
+TEST(VehicleFileErrors, RightSideOnlyProblemNamesTheRightKey) {
+  const std::string text = edited("  lca_rotation_range_deg: 12\n",
+                                  "  lca_rotation_range_deg: 12\n"
+                                  "  hardpoints_right:\n"
+                                  "    LCA_B: [0.148, -0.320, -0.094]\n");
+  expectSingleProblem(text,
+                      {at(text, "LCA_B: [0.148"), "front.hardpoints_right.LCA_B", "coincident"});
+}
+
+TEST(VehicleFileErrors, UnknownKeySuggestsTheNearestOne) {
+  const std::string text = edited("UCA_F:", "UCA_FF:");
+  const auto problems = problemsOf(text);
+  EXPECT_EQ(problems.size(), 2u) << joined(problems);
+  EXPECT_TRUE(hasProblem(problems, {at(text, "UCA_FF"), "front.hardpoints.UCA_FF", "unknown key",
+                                    "did you mean UCA_F?"}));
+  EXPECT_TRUE(hasProblem(problems, {"front.hardpoints.UCA_F: got nothing (key missing)"}));
+
+  expectSingleProblem(
+      edited("spring: {stiffness: 46000}", "spring: {stiffness: 46000, stifness: 1}"),
+      {"front.spring.stifness", "did you mean stiffness?"});
+  expectSingleProblem(
+      edited("rack_mass: 3.0", "rack_mass: 3.0\n  colour: red"),
+      {"steering.colour", "unknown key", "one of the keys of steering: rack_travel"});
+}
+
+TEST(VehicleFileErrors, DuplicateKey) {
+  expectSingleProblem(edited("rack_mass: 3.0", "rack_mass: 3.0\n  rack_mass: 4.0"),
+                      {"steering.rack_mass", "duplicate key"});
+}
+
+TEST(VehicleFileErrors, BadSchema) {
+  expectSingleProblem(edited("schema: steercal.vehicle/1", "schema: steercal.vehicle/2"),
+                      {at(referenceText(), "schema:"),
+                       "schema: got steercal.vehicle/2; expected steercal.vehicle/1"});
+}
+
+TEST(VehicleFileErrors, BadHardpointUnit) {
+  // Only the unit is reported: with the unit wrong, every point is suspect.
+  expectSingleProblem(edited("hardpoint_unit: m", "hardpoint_unit: in"),
+                      {"hardpoint_unit: got in; expected m or mm"});
+}
+
+TEST(VehicleFileErrors, LcaRotationRangeOutOfBounds) {
+  expectSingleProblem(edited("lca_rotation_range_deg: 12", "lca_rotation_range_deg: 50"),
+                      {"front.lca_rotation_range_deg: got 50.00 deg", "at most 45 deg"});
+}
+
+TEST(VehicleFileErrors, YamlSyntaxErrorGivesTheLine) {
+  const std::string text =
+      edited("LCA_U:    [ 0.013, 0.737, -0.145]", "LCA_U:    [ 0.013, 0.737, -0.145]]");
+  const auto problems = problemsOf(text);
+  ASSERT_EQ(problems.size(), 1u) << joined(problems);
+  EXPECT_TRUE(
+      hasProblem(problems, {at(text, "LCA_U"), "YAML syntax", "expected well-formed YAML"}));
+}
+
+TEST(VehicleFileErrors, EveryProblemIsReported) {
+  const std::string text =
+      edited(edited("rack_travel: 0.0745", "rack_travel: long"), "mass: 14,", "mass: -14,");
+  try {
+    parseVehicleText(text, kSource);
+    FAIL() << "loaded";
+  } catch (const VehicleFileError& e) {
+    ASSERT_EQ(e.problems().size(), 2u) << e.what();
+    // In file order, and each with the format FILE:LINE:COL: FIELD: got VALUE; expected RULE.
+    EXPECT_EQ(e.problems()[0], at(text, "rack_travel: long", 13) +
+                                   " steering.rack_travel: got long; expected a number in m");
+    EXPECT_TRUE(hasProblem({e.problems()[1]}, {at(text, "mass: -14"), "bodies.knuckle.mass"}));
+    const std::string what = e.what();
+    EXPECT_EQ(what.substr(0, what.find('\n')), "vehicle file ref.yaml: 2 problem(s):");
+    EXPECT_NE(what.find(e.problems()[0]), std::string::npos);
+    EXPECT_NE(what.find(e.problems()[1]), std::string::npos);
+    EXPECT_EQ(e.file(), kSource);
+  }
+}
+
+TEST(VehicleFileErrors, MissingFileNamesThePath) {
+  const std::string path = "/nonexistent/steercal/car.yaml";
+  try {
+    loadVehicleFile(path);
+    FAIL() << "loaded";
+  } catch (const VehicleFileError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace steercal
