@@ -43,6 +43,7 @@ CornerGeometry makeCornerGeometry(const VehicleSpec& spec, Side side) {
   const double b = g.lca_axis.cross(v_perp).z();
   g.lca_height_amplitude = std::hypot(a, b);
   g.lca_height_phase = std::atan2(b, a);
+  g.lca_height_offset = a;
 
   const BranchIndicators design = branchIndicators(g, 0.0, 0.0, Eigen::Vector4d::Zero());
   g.design_upper_branch = design.upper;

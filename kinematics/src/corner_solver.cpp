@@ -34,6 +34,13 @@ DistanceRange circleDistanceRange(const Vec3& centre, const Vec3& axis, double r
 
 }  // namespace
 
+double hadamardRatio(const Eigen::PartialPivLU<Eigen::Matrix4d>& lu,
+                     const Eigen::Matrix4d& matrix) {
+  const double columns =
+      matrix.col(0).norm() * matrix.col(1).norm() * matrix.col(2).norm() * matrix.col(3).norm();
+  return columns > 0.0 ? std::abs(lu.determinant()) / columns : 0.0;
+}
+
 std::string_view statusWord(PoseStatus status) {
   switch (status) {
     case PoseStatus::Ok: return "ok";
@@ -57,15 +64,17 @@ PoseStatus CornerSolver::newton(double lca_angle, double rack, Eigen::Vector4d& 
                                 int& iterations, double& residual_norm) const {
   Eigen::PartialPivLU<Eigen::Matrix4d> lu;
   for (int iteration = 0;; ++iteration) {
-    const Eigen::Vector4d phi = loopResidual(geometry_, lca_angle, rack, x);
+    const KnuckleFrame<double> frame = knuckleFrame(geometry_, lca_angle, x);
+    const Eigen::Vector4d phi = loopResidual(geometry_, frame, rack, x);
     residual_norm = phi.lpNorm<Eigen::Infinity>();
     if (residual_norm <= options_.residual_tolerance) {
       iterations += iteration;
       return PoseStatus::Ok;
     }
     if (!std::isfinite(residual_norm) || iteration == options_.max_newton_iterations) break;
-    lu.compute(loopJacobian(geometry_, lca_angle, rack, x));
-    if (!(lu.rcond() >= options_.min_reciprocal_condition)) {
+    const Eigen::Matrix4d jacobian = loopJacobian(geometry_, frame, rack, x);
+    lu.compute(jacobian);
+    if (!(hadamardRatio(lu, jacobian) >= options_.min_hadamard_ratio)) {
       iterations += iteration;
       return PoseStatus::SingularJacobian;
     }
@@ -89,7 +98,7 @@ CornerSolver::Outcome CornerSolver::solveReal(double rack, double height,
   Outcome outcome;
   double lca_angle = 0.0;
   if (!lcaAngleFromHeight(g, height, lca_angle)) {
-    const double rho = g.lca_height_amplitude, offset = rho * std::cos(g.lca_height_phase);
+    const double rho = g.lca_height_amplitude, offset = g.lca_height_offset;
     outcome.status = PoseStatus::ZBeyondArmRange;
     outcome.reason = format("z = %.1f mm is beyond the reach of the LCA (LCA_U can move from %.1f to %.1f mm)",
                             height * kMm, (-rho - offset) * kMm, (rho - offset) * kMm);

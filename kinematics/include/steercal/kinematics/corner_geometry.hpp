@@ -46,6 +46,7 @@ struct CornerGeometry {
   // LCA_U's height change in closed form: z(θ_L) = ρ·cos(θ_L − θ0) − ρ·cos θ0.
   double lca_height_amplitude = 0.0;  // ρ, m
   double lca_height_phase = 0.0;      // θ0, rad
+  double lca_height_offset = 0.0;     // ρ·cos θ0, m
 
   /// Signs of the two loops' assembly-branch indicators at design (see CornerSolver).
   double design_upper_branch = 0.0;

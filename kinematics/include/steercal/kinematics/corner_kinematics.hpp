@@ -33,7 +33,7 @@ bool lcaAngleFromHeight(const CornerGeometry& g, const T& height, T& lca_angle) 
   using std::acos;
   const double rho = g.lca_height_amplitude;
   const double theta0 = g.lca_height_phase;
-  const T cosine = std::cos(theta0) + height / rho;
+  const T cosine = (g.lca_height_offset + height) / rho;
   if (!(std::abs(scalarValue(cosine)) < 1.0)) return false;
   lca_angle = T(theta0) - (theta0 >= 0.0 ? 1.0 : -1.0) * acos(cosine);
   return true;
@@ -83,11 +83,10 @@ Vector3<T> rackPoint(const CornerGeometry& g, const T& rack) {
   return p;
 }
 
-/// The four loop-closure residuals; their units are metres.
+/// The four loop-closure residuals at a known knuckle frame; their units are metres.
 template <typename T>
-LoopVector<T> loopResidual(const CornerGeometry& g, const T& lca_angle, const T& rack,
+LoopVector<T> loopResidual(const CornerGeometry& g, const KnuckleFrame<T>& f, const T& rack,
                            const LoopVector<T>& x) {
-  const KnuckleFrame<T> f = knuckleFrame(g, lca_angle, x);
   const Vector3<T> ball_gap = knucklePoint(g, f, g.uca_ball) - upperArmBall(g, x[0]);
   const Vector3<T> tie_rod = knucklePoint(g, f, g.tierod_outer) - rackPoint(g, rack);
   const double length = g.tie_rod_length;
@@ -96,10 +95,15 @@ LoopVector<T> loopResidual(const CornerGeometry& g, const T& lca_angle, const T&
   return phi;
 }
 
+template <typename T>
+LoopVector<T> loopResidual(const CornerGeometry& g, const T& lca_angle, const T& rack,
+                           const LoopVector<T>& x) {
+  return loopResidual(g, knuckleFrame(g, lca_angle, x), rack, x);
+}
+
 /// ∂Φ/∂x, analytic: rotating a point p about an axis ω through a pivot moves it by ω × (p − pivot).
-inline Eigen::Matrix4d loopJacobian(const CornerGeometry& g, double lca_angle, double rack,
-                                    const Eigen::Vector4d& x) {
-  const KnuckleFrame<double> f = knuckleFrame(g, lca_angle, x);
+inline Eigen::Matrix4d loopJacobian(const CornerGeometry& g, const KnuckleFrame<double>& f,
+                                    double rack, const Eigen::Vector4d& x) {
   const Vec3 upper_arm = upperArmBall(g, x[0]) - g.uca_pivot;
   const Vec3 upper_lever = f.knuckle_rotation * (g.uca_ball - g.lca_ball);
   const Vec3 tierod_lever = f.knuckle_rotation * (g.tierod_outer - g.lca_ball);
@@ -113,6 +117,11 @@ inline Eigen::Matrix4d loopJacobian(const CornerGeometry& g, double lca_angle, d
     j(3, k + 1) = tie_rod_dir.dot(axes[k]->cross(tierod_lever));
   }
   return j;
+}
+
+inline Eigen::Matrix4d loopJacobian(const CornerGeometry& g, double lca_angle, double rack,
+                                    const Eigen::Vector4d& x) {
+  return loopJacobian(g, knuckleFrame(g, lca_angle, x), rack, x);
 }
 
 /// Assembly-branch indicators of the two loops. Each is the derivative of its loop's

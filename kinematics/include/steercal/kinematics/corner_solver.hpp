@@ -40,11 +40,15 @@ enum class PoseStatus : std::uint8_t {
 /// The word written in sweep files' `status` column.
 std::string_view statusWord(PoseStatus status);
 
+/// |det J| over the product of J's column norms: 1 for orthogonal columns, 0 when J is
+/// singular. A scale-free singularity test that costs nothing beyond the LU.
+double hadamardRatio(const Eigen::PartialPivLU<Eigen::Matrix4d>& lu, const Eigen::Matrix4d& matrix);
+
 struct CornerSolverOptions {
   int max_newton_iterations = 20;
   double residual_tolerance = 1e-14;          // m, max-norm of the loop residual
   double max_newton_step = 0.5;               // rad; a larger step means leaving the basin
-  double min_reciprocal_condition = 1e-10;    // of the loop Jacobian
+  double min_hadamard_ratio = 1e-8;           // |det J| / Π‖J columns‖; 0 when singular
   int max_continuation_halvings = 6;          // up to 64 continuation steps
   bool enforce_travel_limits = true;          // rack travel and LCA rotation range
 };
@@ -61,7 +65,6 @@ struct CornerPose {
   int newton_iterations = 0;   // summed over continuation steps
   int continuation_steps = 0;  // 1 when the warm start was close enough
   double residual_norm = std::numeric_limits<double>::quiet_NaN();  // max-norm, m
-  double reciprocal_condition = std::numeric_limits<double>::quiet_NaN();
   bool ok() const { return status == PoseStatus::Ok; }
 };
 
@@ -141,19 +144,17 @@ CornerPose<T> CornerSolver::solve(const T& rack, const T& height) {
   }
   warm_ = solution;
 
-  const Eigen::PartialPivLU<Eigen::Matrix4d> lu(
-      loopJacobian(geometry_, solution.lca_angle, solution.rack, solution.loop));
-  pose.reciprocal_condition = lu.rcond();
   CornerCoordinates<T> q;
   if constexpr (std::is_same_v<T, double>) {
     q.lca_angle = solution.lca_angle;
     q.loop = solution.loop;
   } else {
     // Implicit-function step on the dual parts (see the header comment).
+    const Eigen::Matrix4d inverse =
+        loopJacobian(geometry_, solution.lca_angle, solution.rack, solution.loop).inverse();
     lcaAngleFromHeight(geometry_, height, q.lca_angle);
     const LoopVector<T> x = solution.loop.template cast<T>();
     const LoopVector<T> phi = loopResidual(geometry_, q.lca_angle, rack, x);
-    const Eigen::Matrix4d inverse = lu.inverse();
     q.loop = x - inverse.template cast<T>() * phi;
   }
   assemblePose(geometry_, q, rack, pose);
