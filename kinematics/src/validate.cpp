@@ -3,6 +3,8 @@
 
 #include "steercal/kinematics/validate.hpp"
 
+#include "steercal/kinematics/corner_solver.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -25,6 +27,14 @@ constexpr double kRelativeTolerance = 1e-9;  // rounding allowance on inertia in
 constexpr double kMaxAlignment = 10.0 * kRadPerDeg;
 constexpr double kMaxLcaRotationRange = 45.0 * kRadPerDeg;
 
+/// Concatenates strings, string views and literals.
+template <typename... Parts>
+std::string cat(const Parts&... parts) {
+  std::string out;
+  (out.append(std::string_view(parts)), ...);
+  return out;
+}
+
 std::string fixed(double value, int decimals) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value + 0.0);  // + 0.0: no "-0"
@@ -37,8 +47,8 @@ std::string general(double value) {
   return buffer;
 }
 
-std::string withUnit(std::string number, std::string_view unit) {
-  return unit.empty() ? number : number + " " + std::string(unit);
+std::string withUnit(const std::string& number, std::string_view unit) {
+  return unit.empty() ? number : cat(number, " ", unit);
 }
 
 std::string metres(double value) {
@@ -48,10 +58,10 @@ std::string degrees(double radians) {
   return fixed(radians / kRadPerDeg, 2) + " deg";
 }
 std::string pointText(const Vec3& p) {
-  return "(" + fixed(p.x(), 4) + ", " + fixed(p.y(), 4) + ", " + fixed(p.z(), 4) + ") m";
+  return cat("(", fixed(p.x(), 4), ", ", fixed(p.y(), 4), ", ", fixed(p.z(), 4), ") m");
 }
 std::string triple(const Vec3& v) {
-  return "(" + general(v.x()) + ", " + general(v.y()) + ", " + general(v.z()) + ")";
+  return cat("(", general(v.x()), ", ", general(v.y()), ", ", general(v.z()), ")");
 }
 
 double distanceToLine(const Vec3& p, const Vec3& a, const Vec3& b) {
@@ -94,7 +104,7 @@ class CornerPoints {
   CornerPoints(const PointSet<PointEnum>& points, std::string prefix)
       : points_(points), prefix_(std::move(prefix)) {}
   const Vec3& operator[](PointEnum p) const { return at(points_, p); }
-  std::string field(PointEnum p) const { return prefix_ + "." + std::string(pointName(p)); }
+  std::string field(PointEnum p) const { return cat(prefix_, ".", pointName(p)); }
   const PointSet<PointEnum>& all() const { return points_; }
 
  private:
@@ -169,8 +179,8 @@ class Checks {
     // The triangle inequality of an axisymmetric body.
     if (w.spin_inertia - 2.0 * w.transverse_inertia > kRelativeTolerance * w.spin_inertia) {
       add(path + ".transverse_inertia",
-          general(w.transverse_inertia) + " kg·m² with spin_inertia " + general(w.spin_inertia) +
-              " kg·m²",
+          cat(general(w.transverse_inertia), " kg·m² with spin_inertia ", general(w.spin_inertia),
+              " kg·m²"),
           "at least half the spin inertia (2·transverse >= spin, triangle inequality)");
     }
   }
@@ -189,9 +199,8 @@ class Checks {
   bool separated(const CornerPoints<P>& c, P a, P b, std::string_view consequence) {
     const double d = (c[b] - c[a]).norm();
     if (d > kMinSeparation) return true;
-    add(c.field(b), pointText(c[b]) + ", " + metres(d) + " from " + std::string(pointName(a)),
-        "more than 1 mm from " + std::string(pointName(a)) + ": coincident points " +
-            std::string(consequence));
+    add(c.field(b), cat(pointText(c[b]), ", ", metres(d), " from ", pointName(a)),
+        cat("more than 1 mm from ", pointName(a), ": coincident points ", consequence));
     return false;
   }
 
@@ -200,10 +209,10 @@ class Checks {
   void offAxis(const CornerPoints<P>& c, P joint, P a, P b, std::string_view arm) {
     const double d = distanceToLine(c[joint], c[a], c[b]);
     if (d >= kMinSeparation) return;
-    const std::string axis =
-        std::string(arm) + " axis " + std::string(pointName(a)) + "-" + std::string(pointName(b));
-    add(c.field(joint), pointText(c[joint]) + ", " + metres(d) + " from the " + axis,
-        "at least 1 mm from the " + axis + ": a ball joint on its arm's axis is collinear with it");
+    const std::string axis = cat(arm, " axis ", pointName(a), "-", pointName(b));
+    add(c.field(joint), cat(pointText(c[joint]), ", ", metres(d), " from the ", axis),
+        cat("at least 1 mm from the ", axis,
+            ": a ball joint on its arm's axis is collinear with it"));
   }
 
   /// Both ends of the second arm (front, back) on the line of the first (a, b): the two
@@ -214,9 +223,8 @@ class Checks {
     const double d_back = distanceToLine(c[back], c[a], c[b]);
     if (d_front >= kMinSeparation || d_back >= kMinSeparation) return;
     add(c.field(front),
-        std::string(pointName(front)) + " " + metres(d_front) + " and " +
-            std::string(pointName(back)) + " " + metres(d_back) + " from the " +
-            std::string(pointName(a)) + "-" + std::string(pointName(b)) + " line",
+        cat(pointName(front), " ", metres(d_front), " and ", pointName(back), " ", metres(d_back),
+            " from the ", pointName(a), "-", pointName(b), " line"),
         "the two arm axes on different lines: collinear arm axes let the upright swing about them");
   }
 
@@ -228,9 +236,8 @@ class Checks {
     const double design = (c[b] - c[a]).norm();
     if (std::abs(*given - design) <= kLengthTolerance) return;
     add(field, metres(*given),
-        "|" + std::string(pointName(b)) + " - " + std::string(pointName(a)) +
-            "| = " + metres(design) + " within 0.1 mm: the " + std::string(element) +
-            " cannot reach at design");
+        cat("|", pointName(b), " - ", pointName(a), "| = ", metres(design), " within 0.1 mm: the ",
+            element, " cannot reach at design"));
   }
 
   void alignment(const std::string& path, const Alignment& a) {
@@ -321,7 +328,7 @@ void checkSteering(Checks& checks, const SteeringSpec& steering) {
        {"rack_mass", "kg", &SteeringSpec::rack_mass},
        {"pinion_polar_inertia", "kg·m²", &SteeringSpec::pinion_polar_inertia}}};
   for (const auto& [key, unit, member] : kFields) {
-    checks.positive("steering." + std::string(key), steering.*member, unit);
+    checks.positive(cat("steering.", key), steering.*member, unit);
   }
 }
 
@@ -337,8 +344,49 @@ void checkTyre(Checks& checks, const std::string& path, const TyreSpec& tyre) {
        {"pneumatic_trail", "m", &TyreSpec::pneumatic_trail},
        {"rolling_resistance", "", &TyreSpec::rolling_resistance}}};
   for (const auto& [key, unit, member] : kFields) {
-    checks.positive(path + "." + std::string(key), tyre.*member, unit);
+    checks.positive(cat(path, ".", key), tyre.*member, unit);
   }
+}
+
+/// The corner must assemble at design, away from the loops' dead points, and its wheel
+/// height must map one-to-one onto the LCA angle over the LCA's rotation range (DESIGN §2).
+std::vector<ValidationProblem> checkFrontAssembly(const VehicleSpec& spec, Side side) {
+  std::vector<ValidationProblem> problems;
+  const std::string field = sideKey("front.hardpoints", side);
+  const CornerGeometry g = makeCornerGeometry(spec, side);
+  CornerSolver solver(g);
+  const CornerPose<double> design = solver.solve(0.0, 0.0);
+  if (!design.ok() || !(design.residual_norm < 1e-12)) {
+    problems.push_back({field, cat("status ", statusWord(design.status)),
+                        cat("a corner that assembles at design (", design.reason, ")")});
+    return problems;
+  }
+  // Each branch indicator, divided by the lengths it multiplies, is the sine of the angle
+  // between the loop's closing link and the direction its free rotation moves it.
+  const Vec3 kingpin = (g.uca_ball - g.lca_ball).normalized();
+  const Vec3 upper_lever = g.uca_axis.cross(g.uca_ball - g.uca_pivot);
+  const Vec3 tierod_lever = kingpin.cross(g.tierod_outer - g.lca_ball);
+  const double upper_sine = std::abs(g.design_upper_branch) /
+                            ((g.uca_ball - g.lca_ball).norm() * upper_lever.norm());
+  const double tierod_sine = std::abs(g.design_tierod_branch) / (g.tie_rod_length * tierod_lever.norm());
+  constexpr double kMinSine = 0.02;  // about 1 deg from a dead point
+  if (!(upper_sine > kMinSine)) {
+    problems.push_back({field + ".UCA_U", fixed(upper_sine, 4),
+                        "the UCA not at a dead point against the knuckle at design (sine above 0.02)"});
+  }
+  if (!(tierod_sine > kMinSine)) {
+    problems.push_back({field + ".TIEROD_U", fixed(tierod_sine, 4),
+                        "a tie rod not aligned with the steering arm at design (sine above 0.02)"});
+  }
+  // z(θ) = ρ cos(θ − θ0) − ρ cos θ0 is monotonic for θ between θ0 − π and θ0 (θ0 > 0).
+  const double phase = std::abs(g.lca_height_phase);
+  const double range = spec.front.lca_rotation_range;
+  if (!(phase > range && phase - std::numbers::pi < -range)) {
+    problems.push_back({field + ".LCA_U", degrees(range),
+                        "an LCA whose ball joint moves monotonically up and down over its rotation "
+                        "range (it reaches its highest or lowest point inside the range)"});
+  }
+  return problems;
 }
 
 }  // namespace
@@ -373,7 +421,7 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
   for (const auto& [key, member] : kSideBodies) {
     checks.bothSides([&](Side side) {
       Checks one;
-      one.body("bodies." + std::string(key), (m.*member)[sideIndex(side)], side);
+      one.body(cat("bodies.", key), (m.*member)[sideIndex(side)], side);
       return one.problems;
     });
   }
@@ -384,8 +432,10 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
   checkTyre(checks, "tyres.front", spec.tyres.front);
   checkTyre(checks, "tyres.rear", spec.tyres.rear);
 
-  // Design-assembly check of the front corners: added with the corner solver.
-
+  // Only a corner whose hardpoints passed their own checks can be assembled meaningfully.
+  if (checks.problems.empty()) {
+    checks.bothSides([&](Side side) { return checkFrontAssembly(spec, side); });
+  }
   return checks.problems;
 }
 

@@ -146,7 +146,7 @@ bool withinScope(std::string_view field, std::string_view scope) {
 std::string failureScope(const std::string& field) {
   if (field == kDocument || field == "schema" || field == "hardpoint_unit") return "";
   const std::size_t first = field.find('.');
-  const std::string section = field.substr(0, first);
+  std::string section = field.substr(0, first);
   if ((section == "bodies" || section == "tyres") && first != std::string::npos) {
     return field.substr(0, field.find('.', first + 1));
   }
@@ -243,8 +243,8 @@ enum class Need { Required, Optional };
 /// been read, keys nobody asked for are reported as unknown.
 class MapView {
  public:
-  MapView(Reader& reader, YAML::Node node, std::string path, YAML::Mark mark)
-      : reader_(reader), node_(std::move(node)), path_(std::move(path)), mark_(mark) {
+  MapView(Reader& reader, const YAML::Node& node, std::string path, YAML::Mark mark)
+      : reader_(reader), node_(node), path_(std::move(path)), mark_(mark) {
     reader_.remember(path_, mark_);
   }
 

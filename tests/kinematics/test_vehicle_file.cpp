@@ -361,6 +361,24 @@ TEST(VehicleFileErrors, TieRodLengthThatCannotReach) {
                              "|TIEROD_U - TIEROD_C| = 0.3128 m", "cannot reach at design"});
 }
 
+// A tie rod lying along the steering arm (seen along the kingpin) is at a dead point: it
+// cannot steer the wheel, and the solver could not tell the two assemblies apart.
+TEST(VehicleFileErrors, TieRodAtADeadPointAtDesign) {
+  const std::string text =
+      edited("TIEROD_C: [-0.150, 0.380, -0.048]", "TIEROD_C: [ 0.1517, 0.7561, -0.0400]");
+  const auto problems = problemsOf(text);
+  EXPECT_TRUE(hasProblem(problems, {"front.hardpoints.TIEROD_U", "not aligned with the steering arm"}))
+      << joined(problems);
+}
+
+// LCA_U almost straight above the LCA axis: it would pass its highest point within the
+// rotation range, so the wheel height no longer fixes the LCA angle.
+TEST(VehicleFileErrors, WheelHeightMustMapOneToOneOntoTheLcaAngle) {
+  const std::string text = edited("  lca_rotation_range_deg: 12\n", "  lca_rotation_range_deg: 45\n");
+  const auto problems = problemsOf(edited(text, "LCA_U:    [ 0.013, 0.737, -0.145]", "LCA_U:    [ 0.013, 0.400, 0.250]"));
+  EXPECT_TRUE(hasProblem(problems, {"front.hardpoints.LCA_U", "monotonically"})) << joined(problems);
+}
+
 TEST(VehicleFileErrors, RightSideOnlyProblemNamesTheRightKey) {
   const std::string text = edited("  lca_rotation_range_deg: 12\n",
                                   "  lca_rotation_range_deg: 12\n"

@@ -1,0 +1,33 @@
+# Shared by demo.sh and test.sh: install missing Debian packages, configure and build.
+# Source it; do not run it.
+
+# Every Debian package the build, the tests, the demo and the report use.
+STEERCAL_PACKAGES=(
+  g++ cmake make ccache pkg-config
+  libeigen3-dev libceres-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libssl-dev
+  libgtest-dev gnuplot-nox
+)
+
+steercal_install_dependencies() {
+  local missing=()
+  for package in "${STEERCAL_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
+      missing+=("$package")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    return 0
+  fi
+  echo "installing Debian packages: ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# steercal_build BUILD_DIR [extra cmake arguments...]
+steercal_build() {
+  local build_dir=$1
+  shift
+  cmake -S "$STEERCAL_ROOT" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@"
+  cmake --build "$build_dir" --parallel "$(nproc)"
+}
