@@ -31,9 +31,10 @@ int main(int argc, char** argv) {
 
   const CornerGeometry left = makeCornerGeometry(spec, Side::Left);
   const CornerGeometry right = makeCornerGeometry(spec, Side::Right);
-  std::size_t failures = 0;
+  std::size_t failures = 0, iterations = 0;
   auto solveGrid = [&](bool warm) {
     failures = 0;
+    iterations = 0;
     for (const CornerGeometry* g : {&left, &right}) {
       CornerSolver solver(*g);
       for (int iz = 0; iz < grid.height.count; ++iz) {
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
           if (!warm) solver.resetToDesign();
           const CornerPose<double> pose = solver.solve(grid.rack.value(ir), grid.height.value(iz));
           failures += pose.ok() ? 0 : 1;
+          iterations += static_cast<std::size_t>(pose.newton_iterations);
           bench::keep(pose.spin_axis);
         }
       }
@@ -49,7 +51,9 @@ int main(int argc, char** argv) {
   };
   const double warm = bench::medianSeconds(repeats, [&] { solveGrid(true); });
   const std::size_t warm_failures = failures;
+  const double warm_iterations = static_cast<double>(iterations) / static_cast<double>(poses);
   const double cold = bench::medianSeconds(repeats, [&] { solveGrid(false); });
+  const double cold_iterations = static_cast<double>(iterations) / static_cast<double>(poses);
   const double sweep = bench::medianSeconds(repeats, [&] { bench::keep(runSweep(spec, grid)); });
 
   std::printf("bench_corner: Model 1 front-corner kinematics, one thread\n");
@@ -57,7 +61,8 @@ int main(int argc, char** argv) {
   std::printf("vehicle : %s\n", vehicle.c_str());
   std::printf("grid    : r %d x z %d x phi %d, both sides = %zu (r, z) poses, %zu table rows; %d repeats, medians\n",
               grid.rack.count, grid.height.count, grid.roll.count, poses, 2 * grid.poseCount(), repeats);
-  std::printf("poses that did not assemble: %zu\n\n", warm_failures);
+  std::printf("poses that did not assemble: %zu; Newton iterations per pose: warm %.2f, cold %.2f\n\n",
+              warm_failures, warm_iterations, cold_iterations);
   std::printf("%-52s %12s %14s\n", "case", "median [ms]", "poses/s");
   std::printf("%-52s %12.3f %14.0f\n", "warm-started solve, double (target >= 500000)", warm * 1e3, static_cast<double>(poses) / warm);
   std::printf("%-52s %12.3f %14.0f\n", "baseline: cold solve from design, double", cold * 1e3, static_cast<double>(poses) / cold);

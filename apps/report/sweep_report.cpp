@@ -33,7 +33,11 @@ int indexOfZero(const SweepAxis& axis) {
 }
 
 std::string cell(const SweepPoint& p, double value, double scale, const char* pattern = "%.3f") {
-  return p.status == PoseStatus::Ok ? format(pattern, value * scale) : std::string("–");
+  if (p.status != PoseStatus::Ok) return "–";
+  std::string text = format(pattern, value * scale);
+  // A value that rounds to zero is shown as 0, without the sign of its rounding error.
+  if (text.find_first_not_of("-0.") == std::string::npos && text[0] == '-') text.erase(0, 1);
+  return text;
 }
 
 void writeDesignTable(std::ostream& md, const SweepPoint& left, const SweepPoint& right) {
@@ -204,18 +208,17 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
     }
   }
   std::ofstream gp(dir / "plots.gp");
-  gp << "set terminal pngcairo size 900,600 font 'sans,11'\nset datafile missing '?'\nset grid\n"
-        "set key outside right\n";
+  gp << "set terminal pngcairo size 900,600 font 'sans,11' noenhanced\nset datafile missing '?'\n"
+        "set grid\nset key outside right\n";
   gp << "set output 'steer_vs_rack.png'\nset title 'Steer angle vs rack displacement (chassis frame, "
         "phi = 0)'\nset xlabel 'rack r [mm] (+ = rack to the left)'\nset ylabel 'steer angle delta [deg] "
         "(+ = left)'\nplot ";
   int block = 0;
   for (Side side : kBothSides) {
-    for (int iz : heights) {
-      gp << (block ? ", \\\n     " : "") << "'steer_vs_rack.dat' index " << block << " with lines lw 2 dt "
-         << (side == Side::Left ? 1 : 2) << " title '" << sideName(side) << ", z = "
-         << format("%.0f", s.grid.height.value(iz) * 1e3) << " mm'";
-      ++block;
+    for (std::size_t k = 0; k < heights.size(); ++k, ++block) {
+      gp << (block ? ", \\\n     " : "") << "'steer_vs_rack.dat' index " << block << " with lines lw 2 lc "
+         << k + 1 << " dt " << (side == Side::Left ? 1 : 2) << " title '" << sideName(side) << ", z = "
+         << format("%.0f", s.grid.height.value(heights[k]) * 1e3) << " mm'";
     }
   }
   gp << "\nset output 'bump_steer.png'\nset title 'Bump steer (rack centred)'\nset xlabel "

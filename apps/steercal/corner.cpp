@@ -1,5 +1,6 @@
 // steercal corner: the characteristics of both front wheels at one pose.
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -70,7 +71,8 @@ void printTable(const CornerArguments& args, const VehicleSpec& spec, const Swee
     std::printf("%-30s %-7s", kDisplay[i].label, kDisplay[i].unit);
     for (const auto* p : {&left, &right}) {
       const double v = (p == &left ? lv : rv)[i];
-      if (p->status == PoseStatus::Ok) std::printf(" %12.4f", v * kDisplay[i].scale);
+      // + 0.0 after rounding to the shown digits: no "-0.0000" for a rounding error.
+      if (p->status == PoseStatus::Ok) std::printf(" %12.4f", std::round(v * kDisplay[i].scale * 1e4) / 1e4 + 0.0);
       else std::printf(" %12s", "-");
     }
     std::printf("\n");
