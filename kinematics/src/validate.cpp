@@ -2,6 +2,7 @@
 // dotted paths, so the loader can point each problem at its line.
 
 #include "steercal/kinematics/validate.hpp"
+#include "spec_fields.hpp"
 
 #include "steercal/kinematics/corner_solver.hpp"
 
@@ -313,37 +314,14 @@ void checkSprings(Checks& checks, const std::string& path, const SpringSpec& spr
   }
 }
 
-/// A plain number of a spec struct, its file key and unit.
-template <typename Spec>
-struct NumberField {
-  std::string_view key;
-  std::string_view unit;
-  double Spec::*member;
-};
-
 void checkSteering(Checks& checks, const SteeringSpec& steering) {
-  static constexpr std::array<NumberField<SteeringSpec>, 4> kFields{
-      {{"rack_travel", "m", &SteeringSpec::rack_travel},
-       {"rack_pinion_gain", "m/rad", &SteeringSpec::rack_pinion_gain},
-       {"rack_mass", "kg", &SteeringSpec::rack_mass},
-       {"pinion_polar_inertia", "kg·m²", &SteeringSpec::pinion_polar_inertia}}};
-  for (const auto& [key, unit, member] : kFields) {
+  for (const auto& [key, unit, member] : fields::kSteering) {
     checks.positive(cat("steering.", key), steering.*member, unit);
   }
 }
 
 void checkTyre(Checks& checks, const std::string& path, const TyreSpec& tyre) {
-  static constexpr std::array<NumberField<TyreSpec>, 9> kFields{
-      {{"unloaded_radius", "m", &TyreSpec::unloaded_radius},
-       {"vertical_stiffness", "N/m", &TyreSpec::vertical_stiffness},
-       {"vertical_damping", "N·s/m", &TyreSpec::vertical_damping},
-       {"nominal_load", "N", &TyreSpec::nominal_load},
-       {"cornering_stiffness", "N/rad", &TyreSpec::cornering_stiffness},
-       {"friction_coefficient", "", &TyreSpec::friction_coefficient},
-       {"camber_stiffness", "N/rad", &TyreSpec::camber_stiffness},
-       {"pneumatic_trail", "m", &TyreSpec::pneumatic_trail},
-       {"rolling_resistance", "", &TyreSpec::rolling_resistance}}};
-  for (const auto& [key, unit, member] : kFields) {
+  for (const auto& [key, unit, member] : fields::kTyre) {
     checks.positive(cat(path, ".", key), tyre.*member, unit);
   }
 }

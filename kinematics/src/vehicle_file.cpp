@@ -6,6 +6,7 @@
 // dropped, because they would only echo the parse problem.
 
 #include "steercal/kinematics/vehicle_file.hpp"
+#include "spec_fields.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -543,22 +544,9 @@ RearSuspensionSpec readRear(MapView& m) {
   return rear;
 }
 
-/// A plain number of a spec struct, its file key and unit.
-template <typename Spec>
-struct NumberField {
-  std::string_view key;
-  std::string_view unit;
-  double Spec::*member;
-};
-
 SteeringSpec readSteering(MapView& m) {
-  static constexpr std::array<NumberField<SteeringSpec>, 4> kFields{
-      {{"rack_travel", "m", &SteeringSpec::rack_travel},
-       {"rack_pinion_gain", "m/rad", &SteeringSpec::rack_pinion_gain},
-       {"rack_mass", "kg", &SteeringSpec::rack_mass},
-       {"pinion_polar_inertia", "kg·m²", &SteeringSpec::pinion_polar_inertia}}};
   SteeringSpec steering;
-  for (const auto& [key, unit, member] : kFields) m.number(key, unit, steering.*member);
+  for (const auto& [key, unit, member] : fields::kSteering) m.number(key, unit, steering.*member);
   return steering;
 }
 
@@ -624,18 +612,8 @@ MassSpec readBodies(MapView& m) {
 }
 
 TyreSpec readTyre(MapView& m) {
-  static constexpr std::array<NumberField<TyreSpec>, 9> kFields{
-      {{"unloaded_radius", "m", &TyreSpec::unloaded_radius},
-       {"vertical_stiffness", "N/m", &TyreSpec::vertical_stiffness},
-       {"vertical_damping", "N·s/m", &TyreSpec::vertical_damping},
-       {"nominal_load", "N", &TyreSpec::nominal_load},
-       {"cornering_stiffness", "N/rad", &TyreSpec::cornering_stiffness},
-       {"friction_coefficient", "", &TyreSpec::friction_coefficient},
-       {"camber_stiffness", "N/rad", &TyreSpec::camber_stiffness},
-       {"pneumatic_trail", "m", &TyreSpec::pneumatic_trail},
-       {"rolling_resistance", "", &TyreSpec::rolling_resistance}}};
   TyreSpec tyre;
-  for (const auto& [key, unit, member] : kFields) m.number(key, unit, tyre.*member);
+  for (const auto& [key, unit, member] : fields::kTyre) m.number(key, unit, tyre.*member);
   return tyre;
 }
 

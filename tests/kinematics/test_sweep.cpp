@@ -30,6 +30,16 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return cells;
 }
 
+/// The sweep's CSV table, split into cells; the first row is the header.
+std::vector<std::vector<std::string>> csvTable(const SweepResult& result) {
+  std::ostringstream out;
+  writeSweepCsv(result, out);
+  std::istringstream in(out.str());
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(splitCsv(line));
+  return rows;
+}
+
 TEST(Sweep, WarmStartedGridEqualsColdSolvesAtEveryPoint) {
   const SweepGrid grid{{-0.0745, 0.0745, 9}, {-0.08, 0.08, 5}, {-6 * kDeg, 6 * kDeg, 3}};
   const SweepResult result = runSweep(referenceCar(), grid);
@@ -61,44 +71,36 @@ TEST(Sweep, CsvHasTheDocumentedHeaderAndRoundTripsNumbers) {
   const SweepResult result = runSweep(referenceCar(), grid);
   std::ostringstream out;
   writeSweepCsv(result, out);
-  std::istringstream in(out.str());
-  std::string line;
-  std::getline(in, line);
+  const std::string text = out.str();
   const std::string required =
       "side,r_m,z_m,phi_rad,status,delta_chassis_rad,gamma_chassis_rad,delta_road_rad,gamma_road_rad,"
       "toe_rad,caster_rad,kpi_rad,scrub_radius_m,trail_m,wc_x_m,wc_y_m,wc_z_m,wc_travel_m,ddelta_dr,ddelta_dz";
-  EXPECT_EQ(line.rfind(required, 0), 0u) << line;
-  const auto header = splitCsv(line);
-  std::size_t rows = 0;
-  while (std::getline(in, line)) {
-    const auto cells = splitCsv(line);
-    ASSERT_EQ(cells.size(), header.size()) << line;
-    const SweepPoint& p = result.points[rows++];
+  EXPECT_EQ(text.rfind(required, 0), 0u) << text.substr(0, text.find('\n'));
+  const auto table = csvTable(result);
+  ASSERT_EQ(table.size(), result.points.size() + 1);
+  for (std::size_t row = 1; row < table.size(); ++row) {
+    const auto& cells = table[row];
+    ASSERT_EQ(cells.size(), table[0].size());
+    const SweepPoint& p = result.points[row - 1];
     EXPECT_EQ(cells[0], sideName(p.side));
     EXPECT_EQ(cells[4], "ok");
     double delta = 0.0;
     std::from_chars(cells[5].data(), cells[5].data() + cells[5].size(), delta);
     EXPECT_EQ(delta, p.values.delta_chassis) << "numbers must read back bit for bit";
   }
-  EXPECT_EQ(rows, result.points.size());
 }
 
 TEST(Sweep, PosesThatCannotAssembleHaveAStatusAReasonAndNoValues) {
   const SweepGrid grid{{0.0, 0.09, 2}, {0.0, 0.0, 1}, {0.0, 0.0, 1}};
   const SweepResult result = runSweep(referenceCar(), grid);
-  std::ostringstream out;
-  writeSweepCsv(result, out);
-  std::istringstream in(out.str());
-  std::string line;
-  std::getline(in, line);
-  const auto header = splitCsv(line);
+  const auto table = csvTable(result);
   int failures = 0;
-  while (std::getline(in, line)) {
-    const auto cells = splitCsv(line);
+  for (std::size_t row = 1; row < table.size(); ++row) {
+    const auto& cells = table[row];
     if (cells[4] == "ok") continue;
     ++failures;
     EXPECT_EQ(cells[4], "rack_beyond_travel");
-    for (std::size_t i = 5; i + 1 < cells.size(); ++i) EXPECT_TRUE(cells[i].empty()) << header[i] << " = " << cells[i];
+    for (std::size_t i = 5; i + 1 < cells.size(); ++i) EXPECT_TRUE(cells[i].empty()) << table[0][i] << " = " << cells[i];
     EXPECT_NE(cells.back().find("rack travel"), std::string::npos);
   }
   EXPECT_EQ(failures, 2);  // r = 90 mm on both sides
