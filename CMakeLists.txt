@@ -22,6 +22,11 @@ option(STEERCAL_BUILD_TESTS "Build the test suite" ON)
 add_library(steercal_warnings INTERFACE)
 target_compile_options(steercal_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                    -Wconversion -Wno-sign-conversion)
+# GCC 12 reports a false -Wrestrict inside std::string's operator+ at -O2 and above
+# (GCC bug 105651); it is not about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(steercal_warnings INTERFACE -Wno-restrict)
+endif()
 if(STEERCAL_WERROR)
   target_compile_options(steercal_warnings INTERFACE -Werror)
 endif()
@@ -42,6 +47,7 @@ configure_file(common/include/steercal/common/version.hpp.in
 
 add_subdirectory(common)
 add_subdirectory(kinematics)
+add_subdirectory(fit)
 add_subdirectory(apps)
 add_subdirectory(bench)
 

@@ -13,4 +13,5 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(kinematics)
+add_subdirectory(fit)
 add_subdirectory(apps)

@@ -14,6 +14,7 @@ int runCommandLine(int argc, const char* const* argv) {
   addCheckCommand(app);
   addCornerCommand(app);
   addSweepCommand(app);
+  addFitCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,8 +8,10 @@
 
 #include <array>
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -82,5 +84,14 @@ std::vector<std::string> sweepCsvColumns();
 /// representation that reads back to the same double. Rows whose status is not ok have
 /// empty value cells and a reason.
 void writeSweepCsv(const SweepResult& result, std::ostream& out);
+
+class SweepFileError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads a table written by writeSweepCsv back into a SweepResult, grid included (it is
+/// recovered from the distinct r, z and φ values, which must form the full grid). Throws
+/// SweepFileError naming the file, the line, the column, the value and what was expected.
+SweepResult readSweepCsv(const std::filesystem::path& path);
 
 }  // namespace steercal

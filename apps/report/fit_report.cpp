@@ -1,0 +1,145 @@
+#include "report/fit_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "report/gnuplot.hpp"
+#include "steercal/common/atomic_file.hpp"
+
+namespace steercal::report {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+template <typename... Args>
+std::string format(const char* pattern, Args... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, pattern, args...);
+  return buffer;
+}
+
+/// Grid indices of the minimum, the value nearest zero and the maximum of an axis.
+std::vector<int> lowZeroHigh(const SweepAxis& axis) {
+  int zero = 0;
+  for (int i = 1; i < axis.count; ++i)
+    if (std::abs(axis.value(i)) < std::abs(axis.value(zero))) zero = i;
+  std::vector<int> picks{0};
+  for (int i : {zero, axis.count - 1})
+    if (i != picks.back()) picks.push_back(i);
+  return picks;
+}
+
+std::string monomialText(const fit::Monomial& m) {
+  std::string text;
+  auto power = [&](const char* var, int e) {
+    if (e == 0) return;
+    text += text.empty() ? "" : "·";
+    text += var;
+    if (e > 1) text += "^" + std::to_string(e);
+  };
+  power("z", m.z);
+  power("r", m.r);
+  power("φ", m.phi);
+  return text.empty() ? "1" : text;
+}
+
+}  // namespace
+
+std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const SweepResult& sweep,
+                                     const std::filesystem::path& coefficient_path,
+                                     const std::filesystem::path& directory) {
+  std::filesystem::create_directories(directory);
+  const std::string stem = coefficient_path.stem().string();
+  const fit::SteeringFunction& f = file.function;
+  const SweepGrid& g = sweep.grid;
+  const std::vector<int> rolls = f.dependsOnRoll() ? lowZeroHigh(g.roll) : std::vector<int>{lowZeroHigh(g.roll)[g.roll.count > 1 ? 1 : 0]};
+  const std::vector<int> heights = lowZeroHigh(g.height);
+  const char* quantity = file.target == fit::Target::Delta ? "steer angle delta" : "camber gamma";
+
+  // Exact points and fitted curves, one data block per (φ, z).
+  {
+    std::ofstream exact(directory / (stem + "_exact.dat")), fitted(directory / (stem + "_fitted.dat"));
+    for (int iphi : rolls) {
+      for (int iz : heights) {
+        for (int ir = 0; ir < g.rack.count; ++ir) {
+          const SweepPoint& p = sweep.at(file.side, ir, iz, iphi);
+          exact << gnuplotNumber(p.rack * 1e3) << ' '
+                << gnuplotNumber(p.status == PoseStatus::Ok ? fit::sampleValue(p, file.target, file.frame) * kDeg : NAN) << '\n';
+        }
+        for (int k = 0; k <= 100; ++k) {
+          const double r = f.r_range.min + (f.r_range.max - f.r_range.min) * k / 100.0;
+          fitted << gnuplotNumber(r * 1e3) << ' ' << gnuplotNumber(f.value(g.height.value(iz), r, g.roll.value(iphi)) * kDeg) << '\n';
+        }
+        exact << "\n\n";
+        fitted << "\n\n";
+      }
+    }
+  }
+  // Residual map over (z, r) at the roll nearest zero.
+  const int iphi0 = lowZeroHigh(g.roll)[g.roll.count > 1 ? 1 : 0];
+  {
+    std::ofstream map(directory / (stem + "_residual.dat"));
+    for (int ir = 0; ir < g.rack.count; ++ir) {
+      for (int iz = 0; iz < g.height.count; ++iz) {
+        const SweepPoint& p = sweep.at(file.side, ir, iz, iphi0);
+        const double residual = p.status == PoseStatus::Ok
+                                    ? (f.value(p.height, p.rack, p.roll) - fit::sampleValue(p, file.target, file.frame)) * kDeg
+                                    : NAN;
+        map << gnuplotNumber(p.rack * 1e3) << ' ' << gnuplotNumber(p.height * 1e3) << ' ' << gnuplotNumber(residual) << '\n';
+      }
+      map << '\n';
+    }
+  }
+  const std::string title = format("%s %s, %s wheel, %s frame", fit::formName(f.form()), fit::targetName(file.target),
+                                   std::string(sideName(file.side)).c_str(), fit::frameName(file.frame));
+  {
+    std::ofstream gp(directory / (stem + ".gp"));
+    gp << "set terminal pngcairo size " << 420 * rolls.size() + 120 << ",520 font 'sans,10' noenhanced\n"
+       << "set datafile missing '?'\nset output '" << stem << "_curves.png'\nset multiplot layout 1," << rolls.size()
+       << " title '" << title << ": exact (points) and fitted (lines)'\nset grid\nset key top right font ',8'\n"
+       << "set xlabel 'rack r [mm]'\nset ylabel '" << quantity << " [deg]'\n";
+    int block = 0;
+    for (int iphi : rolls) {
+      gp << "set title 'phi = " << format("%.1f", g.roll.value(iphi) * kDeg) << " deg'\nplot ";
+      for (std::size_t k = 0; k < heights.size(); ++k, ++block) {
+        gp << (k ? ", " : "") << "'" << stem << "_exact.dat' index " << block << " with points pt 7 ps 0.5 lc " << k + 1
+           << " notitle, '" << stem << "_fitted.dat' index " << block << " with lines lw 2 lc " << k + 1 << " title 'z = "
+           << format("%.0f", g.height.value(heights[k]) * 1e3) << " mm'";
+      }
+      gp << "\n";
+    }
+    gp << "unset multiplot\nset terminal pngcairo size 800,600 font 'sans,10' noenhanced\nset output '" << stem
+       << "_residual.png'\nset title '" << title << ": fitted - exact [deg] at phi = "
+       << format("%.1f", g.roll.value(iphi0) * kDeg) << " deg'\nset xlabel 'rack r [mm]'\nset ylabel 'wheel height z [mm]'\n"
+       << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset autoscale xfix\nset autoscale yfix\n"
+       << "stats '" << stem << "_residual.dat' using 3 nooutput\nlimit = (abs(STATS_min) > abs(STATS_max) ? abs(STATS_min) : abs(STATS_max))\n"
+       << "set cbrange [-limit:limit]\nplot '" << stem << "_residual.dat' using 1:2:3 with image notitle\n";
+  }
+  runGnuplot(directory / (stem + ".gp"));
+
+  const fit::FitStatistics& s = file.statistics;
+  std::ostringstream md;
+  md << "# " << title << "\n\n";
+  md << "- coefficient file: `" << coefficient_path.string() << "`\n- sweep: `" << file.provenance.sweep_file
+     << "`; vehicle `" << file.provenance.vehicle_file << "` (SHA-256 `" << file.provenance.vehicle_sha256 << "`)\n";
+  md << "- loss: " << fit::lossName(file.loss) << "; validity z " << format("%.1f…%.1f mm", f.z_range.min * 1e3, f.z_range.max * 1e3)
+     << ", r " << format("%.1f…%.1f mm", f.r_range.min * 1e3, f.r_range.max * 1e3);
+  if (f.phi_range) md << ", φ " << format("%.2f…%.2f deg", f.phi_range->min * kDeg, f.phi_range->max * kDeg);
+  md << "\n\n## Residuals (fitted − exact, over the fitted samples)\n\n| samples | RMS [deg] | max [deg] | at z [mm] | at r [mm] | at φ [deg] | R² |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << format("| %zu | %.5f | %.5f | %.1f | %.1f | %.2f | %.9f |\n\n", s.samples, s.rms * kDeg, s.max_abs * kDeg, s.max_z * 1e3,
+               s.max_r * 1e3, s.max_phi * kDeg, s.r_squared);
+  md << "## Coefficients (SI: z and r in m, φ in rad, result in rad)\n\n| name | term | value |\n|---|---|---:|\n";
+  for (std::size_t k = 0; k < f.monomials().size(); ++k)
+    md << "| " << f.monomials()[k].name << " | " << monomialText(f.monomials()[k]) << " | "
+       << format("%.10g", f.coefficients()[k]) << " |\n";
+  md << "\n![curves](" << stem << "_curves.png)\n\n![residual map](" << stem << "_residual.png)\n";
+  const std::filesystem::path page = directory / (stem + ".md");
+  writeFileAtomically(page, md.str());
+  return page;
+}
+
+}  // namespace steercal::report

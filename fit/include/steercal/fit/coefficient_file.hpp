@@ -1,0 +1,53 @@
+#pragma once
+// Coefficient files (JSON, schema `steercal.coefficients/1`): a fitted steering or camber
+// function as the real-time model loads it, with its validity ranges, fit statistics and
+// provenance. The format is documented in docs/coefficient-file.md.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "steercal/fit/fit.hpp"
+#include "steercal/fit/steering_function.hpp"
+#include "steercal/kinematics/sweep.hpp"
+#include "steercal/kinematics/vehicle_spec.hpp"
+
+namespace steercal::fit {
+
+inline constexpr const char* kCoefficientSchema = "steercal.coefficients/1";
+
+struct CoefficientProvenance {
+  std::string sweep_file;
+  std::string vehicle_file;
+  std::string vehicle_sha256;
+  std::string tool_version;
+  SweepGrid grid;
+};
+
+struct CoefficientFile {
+  SteeringFunction function;
+  Target target = Target::Delta;
+  Side side = Side::Left;
+  Frame frame = Frame::Road;
+  Loss loss = Loss::None;
+  double loss_scale = 0.0;
+  VariableScaling scaling;
+  FitStatistics statistics;
+  CoefficientProvenance provenance;
+};
+
+class CoefficientFileError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The file's text: deterministic, and every number written so it reads back bit for bit.
+std::string coefficientFileText(const CoefficientFile& file);
+/// Writes atomically (temporary file, then rename).
+void writeCoefficientFile(const CoefficientFile& file, const std::filesystem::path& path);
+
+/// Throws CoefficientFileError naming the file, the field, the value and what was expected:
+/// unknown schema, missing or extra coefficients, non-finite numbers, ranges without zero.
+CoefficientFile parseCoefficientFile(const std::string& text, const std::string& source_name);
+CoefficientFile readCoefficientFile(const std::filesystem::path& path);
+
+}  // namespace steercal::fit

@@ -1,0 +1,90 @@
+#pragma once
+// Least-squares fits of steering functions to sweep samples, with Ceres (DESIGN §6).
+//
+// The forms are linear in their coefficients, but they are fitted as Ceres fits any
+// nonlinear model — one residual block per sample with its exact Jacobian — so that robust
+// losses and, later, nonlinear terms work the same way. Variables are scaled by their
+// largest magnitude in the data before fitting, for conditioning; the returned
+// coefficients are for the unscaled SI variables.
+
+#include <optional>
+#include <vector>
+
+#include "steercal/fit/steering_function.hpp"
+#include "steercal/kinematics/sweep.hpp"
+
+namespace steercal::fit {
+
+struct FitSample {
+  double z = 0.0, r = 0.0, phi = 0.0;
+  double value = 0.0;  // rad
+  double weight = 1.0;
+};
+
+enum class Loss { None, Huber, Cauchy, SoftL1 };
+const char* lossName(Loss loss);
+
+struct FitOptions {
+  Form form = Form::Eq20;
+  FormDegrees degrees;
+  Loss loss = Loss::None;
+  double loss_scale = 1e-3;  // rad: residuals beyond this are down-weighted by the loss
+  /// Fit only the samples inside these ranges.
+  std::optional<Range> z_range, r_range, phi_range;
+  /// The paper's literal correction form g(r) = r(1 − e^{−r/r0}); fits r ≥ 0 only.
+  bool literal_correction = false;
+  double r0 = 1e-3;  // m, scale of the correction term
+};
+
+struct FitStatistics {
+  std::size_t samples = 0;
+  double rms = 0.0;      // rad
+  double max_abs = 0.0;  // rad
+  double max_z = 0.0, max_r = 0.0, max_phi = 0.0;  // where max_abs occurs
+  double r_squared = 0.0;
+};
+
+struct FitReport {
+  int iterations = 0;
+  double solve_seconds = 0.0;
+  bool converged = false;
+  std::string message;  // Ceres' termination message
+};
+
+/// The magnitudes each variable was divided by for conditioning (1 where all zero).
+struct VariableScaling {
+  double z = 1.0, r = 1.0, phi = 1.0;
+};
+
+struct FitResult {
+  SteeringFunction function;
+  FitStatistics statistics;
+  FitReport solver;
+  VariableScaling scaling;
+};
+
+/// δ or γ of a sweep row in the chosen frame.
+double sampleValue(const SweepPoint& point, Target target, Frame frame);
+
+/// The ok rows of one side of a sweep as samples of δ or γ in the chosen frame. With
+/// `zero_roll_only`, only the φ = 0 rows (eq. 19 ignores roll). Rows on the edge of the
+/// rack or height range get `edge_weight`, the rest 1.
+std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target, Frame frame,
+                                        bool zero_roll_only = false, double edge_weight = 1.0);
+
+/// Samples kept by the options' sub-range (and r ≥ 0 for the literal correction).
+std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples, const FitOptions& options);
+
+/// The Ceres fit. Validity ranges are the extent of the fitted samples. Throws
+/// std::invalid_argument when there are fewer samples than coefficients or the data
+/// cannot determine them.
+FitResult fitSteeringFunction(const std::vector<FitSample>& samples, const FitOptions& options);
+
+/// Unweighted residual statistics of `function` over `samples`.
+FitStatistics statisticsOf(const SteeringFunction& function, const std::vector<FitSample>& samples);
+
+/// The reference solution: weighted linear least squares by column-pivoting Householder QR
+/// (Eigen), on the same scaled design matrix. Returns SI coefficients.
+std::vector<double> leastSquaresByQr(const std::vector<FitSample>& samples, const FitOptions& options);
+
+}  // namespace steercal::fit

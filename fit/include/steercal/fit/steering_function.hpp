@@ -1,0 +1,114 @@
+#pragma once
+// Steering- and camber-angle functions of the real-time model (paper §4, DESIGN §6).
+//
+// Every form is a polynomial in the wheel height z [m], the rack displacement r [m] and the
+// roll φ [rad], written as a list of monomials c·z^i·r^j·φ^k with the paper's coefficient
+// names, plus, for eq. 19, the speed-dependent correction term:
+//
+//   eq. 19:  δ = a0 + a1 z + a2 z² + a3 z³ + (b0 + b1 z + b2 z²)·r − C_r(V)·g(r)
+//            C_r(V) = c0 + c1 V + c2 V² + c3 V³,
+//            g(r) = sign(r)·|r|·(1 − e^{−|r|/r0})   (odd; DESIGN §6), or the paper's literal
+//            g(r) = r·(1 − e^{−r/r0}), valid for r ≥ 0 only.
+//   eq. 20:  δ = Σ_j a_j(φ) z^j (j ≤ 3) + Σ_j b_j(φ) z^j r (j ≤ 2),
+//            a_j(φ) = p_j0 + p_j1 φ + p_j2 φ², b_j(φ) = q_j0 + q_j1 φ + q_j2 φ²  (21 coefficients).
+//            With degree n > 1 in r, the terms r^m (2 ≤ m ≤ n) carry their own quadratics
+//            in z and φ, named s{m}_{j}{k}.
+//   poly:    Σ c_z{i}r{j}phi{k} z^i r^j φ^k over i ≤ dz, j ≤ dr, k ≤ dφ.
+//
+// Evaluation of a value and its gradient allocates nothing: Model 4 calls it in its
+// right-hand side. Calls outside the validity ranges are allowed and counted.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace steercal::fit {
+
+enum class Form { Eq19, Eq20, Poly };
+enum class Target { Delta, Gamma };
+enum class Frame { Road, Chassis };
+
+const char* formName(Form form);
+const char* targetName(Target target);
+const char* frameName(Frame frame);
+
+/// Highest exponent any variable may have; sizes the allocation-free power tables.
+inline constexpr int kMaxDegree = 8;
+
+struct Monomial {
+  std::uint8_t z = 0, r = 0, phi = 0;
+  std::string name;  // the paper's name, e.g. "p21"
+};
+
+/// The monomials of a form. `degree_r` applies to eq. 20 (≥ 1) and to poly; `degree_z` and
+/// `degree_phi` to poly only. Throws std::invalid_argument for degrees out of range.
+struct FormDegrees {
+  int z = 3, r = 1, phi = 2;
+};
+std::vector<Monomial> formMonomials(Form form, const FormDegrees& degrees);
+
+/// C_r(V)·g(r), the correction term of eq. 19 (DESIGN §6). Zero until tuning fits c.
+struct Correction {
+  std::array<double, 4> c{};  // c0..c3 of C_r(V), rad/m
+  double r0 = 1e-3;           // m
+  bool literal = false;       // the paper's printed form, r ≥ 0 only
+  double speedFactor(double speed) const {
+    return c[0] + speed * (c[1] + speed * (c[2] + speed * c[3]));
+  }
+  bool active() const { return c[0] != 0.0 || c[1] != 0.0 || c[2] != 0.0 || c[3] != 0.0; }
+};
+
+struct Range {
+  double min = 0.0, max = 0.0;
+  bool contains(double x) const { return x >= min && x <= max; }
+};
+
+struct ValueAndGradient {
+  double value = 0.0;
+  double d_dz = 0.0, d_dr = 0.0, d_dphi = 0.0;
+};
+
+class SteeringFunction {
+ public:
+  SteeringFunction() = default;
+  SteeringFunction(Form form, FormDegrees degrees, std::vector<double> coefficients,
+                   Correction correction = {});
+
+  Form form() const { return form_; }
+  const FormDegrees& degrees() const { return degrees_; }
+  const std::vector<Monomial>& monomials() const { return monomials_; }
+  const std::vector<double>& coefficients() const { return coefficients_; }
+  const Correction& correction() const { return correction_; }
+  Correction& correction() { return correction_; }
+  /// True when some monomial has a power of φ (eq. 19 has none).
+  bool dependsOnRoll() const { return depends_on_roll_; }
+
+  /// Validity ranges; φ's is unset for functions that do not depend on roll.
+  Range z_range, r_range;
+  std::optional<Range> phi_range;
+
+  /// Value and partial derivatives at (z, r, φ) and speed V [m/s].
+  ValueAndGradient evaluate(double z, double r, double phi, double speed = 0.0) const;
+  double value(double z, double r, double phi, double speed = 0.0) const {
+    return evaluate(z, r, phi, speed).value;
+  }
+
+  /// Calls whose (z, r, φ) lay outside the validity ranges, since construction or reset.
+  std::size_t outOfRangeCount() const { return out_of_range_; }
+  void resetOutOfRangeCount() const { out_of_range_ = 0; }
+
+ private:
+  Form form_ = Form::Poly;
+  FormDegrees degrees_;
+  std::vector<Monomial> monomials_;
+  std::vector<double> coefficients_;
+  Correction correction_;
+  bool depends_on_roll_ = false;
+  int max_power_z_ = 0, max_power_r_ = 0, max_power_phi_ = 0;
+  mutable std::size_t out_of_range_ = 0;
+};
+
+}  // namespace steercal::fit

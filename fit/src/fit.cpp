@@ -1,0 +1,272 @@
+#include "steercal/fit/fit.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+namespace steercal::fit {
+namespace {
+
+/// Each variable divided by its largest magnitude in the data, so every column of the
+/// design matrix is O(1).
+struct Scaling : VariableScaling {
+  static Scaling of(const std::vector<FitSample>& samples) {
+    Scaling s;
+    s.z = s.r = s.phi = 0.0;
+    for (const FitSample& x : samples) {
+      s.z = std::max(s.z, std::abs(x.z));
+      s.r = std::max(s.r, std::abs(x.r));
+      s.phi = std::max(s.phi, std::abs(x.phi));
+    }
+    for (double* v : {&s.z, &s.r, &s.phi})
+      if (*v == 0.0) *v = 1.0;
+    return s;
+  }
+  double factor(const Monomial& m) const {
+    return std::pow(z, m.z) * std::pow(r, m.r) * std::pow(phi, m.phi);
+  }
+};
+
+/// Row-major N × n matrix of the scaled monomials at each sample, times the weight.
+struct Design {
+  std::vector<Monomial> monomials;
+  Scaling scaling;
+  std::vector<double> rows;
+  std::size_t columns = 0;
+  Design(const std::vector<FitSample>& samples, const FitOptions& options)
+      : monomials(formMonomials(options.form, options.degrees)),
+        scaling(Scaling::of(samples)),
+        columns(monomials.size()) {
+    rows.resize(samples.size() * columns);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const FitSample& x = samples[i];
+      for (std::size_t k = 0; k < columns; ++k) {
+        const Monomial& m = monomials[k];
+        rows[i * columns + k] = x.weight * std::pow(x.z / scaling.z, m.z) *
+                                std::pow(x.r / scaling.r, m.r) * std::pow(x.phi / scaling.phi, m.phi);
+      }
+    }
+  }
+  /// Coefficients the samples cannot determine: their column is zero, or the columns are
+  /// dependent (smallest eigenvalue of AᵀA negligible against the largest).
+  void requireDetermined() const {
+    const std::size_t n = columns, m = rows.size() / std::max<std::size_t>(columns, 1);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> a(
+        rows.data(), static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n));
+    std::string zero;
+    for (std::size_t k = 0; k < n; ++k)
+      if (a.col(static_cast<Eigen::Index>(k)).cwiseAbs().maxCoeff() == 0.0) zero += " " + monomials[k].name;
+    if (!zero.empty())
+      throw std::invalid_argument("the samples do not determine the coefficients" + zero +
+                                  " (their variables do not vary over the fitted samples)");
+    const Eigen::MatrixXd normal = a.transpose() * a;
+    const Eigen::VectorXd eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(normal).eigenvalues();
+    if (!(eigenvalues.minCoeff() > 1e-13 * eigenvalues.maxCoeff()))
+      throw std::invalid_argument("the samples do not determine all coefficients: the design matrix is rank "
+                                  "deficient (too few distinct values of some variable for its degree)");
+  }
+  std::vector<double> unscale(const std::vector<double>& scaled) const {
+    std::vector<double> si(columns);
+    for (std::size_t k = 0; k < columns; ++k) si[k] = scaled[k] / scaling.factor(monomials[k]);
+    return si;
+  }
+};
+
+/// w·(Σ c_k φ_k − y) for one sample, with its exact Jacobian w·φ_k.
+class SampleResidual final : public ceres::CostFunction {
+ public:
+  SampleResidual(const double* row, int columns, double weighted_target)
+      : row_(row), columns_(columns), target_(weighted_target) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->push_back(columns);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* c = parameters[0];
+    double sum = 0.0;
+    for (int k = 0; k < columns_; ++k) sum += c[k] * row_[k];
+    residuals[0] = sum - target_;
+    if (jacobians != nullptr && jacobians[0] != nullptr)
+      std::copy(row_, row_ + columns_, jacobians[0]);
+    return true;
+  }
+
+ private:
+  const double* row_;
+  int columns_;
+  double target_;
+};
+
+ceres::LossFunction* makeLoss(Loss loss, double scale) {
+  switch (loss) {
+    case Loss::None: return nullptr;
+    case Loss::Huber: return new ceres::HuberLoss(scale);
+    case Loss::Cauchy: return new ceres::CauchyLoss(scale);
+    case Loss::SoftL1: return new ceres::SoftLOneLoss(scale);
+  }
+  return nullptr;
+}
+
+Range extent(const std::vector<FitSample>& samples, double FitSample::*member) {
+  Range range{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const FitSample& s : samples) {
+    range.min = std::min(range.min, s.*member);
+    range.max = std::max(range.max, s.*member);
+  }
+  return range;
+}
+
+void requireEnoughSamples(const std::vector<FitSample>& samples, std::size_t coefficients) {
+  if (samples.size() < coefficients)
+    throw std::invalid_argument("the fit has " + std::to_string(samples.size()) + " samples for " +
+                                std::to_string(coefficients) + " coefficients");
+}
+
+}  // namespace
+
+const char* lossName(Loss loss) {
+  switch (loss) {
+    case Loss::None: return "none";
+    case Loss::Huber: return "huber";
+    case Loss::Cauchy: return "cauchy";
+    case Loss::SoftL1: return "soft_l1";
+  }
+  return "?";
+}
+
+double sampleValue(const SweepPoint& point, Target target, Frame frame) {
+  const CornerCharacteristics<double>& c = point.values;
+  if (target == Target::Delta) return frame == Frame::Road ? c.delta_road : c.delta_chassis;
+  return frame == Frame::Road ? c.gamma_road : c.gamma_chassis;
+}
+
+std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target, Frame frame,
+                                        bool zero_roll_only, double edge_weight) {
+  const SweepGrid& g = sweep.grid;
+  std::vector<FitSample> samples;
+  samples.reserve(g.poseCount());
+  for (int ir = 0; ir < g.rack.count; ++ir) {
+    for (int iz = 0; iz < g.height.count; ++iz) {
+      for (int iphi = 0; iphi < g.roll.count; ++iphi) {
+        const SweepPoint& p = sweep.at(side, ir, iz, iphi);
+        if (p.status != PoseStatus::Ok || (zero_roll_only && p.roll != 0.0)) continue;
+        const double value = sampleValue(p, target, frame);
+        const bool edge = ir == 0 || ir == g.rack.count - 1 || iz == 0 || iz == g.height.count - 1;
+        samples.push_back({p.height, p.rack, p.roll, value, edge ? edge_weight : 1.0});
+      }
+    }
+  }
+  return samples;
+}
+
+std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples, const FitOptions& options) {
+  std::vector<FitSample> kept;
+  kept.reserve(samples.size());
+  for (const FitSample& s : samples) {
+    if (options.z_range && !options.z_range->contains(s.z)) continue;
+    if (options.r_range && !options.r_range->contains(s.r)) continue;
+    if (options.phi_range && !options.phi_range->contains(s.phi)) continue;
+    if (options.literal_correction && s.r < 0.0) continue;
+    kept.push_back(s);
+  }
+  return kept;
+}
+
+FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const FitOptions& options) {
+  if (options.literal_correction && options.form != Form::Eq19)
+    throw std::invalid_argument("the literal correction form belongs to eq19 only");
+  const std::vector<FitSample> samples = selectSamples(all_samples, options);
+  const Design design(samples, options);
+  requireEnoughSamples(samples, design.columns);
+  design.requireDetermined();
+
+  std::vector<double> scaled(design.columns, 0.0);
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    problem.AddResidualBlock(new SampleResidual(&design.rows[i * design.columns], static_cast<int>(design.columns),
+                                                samples[i].weight * samples[i].value),
+                             makeLoss(options.loss, options.loss_scale), scaled.data());
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  // A huge initial trust region makes the first step the Gauss–Newton one, which for a
+  // linear model is the exact solution; the loop then only confirms it.
+  solver.initial_trust_region_radius = 1e16;
+  // After that step nothing is left to gain but rounding noise, which Ceres would count as
+  // failed steps under tolerances tighter than these.
+  solver.max_num_iterations = 50;
+  solver.function_tolerance = 1e-13;
+  solver.gradient_tolerance = 1e-16;
+  solver.parameter_tolerance = 1e-13;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+
+  FitResult result;
+  result.solver.iterations = static_cast<int>(summary.iterations.size());
+  result.solver.solve_seconds = summary.total_time_in_seconds;
+  result.solver.converged = summary.IsSolutionUsable();
+  result.solver.message = summary.message;
+  if (!result.solver.converged) throw std::runtime_error("Ceres could not fit: " + summary.message);
+  for (double c : scaled)
+    if (!std::isfinite(c)) throw std::runtime_error("the fit produced a non-finite coefficient");
+
+  Correction correction;
+  correction.r0 = options.r0;
+  correction.literal = options.literal_correction;
+  result.function = SteeringFunction(options.form, options.degrees, design.unscale(scaled), correction);
+  result.function.z_range = extent(samples, &FitSample::z);
+  result.function.r_range = extent(samples, &FitSample::r);
+  if (result.function.dependsOnRoll()) result.function.phi_range = extent(samples, &FitSample::phi);
+  result.statistics = statisticsOf(result.function, samples);
+  result.function.resetOutOfRangeCount();
+  result.scaling = design.scaling;
+  return result;
+}
+
+FitStatistics statisticsOf(const SteeringFunction& function, const std::vector<FitSample>& samples) {
+  FitStatistics s;
+  s.samples = samples.size();
+  if (samples.empty()) return s;
+  double mean = 0.0;
+  for (const FitSample& x : samples) mean += x.value;
+  mean /= static_cast<double>(samples.size());
+  double residual_sq = 0.0, total_sq = 0.0;
+  for (const FitSample& x : samples) {
+    const double e = function.value(x.z, x.r, x.phi) - x.value;
+    residual_sq += e * e;
+    total_sq += (x.value - mean) * (x.value - mean);
+    if (std::abs(e) > s.max_abs) {
+      s.max_abs = std::abs(e);
+      s.max_z = x.z;
+      s.max_r = x.r;
+      s.max_phi = x.phi;
+    }
+  }
+  s.rms = std::sqrt(residual_sq / static_cast<double>(samples.size()));
+  s.r_squared = total_sq > 0.0 ? 1.0 - residual_sq / total_sq : 1.0;
+  return s;
+}
+
+std::vector<double> leastSquaresByQr(const std::vector<FitSample>& all_samples, const FitOptions& options) {
+  const std::vector<FitSample> samples = selectSamples(all_samples, options);
+  const Design design(samples, options);
+  requireEnoughSamples(samples, design.columns);
+  const Eigen::Index n = static_cast<Eigen::Index>(design.columns);
+  const Eigen::Index m = static_cast<Eigen::Index>(samples.size());
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> a(
+      design.rows.data(), m, n);
+  Eigen::VectorXd b(m);
+  for (Eigen::Index i = 0; i < m; ++i)
+    b[i] = samples[static_cast<std::size_t>(i)].weight * samples[static_cast<std::size_t>(i)].value;
+  const Eigen::VectorXd x = a.colPivHouseholderQr().solve(b);
+  return design.unscale(std::vector<double>(x.data(), x.data() + n));
+}
+
+}  // namespace steercal::fit
