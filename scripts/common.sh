@@ -24,10 +24,18 @@ steercal_install_dependencies() {
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# steercal_build BUILD_DIR [extra cmake arguments...]
-steercal_build() {
+# steercal_configure BUILD_DIR [extra cmake arguments...]
+steercal_configure() {
   local build_dir=$1
   shift
   cmake -S "$STEERCAL_ROOT" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@"
-  cmake --build "$build_dir" --parallel "$(nproc)"
+}
+
+# steercal_compile BUILD_DIR [targets...]: everything when no target is named.
+steercal_compile() {
+  local build_dir=$1
+  shift
+  local targets=()
+  for target in "$@"; do targets+=(--target "$target"); done
+  cmake --build "$build_dir" --parallel "$(nproc)" "${targets[@]}"
 }

@@ -7,7 +7,9 @@ STEERCAL_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$STEERCAL_ROOT/scripts/common.sh"
 
 steercal_install_dependencies
-steercal_build "$STEERCAL_ROOT/build" -DSTEERCAL_BUILD_TESTS=OFF
+# The same build directory and options as scripts/test.sh, building only what the demo runs.
+steercal_configure "$STEERCAL_ROOT/build" -DSTEERCAL_WERROR=ON
+steercal_compile "$STEERCAL_ROOT/build" steercal
 
 steercal="$STEERCAL_ROOT/build/apps/steercal"
 vehicle="$STEERCAL_ROOT/data/vehicles/reference.yaml"

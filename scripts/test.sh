@@ -9,9 +9,10 @@ source "$STEERCAL_ROOT/scripts/common.sh"
 steercal_install_dependencies
 if [ "${STEERCAL_SANITIZE:-0}" = 1 ]; then
   build_dir="$STEERCAL_ROOT/build-sanitize"
-  steercal_build "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DSTEERCAL_SANITIZE=ON -DSTEERCAL_WERROR=ON
+  steercal_configure "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DSTEERCAL_SANITIZE=ON -DSTEERCAL_WERROR=ON
 else
   build_dir="$STEERCAL_ROOT/build"
-  steercal_build "$build_dir" -DSTEERCAL_BUILD_TESTS=ON -DSTEERCAL_WERROR=ON
+  steercal_configure "$build_dir" -DSTEERCAL_WERROR=ON
 fi
+steercal_compile "$build_dir"
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"

@@ -61,7 +61,8 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
 
   // Exact points and fitted curves, one data block per (φ, z).
   {
-    std::ofstream exact(directory / (stem + "_exact.dat")), fitted(directory / (stem + "_fitted.dat"));
+    const auto exact_path = directory / (stem + "_exact.dat"), fitted_path = directory / (stem + "_fitted.dat");
+    std::ofstream exact(exact_path), fitted(fitted_path);
     for (int iphi : rolls) {
       for (int iz : heights) {
         for (int ir = 0; ir < g.rack.count; ++ir) {
@@ -77,11 +78,14 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
         fitted << "\n\n";
       }
     }
+    closeChecked(exact, exact_path);
+    closeChecked(fitted, fitted_path);
   }
   // Residual map over (z, r) at the roll nearest zero.
   const int iphi0 = lowZeroHigh(g.roll)[g.roll.count > 1 ? 1 : 0];
   {
-    std::ofstream map(directory / (stem + "_residual.dat"));
+    const auto map_path = directory / (stem + "_residual.dat");
+    std::ofstream map(map_path);
     for (int ir = 0; ir < g.rack.count; ++ir) {
       for (int iz = 0; iz < g.height.count; ++iz) {
         const SweepPoint& p = sweep.at(file.side, ir, iz, iphi0);
@@ -92,11 +96,13 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
       }
       map << '\n';
     }
+    closeChecked(map, map_path);
   }
   const std::string title = format("%s %s, %s wheel, %s frame", fit::formName(f.form()), fit::targetName(file.target),
                                    std::string(sideName(file.side)).c_str(), fit::frameName(file.frame));
   {
-    std::ofstream gp(directory / (stem + ".gp"));
+    const auto gp_path = directory / (stem + ".gp");
+    std::ofstream gp(gp_path);
     gp << "set terminal pngcairo size " << 420 * rolls.size() + 120 << ",520 font 'sans,10' noenhanced\n"
        << "set datafile missing '?'\nset output '" << stem << "_curves.png'\nset multiplot layout 1," << rolls.size()
        << " title '" << title << ": exact (points) and fitted (lines)'\nset grid\nset key top right font ',8'\n"
@@ -117,6 +123,7 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
        << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset autoscale xfix\nset autoscale yfix\n"
        << "stats '" << stem << "_residual.dat' using 3 nooutput\nlimit = (abs(STATS_min) > abs(STATS_max) ? abs(STATS_min) : abs(STATS_max))\n"
        << "set cbrange [-limit:limit]\nplot '" << stem << "_residual.dat' using 1:2:3 with image notitle\n";
+    closeChecked(gp, gp_path);
   }
   runGnuplot(directory / (stem + ".gp"));
 

@@ -3,6 +3,7 @@
 // script; this runs it and reports failure with gnuplot's own messages.
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace steercal::report {
@@ -10,6 +11,9 @@ namespace steercal::report {
 /// Runs `gnuplot SCRIPT` in the script's directory. Throws std::runtime_error when gnuplot
 /// is missing or fails, quoting its error output.
 void runGnuplot(const std::filesystem::path& script);
+
+/// Closes a data or script file and throws std::runtime_error naming it if any write failed.
+void closeChecked(std::ofstream& out, const std::filesystem::path& path);
 
 /// Gnuplot's literal for a number; non-finite values become the missing-data marker "?".
 std::string gnuplotNumber(double value);

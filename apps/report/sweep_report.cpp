@@ -91,17 +91,23 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
                cell(right_at_min, right_at_min.values.delta_chassis, kDeg).c_str(), s.grid.rack.max * 1e3,
                cell(left_at_max, left_at_max.values.delta_chassis, kDeg).c_str(),
                cell(right_at_max, right_at_max.values.delta_chassis, kDeg).c_str());
-  // Ackermann at the lock that turns the car left: the left wheel is the inner one.
+  // Ackermann at the lock that turns the car left: the left wheel is the inner one. Only
+  // when the grid reaches the lock, and only for a real turn.
   const bool left_turn_at_min = gain < 0;
+  const double lock = spec.steering.rack_travel;
+  const double lock_rack = left_turn_at_min ? s.grid.rack.min : s.grid.rack.max;
   const SweepPoint& inner = left_turn_at_min ? left_at_min : left_at_max;
   const SweepPoint& outer = left_turn_at_min ? right_at_min : right_at_max;
-  if (inner.status == PoseStatus::Ok && outer.status == PoseStatus::Ok) {
+  const bool at_lock = std::abs(std::abs(lock_rack) - lock) <= 1e-9 && (lock_rack < 0) == left_turn_at_min;
+  if (at_lock && inner.status == PoseStatus::Ok && outer.status == PoseStatus::Ok &&
+      std::abs(inner.values.delta_chassis) > 1e-3) {
     const double track = spec.front.corner(Side::Left)[FrontPoint::SPINDLE].y() -
                          spec.front.corner(Side::Right)[FrontPoint::SPINDLE].y();
     const double wheelbase = -spec.rear.corner(Side::Left)[RearPoint::SPINDLE].x();
     const double di = std::abs(inner.values.delta_chassis), dout = std::abs(outer.values.delta_chassis);
     const double ideal = ackermannOuter(di, track, wheelbase);
-    md << format("- Ackermann at full lock (left turn): inner %.2f deg, outer %.2f deg; the ideal "
+    if (std::abs(di - ideal) >= 1e-6)
+      md << format("- Ackermann at full lock (left turn): inner %.2f deg, outer %.2f deg; the ideal "
                  "outer angle for track %.3f m and wheelbase %.3f m is %.2f deg, so this is %.0f %% "
                  "Ackermann.\n",
                  di * kDeg, dout * kDeg, track, wheelbase, ideal * kDeg, 100.0 * (di - dout) / (di - ideal));
@@ -182,7 +188,8 @@ std::vector<int> plotHeights(const SweepAxis& axis) {
 void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0, int iphi0) {
   const std::vector<int> heights = plotHeights(s.grid.height);
   {
-    std::ofstream dat(dir / "steer_vs_rack.dat");
+    const auto path = dir / "steer_vs_rack.dat";
+    std::ofstream dat(path);
     for (Side side : kBothSides) {
       for (int iz : heights) {
         dat << "# side " << sideName(side) << " z_mm " << s.grid.height.value(iz) * 1e3 << '\n';
@@ -194,9 +201,11 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
         dat << "\n\n";
       }
     }
+    closeChecked(dat, path);
   }
   {
-    std::ofstream dat(dir / "travel.dat");
+    const auto path = dir / "travel.dat";
+    std::ofstream dat(path);
     dat << "# z_mm toe_left toe_right camber_left camber_right wc_travel_left_mm wc_travel_right_mm\n";
     for (int iz = 0; iz < s.grid.height.count; ++iz) {
       const SweepPoint& l = s.at(Side::Left, ir0, iz, iphi0);
@@ -206,6 +215,7 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
           << ' ' << v(l, l.values.gamma_chassis * kDeg) << ' ' << v(r, r.values.gamma_chassis * kDeg) << ' '
           << v(l, l.values.wheel_centre_travel * 1e3) << ' ' << v(r, r.values.wheel_centre_travel * 1e3) << '\n';
     }
+    closeChecked(dat, path);
   }
   std::ofstream gp(dir / "plots.gp");
   gp << "set terminal pngcairo size 900,600 font 'sans,11' noenhanced\nset datafile missing '?'\n"
@@ -228,7 +238,7 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
   gp << "set output 'camber_vs_z.png'\nset title 'Camber vs wheel height (rack centred)'\nset ylabel "
         "'camber [deg] (+ = top outward)'\nplot 'travel.dat' using 1:4 with linespoints lw 2 title 'left', '' "
         "using 1:5 with linespoints lw 2 dt 2 title 'right'\n";
-  gp.close();
+  closeChecked(gp, dir / "plots.gp");
   runGnuplot(dir / "plots.gp");
 }
 

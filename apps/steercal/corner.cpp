@@ -8,7 +8,6 @@
 #include <string>
 
 #include "steercal/commands.hpp"
-#include "steercal/common/sha256.hpp"
 #include "steercal/kinematics/sweep.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/quantity.hpp"
@@ -81,9 +80,9 @@ void printTable(const CornerArguments& args, const VehicleSpec& spec, const Swee
     if (!p->reason.empty()) std::printf("\n%s wheel: %s\n", std::string(sideName(p->side)).c_str(), p->reason.c_str());
 }
 
-void printJson(const CornerArguments& args, const SweepResult& result) {
+void printJson(const CornerArguments& args, const std::string& sha, const SweepResult& result) {
   nlohmann::json doc;
-  doc["vehicle"] = {{"file", args.vehicle}, {"sha256", sha256OfFile(args.vehicle)}};
+  doc["vehicle"] = {{"file", args.vehicle}, {"sha256", sha}};
   const SweepPoint& first = result.points.front();
   doc["pose"] = {{"r_m", first.rack}, {"z_m", first.height}, {"phi_rad", first.roll}};
   for (Side side : kBothSides) {
@@ -114,11 +113,11 @@ void addCornerCommand(CLI::App& app) {
     const double rack = parseQuantity("--rack", args->rack, Dimension::Length);
     const double height = parseQuantity("--height", args->height, Dimension::Length);
     const double roll = parseQuantity("--roll", args->roll, Dimension::Angle);
-    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const SweepGrid grid{{rack, rack, 1}, {height, height, 1}, {roll, roll, 1}};
-    const SweepResult result = runSweep(spec, grid);
-    if (args->json) printJson(*args, result);
-    else printTable(*args, spec, result);
+    const SweepResult result = runSweep(vehicle.spec, grid);
+    if (args->json) printJson(*args, vehicle.sha256, result);
+    else printTable(*args, vehicle.spec, result);
     if (result.okCount() != result.points.size())
       throw CommandError("the pose cannot be assembled on every wheel (see the reasons above)");
   });

@@ -8,14 +8,16 @@
 namespace steercal::cli {
 namespace {
 
+// Values are divided by `per_si`, as the vehicle reader converts mm, so that 74.5mm on the
+// command line and 74.5 in a millimetre file give the same double.
 struct Unit {
   std::string_view suffix;
   Dimension dimension;
-  double to_si;
+  double per_si;
 };
-constexpr Unit kUnits[] = {{"mm", Dimension::Length, 1e-3},
+constexpr Unit kUnits[] = {{"mm", Dimension::Length, 1000.0},
                            {"m", Dimension::Length, 1.0},
-                           {"deg", Dimension::Angle, std::numbers::pi / 180.0},
+                           {"deg", Dimension::Angle, 180.0 / std::numbers::pi},
                            {"rad", Dimension::Angle, 1.0}};
 
 std::string expected(Dimension dimension) {
@@ -37,7 +39,7 @@ double parseQuantity(std::string_view option, std::string_view text, Dimension d
   const auto [end, error] = std::from_chars(first, last, value);
   if (error != std::errc() || end == first) fail(option, text, "expected " + expected(dimension));
   const std::string_view suffix(end, static_cast<std::size_t>(last - end));
-  double scale = 1.0;
+  double per_si = 1.0;
   if (!suffix.empty()) {
     const Unit* unit = nullptr;
     for (const Unit& u : kUnits)
@@ -45,10 +47,10 @@ double parseQuantity(std::string_view option, std::string_view text, Dimension d
     if (unit == nullptr) fail(option, text, "unknown unit '" + std::string(suffix) + "'; expected " + expected(dimension));
     if (unit->dimension != dimension)
       fail(option, text, "unit '" + std::string(suffix) + "' is the wrong kind; expected " + expected(dimension));
-    scale = unit->to_si;
+    per_si = unit->per_si;
   }
   if (!std::isfinite(value)) fail(option, text, "expected a finite number");
-  return value * scale;
+  return value / per_si;
 }
 
 SweepAxis parseRange(std::string_view option, std::string_view text, Dimension dimension) {

@@ -11,7 +11,6 @@
 #include "report/sweep_report.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
-#include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/sweep.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
@@ -105,18 +104,23 @@ void addSweepCommand(CLI::App& app) {
     const std::filesystem::path out = args->out;
     if (out.extension() == ".json")
       throw CommandError("--out '" + args->out + "': the table is CSV; its JSON sidecar is written beside it");
-    const VehicleSpec spec = loadVehicleFile(args->vehicle);
-    const std::string sha = sha256OfFile(args->vehicle);
+    const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
+    const VehicleSpec& spec = vehicle.spec;
+    const std::string& sha = vehicle.sha256;
     CornerSolverOptions options;
     options.enforce_travel_limits = !args->ignore_limits;
     ProgressBar bar(!args->quiet);
     const SweepResult result = runSweep(spec, grid, options, std::ref(bar));
 
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
-    AtomicOutputFile table(out);
+    // The table and its sidecar are a set: both reach the disk before either is renamed.
+    AtomicOutputFile table(out), sidecar(sidecarPath(out));
     writeSweepCsv(result, table.stream());
+    sidecar.stream() << sidecarJson(*args, sha, spec, result, options).dump(2) << '\n';
+    table.sync();
+    sidecar.sync();
     table.commit();
-    writeFileAtomically(sidecarPath(out), sidecarJson(*args, sha, spec, result, options).dump(2) + "\n");
+    sidecar.commit();
     std::cout << "wrote " << out.string() << " (" << result.points.size() << " rows, " << result.okCount()
               << " ok) and " << sidecarPath(out).string() << '\n';
     if (!args->report.empty()) {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -38,7 +39,8 @@ AtomicOutputFile::~AtomicOutputFile() {
   std::filesystem::remove(temporary_, ignored);
 }
 
-void AtomicOutputFile::commit() {
+void AtomicOutputFile::sync() {
+  if (synced_) return;
   stream_.flush();
   if (!stream_) fail("write", temporary_, errno);
   stream_.close();
@@ -49,6 +51,11 @@ void AtomicOutputFile::commit() {
   const int sync_errno = errno;
   ::close(fd);
   if (sync_status != 0) fail("sync", temporary_, sync_errno);
+  synced_ = true;
+}
+
+void AtomicOutputFile::commit() {
+  sync();
   if (std::rename(temporary_.c_str(), target_.c_str()) != 0) fail("rename onto", target_, errno);
   committed_ = true;
 }
@@ -57,6 +64,14 @@ void writeFileAtomically(const std::filesystem::path& target, std::string_view c
   AtomicOutputFile file(target);
   file.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
   file.commit();
+}
+
+std::string readFileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("open", path, errno);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) fail("read", path, errno);
+  return bytes;
 }
 
 }  // namespace steercal

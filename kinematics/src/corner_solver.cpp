@@ -63,7 +63,8 @@ void CornerSolver::resetToDesign() { warm_ = Solution{}; }
 PoseStatus CornerSolver::newton(double lca_angle, double rack, Eigen::Vector4d& x,
                                 int& iterations, double& residual_norm) const {
   Eigen::PartialPivLU<Eigen::Matrix4d> lu;
-  for (int iteration = 0;; ++iteration) {
+  int iteration = 0;
+  for (;; ++iteration) {
     const KnuckleFrame<double> frame = knuckleFrame(geometry_, lca_angle, x);
     const Eigen::Vector4d phi = loopResidual(geometry_, frame, rack, x);
     residual_norm = phi.lpNorm<Eigen::Infinity>();
@@ -82,7 +83,7 @@ PoseStatus CornerSolver::newton(double lca_angle, double rack, Eigen::Vector4d& 
     if (!(step.lpNorm<Eigen::Infinity>() <= options_.max_newton_step)) break;
     x -= step;
   }
-  iterations += options_.max_newton_iterations;
+  iterations += iteration;
   return PoseStatus::NewtonNotConverged;
 }
 
@@ -104,13 +105,15 @@ CornerSolver::Outcome CornerSolver::solveReal(double rack, double height,
                             height * kMm, (-rho - offset) * kMm, (rho - offset) * kMm);
     return outcome;
   }
-  if (options_.enforce_travel_limits && std::abs(lca_angle) > g.lca_rotation_range) {
+  // Limits get a relative allowance of 1e-12 so that a value typed as the limit itself,
+  // rounded differently, is not rejected.
+  if (options_.enforce_travel_limits && std::abs(lca_angle) > g.lca_rotation_range * (1.0 + 1e-12)) {
     outcome.status = PoseStatus::ZBeyondArmRange;
     outcome.reason = format("z = %.1f mm needs an LCA rotation of %.2f deg, beyond the range of +-%.2f deg",
                             height * kMm, lca_angle * kDeg, g.lca_rotation_range * kDeg);
     return outcome;
   }
-  if (options_.enforce_travel_limits && std::abs(rack) > g.rack_travel) {
+  if (options_.enforce_travel_limits && std::abs(rack) > g.rack_travel * (1.0 + 1e-12)) {
     outcome.status = PoseStatus::RackBeyondTravel;
     outcome.reason = format("r = %.2f mm is beyond the rack travel of +-%.2f mm", rack * kMm,
                             g.rack_travel * kMm);

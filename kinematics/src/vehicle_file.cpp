@@ -7,6 +7,7 @@
 
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "spec_fields.hpp"
+#include "steercal/common/sha256.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -672,7 +673,9 @@ VehicleSpec parseVehicleText(std::string_view yaml_text, const std::string& sour
   return spec;
 }
 
-VehicleSpec loadVehicleFile(const std::filesystem::path& path) {
+VehicleSpec loadVehicleFile(const std::filesystem::path& path) { return loadVehicleFileWithDigest(path).spec; }
+
+LoadedVehicle loadVehicleFileWithDigest(const std::filesystem::path& path) {
   const std::string name = path.string();
   const auto cannotRead = [&](int error) {
     return VehicleFileError(
@@ -686,7 +689,9 @@ VehicleSpec loadVehicleFile(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw cannotRead(errno != 0 ? errno : EIO);
-  return parseVehicleText(text.str(), name);
+  // One read serves both, so the digest is of exactly the bytes that were parsed.
+  const std::string bytes = text.str();
+  return {parseVehicleText(bytes, name), sha256OfBytes(bytes)};
 }
 
 }  // namespace steercal

@@ -18,17 +18,24 @@ class AtomicOutputFile {
   AtomicOutputFile& operator=(const AtomicOutputFile&) = delete;
 
   std::ostream& stream() { return stream_; }
-  /// Flushes, syncs and renames onto the target. Throws on any I/O failure.
+  /// Flushes and syncs the temporary file to disk. Throws on any I/O failure. Sync every
+  /// file of a set before committing any, so that the set changes together.
+  void sync();
+  /// Syncs (if not done yet) and renames onto the target. Throws on any I/O failure.
   void commit();
 
  private:
   std::filesystem::path target_;
   std::filesystem::path temporary_;
   std::ofstream stream_;
+  bool synced_ = false;
   bool committed_ = false;
 };
 
 /// Convenience for small files.
 void writeFileAtomically(const std::filesystem::path& target, std::string_view contents);
+
+/// The whole file as bytes. Throws std::runtime_error naming the path and the reason.
+std::string readFileBytes(const std::filesystem::path& path);
 
 }  // namespace steercal

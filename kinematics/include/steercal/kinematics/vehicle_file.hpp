@@ -30,6 +30,14 @@ class VehicleFileError : public std::runtime_error {
 /// Reads, converts to SI, mirrors the right side and validates. Throws VehicleFileError.
 VehicleSpec loadVehicleFile(const std::filesystem::path& path);
 
+struct LoadedVehicle {
+  VehicleSpec spec;
+  std::string sha256;  // of exactly the bytes that were parsed
+};
+
+/// As loadVehicleFile, with the SHA-256 of the file for provenance.
+LoadedVehicle loadVehicleFileWithDigest(const std::filesystem::path& path);
+
 /// As loadVehicleFile, from text; `source_name` is used in messages in place of a path.
 VehicleSpec parseVehicleText(std::string_view yaml_text, const std::string& source_name);
 

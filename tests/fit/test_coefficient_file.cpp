@@ -1,0 +1,117 @@
+// Coefficient files: bit-for-bit round trips, and clear errors for malformed files.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <numbers>
+
+#include "reference_car.hpp"
+#include "steercal/common/atomic_file.hpp"
+#include "steercal/fit/coefficient_file.hpp"
+
+namespace steercal::fit {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+CoefficientFile fittedFile(Form form, FormDegrees degrees = {}) {
+  static const SweepResult sweep =
+      runSweep(testing::referenceCar(), {{-0.0745, 0.0745, 11}, {-0.08, 0.08, 9}, {-6 * kDeg, 6 * kDeg, 5}});
+  FitOptions options;
+  options.form = form;
+  options.degrees = degrees;
+  const FitResult fit = fitSteeringFunction(
+      samplesFromSweep(sweep, Side::Right, Target::Gamma, Frame::Road, form == Form::Eq19), options);
+  CoefficientFile file;
+  file.function = fit.function;
+  if (form == Form::Eq19) file.function.correction().c = {0.1, -0.002, 3e-5, -1e-7};
+  file.target = Target::Gamma;
+  file.side = Side::Right;
+  file.statistics = fit.statistics;
+  file.scaling = fit.scaling;
+  file.provenance = {"out/sweep.csv", "data/vehicles/reference.yaml", std::string(64, 'a'), "0.1.0", sweep.grid};
+  return file;
+}
+
+TEST(CoefficientFile, RoundTripsBitForBit) {
+  for (auto [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}}, {Form::Eq20, FormDegrees{}}, {Form::Eq20, FormDegrees{3, 3, 2}},
+                               {Form::Poly, FormDegrees{2, 2, 1}}}) {
+    const CoefficientFile file = fittedFile(form, degrees);
+    const std::string text = coefficientFileText(file);
+    const CoefficientFile back = parseCoefficientFile(text, "mem.json");
+    EXPECT_EQ(coefficientFileText(back), text);
+    EXPECT_EQ(back.function.coefficients(), file.function.coefficients());
+    EXPECT_EQ(back.function.correction().c, file.function.correction().c);
+    EXPECT_EQ(back.statistics.rms, file.statistics.rms);
+    EXPECT_EQ(back.function.value(0.01, 0.02, 0.03, 20.0), file.function.value(0.01, 0.02, 0.03, 20.0));
+  }
+}
+
+TEST(CoefficientFile, WritesAtomicallyAndReadsBack) {
+  const auto path = std::filesystem::temp_directory_path() / ("steercal_coeff_" + std::to_string(::getpid()) + ".json");
+  const CoefficientFile file = fittedFile(Form::Eq20);
+  writeCoefficientFile(file, path);
+  EXPECT_EQ(coefficientFileText(readCoefficientFile(path)), coefficientFileText(file));
+  EXPECT_EQ(readFileBytes(path), coefficientFileText(file));
+}
+
+/// The text of a valid eq20 file with one edit.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = coefficientFileText(fittedFile(Form::Eq20));
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+void expectRejected(const std::string& text, std::initializer_list<std::string> parts) {
+  try {
+    parseCoefficientFile(text, "bad.json");
+    ADD_FAILURE() << "the file was accepted";
+  } catch (const CoefficientFileError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("bad.json"), std::string::npos) << message;
+    for (const std::string& part : parts) EXPECT_NE(message.find(part), std::string::npos) << message << "\n  lacks: " << part;
+  }
+}
+
+TEST(CoefficientFile, RejectsAnUnknownSchemaVersion) {
+  expectRejected(edited("\"steercal.coefficients/1\"", "\"steercal.coefficients/2\""),
+                 {"field 'schema'", "steercal.coefficients/2", "expected 'steercal.coefficients/1'"});
+}
+
+TEST(CoefficientFile, RejectsAMissingCoefficient) {
+  std::string text = coefficientFileText(fittedFile(Form::Eq20));
+  const auto start = text.rfind("{", text.find("\"name\": \"q12\""));
+  const auto end = text.find("}", start) + 1;
+  text.erase(start, end - start + 1);  // the object and its comma
+  expectRejected(text, {"function.coefficients", "coefficient 'q12' (it is missing)"});
+}
+
+TEST(CoefficientFile, RejectsNaN) {
+  // JSON has no NaN; writers emit null or a string for one.
+  std::string text = coefficientFileText(fittedFile(Form::Eq20));
+  const auto at = text.find("\"value\": ", text.find("\"name\": \"p21\"")) + 9;
+  text.replace(at, text.find_first_of(",\n}", at) - at, "null");
+  expectRejected(text, {"function.coefficients[7].value", "got null", "a finite number"});
+}
+
+TEST(CoefficientFile, RejectsAValidityRangeWithoutZero) {
+  std::string text = coefficientFileText(fittedFile(Form::Eq20));
+  const auto at = text.find("\"z_m\": [") + 8;
+  text.replace(at, text.find(',', at) - at, "0.01");
+  expectRejected(text, {"validity.z_m", "a range that contains zero"});
+}
+
+TEST(CoefficientFile, RejectsWrongExponentsUnknownFormsAndBrokenJson) {
+  expectRejected(edited("\"form\": \"eq20\"", "\"form\": \"eq21\""), {"function.form", "\"eq21\"", "'eq19', 'eq20', 'poly'"});
+  expectRejected(edited("\"name\": \"p00\"", "\"name\": \"x00\""), {"function.coefficients[0].name", "a coefficient of eq20"});
+  expectRejected(edited("{", "["), {"not valid JSON"});
+  expectRejected(edited("\"side\": \"right\"", "\"side\": 3"), {"function.side", "got 3"});
+}
+
+TEST(CoefficientFile, MissingFileIsNamed) {
+  EXPECT_THROW(readCoefficientFile("/nonexistent/x.json"), CoefficientFileError);
+}
+
+}  // namespace
+}  // namespace steercal::fit

@@ -1,0 +1,114 @@
+// Steering functions: the forms' terms and names, gradients, the correction term and
+// validity counting.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "steercal/fit/steering_function.hpp"
+
+namespace steercal::fit {
+namespace {
+
+std::vector<double> randomCoefficients(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::vector<double> c(n);
+  for (double& x : c) x = u(rng);
+  return c;
+}
+
+TEST(SteeringFunction, FormsHaveThePapersTerms) {
+  const auto eq19 = formMonomials(Form::Eq19, {});
+  ASSERT_EQ(eq19.size(), 7u);
+  EXPECT_EQ(eq19[0].name, "a0");
+  EXPECT_EQ(eq19[3].name, "a3");
+  EXPECT_EQ(eq19[3].z, 3);
+  EXPECT_EQ(eq19[6].name, "b2");
+  EXPECT_EQ(eq19[6].r, 1);
+  const auto eq20 = formMonomials(Form::Eq20, {});
+  ASSERT_EQ(eq20.size(), 21u);  // paper §4: 12 p_jk and 9 q_jk
+  EXPECT_EQ(eq20[0].name, "p00");
+  EXPECT_EQ(eq20[11].name, "p32");
+  EXPECT_EQ(eq20[11].z, 3);
+  EXPECT_EQ(eq20[11].phi, 2);
+  EXPECT_EQ(eq20[20].name, "q22");
+  EXPECT_EQ(eq20[20].r, 1);
+  EXPECT_EQ(formMonomials(Form::Eq20, {3, 3, 2}).size(), 21u + 2 * 9);
+  EXPECT_EQ(formMonomials(Form::Poly, {3, 1, 2}).size(), 24u);
+  EXPECT_THROW(formMonomials(Form::Eq20, {3, 0, 2}), std::invalid_argument);
+  EXPECT_THROW(formMonomials(Form::Poly, {9, 1, 1}), std::invalid_argument);
+}
+
+TEST(SteeringFunction, GradientMatchesCentralDifferences) {
+  for (const auto& [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}}, {Form::Eq20, FormDegrees{}},
+                                      {Form::Eq20, FormDegrees{3, 3, 2}}, {Form::Poly, FormDegrees{4, 3, 2}}}) {
+    Correction correction;
+    if (form == Form::Eq19) correction.c = {0.5, 0.01, -1e-4, 2e-6};
+    const SteeringFunction f(form, degrees, randomCoefficients(formMonomials(form, degrees).size(), 7), correction);
+    const double h = 1e-6;
+    for (auto [z, r, phi] : {std::tuple{0.03, -0.02, 0.05}, {-0.07, 0.06, -0.1}, {0.0, 0.0005, 0.0}}) {
+      const ValueAndGradient g = f.evaluate(z, r, phi, 20.0);
+      EXPECT_NEAR(g.value, f.value(z, r, phi, 20.0), 0.0);
+      EXPECT_NEAR(g.d_dz, (f.value(z + h, r, phi, 20.0) - f.value(z - h, r, phi, 20.0)) / (2 * h), 1e-7);
+      EXPECT_NEAR(g.d_dr, (f.value(z, r + h / 10, phi, 20.0) - f.value(z, r - h / 10, phi, 20.0)) / (h / 5), 1e-6);
+      EXPECT_NEAR(g.d_dphi, (f.value(z, r, phi + h, 20.0) - f.value(z, r, phi - h, 20.0)) / (2 * h), 1e-7);
+    }
+  }
+}
+
+TEST(SteeringFunction, Eq19IsTheFormulaOfThePaper) {
+  const std::vector<double> c = {0.01, 0.2, -3.0, 40.0, -7.0, 0.5, -20.0};  // a0..a3, b0..b2
+  Correction correction;
+  correction.c = {0.3, 0.02, 0.001, -1e-5};
+  const SteeringFunction f(Form::Eq19, {}, c, correction);
+  const double z = 0.04, r = 0.012, v = 25.0;
+  const double a0 = c[0] + c[1] * z + c[2] * z * z + c[3] * z * z * z;
+  const double a1 = c[4] + c[5] * z + c[6] * z * z;
+  const double cr = 0.3 + 0.02 * v + 0.001 * v * v - 1e-5 * v * v * v;
+  EXPECT_NEAR(f.value(z, r, 0.0, v), a0 + a1 * r - cr * r * (1 - std::exp(-r / 1e-3)), 1e-15);
+  EXPECT_NEAR(f.value(z, r, 0.3, v), f.value(z, r, 0.0, v), 0.0) << "eq19 ignores roll";
+}
+
+// DESIGN §6: the odd form sign(r)|r|(1 − e^{−|r|/r0}) keeps δ's correction antisymmetric;
+// the literal form agrees with it for r ≥ 0 and grows without bound for r < 0.
+TEST(SteeringFunction, CorrectionTermIsOddAndTheLiteralFormAgreesForPositiveRack) {
+  Correction odd;
+  odd.c = {1.0, 0, 0, 0};
+  Correction literal = odd;
+  literal.literal = true;
+  const std::vector<double> zero(7, 0.0);
+  const SteeringFunction f(Form::Eq19, {}, zero, odd), g(Form::Eq19, {}, zero, literal);
+  for (double r : {1e-4, 1e-3, 5e-3, 0.05}) {
+    EXPECT_DOUBLE_EQ(f.value(0, -r, 0), -f.value(0, r, 0));
+    EXPECT_DOUBLE_EQ(g.value(0, r, 0), f.value(0, r, 0));
+  }
+  EXPECT_EQ(f.value(0, 0, 0), 0.0);
+  EXPECT_GT(std::abs(g.value(0, -0.05, 0)), 1e10) << "the printed form diverges for r < 0";
+}
+
+TEST(SteeringFunction, CallsOutsideTheValidityRangesAreCounted) {
+  SteeringFunction f(Form::Eq20, {}, randomCoefficients(21, 3));
+  f.z_range = {-0.08, 0.08};
+  f.r_range = {-0.07, 0.07};
+  f.phi_range = Range{-0.1, 0.1};
+  f.value(0.0, 0.0, 0.0);
+  f.value(0.07, -0.06, 0.09);
+  EXPECT_EQ(f.outOfRangeCount(), 0u);
+  f.value(0.09, 0.0, 0.0);
+  f.value(0.0, 0.0, -0.2);
+  EXPECT_EQ(f.outOfRangeCount(), 2u);
+  f.resetOutOfRangeCount();
+  EXPECT_EQ(f.outOfRangeCount(), 0u);
+}
+
+TEST(SteeringFunction, RejectsInconsistentDefinitions) {
+  EXPECT_THROW(SteeringFunction(Form::Eq20, {}, std::vector<double>(20)), std::invalid_argument);
+  Correction c;
+  c.c[0] = 1.0;
+  EXPECT_THROW(SteeringFunction(Form::Eq20, {}, std::vector<double>(21), c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace steercal::fit
