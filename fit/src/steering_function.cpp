@@ -21,20 +21,6 @@ Monomial monomial(int z, int r, int phi, std::string name) {
           std::move(name)};
 }
 
-/// x^0 … x^n and their derivatives n·x^(n−1), without pow().
-struct Powers {
-  std::array<double, kMaxDegree + 1> value{};
-  std::array<double, kMaxDegree + 1> derivative{};
-  void fill(double x, int degree) {
-    value[0] = 1.0;
-    derivative[0] = 0.0;
-    for (int k = 1; k <= degree; ++k) {
-      value[static_cast<std::size_t>(k)] = value[static_cast<std::size_t>(k - 1)] * x;
-      derivative[static_cast<std::size_t>(k)] = k * value[static_cast<std::size_t>(k - 1)];
-    }
-  }
-};
-
 }  // namespace
 
 const char* formName(Form form) {
@@ -91,30 +77,43 @@ SteeringFunction::SteeringFunction(Form form, FormDegrees degrees, std::vector<d
     throw std::invalid_argument(std::string(formName(form)) + " needs " + std::to_string(monomials_.size()) +
                                 " coefficients, got " + std::to_string(coefficients_.size()));
   for (const Monomial& m : monomials_) {
-    max_power_z_ = std::max<int>(max_power_z_, m.z);
-    max_power_r_ = std::max<int>(max_power_r_, m.r);
-    max_power_phi_ = std::max<int>(max_power_phi_, m.phi);
+    nz_ = std::max(nz_, m.z + 1);
+    nr_ = std::max(nr_, m.r + 1);
+    nphi_ = std::max(nphi_, m.phi + 1);
   }
-  depends_on_roll_ = max_power_phi_ > 0;
+  depends_on_roll_ = nphi_ > 1;
+  dense_.assign(static_cast<std::size_t>(nz_ * nr_ * nphi_), 0.0);
+  for (std::size_t t = 0; t < monomials_.size(); ++t) {
+    const Monomial& m = monomials_[t];
+    dense_[static_cast<std::size_t>((m.r * nz_ + m.z) * nphi_ + m.phi)] = coefficients_[t];
+  }
   if (form != Form::Eq19 && correction_.active())
     throw std::invalid_argument("the C_r(V) correction term belongs to eq19 only");
 }
 
 ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, double speed) const {
   if (!z_range.contains(z) || !r_range.contains(r) || (phi_range && !phi_range->contains(phi))) ++out_of_range_;
-  Powers pz, pr, pphi;
-  pz.fill(z, max_power_z_);
-  pr.fill(r, max_power_r_);
-  pphi.fill(phi, max_power_phi_);
+  // Nested Horner over φ (innermost), z and r, carrying the partial derivatives: for
+  // p = Σ a_k x^k, p ← p·x + a_k and p' ← p'·x + p (p before its update).
   ValueAndGradient out;
-  for (std::size_t t = 0; t < monomials_.size(); ++t) {
-    const Monomial& m = monomials_[t];
-    const double c = coefficients_[t];
-    const double zi = pz.value[m.z], rj = pr.value[m.r], pk = pphi.value[m.phi];
-    out.value += c * zi * rj * pk;
-    out.d_dz += c * pz.derivative[m.z] * rj * pk;
-    out.d_dr += c * zi * pr.derivative[m.r] * pk;
-    out.d_dphi += c * zi * rj * pphi.derivative[m.phi];
+  const double* c = dense_.data();
+  for (int j = nr_ - 1; j >= 0; --j) {
+    double p = 0.0, p_z = 0.0, p_phi = 0.0;  // Σ_i z^i Σ_k c_ijk φ^k and its partials
+    for (int i = nz_ - 1; i >= 0; --i) {
+      const double* row = c + (j * nz_ + i) * nphi_;
+      double q = 0.0, q_phi = 0.0;
+      for (int k = nphi_ - 1; k >= 0; --k) {
+        q_phi = q_phi * phi + q;
+        q = q * phi + row[k];
+      }
+      p_z = p_z * z + p;
+      p = p * z + q;
+      p_phi = p_phi * z + q_phi;
+    }
+    out.d_dr = out.d_dr * r + out.value;
+    out.value = out.value * r + p;
+    out.d_dz = out.d_dz * r + p_z;
+    out.d_dphi = out.d_dphi * r + p_phi;
   }
   if (correction_.active()) {
     // −C_r(V)·g(r); g is odd, or the literal r(1 − e^{−r/r0}) for r ≥ 0.

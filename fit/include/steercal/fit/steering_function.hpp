@@ -107,7 +107,10 @@ class SteeringFunction {
   std::vector<double> coefficients_;
   Correction correction_;
   bool depends_on_roll_ = false;
-  int max_power_z_ = 0, max_power_r_ = 0, max_power_phi_ = 0;
+  // The coefficients as a dense (r, z, φ) tensor, zero where a form has no term, for
+  // nested Horner evaluation: index (j·nz + i)·nφ + k for z^i r^j φ^k.
+  int nz_ = 1, nr_ = 1, nphi_ = 1;
+  std::vector<double> dense_;
   mutable std::size_t out_of_range_ = 0;
 };
 
