@@ -154,12 +154,13 @@ void addFitCommand(CLI::App& app) {
       const auto page = report::writeFitReport(file, sweep, path, report_dir);
       const fit::FitStatistics& s = result.statistics;
       const double deg = 180.0 / std::numbers::pi;
-      std::printf("%s %s %s %s: %zu coefficients, %zu samples, RMS %.5f deg, max %.5f deg at z = %.1f mm, r = %.1f mm, "
-                  "phi = %.2f deg, R^2 = %.8f -> %s (report %s)\n",
+      char line[400];
+      std::snprintf(line, sizeof line, "%s %s %s %s: %zu coefficients, %zu samples, RMS %.5f deg, max %.5f deg at z = %.1f mm, r = %.1f mm, "
+                  "phi = %.2f deg, R^2 = %.8f",
                   fit::formName(options.form), fit::targetName(args->target), std::string(sideName(side)).c_str(),
                   fit::frameName(args->frame), result.function.coefficients().size(), s.samples, s.rms * deg,
-                  s.max_abs * deg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * deg, s.r_squared, path.string().c_str(),
-                  page.string().c_str());
+                  s.max_abs * deg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * deg, s.r_squared);
+      std::cout << line << " -> " << path.string() << " (report " << page.string() << ")\n";
     }
   });
 }

@@ -99,5 +99,52 @@ TEST(Commands, SweepWritesTableAndSidecarWithProvenance) {
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << "leftover " << entry.path();
 }
 
+/// A small sweep with its sidecar, written once per test program.
+std::filesystem::path smallSweep() {
+  static const std::filesystem::path csv = [] {
+    const auto path = scratchDir() / "fit_sweep.csv";
+    const CommandRun r = run({"sweep", "--vehicle", kReference, "--rack=-74.5mm:74.5mm:11", "--height=-80mm:80mm:9",
+                              "--roll=-6deg:6deg:5", "--out", path.string(), "--quiet"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return path;
+  }();
+  return csv;
+}
+
+TEST(Commands, FitWritesBothSidesAndTheirReports) {
+  const auto dir = scratchDir() / "fit_both";
+  const CommandRun r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq20", "--target", "delta", "--side", "both",
+                            "--out", (dir / "eq20.json").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* side : {"left", "right"}) {
+    const auto file = dir / (std::string("eq20_") + side + ".json");
+    std::ifstream in(file);
+    ASSERT_TRUE(in) << file;
+    const auto doc = nlohmann::json::parse(in);
+    EXPECT_EQ(doc["function"]["side"], side);
+    EXPECT_EQ(doc["function"]["coefficients"].size(), 21u);
+    EXPECT_EQ(doc["source"]["vehicle_sha256"].get<std::string>().size(), 64u);
+    EXPECT_TRUE(std::filesystem::exists(dir / "fit-report" / (std::string("eq20_") + side + ".md")));
+    EXPECT_TRUE(std::filesystem::exists(dir / "fit-report" / (std::string("eq20_") + side + "_curves.png")));
+  }
+  EXPECT_NE(r.out.find("RMS"), std::string::npos);
+}
+
+TEST(Commands, FitRefusesASweepWithoutItsSidecarAndBadOptions) {
+  const auto dir = scratchDir() / "fit_bad";
+  std::filesystem::create_directories(dir);
+  const auto lonely = dir / "lonely.csv";
+  std::filesystem::copy_file(smallSweep(), lonely, std::filesystem::copy_options::overwrite_existing);
+  CommandRun r = run({"fit", "--sweep", lonely.string(), "--form", "eq20", "--out", (dir / "x.json").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("sidecar"), std::string::npos) << r.err;
+  r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq19", "--degree-r", "3", "--out", (dir / "x.json").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("eq19 is linear in r"), std::string::npos) << r.err;
+  r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq21", "--out", (dir / "x.json").string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}
+
 }  // namespace
 }  // namespace steercal::cli

@@ -16,6 +16,14 @@ TEST(Quantity, UnitsConvertToSi) {
   EXPECT_DOUBLE_EQ(parseQuantity("--roll", "0.1rad", Dimension::Angle), 0.1);
 }
 
+// A limit typed in mm must be the same double as the same limit read from a mm vehicle file.
+TEST(Quantity, MillimetresConvertLikeTheVehicleReader) {
+  for (double mm : {59.5, 74.5, 80.0, 0.1, 123.4}) {
+    const std::string text = std::to_string(mm) + "mm";
+    EXPECT_EQ(parseQuantity("--rack", text, Dimension::Length), std::stod(std::to_string(mm)) / 1000.0) << text;
+  }
+}
+
 TEST(Quantity, BadInputNamesTheOptionTheTextAndWhatWasExpected) {
   auto message = [](std::string_view text, Dimension d) {
     try {

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <charconv>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -109,6 +113,86 @@ TEST(Sweep, PosesThatCannotAssembleHaveAStatusAReasonAndNoValues) {
 
 TEST(Sweep, RejectsAnEmptyAxis) {
   EXPECT_THROW(runSweep(referenceCar(), {{0, 0, 0}, {0, 0, 1}, {0, 0, 1}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace steercal
+
+namespace steercal {
+namespace {
+
+std::filesystem::path scratchFile(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("steercal_sweep_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+void writeText(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+TEST(SweepAxis, SymmetricAxesAreExactlyAntisymmetricWithAnExactZero) {
+  for (const SweepAxis axis : {SweepAxis{-0.0745, 0.0745, 41}, SweepAxis{-6 * kDeg, 6 * kDeg, 11}, SweepAxis{-0.08, 0.08, 21}}) {
+    for (int i = 0; i < axis.count; ++i) EXPECT_EQ(axis.value(i), -axis.value(axis.count - 1 - i));
+    EXPECT_EQ(axis.value(axis.count / 2), 0.0);
+    EXPECT_EQ(axis.value(0), axis.min);
+    EXPECT_EQ(axis.value(axis.count - 1), axis.max);
+  }
+}
+
+TEST(SweepCsv, ReadsBackWhatWasWrittenBitForBit) {
+  // Includes rows that failed, whose reasons contain commas.
+  const SweepGrid grid{{-0.0745, 0.09, 5}, {-0.08, 0.08, 3}, {-6 * kDeg, 6 * kDeg, 3}};
+  const SweepResult written = runSweep(referenceCar(), grid);
+  ASSERT_LT(written.okCount(), written.points.size());
+  const auto path = scratchFile("roundtrip.csv");
+  {
+    std::ofstream out(path);
+    writeSweepCsv(written, out);
+  }
+  const SweepResult read = readSweepCsv(path);
+  EXPECT_EQ(read.grid.rack.count, 5);
+  EXPECT_EQ(read.grid.rack.max, 0.09);
+  EXPECT_EQ(read.grid.roll.count, 3);
+  ASSERT_EQ(read.points.size(), written.points.size());
+  for (std::size_t i = 0; i < read.points.size(); ++i) {
+    const SweepPoint &a = read.points[i], &b = written.points[i];
+    EXPECT_EQ(a.side, b.side);
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.reason, b.reason);
+    EXPECT_EQ(sweepPointValues(a), sweepPointValues(b));
+  }
+}
+
+std::string sweepText() {
+  const SweepResult result = runSweep(referenceCar(), {{-0.01, 0.01, 2}, {0.0, 0.0, 1}, {0.0, 0.0, 1}});
+  std::ostringstream out;
+  writeSweepCsv(result, out);
+  return out.str();
+}
+
+void expectReadError(const std::string& text, std::initializer_list<std::string> parts) {
+  const auto path = scratchFile("bad.csv");
+  writeText(path, text);
+  try {
+    readSweepCsv(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const SweepFileError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    for (const auto& part : parts) EXPECT_NE(message.find(part), std::string::npos) << message << "\n lacks " << part;
+  }
+}
+
+TEST(SweepCsv, MalformedTablesAreRejectedWithLineColumnAndValue) {
+  const std::string good = sweepText();
+  std::string bad_number = good;
+  bad_number.replace(bad_number.find("left,") + 5, 5, "abc");
+  expectReadError(bad_number, {":2:", "column 'r_m'", "got 'abc", "a finite number"});
+  std::string bad_status = good;
+  bad_status.replace(bad_status.find(",ok,"), 4, ",fine,");
+  expectReadError(bad_status, {":2:", "column 'status'", "got 'fine'"});
+  expectReadError("side,r\n", {":1:", "(header)", "the columns side,r_m"});
+  expectReadError(good.substr(0, good.rfind('\n', good.size() - 2) + 1), {"rows", "both sides at every grid point"});
+  expectReadError("", {":1:", "the header row"});
 }
 
 }  // namespace
