@@ -10,6 +10,7 @@
 #include <ceres/jet.h>
 
 #include <cstdio>
+#include <exception>
 #include <cstdlib>
 #include <numbers>
 #include <string>
@@ -20,7 +21,7 @@
 
 using namespace steercal;
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const std::string vehicle = argc > 1 ? argv[1] : STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 15;
   const VehicleSpec spec = loadVehicleFile(vehicle);
@@ -69,4 +70,13 @@ int main(int argc, char** argv) {
   std::printf("%-52s %12.3f %14.0f\n", "full sweep: Jet derivatives + 11 roll evaluations", sweep * 1e3, static_cast<double>(poses) / sweep);
   std::printf("\nratios: warm / cold speed-up %.2fx; full sweep costs %.2fx a warm solve\n", cold / warm, sweep / warm);
   return warm_failures == 0 ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", argv[0], e.what());
+    return 1;
+  }
 }

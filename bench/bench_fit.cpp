@@ -8,6 +8,7 @@
 // timed over a fixed set of random points inside the validity range.
 
 #include <cstdio>
+#include <exception>
 #include <cstdlib>
 #include <numbers>
 #include <random>
@@ -20,7 +21,7 @@
 using namespace steercal;
 using namespace steercal::fit;
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const std::string vehicle = argc > 1 ? argv[1] : STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 21;
   const VehicleSpec spec = loadVehicleFile(vehicle);
@@ -75,4 +76,13 @@ int main(int argc, char** argv) {
     std::printf("%-44s %12.1f\n", name, seconds / (kSweeps * kPoints) * 1e9);
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", argv[0], e.what());
+    return 1;
+  }
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the bundled reference car: installs what is missing, builds, validates the
-# vehicle file, and writes the kinematic sweep of the front suspension, its JSON sidecar and
-# the characteristics report (with plots) to out/.
+# vehicle file, writes the kinematic sweep of the front suspension with its JSON sidecar and
+# the characteristics report, then fits the steering and camber functions and writes the
+# coefficient files and their fit reports, all to out/.
 set -euo pipefail
 STEERCAL_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$STEERCAL_ROOT/scripts/common.sh"
@@ -23,5 +24,17 @@ mkdir -p "$out"
   --rack=-74.5mm:74.5mm:41 --height=-80mm:80mm:21 --roll=-6deg:6deg:11 \
   --out "$out/sweep.csv" --report "$out/report"
 
+# Steering and camber functions (paper §4), road frame, both wheels: eq. 19, eq. 20, and
+# eq. 20 with degree 3 in r for comparison. The summary lists every fit's residuals.
+for target in delta gamma; do
+  "$steercal" fit --sweep "$out/sweep.csv" --form eq19 --target "$target" --side both --frame road \
+    --out "$out/coefficients/eq19_$target.json" --report "$out/report/fit"
+  "$steercal" fit --sweep "$out/sweep.csv" --form eq20 --target "$target" --side both --frame road \
+    --out "$out/coefficients/eq20_$target.json" --report "$out/report/fit"
+  "$steercal" fit --sweep "$out/sweep.csv" --form eq20 --degree-r 3 --target "$target" --side both --frame road \
+    --out "$out/coefficients/eq20_r3_$target.json" --report "$out/report/fit"
+done | tee "$out/fit_summary.txt"
+
 echo
-echo "demo done; see $out/report/characteristics.md"
+echo "demo done; see $out/report/characteristics.md, $out/fit_summary.txt and $out/report/fit/"
+

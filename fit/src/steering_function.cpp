@@ -69,7 +69,8 @@ std::vector<Monomial> formMonomials(Form form, const FormDegrees& d) {
 SteeringFunction::SteeringFunction(Form form, FormDegrees degrees, std::vector<double> coefficients,
                                    Correction correction)
     : form_(form),
-      degrees_(degrees),
+      // Only eq20's degree in r and poly's degrees are free; the rest follow from the form.
+      degrees_(form == Form::Eq19 ? FormDegrees{3, 1, 0} : form == Form::Eq20 ? FormDegrees{3, degrees.r, 2} : degrees),
       monomials_(formMonomials(form, degrees)),
       coefficients_(std::move(coefficients)),
       correction_(correction) {
