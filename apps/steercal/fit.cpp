@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "report/fit_report.hpp"
 #include "steercal/commands.hpp"
@@ -66,6 +67,22 @@ std::filesystem::path outputFor(const std::filesystem::path& out, Side side, boo
   std::filesystem::path path = out;
   path.replace_filename(out.stem().string() + "_" + std::string(sideName(side)) + out.extension().string());
   return path;
+}
+
+/// DESIGN §6: say whether δ_R(z, r, φ) = −δ_L(z, −r, −φ) (γ: γ_R = γ_L(z, −r, −φ)) holds
+/// between the two fits, measured over the right wheel's samples.
+void reportMirrorIdentity(const fit::SteeringFunction& left, const fit::SteeringFunction& right, fit::Target target,
+                          const std::vector<fit::FitSample>& right_samples) {
+  const fit::SteeringFunction mirrored = fit::mirroredAcrossCentreline(left, target);
+  double worst = 0.0;
+  for (const fit::FitSample& s : right_samples)
+    worst = std::max(worst, std::abs(right.value(s.z, s.r, s.phi) - mirrored.value(s.z, s.r, s.phi)));
+  const char* identity = target == fit::Target::Delta ? "delta_R(z,r,phi) = -delta_L(z,-r,-phi)"
+                                                      : "gamma_R(z,r,phi) = gamma_L(z,-r,-phi)";
+  char line[200];
+  std::snprintf(line, sizeof line, "mirror identity %s: %s (largest difference %.3g deg)", identity,
+                worst < 1e-9 ? "holds" : "does not hold: the geometry is not symmetric", worst * 180.0 / std::numbers::pi);
+  std::cout << line << '\n';
 }
 
 template <typename Enum>
@@ -134,6 +151,7 @@ void addFitCommand(CLI::App& app) {
         args->report.empty() ? (out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path()) / "fit-report"
                              : std::filesystem::path(args->report);
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+    std::optional<fit::SteeringFunction> left_function;
     for (Side side : kBothSides) {
       if (!both && args->side != sideName(side)) continue;
       const auto samples = fit::samplesFromSweep(sweep, side, args->target, args->frame, zero_roll_only, args->edge_weight);
@@ -161,6 +179,11 @@ void addFitCommand(CLI::App& app) {
                   fit::frameName(args->frame), result.function.coefficients().size(), s.samples, s.rms * deg,
                   s.max_abs * deg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * deg, s.r_squared);
       std::cout << line << " -> " << path.string() << " (report " << page.string() << ")\n";
+      if (side == Side::Left) {
+        left_function = result.function;
+      } else if (left_function) {
+        reportMirrorIdentity(*left_function, result.function, args->target, samples);
+      }
     }
   });
 }

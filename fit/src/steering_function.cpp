@@ -129,4 +129,23 @@ ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, doub
   return out;
 }
 
+SteeringFunction mirroredAcrossCentreline(const SteeringFunction& f, Target target) {
+  const double sign = target == Target::Delta ? -1.0 : 1.0;
+  std::vector<double> coefficients = f.coefficients();
+  for (std::size_t k = 0; k < coefficients.size(); ++k) {
+    const Monomial& m = f.monomials()[k];
+    coefficients[k] *= sign * ((m.r + m.phi) % 2 == 0 ? 1.0 : -1.0);
+  }
+  Correction correction = f.correction();
+  // The odd correction term mirrors onto itself for δ; for γ (even) or the literal form
+  // (r ≥ 0 only) it has no mirror image of the same form.
+  if (correction.active() && (target == Target::Gamma || correction.literal))
+    throw std::invalid_argument("this correction term has no mirror image of the same form");
+  SteeringFunction mirrored(f.form(), f.degrees(), std::move(coefficients), correction);
+  mirrored.z_range = f.z_range;
+  mirrored.r_range = {-f.r_range.max, -f.r_range.min};
+  if (f.phi_range) mirrored.phi_range = Range{-f.phi_range->max, -f.phi_range->min};
+  return mirrored;
+}
+
 }  // namespace steercal::fit

@@ -190,12 +190,8 @@ TEST(ReferenceCarFit, LeftAndRightFitsObeyTheMirrorIdentity) {
           fitSteeringFunction(samplesFromSweep(referenceSweep(), Side::Left, target, Frame::Road, eq19), options);
       const FitResult right =
           fitSteeringFunction(samplesFromSweep(referenceSweep(), Side::Right, target, Frame::Road, eq19), options);
-      std::vector<double> mirrored = left.function.coefficients();
-      for (std::size_t k = 0; k < mirrored.size(); ++k) {
-        const Monomial& m = left.function.monomials()[k];
-        const double parity = (m.r + m.phi) % 2 == 0 ? 1.0 : -1.0;
-        mirrored[k] *= (target == Target::Delta ? -1.0 : 1.0) * parity;
-      }
+      const SteeringFunction mirror = mirroredAcrossCentreline(left.function, target);
+      const std::vector<double>& mirrored = mirror.coefficients();
       EXPECT_LT(worstEdgeEffect(left.function.monomials(), right.function.coefficients(), mirrored), 1e-12)
           << formName(c.form) << " " << targetName(target);
       EXPECT_NEAR(left.statistics.rms, right.statistics.rms, 1e-15);

@@ -103,6 +103,27 @@ TEST(SteeringFunction, CallsOutsideTheValidityRangesAreCounted) {
   EXPECT_EQ(f.outOfRangeCount(), 0u);
 }
 
+TEST(SteeringFunction, MirrorImageIsTheOtherWheelsFunction) {
+  Correction correction;
+  correction.c = {0.2, 0.01, 0, 0};
+  SteeringFunction left(Form::Eq19, {}, randomCoefficients(7, 4), correction);
+  left.z_range = {-0.08, 0.08};
+  left.r_range = {-0.02, 0.07};
+  SteeringFunction eq20(Form::Eq20, {3, 3, 2}, randomCoefficients(39, 5));
+  eq20.phi_range = Range{-0.1, 0.05};
+  for (const SteeringFunction* f : {&left, &eq20}) {
+    const SteeringFunction delta = mirroredAcrossCentreline(*f, Target::Delta);
+    for (auto [z, r, phi] : {std::tuple{0.03, -0.02, 0.05}, {-0.07, 0.06, -0.1}}) {
+      EXPECT_NEAR(delta.value(z, r, phi, 20.0), -f->value(z, -r, -phi, 20.0), 1e-14);
+    }
+  }
+  EXPECT_EQ(mirroredAcrossCentreline(left, Target::Delta).r_range.min, -0.07);
+  EXPECT_EQ(mirroredAcrossCentreline(eq20, Target::Gamma).phi_range->max, 0.1);
+  const SteeringFunction gamma = mirroredAcrossCentreline(eq20, Target::Gamma);
+  EXPECT_NEAR(gamma.value(0.01, 0.02, 0.03), eq20.value(0.01, -0.02, -0.03), 1e-14);
+  EXPECT_THROW(mirroredAcrossCentreline(left, Target::Gamma), std::invalid_argument);
+}
+
 TEST(SteeringFunction, RejectsInconsistentDefinitions) {
   EXPECT_THROW(SteeringFunction(Form::Eq20, {}, std::vector<double>(20)), std::invalid_argument);
   Correction c;

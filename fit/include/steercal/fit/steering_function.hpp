@@ -114,4 +114,9 @@ class SteeringFunction {
   mutable std::size_t out_of_range_ = 0;
 };
 
+/// The function of the other wheel of a car symmetric in y (DESIGN §6):
+/// δ_R(z, r, φ) = −δ_L(z, −r, −φ) and γ_R(z, r, φ) = γ_L(z, −r, −φ). Validity ranges of r and φ
+/// are mirrored too. Eq. 19's correction term is odd in r, so it carries over for δ.
+SteeringFunction mirroredAcrossCentreline(const SteeringFunction& function, Target target);
+
 }  // namespace steercal::fit
