@@ -48,6 +48,7 @@ configure_file(common/include/steercal/common/version.hpp.in
 add_subdirectory(common)
 add_subdirectory(kinematics)
 add_subdirectory(fit)
+add_subdirectory(dynamics)
 add_subdirectory(apps)
 add_subdirectory(bench)
 

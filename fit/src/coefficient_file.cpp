@@ -1,6 +1,8 @@
 #include "steercal/fit/coefficient_file.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -243,7 +245,7 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
 
 CoefficientFile readCoefficientFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw CoefficientFileError("coefficient file " + path.string() + ": cannot be opened");
+  if (!in) throw CoefficientFileError("coefficient file " + path.string() + ": cannot be opened: " + std::strerror(errno));
   std::stringstream text;
   text << in.rdbuf();
   return parseCoefficientFile(text.str(), path.string());

@@ -5,7 +5,9 @@
 #include <array>
 #include <algorithm>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <ostream>
 #include <stdexcept>
@@ -293,7 +295,7 @@ int indexOn(const SweepAxis& axis, double value) {
 SweepResult readSweepCsv(const std::filesystem::path& path) {
   const CsvReader csv(path.string());
   std::ifstream in(path);
-  if (!in) throw SweepFileError("sweep table " + path.string() + ": cannot be opened");
+  if (!in) throw SweepFileError("sweep table " + path.string() + ": cannot be opened: " + std::strerror(errno));
   std::string line;
   if (!std::getline(in, line)) csv.fail(1, "(header)", "", "the header row of a steercal sweep table");
   const std::vector<std::string> header = splitCsvLine(line);

@@ -1,0 +1,6 @@
+# The multibody core: mostly templates on the scalar type (headers), plus the model builder.
+add_library(steercal_dynamics
+  src/model.cpp
+)
+target_include_directories(steercal_dynamics PUBLIC include)
+target_link_libraries(steercal_dynamics PUBLIC Eigen3::Eigen PRIVATE steercal_warnings)

@@ -1,0 +1,160 @@
+#pragma once
+// Time integration of the embedded equations (DESIGN §4): fixed-step explicit Euler,
+// semi-implicit (symplectic) Euler and classical RK4, as in paper §6, and an adaptive
+// Dormand–Prince 5(4) for reference solutions. The state is (t, q_i, q̇_i).
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "steercal/dynamics/mbs/embedding.hpp"
+
+namespace steercal::dynamics {
+
+struct IntegrationState {
+  double t = 0.0;
+  Eigen::VectorXd q, qd;  // independent coordinates and speeds
+};
+
+struct IntegratorStatistics {
+  long steps = 0;
+  long rejected_steps = 0;
+  long rhs_calls = 0;
+  long newton_iterations = 0;  // from the embedding, over the integration
+  long repartitions = 0;
+};
+
+enum class FixedStepMethod { ExplicitEuler, SemiImplicitEuler, RungeKutta4 };
+
+namespace detail {
+
+/// q̈_i at a state, and a repartition between steps when B_d has become poorly conditioned.
+inline Eigen::VectorXd evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                double t, IntegratorStatistics& stats) {
+  ++stats.rhs_calls;
+  const Eigen::VectorXd qdd = system.accelerations(q, qd, t);
+  for (Eigen::Index i = 0; i < qdd.size(); ++i)
+    if (!std::isfinite(qdd[i]))
+      throw std::runtime_error("the simulation diverged at t = " + std::to_string(t) + " s: q_i[" + std::to_string(i) +
+                               "] = " + std::to_string(q[i]) + ", qd_i = " + std::to_string(qd[i]));
+  return qdd;
+}
+
+inline void carryOverPartition(Embedding<double>& system, IntegrationState& state, IntegratorStatistics& stats) {
+  if (!system.repartition(state.t)) return;
+  ++stats.repartitions;
+  state.q = system.coordinates()(system.independent());
+  state.qd = system.speeds()(system.independent());
+}
+
+}  // namespace detail
+
+/// One fixed step of size dt.
+inline void step(Embedding<double>& system, IntegrationState& s, double dt, FixedStepMethod method,
+                 IntegratorStatistics& stats) {
+  const long newton_before = system.statistics().newton_iterations;
+  Eigen::VectorXd a1 = detail::evaluate(system, s.q, s.qd, s.t, stats);
+  const long repartitions = stats.repartitions;
+  detail::carryOverPartition(system, s, stats);
+  if (stats.repartitions != repartitions) a1 = detail::evaluate(system, s.q, s.qd, s.t, stats);
+  switch (method) {
+    case FixedStepMethod::ExplicitEuler:
+      s.q += dt * s.qd;
+      s.qd += dt * a1;
+      break;
+    case FixedStepMethod::SemiImplicitEuler:
+      s.qd += dt * a1;
+      s.q += dt * s.qd;
+      break;
+    case FixedStepMethod::RungeKutta4: {
+      const Eigen::VectorXd v1 = s.qd;
+      const Eigen::VectorXd v2 = s.qd + 0.5 * dt * a1;
+      const Eigen::VectorXd a2 = detail::evaluate(system, s.q + 0.5 * dt * v1, v2, s.t + 0.5 * dt, stats);
+      const Eigen::VectorXd v3 = s.qd + 0.5 * dt * a2;
+      const Eigen::VectorXd a3 = detail::evaluate(system, s.q + 0.5 * dt * v2, v3, s.t + 0.5 * dt, stats);
+      const Eigen::VectorXd v4 = s.qd + dt * a3;
+      const Eigen::VectorXd a4 = detail::evaluate(system, s.q + dt * v3, v4, s.t + dt, stats);
+      s.q += dt / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+      s.qd += dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+      break;
+    }
+  }
+  s.t += dt;
+  ++stats.steps;
+  stats.newton_iterations += system.statistics().newton_iterations - newton_before;
+}
+
+struct AdaptiveOptions {
+  double relative_tolerance = 1e-10;
+  double absolute_tolerance = 1e-12;
+  double initial_step = 1e-3;
+  double min_step = 1e-12;
+  double max_step = 0.1;
+};
+
+/// Dormand–Prince 5(4) with error control from t to t_end; `observer` (optional) is called
+/// after every accepted step.
+inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, double t_end,
+                              const AdaptiveOptions& options, IntegratorStatistics& stats,
+                              const std::function<void(const IntegrationState&)>& observer = {}) {
+  // Butcher tableau of Dormand & Prince (1980).
+  static constexpr double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
+  static constexpr double a[7][6] = {{},
+                                     {1.0 / 5},
+                                     {3.0 / 40, 9.0 / 40},
+                                     {44.0 / 45, -56.0 / 15, 32.0 / 9},
+                                     {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729},
+                                     {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
+                                     {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
+  static constexpr double b5[7] = {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84, 0};
+  static constexpr double b4[7] = {5179.0 / 57600, 0, 7571.0 / 16695, 393.0 / 640, -92097.0 / 339200, 187.0 / 2100, 1.0 / 40};
+  const long newton_before = system.statistics().newton_iterations;
+  const Eigen::Index n = s.q.size();
+  double h = options.initial_step;
+  Eigen::VectorXd kq[7], kv[7];
+  while (s.t < t_end) {
+    h = std::min(h, t_end - s.t);
+    if (h < options.min_step)
+      throw std::runtime_error("the adaptive step fell below " + std::to_string(options.min_step) + " s at t = " +
+                               std::to_string(s.t) + " s");
+    for (int i = 0; i < 7; ++i) {
+      Eigen::VectorXd q = s.q, v = s.qd;
+      for (int j = 0; j < i; ++j) {
+        q += h * a[i][j] * kq[j];
+        v += h * a[i][j] * kv[j];
+      }
+      kq[i] = v;
+      kv[i] = detail::evaluate(system, q, v, s.t + c[i] * h, stats);
+    }
+    Eigen::VectorXd q5 = s.q, v5 = s.qd, error_q = Eigen::VectorXd::Zero(n), error_v = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < 7; ++i) {
+      q5 += h * b5[i] * kq[i];
+      v5 += h * b5[i] * kv[i];
+      error_q += h * (b5[i] - b4[i]) * kq[i];
+      error_v += h * (b5[i] - b4[i]) * kv[i];
+    }
+    double error = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double sq = options.absolute_tolerance + options.relative_tolerance * std::max(std::abs(s.q[i]), std::abs(q5[i]));
+      const double sv = options.absolute_tolerance + options.relative_tolerance * std::max(std::abs(s.qd[i]), std::abs(v5[i]));
+      error = std::max({error, std::abs(error_q[i]) / sq, std::abs(error_v[i]) / sv});
+    }
+    if (error <= 1.0) {
+      s.t += h;
+      s.q = q5;
+      s.qd = v5;
+      ++stats.steps;
+      detail::carryOverPartition(system, s, stats);
+      if (observer) observer(s);
+    } else {
+      ++stats.rejected_steps;
+    }
+    const double factor = error == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(error, -0.2), 0.2, 5.0);
+    h = std::min(options.max_step, h * factor);
+  }
+  stats.newton_iterations += system.statistics().newton_iterations - newton_before;
+}
+
+}  // namespace steercal::dynamics

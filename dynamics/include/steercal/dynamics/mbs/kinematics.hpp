@@ -1,0 +1,185 @@
+#pragma once
+// Tree kinematics in relative coordinates, templated on the scalar type (double for
+// simulation, ceres::Jet for derivatives). For every body it computes, in the ground frame,
+// the pose, the velocity and, per generalized speed, the partial velocity matrix V_k and
+// partial angular velocity matrix W_k of its frame origin (paper eq. 4–9), together with
+// the velocity-product ("bias") accelerations — the accelerations the body would have with
+// q̈ = 0. Then a_k = V_k q̈ + a_bias and α_k = W_k q̈ + α_bias.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <vector>
+
+#include "steercal/dynamics/mbs/model.hpp"
+
+namespace steercal::dynamics {
+
+template <typename T>
+using Vector3 = Eigen::Matrix<T, 3, 1>;
+template <typename T>
+using Matrix3 = Eigen::Matrix<T, 3, 3>;
+template <typename T>
+using VectorX = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+template <typename T>
+using MatrixX = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+template <typename T>
+using Matrix3X = Eigen::Matrix<T, 3, Eigen::Dynamic>;
+
+template <typename T>
+struct BodyMotion {
+  Matrix3<T> rotation;                 // body frame → ground
+  Vector3<T> origin, velocity, omega;  // of the body frame origin
+  Vector3<T> accel_bias, alpha_bias;
+  Matrix3X<T> V, W;                    // 3 × n partial (angular) velocities of the origin
+};
+
+/// Velocity, partial velocities and bias acceleration of a point fixed in a body.
+template <typename T>
+struct PointMotion {
+  Vector3<T> position, velocity, accel_bias;
+  Matrix3X<T> V;
+};
+
+template <typename T>
+Matrix3<T> skew(const Vector3<T>& v) {
+  Matrix3<T> s;
+  s << T(0.0), -v.z(), v.y(), v.z(), T(0.0), -v.x(), -v.y(), v.x(), T(0.0);
+  return s;
+}
+
+template <typename T>
+Matrix3<T> rotationAbout(const Vec3& axis, const T& angle) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(angle), s = sin(angle), v = T(1.0) - c;
+  Matrix3<T> r;
+  r << c + axis.x() * axis.x() * v, axis.x() * axis.y() * v - axis.z() * s, axis.x() * axis.z() * v + axis.y() * s,
+      axis.y() * axis.x() * v + axis.z() * s, c + axis.y() * axis.y() * v, axis.y() * axis.z() * v - axis.x() * s,
+      axis.z() * axis.x() * v - axis.y() * s, axis.z() * axis.y() * v + axis.x() * s, c + axis.z() * axis.z() * v;
+  return r;
+}
+
+/// Relative motion of a joint in its joint frame.
+template <typename T>
+struct JointMotion {
+  Matrix3<T> rotation = Matrix3<T>::Identity();
+  Vector3<T> translation = Vector3<T>::Zero();
+  Eigen::Matrix<T, 3, 6> H_omega = Eigen::Matrix<T, 3, 6>::Zero();  // ω_rel = H_ω q̇_joint
+  Eigen::Matrix<T, 3, 6> H_v = Eigen::Matrix<T, 3, 6>::Zero();      // v_rel = H_v q̇_joint
+  Vector3<T> omega = Vector3<T>::Zero(), velocity = Vector3<T>::Zero();
+  Vector3<T> alpha_bias = Vector3<T>::Zero(), accel_bias = Vector3<T>::Zero();
+};
+
+/// Rz(ψ)·Ry(β)·Rx(α) with angles (α, β, ψ) = q[0..2] and rates qd[0..2]: columns of H_ω at
+/// `column`, and the bias of the relative angular acceleration.
+template <typename T>
+void cardanMotion(const T* q, const T* qd, int column, JointMotion<T>& m) {
+  using std::cos;
+  using std::sin;
+  const Matrix3<T> rz = rotationAbout(Vec3::UnitZ(), q[2]);
+  const Matrix3<T> rzy = rz * rotationAbout(Vec3::UnitY(), q[1]);
+  m.rotation = rzy * rotationAbout(Vec3::UnitX(), q[0]);
+  const Vector3<T> ax = rzy.col(0), ay = rz.col(1), az = Vector3<T>::UnitZ();
+  m.H_omega.col(column) = ax;
+  m.H_omega.col(column + 1) = ay;
+  m.H_omega.col(column + 2) = az;
+  m.omega = ax * qd[0] + ay * qd[1] + az * qd[2];
+  // d/dt of the moving axes: ȧy = (az ψ̇) × ay, ȧx = (az ψ̇ + ay β̇) × ax.
+  const Vector3<T> w_z = az * qd[2];
+  m.alpha_bias = w_z.cross(ay) * qd[1] + (w_z + ay * qd[1]).cross(ax) * qd[0];
+}
+
+template <typename T>
+JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
+  JointMotion<T> m;
+  switch (joint.type) {
+    case JointType::Revolute:
+      m.rotation = rotationAbout(joint.axis, q[0]);
+      m.H_omega.col(0) = joint.axis.template cast<T>();
+      m.omega = m.H_omega.col(0) * qd[0];
+      break;
+    case JointType::Prismatic:
+      m.translation = joint.axis.template cast<T>() * q[0];
+      m.H_v.col(0) = joint.axis.template cast<T>();
+      m.velocity = m.H_v.col(0) * qd[0];
+      break;
+    case JointType::Spherical:
+      cardanMotion(q, qd, 0, m);
+      break;
+    case JointType::Free:
+      m.translation << q[0], q[1], q[2];
+      m.H_v.template leftCols<3>().setIdentity();
+      m.velocity << qd[0], qd[1], qd[2];
+      cardanMotion(q + 3, qd + 3, 3, m);
+      break;
+  }
+  return m;
+}
+
+/// All bodies' motion at (q, q̇). `bodies` must have one entry per body; its matrices are
+/// resized on first use only.
+template <typename T>
+void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
+  const int n = model.coordinateCount();
+  for (std::size_t k = 0; k < model.bodies().size(); ++k) {
+    const Body& body = model.bodies()[k];
+    const Joint& joint = body.joint;
+    BodyMotion<T>& out = bodies[k];
+    out.V.setZero(3, n);
+    out.W.setZero(3, n);
+    const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
+    const JointMotion<T> m = jointMotion(joint, q.data() + c0, qd.data() + c0);
+    const Matrix3<T> joint_rotation = joint.rotation.template cast<T>();
+    if (joint.parent == kGround) {
+      const Matrix3<T> rpj = joint_rotation;
+      out.rotation = rpj * m.rotation;
+      const Vector3<T> d = joint.origin.template cast<T>() + rpj * m.translation;
+      out.origin = d;
+      out.omega = rpj * m.omega;
+      out.velocity = rpj * m.velocity;
+      out.alpha_bias = rpj * m.alpha_bias;
+      out.accel_bias = rpj * m.accel_bias;
+      out.W.middleCols(c0, nc) = rpj * m.H_omega.leftCols(nc);
+      out.V.middleCols(c0, nc) = rpj * m.H_v.leftCols(nc);
+      continue;
+    }
+    const BodyMotion<T>& p = bodies[static_cast<std::size_t>(joint.parent)];
+    const Matrix3<T> rpj = p.rotation * joint_rotation;
+    const Vector3<T> d = p.rotation * joint.origin.template cast<T>() + rpj * m.translation;
+    const Vector3<T> omega_rel = rpj * m.omega, v_rel = rpj * m.velocity;
+    out.rotation = rpj * m.rotation;
+    out.origin = p.origin + d;
+    out.omega = p.omega + omega_rel;
+    out.velocity = p.velocity + p.omega.cross(d) + v_rel;
+    out.alpha_bias = p.alpha_bias + p.omega.cross(omega_rel) + rpj * m.alpha_bias;
+    out.accel_bias = p.accel_bias + p.alpha_bias.cross(d) + p.omega.cross(p.omega.cross(d)) +
+                     T(2.0) * p.omega.cross(v_rel) + rpj * m.accel_bias;
+    out.W = p.W;
+    out.V = p.V - skew(d) * p.W;
+    out.W.middleCols(c0, nc) += rpj * m.H_omega.leftCols(nc);
+    out.V.middleCols(c0, nc) += rpj * m.H_v.leftCols(nc);
+  }
+}
+
+/// The motion of a point fixed in a body (or in the ground).
+template <typename T>
+PointMotion<T> pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n) {
+  PointMotion<T> out;
+  if (point.body == kGround) {
+    out.position = point.point.template cast<T>();
+    out.velocity.setZero();
+    out.accel_bias.setZero();
+    out.V.setZero(3, n);
+    return out;
+  }
+  const BodyMotion<T>& b = bodies[static_cast<std::size_t>(point.body)];
+  const Vector3<T> rho = b.rotation * point.point.template cast<T>();
+  out.position = b.origin + rho;
+  out.velocity = b.velocity + b.omega.cross(rho);
+  out.accel_bias = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho));
+  out.V = b.V - skew(rho) * b.W;
+  return out;
+}
+
+}  // namespace steercal::dynamics

@@ -1,0 +1,46 @@
+#include "steercal/dynamics/mbs/model.hpp"
+
+#include <stdexcept>
+
+namespace steercal::dynamics {
+
+int Constraint::equationCount() const {
+  switch (type) {
+    case ConstraintType::Spherical: return 3;
+    case ConstraintType::RevoluteSpherical: return 2;
+    case ConstraintType::Distance:
+    case ConstraintType::Gear:
+    case ConstraintType::Driving: return 1;
+  }
+  return 0;
+}
+
+int Model::addBody(Body body) {
+  const int index = static_cast<int>(bodies_.size());
+  if (body.joint.parent != kGround && (body.joint.parent < 0 || body.joint.parent >= index))
+    throw std::invalid_argument("body '" + body.name + "': its parent must be added before it");
+  if (!(body.mass >= 0.0)) throw std::invalid_argument("body '" + body.name + "': mass must not be negative");
+  if (body.joint.type == JointType::Revolute || body.joint.type == JointType::Prismatic) {
+    const double norm = body.joint.axis.norm();
+    if (!(norm > 0.0)) throw std::invalid_argument("body '" + body.name + "': joint axis must not be zero");
+    body.joint.axis /= norm;
+  }
+  body.first_coordinate = coordinate_count_;
+  coordinate_count_ += jointCoordinateCount(body.joint.type);
+  bodies_.push_back(std::move(body));
+  return index;
+}
+
+void Model::addConstraint(Constraint constraint) {
+  auto checkBody = [&](int body) {
+    if (body != kGround && (body < 0 || body >= static_cast<int>(bodies_.size())))
+      throw std::invalid_argument("constraint refers to body " + std::to_string(body) + ", which does not exist");
+  };
+  checkBody(constraint.a.body);
+  checkBody(constraint.b.body);
+  if (constraint.type == ConstraintType::RevoluteSpherical) constraint.axis.normalize();
+  equation_count_ += constraint.equationCount();
+  constraints_.push_back(std::move(constraint));
+}
+
+}  // namespace steercal::dynamics

@@ -1,0 +1,331 @@
+// The multibody core on mechanisms with known answers: pendulums against closed forms, a
+// free body against Euler's equations, a planar four-bar and a spatial double-wishbone
+// corner (constraint residuals, energy, 4th-order convergence of RK4), embedding against an
+// augmented Lagrange-multiplier solve, agreement with the kinematic corner solver, and a
+// derivative through the right-hand side with Jets.
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "reference_car.hpp"
+#include "steercal/dynamics/mbs/embedding.hpp"
+#include "steercal/dynamics/mbs/energy.hpp"
+#include "steercal/dynamics/mbs/integrators.hpp"
+#include "steercal/kinematics/corner_solver.hpp"
+
+namespace steercal::dynamics {
+namespace {
+
+constexpr double kG = 9.80665;
+
+Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, int parent, Vec3 origin, Vec3 axis) {
+  Body b;
+  b.name = name;
+  b.mass = mass;
+  b.com = com;
+  b.inertia = inertia;
+  b.joint.type = JointType::Revolute;
+  b.joint.parent = parent;
+  b.joint.origin = origin;
+  b.joint.axis = axis;
+  return b;
+}
+
+Eigen::VectorXd vec(std::initializer_list<double> values) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
+  Eigen::Index i = 0;
+  for (double x : values) v[i++] = x;
+  return v;
+}
+
+TEST(Mbs, SimplePendulumMatchesTheClosedForm) {
+  const double m = 2.0, l = 0.7, iyy = 0.03;
+  Model model;
+  model.addBody(revoluteBody("bob", m, {0, 0, -l}, Vec3(0.01, iyy, 0.02).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  Embedding<double> system(model, {0});
+  for (double theta : {0.0, 0.4, -1.2, 2.5}) {
+    const Eigen::VectorXd qdd = system.accelerations(vec({theta}), vec({1.7}), 0.0);
+    EXPECT_NEAR(qdd[0], -m * kG * l * std::sin(theta) / (m * l * l + iyy), 1e-12);
+    EXPECT_NEAR(system.massMatrix()(0, 0), m * l * l + iyy, 1e-14);
+  }
+}
+
+TEST(Mbs, DoublePendulumMassMatrixAndForcesMatchLagrange) {
+  const double m1 = 1.5, m2 = 0.8, l1 = 0.6, l2 = 0.45;
+  Model model;
+  const int upper = model.addBody(revoluteBody("upper", m1, {0, 0, -l1}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("lower", m2, {0, 0, -l2}, Mat3::Zero(), upper, {0, 0, -l1}, Vec3::UnitY()));
+  Embedding<double> system(model, {0, 1});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    const double t1 = u(rng), t2 = u(rng), w1 = u(rng), w2 = u(rng);
+    system.accelerations(vec({t1, t2}), vec({w1, w2}), 0.0);
+    const double h = m2 * l1 * l2;
+    Eigen::Matrix2d mass;
+    mass << (m1 + m2) * l1 * l1 + m2 * l2 * l2 + 2 * h * std::cos(t2), m2 * l2 * l2 + h * std::cos(t2),
+        m2 * l2 * l2 + h * std::cos(t2), m2 * l2 * l2;
+    const Eigen::Vector2d coriolis(-h * std::sin(t2) * (2 * w1 * w2 + w2 * w2), h * std::sin(t2) * w1 * w1);
+    const Eigen::Vector2d gravity((m1 + m2) * kG * l1 * std::sin(t1) + m2 * kG * l2 * std::sin(t1 + t2),
+                                  m2 * kG * l2 * std::sin(t1 + t2));
+    EXPECT_LT((system.massMatrix() - mass).norm(), 1e-12);
+    EXPECT_LT((system.kaneRightHandSide() + coriolis + gravity).norm(), 1e-12);
+  }
+}
+
+// A free body (roll–pitch–yaw joint) in gravity: the centre of mass falls at g, and the
+// rotation obeys Euler's equations I ω̇ + ω × I ω = 0.
+TEST(Mbs, FreeBodyObeysEulersEquations) {
+  Model model;
+  Body body;
+  body.name = "brick";
+  body.mass = 3.0;
+  body.com = {0.1, -0.05, 0.02};
+  body.inertia << 0.3, 0.01, -0.02, 0.01, 0.5, 0.03, -0.02, 0.03, 0.7;
+  body.joint.type = JointType::Free;
+  model.addBody(body);
+  Embedding<double> system(model, {0, 1, 2, 3, 4, 5});
+  const Eigen::VectorXd q = vec({0.2, -0.1, 0.4, 0.3, -0.5, 1.1}), qd = vec({0.5, 0.1, -0.3, 2.0, -1.5, 0.7});
+  const Eigen::VectorXd qdd = system.accelerations(q, qd, 0.0);
+  const BodyMotion<double>& b = system.bodies()[0];
+  const Vec3 rho = b.rotation * body.com;
+  const Vec3 alpha = b.W * qdd + b.alpha_bias;
+  // a_com = a_origin + α × ρ + ω × (ω × ρ), with a_origin = V q̈ + a_bias.
+  const Vec3 accel_com = b.V * qdd + b.accel_bias + alpha.cross(rho) + b.omega.cross(b.omega.cross(rho));
+  EXPECT_LT((accel_com - model.gravity).norm(), 1e-11);
+  const Mat3 inertia = b.rotation * body.inertia * b.rotation.transpose();
+  EXPECT_LT((inertia * alpha + b.omega.cross(inertia * b.omega)).norm(), 1e-11);
+}
+
+/// A planar four-bar: crank and coupler on revolutes, the rocker a massless link (distance).
+struct FourBar {
+  Model model;
+  FourBar() {
+    const int crank = model.addBody(revoluteBody("crank", 0.5, {0.05, 0, 0}, Vec3(1e-4, 4e-4, 4e-4).asDiagonal(),
+                                                 kGround, Vec3::Zero(), Vec3::UnitY()));
+    const int coupler = model.addBody(revoluteBody("coupler", 1.2, {0.15, 0, 0}, Vec3(2e-4, 9e-3, 9e-3).asDiagonal(),
+                                                   crank, {0.1, 0, 0}, Vec3::UnitY()));
+    Constraint rocker;
+    rocker.type = ConstraintType::Distance;
+    rocker.a = {coupler, {0.3, 0, 0}};
+    rocker.b = {kGround, {0.3, 0, 0}};
+    rocker.length = 0.25;
+    model.addConstraint(rocker);
+  }
+};
+
+double totalEnergy(const Embedding<double>& s) {
+  return kineticEnergy(s.model(), s.bodies()) + gravitationalEnergy(s.model(), s.bodies());
+}
+
+/// Integrates with RK4 and returns the largest energy error and constraint residual.
+std::pair<double, double> rk4Run(Embedding<double>& system, IntegrationState state, double dt, double duration) {
+  IntegratorStatistics stats;
+  system.accelerations(state.q, state.qd, state.t);
+  const double e0 = totalEnergy(system);
+  double worst_energy = 0.0, worst_residual = 0.0;
+  const int steps = static_cast<int>(std::lround(duration / dt));
+  for (int k = 0; k < steps; ++k) {
+    step(system, state, dt, FixedStepMethod::RungeKutta4, stats);
+    system.accelerations(state.q, state.qd, state.t);
+    worst_energy = std::max(worst_energy, std::abs(totalEnergy(system) - e0));
+    worst_residual = std::max({worst_residual, system.statistics().last_position_residual,
+                               system.statistics().last_velocity_residual});
+  }
+  return {worst_energy, worst_residual};
+}
+
+TEST(Mbs, FourBarConservesEnergyWithFourthOrderConvergence) {
+  FourBar bar;
+  Embedding<double> system(bar.model, {0});
+  system.setCoordinates(vec({0.3, -0.9}));
+  system.solvePositions(0.0);
+  IntegrationState state{0.0, vec({0.3}), vec({6.0})};
+  const auto [coarse, residual] = rk4Run(system, state, 2e-3, 0.5);
+  const auto [fine, residual_fine] = rk4Run(system, state, 1e-3, 0.5);
+  EXPECT_LT(residual, 1e-10);
+  EXPECT_LT(residual_fine, 1e-10);
+  std::printf("four-bar RK4 energy error: %.3g J at dt = 2 ms, %.3g J at 1 ms (ratio %.1f)\n", coarse, fine, coarse / fine);
+  EXPECT_LT(fine, 1e-6);
+  EXPECT_GT(coarse / fine, 10.0) << "RK4's energy error should fall about 16x when dt halves";
+  EXPECT_LT(coarse / fine, 40.0);
+}
+
+/// The reference car's left front corner on a fixed chassis, with its coil spring: LCA and
+/// UCA on revolutes, the knuckle on a spherical joint at LCA_U, closed by the upper ball
+/// joint and the tie rod. 5 coordinates, 4 constraint equations, 1 degree of freedom.
+struct QuarterCar {
+  Model model;
+  int lca = 0, uca = 0, knuckle = 0;
+  BodyPoint spring_top, spring_bottom;
+  double spring_rate = 0.0, spring_length = 0.0;
+  explicit QuarterCar(const VehicleSpec& spec) {
+    const FrontCornerSpec& c = spec.front.corner(Side::Left);
+    const MassSpec& m = spec.masses;
+    const Vec3 lca_b = c[FrontPoint::LCA_B], uca_b = c[FrontPoint::UCA_B], lca_u = c[FrontPoint::LCA_U];
+    lca = model.addBody(revoluteBody("lca", m.lca[0].mass, m.lca[0].cg - lca_b, m.lca[0].inertia, kGround, lca_b,
+                                     c[FrontPoint::LCA_F] - lca_b));
+    uca = model.addBody(revoluteBody("uca", m.uca[0].mass, m.uca[0].cg - uca_b, m.uca[0].inertia, kGround, uca_b,
+                                     c[FrontPoint::UCA_F] - uca_b));
+    Body k;
+    k.name = "knuckle";
+    // The wheel rides on the knuckle here (no spin coordinate in this test mechanism).
+    k.mass = m.knuckle[0].mass + m.front_wheel.mass;
+    const Vec3 wheel = c[FrontPoint::SPINDLE];
+    k.com = (m.knuckle[0].mass * m.knuckle[0].cg + m.front_wheel.mass * wheel) / k.mass - lca_u;
+    k.inertia = m.knuckle[0].inertia + Vec3(m.front_wheel.transverse_inertia, m.front_wheel.spin_inertia,
+                                            m.front_wheel.transverse_inertia).asDiagonal().toDenseMatrix();
+    k.joint.type = JointType::Spherical;
+    k.joint.parent = lca;
+    k.joint.origin = lca_u - lca_b;
+    knuckle = model.addBody(k);
+    Constraint ball;
+    ball.type = ConstraintType::Spherical;
+    ball.a = {knuckle, c[FrontPoint::UCA_U] - lca_u};
+    ball.b = {uca, c[FrontPoint::UCA_U] - uca_b};
+    model.addConstraint(ball);
+    Constraint tie_rod;
+    tie_rod.type = ConstraintType::Distance;
+    tie_rod.a = {knuckle, c[FrontPoint::TIEROD_U] - lca_u};
+    tie_rod.b = {kGround, c[FrontPoint::TIEROD_C]};
+    tie_rod.length = (c[FrontPoint::TIEROD_U] - c[FrontPoint::TIEROD_C]).norm();
+    model.addConstraint(tie_rod);
+    spring_top = {kGround, c[FrontPoint::SPRING_C]};
+    spring_bottom = {lca, c[FrontPoint::SPRING_A] - lca_b};
+    spring_rate = spec.front.spring.stiffness;
+    spring_length = (c[FrontPoint::SPRING_C] - c[FrontPoint::SPRING_A]).norm() + 0.02;  // preloaded
+  }
+  template <typename T>
+  typename Embedding<T>::Forces springForces() const {
+    return [this](const std::vector<BodyMotion<T>>& bodies, const VectorX<T>&, const VectorX<T>&, double,
+                  std::vector<BodyLoad<T>>& loads, VectorX<T>&) {
+      const int n = model.coordinateCount();
+      const PointMotion<T> top = pointMotion(bodies, spring_top, n), bottom = pointMotion(bodies, spring_bottom, n);
+      const Vector3<T> d = bottom.position - top.position;
+      const T length = d.norm();
+      const Vector3<T> force = -T(spring_rate) * (length - T(spring_length)) * d / length;  // on the bottom end
+      addPointForce(model, bodies, spring_bottom, force, loads);
+    };
+  }
+  double springEnergy(const Embedding<double>& s) const {
+    const int n = model.coordinateCount();
+    const double length = (pointMotion(s.bodies(), spring_bottom, n).position - spring_top.point).norm();
+    return 0.5 * spring_rate * (length - spring_length) * (length - spring_length);
+  }
+};
+
+TEST(Mbs, QuarterCarCountsAndAgreesWithTheKinematicSolver) {
+  const QuarterCar car(steercal::testing::referenceCar());
+  EXPECT_EQ(car.model.coordinateCount(), 5);
+  EXPECT_EQ(car.model.constraintEquationCount(), 4);
+  EXPECT_EQ(car.model.degreesOfFreedom(), 1);
+  Embedding<double> system(car.model, {0});
+  const CornerGeometry g = makeCornerGeometry(steercal::testing::referenceCar(), Side::Left);
+  CornerSolver solver(g);
+  for (double height : {-0.06, -0.02, 0.03, 0.07}) {
+    const CornerPose<double> pose = solver.solve(0.0, height);
+    ASSERT_TRUE(pose.ok());
+    Eigen::VectorXd q = system.coordinates();
+    q[0] = pose.coordinates.lca_angle;
+    system.setCoordinates(q);
+    system.solvePositions(0.0);
+    const int n = car.model.coordinateCount();
+    const Vec3 wheel = pointMotion(system.bodies(), BodyPoint{car.knuckle, g.wheel_centre - g.lca_ball}, n).position;
+    const Vec3 ball = pointMotion(system.bodies(), BodyPoint{car.knuckle, g.uca_ball - g.lca_ball}, n).position;
+    EXPECT_LT((wheel - pose.wheel_centre).norm(), 1e-11) << height;
+    EXPECT_LT((ball - pose.uca_ball).norm(), 1e-11);
+    EXPECT_NEAR(system.coordinates()[1], pose.coordinates.loop[0], 1e-10) << "UCA angle";
+  }
+}
+
+TEST(Mbs, QuarterCarConservesEnergyAndKeepsItsConstraints) {
+  const QuarterCar car(steercal::testing::referenceCar());
+  Embedding<double> system(car.model, {0});
+  system.setForces(car.springForces<double>());
+  system.solvePositions(0.0);
+  IntegrationState state{0.0, vec({0.05}), vec({0.0})};
+  auto run = [&](double dt) {
+    IntegrationState s = state;
+    IntegratorStatistics stats;
+    system.accelerations(s.q, s.qd, s.t);
+    const double e0 = totalEnergy(system) + car.springEnergy(system);
+    double worst = 0.0, residual = 0.0;
+    for (int k = 0; k < static_cast<int>(std::lround(0.3 / dt)); ++k) {
+      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
+      system.accelerations(s.q, s.qd, s.t);
+      worst = std::max(worst, std::abs(totalEnergy(system) + car.springEnergy(system) - e0));
+      residual = std::max(residual, system.statistics().last_position_residual);
+    }
+    return std::pair{worst, residual};
+  };
+  const auto [coarse, r1] = run(1e-3);
+  const auto [fine, r2] = run(5e-4);
+  std::printf("quarter car RK4 energy error: %.3g J at dt = 1 ms, %.3g J at 0.5 ms (ratio %.1f)\n", coarse, fine, coarse / fine);
+  EXPECT_LT(r1, 1e-10);
+  EXPECT_LT(r2, 1e-10);
+  EXPECT_GT(coarse / fine, 10.0);
+  EXPECT_LT(fine, 1e-5);
+  const Eigen::MatrixXd& a = system.massMatrix();
+  EXPECT_LT((a - a.transpose()).norm(), 1e-12);
+}
+
+// Embedding and the augmented (Lagrange-multiplier) system [a Bᵀ; B 0][q̈; λ] = [f; γ] must
+// give the same accelerations.
+TEST(Mbs, EmbeddingAgreesWithTheAugmentedSolve) {
+  const QuarterCar car(steercal::testing::referenceCar());
+  Embedding<double> system(car.model, {0});
+  system.setForces(car.springForces<double>());
+  for (auto [angle, rate] : {std::pair{0.0, 0.0}, {0.08, 1.5}, {-0.1, -3.0}}) {
+    const Eigen::VectorXd qdd_i = system.accelerations(vec({angle}), vec({rate}), 0.0);
+    const int n = car.model.coordinateCount(), m = car.model.constraintEquationCount();
+    const ConstraintValues<double>& c = system.constraintValues();
+    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + m, n + m);
+    kkt.topLeftCorner(n, n) = system.massMatrix();
+    kkt.topRightCorner(n, m) = c.B.transpose();
+    kkt.bottomLeftCorner(m, n) = c.B;
+    Eigen::VectorXd rhs(n + m);
+    rhs << system.kaneRightHandSide(), c.gamma;
+    const Eigen::VectorXd solution = kkt.fullPivLu().solve(rhs);
+    EXPECT_NEAR(solution[0], qdd_i[0], 1e-9 * (1.0 + std::abs(qdd_i[0])));
+  }
+}
+
+TEST(Mbs, JetDerivativeThroughTheRightHandSideMatchesFiniteDifferences) {
+  using Jet = ceres::Jet<double, 2>;
+  const QuarterCar car(steercal::testing::referenceCar());
+  Embedding<Jet> jets(car.model, {0});
+  jets.setForces(car.springForces<Jet>());
+  Embedding<double> plain(car.model, {0});
+  plain.setForces(car.springForces<double>());
+  const double angle = 0.04, rate = 0.8;
+  VectorX<Jet> q(1), qd(1);
+  q[0] = Jet(angle, 0);
+  qd[0] = Jet(rate, 1);
+  const Jet qdd = jets.accelerations(q, qd, 0.0)[0];
+  const double h = 1e-6;
+  auto f = [&](double a, double r) { return plain.accelerations(vec({a}), vec({r}), 0.0)[0]; };
+  EXPECT_NEAR(qdd.a, f(angle, rate), 1e-9);
+  EXPECT_NEAR(qdd.v[0], (f(angle + h, rate) - f(angle - h, rate)) / (2 * h), 1e-4 * (1 + std::abs(qdd.v[0])));
+  EXPECT_NEAR(qdd.v[1], (f(angle, rate + h) - f(angle, rate - h)) / (2 * h), 1e-5 * (1 + std::abs(qdd.v[1])));
+}
+
+TEST(Mbs, AdaptiveIntegratorMatchesRk4OnThePendulum) {
+  Model model;
+  model.addBody(revoluteBody("bob", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  Embedding<double> system(model, {0});
+  IntegrationState adaptive{0.0, vec({1.0}), vec({0.0})}, fixed = adaptive;
+  IntegratorStatistics stats_adaptive, stats_fixed;
+  integrateAdaptive(system, adaptive, 1.0, {}, stats_adaptive);
+  for (int k = 0; k < 1000; ++k) step(system, fixed, 1e-3, FixedStepMethod::RungeKutta4, stats_fixed);
+  EXPECT_NEAR(adaptive.t, 1.0, 1e-12);
+  EXPECT_NEAR(adaptive.q[0], fixed.q[0], 1e-9);
+  EXPECT_NEAR(adaptive.qd[0], fixed.qd[0], 1e-8);
+  EXPECT_LT(stats_adaptive.rhs_calls, stats_fixed.rhs_calls);
+}
+
+}  // namespace
+}  // namespace steercal::dynamics
