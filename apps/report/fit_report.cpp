@@ -21,13 +21,18 @@ std::string format(const char* pattern, Args... args) {
   return buffer;
 }
 
-/// Grid indices of the minimum, the value nearest zero and the maximum of an axis.
-std::vector<int> lowZeroHigh(const SweepAxis& axis) {
+int nearestZeroIndex(const SweepAxis& axis) {
   int zero = 0;
   for (int i = 1; i < axis.count; ++i)
     if (std::abs(axis.value(i)) < std::abs(axis.value(zero))) zero = i;
+  return zero;
+}
+
+/// Grid indices of the minimum, the value nearest zero and the maximum of an axis, without
+/// repeats.
+std::vector<int> lowZeroHigh(const SweepAxis& axis) {
   std::vector<int> picks{0};
-  for (int i : {zero, axis.count - 1})
+  for (int i : {nearestZeroIndex(axis), axis.count - 1})
     if (i != picks.back()) picks.push_back(i);
   return picks;
 }
@@ -55,7 +60,8 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
   const std::string stem = coefficient_path.stem().string();
   const fit::SteeringFunction& f = file.function;
   const SweepGrid& g = sweep.grid;
-  const std::vector<int> rolls = f.dependsOnRoll() ? lowZeroHigh(g.roll) : std::vector<int>{lowZeroHigh(g.roll)[g.roll.count > 1 ? 1 : 0]};
+  const int iphi0 = nearestZeroIndex(g.roll);
+  const std::vector<int> rolls = f.dependsOnRoll() ? lowZeroHigh(g.roll) : std::vector<int>{iphi0};
   const std::vector<int> heights = lowZeroHigh(g.height);
   const char* quantity = file.target == fit::Target::Delta ? "steer angle delta" : "camber gamma";
 
@@ -82,7 +88,6 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
     closeChecked(fitted, fitted_path);
   }
   // Residual map over (z, r) at the roll nearest zero.
-  const int iphi0 = lowZeroHigh(g.roll)[g.roll.count > 1 ? 1 : 0];
   {
     const auto map_path = directory / (stem + "_residual.dat");
     std::ofstream map(map_path);

@@ -13,6 +13,8 @@
 
 #include "report/fit_report.hpp"
 #include "steercal/commands.hpp"
+#include "steercal/common/atomic_file.hpp"
+#include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/fit/coefficient_file.hpp"
 #include "steercal/quantity.hpp"
@@ -46,8 +48,9 @@ std::optional<fit::Range> parseSubRange(const char* option, const std::string& t
   return range;
 }
 
-/// The sweep's sidecar (sweep.csv → sweep.json) gives the vehicle file and its digest.
-nlohmann::json readSidecar(const std::filesystem::path& csv) {
+/// The sweep's sidecar (sweep.csv → sweep.json) gives the vehicle file and its digest; it
+/// must belong to this very table (its recorded table digest and grid).
+nlohmann::json readSidecar(const std::filesystem::path& csv, const std::string& table_sha256, const SweepGrid& grid) {
   std::filesystem::path sidecar = csv;
   sidecar.replace_extension(".json");
   std::ifstream in(sidecar);
@@ -55,11 +58,26 @@ nlohmann::json readSidecar(const std::filesystem::path& csv) {
     throw CommandError("--sweep '" + csv.string() + "': its sidecar " + sidecar.string() +
                        " is missing; the coefficient file must record the vehicle file's SHA-256 (write both with "
                        "steercal sweep)");
+  nlohmann::json doc;
   try {
-    return nlohmann::json::parse(in);
+    doc = nlohmann::json::parse(in);
+    const std::string recorded = doc.at("table_sha256").get<std::string>();
+    if (recorded != table_sha256)
+      throw CommandError("sidecar " + sidecar.string() + ": field 'table_sha256': got " + recorded +
+                         "; expected " + table_sha256 + ", the digest of " + csv.string() +
+                         " (the sidecar belongs to another table)");
+    for (const auto& [key, axis] : {std::pair{"r_m", &grid.rack}, {"z_m", &grid.height}, {"phi_rad", &grid.roll}}) {
+      const auto& a = doc.at("grid").at(key);
+      if (a.at("count").get<int>() != axis->count || a.at("min").get<double>() != axis->min ||
+          a.at("max").get<double>() != axis->max)
+        throw CommandError("sidecar " + sidecar.string() + ": field 'grid." + key + "' does not match the table's grid");
+    }
+    doc.at("vehicle").at("file").get<std::string>();
+    doc.at("vehicle").at("sha256").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw CommandError("sidecar " + sidecar.string() + ": " + e.what());
   }
+  return doc;
 }
 
 std::filesystem::path outputFor(const std::filesystem::path& out, Side side, bool both) {
@@ -74,14 +92,29 @@ std::filesystem::path outputFor(const std::filesystem::path& out, Side side, boo
 void reportMirrorIdentity(const fit::SteeringFunction& left, const fit::SteeringFunction& right, fit::Target target,
                           const std::vector<fit::FitSample>& right_samples) {
   const fit::SteeringFunction mirrored = fit::mirroredAcrossCentreline(left, target);
+  // The identity compares like with like only when the two fits cover mirror-image domains.
+  auto same = [](const fit::Range& a, const fit::Range& b) {
+    return std::abs(a.min - b.min) <= 1e-12 && std::abs(a.max - b.max) <= 1e-12;
+  };
+  const bool mirrored_domains = same(mirrored.z_range, right.z_range) && same(mirrored.r_range, right.r_range) &&
+                                (!right.phi_range || same(*mirrored.phi_range, *right.phi_range));
   double worst = 0.0;
-  for (const fit::FitSample& s : right_samples)
+  std::size_t compared = 0;
+  for (const fit::FitSample& s : right_samples) {
+    if (!mirrored_domains) break;
+    ++compared;
     worst = std::max(worst, std::abs(right.value(s.z, s.r, s.phi) - mirrored.value(s.z, s.r, s.phi)));
+  }
   const char* identity = target == fit::Target::Delta ? "delta_R(z,r,phi) = -delta_L(z,-r,-phi)"
                                                       : "gamma_R(z,r,phi) = gamma_L(z,-r,-phi)";
-  char line[200];
-  std::snprintf(line, sizeof line, "mirror identity %s: %s (largest difference %.3g deg)", identity,
-                worst < 1e-9 ? "holds" : "does not hold: the geometry is not symmetric", worst * 180.0 / std::numbers::pi);
+  char line[300];
+  if (compared == 0)
+    std::snprintf(line, sizeof line, "mirror identity %s: cannot be checked, the two fits cover domains that are not "
+                  "mirror images (a one-sided r range, or the literal correction's r >= 0)", identity);
+  else
+    std::snprintf(line, sizeof line, "mirror identity %s: %s (largest difference %.3g deg over %zu samples)", identity,
+                  worst < 1e-9 ? "holds" : "does not hold: the geometry is not symmetric", worst * 180.0 / std::numbers::pi,
+                  compared);
   std::cout << line << '\n';
 }
 
@@ -136,10 +169,12 @@ void addFitCommand(CLI::App& app) {
     options.phi_range = parseSubRange("--phi-range", args->phi_range, Dimension::Angle);
     options.literal_correction = args->literal;
     options.r0 = parseQuantity("--r0", args->r0, Dimension::Length);
+    options.edge_weight = args->edge_weight;
     if (!(options.r0 > 0.0)) throw CommandError("--r0 '" + args->r0 + "': expected a positive length");
 
-    const SweepResult sweep = readSweepCsv(args->sweep);
-    const nlohmann::json sidecar = readSidecar(args->sweep);
+    const std::string table = readFileBytes(args->sweep);
+    const SweepResult sweep = parseSweepCsv(table, args->sweep);
+    const nlohmann::json sidecar = readSidecar(args->sweep, sha256OfBytes(table), sweep.grid);
     const bool zero_roll_only = args->form == fit::Form::Eq19;
     const std::vector<double> rolls = sweep.grid.roll.values();
     if (zero_roll_only && std::find(rolls.begin(), rolls.end(), 0.0) == rolls.end())
@@ -154,7 +189,7 @@ void addFitCommand(CLI::App& app) {
     std::optional<fit::SteeringFunction> left_function;
     for (Side side : kBothSides) {
       if (!both && args->side != sideName(side)) continue;
-      const auto samples = fit::samplesFromSweep(sweep, side, args->target, args->frame, zero_roll_only, args->edge_weight);
+      const auto samples = fit::samplesFromSweep(sweep, side, args->target, args->frame, zero_roll_only);
       const fit::FitResult result = fit::fitSteeringFunction(samples, options);
       fit::CoefficientFile file;
       file.function = result.function;
@@ -165,6 +200,8 @@ void addFitCommand(CLI::App& app) {
       file.loss_scale = options.loss_scale;
       file.scaling = result.scaling;
       file.statistics = result.statistics;
+      file.solver_iterations = result.solver.iterations;
+      file.solver_termination = result.solver.message;
       file.provenance = {args->sweep, sidecar.at("vehicle").at("file").get<std::string>(),
                          sidecar.at("vehicle").at("sha256").get<std::string>(), kToolVersion, sweep.grid};
       const std::filesystem::path path = outputFor(out, side, both);

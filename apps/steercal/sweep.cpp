@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "report/sweep_report.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
+#include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/sweep.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
@@ -36,8 +38,8 @@ nlohmann::json axisJson(const SweepAxis& axis) {
   return {{"min", axis.min}, {"max", axis.max}, {"count", axis.count}};
 }
 
-nlohmann::json sidecarJson(const SweepArguments& args, const std::string& sha, const VehicleSpec& spec,
-                           const SweepResult& result, const CornerSolverOptions& options) {
+nlohmann::json sidecarJson(const SweepArguments& args, const std::string& sha, const std::string& table_sha,
+                           const VehicleSpec& spec, const SweepResult& result, const CornerSolverOptions& options) {
   std::map<std::string, std::size_t> counts;
   for (const SweepPoint& p : result.points) ++counts[std::string(statusWord(p.status))];
   nlohmann::json doc;
@@ -45,6 +47,7 @@ nlohmann::json sidecarJson(const SweepArguments& args, const std::string& sha, c
   doc["tool"] = {{"name", "steercal"}, {"version", kToolVersion}};
   doc["vehicle"] = {{"file", args.vehicle}, {"sha256", sha}, {"name", spec.name}};
   doc["table"] = std::filesystem::path(args.out).filename().string();
+  doc["table_sha256"] = table_sha;
   doc["grid"] = {{"r_m", axisJson(result.grid.rack)},
                  {"z_m", axisJson(result.grid.height)},
                  {"phi_rad", axisJson(result.grid.roll)},
@@ -114,9 +117,12 @@ void addSweepCommand(CLI::App& app) {
 
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
     // The table and its sidecar are a set: both reach the disk before either is renamed.
+    std::ostringstream csv;
+    writeSweepCsv(result, csv);
+    const std::string text = csv.str();
     AtomicOutputFile table(out), sidecar(sidecarPath(out));
-    writeSweepCsv(result, table.stream());
-    sidecar.stream() << sidecarJson(*args, sha, spec, result, options).dump(2) << '\n';
+    table.stream() << text;
+    sidecar.stream() << sidecarJson(*args, sha, sha256OfBytes(text), spec, result, options).dump(2) << '\n';
     table.sync();
     sidecar.sync();
     table.commit();

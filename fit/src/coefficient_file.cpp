@@ -74,7 +74,8 @@ class Reader {
         !std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()))
       fail(field + key, &v, "[min, max] with two finite numbers");
     const Range r{v[0].get<double>(), v[1].get<double>()};
-    if (!(r.min <= 0.0 && 0.0 <= r.max)) fail(field + key, &v, "a range that contains zero (the design position)");
+    if (!(r.min <= 0.0 && 0.0 <= r.max))
+      fail(field + key, &v, "[min, max] with min <= 0 <= max: a range that contains zero (the design position)");
     return r;
   }
 
@@ -128,7 +129,8 @@ std::string coefficientFileText(const CoefficientFile& file) {
                 {"rms_rad", s.rms},
                 {"max_abs_rad", s.max_abs},
                 {"max_at", {{"z_m", s.max_z}, {"r_m", s.max_r}, {"phi_rad", s.max_phi}}},
-                {"r_squared", s.r_squared}};
+                {"r_squared", s.r_squared},
+                {"solver", {{"iterations", file.solver_iterations}, {"termination", file.solver_termination}}}};
   const CoefficientProvenance& p = file.provenance;
   doc["source"] = {{"sweep", p.sweep_file},
                    {"vehicle_file", p.vehicle_file},
@@ -138,10 +140,29 @@ std::string coefficientFileText(const CoefficientFile& file) {
 }
 
 void writeCoefficientFile(const CoefficientFile& file, const std::filesystem::path& path) {
-  writeFileAtomically(path, coefficientFileText(file));
+  const std::string text = coefficientFileText(file);
+  parseCoefficientFile(text, path.string() + " (before writing)");
+  writeFileAtomically(path, text);
 }
 
+namespace {
+
+CoefficientFile parseDocument(const std::string& text, const std::string& source);
+
+}  // namespace
+
 CoefficientFile parseCoefficientFile(const std::string& text, const std::string& source) {
+  try {
+    return parseDocument(text, source);
+  } catch (const nlohmann::json::exception& e) {
+    // For example a number too large for a double (1e999).
+    throw CoefficientFileError("coefficient file " + source + ": " + e.what());
+  }
+}
+
+namespace {
+
+CoefficientFile parseDocument(const std::string& text, const std::string& source) {
   const Reader in(source);
   Json doc;
   try {
@@ -166,6 +187,12 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
   const FormDegrees degrees{in.integer(deg, "function.degrees.", "z", 0, kMaxDegree),
                             in.integer(deg, "function.degrees.", "r", form == Form::Eq20 ? 1 : 0, kMaxDegree),
                             in.integer(deg, "function.degrees.", "phi", 0, kMaxDegree)};
+  const SteeringFunction shape(form, degrees, std::vector<double>(formMonomials(form, degrees).size()));
+  if (shape.degrees().z != degrees.z || shape.degrees().r != degrees.r || shape.degrees().phi != degrees.phi)
+    in.fail("function.degrees", &deg,
+            std::string("the degrees of ") + formName(form) + ": z " + std::to_string(shape.degrees().z) + ", r " +
+                (form == Form::Eq20 ? "1 or more" : std::to_string(shape.degrees().r)) + ", phi " +
+                std::to_string(shape.degrees().phi));
   const std::vector<Monomial> expected = formMonomials(form, degrees);
   const Json& list = in.at(fn, "function.", "coefficients");
   if (!list.is_array()) in.fail("function.coefficients", &list, "a list of coefficients");
@@ -211,6 +238,8 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
   file.function.z_range = in.range(validity, "validity.", "z_m");
   file.function.r_range = in.range(validity, "validity.", "r_m");
   if (file.function.dependsOnRoll()) file.function.phi_range = in.range(validity, "validity.", "phi_rad");
+  if (file.function.correction().literal && file.function.r_range.min < 0.0)
+    in.fail("validity.r_m", &validity["r_m"], "r >= 0 only: the literal correction form grows without bound for r < 0");
 
   const Json& fit = in.at(doc, "", "fit");
   file.loss = in.choice(fit, "fit.", "loss", kLosses);
@@ -227,6 +256,13 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
   s.max_r = in.number(at, "fit.max_at.", "r_m");
   s.max_phi = in.number(at, "fit.max_at.", "phi_rad");
   s.r_squared = in.number(fit, "fit.", "r_squared");
+  for (const auto& [key, value] : {std::pair{"rms_rad", s.rms}, {"max_abs_rad", s.max_abs}})
+    if (value < 0.0) in.fail(std::string("fit.") + key, &fit[key], "a non-negative angle");
+  for (const auto& [key, value] : {std::pair{"z_m", file.scaling.z}, {"r_m", file.scaling.r}, {"phi_rad", file.scaling.phi}})
+    if (!(value > 0.0)) in.fail(std::string("fit.scaling.") + key, &scaling[key], "a positive scale");
+  const Json& solver = in.at(fit, "fit.", "solver");
+  file.solver_iterations = in.integer(solver, "fit.solver.", "iterations", 0, 1 << 30);
+  file.solver_termination = in.text(solver, "fit.solver.", "termination");
 
   const Json& src = in.at(doc, "", "source");
   CoefficientProvenance& p = file.provenance;
@@ -240,8 +276,14 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
     return SweepAxis{in.number(a, field, "min"), in.number(a, field, "max"), in.integer(a, field, "count", 1, 1 << 20)};
   };
   p.grid = {axis("r_m"), axis("z_m"), axis("phi_rad")};
+  for (const auto& [key, a] : {std::pair{"r_m", &p.grid.rack}, {"z_m", &p.grid.height}, {"phi_rad", &p.grid.roll}})
+    if (!(a->min <= a->max)) in.fail(std::string("source.grid.") + key, &grid[key], "min <= max");
+  if (p.vehicle_sha256.size() != 64 || p.vehicle_sha256.find_first_not_of("0123456789abcdef") != std::string::npos)
+    in.fail("source.vehicle_sha256", &src["vehicle_sha256"], "64 lower-case hex digits (a SHA-256)");
   return file;
 }
+
+}  // namespace
 
 CoefficientFile readCoefficientFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <stdexcept>
 
@@ -69,7 +70,8 @@ struct Design {
     const Eigen::VectorXd eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(normal).eigenvalues();
     if (!(eigenvalues.minCoeff() > 1e-13 * eigenvalues.maxCoeff()))
       throw std::invalid_argument("the samples do not determine all coefficients: the design matrix is rank "
-                                  "deficient (too few distinct values of some variable for its degree)");
+                                  "deficient or too ill-conditioned (too few distinct values of some variable for "
+                                  "its degree, or degrees too high for this basis); lower the degrees");
   }
   std::vector<double> unscale(const std::vector<double>& scaled) const {
     std::vector<double> si(columns);
@@ -127,6 +129,44 @@ void requireEnoughSamples(const std::vector<FitSample>& samples, std::size_t coe
                                 std::to_string(coefficients) + " coefficients");
 }
 
+/// The first and last sample of every rack line (fixed z, φ) and height line (fixed r, φ)
+/// among those kept get `weight`; grid values are exact, so they serve as keys.
+void applyEdgeWeight(std::vector<FitSample>& samples, double weight) {
+  std::map<std::pair<double, double>, std::pair<double, double>> rack_ends, height_ends;
+  auto widen = [](std::pair<double, double>& ends, double x) {
+    ends.first = std::min(ends.first, x);
+    ends.second = std::max(ends.second, x);
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const FitSample& s : samples) {
+    widen(rack_ends.try_emplace({s.z, s.phi}, inf, -inf).first->second, s.r);
+    widen(height_ends.try_emplace({s.r, s.phi}, inf, -inf).first->second, s.z);
+  }
+  for (FitSample& s : samples) {
+    const auto& r = rack_ends.at({s.z, s.phi});
+    const auto& z = height_ends.at({s.r, s.phi});
+    if (s.r == r.first || s.r == r.second || s.z == z.first || s.z == z.second) s.weight *= weight;
+  }
+}
+
+void requireValidOptions(const FitOptions& options) {
+  if (options.literal_correction && options.form != Form::Eq19)
+    throw std::invalid_argument("the literal correction form belongs to eq19 only");
+  if (options.loss != Loss::None && !(options.loss_scale > 0.0))
+    throw std::invalid_argument("the loss scale must be a positive angle, got " + std::to_string(options.loss_scale) + " rad");
+  if (!(options.edge_weight > 0.0) || !std::isfinite(options.edge_weight))
+    throw std::invalid_argument("the edge weight must be positive, got " + std::to_string(options.edge_weight));
+  if (!(options.r0 > 0.0)) throw std::invalid_argument("r0 must be a positive length");
+}
+
+/// A coefficient file's ranges must contain the design position (z = r = φ = 0).
+void requireZeroInside(const Range& range, const char* variable) {
+  if (!(range.min <= 0.0 && 0.0 <= range.max))
+    throw std::invalid_argument(std::string("the fitted samples' ") + variable + " range [" + std::to_string(range.min) +
+                                ", " + std::to_string(range.max) +
+                                "] does not contain 0, the design position; widen the sub-range to include it");
+}
+
 }  // namespace
 
 const char* lossName(Loss loss) {
@@ -146,7 +186,7 @@ double sampleValue(const SweepPoint& point, Target target, Frame frame) {
 }
 
 std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target, Frame frame,
-                                        bool zero_roll_only, double edge_weight) {
+                                        bool zero_roll_only) {
   const SweepGrid& g = sweep.grid;
   std::vector<FitSample> samples;
   samples.reserve(g.poseCount());
@@ -155,9 +195,7 @@ std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Tar
       for (int iphi = 0; iphi < g.roll.count; ++iphi) {
         const SweepPoint& p = sweep.at(side, ir, iz, iphi);
         if (p.status != PoseStatus::Ok || (zero_roll_only && p.roll != 0.0)) continue;
-        const double value = sampleValue(p, target, frame);
-        const bool edge = ir == 0 || ir == g.rack.count - 1 || iz == 0 || iz == g.height.count - 1;
-        samples.push_back({p.height, p.rack, p.roll, value, edge ? edge_weight : 1.0});
+        samples.push_back({p.height, p.rack, p.roll, sampleValue(p, target, frame), 1.0});
       }
     }
   }
@@ -174,15 +212,19 @@ std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples, cons
     if (options.literal_correction && s.r < 0.0) continue;
     kept.push_back(s);
   }
+  if (options.edge_weight != 1.0) applyEdgeWeight(kept, options.edge_weight);
   return kept;
 }
 
 FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const FitOptions& options) {
-  if (options.literal_correction && options.form != Form::Eq19)
-    throw std::invalid_argument("the literal correction form belongs to eq19 only");
+  requireValidOptions(options);
   const std::vector<FitSample> samples = selectSamples(all_samples, options);
   const Design design(samples, options);
   requireEnoughSamples(samples, design.columns);
+  requireZeroInside(extent(samples, &FitSample::z), "z");
+  requireZeroInside(extent(samples, &FitSample::r), "r");
+  if (std::any_of(design.monomials.begin(), design.monomials.end(), [](const Monomial& m) { return m.phi > 0; }))
+    requireZeroInside(extent(samples, &FitSample::phi), "phi");
   design.requireDetermined();
 
   std::vector<double> scaled(design.columns, 0.0);
@@ -199,7 +241,7 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const F
   solver.initial_trust_region_radius = 1e16;
   // After that step nothing is left to gain but rounding noise, which Ceres would count as
   // failed steps under tolerances tighter than these.
-  solver.max_num_iterations = 50;
+  solver.max_num_iterations = 1000;  // robust losses iterate (IRLS-like): tens to hundreds
   solver.function_tolerance = 1e-13;
   solver.gradient_tolerance = 1e-16;
   solver.parameter_tolerance = 1e-13;
@@ -211,9 +253,11 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const F
   FitResult result;
   result.solver.iterations = static_cast<int>(summary.iterations.size());
   result.solver.solve_seconds = summary.total_time_in_seconds;
-  result.solver.converged = summary.IsSolutionUsable();
+  result.solver.converged = summary.termination_type == ceres::CONVERGENCE;
   result.solver.message = summary.message;
-  if (!result.solver.converged) throw std::runtime_error("Ceres could not fit: " + summary.message);
+  if (!result.solver.converged)
+    throw std::runtime_error("Ceres did not converge after " + std::to_string(result.solver.iterations) +
+                             " iterations: " + summary.message);
   for (double c : scaled)
     if (!std::isfinite(c)) throw std::runtime_error("the fit produced a non-finite coefficient");
 
@@ -224,6 +268,7 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const F
   result.function.z_range = extent(samples, &FitSample::z);
   result.function.r_range = extent(samples, &FitSample::r);
   if (result.function.dependsOnRoll()) result.function.phi_range = extent(samples, &FitSample::phi);
+
   result.statistics = statisticsOf(result.function, samples);
   result.function.resetOutOfRangeCount();
   result.scaling = design.scaling;

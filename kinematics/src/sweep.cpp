@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace steercal {
@@ -77,7 +78,8 @@ double SweepAxis::value(int index) const {
   if (index == count - 1) return max;
   // Weighted so that a symmetric axis is exactly antisymmetric, with an exact 0 in the middle.
   const double n = count - 1.0, i = index;
-  return (min * (n - i) + max * i) / n;
+  const double v = (min * (n - i) + max * i) / n;
+  return std::abs(v) <= 1e-12 * (max - min) ? 0.0 : v;
 }
 
 std::vector<double> SweepAxis::values() const {
@@ -293,9 +295,16 @@ int indexOn(const SweepAxis& axis, double value) {
 }  // namespace
 
 SweepResult readSweepCsv(const std::filesystem::path& path) {
-  const CsvReader csv(path.string());
-  std::ifstream in(path);
-  if (!in) throw SweepFileError("sweep table " + path.string() + ": cannot be opened: " + std::strerror(errno));
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw SweepFileError("sweep table " + path.string() + ": cannot be opened: " + std::strerror(errno));
+  std::ostringstream text;
+  text << file.rdbuf();
+  return parseSweepCsv(text.str(), path.string());
+}
+
+SweepResult parseSweepCsv(const std::string& text, const std::string& source) {
+  const CsvReader csv(source);
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) csv.fail(1, "(header)", "", "the header row of a steercal sweep table");
   const std::vector<std::string> header = splitCsvLine(line);

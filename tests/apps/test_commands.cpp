@@ -138,6 +138,14 @@ TEST(Commands, FitRefusesASweepWithoutItsSidecarAndBadOptions) {
   CommandRun r = run({"fit", "--sweep", lonely.string(), "--form", "eq20", "--out", (dir / "x.json").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("sidecar"), std::string::npos) << r.err;
+  // A sidecar that belongs to another table.
+  const auto other = dir / "other.csv";
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-10mm:10mm:3", "--height=0", "--out", other.string(),
+                 "--quiet"}).code, 0);
+  std::filesystem::copy_file(dir / "other.json", dir / "lonely.json", std::filesystem::copy_options::overwrite_existing);
+  r = run({"fit", "--sweep", lonely.string(), "--form", "eq20", "--out", (dir / "x.json").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("belongs to another table"), std::string::npos) << r.err;
   r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq19", "--degree-r", "3", "--out", (dir / "x.json").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("eq19 is linear in r"), std::string::npos) << r.err;

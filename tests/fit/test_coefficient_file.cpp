@@ -109,6 +109,15 @@ TEST(CoefficientFile, RejectsWrongExponentsUnknownFormsAndBrokenJson) {
   expectRejected(edited("\"side\": \"right\"", "\"side\": 3"), {"function.side", "got 3"});
 }
 
+TEST(CoefficientFile, RejectsOverflowingNumbersInconsistentDegreesAndBadProvenance) {
+  std::string text = coefficientFileText(fittedFile(Form::Eq20));
+  const auto at = text.find("\"value\": ") + 9;
+  text.replace(at, text.find_first_of(",\n}", at) - at, "1e999");
+  expectRejected(text, {"bad.json"});
+  expectRejected(edited("\"z\": 3,\n      \"r\": 1", "\"z\": 7,\n      \"r\": 1"), {"function.degrees", "the degrees of eq20"});
+  expectRejected(edited(std::string(64, 'a'), "abc"), {"source.vehicle_sha256", "64 lower-case hex digits"});
+}
+
 TEST(CoefficientFile, MissingFileIsNamed) {
   EXPECT_THROW(readCoefficientFile("/nonexistent/x.json"), CoefficientFileError);
 }

@@ -102,7 +102,8 @@ TEST(Fit, CeresAgreesWithQrOnTheReferenceSweep) {
       FitOptions options;
       options.form = c.form;
       options.degrees = c.degrees;
-      auto samples = samplesFromSweep(referenceSweep(), Side::Left, target, Frame::Road, c.form == Form::Eq19, 3.0);
+      options.edge_weight = 3.0;
+      auto samples = samplesFromSweep(referenceSweep(), Side::Left, target, Frame::Road, c.form == Form::Eq19);
       const FitResult ceres = fitSteeringFunction(samples, options);
       const std::vector<double> qr = leastSquaresByQr(samples, options);
       EXPECT_LT(worstEdgeEffect(ceres.function.monomials(), ceres.function.coefficients(), qr), 1e-9)
@@ -141,6 +142,43 @@ TEST(Fit, SubRangeAndLiteralCorrectionSetTheValidity) {
   EXPECT_FALSE(fit.function.phi_range.has_value());
   EXPECT_TRUE(fit.function.correction().literal);
   EXPECT_EQ(fit.statistics.samples, 21u * 11u);  // r ≥ 0: 21 values; |z| ≤ 40 mm: 11 values
+}
+
+TEST(Fit, RefusesBadOptionsAndRangesWithoutTheDesignPosition) {
+  const auto samples = samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road);
+  FitOptions one_sided;
+  one_sided.r_range = Range{0.01, 0.05};
+  try {
+    fitSteeringFunction(samples, one_sided);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("r range"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not contain 0"), std::string::npos) << e.what();
+  }
+  FitOptions no_scale;
+  no_scale.loss = Loss::Huber;
+  no_scale.loss_scale = 0.0;
+  EXPECT_THROW(fitSteeringFunction(samples, no_scale), std::invalid_argument);
+  FitOptions literal_eq20;
+  literal_eq20.literal_correction = true;
+  EXPECT_THROW(fitSteeringFunction(samples, literal_eq20), std::invalid_argument);
+}
+
+// The edge weight goes to the ends of each line of the samples actually fitted.
+TEST(Fit, EdgeWeightFollowsTheSelectedSamples) {
+  const auto samples = samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road, true);
+  FitOptions options;
+  options.form = Form::Eq19;
+  options.r_range = Range{-0.0301, 0.0301};
+  options.edge_weight = 0.25;
+  int edges = 0;
+  for (const FitSample& s : selectSamples(samples, options)) {
+    const bool rack_end = std::abs(std::abs(s.r) - 0.0298) < 1e-9;  // ±29.8 mm: the last grid values inside
+    const bool height_end = std::abs(std::abs(s.z) - 0.08) < 1e-12;
+    EXPECT_EQ(s.weight, rack_end || height_end ? 0.25 : 1.0) << s.z << " " << s.r;
+    edges += s.weight != 1.0;
+  }
+  EXPECT_EQ(edges, 2 * 17 + 2 * 21 - 4);  // 17 rack values in the range, 21 heights
 }
 
 TEST(Fit, RefusesDataThatCannotDetermineTheCoefficients) {

@@ -33,6 +33,8 @@ struct CoefficientFile {
   double loss_scale = 0.0;
   VariableScaling scaling;
   FitStatistics statistics;
+  int solver_iterations = 0;
+  std::string solver_termination;  // Ceres' message
   CoefficientProvenance provenance;
 };
 
@@ -42,7 +44,8 @@ class CoefficientFileError : public std::runtime_error {
 
 /// The file's text: deterministic, and every number written so it reads back bit for bit.
 std::string coefficientFileText(const CoefficientFile& file);
-/// Writes atomically (temporary file, then rename).
+/// Writes atomically (temporary file, then rename), after checking that the text reads
+/// back: a file steercal writes is always one it can load.
 void writeCoefficientFile(const CoefficientFile& file, const std::filesystem::path& path);
 
 /// Throws CoefficientFileError naming the file, the field, the value and what was expected:

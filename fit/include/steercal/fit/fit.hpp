@@ -34,6 +34,9 @@ struct FitOptions {
   /// The paper's literal correction form g(r) = r(1 − e^{−r/r0}); fits r ≥ 0 only.
   bool literal_correction = false;
   double r0 = 1e-3;  // m, scale of the correction term
+  /// Weight of the selected samples at the ends of their rack or height line (the first
+  /// and last r at each (z, φ), the first and last z at each (r, φ)); the others weigh 1.
+  double edge_weight = 1.0;
 };
 
 struct FitStatistics {
@@ -45,7 +48,7 @@ struct FitStatistics {
 };
 
 struct FitReport {
-  int iterations = 0;
+  int iterations = 0;  // Ceres iterations
   double solve_seconds = 0.0;
   bool converged = false;
   std::string message;  // Ceres' termination message
@@ -66,18 +69,19 @@ struct FitResult {
 /// δ or γ of a sweep row in the chosen frame.
 double sampleValue(const SweepPoint& point, Target target, Frame frame);
 
-/// The ok rows of one side of a sweep as samples of δ or γ in the chosen frame. With
-/// `zero_roll_only`, only the φ = 0 rows (eq. 19 ignores roll). Rows on the edge of the
-/// rack or height range get `edge_weight`, the rest 1.
+/// The ok rows of one side of a sweep as samples of δ or γ in the chosen frame, weight 1.
+/// With `zero_roll_only`, only the φ = 0 rows (eq. 19 ignores roll).
 std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target, Frame frame,
-                                        bool zero_roll_only = false, double edge_weight = 1.0);
+                                        bool zero_roll_only = false);
 
-/// Samples kept by the options' sub-range (and r ≥ 0 for the literal correction).
+/// Samples kept by the options' sub-range (and r ≥ 0 for the literal correction), with the
+/// edge weight applied.
 std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples, const FitOptions& options);
 
-/// The Ceres fit. Validity ranges are the extent of the fitted samples. Throws
-/// std::invalid_argument when there are fewer samples than coefficients or the data
-/// cannot determine them.
+/// The Ceres fit. Validity ranges are the extent of the fitted samples, which must contain
+/// the design position (0). Throws std::invalid_argument for bad options, for fewer
+/// samples than coefficients, for data that cannot determine them, and std::runtime_error
+/// when Ceres does not converge.
 FitResult fitSteeringFunction(const std::vector<FitSample>& samples, const FitOptions& options);
 
 /// Unweighted residual statistics of `function` over `samples`.

@@ -23,7 +23,8 @@
 namespace steercal {
 
 /// `count` evenly spaced values from `min` to `max` inclusive (one value: `min`, and then
-/// `max` must equal `min`).
+/// `max` must equal `min`). A value within rounding (1e-12 of the span) of zero is exactly 0,
+/// so that the design position is on the grid when the grid passes through it.
 struct SweepAxis {
   double min = 0.0;
   double max = 0.0;
@@ -93,5 +94,7 @@ class SweepFileError : public std::runtime_error {
 /// recovered from the distinct r, z and φ values, which must form the full grid). Throws
 /// SweepFileError naming the file, the line, the column, the value and what was expected.
 SweepResult readSweepCsv(const std::filesystem::path& path);
+/// As readSweepCsv, from the table's text; `source` names it in messages.
+SweepResult parseSweepCsv(const std::string& text, const std::string& source);
 
 }  // namespace steercal
