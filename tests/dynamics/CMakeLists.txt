@@ -1,2 +1,12 @@
 steercal_add_test(test_mbs test_mbs.cpp LIBS steercal_dynamics steercal_kinematics)
 target_include_directories(test_mbs PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
+
+# The peer comparison with Simbody. Debian's Simbody needs its consumers compiled without
+# NDEBUG (DESIGN §11), so this target undefines it.
+find_package(Simbody 3.7 CONFIG REQUIRED)
+steercal_add_test(test_simbody_peer test_simbody_peer.cpp LIBS steercal_dynamics steercal_kinematics ${Simbody_LIBRARIES})
+target_include_directories(test_simbody_peer SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_include_directories(test_simbody_peer PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
+target_compile_options(test_simbody_peer PRIVATE -UNDEBUG)
+# Simbody 3.7's headers predate C++20's rewritten comparison operators (ambiguous ==).
+set_target_properties(test_simbody_peer PROPERTIES CXX_STANDARD 17)

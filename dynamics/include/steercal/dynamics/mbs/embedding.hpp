@@ -60,6 +60,18 @@ class Embedding {
   }
 
   void setForces(Forces forces) { forces_ = std::move(forces); }
+
+  /// Marks independent coordinates whose equations are solved separately (Model 3's wheel
+  /// spins, paper §3): their coupling terms in [A] are dropped, so each is a 1×1 equation.
+  void setDecoupled(const std::vector<int>& coordinates) {
+    decoupled_.clear();
+    for (int q : coordinates) {
+      const auto at = std::find(independent_.begin(), independent_.end(), q);
+      if (at == independent_.end())
+        throw std::invalid_argument("coordinate " + std::to_string(q) + " is not independent, so it cannot be decoupled");
+      decoupled_.push_back(static_cast<int>(at - independent_.begin()));
+    }
+  }
   const std::vector<int>& independent() const { return independent_; }
   const std::vector<int>& dependent() const { return dependent_; }
   const EmbeddingStatistics& statistics() const { return statistics_; }
@@ -115,7 +127,11 @@ class Embedding {
     for (auto& load : loads_) load = BodyLoad<T>{};
     if (forces_) forces_(bodies_, q_, qd_, t, loads_, generalized);
     assembleKane(model_, bodies_, loads_, generalized, mass_, rhs_);
-    if (m == 0) return solveSpd(mass_, rhs_);
+    if (m == 0) {
+      MatrixX<T> a = mass_;
+      decouple(a);
+      return solveSpd(a, rhs_);
+    }
     evaluateConstraints(model_, bodies_, q_, t, constraints_);
     statistics_.last_velocity_residual = maxAbs(VectorX<T>(constraints_.B * qd_ - constraints_.g));
     // B_di and γ_d in full coordinate order.
@@ -130,8 +146,9 @@ class Embedding {
       bdi.row(dependent_[r]) = dep_of_ind.row(static_cast<Eigen::Index>(r));
       gamma_d[dependent_[r]] = gamma_dep[static_cast<Eigen::Index>(r)];
     }
-    const MatrixX<T> reduced_mass = bdi.transpose() * mass_ * bdi;
+    MatrixX<T> reduced_mass = bdi.transpose() * mass_ * bdi;
     const VectorX<T> reduced_rhs = bdi.transpose() * (rhs_ - mass_ * gamma_d);
+    decouple(reduced_mass);
     return solveSpd(reduced_mass, reduced_rhs);
   }
 
@@ -150,6 +167,15 @@ class Embedding {
   template <typename J>
   static double scalarOf(const J& x) {
     return scalarOf(x.a);
+  }
+
+  void decouple(MatrixX<T>& reduced_mass) const {
+    for (int d : decoupled_) {
+      const T diagonal = reduced_mass(d, d);
+      reduced_mass.row(d).setZero();
+      reduced_mass.col(d).setZero();
+      reduced_mass(d, d) = diagonal;
+    }
   }
 
   static VectorX<T> solveSpd(const MatrixX<T>& a, const VectorX<T>& b) {
@@ -213,6 +239,7 @@ class Embedding {
   const Model& model_;
   EmbeddingOptions options_;
   std::vector<int> independent_, dependent_;
+  std::vector<int> decoupled_;  // positions in independent_
   std::vector<BodyMotion<T>> bodies_;
   std::vector<BodyLoad<T>> loads_;
   ConstraintValues<T> constraints_;

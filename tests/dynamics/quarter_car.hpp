@@ -1,0 +1,85 @@
+#pragma once
+// Test mechanisms shared by the multibody tests and the Simbody peer comparison.
+
+#include "steercal/dynamics/mbs/embedding.hpp"
+#include "steercal/kinematics/vehicle_spec.hpp"
+
+namespace steercal::dynamics {
+
+inline Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, int parent, Vec3 origin, Vec3 axis) {
+  Body b;
+  b.name = name;
+  b.mass = mass;
+  b.com = com;
+  b.inertia = inertia;
+  b.joint.type = JointType::Revolute;
+  b.joint.parent = parent;
+  b.joint.origin = origin;
+  b.joint.axis = axis;
+  return b;
+}
+
+/// The reference car's left front corner on a fixed chassis, with its coil spring: LCA and
+/// UCA on revolutes, the knuckle on a spherical joint at LCA_U, closed by the upper ball
+/// joint and the tie rod. 5 coordinates, 4 constraint equations, 1 degree of freedom.
+struct QuarterCar {
+  Model model;
+  int lca = 0, uca = 0, knuckle = 0;
+  BodyPoint spring_top, spring_bottom;
+  double spring_rate = 0.0, spring_length = 0.0;
+  explicit QuarterCar(const VehicleSpec& spec) {
+    const FrontCornerSpec& c = spec.front.corner(Side::Left);
+    const MassSpec& m = spec.masses;
+    const Vec3 lca_b = c[FrontPoint::LCA_B], uca_b = c[FrontPoint::UCA_B], lca_u = c[FrontPoint::LCA_U];
+    lca = model.addBody(revoluteBody("lca", m.lca[0].mass, m.lca[0].cg - lca_b, m.lca[0].inertia, kGround, lca_b,
+                                     c[FrontPoint::LCA_F] - lca_b));
+    uca = model.addBody(revoluteBody("uca", m.uca[0].mass, m.uca[0].cg - uca_b, m.uca[0].inertia, kGround, uca_b,
+                                     c[FrontPoint::UCA_F] - uca_b));
+    Body k;
+    k.name = "knuckle";
+    // The wheel rides on the knuckle here (no spin coordinate in this test mechanism).
+    k.mass = m.knuckle[0].mass + m.front_wheel.mass;
+    const Vec3 wheel = c[FrontPoint::SPINDLE];
+    k.com = (m.knuckle[0].mass * m.knuckle[0].cg + m.front_wheel.mass * wheel) / k.mass - lca_u;
+    k.inertia = m.knuckle[0].inertia + Vec3(m.front_wheel.transverse_inertia, m.front_wheel.spin_inertia,
+                                            m.front_wheel.transverse_inertia).asDiagonal().toDenseMatrix();
+    k.joint.type = JointType::Spherical;
+    k.joint.parent = lca;
+    k.joint.origin = lca_u - lca_b;
+    knuckle = model.addBody(k);
+    Constraint ball;
+    ball.type = ConstraintType::Spherical;
+    ball.a = {knuckle, c[FrontPoint::UCA_U] - lca_u};
+    ball.b = {uca, c[FrontPoint::UCA_U] - uca_b};
+    model.addConstraint(ball);
+    Constraint tie_rod;
+    tie_rod.type = ConstraintType::Distance;
+    tie_rod.a = {knuckle, c[FrontPoint::TIEROD_U] - lca_u};
+    tie_rod.b = {kGround, c[FrontPoint::TIEROD_C]};
+    tie_rod.length = (c[FrontPoint::TIEROD_U] - c[FrontPoint::TIEROD_C]).norm();
+    model.addConstraint(tie_rod);
+    spring_top = {kGround, c[FrontPoint::SPRING_C]};
+    spring_bottom = {lca, c[FrontPoint::SPRING_A] - lca_b};
+    spring_rate = spec.front.spring.stiffness;
+    spring_length = (c[FrontPoint::SPRING_C] - c[FrontPoint::SPRING_A]).norm() + 0.02;  // preloaded
+  }
+  template <typename T>
+  typename Embedding<T>::Forces springForces() const {
+    return [this](const std::vector<BodyMotion<T>>& bodies, const VectorX<T>&, const VectorX<T>&, double,
+                  std::vector<BodyLoad<T>>& loads, VectorX<T>&) {
+      const int n = model.coordinateCount();
+      const PointMotion<T> top = pointMotion(bodies, spring_top, n), bottom = pointMotion(bodies, spring_bottom, n);
+      const Vector3<T> d = bottom.position - top.position;
+      const T length = d.norm();
+      const Vector3<T> force = -T(spring_rate) * (length - T(spring_length)) * d / length;  // on the bottom end
+      addPointForce(model, bodies, spring_bottom, force, loads);
+    };
+  }
+  double springEnergy(const Embedding<double>& s) const {
+    const int n = model.coordinateCount();
+    const double length = (pointMotion(s.bodies(), spring_bottom, n).position - spring_top.point).norm();
+    return 0.5 * spring_rate * (length - spring_length) * (length - spring_length);
+  }
+};
+
+}  // namespace steercal::dynamics
