@@ -9,3 +9,14 @@ target_compile_definitions(bench_corner PRIVATE STEERCAL_SOURCE_DIR="${PROJECT_S
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE steercal_fit steercal_bench_support steercal_warnings)
 target_compile_definitions(bench_fit PRIVATE STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The dynamics core against its peer, Simbody (compiled without NDEBUG, as Debian's needs).
+find_package(Simbody 3.7 CONFIG REQUIRED)
+add_executable(bench_mbs bench_mbs.cpp)
+target_link_libraries(bench_mbs PRIVATE steercal_dynamics steercal_kinematics steercal_bench_support steercal_warnings
+                                        ${Simbody_LIBRARIES})
+target_include_directories(bench_mbs SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_include_directories(bench_mbs PRIVATE ${PROJECT_SOURCE_DIR}/tests/dynamics)
+target_compile_options(bench_mbs PRIVATE -UNDEBUG)
+target_compile_definitions(bench_mbs PRIVATE STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_mbs PROPERTIES CXX_STANDARD 17)  # Simbody 3.7's headers predate C++20
