@@ -10,3 +10,8 @@ target_include_directories(test_simbody_peer PRIVATE ${PROJECT_SOURCE_DIR}/tests
 target_compile_options(test_simbody_peer PRIVATE -UNDEBUG)
 # Simbody 3.7's headers predate C++20's rewritten comparison operators (ambiguous ==).
 set_target_properties(test_simbody_peer PROPERTIES CXX_STANDARD 17)
+
+steercal_add_test(test_mbs_allocation test_mbs_allocation.cpp LIBS steercal_dynamics steercal_kinematics)
+target_include_directories(test_mbs_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
+# The test replaces the global operator new/delete with counting malloc/free, on purpose.
+target_compile_options(test_mbs_allocation PRIVATE -Wno-mismatched-new-delete)

@@ -85,6 +85,29 @@ TEST(Mbs, DecoupledCoordinatesAreSolvedAsOneByOneEquations) {
   EXPECT_THROW(split.setDecoupled({5}), std::invalid_argument);
 }
 
+// Wehage–Haug partitioning: with a gear q0 = 1e-9·q1, q0 is a poor independent coordinate
+// (B_d = −1e-9); the integrator's repartition makes q1 independent and carries the state.
+TEST(Mbs, IllConditionedPartitionIsReplacedBetweenSteps) {
+  Model model;
+  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("b", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3(1, 0, 0), Vec3::UnitY()));
+  Constraint gear;
+  gear.type = ConstraintType::Gear;
+  gear.coordinate = 0;
+  gear.other = 1;
+  gear.ratio = 1e-9;
+  model.addConstraint(gear);
+  Embedding<double> system(model, {0});
+  IntegrationState state{0.0, vec({2e-10}), vec({0.0})};
+  IntegratorStatistics stats;
+  step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats);
+  EXPECT_EQ(stats.repartitions, 1);
+  EXPECT_EQ(system.independent(), std::vector<int>{1});
+  // The state now holds q1 = q0 / 1e-9 = 0.2 rad, moved by one 1 ms step of the pendulum.
+  EXPECT_NEAR(state.q[0], 0.2, 1e-5);
+  EXPECT_EQ(system.statistics().repartitions, 1);
+}
+
 // A free body (roll–pitch–yaw joint) in gravity: the centre of mass falls at g, and the
 // rotation obeys Euler's equations I ω̇ + ω × I ω = 0.
 TEST(Mbs, FreeBodyObeysEulersEquations) {

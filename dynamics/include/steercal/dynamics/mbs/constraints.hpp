@@ -11,6 +11,10 @@ template <typename T>
 struct ConstraintValues {
   VectorX<T> phi, g, gamma;
   MatrixX<T> B;
+  // Scratch, sized on first use.
+  PointMotion<T> a, b;
+  Matrix3X<T> relative;                       // V_a − V_b
+  Eigen::Matrix<T, 1, Eigen::Dynamic> row;
 };
 
 template <typename T>
@@ -25,25 +29,35 @@ void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& b
   for (const Constraint& c : model.constraints()) {
     switch (c.type) {
       case ConstraintType::Spherical: {
-        const PointMotion<T> a = pointMotion(bodies, c.a, n), b = pointMotion(bodies, c.b, n);
+        PointMotion<T>& a = out.a;
+        PointMotion<T>& b = out.b;
+        pointMotion(bodies, c.a, n, a);
+        pointMotion(bodies, c.b, n, b);
         out.phi.template segment<3>(row) = a.position - b.position;
         out.B.middleRows(row, 3) = a.V - b.V;
         out.gamma.template segment<3>(row) = b.accel_bias - a.accel_bias;
         break;
       }
       case ConstraintType::Distance: {
-        const PointMotion<T> a = pointMotion(bodies, c.a, n), b = pointMotion(bodies, c.b, n);
+        PointMotion<T>& a = out.a;
+        PointMotion<T>& b = out.b;
+        pointMotion(bodies, c.a, n, a);
+        pointMotion(bodies, c.b, n, b);
         const Vector3<T> d = a.position - b.position, dd = a.velocity - b.velocity;
         const T length = T(c.length);
         out.phi[row] = (d.squaredNorm() - length * length) / (T(2.0) * length);
-        out.B.row(row) = d.transpose() * (a.V - b.V) / length;
+        out.relative = a.V - b.V;
+        out.B.row(row).noalias() = (d / length).transpose() * out.relative;
         out.gamma[row] = -(dd.squaredNorm() + d.dot(a.accel_bias - b.accel_bias)) / length;
         break;
       }
       case ConstraintType::RevoluteSpherical: {
         // e = p_b − c with c = p_a on body a and u = R_a·axis; s = u·e is the axial offset,
         // and e·e − s² the squared radius.
-        const PointMotion<T> centre = pointMotion(bodies, c.a, n), b = pointMotion(bodies, c.b, n);
+        PointMotion<T>& centre = out.a;
+        PointMotion<T>& b = out.b;
+        pointMotion(bodies, c.a, n, centre);
+        pointMotion(bodies, c.b, n, b);
         const BodyMotion<T>* body_a = c.a.body == kGround ? nullptr : &bodies[static_cast<std::size_t>(c.a.body)];
         const Vector3<T> u = body_a ? Vector3<T>(body_a->rotation * c.axis.template cast<T>()) : Vector3<T>(c.axis.template cast<T>());
         const Vector3<T> omega = body_a ? body_a->omega : Vector3<T>::Zero();
@@ -53,14 +67,17 @@ void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& b
         const Vector3<T> dde = b.accel_bias - centre.accel_bias;
         const T s = u.dot(e), ds = du.dot(e) + u.dot(de);
         const T dds = ddu.dot(e) + T(2.0) * du.dot(de) + u.dot(dde);
-        Eigen::Matrix<T, 1, Eigen::Dynamic> ds_dq = u.transpose() * (b.V - centre.V);
-        if (body_a) ds_dq += u.cross(e).transpose() * body_a->W;
+        out.relative = b.V - centre.V;
+        Eigen::Matrix<T, 1, Eigen::Dynamic>& ds_dq = out.row;
+        ds_dq.noalias() = u.transpose() * out.relative;
+        if (body_a) ds_dq.noalias() += u.cross(e).transpose() * body_a->W;
         const T radius = T(c.length);
         out.phi[row] = s - T(c.offset);
         out.B.row(row) = ds_dq;
         out.gamma[row] = -dds;
         out.phi[row + 1] = (e.squaredNorm() - s * s - radius * radius) / (T(2.0) * radius);
-        out.B.row(row + 1) = (e.transpose() * (b.V - centre.V) - s * ds_dq) / radius;
+        out.B.row(row + 1).noalias() = (e / radius).transpose() * out.relative;
+        out.B.row(row + 1) -= (s / radius) * ds_dq;
         out.gamma[row + 1] = -(de.squaredNorm() + e.dot(dde) - ds * ds - s * dds) / radius;
         break;
       }

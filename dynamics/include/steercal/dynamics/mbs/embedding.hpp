@@ -15,6 +15,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -28,7 +29,7 @@ namespace steercal::dynamics {
 struct EmbeddingOptions {
   int max_newton_iterations = 20;
   double position_tolerance = 1e-12;   // max-norm of Φ
-  double min_reciprocal_condition = 1e-8;  // of B_d, before re-partitioning
+  double min_reciprocal_condition = 1e-6;  // smallest/largest LU pivot of B_d, before re-partitioning
 };
 
 struct EmbeddingStatistics {
@@ -99,14 +100,16 @@ class Embedding {
                                  " s: |Phi| = " + std::to_string(residual) + " after " + std::to_string(iteration) +
                                  " Newton iterations");
       factorDependent(t);
-      const VectorX<T> step = lu_.solve(constraints_.phi);
-      for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step[static_cast<Eigen::Index>(k)];
+      step_m_.noalias() = lu_.solve(constraints_.phi);
+      for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step_m_[static_cast<Eigen::Index>(k)];
       ++statistics_.newton_iterations;
     }
   }
 
-  /// q̈_i for independent coordinates and speeds (q_i, q̇_i) at time t.
-  VectorX<T> accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t) {
+  /// q̈_i for independent coordinates and speeds (q_i, q̇_i) at time t, into `qdd`. Once the
+  /// workspace has its sizes (after the first call), this allocates nothing unless the
+  /// force callback does.
+  void accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t, VectorX<T>& qdd) {
     ++statistics_.evaluations;
     for (std::size_t k = 0; k < independent_.size(); ++k) {
       q_[independent_[k]] = q_independent[static_cast<Eigen::Index>(k)];
@@ -114,42 +117,56 @@ class Embedding {
     }
     solvePositions(t);
     const int n = model_.coordinateCount(), m = model_.constraintEquationCount();
+    const int ni = static_cast<int>(independent_.size());
     if (m > 0) {
-      // B at the solved pose (solvePositions left it evaluated there).
+      // B at the solved pose (solvePositions left it evaluated there, or this is the first pass).
       evaluateConstraints(model_, bodies_, q_, t, constraints_);
       factorDependent(t);
-      const MatrixX<T> bi = constraints_.B(Eigen::all, independent_);
-      const VectorX<T> qd_dep = lu_.solve(constraints_.g - bi * qd_independent);
-      for (std::size_t k = 0; k < dependent_.size(); ++k) qd_[dependent_[k]] = qd_dep[static_cast<Eigen::Index>(k)];
+      gatherColumns(constraints_.B, independent_, bi_);
+      step_m_ = constraints_.g;
+      step_m_.noalias() -= bi_ * qd_independent;
+      qd_dep_.noalias() = lu_.solve(step_m_);
+      for (std::size_t k = 0; k < dependent_.size(); ++k) qd_[dependent_[k]] = qd_dep_[static_cast<Eigen::Index>(k)];
     }
     updateBodyMotion(model_, q_, qd_, bodies_);
-    VectorX<T> generalized = VectorX<T>::Zero(n);
+    generalized_.setZero(n);
     for (auto& load : loads_) load = BodyLoad<T>{};
-    if (forces_) forces_(bodies_, q_, qd_, t, loads_, generalized);
-    assembleKane(model_, bodies_, loads_, generalized, mass_, rhs_);
+    if (forces_) forces_(bodies_, q_, qd_, t, loads_, generalized_);
+    assembleKane(model_, bodies_, loads_, generalized_, mass_, rhs_, kane_scratch_);
     if (m == 0) {
-      MatrixX<T> a = mass_;
-      decouple(a);
-      return solveSpd(a, rhs_);
+      reduced_mass_ = mass_;
+      decouple(reduced_mass_);
+      solveSpd(reduced_mass_, rhs_, qdd);
+      return;
     }
     evaluateConstraints(model_, bodies_, q_, t, constraints_);
-    statistics_.last_velocity_residual = maxAbs(VectorX<T>(constraints_.B * qd_ - constraints_.g));
+    step_m_ = constraints_.g;
+    step_m_.noalias() -= constraints_.B * qd_;
+    statistics_.last_velocity_residual = maxAbs(step_m_);
     // B_di and γ_d in full coordinate order.
-    const int ni = static_cast<int>(independent_.size());
-    const MatrixX<T> bi = constraints_.B(Eigen::all, independent_);
-    const MatrixX<T> dep_of_ind = -lu_.solve(bi);
-    const VectorX<T> gamma_dep = lu_.solve(constraints_.gamma);
-    MatrixX<T> bdi = MatrixX<T>::Zero(n, ni);
-    VectorX<T> gamma_d = VectorX<T>::Zero(n);
-    for (int k = 0; k < ni; ++k) bdi(independent_[static_cast<std::size_t>(k)], k) = T(1.0);
+    gatherColumns(constraints_.B, independent_, bi_);
+    dep_of_ind_.noalias() = lu_.solve(bi_);
+    qd_dep_.noalias() = lu_.solve(constraints_.gamma);
+    bdi_.setZero(n, ni);
+    gamma_d_.setZero(n);
+    for (int k = 0; k < ni; ++k) bdi_(independent_[static_cast<std::size_t>(k)], k) = T(1.0);
     for (std::size_t r = 0; r < dependent_.size(); ++r) {
-      bdi.row(dependent_[r]) = dep_of_ind.row(static_cast<Eigen::Index>(r));
-      gamma_d[dependent_[r]] = gamma_dep[static_cast<Eigen::Index>(r)];
+      bdi_.row(dependent_[r]) = -dep_of_ind_.row(static_cast<Eigen::Index>(r));
+      gamma_d_[dependent_[r]] = qd_dep_[static_cast<Eigen::Index>(r)];
     }
-    MatrixX<T> reduced_mass = bdi.transpose() * mass_ * bdi;
-    const VectorX<T> reduced_rhs = bdi.transpose() * (rhs_ - mass_ * gamma_d);
-    decouple(reduced_mass);
-    return solveSpd(reduced_mass, reduced_rhs);
+    mass_bdi_.noalias() = mass_ * bdi_;
+    reduced_mass_.noalias() = bdi_.transpose() * mass_bdi_;
+    rhs_n_ = rhs_;
+    rhs_n_.noalias() -= mass_ * gamma_d_;
+    reduced_rhs_.noalias() = bdi_.transpose() * rhs_n_;
+    decouple(reduced_mass_);
+    solveSpd(reduced_mass_, reduced_rhs_, qdd);
+  }
+
+  VectorX<T> accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t) {
+    VectorX<T> qdd;
+    accelerations(q_independent, qd_independent, t, qdd);
+    return qdd;
   }
 
   /// Full q̇ after the last accelerations() call, and the reduced mass matrix's use.
@@ -169,6 +186,13 @@ class Embedding {
     return scalarOf(x.a);
   }
 
+  /// out = the given columns of b, copied without Eigen's index views (which copy the
+  /// index list, an allocation).
+  static void gatherColumns(const MatrixX<T>& b, const std::vector<int>& columns, MatrixX<T>& out) {
+    out.resize(b.rows(), static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t k = 0; k < columns.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = b.col(columns[k]);
+  }
+
   void decouple(MatrixX<T>& reduced_mass) const {
     for (int d : decoupled_) {
       const T diagonal = reduced_mass(d, d);
@@ -178,10 +202,12 @@ class Embedding {
     }
   }
 
-  static VectorX<T> solveSpd(const MatrixX<T>& a, const VectorX<T>& b) {
-    const Eigen::LLT<MatrixX<T>> llt(a);
-    if (llt.info() != Eigen::Success) throw std::runtime_error("the reduced mass matrix is not positive definite");
-    return llt.solve(b);
+  void solveSpd(const MatrixX<T>& a, const VectorX<T>& b, VectorX<T>& x) {
+    llt_.compute(a);
+    if (llt_.info() != Eigen::Success) throw std::runtime_error("the reduced mass matrix is not positive definite");
+    x.resize(b.size());
+    x = b;
+    llt_.solveInPlace(x);
   }
 
   void setPartition(std::vector<int> independent) {
@@ -198,16 +224,22 @@ class Embedding {
       if (!is_independent[static_cast<std::size_t>(i)]) dependent_.push_back(i);
   }
 
-  /// The condition test runs on the real parts, so it works for any scalar type.
-  double reciprocalConditionOfDependent() const {
-    const MatrixX<T> bd = constraints_.B(Eigen::all, dependent_);
-    const Eigen::MatrixXd values = bd.unaryExpr([](const T& x) { return scalarOf(x); });
-    return Eigen::PartialPivLU<Eigen::MatrixXd>(values).rcond();
+  /// A cheap, allocation-free conditioning measure of the factored B_d: its smallest LU
+  /// pivot against the largest entry of B, on the real parts (any scalar type).
+  double pivotRatio() const {
+    const auto& lu = lu_.matrixLU();
+    double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
+    for (Eigen::Index i = 0; i < lu.rows(); ++i) smallest = std::min(smallest, std::abs(scalarOf(lu(i, i))));
+    for (Eigen::Index j = 0; j < constraints_.B.cols(); ++j)
+      for (Eigen::Index i = 0; i < constraints_.B.rows(); ++i)
+        largest = std::max(largest, std::abs(scalarOf(constraints_.B(i, j))));
+    return largest > 0.0 ? smallest / largest : 0.0;
   }
 
   void factorDependent(double t) {
-    lu_.compute(constraints_.B(Eigen::all, dependent_));
-    last_rcond_ = reciprocalConditionOfDependent();
+    gatherColumns(constraints_.B, dependent_, bd_);
+    lu_.compute(bd_);
+    last_rcond_ = pivotRatio();
     if (!(last_rcond_ >= options_.min_reciprocal_condition * 1e-6))
       throw std::runtime_error("B_d is singular at t = " + std::to_string(t) +
                                " s: the constraints are redundant, or the mechanism is at a dead point for this "
@@ -222,7 +254,10 @@ class Embedding {
     if (model_.constraintEquationCount() == 0 || last_rcond_ >= options_.min_reciprocal_condition) return false;
     updateBodyMotion(model_, q_, qd_, bodies_);
     evaluateConstraints(model_, bodies_, q_, t, constraints_);
-    if (reciprocalConditionOfDependent() >= options_.min_reciprocal_condition) return false;
+    gatherColumns(constraints_.B, dependent_, bd_);
+    lu_.compute(bd_);
+    last_rcond_ = pivotRatio();
+    if (last_rcond_ >= options_.min_reciprocal_condition) return false;
     const Eigen::MatrixXd values = constraints_.B.unaryExpr([](const T& x) { return scalarOf(x); });
     const Eigen::FullPivLU<Eigen::MatrixXd> full(values);
     const auto& columns = full.permutationQ().indices();
@@ -244,8 +279,11 @@ class Embedding {
   std::vector<BodyLoad<T>> loads_;
   ConstraintValues<T> constraints_;
   Eigen::PartialPivLU<MatrixX<T>> lu_;
-  MatrixX<T> mass_;
-  VectorX<T> q_, qd_, rhs_;
+  Eigen::LLT<MatrixX<T>> llt_;
+  KaneScratch<T> kane_scratch_;
+  // Workspace of accelerations(), sized on the first call.
+  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, bdi_, mass_bdi_, reduced_mass_;
+  VectorX<T> q_, qd_, rhs_, rhs_n_, generalized_, step_m_, qd_dep_, gamma_d_, reduced_rhs_;
   Forces forces_;
   EmbeddingStatistics statistics_;
   double last_rcond_ = 1.0;

@@ -30,27 +30,38 @@ void addPointForce(const Model& model, const std::vector<BodyMotion<T>>& bodies,
   loads[k].torque += arm.cross(force);
 }
 
+/// Scratch space of assembleKane, sized on first use.
+template <typename T>
+struct KaneScratch {
+  Matrix3X<T> v_com, inertia_w;
+};
+
 /// Accumulates a (n × n) and f − b q̇ (n). `loads` has one entry per body (gravity is added
-/// here, not in `loads`); `generalized` is added to f as is.
+/// here, not in `loads`); `generalized` is added to f as is. Allocates nothing once the
+/// outputs and the scratch have their sizes.
 template <typename T>
 void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
                   const std::vector<BodyLoad<T>>& loads, const VectorX<T>& generalized, MatrixX<T>& mass,
-                  VectorX<T>& rhs) {
+                  VectorX<T>& rhs, KaneScratch<T>& scratch) {
   const int n = model.coordinateCount();
   mass.setZero(n, n);
   rhs = generalized;
   const Vector3<T> gravity = model.gravity.template cast<T>();
-  Matrix3X<T> v_com(3, n);
+  Matrix3X<T>& v_com = scratch.v_com;
+  v_com.resize(3, n);
+  scratch.inertia_w.resize(3, n);
   for (std::size_t k = 0; k < model.bodies().size(); ++k) {
     const Body& body = model.bodies()[k];
     const BodyMotion<T>& b = bodies[k];
     const Vector3<T> rho = b.rotation * body.com.template cast<T>();
-    v_com.noalias() = b.V - skew(rho) * b.W;
+    v_com = b.V;
+    v_com.noalias() -= skew(rho) * b.W;
     const Vector3<T> accel_bias = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho));
     const Matrix3<T> inertia = b.rotation * body.inertia.template cast<T>() * b.rotation.transpose();
     const T m = T(body.mass);
     mass.noalias() += m * v_com.transpose() * v_com;
-    mass.noalias() += b.W.transpose() * inertia * b.W;
+    scratch.inertia_w.noalias() = inertia * b.W;
+    mass.noalias() += b.W.transpose() * scratch.inertia_w;
     const Vector3<T> force = loads[k].force + m * gravity - m * accel_bias;
     const Vector3<T> torque = loads[k].torque - inertia * b.alpha_bias - b.omega.cross(inertia * b.omega);
     rhs.noalias() += v_com.transpose() * force;

@@ -140,8 +140,8 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
       out.velocity = rpj * m.velocity;
       out.alpha_bias = rpj * m.alpha_bias;
       out.accel_bias = rpj * m.accel_bias;
-      out.W.middleCols(c0, nc) = rpj * m.H_omega.leftCols(nc);
-      out.V.middleCols(c0, nc) = rpj * m.H_v.leftCols(nc);
+      out.W.middleCols(c0, nc).noalias() = rpj * m.H_omega.leftCols(nc);
+      out.V.middleCols(c0, nc).noalias() = rpj * m.H_v.leftCols(nc);
       continue;
     }
     const BodyMotion<T>& p = bodies[static_cast<std::size_t>(joint.parent)];
@@ -156,29 +156,37 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
     out.accel_bias = p.accel_bias + p.alpha_bias.cross(d) + p.omega.cross(p.omega.cross(d)) +
                      T(2.0) * p.omega.cross(v_rel) + rpj * m.accel_bias;
     out.W = p.W;
-    out.V = p.V - skew(d) * p.W;
-    out.W.middleCols(c0, nc) += rpj * m.H_omega.leftCols(nc);
-    out.V.middleCols(c0, nc) += rpj * m.H_v.leftCols(nc);
+    out.V = p.V;
+    out.V.noalias() -= skew(d) * p.W;
+    out.W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
+    out.V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
   }
 }
 
-/// The motion of a point fixed in a body (or in the ground).
+/// The motion of a point fixed in a body (or in the ground), into `out`, which allocates
+/// only the first time.
 template <typename T>
-PointMotion<T> pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n) {
-  PointMotion<T> out;
+void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n, PointMotion<T>& out) {
   if (point.body == kGround) {
     out.position = point.point.template cast<T>();
     out.velocity.setZero();
     out.accel_bias.setZero();
     out.V.setZero(3, n);
-    return out;
+    return;
   }
   const BodyMotion<T>& b = bodies[static_cast<std::size_t>(point.body)];
   const Vector3<T> rho = b.rotation * point.point.template cast<T>();
   out.position = b.origin + rho;
   out.velocity = b.velocity + b.omega.cross(rho);
   out.accel_bias = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho));
-  out.V = b.V - skew(rho) * b.W;
+  out.V = b.V;
+  out.V.noalias() -= skew(rho) * b.W;
+}
+
+template <typename T>
+PointMotion<T> pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n) {
+  PointMotion<T> out;
+  pointMotion(bodies, point, n, out);
   return out;
 }
 

@@ -1,0 +1,62 @@
+// The right-hand side allocates nothing once its workspace has its sizes (issue 4): neither
+// Eigen's heap (EIGEN_RUNTIME_NO_MALLOC, with eigen_assert made to throw) nor operator new.
+
+#include <stdexcept>
+
+struct EigenAllocation : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+#define EIGEN_RUNTIME_NO_MALLOC
+#define eigen_assert(condition) \
+  if (!(condition)) throw EigenAllocation(#condition)
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "quarter_car.hpp"
+#include "reference_car.hpp"
+
+namespace {
+std::atomic<long> g_news{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  ++g_news;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace steercal::dynamics {
+namespace {
+
+TEST(MbsAllocation, RightHandSideOfTheQuarterCarAllocatesNothing) {
+  const QuarterCar car(steercal::testing::referenceCar());
+  Embedding<double> system(car.model, {0});
+  Eigen::VectorXd q(1), u(1), qdd;
+  q << 0.05;
+  u << 0.7;
+  system.accelerations(q, u, 0.0, qdd);  // sizes the workspace
+  Eigen::internal::set_is_malloc_allowed(false);
+  EXPECT_THROW(Eigen::VectorXd(64).setZero(), EigenAllocation) << "the allocation check itself must be live";
+  const long before = g_news.load();
+  try {
+    for (int k = 0; k < 20; ++k) {
+      q[0] = 0.05 + 1e-3 * k;  // new poses: the Newton solve runs too
+      system.accelerations(q, u, 0.0, qdd);
+    }
+  } catch (const EigenAllocation& e) {
+    Eigen::internal::set_is_malloc_allowed(true);
+    FAIL() << "Eigen allocated inside the right-hand side: " << e.what();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_news.load() - before, 0) << "operator new was called inside the right-hand side";
+  EXPECT_GT(system.statistics().newton_iterations, 0);
+}
+
+}  // namespace
+}  // namespace steercal::dynamics
