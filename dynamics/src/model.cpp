@@ -7,10 +7,12 @@ namespace steercal::dynamics {
 int Constraint::equationCount() const {
   switch (type) {
     case ConstraintType::Spherical: return 3;
-    case ConstraintType::RevoluteSpherical: return 2;
+    case ConstraintType::RevoluteSpherical:
+    case ConstraintType::PointOnLine: return 2;
     case ConstraintType::Distance:
     case ConstraintType::Gear:
-    case ConstraintType::Driving: return 1;
+    case ConstraintType::Driving:
+    case ConstraintType::PointCoordinate: return 1;
   }
   return 0;
 }
@@ -38,8 +40,12 @@ void Model::addConstraint(Constraint constraint) {
   };
   checkBody(constraint.a.body);
   checkBody(constraint.b.body);
-  if (constraint.type == ConstraintType::RevoluteSpherical) constraint.axis.normalize();
-  equation_count_ += constraint.equationCount();
+  if (constraint.type == ConstraintType::RevoluteSpherical || constraint.type == ConstraintType::PointOnLine ||
+      constraint.type == ConstraintType::PointCoordinate) {
+    if (!(constraint.axis.norm() > 0.0)) throw std::invalid_argument("constraint axis must not be zero");
+    constraint.axis.normalize();
+  }
+  (constraint.assemblyOnly() ? assembly_equation_count_ : equation_count_) += constraint.equationCount();
   constraints_.push_back(std::move(constraint));
 }
 

@@ -13,6 +13,7 @@
 
 #include "quarter_car.hpp"
 #include "reference_car.hpp"
+#include "steercal/dynamics/mbs/assembly.hpp"
 #include "steercal/dynamics/mbs/embedding.hpp"
 #include "steercal/dynamics/mbs/energy.hpp"
 #include "steercal/dynamics/mbs/integrators.hpp"
@@ -260,6 +261,91 @@ TEST(Mbs, EmbeddingAgreesWithTheAugmentedSolve) {
     const Eigen::VectorXd solution = kkt.fullPivLu().solve(rhs);
     EXPECT_NEAR(solution[0], qdd_i[0], 1e-9 * (1.0 + std::abs(qdd_i[0])));
   }
+}
+
+// The initial-condition constraint (paper §2): hold the wheel centre at 30 mm of bump while
+// assembling, then release it; the corner then moves with its one degree of freedom.
+TEST(Mbs, InitialConditionHoldsDuringAssemblyOnly) {
+  QuarterCar car(steercal::testing::referenceCar());
+  const FrontCornerSpec& c = steercal::testing::referenceCar().front.corner(Side::Left);
+  Constraint height;
+  height.type = ConstraintType::PointCoordinate;
+  height.b = {car.knuckle, c[FrontPoint::SPINDLE] - c[FrontPoint::LCA_U]};
+  height.axis = Vec3::UnitZ();
+  height.value = c[FrontPoint::SPINDLE].z() + 0.03;
+  car.model.addConstraint(height);
+  EXPECT_EQ(car.model.constraintEquationCount(), 4);
+  EXPECT_EQ(car.model.assemblyEquationCount(), 1);
+  EXPECT_EQ(car.model.degreesOfFreedom(), 1);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(5);
+  EXPECT_GT(assemble(car.model, q, 0.0), 0);
+  Embedding<double> system(car.model, {0});
+  system.setCoordinates(q);
+  system.solvePositions(0.0);
+  EXPECT_LE(system.statistics().last_position_residual, 1e-12) << "the assembled pose satisfies the joints";
+  const int n = car.model.coordinateCount();
+  EXPECT_NEAR(pointMotion(system.bodies(), height.b, n).position.z(), height.value, 1e-12);
+  // Released: the corner falls under gravity (no spring here), so the wheel centre moves.
+  IntegrationState state{0.0, q.head(1), Eigen::VectorXd::Zero(1)};
+  IntegratorStatistics stats;
+  for (int k = 0; k < 50; ++k) step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats);
+  EXPECT_LT(pointMotion(system.bodies(), height.b, n).position.z(), height.value - 1e-4);
+}
+
+// A spatial slider-crank: the crank turns about z, the connecting rod hangs on a spherical
+// joint at the crank pin, and its far end slides on the x axis (point on a line, 2
+// equations). 4 coordinates − 2 = 2 degrees of freedom: the crank and the rod's spin.
+TEST(Mbs, PointOnLineSliderCrankKeepsItsConstraintsAndConservesEnergy) {
+  Model model;
+  const int crank = model.addBody(revoluteBody("crank", 0.8, {0.05, 0, 0}, Vec3(2e-4, 8e-4, 8e-4).asDiagonal(), kGround,
+                                               Vec3::Zero(), Vec3::UnitZ()));
+  Body rod;
+  rod.name = "rod";
+  rod.mass = 0.5;
+  rod.com = {0.15, 0, 0};
+  rod.inertia = Vec3(1e-4, 4e-3, 4e-3).asDiagonal();
+  rod.joint.type = JointType::Spherical;
+  rod.joint.parent = crank;
+  rod.joint.origin = {0.1, 0, 0};
+  model.addBody(rod);
+  Constraint slider;
+  slider.type = ConstraintType::PointOnLine;
+  slider.a = {kGround, Vec3::Zero()};
+  slider.b = {1, {0.3, 0, 0}};
+  slider.axis = Vec3::UnitX();
+  model.addConstraint(slider);
+  EXPECT_EQ(model.degreesOfFreedom(), 2);
+  Eigen::VectorXd q(4);
+  q << 0.6, 0.0, 0.0, -0.8;  // crank, rod α (spin), β, ψ
+  assemble(model, q, 0.0);
+  Embedding<double> system(model, {0, 1});
+  system.setCoordinates(q);
+  system.solvePositions(0.0);
+  IntegrationState state{0.0, q.head(2), vec({25.0, 3.0})};
+  auto run = [&](double dt) {
+    IntegrationState s = state;
+    IntegratorStatistics stats;
+    system.setCoordinates(q);
+    system.accelerations(s.q, s.qd, s.t);
+    const double e0 = totalEnergy(system);
+    double worst = 0.0, residual = 0.0;
+    for (int k = 0; k < static_cast<int>(std::lround(0.3 / dt)); ++k) {
+      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
+      system.accelerations(s.q, s.qd, s.t);
+      worst = std::max(worst, std::abs(totalEnergy(system) - e0));
+      residual = std::max(residual, system.statistics().last_position_residual);
+      const Vec3 tip = pointMotion(system.bodies(), slider.b, 4).position;
+      residual = std::max({residual, std::abs(tip.y()), std::abs(tip.z())});
+    }
+    return std::pair{worst, residual};
+  };
+  const auto [coarse, r1] = run(4e-3);
+  const auto [fine, r2] = run(2e-3);
+  std::printf("slider-crank RK4 energy error: %.3g J at 4 ms, %.3g J at 2 ms; repartitions %ld\n", coarse, fine,
+              system.statistics().repartitions);
+  EXPECT_LT(std::max(r1, r2), 1e-10);
+  EXPECT_GT(coarse / fine, 10.0);
+  EXPECT_LT(fine, 1e-4);
 }
 
 TEST(Mbs, JetDerivativeThroughTheRightHandSideMatchesFiniteDifferences) {

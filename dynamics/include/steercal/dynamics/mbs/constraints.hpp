@@ -14,19 +14,57 @@ struct ConstraintValues {
   // Scratch, sized on first use.
   PointMotion<T> a, b;
   Matrix3X<T> relative;                       // V_a − V_b
-  Eigen::Matrix<T, 1, Eigen::Dynamic> row;
+};
+
+/// n(R_a)·(p_b − p_a) = offset, with n fixed in body a (or the ground): its value, Jacobian
+/// row and acceleration right-hand side, and the pieces the revolute–spherical radius
+/// equation reuses. Body motions of the two points must be in out.a (p_a) and out.b (p_b).
+template <typename T>
+struct AxialTerms {
+  Vector3<T> e, de, dde;  // p_b − p_a and its velocity and bias acceleration
+  T s, ds, dds;           // n·e and its time derivatives (dds at q̈ = 0)
 };
 
 template <typename T>
+AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a, const Vec3& normal_in_a,
+                            ConstraintValues<T>& out, int row, double offset) {
+  const PointMotion<T>& centre = out.a;
+  const PointMotion<T>& b = out.b;
+  const BodyMotion<T>* a = body_a == kGround ? nullptr : &bodies[static_cast<std::size_t>(body_a)];
+  const Vector3<T> u = a ? Vector3<T>(a->rotation * normal_in_a.template cast<T>()) : Vector3<T>(normal_in_a.template cast<T>());
+  const Vector3<T> omega = a ? a->omega : Vector3<T>::Zero();
+  const Vector3<T> alpha = a ? a->alpha_bias : Vector3<T>::Zero();
+  AxialTerms<T> t;
+  t.e = b.position - centre.position;
+  t.de = b.velocity - centre.velocity;
+  t.dde = b.accel_bias - centre.accel_bias;
+  const Vector3<T> du = omega.cross(u), ddu = alpha.cross(u) + omega.cross(du);
+  t.s = u.dot(t.e);
+  t.ds = du.dot(t.e) + u.dot(t.de);
+  t.dds = ddu.dot(t.e) + T(2.0) * du.dot(t.de) + u.dot(t.dde);
+  out.relative = b.V - centre.V;
+  out.B.row(row).noalias() = u.transpose() * out.relative;
+  // ∂u/∂q = −[u]× W_a, so ∂(u·e)/∂q gains (u × e)ᵀ W_a.
+  if (a) out.B.row(row).noalias() += u.cross(t.e).transpose() * a->W;
+  out.phi[row] = t.s - T(offset);
+  out.gamma[row] = -t.dds;
+  return t;
+}
+
+/// Φ, B, g and γ of the model's constraints at the motion in `bodies`. With
+/// `include_assembly`, the initial-condition constraints are appended (for assembly).
+template <typename T>
 void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& bodies, const VectorX<T>& q,
-                         double time, ConstraintValues<T>& out) {
-  const int n = model.coordinateCount(), m = model.constraintEquationCount();
+                         double time, ConstraintValues<T>& out, bool include_assembly = false) {
+  const int n = model.coordinateCount();
+  const int m = model.constraintEquationCount() + (include_assembly ? model.assemblyEquationCount() : 0);
   out.phi.setZero(m);
   out.g.setZero(m);
   out.gamma.setZero(m);
   out.B.setZero(m, n);
   int row = 0;
   for (const Constraint& c : model.constraints()) {
+    if (c.assemblyOnly() && !include_assembly) continue;
     switch (c.type) {
       case ConstraintType::Spherical: {
         PointMotion<T>& a = out.a;
@@ -52,33 +90,33 @@ void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& b
         break;
       }
       case ConstraintType::RevoluteSpherical: {
-        // e = p_b − c with c = p_a on body a and u = R_a·axis; s = u·e is the axial offset,
-        // and e·e − s² the squared radius.
-        PointMotion<T>& centre = out.a;
-        PointMotion<T>& b = out.b;
-        pointMotion(bodies, c.a, n, centre);
-        pointMotion(bodies, c.b, n, b);
-        const BodyMotion<T>* body_a = c.a.body == kGround ? nullptr : &bodies[static_cast<std::size_t>(c.a.body)];
-        const Vector3<T> u = body_a ? Vector3<T>(body_a->rotation * c.axis.template cast<T>()) : Vector3<T>(c.axis.template cast<T>());
-        const Vector3<T> omega = body_a ? body_a->omega : Vector3<T>::Zero();
-        const Vector3<T> alpha = body_a ? body_a->alpha_bias : Vector3<T>::Zero();
-        const Vector3<T> e = b.position - centre.position, de = b.velocity - centre.velocity;
-        const Vector3<T> du = omega.cross(u), ddu = alpha.cross(u) + omega.cross(du);
-        const Vector3<T> dde = b.accel_bias - centre.accel_bias;
-        const T s = u.dot(e), ds = du.dot(e) + u.dot(de);
-        const T dds = ddu.dot(e) + T(2.0) * du.dot(de) + u.dot(dde);
-        out.relative = b.V - centre.V;
-        Eigen::Matrix<T, 1, Eigen::Dynamic>& ds_dq = out.row;
-        ds_dq.noalias() = u.transpose() * out.relative;
-        if (body_a) ds_dq.noalias() += u.cross(e).transpose() * body_a->W;
+        // p_b on the circle about p_a's axis u (body a): axial offset u·e = offset, and
+        // radius² = e·e − (u·e)².
+        pointMotion(bodies, c.a, n, out.a);
+        pointMotion(bodies, c.b, n, out.b);
+        const AxialTerms<T> t = axialEquation(bodies, c.a.body, c.axis, out, row, c.offset);
         const T radius = T(c.length);
-        out.phi[row] = s - T(c.offset);
-        out.B.row(row) = ds_dq;
-        out.gamma[row] = -dds;
-        out.phi[row + 1] = (e.squaredNorm() - s * s - radius * radius) / (T(2.0) * radius);
-        out.B.row(row + 1).noalias() = (e / radius).transpose() * out.relative;
-        out.B.row(row + 1) -= (s / radius) * ds_dq;
-        out.gamma[row + 1] = -(de.squaredNorm() + e.dot(dde) - ds * ds - s * dds) / radius;
+        out.phi[row + 1] = (t.e.squaredNorm() - t.s * t.s - radius * radius) / (T(2.0) * radius);
+        out.B.row(row + 1).noalias() = (t.e / radius).transpose() * out.relative;
+        out.B.row(row + 1) -= (t.s / radius) * out.B.row(row);
+        out.gamma[row + 1] = -(t.de.squaredNorm() + t.e.dot(t.dde) - t.ds * t.ds - t.s * t.dds) / radius;
+        break;
+      }
+      case ConstraintType::PointOnLine: {
+        // Two planes through the line: normals n1 ⊥ axis and n2 = axis × n1, in body a.
+        pointMotion(bodies, c.a, n, out.a);
+        pointMotion(bodies, c.b, n, out.b);
+        const Vec3 n1 = c.axis.unitOrthogonal(), n2 = c.axis.cross(n1);
+        axialEquation(bodies, c.a.body, n1, out, row, 0.0);
+        axialEquation(bodies, c.a.body, n2, out, row + 1, 0.0);
+        break;
+      }
+      case ConstraintType::PointCoordinate: {
+        pointMotion(bodies, c.b, n, out.b);
+        const Vector3<T> axis = c.axis.template cast<T>();
+        out.phi[row] = axis.dot(out.b.position) - T(c.value);
+        out.B.row(row).noalias() = axis.transpose() * out.b.V;
+        out.gamma[row] = -axis.dot(out.b.accel_bias);
         break;
       }
       case ConstraintType::Gear:

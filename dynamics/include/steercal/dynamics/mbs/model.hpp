@@ -70,6 +70,8 @@ enum class ConstraintType {
   RevoluteSpherical,    // p_b stays on the circle of p_a's revolute about `axis`: 2 equations
   Gear,                 // q[i] − ratio·q[j] = 0: 1 equation
   Driving,              // q[i] − f(t) = 0: 1 equation
+  PointOnLine,          // p_b stays on the line through p_a along `axis` (body a): 2 equations
+  PointCoordinate,      // axis·p_b = value (ground frame): 1 equation; assembly only
 };
 
 struct Constraint {
@@ -80,9 +82,13 @@ struct Constraint {
   Vec3 axis = Vec3::UnitZ();       // RevoluteSpherical: unit axis in body a's frame through a.point
   int coordinate = 0, other = 0;   // Gear: q[coordinate] = ratio·q[other]; Driving: q[coordinate]
   double ratio = 1.0;
+  double value = 0.0;              // PointCoordinate: the held value of axis·p_b, m
   /// Driving: position, velocity and acceleration of the prescribed motion at time t.
   std::function<void(double t, double& f, double& df, double& ddf)> motion;
   int equationCount() const;
+  /// Initial-condition constraints hold during assembly and static setup only, then are
+  /// released: they do not take part in the equations of motion.
+  bool assemblyOnly() const { return type == ConstraintType::PointCoordinate; }
 };
 
 class Model {
@@ -94,7 +100,10 @@ class Model {
   const std::vector<Body>& bodies() const { return bodies_; }
   const std::vector<Constraint>& constraints() const { return constraints_; }
   int coordinateCount() const { return coordinate_count_; }
+  /// Equations of the constraints that hold during motion (initial conditions excluded).
   int constraintEquationCount() const { return equation_count_; }
+  /// Equations of the initial-condition constraints, which hold during assembly only.
+  int assemblyEquationCount() const { return assembly_equation_count_; }
   int degreesOfFreedom() const { return coordinate_count_ - equation_count_; }
 
   Vec3 gravity = Vec3(0.0, 0.0, -9.80665);  // m/s², ground frame
@@ -104,6 +113,7 @@ class Model {
   std::vector<Constraint> constraints_;
   int coordinate_count_ = 0;
   int equation_count_ = 0;
+  int assembly_equation_count_ = 0;
 };
 
 }  // namespace steercal::dynamics
