@@ -4,3 +4,5 @@ add_library(steercal_dynamics
 )
 target_include_directories(steercal_dynamics PUBLIC include)
 target_link_libraries(steercal_dynamics PUBLIC Eigen3::Eigen PRIVATE steercal_warnings)
+# Driven joints differentiate their functions with ceres::Jet (header-only use).
+target_link_libraries(steercal_dynamics PUBLIC Ceres::ceres)

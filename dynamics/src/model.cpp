@@ -1,5 +1,7 @@
 #include "steercal/dynamics/mbs/model.hpp"
 
+#include "steercal/dynamics/mbs/driven_joint.hpp"
+
 #include <stdexcept>
 
 namespace steercal::dynamics {
@@ -26,6 +28,17 @@ int Model::addBody(Body body) {
     const double norm = body.joint.axis.norm();
     if (!(norm > 0.0)) throw std::invalid_argument("body '" + body.name + "': joint axis must not be zero");
     body.joint.axis /= norm;
+  }
+  if (body.joint.type == JointType::Driven) {
+    if (!body.joint.driven) throw std::invalid_argument("body '" + body.name + "': a driven joint needs its motion");
+    if (static_cast<int>(body.joint.driven_inputs.size()) != body.joint.driven->inputCount())
+      throw std::invalid_argument("body '" + body.name + "': the driven motion takes " +
+                                  std::to_string(body.joint.driven->inputCount()) + " inputs, " +
+                                  std::to_string(body.joint.driven_inputs.size()) + " are named");
+    for (int input : body.joint.driven_inputs)
+      if (input < 0 || input >= coordinate_count_)
+        throw std::invalid_argument("body '" + body.name + "': driven input " + std::to_string(input) +
+                                    " is not a coordinate of an earlier joint");
   }
   body.first_coordinate = coordinate_count_;
   coordinate_count_ += jointCoordinateCount(body.joint.type);

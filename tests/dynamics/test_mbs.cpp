@@ -14,6 +14,7 @@
 #include "quarter_car.hpp"
 #include "reference_car.hpp"
 #include "steercal/dynamics/mbs/assembly.hpp"
+#include "steercal/dynamics/mbs/driven_joint.hpp"
 #include "steercal/dynamics/mbs/embedding.hpp"
 #include "steercal/dynamics/mbs/energy.hpp"
 #include "steercal/dynamics/mbs/integrators.hpp"
@@ -344,6 +345,93 @@ TEST(Mbs, PointOnLineSliderCrankKeepsItsConstraintsAndConservesEnergy) {
   std::printf("slider-crank RK4 energy error: %.3g J at 4 ms, %.3g J at 2 ms; repartitions %ld\n", coarse, fine,
               system.statistics().repartitions);
   EXPECT_LT(std::max(r1, r2), 1e-10);
+  EXPECT_GT(coarse / fine, 10.0);
+  EXPECT_LT(fine, 1e-4);
+}
+
+/// Rotation about y by f(q) = q + 0.4 sin q, and a translation 0.1·q² along x.
+struct WobblyDrive {
+  template <typename T>
+  void operator()(const T* q, Eigen::Matrix<T, 3, 3>& r, Eigen::Matrix<T, 3, 1>& t) const {
+    using std::sin;
+    r = rotationAbout(Vec3::UnitY(), q[0] + 0.4 * sin(q[0]));
+    t << 0.1 * q[0] * q[0], T(0.0), T(0.0);
+  }
+};
+
+TEST(Mbs, DrivenJointDerivativesMatchTheClosedForm) {
+  const auto motion = makeDrivenMotion<1>(WobblyDrive{});
+  const double q = 0.7, qd = 1.3;
+  DrivenJointMotion m;
+  motion->evaluate(&q, &qd, m);
+  // By hand, with f = q + 0.4 sin q about y: ω = f'(q) q̇, and at q̈ = 0, ω̇ = f''(q) q̇²;
+  // t = 0.1 q² along x: v = 0.2 q q̇, and at q̈ = 0, a = 0.2 q̇².
+  EXPECT_LT((m.J_omega.col(0) * qd - Vec3(0, (1 + 0.4 * std::cos(q)) * qd, 0)).norm(), 1e-14);
+  EXPECT_LT((m.alpha_bias - Vec3(0, -0.4 * std::sin(q) * qd * qd, 0)).norm(), 1e-8);
+  EXPECT_NEAR(m.J_v(0, 0), 0.2 * q, 1e-14);
+  EXPECT_NEAR(m.accel_bias.x(), 0.2 * qd * qd, 1e-8);
+}
+
+/// Rotation about y by twice the input.
+struct DoubleDrive {
+  template <typename T>
+  void operator()(const T* q, Eigen::Matrix<T, 3, 3>& r, Eigen::Matrix<T, 3, 1>& t) const {
+    r = rotationAbout(Vec3::UnitY(), 2.0 * q[0]);
+    t.setZero();
+  }
+};
+
+// A driven joint that doubles its input is a revolute with a 2:1 gear: same accelerations.
+TEST(Mbs, DrivenJointEqualsARevoluteWithAGear) {
+  Model geared, driven;
+  for (Model* m : {&geared, &driven})
+    m->addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  geared.addBody(revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY()));
+  Constraint gear;
+  gear.type = ConstraintType::Gear;
+  gear.coordinate = 1;
+  gear.other = 0;
+  gear.ratio = 2.0;
+  geared.addConstraint(gear);
+  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
+  b.joint.type = JointType::Driven;
+  b.joint.driven = makeDrivenMotion<1>(DoubleDrive{});
+  b.joint.driven_inputs = {0};
+  driven.addBody(b);
+  EXPECT_EQ(driven.coordinateCount(), 1);
+  Embedding<double> with_gear(geared, {0}), with_drive(driven, {0});
+  for (auto [q, u] : {std::pair{0.3, 1.0}, {-1.1, -2.5}}) {
+    with_gear.setCoordinates(vec({q, 2 * q}));
+    EXPECT_NEAR(with_drive.accelerations(vec({q}), vec({u}), 0.0)[0], with_gear.accelerations(vec({q}), vec({u}), 0.0)[0], 1e-12);
+  }
+}
+
+// With a nonlinear drive the system is still conservative; RK4's energy error shrinks at
+// 4th order only if the drive's bias accelerations are right.
+TEST(Mbs, NonlinearDrivenJointConservesEnergy) {
+  Model model;
+  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
+  b.joint.type = JointType::Driven;
+  b.joint.driven = makeDrivenMotion<1>(WobblyDrive{});
+  b.joint.driven_inputs = {0};
+  model.addBody(b);
+  Embedding<double> system(model, {0});
+  auto run = [&](double dt) {
+    IntegrationState s{0.0, vec({1.0}), vec({2.0})};
+    IntegratorStatistics stats;
+    system.accelerations(s.q, s.qd, s.t);
+    const double e0 = totalEnergy(system);
+    double worst = 0.0;
+    for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
+      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
+      system.accelerations(s.q, s.qd, s.t);
+      worst = std::max(worst, std::abs(totalEnergy(system) - e0));
+    }
+    return worst;
+  };
+  const double coarse = run(1e-2), fine = run(5e-3);
+  std::printf("driven joint RK4 energy error: %.3g J at 10 ms, %.3g J at 5 ms (ratio %.1f)\n", coarse, fine, coarse / fine);
   EXPECT_GT(coarse / fine, 10.0);
   EXPECT_LT(fine, 1e-4);
 }

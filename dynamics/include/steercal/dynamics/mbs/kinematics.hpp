@@ -9,8 +9,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <stdexcept>
+#include <type_traits>
 #include <vector>
 
+#include "steercal/dynamics/mbs/driven_joint.hpp"
 #include "steercal/dynamics/mbs/model.hpp"
 
 namespace steercal::dynamics {
@@ -52,11 +55,14 @@ template <typename T>
 Matrix3<T> rotationAbout(const Vec3& axis, const T& angle) {
   using std::cos;
   using std::sin;
+  // Constants enter as T, so that nested dual numbers (driven joints' second derivatives)
+  // work as well as plain ones.
   const T c = cos(angle), s = sin(angle), v = T(1.0) - c;
+  const T x(axis.x()), y(axis.y()), z(axis.z());
   Matrix3<T> r;
-  r << c + axis.x() * axis.x() * v, axis.x() * axis.y() * v - axis.z() * s, axis.x() * axis.z() * v + axis.y() * s,
-      axis.y() * axis.x() * v + axis.z() * s, c + axis.y() * axis.y() * v, axis.y() * axis.z() * v - axis.x() * s,
-      axis.z() * axis.x() * v - axis.y() * s, axis.z() * axis.y() * v + axis.x() * s, c + axis.z() * axis.z() * v;
+  r << c + x * x * v, x * y * v - z * s, x * z * v + y * s,  //
+      y * x * v + z * s, c + y * y * v, y * z * v - x * s,   //
+      z * x * v - y * s, z * y * v + x * s, c + z * z * v;
   return r;
 }
 
@@ -107,6 +113,8 @@ JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
     case JointType::Spherical:
       cardanMotion(q, qd, 0, m);
       break;
+    case JointType::Driven:
+      break;  // see drivenJointMotion
     case JointType::Free:
       m.translation << q[0], q[1], q[2];
       m.H_v.template leftCols<3>().setIdentity();
@@ -115,6 +123,39 @@ JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
       break;
   }
   return m;
+}
+
+/// The relative motion of a driven joint, with its Jacobian columns at its inputs.
+template <typename T>
+JointMotion<T> drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>& qd,
+                                 Eigen::Matrix<T, 3, Eigen::Dynamic>& J_omega, Eigen::Matrix<T, 3, Eigen::Dynamic>& J_v) {
+  if constexpr (!std::is_same_v<T, double>) {
+    throw std::logic_error("driven joints are evaluated in double only");
+  } else {
+    thread_local DrivenJointMotion d;
+    thread_local std::vector<double> inputs, rates;
+    inputs.resize(joint.driven_inputs.size());
+    rates.resize(joint.driven_inputs.size());
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      inputs[k] = q[joint.driven_inputs[k]];
+      rates[k] = qd[joint.driven_inputs[k]];
+    }
+    joint.driven->evaluate(inputs.data(), rates.data(), d);
+    JointMotion<double> m;
+    m.rotation = d.rotation;
+    m.translation = d.translation;
+    m.omega.setZero();
+    m.velocity.setZero();
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      m.omega += d.J_omega.col(static_cast<Eigen::Index>(k)) * rates[k];
+      m.velocity += d.J_v.col(static_cast<Eigen::Index>(k)) * rates[k];
+    }
+    m.alpha_bias = d.alpha_bias;
+    m.accel_bias = d.accel_bias;
+    J_omega = d.J_omega;
+    J_v = d.J_v;
+    return m;
+  }
 }
 
 /// All bodies' motion at (q, q̇). `bodies` must have one entry per body; its matrices are
@@ -129,7 +170,23 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
     out.V.setZero(3, n);
     out.W.setZero(3, n);
     const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
-    const JointMotion<T> m = jointMotion(joint, q.data() + c0, qd.data() + c0);
+    const bool driven = joint.type == JointType::Driven;
+    thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
+    const JointMotion<T> m = driven ? drivenJointMotion(joint, q, qd, driven_omega, driven_v)
+                                    : jointMotion(joint, q.data() + c0, qd.data() + c0);
+    // Partial (angular) velocity columns of the joint: its own coordinates, or a driven
+    // joint's inputs.
+    auto addJointColumns = [&](const Matrix3<T>& rpj, Matrix3X<T>& W, Matrix3X<T>& V) {
+      if (!driven) {
+        W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
+        V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
+        return;
+      }
+      for (std::size_t input = 0; input < joint.driven_inputs.size(); ++input) {
+        W.col(joint.driven_inputs[input]) += rpj * driven_omega.col(static_cast<Eigen::Index>(input));
+        V.col(joint.driven_inputs[input]) += rpj * driven_v.col(static_cast<Eigen::Index>(input));
+      }
+    };
     const Matrix3<T> joint_rotation = joint.rotation.template cast<T>();
     if (joint.parent == kGround) {
       const Matrix3<T> rpj = joint_rotation;
@@ -140,8 +197,7 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
       out.velocity = rpj * m.velocity;
       out.alpha_bias = rpj * m.alpha_bias;
       out.accel_bias = rpj * m.accel_bias;
-      out.W.middleCols(c0, nc).noalias() = rpj * m.H_omega.leftCols(nc);
-      out.V.middleCols(c0, nc).noalias() = rpj * m.H_v.leftCols(nc);
+      addJointColumns(rpj, out.W, out.V);
       continue;
     }
     const BodyMotion<T>& p = bodies[static_cast<std::size_t>(joint.parent)];
@@ -158,8 +214,7 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
     out.W = p.W;
     out.V = p.V;
     out.V.noalias() -= skew(d) * p.W;
-    out.W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
-    out.V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
+    addJointColumns(rpj, out.W, out.V);
   }
 }
 

@@ -16,9 +16,12 @@
 //   Prismatic  the displacement along `axis`
 //   Spherical  α, β, ψ with R = Rz(ψ)·Ry(β)·Rx(α); singular at β = ±90°, so the joint frame
 //              should put the working range near zero
+//   Driven     none: rotation and translation are functions of other coordinates
+//              (driven_joint.hpp); evaluated in double only
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,7 +30,9 @@ namespace steercal::dynamics {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-enum class JointType { Free, Revolute, Prismatic, Spherical };
+enum class JointType { Free, Revolute, Prismatic, Spherical, Driven };
+
+class DrivenMotion;  // driven_joint.hpp
 
 inline int jointCoordinateCount(JointType type) {
   switch (type) {
@@ -35,6 +40,7 @@ inline int jointCoordinateCount(JointType type) {
     case JointType::Revolute:
     case JointType::Prismatic: return 1;
     case JointType::Spherical: return 3;
+    case JointType::Driven: return 0;
   }
   return 0;
 }
@@ -47,6 +53,9 @@ struct Joint {
   Vec3 origin = Vec3::Zero();      // in the parent body frame
   Mat3 rotation = Mat3::Identity();  // joint frame relative to the parent body frame
   Vec3 axis = Vec3::UnitZ();       // revolute and prismatic, joint frame, unit
+  // Driven: the motion, and the indices in q of the coordinates it is a function of.
+  std::shared_ptr<const DrivenMotion> driven;
+  std::vector<int> driven_inputs;
 };
 
 struct Body {
