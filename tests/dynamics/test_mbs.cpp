@@ -436,6 +436,81 @@ TEST(Mbs, NonlinearDrivenJointConservesEnergy) {
   EXPECT_LT(fine, 1e-4);
 }
 
+// Model 2 (DESIGN §3): the UCA replaced by a revolute–spherical composite joint — UCA_U on
+// its circle about the UCA axis — closes the corner to the same pose as the full UCA body.
+TEST(Mbs, RevoluteSphericalCompositeReplacesTheUpperArm) {
+  const VehicleSpec& spec = steercal::testing::referenceCar();
+  const FrontCornerSpec& c = spec.front.corner(Side::Left);
+  const QuarterCar full(spec);
+  Model reduced;
+  const Vec3 lca_u = c[FrontPoint::LCA_U];
+  const Body& lca = full.model.bodies()[static_cast<std::size_t>(full.lca)];
+  const int lca_index = reduced.addBody(lca);
+  Body knuckle = full.model.bodies()[static_cast<std::size_t>(full.knuckle)];
+  knuckle.joint.parent = lca_index;
+  const int knuckle_index = reduced.addBody(knuckle);
+  // The circle: centre on the UCA axis, in the plane normal to it through UCA_U.
+  const Vec3 axis = (c[FrontPoint::UCA_F] - c[FrontPoint::UCA_B]).normalized();
+  const Vec3 arm = c[FrontPoint::UCA_U] - c[FrontPoint::UCA_B];
+  Constraint circle;
+  circle.type = ConstraintType::RevoluteSpherical;
+  circle.a = {kGround, c[FrontPoint::UCA_B]};
+  circle.axis = axis;
+  circle.offset = arm.dot(axis);
+  circle.length = (arm - arm.dot(axis) * axis).norm();
+  circle.b = {knuckle_index, c[FrontPoint::UCA_U] - lca_u};
+  reduced.addConstraint(circle);
+  for (const Constraint& k : full.model.constraints())
+    if (k.type == ConstraintType::Distance) {
+      Constraint tie_rod = k;
+      tie_rod.a.body = knuckle_index;
+      reduced.addConstraint(tie_rod);
+    }
+  EXPECT_EQ(reduced.coordinateCount(), 4);
+  EXPECT_EQ(reduced.constraintEquationCount(), 3);
+  Embedding<double> with_arm(full.model, {0}), with_circle(reduced, {0});
+  const BodyPoint wheel_full{full.knuckle, c[FrontPoint::SPINDLE] - lca_u}, wheel_reduced{knuckle_index, wheel_full.point};
+  for (double angle : {-0.12, -0.03, 0.05, 0.11}) {
+    with_arm.accelerations(vec({angle}), vec({0.5}), 0.0);
+    with_circle.accelerations(vec({angle}), vec({0.5}), 0.0);
+    const Vec3 a = pointMotion(with_arm.bodies(), wheel_full, 5).position;
+    const Vec3 b = pointMotion(with_circle.bodies(), wheel_reduced, 4).position;
+    EXPECT_LT((a - b).norm(), 1e-11) << angle;
+    EXPECT_LT(with_circle.statistics().last_velocity_residual, 1e-12);
+  }
+  // Its acceleration terms are right if energy converges at 4th order (gravity only).
+  const IntegrationState start{0.0, vec({0.05}), vec({2.0})};
+  const auto [coarse, residual] = rk4Run(with_circle, start, 2e-3, 0.2);
+  const auto [fine, residual_fine] = rk4Run(with_circle, start, 1e-3, 0.2);
+  EXPECT_LT(std::max(residual, residual_fine), 1e-10);
+  EXPECT_GT(coarse / fine, 10.0) << coarse << " " << fine;
+}
+
+// A driving constraint prescribes a coordinate in time: with it the pendulum has no degree
+// of freedom, and the embedding reproduces f, f' exactly.
+TEST(Mbs, DrivingConstraintPrescribesTheMotion) {
+  Model model;
+  model.addBody(revoluteBody("arm", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("forearm", 0.5, {0, 0, -0.3}, Vec3(0.01, 0.01, 0.01).asDiagonal(), 0, {0, 0, -0.5},
+                             Vec3::UnitY()));
+  Constraint drive;
+  drive.type = ConstraintType::Driving;
+  drive.coordinate = 0;
+  drive.motion = [](double t, double& f, double& df, double& ddf) {
+    f = 0.3 * std::sin(2.0 * t);
+    df = 0.6 * std::cos(2.0 * t);
+    ddf = -1.2 * std::sin(2.0 * t);
+  };
+  model.addConstraint(drive);
+  Embedding<double> system(model, {1});
+  for (double t : {0.0, 0.4, 1.3}) {
+    system.accelerations(vec({0.2}), vec({-0.4}), t);
+    EXPECT_NEAR(system.coordinates()[0], 0.3 * std::sin(2.0 * t), 1e-12);
+    EXPECT_NEAR(system.speeds()[0], 0.6 * std::cos(2.0 * t), 1e-12);
+    EXPECT_NEAR(system.constraintValues().gamma[0], -1.2 * std::sin(2.0 * t), 1e-15);
+  }
+}
+
 TEST(Mbs, JetDerivativeThroughTheRightHandSideMatchesFiniteDifferences) {
   using Jet = ceres::Jet<double, 2>;
   const QuarterCar car(steercal::testing::referenceCar());
