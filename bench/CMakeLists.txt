@@ -1,6 +1,7 @@
 # Benchmarks are programs, never tests: run them by hand, see docs/performance.md.
 add_library(steercal_bench_support INTERFACE)
 target_include_directories(steercal_bench_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(steercal_bench_support INTERFACE steercal_kinematics)
 
 add_executable(bench_corner bench_corner.cpp)
 target_link_libraries(bench_corner PRIVATE steercal_kinematics steercal_bench_support steercal_warnings)

@@ -25,9 +25,7 @@ int run(int argc, char** argv) {
   const std::string vehicle = argc > 1 ? argv[1] : STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 15;
   const VehicleSpec spec = loadVehicleFile(vehicle);
-  const double deg = std::numbers::pi / 180.0;
-  // The demo grid of scripts/demo.sh.
-  const SweepGrid grid{{-spec.steering.rack_travel, spec.steering.rack_travel, 41}, {-0.080, 0.080, 21}, {-6 * deg, 6 * deg, 11}};
+  const SweepGrid grid = bench::demoGrid(spec);
   const std::size_t poses = 2 * static_cast<std::size_t>(grid.rack.count * grid.height.count);
 
   const CornerGeometry left = makeCornerGeometry(spec, Side::Left);
@@ -72,11 +70,4 @@ int run(int argc, char** argv) {
   return warm_failures == 0 ? 0 : 1;
 }
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", argv[0], e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return bench::runBenchmark(argc, argv, run); }

@@ -26,7 +26,7 @@ int run(int argc, char** argv) {
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 21;
   const VehicleSpec spec = loadVehicleFile(vehicle);
   const double deg = std::numbers::pi / 180.0;
-  const SweepGrid grid{{-spec.steering.rack_travel, spec.steering.rack_travel, 41}, {-0.080, 0.080, 21}, {-6 * deg, 6 * deg, 11}};
+  const SweepGrid grid = bench::demoGrid(spec);
   const SweepResult sweep = runSweep(spec, grid);
   const std::vector<FitSample> samples = samplesFromSweep(sweep, Side::Left, Target::Delta, Frame::Road);
 
@@ -78,11 +78,4 @@ int run(int argc, char** argv) {
   return 0;
 }
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", argv[0], e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return bench::runBenchmark(argc, argv, run); }

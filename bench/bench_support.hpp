@@ -3,9 +3,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <exception>
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include "steercal/kinematics/sweep.hpp"
 
 namespace steercal::bench {
 
@@ -34,6 +39,24 @@ double medianSeconds(int repeats, Work&& work) {
   }
   std::nth_element(times.begin(), times.begin() + repeats / 2, times.end());
   return times[static_cast<std::size_t>(repeats / 2)];
+}
+
+/// The demo grid of scripts/demo.sh: full rack travel (41) × ±80 mm of LCA_U travel (21) ×
+/// ±6° of roll (11).
+inline SweepGrid demoGrid(const VehicleSpec& spec) {
+  const double deg = std::acos(-1.0) / 180.0;  // (bench_mbs is C++17, without <numbers>)
+  return {{-spec.steering.rack_travel, spec.steering.rack_travel, 41}, {-0.080, 0.080, 21}, {-6 * deg, 6 * deg, 11}};
+}
+
+/// main() of a benchmark: runs it and reports an error instead of aborting.
+template <typename Run>
+int runBenchmark(int argc, char** argv, Run run) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", argv[0], e.what());
+    return 1;
+  }
 }
 
 /// Keeps the optimiser from discarding a result.

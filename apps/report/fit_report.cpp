@@ -8,18 +8,12 @@
 
 #include "report/gnuplot.hpp"
 #include "steercal/common/atomic_file.hpp"
+#include "steercal/common/format.hpp"
 
 namespace steercal::report {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-
-template <typename... Args>
-std::string format(const char* pattern, Args... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, pattern, args...);
-  return buffer;
-}
 
 int nearestZeroIndex(const SweepAxis& axis) {
   int zero = 0;
@@ -103,7 +97,7 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
     }
     closeChecked(map, map_path);
   }
-  const std::string title = format("%s %s, %s wheel, %s frame", fit::formName(f.form()), fit::targetName(file.target),
+  const std::string title = formatted("%s %s, %s wheel, %s frame", fit::formName(f.form()), fit::targetName(file.target),
                                    std::string(sideName(file.side)).c_str(), fit::frameName(file.frame));
   {
     const auto gp_path = directory / (stem + ".gp");
@@ -114,17 +108,17 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
        << "set xlabel 'rack r [mm]'\nset ylabel '" << quantity << " [deg]'\n";
     int block = 0;
     for (int iphi : rolls) {
-      gp << "set title 'phi = " << format("%.1f", g.roll.value(iphi) * kDeg) << " deg'\nplot ";
+      gp << "set title 'phi = " << formatted("%.1f", g.roll.value(iphi) * kDeg) << " deg'\nplot ";
       for (std::size_t k = 0; k < heights.size(); ++k, ++block) {
         gp << (k ? ", " : "") << "'" << stem << "_exact.dat' index " << block << " with points pt 7 ps 0.5 lc " << k + 1
            << " notitle, '" << stem << "_fitted.dat' index " << block << " with lines lw 2 lc " << k + 1 << " title 'z = "
-           << format("%.0f", g.height.value(heights[k]) * 1e3) << " mm'";
+           << formatted("%.0f", g.height.value(heights[k]) * 1e3) << " mm'";
       }
       gp << "\n";
     }
     gp << "unset multiplot\nset terminal pngcairo size 800,600 font 'sans,10' noenhanced\nset output '" << stem
        << "_residual.png'\nset title '" << title << ": fitted - exact [deg] at phi = "
-       << format("%.1f", g.roll.value(iphi0) * kDeg) << " deg'\nset xlabel 'rack r [mm]'\nset ylabel 'wheel height z [mm]'\n"
+       << formatted("%.1f", g.roll.value(iphi0) * kDeg) << " deg'\nset xlabel 'rack r [mm]'\nset ylabel 'wheel height z [mm]'\n"
        << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset autoscale xfix\nset autoscale yfix\n"
        << "stats '" << stem << "_residual.dat' using 3 nooutput\nlimit = (abs(STATS_min) > abs(STATS_max) ? abs(STATS_min) : abs(STATS_max))\n"
        << "set cbrange [-limit:limit]\nplot '" << stem << "_residual.dat' using 1:2:3 with image notitle\n";
@@ -137,17 +131,17 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
   md << "# " << title << "\n\n";
   md << "- coefficient file: `" << coefficient_path.string() << "`\n- sweep: `" << file.provenance.sweep_file
      << "`; vehicle `" << file.provenance.vehicle_file << "` (SHA-256 `" << file.provenance.vehicle_sha256 << "`)\n";
-  md << "- loss: " << fit::lossName(file.loss) << "; validity z " << format("%.1f…%.1f mm", f.z_range.min * 1e3, f.z_range.max * 1e3)
-     << ", r " << format("%.1f…%.1f mm", f.r_range.min * 1e3, f.r_range.max * 1e3);
-  if (f.phi_range) md << ", φ " << format("%.2f…%.2f deg", f.phi_range->min * kDeg, f.phi_range->max * kDeg);
+  md << "- loss: " << fit::lossName(file.loss) << "; validity z " << formatted("%.1f…%.1f mm", f.z_range.min * 1e3, f.z_range.max * 1e3)
+     << ", r " << formatted("%.1f…%.1f mm", f.r_range.min * 1e3, f.r_range.max * 1e3);
+  if (f.phi_range) md << ", φ " << formatted("%.2f…%.2f deg", f.phi_range->min * kDeg, f.phi_range->max * kDeg);
   md << "\n\n## Residuals (fitted − exact, over the fitted samples)\n\n| samples | RMS [deg] | max [deg] | at z [mm] | at r [mm] | at φ [deg] | R² |\n"
         "|---:|---:|---:|---:|---:|---:|---:|\n";
-  md << format("| %zu | %.5f | %.5f | %.1f | %.1f | %.2f | %.9f |\n\n", s.samples, s.rms * kDeg, s.max_abs * kDeg, s.max_z * 1e3,
+  md << formatted("| %zu | %.5f | %.5f | %.1f | %.1f | %.2f | %.9f |\n\n", s.samples, s.rms * kDeg, s.max_abs * kDeg, s.max_z * 1e3,
                s.max_r * 1e3, s.max_phi * kDeg, s.r_squared);
   md << "## Coefficients (SI: z and r in m, φ in rad, result in rad)\n\n| name | term | value |\n|---|---|---:|\n";
   for (std::size_t k = 0; k < f.monomials().size(); ++k)
     md << "| " << f.monomials()[k].name << " | " << monomialText(f.monomials()[k]) << " | "
-       << format("%.10g", f.coefficients()[k]) << " |\n";
+       << formatted("%.10g", f.coefficients()[k]) << " |\n";
   md << "\n![curves](" << stem << "_curves.png)\n\n![residual map](" << stem << "_residual.png)\n";
   const std::filesystem::path page = directory / (stem + ".md");
   writeFileAtomically(page, md.str());

@@ -11,19 +11,13 @@
 #include "report/gnuplot.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/version.hpp"
+#include "steercal/common/format.hpp"
 
 namespace steercal::report {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr double kBumpReference = 0.025;  // m: gradients are quoted per 25 mm, as is usual
-
-template <typename... Args>
-std::string format(const char* pattern, Args... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, pattern, args...);
-  return buffer;
-}
 
 /// Index of the grid value nearest to zero, or −1 when the axis does not contain zero.
 int indexOfZero(const SweepAxis& axis) {
@@ -34,7 +28,7 @@ int indexOfZero(const SweepAxis& axis) {
 
 std::string cell(const SweepPoint& p, double value, double scale, const char* pattern = "%.3f") {
   if (p.status != PoseStatus::Ok) return "–";
-  std::string text = format(pattern, value * scale);
+  std::string text = formatted(pattern, value * scale);
   // A value that rounds to zero is shown as 0, without the sign of its rounding error.
   if (text.find_first_not_of("-0.") == std::string::npos && text[0] == '-') text.erase(0, 1);
   return text;
@@ -72,12 +66,12 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
   if (centre.status != PoseStatus::Ok) return;
   const double gain = centre.ddelta_dr;  // rad/m
   md << "## Steering\n\n";
-  md << format("- Steer gain at centre: %.4f deg per mm of rack (left wheel). ", gain * kDeg * 1e-3);
+  md << formatted("- Steer gain at centre: %.4f deg per mm of rack (left wheel). ", gain * kDeg * 1e-3);
   md << (gain < 0 ? "**Positive r (rack to the left) steers the car to the right**; negative r "
                     "steers it to the left.\n"
                   : "**Positive r (rack to the left) steers the car to the left.**\n");
   const double c = spec.steering.rack_pinion_gain;
-  md << format("- Overall steering ratio at centre: %.2f : 1 (pinion angle per road-wheel angle, "
+  md << formatted("- Overall steering ratio at centre: %.2f : 1 (pinion angle per road-wheel angle, "
                "with the rack-pinion gain c = %.4f m/rad).\n",
                1.0 / (std::abs(gain) * c), c);
   const int last = s.grid.rack.count - 1;
@@ -85,7 +79,7 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
   const SweepPoint& right_at_min = s.at(Side::Right, 0, iz0, iphi0);
   const SweepPoint& left_at_max = s.at(Side::Left, last, iz0, iphi0);
   const SweepPoint& right_at_max = s.at(Side::Right, last, iz0, iphi0);
-  md << format("- At r = %.1f mm: δ_left = %s deg, δ_right = %s deg. At r = %.1f mm: δ_left = %s "
+  md << formatted("- At r = %.1f mm: δ_left = %s deg, δ_right = %s deg. At r = %.1f mm: δ_left = %s "
                "deg, δ_right = %s deg.\n",
                s.grid.rack.min * 1e3, cell(left_at_min, left_at_min.values.delta_chassis, kDeg).c_str(),
                cell(right_at_min, right_at_min.values.delta_chassis, kDeg).c_str(), s.grid.rack.max * 1e3,
@@ -107,7 +101,7 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
     const double di = std::abs(inner.values.delta_chassis), dout = std::abs(outer.values.delta_chassis);
     const double ideal = ackermannOuter(di, track, wheelbase);
     if (std::abs(di - ideal) >= 1e-6)
-      md << format("- Ackermann at full lock (left turn): inner %.2f deg, outer %.2f deg; the ideal "
+      md << formatted("- Ackermann at full lock (left turn): inner %.2f deg, outer %.2f deg; the ideal "
                  "outer angle for track %.3f m and wheelbase %.3f m is %.2f deg, so this is %.0f %% "
                  "Ackermann.\n",
                  di * kDeg, dout * kDeg, track, wheelbase, ideal * kDeg, 100.0 * (di - dout) / (di - ideal));
@@ -131,7 +125,7 @@ void writeTravel(std::ostream& md, const SweepResult& s, int iz0, int ir0, int i
   for (int iz : {0, last}) {
     const SweepPoint& lz = s.at(Side::Left, ir0, iz, iphi0);
     const SweepPoint& rz = s.at(Side::Right, ir0, iz, iphi0);
-    const std::string at = format("at z = %.0f mm", s.grid.height.value(iz) * 1e3);
+    const std::string at = formatted("at z = %.0f mm", s.grid.height.value(iz) * 1e3);
     md << "| wheel-centre travel " << at << " | mm | " << cell(lz, lz.values.wheel_centre_travel, 1e3, "%.1f")
        << " | " << cell(rz, rz.values.wheel_centre_travel, 1e3, "%.1f") << " |\n";
     md << "| toe " << at << " | deg | " << cell(lz, lz.values.toe, kDeg) << " | "
@@ -155,7 +149,7 @@ void writeRoll(std::ostream& md, const SweepResult& s, int iz0, int ir0) {
   for (int iphi : {0, s.grid.roll.count - 1}) {
     const SweepPoint& l = s.at(Side::Left, ir0, iz0, iphi);
     const SweepPoint& r = s.at(Side::Right, ir0, iz0, iphi);
-    md << format("| %.2f | ", s.grid.roll.value(iphi) * kDeg) << cell(l, l.values.delta_road, kDeg, "%.4f")
+    md << formatted("| %.2f | ", s.grid.roll.value(iphi) * kDeg) << cell(l, l.values.delta_road, kDeg, "%.4f")
        << " | " << cell(r, r.values.delta_road, kDeg, "%.4f") << " | " << cell(l, l.values.gamma_road, kDeg)
        << " | " << cell(r, r.values.gamma_road, kDeg) << " |\n";
   }
@@ -228,7 +222,7 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
     for (std::size_t k = 0; k < heights.size(); ++k, ++block) {
       gp << (block ? ", \\\n     " : "") << "'steer_vs_rack.dat' index " << block << " with lines lw 2 lc "
          << k + 1 << " dt " << (side == Side::Left ? 1 : 2) << " title '" << sideName(side) << ", z = "
-         << format("%.0f", s.grid.height.value(heights[k]) * 1e3) << " mm'";
+         << formatted("%.0f", s.grid.height.value(heights[k]) * 1e3) << " mm'";
     }
   }
   gp << "\nset output 'bump_steer.png'\nset title 'Bump steer (rack centred)'\nset xlabel "
@@ -253,7 +247,7 @@ std::filesystem::path writeSweepReport(const VehicleSpec& spec, const SweepResul
   md << "# Front-suspension kinematics: " << spec.name << "\n\n";
   md << "- vehicle file: `" << provenance.vehicle_file << "` (SHA-256 `" << provenance.vehicle_sha256 << "`)\n";
   md << "- sweep table: `" << provenance.sweep_csv << "`\n";
-  md << format("- grid: r %.1f…%.1f mm (%d), z %.1f…%.1f mm (%d), φ %.2f…%.2f deg (%d); %zu rows, %zu ok\n",
+  md << formatted("- grid: r %.1f…%.1f mm (%d), z %.1f…%.1f mm (%d), φ %.2f…%.2f deg (%d); %zu rows, %zu ok\n",
                s.grid.rack.min * 1e3, s.grid.rack.max * 1e3, s.grid.rack.count, s.grid.height.min * 1e3,
                s.grid.height.max * 1e3, s.grid.height.count, s.grid.roll.min * kDeg, s.grid.roll.max * kDeg,
                s.grid.roll.count, s.points.size(), s.okCount());

@@ -1,4 +1,5 @@
 #include "steercal/kinematics/corner_solver.hpp"
+#include "steercal/common/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,13 +11,6 @@ namespace {
 
 constexpr double kMm = 1e3;
 constexpr double kDeg = 180.0 / std::numbers::pi;
-
-template <typename... Args>
-std::string format(const char* pattern, Args... args) {
-  char buffer[320];
-  std::snprintf(buffer, sizeof buffer, pattern, args...);
-  return buffer;
-}
 
 /// Closest and farthest distance from `point` to the circle of radius `radius` about the
 /// line through `centre` along the unit `axis`.
@@ -101,7 +95,7 @@ CornerSolver::Outcome CornerSolver::solveReal(double rack, double height,
   if (!lcaAngleFromHeight(g, height, lca_angle)) {
     const double rho = g.lca_height_amplitude, offset = g.lca_height_offset;
     outcome.status = PoseStatus::ZBeyondArmRange;
-    outcome.reason = format("z = %.1f mm is beyond the reach of the LCA (LCA_U can move from %.1f to %.1f mm)",
+    outcome.reason = formatted("z = %.1f mm is beyond the reach of the LCA (LCA_U can move from %.1f to %.1f mm)",
                             height * kMm, (-rho - offset) * kMm, (rho - offset) * kMm);
     return outcome;
   }
@@ -109,13 +103,13 @@ CornerSolver::Outcome CornerSolver::solveReal(double rack, double height,
   // rounded differently, is not rejected.
   if (options_.enforce_travel_limits && std::abs(lca_angle) > g.lca_rotation_range * (1.0 + 1e-12)) {
     outcome.status = PoseStatus::ZBeyondArmRange;
-    outcome.reason = format("z = %.1f mm needs an LCA rotation of %.2f deg, beyond the range of +-%.2f deg",
+    outcome.reason = formatted("z = %.1f mm needs an LCA rotation of %.2f deg, beyond the range of +-%.2f deg",
                             height * kMm, lca_angle * kDeg, g.lca_rotation_range * kDeg);
     return outcome;
   }
   if (options_.enforce_travel_limits && std::abs(rack) > g.rack_travel * (1.0 + 1e-12)) {
     outcome.status = PoseStatus::RackBeyondTravel;
-    outcome.reason = format("r = %.2f mm is beyond the rack travel of +-%.2f mm", rack * kMm,
+    outcome.reason = formatted("r = %.2f mm is beyond the rack travel of +-%.2f mm", rack * kMm,
                             g.rack_travel * kMm);
     return outcome;
   }
@@ -169,7 +163,7 @@ CornerSolver::Outcome CornerSolver::diagnose(double lca_angle, double rack, doub
   const DistanceRange upper = circleDistanceRange(uca_centre, g.uca_axis, uca_radius, lca_ball);
   if (!upper.contains(ball_to_ball)) {
     outcome.status = PoseStatus::UpperArmOutOfReach;
-    outcome.reason = format(
+    outcome.reason = formatted(
         "loop UCA_U (upper ball joint) at z = %.1f mm: the UCA can hold UCA_U between %.1f and "
         "%.1f mm from LCA_U, the knuckle needs %.1f mm",
         height * kMm, upper.min * kMm, upper.max * kMm, ball_to_ball * kMm);
@@ -203,7 +197,7 @@ CornerSolver::Outcome CornerSolver::diagnose(double lca_angle, double rack, doub
       circleDistanceRange(lca_ball + axial * kingpin, kingpin, arm_radius, rack_point);
   if (!tierod.contains(g.tie_rod_length)) {
     outcome.status = PoseStatus::RackBeyondTieRodReach;
-    outcome.reason = format(
+    outcome.reason = formatted(
         "loop TIEROD_C-TIEROD_U (tie rod) at r = %.2f mm, z = %.1f mm: the steering arm can "
         "bring TIEROD_U between %.1f and %.1f mm from the rack end, the tie rod is %.1f mm long",
         rack * kMm, height * kMm, tierod.min * kMm, tierod.max * kMm, g.tie_rod_length * kMm);
@@ -214,7 +208,7 @@ CornerSolver::Outcome CornerSolver::diagnose(double lca_angle, double rack, doub
   const char* what = last == PoseStatus::BranchFlip ? "converged only on another assembly branch"
                      : last == PoseStatus::SingularJacobian ? "met a singular loop Jacobian"
                                                             : "did not converge";
-  outcome.reason = format("Newton %s at r = %.2f mm, z = %.1f mm after up to %d continuation steps",
+  outcome.reason = formatted("Newton %s at r = %.2f mm, z = %.1f mm after up to %d continuation steps",
                           what, rack * kMm, height * kMm, 1 << options_.max_continuation_halvings);
   return outcome;
 }

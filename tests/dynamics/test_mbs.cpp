@@ -354,7 +354,7 @@ struct WobblyDrive {
   template <typename T>
   void operator()(const T* q, Eigen::Matrix<T, 3, 3>& r, Eigen::Matrix<T, 3, 1>& t) const {
     using std::sin;
-    r = rotationAbout(Vec3::UnitY(), q[0] + 0.4 * sin(q[0]));
+    r = axisAngleRotation(Vec3::UnitY(), q[0] + 0.4 * sin(q[0]));
     t << 0.1 * q[0] * q[0], T(0.0), T(0.0);
   }
 };
@@ -376,7 +376,7 @@ TEST(Mbs, DrivenJointDerivativesMatchTheClosedForm) {
 struct DoubleDrive {
   template <typename T>
   void operator()(const T* q, Eigen::Matrix<T, 3, 3>& r, Eigen::Matrix<T, 3, 1>& t) const {
-    r = rotationAbout(Vec3::UnitY(), 2.0 * q[0]);
+    r = axisAngleRotation(Vec3::UnitY(), 2.0 * q[0]);
     t.setZero();
   }
 };

@@ -17,7 +17,7 @@
 
 #include "steercal/kinematics/corner_geometry.hpp"
 #include "steercal/kinematics/corner_solver.hpp"
-#include "steercal/kinematics/rotation.hpp"
+#include "steercal/common/rotation.hpp"
 
 namespace steercal {
 

@@ -12,7 +12,7 @@
 #include <cmath>
 
 #include "steercal/kinematics/corner_geometry.hpp"
-#include "steercal/kinematics/rotation.hpp"
+#include "steercal/common/rotation.hpp"
 
 namespace steercal {
 

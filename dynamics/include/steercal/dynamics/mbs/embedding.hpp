@@ -180,11 +180,7 @@ class Embedding {
     for (Eigen::Index i = 0; i < v.size(); ++i) worst = std::max(worst, std::abs(scalarOf(v[i])));
     return worst;
   }
-  static double scalarOf(double x) { return x; }
-  template <typename J>
-  static double scalarOf(const J& x) {
-    return scalarOf(x.a);
-  }
+  static double scalarOf(const T& x) { return scalarValue(x); }
 
   /// out = the given columns of b, copied without Eigen's index views (which copy the
   /// index list, an allocation).

@@ -13,15 +13,14 @@
 #include <type_traits>
 #include <vector>
 
+#include "steercal/common/rotation.hpp"
 #include "steercal/dynamics/mbs/driven_joint.hpp"
 #include "steercal/dynamics/mbs/model.hpp"
 
 namespace steercal::dynamics {
 
-template <typename T>
-using Vector3 = Eigen::Matrix<T, 3, 1>;
-template <typename T>
-using Matrix3 = Eigen::Matrix<T, 3, 3>;
+using steercal::Matrix3;
+using steercal::Vector3;
 template <typename T>
 using VectorX = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 template <typename T>
@@ -51,21 +50,6 @@ Matrix3<T> skew(const Vector3<T>& v) {
   return s;
 }
 
-template <typename T>
-Matrix3<T> rotationAbout(const Vec3& axis, const T& angle) {
-  using std::cos;
-  using std::sin;
-  // Constants enter as T, so that nested dual numbers (driven joints' second derivatives)
-  // work as well as plain ones.
-  const T c = cos(angle), s = sin(angle), v = T(1.0) - c;
-  const T x(axis.x()), y(axis.y()), z(axis.z());
-  Matrix3<T> r;
-  r << c + x * x * v, x * y * v - z * s, x * z * v + y * s,  //
-      y * x * v + z * s, c + y * y * v, y * z * v - x * s,   //
-      z * x * v - y * s, z * y * v + x * s, c + z * z * v;
-  return r;
-}
-
 /// Relative motion of a joint in its joint frame.
 template <typename T>
 struct JointMotion {
@@ -83,9 +67,9 @@ template <typename T>
 void cardanMotion(const T* q, const T* qd, int column, JointMotion<T>& m) {
   using std::cos;
   using std::sin;
-  const Matrix3<T> rz = rotationAbout(Vec3::UnitZ(), q[2]);
-  const Matrix3<T> rzy = rz * rotationAbout(Vec3::UnitY(), q[1]);
-  m.rotation = rzy * rotationAbout(Vec3::UnitX(), q[0]);
+  const Matrix3<T> rz = rotationZ(q[2]);
+  const Matrix3<T> rzy = rz * rotationY(q[1]);
+  m.rotation = rzy * rotationX(q[0]);
   const Vector3<T> ax = rzy.col(0), ay = rz.col(1), az = Vector3<T>::UnitZ();
   m.H_omega.col(column) = ax;
   m.H_omega.col(column + 1) = ay;
@@ -101,7 +85,7 @@ JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
   JointMotion<T> m;
   switch (joint.type) {
     case JointType::Revolute:
-      m.rotation = rotationAbout(joint.axis, q[0]);
+      m.rotation = axisAngleRotation(joint.axis, q[0]);
       m.H_omega.col(0) = joint.axis.template cast<T>();
       m.omega = m.H_omega.col(0) * qd[0];
       break;
