@@ -511,6 +511,37 @@ TEST(Mbs, DrivingConstraintPrescribesTheMotion) {
   }
 }
 
+// A bead on a prismatic joint along a rod spun at a constant rate ω by a driving
+// constraint: in the rotating frame it obeys r̈ = ω² r (no gravity across the rod).
+TEST(Mbs, PrismaticBeadOnASpinningRod) {
+  Model model;
+  model.gravity = Vec3(0, 0, -9.81);  // along the spin axis: no effect on the bead's r
+  const int rod = model.addBody(revoluteBody("rod", 2.0, {0.3, 0, 0}, Vec3(0.001, 0.06, 0.06).asDiagonal(), kGround,
+                                             Vec3::Zero(), Vec3::UnitZ()));
+  Body bead;
+  bead.name = "bead";
+  bead.mass = 0.2;
+  bead.inertia = Vec3(1e-5, 1e-5, 1e-5).asDiagonal();
+  bead.joint.type = JointType::Prismatic;
+  bead.joint.parent = rod;
+  bead.joint.axis = Vec3::UnitX();
+  model.addBody(bead);
+  const double omega = 3.0;
+  Constraint spin;
+  spin.type = ConstraintType::Driving;
+  spin.coordinate = 0;
+  spin.motion = [omega](double t, double& f, double& df, double& ddf) {
+    f = omega * t;
+    df = omega;
+    ddf = 0.0;
+  };
+  model.addConstraint(spin);
+  Embedding<double> system(model, {1});
+  for (auto [r, rdot, t] : {std::tuple{0.2, 0.0, 0.0}, {0.5, -0.3, 0.7}}) {
+    EXPECT_NEAR(system.accelerations(vec({r}), vec({rdot}), t)[0], omega * omega * r, 1e-12);
+  }
+}
+
 TEST(Mbs, JetDerivativeThroughTheRightHandSideMatchesFiniteDifferences) {
   using Jet = ceres::Jet<double, 2>;
   const QuarterCar car(steercal::testing::referenceCar());
