@@ -97,6 +97,7 @@ class SteeringFunction {
   }
 
   /// Calls whose (z, r, φ) lay outside the validity ranges, since construction or reset.
+  /// The count is per object and not synchronised: give each thread its own function.
   std::size_t outOfRangeCount() const { return out_of_range_; }
   void resetOutOfRangeCount() const { out_of_range_ = 0; }
 
