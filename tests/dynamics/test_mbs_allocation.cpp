@@ -18,6 +18,7 @@ struct EigenAllocation : std::runtime_error {
 
 #include "quarter_car.hpp"
 #include "reference_car.hpp"
+#include "steercal/dynamics/mbs/integrators.hpp"
 
 namespace {
 std::atomic<long> g_news{0};
@@ -56,6 +57,28 @@ TEST(MbsAllocation, RightHandSideOfTheQuarterCarAllocatesNothing) {
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_EQ(g_news.load() - before, 0) << "operator new was called inside the right-hand side";
   EXPECT_GT(system.statistics().newton_iterations, 0);
+}
+
+TEST(MbsAllocation, Rk4StepsAllocateNothing) {
+  const QuarterCar car(steercal::testing::referenceCar());
+  Embedding<double> system(car.model, {0});
+  Eigen::VectorXd q(1), u(1);
+  q << 0.05;
+  u << 0.7;
+  IntegrationState state{0.0, q, u};
+  IntegratorStatistics stats;
+  step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats);  // sizes the scratch
+  Eigen::internal::set_is_malloc_allowed(false);
+  const long before = g_news.load();
+  try {
+    for (int k = 0; k < 20; ++k) step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats);
+  } catch (const EigenAllocation& e) {
+    Eigen::internal::set_is_malloc_allowed(true);
+    FAIL() << "Eigen allocated inside an RK4 step: " << e.what();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_news.load() - before, 0);
+  EXPECT_EQ(stats.steps, 21);
 }
 
 }  // namespace

@@ -30,17 +30,28 @@ enum class FixedStepMethod { ExplicitEuler, SemiImplicitEuler, RungeKutta4 };
 
 namespace detail {
 
-/// q̈_i at a state, and a repartition between steps when B_d has become poorly conditioned.
-inline Eigen::VectorXd evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                double t, IntegratorStatistics& stats) {
+/// q̈_i at a state into `qdd`; a non-finite result stops the run with the time and state.
+inline void evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double t,
+                     IntegratorStatistics& stats, Eigen::VectorXd& qdd) {
   ++stats.rhs_calls;
-  const Eigen::VectorXd qdd = system.accelerations(q, qd, t);
+  system.accelerations(q, qd, t, qdd);
   for (Eigen::Index i = 0; i < qdd.size(); ++i)
     if (!std::isfinite(qdd[i]))
       throw std::runtime_error("the simulation diverged at t = " + std::to_string(t) + " s: q_i[" + std::to_string(i) +
                                "] = " + std::to_string(q[i]) + ", qd_i = " + std::to_string(qd[i]));
+}
+
+inline Eigen::VectorXd evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                double t, IntegratorStatistics& stats) {
+  Eigen::VectorXd qdd;
+  evaluate(system, q, qd, t, stats, qdd);
   return qdd;
 }
+
+/// Stage storage of the fixed-step methods, reused from step to step.
+struct FixedStepScratch {
+  Eigen::VectorXd a1, a2, a3, a4, v2, v3, v4, q_stage;
+};
 
 inline void carryOverPartition(Embedding<double>& system, IntegrationState& state, IntegratorStatistics& stats) {
   if (!system.repartition(state.t)) return;
@@ -51,33 +62,37 @@ inline void carryOverPartition(Embedding<double>& system, IntegrationState& stat
 
 }  // namespace detail
 
-/// One fixed step of size dt.
+/// One fixed step of size dt. Allocates nothing once its scratch has the state's size.
 inline void step(Embedding<double>& system, IntegrationState& s, double dt, FixedStepMethod method,
                  IntegratorStatistics& stats) {
+  thread_local detail::FixedStepScratch w;
   const long newton_before = system.statistics().newton_iterations;
-  Eigen::VectorXd a1 = detail::evaluate(system, s.q, s.qd, s.t, stats);
+  detail::evaluate(system, s.q, s.qd, s.t, stats, w.a1);
   const long repartitions = stats.repartitions;
   detail::carryOverPartition(system, s, stats);
-  if (stats.repartitions != repartitions) a1 = detail::evaluate(system, s.q, s.qd, s.t, stats);
+  if (stats.repartitions != repartitions) detail::evaluate(system, s.q, s.qd, s.t, stats, w.a1);
   switch (method) {
     case FixedStepMethod::ExplicitEuler:
       s.q += dt * s.qd;
-      s.qd += dt * a1;
+      s.qd += dt * w.a1;
       break;
     case FixedStepMethod::SemiImplicitEuler:
-      s.qd += dt * a1;
+      s.qd += dt * w.a1;
       s.q += dt * s.qd;
       break;
     case FixedStepMethod::RungeKutta4: {
-      const Eigen::VectorXd v1 = s.qd;
-      const Eigen::VectorXd v2 = s.qd + 0.5 * dt * a1;
-      const Eigen::VectorXd a2 = detail::evaluate(system, s.q + 0.5 * dt * v1, v2, s.t + 0.5 * dt, stats);
-      const Eigen::VectorXd v3 = s.qd + 0.5 * dt * a2;
-      const Eigen::VectorXd a3 = detail::evaluate(system, s.q + 0.5 * dt * v2, v3, s.t + 0.5 * dt, stats);
-      const Eigen::VectorXd v4 = s.qd + dt * a3;
-      const Eigen::VectorXd a4 = detail::evaluate(system, s.q + dt * v3, v4, s.t + dt, stats);
-      s.q += dt / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-      s.qd += dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+      // Stage k: position q + c·dt·v_(k−1), speed v_k = q̇ + c·dt·a_(k−1).
+      w.v2 = s.qd + 0.5 * dt * w.a1;
+      w.q_stage = s.q + 0.5 * dt * s.qd;
+      detail::evaluate(system, w.q_stage, w.v2, s.t + 0.5 * dt, stats, w.a2);
+      w.v3 = s.qd + 0.5 * dt * w.a2;
+      w.q_stage = s.q + 0.5 * dt * w.v2;
+      detail::evaluate(system, w.q_stage, w.v3, s.t + 0.5 * dt, stats, w.a3);
+      w.v4 = s.qd + dt * w.a3;
+      w.q_stage = s.q + dt * w.v3;
+      detail::evaluate(system, w.q_stage, w.v4, s.t + dt, stats, w.a4);
+      s.q += dt / 6.0 * (s.qd + 2.0 * w.v2 + 2.0 * w.v3 + w.v4);
+      s.qd += dt / 6.0 * (w.a1 + 2.0 * w.a2 + 2.0 * w.a3 + w.a4);
       break;
     }
   }
