@@ -53,6 +53,21 @@ void Model::addConstraint(Constraint constraint) {
   };
   checkBody(constraint.a.body);
   checkBody(constraint.b.body);
+  auto checkCoordinate = [&](int q) {
+    if (q < 0 || q >= coordinate_count_)
+      throw std::invalid_argument("constraint refers to coordinate " + std::to_string(q) + ", which does not exist");
+  };
+  if (constraint.type == ConstraintType::Gear) {
+    checkCoordinate(constraint.coordinate);
+    checkCoordinate(constraint.other);
+  }
+  if (constraint.type == ConstraintType::Driving) {
+    checkCoordinate(constraint.coordinate);
+    if (!constraint.motion) throw std::invalid_argument("a driving constraint needs its motion f(t)");
+  }
+  if ((constraint.type == ConstraintType::Distance || constraint.type == ConstraintType::RevoluteSpherical) &&
+      !(constraint.length > 0.0))
+    throw std::invalid_argument("a distance or circle radius must be positive, got " + std::to_string(constraint.length));
   if (constraint.type == ConstraintType::RevoluteSpherical || constraint.type == ConstraintType::PointOnLine ||
       constraint.type == ConstraintType::PointCoordinate) {
     if (!(constraint.axis.norm() > 0.0)) throw std::invalid_argument("constraint axis must not be zero");

@@ -85,6 +85,10 @@ TEST(Mbs, DecoupledCoordinatesAreSolvedAsOneByOneEquations) {
   EXPECT_NEAR(qdd[0], r[0] / a(0, 0), 1e-12);
   EXPECT_GT(std::abs(qdd[0] - coupled.accelerations(q, qd, 0.0)[0]), 1e-3) << "the coupling was real";
   EXPECT_THROW(split.setDecoupled({5}), std::invalid_argument);
+  Constraint bad;
+  bad.type = ConstraintType::Driving;
+  bad.coordinate = 7;
+  EXPECT_THROW(model.addConstraint(bad), std::invalid_argument);
 }
 
 // Wehage–Haug partitioning: with a gear q0 = 1e-9·q1, q0 is a poor independent coordinate
@@ -559,6 +563,59 @@ TEST(Mbs, JetDerivativeThroughTheRightHandSideMatchesFiniteDifferences) {
   EXPECT_NEAR(qdd.a, f(angle, rate), 1e-9);
   EXPECT_NEAR(qdd.v[0], (f(angle + h, rate) - f(angle - h, rate)) / (2 * h), 1e-4 * (1 + std::abs(qdd.v[0])));
   EXPECT_NEAR(qdd.v[1], (f(angle, rate + h) - f(angle, rate - h)) / (2 * h), 1e-5 * (1 + std::abs(qdd.v[1])));
+}
+
+// Started from a pose that already closes the loop, Newton takes no value step; the
+// derivative parts of q_d must still come out right.
+TEST(Mbs, JetDerivativeFromAnAssembledPose) {
+  using Jet = ceres::Jet<double, 1>;
+  FourBar bar;
+  Embedding<double> plain(bar.model, {0});
+  plain.setCoordinates(vec({0.3, -0.9}));
+  plain.solvePositions(0.0);
+  const Eigen::VectorXd assembled = plain.coordinates();
+  Embedding<Jet> jets(bar.model, {0});
+  VectorX<Jet> start(2);
+  start << Jet(assembled[0]), Jet(assembled[1]);
+  jets.setCoordinates(start);
+  VectorX<Jet> q(1), qd(1);
+  q[0] = Jet(assembled[0], 0);
+  qd[0] = Jet(2.0);
+  const Jet qdd = jets.accelerations(q, qd, 0.0)[0];
+  const double h = 1e-6;
+  auto f = [&](double a) { return plain.accelerations(vec({a}), vec({2.0}), 0.0)[0]; };
+  EXPECT_NEAR(qdd.v[0], (f(assembled[0] + h) - f(assembled[0] - h)) / (2 * h), 1e-5 * (1 + std::abs(qdd.v[0])));
+}
+
+// Decoupled coordinates stay what they were given as; a repartition that would make one
+// dependent is an error, not a silent change of which equation is decoupled.
+TEST(Mbs, RepartitionRefusesToMakeADecoupledCoordinateDependent) {
+  Model model;
+  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("b", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3(1, 0, 0), Vec3::UnitY()));
+  Constraint gear;
+  gear.type = ConstraintType::Gear;
+  gear.coordinate = 0;
+  gear.other = 1;
+  gear.ratio = 1e-9;
+  model.addConstraint(gear);
+  Embedding<double> system(model, {0});
+  system.setDecoupled({0});
+  IntegrationState state{0.0, vec({2e-10}), vec({0.0})};
+  IntegratorStatistics stats;
+  EXPECT_THROW(step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats), std::runtime_error);
+}
+
+// Without constraints, accelerations come back in the order of the independent set.
+TEST(Mbs, AccelerationsFollowTheOrderOfTheIndependentSet) {
+  Model model;
+  const int upper = model.addBody(revoluteBody("upper", 1.5, {0, 0, -0.6}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("lower", 0.8, {0, 0, -0.45}, Vec3(0.01, 0.02, 0.01).asDiagonal(), upper, {0, 0, -0.6}, Vec3::UnitY()));
+  Embedding<double> forward(model, {0, 1}), reversed(model, {1, 0});
+  const Eigen::VectorXd a = forward.accelerations(vec({0.4, -0.7}), vec({1.2, 2.0}), 0.0);
+  const Eigen::VectorXd b = reversed.accelerations(vec({-0.7, 0.4}), vec({2.0, 1.2}), 0.0);
+  EXPECT_NEAR(a[0], b[1], 1e-12);
+  EXPECT_NEAR(a[1], b[0], 1e-12);
 }
 
 TEST(Mbs, AdaptiveIntegratorMatchesRk4OnThePendulum) {

@@ -18,6 +18,7 @@ struct EigenAllocation : std::runtime_error {
 
 #include "quarter_car.hpp"
 #include "reference_car.hpp"
+#include "steercal/dynamics/mbs/driven_joint.hpp"
 #include "steercal/dynamics/mbs/integrators.hpp"
 
 namespace {
@@ -79,6 +80,40 @@ TEST(MbsAllocation, Rk4StepsAllocateNothing) {
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_EQ(g_news.load() - before, 0);
   EXPECT_EQ(stats.steps, 21);
+}
+
+struct Wobble {
+  template <typename T>
+  void operator()(const T* q, Eigen::Matrix<T, 3, 3>& r, Eigen::Matrix<T, 3, 1>& t) const {
+    using std::sin;
+    r = axisAngleRotation(Vec3::UnitY(), q[0] + 0.4 * sin(q[0]));
+    t << 0.1 * q[0] * q[0], T(0.0), T(0.0);
+  }
+};
+
+TEST(MbsAllocation, DrivenJointsAllocateNothing) {
+  Model model;
+  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
+  b.joint.type = JointType::Driven;
+  b.joint.driven = makeDrivenMotion<1>(Wobble{});
+  b.joint.driven_inputs = {0};
+  model.addBody(b);
+  Embedding<double> system(model, {0});
+  Eigen::VectorXd q(1), u(1), qdd;
+  q << 0.3;
+  u << 1.0;
+  system.accelerations(q, u, 0.0, qdd);
+  Eigen::internal::set_is_malloc_allowed(false);
+  const long before = g_news.load();
+  try {
+    for (int k = 0; k < 10; ++k) system.accelerations(q, u, 0.0, qdd);
+  } catch (const EigenAllocation& e) {
+    Eigen::internal::set_is_malloc_allowed(true);
+    FAIL() << "Eigen allocated with a driven joint: " << e.what();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_news.load() - before, 0);
 }
 
 }  // namespace

@@ -43,35 +43,46 @@ class AutoDiffDrivenMotion final : public DrivenMotion {
   int inputCount() const override { return K; }
 
   void evaluate(const double* q, const double* qd, DrivenJointMotion& out) const override {
-    firstDerivatives(q, out);
+    // Fixed-size storage throughout: evaluation allocates nothing once `out` has its size.
+    Jacobians centre, plus, minus;
+    firstDerivatives(q, centre);
     // Bias accelerations at q̈ = 0: the rate of change of J q̇ along q̇, by a central
     // difference of the exact Jacobians (relative error about 1e-10).
     double shifted[K];
     const double h = kStep;
-    DrivenJointMotion plus, minus;
     for (int j = 0; j < K; ++j) shifted[j] = q[j] + h * qd[j];
     firstDerivatives(shifted, plus);
     for (int j = 0; j < K; ++j) shifted[j] = q[j] - h * qd[j];
     firstDerivatives(shifted, minus);
     const Eigen::Map<const Eigen::Matrix<double, K, 1>> rates(qd);
-    out.alpha_bias = (plus.J_omega - minus.J_omega) * rates / (2.0 * h);
-    out.accel_bias = (plus.J_v - minus.J_v) * rates / (2.0 * h);
+    out.rotation = centre.rotation;
+    out.translation = centre.translation;
+    out.J_omega.resize(3, K);
+    out.J_v.resize(3, K);
+    out.J_omega = centre.omega;
+    out.J_v = centre.v;
+    out.alpha_bias = (plus.omega - minus.omega) * rates / (2.0 * h);
+    out.accel_bias = (plus.v - minus.v) * rates / (2.0 * h);
   }
 
  private:
   static constexpr double kStep = 1e-5;
 
+  struct Jacobians {
+    Mat3 rotation;
+    Vec3 translation;
+    Eigen::Matrix<double, 3, K> omega, v;
+  };
+
   /// R, t and their exact Jacobians with K-dimensional dual numbers; ω̂ = (∂R/∂q_j) Rᵀ per
   /// unit rate of input j.
-  void firstDerivatives(const double* q, DrivenJointMotion& out) const {
+  void firstDerivatives(const double* q, Jacobians& out) const {
     using J = ceres::Jet<double, K>;
     J x[K];
     for (int j = 0; j < K; ++j) x[j] = J(q[j], j);
     Eigen::Matrix<J, 3, 3> r;
     Eigen::Matrix<J, 3, 1> t;
     f_(x, r, t);
-    out.J_omega.resize(3, K);
-    out.J_v.resize(3, K);
     for (int i = 0; i < 3; ++i) {
       out.translation[i] = t[i].a;
       for (int c = 0; c < 3; ++c) out.rotation(i, c) = r(i, c).a;
@@ -79,10 +90,10 @@ class AutoDiffDrivenMotion final : public DrivenMotion {
     for (int j = 0; j < K; ++j) {
       Mat3 dr;
       for (int i = 0; i < 3; ++i) {
-        out.J_v(i, j) = t[i].v[j];
+        out.v(i, j) = t[i].v[j];
         for (int c = 0; c < 3; ++c) dr(i, c) = r(i, c).v[j];
       }
-      out.J_omega.col(j) = vee(dr * out.rotation.transpose());
+      out.omega.col(j) = vee(dr * out.rotation.transpose());
     }
   }
 

@@ -19,6 +19,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "steercal/dynamics/mbs/constraints.hpp"
@@ -65,13 +66,8 @@ class Embedding {
   /// Marks independent coordinates whose equations are solved separately (Model 3's wheel
   /// spins, paper §3): their coupling terms in [A] are dropped, so each is a 1×1 equation.
   void setDecoupled(const std::vector<int>& coordinates) {
-    decoupled_.clear();
-    for (int q : coordinates) {
-      const auto at = std::find(independent_.begin(), independent_.end(), q);
-      if (at == independent_.end())
-        throw std::invalid_argument("coordinate " + std::to_string(q) + " is not independent, so it cannot be decoupled");
-      decoupled_.push_back(static_cast<int>(at - independent_.begin()));
-    }
+    decoupled_coordinates_ = coordinates;
+    locateDecoupled();
   }
   const std::vector<int>& independent() const { return independent_; }
   const std::vector<int>& dependent() const { return dependent_; }
@@ -94,13 +90,25 @@ class Embedding {
       evaluateConstraints(model_, bodies_, q_, t, constraints_);
       const double residual = maxAbs(constraints_.phi);
       statistics_.last_position_residual = residual;
-      if (residual <= options_.position_tolerance) return;
+      if (residual <= options_.position_tolerance) {
+        // With dual numbers, convergence of the values says nothing about the derivative
+        // parts: one more Newton step from the converged point sets them exactly,
+        // ∂q_d = −B_d⁻¹ ∂Φ (the implicit-function theorem).
+        if constexpr (!std::is_same_v<T, double>) {
+          factorDependent(t);
+          solveInto(lu_, constraints_.phi, step_m_);
+          for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step_m_[static_cast<Eigen::Index>(k)];
+          updateBodyMotion(model_, q_, qd_, bodies_);
+          evaluateConstraints(model_, bodies_, q_, t, constraints_);
+        }
+        return;
+      }
       if (iteration == options_.max_newton_iterations || !std::isfinite(residual))
         throw std::runtime_error("the constraints could not be solved at t = " + std::to_string(t) +
                                  " s: |Phi| = " + std::to_string(residual) + " after " + std::to_string(iteration) +
                                  " Newton iterations");
       factorDependent(t);
-      step_m_.noalias() = lu_.solve(constraints_.phi);
+      solveInto(lu_, constraints_.phi, step_m_);
       for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step_m_[static_cast<Eigen::Index>(k)];
       ++statistics_.newton_iterations;
     }
@@ -125,7 +133,7 @@ class Embedding {
       gatherColumns(constraints_.B, independent_, bi_);
       step_m_ = constraints_.g;
       step_m_.noalias() -= bi_ * qd_independent;
-      qd_dep_.noalias() = lu_.solve(step_m_);
+      solveInto(lu_, step_m_, qd_dep_);
       for (std::size_t k = 0; k < dependent_.size(); ++k) qd_[dependent_[k]] = qd_dep_[static_cast<Eigen::Index>(k)];
     }
     updateBodyMotion(model_, q_, qd_, bodies_);
@@ -134,9 +142,16 @@ class Embedding {
     if (forces_) forces_(bodies_, q_, qd_, t, loads_, generalized_);
     assembleKane(model_, bodies_, loads_, generalized_, mass_, rhs_, kane_scratch_);
     if (m == 0) {
-      reduced_mass_ = mass_;
+      // In the order of the independent set, which need not be the model's.
+      reduced_mass_.resize(ni, ni);
+      reduced_rhs_.resize(ni);
+      for (int i = 0; i < ni; ++i) {
+        reduced_rhs_[i] = rhs_[independent_[static_cast<std::size_t>(i)]];
+        for (int j = 0; j < ni; ++j)
+          reduced_mass_(i, j) = mass_(independent_[static_cast<std::size_t>(i)], independent_[static_cast<std::size_t>(j)]);
+      }
       decouple(reduced_mass_);
-      solveSpd(reduced_mass_, rhs_, qdd);
+      solveSpd(reduced_mass_, reduced_rhs_, qdd);
       return;
     }
     evaluateConstraints(model_, bodies_, q_, t, constraints_);
@@ -145,8 +160,8 @@ class Embedding {
     statistics_.last_velocity_residual = maxAbs(step_m_);
     // B_di and γ_d in full coordinate order.
     gatherColumns(constraints_.B, independent_, bi_);
-    dep_of_ind_.noalias() = lu_.solve(bi_);
-    qd_dep_.noalias() = lu_.solve(constraints_.gamma);
+    solveInto(lu_, bi_, dep_of_ind_);
+    solveInto(lu_, constraints_.gamma, qd_dep_);
     bdi_.setZero(n, ni);
     gamma_d_.setZero(n);
     for (int k = 0; k < ni; ++k) bdi_(independent_[static_cast<std::size_t>(k)], k) = T(1.0);
@@ -201,9 +216,34 @@ class Embedding {
   void solveSpd(const MatrixX<T>& a, const VectorX<T>& b, VectorX<T>& x) {
     llt_.compute(a);
     if (llt_.info() != Eigen::Success) throw std::runtime_error("the reduced mass matrix is not positive definite");
-    x.resize(b.size());
-    x = b;
-    llt_.solveInPlace(x);
+    solveInto(llt_, b, x);
+  }
+
+  /// out = A⁻¹ rhs with a factored A. Eigen's triangular solvers skip right-hand-side
+  /// entries that compare equal to zero, and a Jet compares by its value alone, so a Jet
+  /// entry with a zero value but a nonzero derivative would be skipped. For dual numbers
+  /// the solve therefore goes through the explicit inverse (the identity's zeros are true
+  /// zeros); for double it is the plain allocation-free solve.
+  template <typename Decomposition, typename Rhs, typename Out>
+  void solveInto(const Decomposition& d, const Rhs& rhs, Out& out) {
+    if constexpr (std::is_same_v<T, double>) {
+      out.noalias() = d.solve(rhs);
+    } else {
+      const Eigen::Index n = d.rows();
+      inverse_ = d.solve(MatrixX<T>::Identity(n, n));
+      out.noalias() = inverse_ * rhs;
+    }
+  }
+
+  /// Positions of the decoupled coordinates in the independent set; each must be in it.
+  void locateDecoupled() {
+    decoupled_.clear();
+    for (int q : decoupled_coordinates_) {
+      const auto at = std::find(independent_.begin(), independent_.end(), q);
+      if (at == independent_.end())
+        throw std::invalid_argument("coordinate " + std::to_string(q) + " is not independent, so it cannot be decoupled");
+      decoupled_.push_back(static_cast<int>(at - independent_.begin()));
+    }
   }
 
   void setPartition(std::vector<int> independent) {
@@ -260,8 +300,15 @@ class Embedding {
     std::vector<int> independent;
     for (Eigen::Index k = model_.constraintEquationCount(); k < columns.size(); ++k) independent.push_back(columns[k]);
     std::sort(independent.begin(), independent.end());
-    if (independent == independent_) return false;
+    std::vector<int> current = independent_;
+    std::sort(current.begin(), current.end());
+    if (independent == current) return false;
+    for (int q : decoupled_coordinates_)
+      if (std::find(independent.begin(), independent.end(), q) == independent.end())
+        throw std::runtime_error("B_d is ill-conditioned at t = " + std::to_string(t) + " s, and the better partition "
+                                 "would make the decoupled coordinate " + std::to_string(q) + " dependent");
     setPartition(std::move(independent));
+    locateDecoupled();
     ++statistics_.repartitions;
     return true;
   }
@@ -270,7 +317,8 @@ class Embedding {
   const Model& model_;
   EmbeddingOptions options_;
   std::vector<int> independent_, dependent_;
-  std::vector<int> decoupled_;  // positions in independent_
+  std::vector<int> decoupled_coordinates_;  // as given, indices in q
+  std::vector<int> decoupled_;              // their positions in independent_
   std::vector<BodyMotion<T>> bodies_;
   std::vector<BodyLoad<T>> loads_;
   ConstraintValues<T> constraints_;
@@ -278,7 +326,7 @@ class Embedding {
   Eigen::LLT<MatrixX<T>> llt_;
   KaneScratch<T> kane_scratch_;
   // Workspace of accelerations(), sized on the first call.
-  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, bdi_, mass_bdi_, reduced_mass_;
+  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, bdi_, mass_bdi_, reduced_mass_, inverse_;
   VectorX<T> q_, qd_, rhs_, rhs_n_, generalized_, step_m_, qd_dep_, gamma_d_, reduced_rhs_;
   Forces forces_;
   EmbeddingStatistics statistics_;
