@@ -1,6 +1,8 @@
 #pragma once
 // Test mechanisms shared by the multibody tests and the Simbody peer comparison.
 
+#include <cmath>
+
 #include "steercal/dynamics/mbs/embedding.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
@@ -18,6 +20,16 @@ inline Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, 
   b.joint.axis = axis;
   return b;
 }
+
+/// Rotation about y by f(q) = q + 0.4 sin q, and a translation 0.1·q² along x.
+struct WobblyDrive {
+  template <typename T>
+  void operator()(const T* q, Eigen::Matrix<T, 3, 3>& r, Eigen::Matrix<T, 3, 1>& t) const {
+    using std::sin;
+    r = axisAngleRotation(Vec3::UnitY(), q[0] + 0.4 * sin(q[0]));
+    t << 0.1 * q[0] * q[0], T(0.0), T(0.0);
+  }
+};
 
 /// The reference car's left front corner on a fixed chassis, with its coil spring: LCA and
 /// UCA on revolutes, the knuckle on a spherical joint at LCA_U, closed by the upper ball

@@ -91,9 +91,8 @@ TEST(Mbs, DecoupledCoordinatesAreSolvedAsOneByOneEquations) {
   EXPECT_THROW(model.addConstraint(bad), std::invalid_argument);
 }
 
-// Wehage–Haug partitioning: with a gear q0 = 1e-9·q1, q0 is a poor independent coordinate
-// (B_d = −1e-9); the integrator's repartition makes q1 independent and carries the state.
-TEST(Mbs, IllConditionedPartitionIsReplacedBetweenSteps) {
+/// Two pendulums geared q0 = 1e-9·q1: q0 is a poor independent coordinate (B_d = −1e-9).
+Model nearlyFrozenGear() {
   Model model;
   model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
   model.addBody(revoluteBody("b", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3(1, 0, 0), Vec3::UnitY()));
@@ -103,6 +102,13 @@ TEST(Mbs, IllConditionedPartitionIsReplacedBetweenSteps) {
   gear.other = 1;
   gear.ratio = 1e-9;
   model.addConstraint(gear);
+  return model;
+}
+
+// Wehage–Haug partitioning: with a gear q0 = 1e-9·q1, q0 is a poor independent coordinate
+// (B_d = −1e-9); the integrator's repartition makes q1 independent and carries the state.
+TEST(Mbs, IllConditionedPartitionIsReplacedBetweenSteps) {
+  const Model model = nearlyFrozenGear();
   Embedding<double> system(model, {0});
   IntegrationState state{0.0, vec({2e-10}), vec({0.0})};
   IntegratorStatistics stats;
@@ -353,16 +359,6 @@ TEST(Mbs, PointOnLineSliderCrankKeepsItsConstraintsAndConservesEnergy) {
   EXPECT_LT(fine, 1e-4);
 }
 
-/// Rotation about y by f(q) = q + 0.4 sin q, and a translation 0.1·q² along x.
-struct WobblyDrive {
-  template <typename T>
-  void operator()(const T* q, Eigen::Matrix<T, 3, 3>& r, Eigen::Matrix<T, 3, 1>& t) const {
-    using std::sin;
-    r = axisAngleRotation(Vec3::UnitY(), q[0] + 0.4 * sin(q[0]));
-    t << 0.1 * q[0] * q[0], T(0.0), T(0.0);
-  }
-};
-
 TEST(Mbs, DrivenJointDerivativesMatchTheClosedForm) {
   const auto motion = makeDrivenMotion<1>(WobblyDrive{});
   const double q = 0.7, qd = 1.3;
@@ -590,15 +586,7 @@ TEST(Mbs, JetDerivativeFromAnAssembledPose) {
 // Decoupled coordinates stay what they were given as; a repartition that would make one
 // dependent is an error, not a silent change of which equation is decoupled.
 TEST(Mbs, RepartitionRefusesToMakeADecoupledCoordinateDependent) {
-  Model model;
-  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  model.addBody(revoluteBody("b", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3(1, 0, 0), Vec3::UnitY()));
-  Constraint gear;
-  gear.type = ConstraintType::Gear;
-  gear.coordinate = 0;
-  gear.other = 1;
-  gear.ratio = 1e-9;
-  model.addConstraint(gear);
+  const Model model = nearlyFrozenGear();
   Embedding<double> system(model, {0});
   system.setDecoupled({0});
   IntegrationState state{0.0, vec({2e-10}), vec({0.0})};

@@ -82,21 +82,12 @@ TEST(MbsAllocation, Rk4StepsAllocateNothing) {
   EXPECT_EQ(stats.steps, 21);
 }
 
-struct Wobble {
-  template <typename T>
-  void operator()(const T* q, Eigen::Matrix<T, 3, 3>& r, Eigen::Matrix<T, 3, 1>& t) const {
-    using std::sin;
-    r = axisAngleRotation(Vec3::UnitY(), q[0] + 0.4 * sin(q[0]));
-    t << 0.1 * q[0] * q[0], T(0.0), T(0.0);
-  }
-};
-
 TEST(MbsAllocation, DrivenJointsAllocateNothing) {
   Model model;
   model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
   Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
   b.joint.type = JointType::Driven;
-  b.joint.driven = makeDrivenMotion<1>(Wobble{});
+  b.joint.driven = makeDrivenMotion<1>(WobblyDrive{});
   b.joint.driven_inputs = {0};
   model.addBody(b);
   Embedding<double> system(model, {0});
