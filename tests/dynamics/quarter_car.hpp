@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "steercal/dynamics/mbs/driven_joint.hpp"
 #include "steercal/dynamics/mbs/embedding.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
@@ -30,6 +31,18 @@ struct WobblyDrive {
     t << 0.1 * q[0] * q[0], T(0.0), T(0.0);
   }
 };
+
+/// A pendulum carrying a second body on a driven joint that follows it by WobblyDrive.
+inline Model wobblyPendulum() {
+  Model model;
+  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
+  b.joint.type = JointType::Driven;
+  b.joint.driven = makeDrivenMotion<1>(WobblyDrive{});
+  b.joint.driven_inputs = {0};
+  model.addBody(b);
+  return model;
+}
 
 /// The reference car's left front corner on a fixed chassis, with its coil spring: LCA and
 /// UCA on revolutes, the knuckle on a spherical joint at LCA_U, closed by the upper ball

@@ -409,13 +409,7 @@ TEST(Mbs, DrivenJointEqualsARevoluteWithAGear) {
 // With a nonlinear drive the system is still conservative; RK4's energy error shrinks at
 // 4th order only if the drive's bias accelerations are right.
 TEST(Mbs, NonlinearDrivenJointConservesEnergy) {
-  Model model;
-  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
-  b.joint.type = JointType::Driven;
-  b.joint.driven = makeDrivenMotion<1>(WobblyDrive{});
-  b.joint.driven_inputs = {0};
-  model.addBody(b);
+  const Model model = wobblyPendulum();
   Embedding<double> system(model, {0});
   auto run = [&](double dt) {
     IntegrationState s{0.0, vec({1.0}), vec({2.0})};

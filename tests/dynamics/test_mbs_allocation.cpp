@@ -83,13 +83,7 @@ TEST(MbsAllocation, Rk4StepsAllocateNothing) {
 }
 
 TEST(MbsAllocation, DrivenJointsAllocateNothing) {
-  Model model;
-  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
-  b.joint.type = JointType::Driven;
-  b.joint.driven = makeDrivenMotion<1>(WobblyDrive{});
-  b.joint.driven_inputs = {0};
-  model.addBody(b);
+  const Model model = wobblyPendulum();
   Embedding<double> system(model, {0});
   Eigen::VectorXd q(1), u(1), qdd;
   q << 0.3;
