@@ -26,7 +26,7 @@ int run(int argc, char** argv) {
   const VehicleSpec spec = loadVehicleFile(STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml");
   const QuarterCar car(spec);
   Embedding<double> ours(car.model, {0});
-  ours.setForces(car.springForces<double>());
+  ours.addForceElement(car.spring<double>());
   Eigen::VectorXd q(1), u(1);
   q << 0.05;
   u << 0.3;

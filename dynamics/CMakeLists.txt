@@ -1,8 +1,9 @@
 # The multibody core: mostly templates on the scalar type (headers), plus the model builder.
 add_library(steercal_dynamics
   src/model.cpp
+  src/spline_path.cpp
 )
 target_include_directories(steercal_dynamics PUBLIC include)
-target_link_libraries(steercal_dynamics PUBLIC Eigen3::Eigen PRIVATE steercal_warnings)
+target_link_libraries(steercal_dynamics PUBLIC steercal_common Eigen3::Eigen PRIVATE steercal_warnings)
 # Driven joints differentiate their functions with ceres::Jet (header-only use).
 target_link_libraries(steercal_dynamics PUBLIC Ceres::ceres)

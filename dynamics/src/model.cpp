@@ -1,6 +1,7 @@
 #include "steercal/dynamics/mbs/model.hpp"
 
 #include "steercal/dynamics/mbs/driven_joint.hpp"
+#include "steercal/dynamics/mbs/spline_path.hpp"
 
 #include <stdexcept>
 
@@ -10,7 +11,8 @@ int Constraint::equationCount() const {
   switch (type) {
     case ConstraintType::Spherical: return 3;
     case ConstraintType::RevoluteSpherical:
-    case ConstraintType::PointOnLine: return 2;
+    case ConstraintType::PointOnLine:
+    case ConstraintType::PointOnPath: return 2;
     case ConstraintType::Distance:
     case ConstraintType::Gear:
     case ConstraintType::Driving:
@@ -72,6 +74,10 @@ void Model::addConstraint(Constraint constraint) {
       constraint.type == ConstraintType::PointCoordinate) {
     if (!(constraint.axis.norm() > 0.0)) throw std::invalid_argument("constraint axis must not be zero");
     constraint.axis.normalize();
+  }
+  if (constraint.type == ConstraintType::PointOnPath) {
+    if (!constraint.path) throw std::invalid_argument("a point-on-path constraint needs its path");
+    constraint.a.point = constraint.path->origin();
   }
   (constraint.assemblyOnly() ? assembly_equation_count_ : equation_count_) += constraint.equationCount();
   constraints_.push_back(std::move(constraint));

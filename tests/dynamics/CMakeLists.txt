@@ -15,3 +15,6 @@ steercal_add_test(test_mbs_allocation test_mbs_allocation.cpp LIBS steercal_dyna
 target_include_directories(test_mbs_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
 # The test replaces the global operator new/delete with counting malloc/free, on purpose.
 target_compile_options(test_mbs_allocation PRIVATE -Wno-mismatched-new-delete)
+
+steercal_add_test(test_mbs_elements test_mbs_elements.cpp LIBS steercal_dynamics steercal_kinematics)
+target_include_directories(test_mbs_elements PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)

@@ -5,9 +5,22 @@
 
 #include "steercal/dynamics/mbs/driven_joint.hpp"
 #include "steercal/dynamics/mbs/embedding.hpp"
+#include "steercal/dynamics/mbs/energy.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
 namespace steercal::dynamics {
+
+inline Eigen::VectorXd vec(std::initializer_list<double> values) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
+  Eigen::Index i = 0;
+  for (double x : values) v[i++] = x;
+  return v;
+}
+
+/// Kinetic plus gravitational energy at the last evaluation (force elements excluded).
+inline double totalEnergy(const Embedding<double>& s) {
+  return kineticEnergy(s.model(), s.bodies()) + gravitationalEnergy(s.model(), s.bodies());
+}
 
 inline Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, int parent, Vec3 origin, Vec3 axis) {
   Body b;
@@ -88,22 +101,10 @@ struct QuarterCar {
     spring_rate = spec.front.spring.stiffness;
     spring_length = (c[FrontPoint::SPRING_C] - c[FrontPoint::SPRING_A]).norm() + 0.02;  // preloaded
   }
+  /// The coil spring (no damper: the tests check energy).
   template <typename T>
-  typename Embedding<T>::Forces springForces() const {
-    return [this](const std::vector<BodyMotion<T>>& bodies, const VectorX<T>&, const VectorX<T>&, double,
-                  std::vector<BodyLoad<T>>& loads, VectorX<T>&) {
-      const int n = model.coordinateCount();
-      const PointMotion<T> top = pointMotion(bodies, spring_top, n), bottom = pointMotion(bodies, spring_bottom, n);
-      const Vector3<T> d = bottom.position - top.position;
-      const T length = d.norm();
-      const Vector3<T> force = -T(spring_rate) * (length - T(spring_length)) * d / length;  // on the bottom end
-      addPointForce(model, bodies, spring_bottom, force, loads);
-    };
-  }
-  double springEnergy(const Embedding<double>& s) const {
-    const int n = model.coordinateCount();
-    const double length = (pointMotion(s.bodies(), spring_bottom, n).position - spring_top.point).norm();
-    return 0.5 * spring_rate * (length - spring_length) * (length - spring_length);
+  std::shared_ptr<const ForceElement<T>> spring() const {
+    return std::make_shared<PointToPointSpringDamper<T>>(spring_top, spring_bottom, spring_rate, 0.0, spring_length);
   }
 };
 

@@ -26,12 +26,6 @@ namespace {
 constexpr double kG = 9.80665;
 
 
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
 
 TEST(Mbs, SimplePendulumMatchesTheClosedForm) {
   const double m = 2.0, l = 0.7, iyy = 0.03;
@@ -161,9 +155,6 @@ struct FourBar {
   }
 };
 
-double totalEnergy(const Embedding<double>& s) {
-  return kineticEnergy(s.model(), s.bodies()) + gravitationalEnergy(s.model(), s.bodies());
-}
 
 /// Integrates with RK4 and returns the largest energy error and constraint residual.
 std::pair<double, double> rk4Run(Embedding<double>& system, IntegrationState state, double dt, double duration) {
@@ -225,19 +216,19 @@ TEST(Mbs, QuarterCarCountsAndAgreesWithTheKinematicSolver) {
 TEST(Mbs, QuarterCarConservesEnergyAndKeepsItsConstraints) {
   const QuarterCar car(steercal::testing::referenceCar());
   Embedding<double> system(car.model, {0});
-  system.setForces(car.springForces<double>());
+  system.addForceElement(car.spring<double>());
   system.solvePositions(0.0);
   IntegrationState state{0.0, vec({0.05}), vec({0.0})};
   auto run = [&](double dt) {
     IntegrationState s = state;
     IntegratorStatistics stats;
     system.accelerations(s.q, s.qd, s.t);
-    const double e0 = totalEnergy(system) + car.springEnergy(system);
+    const double e0 = totalEnergy(system) + system.potentialEnergy(0.0);
     double worst = 0.0, residual = 0.0;
     for (int k = 0; k < static_cast<int>(std::lround(0.3 / dt)); ++k) {
       step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
       system.accelerations(s.q, s.qd, s.t);
-      worst = std::max(worst, std::abs(totalEnergy(system) + car.springEnergy(system) - e0));
+      worst = std::max(worst, std::abs(totalEnergy(system) + system.potentialEnergy(0.0) - e0));
       residual = std::max(residual, system.statistics().last_position_residual);
     }
     return std::pair{worst, residual};
@@ -258,7 +249,7 @@ TEST(Mbs, QuarterCarConservesEnergyAndKeepsItsConstraints) {
 TEST(Mbs, EmbeddingAgreesWithTheAugmentedSolve) {
   const QuarterCar car(steercal::testing::referenceCar());
   Embedding<double> system(car.model, {0});
-  system.setForces(car.springForces<double>());
+  system.addForceElement(car.spring<double>());
   for (auto [angle, rate] : {std::pair{0.0, 0.0}, {0.08, 1.5}, {-0.1, -3.0}}) {
     const Eigen::VectorXd qdd_i = system.accelerations(vec({angle}), vec({rate}), 0.0);
     const int n = car.model.coordinateCount(), m = car.model.constraintEquationCount();
@@ -540,9 +531,9 @@ TEST(Mbs, JetDerivativeThroughTheRightHandSideMatchesFiniteDifferences) {
   using Jet = ceres::Jet<double, 2>;
   const QuarterCar car(steercal::testing::referenceCar());
   Embedding<Jet> jets(car.model, {0});
-  jets.setForces(car.springForces<Jet>());
+  jets.addForceElement(car.spring<Jet>());
   Embedding<double> plain(car.model, {0});
-  plain.setForces(car.springForces<double>());
+  plain.addForceElement(car.spring<double>());
   const double angle = 0.04, rate = 0.8;
   VectorX<Jet> q(1), qd(1);
   q[0] = Jet(angle, 0);

@@ -19,7 +19,7 @@ TEST(SimbodyPeer, GeneralizedAccelerationsAgreeAtRandomStates) {
   const VehicleSpec& spec = steercal::testing::referenceCar();
   const QuarterCar car(spec);
   Embedding<double> ours(car.model, {0});
-  ours.setForces(car.springForces<double>());
+  ours.addForceElement(car.spring<double>());
   SimbodyCorner peer(car, spec);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> angle(-0.15, 0.15), rate(-4.0, 4.0);
@@ -45,7 +45,7 @@ TEST(SimbodyPeer, TrajectoriesOverOneSecondAgree) {
   const VehicleSpec& spec = steercal::testing::referenceCar();
   const QuarterCar car(spec);
   Embedding<double> ours(car.model, {0});
-  ours.setForces(car.springForces<double>());
+  ours.addForceElement(car.spring<double>());
   Eigen::VectorXd qi(1), ui(1);
   qi << 0.08;
   ui << 0.0;

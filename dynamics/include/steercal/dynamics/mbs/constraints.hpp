@@ -4,6 +4,7 @@
 // all from the partial velocities and bias accelerations of the points involved.
 
 #include "steercal/dynamics/mbs/kinematics.hpp"
+#include "steercal/dynamics/mbs/spline_path.hpp"
 
 namespace steercal::dynamics {
 
@@ -14,20 +15,22 @@ struct ConstraintValues {
   // Scratch, sized on first use.
   PointMotion<T> a, b;
   Matrix3X<T> relative;                       // V_a − V_b
+  Eigen::Matrix<T, 1, Eigen::Dynamic> along;  // a path's abscissa row
 };
 
-/// n(R_a)·(p_b − p_a) = offset, with n fixed in body a (or the ground): its value, Jacobian
-/// row and acceleration right-hand side, and the pieces the revolute–spherical radius
-/// equation reuses. Body motions of the two points must be in out.a (p_a) and out.b (p_b).
+/// n(R_a)·(p_b − p_a), with n fixed in body a (or the ground): its value and time
+/// derivatives, with its Jacobian row written to `jacobian_row`; the revolute–spherical
+/// and path equations reuse the pieces. The point motions must be in out.a (p_a) and
+/// out.b (p_b).
 template <typename T>
 struct AxialTerms {
   Vector3<T> e, de, dde;  // p_b − p_a and its velocity and bias acceleration
   T s, ds, dds;           // n·e and its time derivatives (dds at q̈ = 0)
 };
 
-template <typename T>
-AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a, const Vec3& normal_in_a,
-                            ConstraintValues<T>& out, int row, double offset) {
+template <typename T, typename Row>
+AxialTerms<T> axialTerms(const std::vector<BodyMotion<T>>& bodies, int body_a, const Vec3& normal_in_a,
+                         ConstraintValues<T>& out, Row&& jacobian_row) {
   const PointMotion<T>& centre = out.a;
   const PointMotion<T>& b = out.b;
   const BodyMotion<T>* a = body_a == kGround ? nullptr : &bodies[static_cast<std::size_t>(body_a)];
@@ -43,9 +46,17 @@ AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a
   t.ds = du.dot(t.e) + u.dot(t.de);
   t.dds = ddu.dot(t.e) + T(2.0) * du.dot(t.de) + u.dot(t.dde);
   out.relative = b.V - centre.V;
-  out.B.row(row).noalias() = u.transpose() * out.relative;
+  jacobian_row.noalias() = u.transpose() * out.relative;
   // ∂u/∂q = −[u]× W_a, so ∂(u·e)/∂q gains (u × e)ᵀ W_a.
-  if (a) out.B.row(row).noalias() += u.cross(t.e).transpose() * a->W;
+  if (a) jacobian_row.noalias() += u.cross(t.e).transpose() * a->W;
+  return t;
+}
+
+/// The equation n·e = offset at `row`: value, Jacobian row and acceleration right-hand side.
+template <typename T>
+AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a, const Vec3& normal_in_a,
+                            ConstraintValues<T>& out, int row, double offset) {
+  const AxialTerms<T> t = axialTerms(bodies, body_a, normal_in_a, out, out.B.row(row));
   out.phi[row] = t.s - T(offset);
   out.gamma[row] = -t.dds;
   return t;
@@ -109,6 +120,25 @@ void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& b
         const Vec3 n1 = c.axis.unitOrthogonal(), n2 = c.axis.cross(n1);
         axialEquation(bodies, c.a.body, n1, out, row, 0.0);
         axialEquation(bodies, c.a.body, n2, out, row + 1, 0.0);
+        break;
+      }
+      case ConstraintType::PointOnPath: {
+        // With s the abscissa along the path's chord and w_k the offsets across it, measured
+        // in body a: Φ_k = w_k − h_k(s), so B_k = ∂w_k/∂q − h_k'·∂s/∂q and
+        // γ_k = −(ẅ_k − h_k''·ṡ² − h_k'·s̈), at q̈ = 0.
+        pointMotion(bodies, c.a, n, out.a);
+        pointMotion(bodies, c.b, n, out.b);
+        const SplinePath& path = *c.path;
+        out.along.resize(n);
+        const AxialTerms<T> along = axialTerms(bodies, c.a.body, path.axis(), out, out.along);
+        for (int k = 0; k < 2; ++k) {
+          T h, dh, ddh;
+          path.offset(k, along.s, h, dh, ddh);
+          axialEquation(bodies, c.a.body, path.normal(k), out, row + k, 0.0);
+          out.phi[row + k] -= h;
+          out.B.row(row + k) -= dh * out.along;
+          out.gamma[row + k] += ddh * along.ds * along.ds + dh * along.dds;
+        }
         break;
       }
       case ConstraintType::PointCoordinate: {

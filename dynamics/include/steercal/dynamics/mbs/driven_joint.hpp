@@ -6,8 +6,8 @@
 //
 // DrivenMotion is the interface the kinematics calls; AutoDiffDrivenMotion implements it for
 // any functor templated on the scalar type: exact first derivatives by dual numbers, and
-// the velocity-product terms by a central difference of those. Driven joints are
-// evaluated in double only.
+// the velocity-product terms by a central difference of those. The interface is in double;
+// kinematics.hpp differentiates it for dual-number scalars.
 
 #include <ceres/jet.h>
 

@@ -7,7 +7,8 @@
 //   [A] = B_diᵀ a B_di,  {R} = B_diᵀ(f − b q̇ − a γ_d),  [A] q̈_i = {R}  (CALDDX, Cholesky).
 // No constraint drift by construction: every evaluation solves Φ = 0 and B q̇ = g.
 // The independent set is named by the model builder. repartition() checks B_d's condition
-// and, when it is poor, re-chooses the set by full-pivoting LU of B (Wehage–Haug); the
+// number (exact, in the 1-norm) and, when it is poor, re-chooses the set by full-pivoting
+// LU of B (Wehage–Haug); the
 // integrators call it between steps and carry the state over. A singular B_d inside an
 // evaluation is an error, never a silent change of the state's meaning.
 
@@ -16,13 +17,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "steercal/dynamics/mbs/constraints.hpp"
+#include "steercal/dynamics/mbs/force_element.hpp"
 #include "steercal/dynamics/mbs/kane.hpp"
 
 namespace steercal::dynamics {
@@ -30,7 +32,13 @@ namespace steercal::dynamics {
 struct EmbeddingOptions {
   int max_newton_iterations = 20;
   double position_tolerance = 1e-12;   // max-norm of Φ
-  double min_reciprocal_condition = 1e-6;  // smallest/largest LU pivot of B_d, before re-partitioning
+  // Re-partition between steps when 1/(‖B‖₁·‖B_d⁻¹‖₁) falls below this: B_d's condition
+  // number measured against the whole Jacobian, so a B_d that is tiny next to B_i counts as
+  // ill-conditioned even when it is well-conditioned on its own.
+  double min_reciprocal_condition = 1e-6;
+  // Inside an evaluation, B_d is singular (an error) when its smallest LU pivot is below
+  // this fraction of B's largest entry.
+  double singular_pivot_ratio = 1e-12;
 };
 
 struct EmbeddingStatistics {
@@ -44,11 +52,6 @@ struct EmbeddingStatistics {
 template <typename T>
 class Embedding {
  public:
-  /// Applied forces: fills one load per body and the generalized forces (zeroed before).
-  using Forces = std::function<void(const std::vector<BodyMotion<T>>& bodies, const VectorX<T>& q,
-                                    const VectorX<T>& qd, double t, std::vector<BodyLoad<T>>& loads,
-                                    VectorX<T>& generalized)>;
-
   Embedding(const Model& model, std::vector<int> independent, EmbeddingOptions options = {})
       : model_(model), options_(options), bodies_(model.bodies().size()), loads_(model.bodies().size()) {
     const int n = model.coordinateCount();
@@ -61,7 +64,17 @@ class Embedding {
     qd_ = VectorX<T>::Zero(n);
   }
 
-  void setForces(Forces forces) { forces_ = std::move(forces); }
+  /// Applied forces (springs, dampers, tyres, drives), evaluated in the order added.
+  void addForceElement(std::shared_ptr<const ForceElement<T>> element) { elements_.push_back(std::move(element)); }
+  const ForceElements<T>& forceElements() const { return elements_; }
+
+  /// The elements' stored energy at the motion of the last evaluation.
+  double potentialEnergy(double t) const {
+    const ForceInput<T> in{model_, bodies_, q_, qd_, t};
+    double energy = 0.0;
+    for (const auto& element : elements_) energy += element->potentialEnergy(in);
+    return energy;
+  }
 
   /// Marks independent coordinates whose equations are solved separately (Model 3's wheel
   /// spins, paper §3): their coupling terms in [A] are dropped, so each is a 1×1 equation.
@@ -115,8 +128,8 @@ class Embedding {
   }
 
   /// q̈_i for independent coordinates and speeds (q_i, q̇_i) at time t, into `qdd`. Once the
-  /// workspace has its sizes (after the first call), this allocates nothing unless the
-  /// force callback does.
+  /// workspace has its sizes (after the first call), this allocates nothing unless a force
+  /// element does.
   void accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t, VectorX<T>& qdd) {
     ++statistics_.evaluations;
     for (std::size_t k = 0; k < independent_.size(); ++k) {
@@ -139,7 +152,9 @@ class Embedding {
     updateBodyMotion(model_, q_, qd_, bodies_);
     generalized_.setZero(n);
     for (auto& load : loads_) load = BodyLoad<T>{};
-    if (forces_) forces_(bodies_, q_, qd_, t, loads_, generalized_);
+    const ForceInput<T> in{model_, bodies_, q_, qd_, t};
+    ForceOutput<T> out{loads_, generalized_};
+    for (const auto& element : elements_) element->apply(in, out);
     assembleKane(model_, bodies_, loads_, generalized_, mass_, rhs_, kane_scratch_);
     if (m == 0) {
       // In the order of the independent set, which need not be the model's.
@@ -275,24 +290,48 @@ class Embedding {
   void factorDependent(double t) {
     gatherColumns(constraints_.B, dependent_, bd_);
     lu_.compute(bd_);
-    last_rcond_ = pivotRatio();
-    if (!(last_rcond_ >= options_.min_reciprocal_condition * 1e-6))
+    if (!(pivotRatio() >= options_.singular_pivot_ratio))
       throw std::runtime_error("B_d is singular at t = " + std::to_string(t) +
                                " s: the constraints are redundant, or the mechanism is at a dead point for this "
                                "choice of independent coordinates");
   }
 
+  /// 1/(‖B‖₁·‖B_d⁻¹‖₁) of the factored B_d, on the real parts, exactly (B_d is small, and
+  /// this runs once per step, not per evaluation). Allocation-free once sized.
+  double reciprocalCondition() {
+    const Eigen::Index m = lu_.rows();
+    identity_.setIdentity(m, m);
+    solveInto(lu_, identity_, inverse_);
+    auto oneNorm = [](const MatrixX<T>& a) {
+      double worst = 0.0;
+      for (Eigen::Index j = 0; j < a.cols(); ++j) {
+        double column = 0.0;
+        for (Eigen::Index i = 0; i < a.rows(); ++i) column += std::abs(scalarOf(a(i, j)));
+        worst = std::max(worst, column);
+      }
+      return worst;
+    };
+    const double product = oneNorm(constraints_.B) * oneNorm(inverse_);
+    return product > 0.0 && std::isfinite(product) ? 1.0 / product : 0.0;
+  }
+
  public:
-  /// At the coordinates of the last evaluation: if B_d's reciprocal condition is below the option's
-  /// threshold, re-choose the independent set as the non-pivot columns of a full-pivoting
-  /// LU of B. Returns true when the set changed (the caller re-reads its state).
+  /// B_d's reciprocal condition (see EmbeddingOptions) at the last evaluation's pose.
+  double lastReciprocalCondition() const { return last_rcond_; }
+
+  /// Between steps, at the coordinates of the last evaluation: if B_d's reciprocal
+  /// condition is below the option's threshold, re-choose the independent set as the
+  /// non-pivot columns of a full-pivoting LU of B. Returns true when the set changed (the
+  /// caller re-reads its state).
   bool repartition(double t) {
-    if (model_.constraintEquationCount() == 0 || last_rcond_ >= options_.min_reciprocal_condition) return false;
-    updateBodyMotion(model_, q_, qd_, bodies_);
-    evaluateConstraints(model_, bodies_, q_, t, constraints_);
-    gatherColumns(constraints_.B, dependent_, bd_);
-    lu_.compute(bd_);
-    last_rcond_ = pivotRatio();
+    if (model_.constraintEquationCount() == 0) return false;
+    if (statistics_.evaluations == 0) {  // nothing factored yet
+      updateBodyMotion(model_, q_, qd_, bodies_);
+      evaluateConstraints(model_, bodies_, q_, t, constraints_);
+      factorDependent(t);
+    }
+    // B and the factored B_d are those of the last evaluation, at q_.
+    last_rcond_ = reciprocalCondition();
     if (last_rcond_ >= options_.min_reciprocal_condition) return false;
     const Eigen::MatrixXd values = constraints_.B.unaryExpr([](const T& x) { return scalarOf(x); });
     const Eigen::FullPivLU<Eigen::MatrixXd> full(values);
@@ -326,9 +365,9 @@ class Embedding {
   Eigen::LLT<MatrixX<T>> llt_;
   KaneScratch<T> kane_scratch_;
   // Workspace of accelerations(), sized on the first call.
-  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, bdi_, mass_bdi_, reduced_mass_, inverse_;
+  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, bdi_, mass_bdi_, reduced_mass_, inverse_, identity_;
   VectorX<T> q_, qd_, rhs_, rhs_n_, generalized_, step_m_, qd_dep_, gamma_d_, reduced_rhs_;
-  Forces forces_;
+  ForceElements<T> elements_;
   EmbeddingStatistics statistics_;
   double last_rcond_ = 1.0;
 };

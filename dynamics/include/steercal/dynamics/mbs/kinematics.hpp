@@ -109,35 +109,93 @@ JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
   return m;
 }
 
-/// The relative motion of a driven joint, with its Jacobian columns at its inputs.
+/// A driven joint's motion in double at input values and rates, with its Jacobian columns.
+inline JointMotion<double> drivenJointMotionAt(const Joint& joint, const double* inputs, const double* rates,
+                                               DrivenJointMotion& d) {
+  joint.driven->evaluate(inputs, rates, d);
+  JointMotion<double> m;
+  m.rotation = d.rotation;
+  m.translation = d.translation;
+  m.omega = d.J_omega * Eigen::Map<const Eigen::VectorXd>(rates, d.J_omega.cols());
+  m.velocity = d.J_v * Eigen::Map<const Eigen::VectorXd>(rates, d.J_v.cols());
+  m.alpha_bias = d.alpha_bias;
+  m.accel_bias = d.accel_bias;
+  return m;
+}
+
+/// The relative motion of a driven joint, with its Jacobian columns at its inputs. The
+/// motion is evaluated in double (DrivenMotion's interface). For dual numbers, the value
+/// parts come from that evaluation and each derivative part is a central difference of it
+/// along the inputs' derivative direction: accurate to about 1e-9 relative, not exact,
+/// because exact ones would need second-order dual numbers, which Ceres' Jet cannot nest
+/// inside Eigen expressions.
 template <typename T>
 JointMotion<T> drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>& qd,
                                  Eigen::Matrix<T, 3, Eigen::Dynamic>& J_omega, Eigen::Matrix<T, 3, Eigen::Dynamic>& J_v) {
-  if constexpr (!std::is_same_v<T, double>) {
-    throw std::logic_error("driven joints are evaluated in double only");
-  } else {
-    thread_local DrivenJointMotion d;
-    thread_local std::vector<double> inputs, rates;
-    inputs.resize(joint.driven_inputs.size());
-    rates.resize(joint.driven_inputs.size());
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      inputs[k] = q[joint.driven_inputs[k]];
-      rates[k] = qd[joint.driven_inputs[k]];
-    }
-    joint.driven->evaluate(inputs.data(), rates.data(), d);
-    JointMotion<double> m;
-    m.rotation = d.rotation;
-    m.translation = d.translation;
-    m.omega.setZero();
-    m.velocity.setZero();
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      m.omega += d.J_omega.col(static_cast<Eigen::Index>(k)) * rates[k];
-      m.velocity += d.J_v.col(static_cast<Eigen::Index>(k)) * rates[k];
-    }
-    m.alpha_bias = d.alpha_bias;
-    m.accel_bias = d.accel_bias;
+  const auto count = static_cast<Eigen::Index>(joint.driven_inputs.size());
+  thread_local DrivenJointMotion d;
+  thread_local Eigen::VectorXd inputs, rates;
+  inputs.resize(count);
+  rates.resize(count);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    inputs[k] = scalarValue(q[joint.driven_inputs[static_cast<std::size_t>(k)]]);
+    rates[k] = scalarValue(qd[joint.driven_inputs[static_cast<std::size_t>(k)]]);
+  }
+  const JointMotion<double> centre = drivenJointMotionAt(joint, inputs.data(), rates.data(), d);
+  if constexpr (std::is_same_v<T, double>) {
     J_omega = d.J_omega;
     J_v = d.J_v;
+    return centre;
+  } else {
+    JointMotion<T> m;
+    J_omega.resize(3, count);
+    J_v.resize(3, count);
+    auto setValues = [](auto& jet_matrix, const auto& values) {
+      for (Eigen::Index i = 0; i < values.rows(); ++i)
+        for (Eigen::Index j = 0; j < values.cols(); ++j) jet_matrix(i, j) = T(values(i, j));
+    };
+    setValues(m.rotation, centre.rotation);
+    setValues(m.translation, centre.translation);
+    setValues(m.omega, centre.omega);
+    setValues(m.velocity, centre.velocity);
+    setValues(m.alpha_bias, centre.alpha_bias);
+    setValues(m.accel_bias, centre.accel_bias);
+    setValues(J_omega, d.J_omega);
+    setValues(J_v, d.J_v);
+    thread_local Eigen::VectorXd shifted_inputs, shifted_rates;
+    thread_local Eigen::MatrixXd J_omega_plus, J_v_plus;
+    constexpr double h = 1e-6;
+    constexpr int dimension = decltype(T::v)::RowsAtCompileTime;
+    for (int p = 0; p < dimension; ++p) {
+      JointMotion<double> side[2];
+      for (int s = 0; s < 2; ++s) {
+        const double sign = s == 0 ? 1.0 : -1.0;
+        shifted_inputs = inputs;
+        shifted_rates = rates;
+        for (Eigen::Index k = 0; k < count; ++k) {
+          const int index = joint.driven_inputs[static_cast<std::size_t>(k)];
+          shifted_inputs[k] += sign * h * scalarValue(q[index].v[p]);
+          shifted_rates[k] += sign * h * scalarValue(qd[index].v[p]);
+        }
+        side[s] = drivenJointMotionAt(joint, shifted_inputs.data(), shifted_rates.data(), d);
+        if (s == 0) {
+          J_omega_plus = d.J_omega;
+          J_v_plus = d.J_v;
+        }
+      }
+      auto setDerivative = [p](auto& jet_matrix, const auto& plus, const auto& minus) {
+        for (Eigen::Index i = 0; i < plus.rows(); ++i)
+          for (Eigen::Index j = 0; j < plus.cols(); ++j) jet_matrix(i, j).v[p] = (plus(i, j) - minus(i, j)) / (2.0 * h);
+      };
+      setDerivative(m.rotation, side[0].rotation, side[1].rotation);
+      setDerivative(m.translation, side[0].translation, side[1].translation);
+      setDerivative(m.omega, side[0].omega, side[1].omega);
+      setDerivative(m.velocity, side[0].velocity, side[1].velocity);
+      setDerivative(m.alpha_bias, side[0].alpha_bias, side[1].alpha_bias);
+      setDerivative(m.accel_bias, side[0].accel_bias, side[1].accel_bias);
+      setDerivative(J_omega, J_omega_plus, d.J_omega);
+      setDerivative(J_v, J_v_plus, d.J_v);
+    }
     return m;
   }
 }

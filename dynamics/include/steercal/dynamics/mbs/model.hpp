@@ -17,7 +17,8 @@
 //   Spherical  α, β, ψ with R = Rz(ψ)·Ry(β)·Rx(α); singular at β = ±90°, so the joint frame
 //              should put the working range near zero
 //   Driven     none: rotation and translation are functions of other coordinates
-//              (driven_joint.hpp); evaluated in double only
+//              (driven_joint.hpp); evaluated in double, with dual-number derivative
+//              parts by central differences (kinematics.hpp)
 
 #include <Eigen/Core>
 #include <functional>
@@ -33,6 +34,7 @@ using Mat3 = Eigen::Matrix3d;
 enum class JointType { Free, Revolute, Prismatic, Spherical, Driven };
 
 class DrivenMotion;  // driven_joint.hpp
+class SplinePath;    // spline_path.hpp
 
 inline int jointCoordinateCount(JointType type) {
   switch (type) {
@@ -80,6 +82,7 @@ enum class ConstraintType {
   Gear,                 // q[i] − ratio·q[j] = 0: 1 equation
   Driving,              // q[i] − f(t) = 0: 1 equation
   PointOnLine,          // p_b stays on the line through p_a along `axis` (body a): 2 equations
+  PointOnPath,          // p_b stays on `path`, a curve fixed in body a: 2 equations
   PointCoordinate,      // axis·p_b = value (ground frame): 1 equation; assembly only
 };
 
@@ -92,6 +95,8 @@ struct Constraint {
   int coordinate = 0, other = 0;   // Gear: q[coordinate] = ratio·q[other]; Driving: q[coordinate]
   double ratio = 1.0;
   double value = 0.0;              // PointCoordinate: the held value of axis·p_b, m
+  /// PointOnPath: the curve, in body a's frame (a.point is set to its origin).
+  std::shared_ptr<const SplinePath> path;
   /// Driving: position, velocity and acceleration of the prescribed motion at time t.
   std::function<void(double t, double& f, double& df, double& ddf)> motion;
   int equationCount() const;
