@@ -31,8 +31,9 @@ int Model::addBody(Body body) {
     if (!(norm > 0.0)) throw std::invalid_argument("body '" + body.name + "': joint axis must not be zero");
     body.joint.axis /= norm;
   }
-  if (body.joint.type == JointType::Driven) {
-    if (!body.joint.driven) throw std::invalid_argument("body '" + body.name + "': a driven joint needs its motion");
+  if (body.joint.type == JointType::Driven && !body.joint.driven)
+    throw std::invalid_argument("body '" + body.name + "': a driven joint needs its motion");
+  if (body.joint.driven) {
     if (static_cast<int>(body.joint.driven_inputs.size()) != body.joint.driven->inputCount())
       throw std::invalid_argument("body '" + body.name + "': the driven motion takes " +
                                   std::to_string(body.joint.driven->inputCount()) + " inputs, " +

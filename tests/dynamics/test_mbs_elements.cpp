@@ -257,6 +257,44 @@ TEST(DrivenJoint, JetDerivativeThroughTheRightHandSide) {
   EXPECT_NEAR(qdd.v[1], (f(angle, rate + h) - f(angle, rate - h)) / (2 * h), 1e-6 * (1 + std::abs(qdd.v[1])));
 }
 
+// A revolute carried by a driven frame is the same as a massless driven body with a revolute
+// child: the same accelerations, from one body fewer.
+TEST(DrivenJoint, DrivenFrameUnderARevoluteEqualsTwoBodies) {
+  auto base = [](Model& model) {
+    return model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround,
+                                      Vec3::Zero(), Vec3::UnitY()));
+  };
+  const Mat3 inertia = Vec3(0.02, 0.05, 0.03).asDiagonal();
+  const Vec3 com(0.05, 0.1, -0.2), spin_axis = Vec3(0.2, 0.1, 1.0).normalized();
+  Model composed, chained;
+  {
+    const int a = base(composed);
+    Body b = revoluteBody("b", 0.7, com, inertia, a, {0, 0, -0.5}, spin_axis);
+    b.joint.driven = makeDrivenMotion<1>(WobblyDrive{});
+    b.joint.driven_inputs = {0};
+    composed.addBody(b);
+  }
+  {
+    const int a = base(chained);
+    Body frame;
+    frame.name = "frame";
+    frame.joint.type = JointType::Driven;
+    frame.joint.parent = a;
+    frame.joint.origin = {0, 0, -0.5};
+    frame.joint.driven = makeDrivenMotion<1>(WobblyDrive{});
+    frame.joint.driven_inputs = {0};
+    const int f = chained.addBody(frame);
+    chained.addBody(revoluteBody("b", 0.7, com, inertia, f, Vec3::Zero(), spin_axis));
+  }
+  ASSERT_EQ(composed.coordinateCount(), 2);
+  ASSERT_EQ(chained.coordinateCount(), 2);
+  Embedding<double> one(composed, {0, 1}), two(chained, {0, 1});
+  for (const auto& [q, u] : {std::pair{vec({0.3, -1.0}), vec({1.5, 4.0})}, {vec({-0.8, 2.0}), vec({-0.7, -3.0})}}) {
+    const Eigen::VectorXd a = one.accelerations(q, u, 0.0), b = two.accelerations(q, u, 0.0);
+    EXPECT_NEAR((a - b).norm(), 0.0, 1e-9 * (1.0 + b.norm()));
+  }
+}
+
 // The reciprocal condition 1/(‖B‖₁‖B_d⁻¹‖₁) in closed form: a gear q0 = ρ·q1 has B = [1, −ρ].
 // With q0 independent, B_d = [−ρ] and the measure is ρ; with q1 independent it is 1.
 TEST(Embedding, ReciprocalConditionMatchesTheClosedForm) {

@@ -200,6 +200,31 @@ JointMotion<T> drivenJointMotion(const Joint& joint, const VectorX<T>& q, const 
   }
 }
 
+/// The joint's own motion `own` carried by a driven frame `frame` (both relative to the
+/// joint frame): the composed relative motion, with the own coordinates' columns rotated into
+/// the joint frame and the driven inputs' translational columns given the lever of the own
+/// translation.
+template <typename T>
+JointMotion<T> composeJointMotion(const JointMotion<T>& frame, const JointMotion<T>& own,
+                                  const Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega,
+                                  Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v) {
+  JointMotion<T> m;
+  const Matrix3<T>& r = frame.rotation;
+  const Vector3<T> lever = r * own.translation;
+  const Vector3<T> omega_own = r * own.omega, v_own = r * own.velocity;
+  m.rotation = r * own.rotation;
+  m.translation = frame.translation + lever;
+  m.omega = frame.omega + omega_own;
+  m.velocity = frame.velocity + frame.omega.cross(lever) + v_own;
+  m.alpha_bias = frame.alpha_bias + frame.omega.cross(omega_own) + r * own.alpha_bias;
+  m.accel_bias = frame.accel_bias + frame.alpha_bias.cross(lever) + frame.omega.cross(frame.omega.cross(lever)) +
+                 T(2.0) * frame.omega.cross(v_own) + r * own.accel_bias;
+  m.H_omega.noalias() = r * own.H_omega;
+  m.H_v.noalias() = r * own.H_v;
+  driven_v.noalias() -= skew(lever) * driven_omega;
+  return m;
+}
+
 /// All bodies' motion at (q, q̇). `bodies` must have one entry per body; its matrices are
 /// resized on first use only.
 template <typename T>
@@ -212,18 +237,27 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
     out.V.setZero(3, n);
     out.W.setZero(3, n);
     const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
-    const bool driven = joint.type == JointType::Driven;
+    const bool driven = joint.driven != nullptr;
     thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
-    const JointMotion<T> m = driven ? drivenJointMotion(joint, q, qd, driven_omega, driven_v)
-                                    : jointMotion(joint, q.data() + c0, qd.data() + c0);
-    // Partial (angular) velocity columns of the joint: its own coordinates, or a driven
+    JointMotion<T> m;
+    if (!driven) {
+      m = jointMotion(joint, q.data() + c0, qd.data() + c0);
+    } else if (nc == 0) {
+      m = drivenJointMotion(joint, q, qd, driven_omega, driven_v);
+    } else {
+      // A driven frame carrying the joint's own motion (Model 4's front wheel: steered and
+      // cambered by functions, spinning on its own coordinate).
+      const JointMotion<T> frame = drivenJointMotion(joint, q, qd, driven_omega, driven_v);
+      m = composeJointMotion(frame, jointMotion(joint, q.data() + c0, qd.data() + c0), driven_omega, driven_v);
+    }
+    // Partial (angular) velocity columns of the joint: its own coordinates, and a driven
     // joint's inputs.
     auto addJointColumns = [&](const Matrix3<T>& rpj, Matrix3X<T>& W, Matrix3X<T>& V) {
-      if (!driven) {
+      if (nc > 0) {
         W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
         V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
-        return;
       }
+      if (!driven) return;
       for (std::size_t input = 0; input < joint.driven_inputs.size(); ++input) {
         W.col(joint.driven_inputs[input]) += rpj * driven_omega.col(static_cast<Eigen::Index>(input));
         V.col(joint.driven_inputs[input]) += rpj * driven_v.col(static_cast<Eigen::Index>(input));

@@ -19,6 +19,8 @@
 //   Driven     none: rotation and translation are functions of other coordinates
 //              (driven_joint.hpp); evaluated in double, with dual-number derivative
 //              parts by central differences (kinematics.hpp)
+// Any other joint may also carry a `driven` motion: the joint frame is then first moved by
+// it, and the joint's own coordinates act in the moved frame (a steered, spinning wheel).
 
 #include <Eigen/Core>
 #include <functional>
@@ -55,7 +57,8 @@ struct Joint {
   Vec3 origin = Vec3::Zero();      // in the parent body frame
   Mat3 rotation = Mat3::Identity();  // joint frame relative to the parent body frame
   Vec3 axis = Vec3::UnitZ();       // revolute and prismatic, joint frame, unit
-  // Driven: the motion, and the indices in q of the coordinates it is a function of.
+  // Driven (or a driven frame under another joint type): the motion, and the indices in q of
+  // the coordinates it is a function of.
   std::shared_ptr<const DrivenMotion> driven;
   std::vector<int> driven_inputs;
 };
