@@ -7,3 +7,10 @@ target_include_directories(steercal_dynamics PUBLIC include)
 target_link_libraries(steercal_dynamics PUBLIC steercal_common Eigen3::Eigen PRIVATE steercal_warnings)
 # Driven joints differentiate their functions with ceres::Jet (header-only use).
 target_link_libraries(steercal_dynamics PUBLIC Ceres::ceres)
+
+# The vehicle models of DESIGN §3 on the core: builders, forces, static setup, maneuvers.
+add_library(steercal_vehicle
+  src/vehicle/vehicle_model.cpp
+)
+target_include_directories(steercal_vehicle PUBLIC include)
+target_link_libraries(steercal_vehicle PUBLIC steercal_dynamics steercal_kinematics steercal_fit PRIVATE steercal_warnings)

@@ -69,6 +69,7 @@ tyres:
     camber_stiffness: 3000        # N/rad
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
+    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; not in DESIGN §7)
   rear:
     unloaded_radius: 0.300        # m
     vertical_stiffness: 240000    # N/m
@@ -79,3 +80,4 @@ tyres:
     camber_stiffness: 3000        # N/rad
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
+    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; not in DESIGN §7)

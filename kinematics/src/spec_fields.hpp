@@ -23,7 +23,7 @@ inline constexpr std::array<NumberField<SteeringSpec>, 4> kSteering{
      {"rack_mass", "kg", &SteeringSpec::rack_mass},
      {"pinion_polar_inertia", "kg·m²", &SteeringSpec::pinion_polar_inertia}}};
 
-inline constexpr std::array<NumberField<TyreSpec>, 9> kTyre{
+inline constexpr std::array<NumberField<TyreSpec>, 10> kTyre{
     {{"unloaded_radius", "m", &TyreSpec::unloaded_radius},
      {"vertical_stiffness", "N/m", &TyreSpec::vertical_stiffness},
      {"vertical_damping", "N·s/m", &TyreSpec::vertical_damping},
@@ -32,6 +32,7 @@ inline constexpr std::array<NumberField<TyreSpec>, 9> kTyre{
      {"friction_coefficient", "", &TyreSpec::friction_coefficient},
      {"camber_stiffness", "N/rad", &TyreSpec::camber_stiffness},
      {"pneumatic_trail", "m", &TyreSpec::pneumatic_trail},
-     {"rolling_resistance", "", &TyreSpec::rolling_resistance}}};
+     {"rolling_resistance", "", &TyreSpec::rolling_resistance},
+     {"longitudinal_stiffness", "N", &TyreSpec::longitudinal_stiffness}}};
 
 }  // namespace steercal::fields

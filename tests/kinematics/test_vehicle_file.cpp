@@ -180,6 +180,7 @@ std::vector<std::pair<std::string, double>> flatten(const VehicleSpec& s) {
     add(p + ".camber_stiffness", t.camber_stiffness);
     add(p + ".pneumatic_trail", t.pneumatic_trail);
     add(p + ".rolling_resistance", t.rolling_resistance);
+    add(p + ".longitudinal_stiffness", t.longitudinal_stiffness);
   }
   return out;
 }

@@ -134,6 +134,7 @@ struct TyreSpec {
   double camber_stiffness = 0.0;             // N/rad
   double pneumatic_trail = 0.0;              // m at zero slip
   double rolling_resistance = 0.0;           // f_r, dimensionless
+  double longitudinal_stiffness = 0.0;       // N per unit slip ratio at the nominal load (slip mode)
 };
 
 struct SteeringSpec {

@@ -203,6 +203,9 @@ class Embedding {
   const MatrixX<T>& massMatrix() const { return mass_; }
   const VectorX<T>& kaneRightHandSide() const { return rhs_; }
   const ConstraintValues<T>& constraintValues() const { return constraints_; }
+  /// {R} of the last evaluation, in the independent set's order: the generalized forces on
+  /// the independent coordinates (zero at a static equilibrium, with q̇ = 0).
+  const VectorX<T>& reducedRightHandSide() const { return reduced_rhs_; }
 
  private:
   static double maxAbs(const VectorX<T>& v) {

@@ -104,32 +104,34 @@ class PointToPointSpringDamper final : public ForceElement<T> {
   double stiffness_, damping_, free_length_, preload_;
 };
 
-/// A torsional spring and damper on the difference of two coordinates, q[first] − q[second]
-/// (the front anti-roll bar on the two LCA angles); second = -1 makes it act on q[first]
-/// alone. Generalized force −(k·(Δq − Δq₀) + c·Δq̇) on q[first], and its opposite on q[second].
+/// A torsional spring and damper on Δq = q[first] − gain·q[second] (the front anti-roll bar
+/// on the two LCA angles, gain −1 when the two angles are bump-positive on opposite senses);
+/// second = -1 makes it act on q[first] alone. Generalized force τ = −(k·(Δq − Δq₀) + c·Δq̇)
+/// on q[first], and −gain·τ on q[second].
 template <typename T>
 class CoordinateSpringDamper final : public ForceElement<T> {
  public:
-  CoordinateSpringDamper(int first, int second, double stiffness, double damping, double neutral = 0.0)
-      : first_(first), second_(second), stiffness_(stiffness), damping_(damping), neutral_(neutral) {}
+  CoordinateSpringDamper(int first, int second, double stiffness, double damping, double neutral = 0.0,
+                         double gain = 1.0)
+      : first_(first), second_(second), stiffness_(stiffness), damping_(damping), neutral_(neutral), gain_(gain) {}
 
   void apply(const ForceInput<T>& in, ForceOutput<T>& out) const override {
-    const T difference = in.q[first_] - (second_ >= 0 ? in.q[second_] : T(0.0)) - T(neutral_);
-    const T rate = in.qd[first_] - (second_ >= 0 ? in.qd[second_] : T(0.0));
+    const T difference = in.q[first_] - (second_ >= 0 ? T(gain_) * in.q[second_] : T(0.0)) - T(neutral_);
+    const T rate = in.qd[first_] - (second_ >= 0 ? T(gain_) * in.qd[second_] : T(0.0));
     const T torque = -(T(stiffness_) * difference + T(damping_) * rate);
     out.generalized[first_] += torque;
-    if (second_ >= 0) out.generalized[second_] -= torque;
+    if (second_ >= 0) out.generalized[second_] -= T(gain_) * torque;
   }
 
   double potentialEnergy(const ForceInput<T>& in) const override {
     const double difference =
-        scalarValue(in.q[first_]) - (second_ >= 0 ? scalarValue(in.q[second_]) : 0.0) - neutral_;
+        scalarValue(in.q[first_]) - (second_ >= 0 ? gain_ * scalarValue(in.q[second_]) : 0.0) - neutral_;
     return 0.5 * stiffness_ * difference * difference;
   }
 
  private:
   int first_, second_;
-  double stiffness_, damping_, neutral_;
+  double stiffness_, damping_, neutral_, gain_;
 };
 
 /// Any callable as an element, for one-off loads in tests and tools.

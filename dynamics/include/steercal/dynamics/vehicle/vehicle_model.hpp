@@ -1,0 +1,94 @@
+#pragma once
+// The four multibody vehicle models of DESIGN §3 (paper §3, Table 1), built from a vehicle
+// file on the shared core (dynamics/mbs).
+//
+// Frames: the ground frame is ISO 8855 (x forward, y left, z up) with the road at z = 0.
+// The chassis body frame is the chassis frame of the vehicle file (origin at the midpoint
+// of the front wheel centres at design ride height); its free joint to the ground has
+// x, y, z, φ, θ, ψ with R = Rz(ψ)·Ry(θ)·Rx(φ). Every other body frame coincides with the
+// chassis frame at design, except Model 4's front wheels, whose frame is the steered and
+// cambered wheel frame. Arm angles follow the kinematics (LCA_B → LCA_F, right-hand rule,
+// 0 at design) on both sides, so bump is a positive left and a negative right LCA angle.
+//
+// | model | bodies | coordinates | loop equations | DOF |
+// |   1   |   14   |     28      |      13        | 15  |
+// |   2   |   12   |     26      |      11        | 15  |
+// |   3   |   12   |     26      |      11        | 15 (4 spins decoupled) |
+// |   4   |    9   |     19      |       4        | 15  |
+// The rack's driving constraint r = r(t) comes on top of the loop equations.
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "steercal/dynamics/mbs/model.hpp"
+#include "steercal/fit/steering_function.hpp"
+#include "steercal/kinematics/vehicle_spec.hpp"
+
+namespace steercal::dynamics {
+
+enum class VehicleModelKind { Model1, Model2, Model3, Model4 };
+const char* vehicleModelName(VehicleModelKind kind);
+
+/// The steering function pair of one front wheel for Model 4 (DESIGN §3, §6).
+struct WheelSteeringFunctions {
+  fit::SteeringFunction delta, gamma;
+  fit::Frame frame = fit::Frame::Road;
+};
+
+/// The prescribed rack displacement r(t) with its first two derivatives.
+using RackMotion = std::function<void(double t, double& r, double& rdot, double& rddot)>;
+
+enum class WheelPosition { FrontLeft, FrontRight, RearLeft, RearRight };
+inline constexpr std::array<WheelPosition, 4> kWheelPositions = {WheelPosition::FrontLeft, WheelPosition::FrontRight,
+                                                                 WheelPosition::RearLeft, WheelPosition::RearRight};
+const char* wheelPositionName(WheelPosition position);  // "fl", "fr", "rl", "rr"
+
+struct WheelIndices {
+  int body = 0;               // the spinning wheel
+  int spin_coordinate = 0;
+  Vec3 spin_axis_in_body;     // unit, body frame
+  bool front = true;
+  Side side = Side::Left;
+};
+
+/// Where the springs, dampers and bar attach, for the force elements.
+struct SuspensionAttachments {
+  std::array<BodyPoint, 2> front_spring_top, front_spring_bottom;  // by side
+  std::array<BodyPoint, 2> rear_spring_top, rear_spring_bottom;
+  std::array<BodyPoint, 2> rear_damper_top, rear_damper_bottom;
+};
+
+struct VehicleModel {
+  VehicleModelKind kind = VehicleModelKind::Model1;
+  Model model;                  // with the rack's driving constraint as its last constraint
+  int loop_equations = 0;       // Table 1's count: constraint equations without the driver
+  std::vector<int> independent;  // 14: chassis 6, LCA angles 2, axle z and roll, 4 spins
+  std::vector<int> decoupled;   // Models 3 and 4: the spin coordinates
+  int chassis = 0, rack = 0, rear_axle = 0;
+  int rack_coordinate = 0, rear_axle_coordinate = 0;  // the axle's first (x) coordinate
+  std::array<int, 2> lca{}, lca_coordinate{};          // by side
+  std::array<WheelIndices, 4> wheels{};                // by WheelPosition
+  SuspensionAttachments attachments;
+  /// Model 4: the wheel's (z, r, φ) for the validity check, and the speed the eq. 19
+  /// correction C_r(V) is evaluated at (set by the simulation each step).
+  std::shared_ptr<double> steering_speed = std::make_shared<double>(0.0);
+  std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> steering;  // by side, Model 4
+  std::array<double, 2> lca_height_amplitude{}, lca_height_phase{}, lca_height_offset{};
+  /// LCA_U's height change z(θ) of one side, as the kinematics defines it.
+  double wheelHeight(Side side, double lca_angle) const;
+};
+
+/// Builds a model. Model 4 needs both front wheels' functions (left, right); the others
+/// ignore them. Throws std::invalid_argument when Model 4's functions are missing.
+VehicleModel buildVehicleModel(const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
+                               const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+
+/// Mass, CG and inertia about the CG of rigidly joined parts, chassis frame.
+RigidBodySpec combineBodies(const std::vector<RigidBodySpec>& parts);
+/// An axisymmetric wheel's inertia tensor about its centre, for a unit spin axis.
+Mat3 wheelInertia(const WheelInertiaSpec& wheel, const Vec3& spin_axis);
+
+}  // namespace steercal::dynamics
