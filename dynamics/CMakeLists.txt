@@ -11,6 +11,10 @@ target_link_libraries(steercal_dynamics PUBLIC Ceres::ceres)
 # The vehicle models of DESIGN §3 on the core: builders, forces, static setup, maneuvers.
 add_library(steercal_vehicle
   src/vehicle/vehicle_model.cpp
+  src/vehicle/maneuver.cpp
+  src/vehicle/vehicle_forces.cpp
+  src/vehicle/static_equilibrium.cpp
+  src/vehicle/simulation.cpp
 )
 target_include_directories(steercal_vehicle PUBLIC include)
-target_link_libraries(steercal_vehicle PUBLIC steercal_dynamics steercal_kinematics steercal_fit PRIVATE steercal_warnings)
+target_link_libraries(steercal_vehicle PUBLIC steercal_dynamics steercal_kinematics steercal_fit PRIVATE steercal_warnings yaml-cpp)

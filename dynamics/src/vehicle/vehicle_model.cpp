@@ -34,6 +34,13 @@ double VehicleModel::wheelHeight(Side side, double lca_angle) const {
   return lca_height_amplitude[s] * std::cos(lca_angle - lca_height_phase[s]) - lca_height_offset[s];
 }
 
+Vec3 VehicleModel::designPosition(const BodyPoint& point) const {
+  Vec3 position = point.point;
+  for (int body = point.body; body != kGround; body = model.bodies()[static_cast<std::size_t>(body)].joint.parent)
+    position += model.bodies()[static_cast<std::size_t>(body)].joint.origin;
+  return position;
+}
+
 RigidBodySpec combineBodies(const std::vector<RigidBodySpec>& parts) {
   RigidBodySpec total;
   for (const RigidBodySpec& p : parts) {

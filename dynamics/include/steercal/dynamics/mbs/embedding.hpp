@@ -203,6 +203,17 @@ class Embedding {
   const MatrixX<T>& massMatrix() const { return mass_; }
   const VectorX<T>& kaneRightHandSide() const { return rhs_; }
   const ConstraintValues<T>& constraintValues() const { return constraints_; }
+  /// All of q̈ from the independent accelerations of the last evaluation:
+  /// q̈ = B_di·q̈_i + γ_d (paper eq. 14).
+  void fullAccelerations(const VectorX<T>& qdd_independent, VectorX<T>& out) const {
+    if (model_.constraintEquationCount() == 0) {
+      out.setZero(model_.coordinateCount());
+      for (std::size_t k = 0; k < independent_.size(); ++k) out[independent_[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
+      return;
+    }
+    out = gamma_d_;
+    out.noalias() += bdi_ * qdd_independent;
+  }
   /// {R} of the last evaluation, in the independent set's order: the generalized forces on
   /// the independent coordinates (zero at a static equilibrium, with q̇ = 0).
   const VectorX<T>& reducedRightHandSide() const { return reduced_rhs_; }

@@ -128,6 +128,12 @@ class Tyre final : public ForceElement<T> {
     load.torque += (f.contact - com).cross(at_contact) + (f.centre - com).cross(at_centre) + f.mz * n;
   }
 
+  /// The radial spring's energy, ½·k·Δ² while in contact.
+  double potentialEnergy(const ForceInput<T>& in) const override {
+    const double deflection = scalarValue(evaluate(in).deflection);
+    return deflection > 0.0 ? 0.5 * spec_.vertical_stiffness * deflection * deflection : 0.0;
+  }
+
  private:
   static constexpr double kRestSpeed = 0.1;     // m/s, smoothing of sign(v_x)
   static constexpr double kMinSlipSpeed = 1.0;  // m/s, floor of the slip ratio's denominator

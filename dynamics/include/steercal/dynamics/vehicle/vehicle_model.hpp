@@ -79,6 +79,9 @@ struct VehicleModel {
   std::array<double, 2> lca_height_amplitude{}, lca_height_phase{}, lca_height_offset{};
   /// LCA_U's height change z(θ) of one side, as the kinematics defines it.
   double wheelHeight(Side side, double lca_angle) const;
+  /// Where a body point is, chassis frame, with every coordinate zero (chassis at the
+  /// ground origin, suspension at design). Not for Model 4's wheel frames, which are turned.
+  Vec3 designPosition(const BodyPoint& point) const;
 };
 
 /// Builds a model. Model 4 needs both front wheels' functions (left, right); the others

@@ -1,0 +1,61 @@
+#pragma once
+// A vehicle model run through a maneuver (DESIGN §3, §7): static setup, the initial speed
+// with the wheel spins matched to it, integration, and the output channels of paper
+// Fig. 2–3. Errors stop the run with the time and the state: Newton failing on the
+// constraints, a diverging state, or (by option) Model 4 leaving its coefficient files'
+// validity ranges.
+//
+// Channels, chassis body axes unless said otherwise: ay_mps2 is the lateral acceleration of
+// the chassis's centre of mass; yaw_rate_radps and roll_rate_radps are ω_z and ω_x of the
+// chassis; roll_rad and pitch_rad are its φ and θ; sideslip_rad is atan2(v_y, v_x) of its
+// centre of mass; delta_*_rad are the road wheels' steer angles relative to the chassis.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "steercal/dynamics/mbs/integrators.hpp"
+#include "steercal/dynamics/vehicle/maneuver.hpp"
+#include "steercal/dynamics/vehicle/static_equilibrium.hpp"
+
+namespace steercal::dynamics {
+
+enum class IntegratorKind { ExplicitEuler, SemiImplicitEuler, RungeKutta4, Adaptive };
+const char* integratorName(IntegratorKind kind);  // euler, semi-euler, rk4, adaptive
+
+enum class RangePolicy { Warn, Stop };
+
+struct SimulationOptions {
+  IntegratorKind integrator = IntegratorKind::RungeKutta4;
+  double dt = 1e-3;               // s, fixed steps; the adaptive method's first step
+  double output_interval = 0.0;   // s; 0: every step (fixed), 0.01 s (adaptive)
+  LongitudinalMode longitudinal = LongitudinalMode::Rolling;
+  RangePolicy range_policy = RangePolicy::Warn;
+  AdaptiveOptions adaptive{1e-8, 1e-10, 1e-3, 1e-12, 0.02};
+};
+
+struct SimulationResult {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  StaticEquilibrium equilibrium;
+  IntegratorStatistics statistics;
+  std::vector<std::string> warnings;
+  /// The values of one column; throws std::out_of_range for an unknown name.
+  std::vector<double> column(const std::string& name) const;
+};
+
+class SimulationError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs `kind` built from `spec` through `maneuver`. Model 4 needs both front wheels'
+/// steering functions.
+SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
+                          const SimulationOptions& options,
+                          const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+
+/// The result as CSV (one header line), written atomically.
+std::string simulationCsv(const SimulationResult& result);
+void writeSimulationCsv(const SimulationResult& result, const std::filesystem::path& path);
+
+}  // namespace steercal::dynamics

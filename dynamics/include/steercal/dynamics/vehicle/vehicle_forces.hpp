@@ -1,0 +1,51 @@
+#pragma once
+// The applied forces of a vehicle model (DESIGN §5), as force elements of the core: front
+// coil-overs (spring and damper, chassis to LCA), rear springs and dampers (chassis to
+// axle), the front anti-roll bar on the two LCA angles, four tyres, and an optional
+// speed-hold drive. Gravity comes from the model.
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "steercal/dynamics/mbs/embedding.hpp"
+#include "steercal/dynamics/vehicle/tyre.hpp"
+#include "steercal/dynamics/vehicle/vehicle_model.hpp"
+
+namespace steercal::dynamics {
+
+/// Spring tensions at design position, N (negative: the springs push), by side. The static
+/// setup computes them (DESIGN §5: preloads are computed, not typed in).
+struct SpringPreloads {
+  std::array<double, 2> front{}, rear{};
+};
+
+/// A PI controller on the chassis's forward speed, driving the front wheels with a force at
+/// their centres along their heading. The integral is state of the simulation, advanced
+/// between steps (advance()), so the right-hand side stays a function of (t, q, q̇).
+struct SpeedHold {
+  double target = 0.0;              // m/s
+  double proportional_gain = 0.0;   // N per m/s
+  double integral_gain = 0.0;       // N per m
+  double integral = 0.0;            // ∫(target − V) dt, m
+  double force(double speed) const { return proportional_gain * (target - speed) + integral_gain * integral; }
+  void advance(double speed, double dt) { integral += (target - speed) * dt; }
+};
+
+struct ForceOptions {
+  LongitudinalMode longitudinal = LongitudinalMode::Rolling;
+  std::shared_ptr<SpeedHold> speed_hold;  // none: coasting
+};
+
+struct VehicleForces {
+  std::array<std::shared_ptr<const Tyre<double>>, 4> tyres;  // by WheelPosition
+  ForceElements<double> elements;                            // all of them, tyres included
+};
+
+VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle, const SpringPreloads& preloads,
+                                const ForceOptions& options = {});
+
+/// The chassis's centre-of-mass velocity along its own x axis, m/s.
+double forwardSpeed(const VehicleModel& vehicle, const std::vector<BodyMotion<double>>& bodies);
+
+}  // namespace steercal::dynamics

@@ -1,0 +1,68 @@
+#include "steercal/dynamics/vehicle/vehicle_forces.hpp"
+
+namespace steercal::dynamics {
+
+double forwardSpeed(const VehicleModel& vehicle, const std::vector<BodyMotion<double>>& bodies) {
+  const BodyMotion<double>& c = bodies[static_cast<std::size_t>(vehicle.chassis)];
+  const Vec3 rho = c.rotation * vehicle.model.bodies()[static_cast<std::size_t>(vehicle.chassis)].com;
+  return c.rotation.col(0).dot(c.velocity + c.omega.cross(rho));
+}
+
+namespace {
+
+double length(const VehicleModel& vehicle, const BodyPoint& a, const BodyPoint& b) {
+  return (vehicle.designPosition(a) - vehicle.designPosition(b)).norm();
+}
+
+class SpeedHoldDrive final : public ForceElement<double> {
+ public:
+  SpeedHoldDrive(const VehicleModel& vehicle, std::shared_ptr<SpeedHold> hold) : vehicle_(vehicle), hold_(std::move(hold)) {}
+  void apply(const ForceInput<double>& in, ForceOutput<double>& out) const override {
+    const double force = hold_->force(forwardSpeed(vehicle_, in.bodies));
+    for (int k = 0; k < 2; ++k) {
+      const WheelIndices& w = vehicle_.wheels[static_cast<std::size_t>(k)];
+      const BodyMotion<double>& b = in.bodies[static_cast<std::size_t>(w.body)];
+      const Vec3 s = b.rotation * w.spin_axis_in_body;
+      const Vec3 heading = s.cross(Vec3::UnitZ()).normalized();
+      addPointForce(in.model, in.bodies, BodyPoint{w.body, Vec3::Zero()}, Vector3<double>(0.5 * force * heading), out.loads);
+    }
+  }
+
+ private:
+  const VehicleModel& vehicle_;
+  std::shared_ptr<SpeedHold> hold_;
+};
+
+}  // namespace
+
+VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle, const SpringPreloads& preloads,
+                                const ForceOptions& options) {
+  VehicleForces forces;
+  const SuspensionAttachments& at = vehicle.attachments;
+  for (std::size_t s = 0; s < 2; ++s) {
+    forces.elements.push_back(std::make_shared<PointToPointSpringDamper<double>>(
+        at.front_spring_top[s], at.front_spring_bottom[s], spec.front.spring.stiffness, spec.front.damper.damping,
+        length(vehicle, at.front_spring_top[s], at.front_spring_bottom[s]), preloads.front[s]));
+    forces.elements.push_back(std::make_shared<PointToPointSpringDamper<double>>(
+        at.rear_spring_top[s], at.rear_spring_bottom[s], spec.rear.spring.stiffness, 0.0,
+        length(vehicle, at.rear_spring_top[s], at.rear_spring_bottom[s]), preloads.rear[s]));
+    forces.elements.push_back(std::make_shared<PointToPointSpringDamper<double>>(
+        at.rear_damper_top[s], at.rear_damper_bottom[s], 0.0, spec.rear.damper.damping,
+        length(vehicle, at.rear_damper_top[s], at.rear_damper_bottom[s])));
+  }
+  // The bar twists with the difference of the two sides' bump travel; bump is a positive
+  // left and a negative right LCA angle, so Δ = θ_L + θ_R.
+  forces.elements.push_back(std::make_shared<CoordinateSpringDamper<double>>(
+      vehicle.lca_coordinate[0], vehicle.lca_coordinate[1], spec.front.anti_roll_bar.stiffness, 0.0, 0.0, -1.0));
+  for (WheelPosition p : kWheelPositions) {
+    const WheelIndices& w = vehicle.wheels[static_cast<std::size_t>(p)];
+    auto tyre = std::make_shared<Tyre<double>>(w.front ? spec.tyres.front : spec.tyres.rear, w.body, w.spin_coordinate,
+                                               w.spin_axis_in_body, options.longitudinal);
+    forces.tyres[static_cast<std::size_t>(p)] = tyre;
+    forces.elements.push_back(tyre);
+  }
+  if (options.speed_hold) forces.elements.push_back(std::make_shared<SpeedHoldDrive>(vehicle, options.speed_hold));
+  return forces;
+}
+
+}  // namespace steercal::dynamics
