@@ -6,13 +6,15 @@ add_library(steercal_cli
   steercal/corner.cpp
   steercal/sweep.cpp
   steercal/fit.cpp
+  steercal/simulate.cpp
+  steercal/simulate_options.cpp
   report/gnuplot.cpp
   report/sweep_report.cpp
   report/fit_report.cpp
 )
 target_include_directories(steercal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(steercal_cli
-  PUBLIC steercal_kinematics steercal_fit CLI11::CLI11
+  PUBLIC steercal_kinematics steercal_fit steercal_vehicle CLI11::CLI11
   PRIVATE steercal_warnings nlohmann_json::nlohmann_json)
 
 add_executable(steercal steercal/main.cpp)

@@ -15,6 +15,7 @@ int runCommandLine(int argc, const char* const* argv) {
   addCornerCommand(app);
   addSweepCommand(app);
   addFitCommand(app);
+  addSimulateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

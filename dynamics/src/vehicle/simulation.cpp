@@ -31,7 +31,9 @@ std::vector<double> SimulationResult::column(const std::string& name) const {
 
 namespace {
 
-std::vector<std::string> channelNames() {
+}  // namespace
+
+std::vector<std::string> simulationChannels() {
   std::vector<std::string> names = {"t_s",      "ay_mps2",   "yaw_rate_radps", "roll_rate_radps", "roll_rad",
                                     "sideslip_rad", "speed_mps", "rack_m",    "delta_fl_rad",    "delta_fr_rad",
                                     "ax_mps2",  "pitch_rad"};
@@ -40,6 +42,8 @@ std::vector<std::string> channelNames() {
   for (WheelPosition p : kWheelPositions) names.push_back(std::string("travel_") + wheelPositionName(p) + "_m");
   return names;
 }
+
+namespace {
 
 /// One output row at the system's last evaluation.
 std::vector<double> channels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
@@ -106,7 +110,7 @@ SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const 
   };
   const VehicleModel vehicle = buildVehicleModel(spec, kind, rack, steering);
   SimulationResult result;
-  result.columns = channelNames();
+  result.columns = simulationChannels();
   result.equilibrium = solveStaticEquilibrium(spec, vehicle, options.longitudinal);
 
   ForceOptions force_options{options.longitudinal, nullptr};

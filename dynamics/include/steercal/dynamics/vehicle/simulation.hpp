@@ -48,6 +48,9 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The output channels, in CSV column order.
+std::vector<std::string> simulationChannels();
+
 /// Runs `kind` built from `spec` through `maneuver`. Model 4 needs both front wheels'
 /// steering functions.
 SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,

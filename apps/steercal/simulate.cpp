@@ -1,0 +1,55 @@
+// steercal simulate: one model through one maneuver, to a CSV of the paper's channels.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "steercal/commands.hpp"
+#include "steercal/common/format.hpp"
+#include "steercal/dynamics/vehicle/linear_model.hpp"
+#include "steercal/dynamics/vehicle/simulation.hpp"
+#include "steercal/dynamics/vehicle/steering_files.hpp"
+#include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/simulate_options.hpp"
+
+namespace steercal::cli {
+namespace {
+
+struct SimulateArguments {
+  std::string vehicle, maneuver, out;
+  ModelArguments model;
+};
+
+}  // namespace
+
+void addSimulateCommand(CLI::App& app) {
+  auto args = std::make_shared<SimulateArguments>();
+  auto* command = app.add_subcommand("simulate", "Run one vehicle model through a maneuver (DESIGN §3, §7)");
+  command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
+  command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML, docs/maneuver-file.md)")->required();
+  command->add_option("--model", args->model.model, "1, 2, 3, 4 or linear")->required()->check(CLI::IsMember({"1", "2", "3", "4", "linear"}));
+  command->add_option("--out", args->out, "Output CSV (written atomically)")->required();
+  addModelOptions(*command, args->model);
+  command->callback([args] {
+    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
+    const auto start = std::chrono::steady_clock::now();
+    const dynamics::SimulationResult result = runModel(spec, maneuver, args->model.model, args->model);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const std::string& warning : result.warnings) std::cerr << "steercal simulate: warning: " << warning << '\n';
+    const std::filesystem::path out = args->out;
+    if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+    dynamics::writeSimulationCsv(result, out);
+    const auto& last = result.rows.back();
+    std::printf("model %s, %s, %s at dt = %g s: %ld steps, %ld right-hand sides, %ld Newton iterations, %.3f s wall\n",
+                args->model.model.c_str(), maneuver.name.c_str(), args->model.integrator.c_str(), args->model.dt,
+                result.statistics.steps, result.statistics.rhs_calls, result.statistics.newton_iterations, wall);
+    std::printf("at t = %.3g s: ay %.3f m/s², yaw rate %.4f rad/s, roll %.4f rad, speed %.3f m/s\n", last[0], last[1],
+                last[2], last[4], last[6]);
+    std::printf("wrote %s (%zu rows)\n", out.string().c_str(), result.rows.size());
+  });
+}
+
+}  // namespace steercal::cli

@@ -1,0 +1,122 @@
+#include "steercal/dynamics/vehicle/linear_model.hpp"
+
+#include <cmath>
+
+#include "steercal/kinematics/sweep.hpp"
+
+namespace steercal::dynamics {
+
+LinearModelParameters linearModelParameters(const VehicleSpec& spec) {
+  LinearModelParameters p;
+  const VehicleModel full = buildVehicleModel(spec, VehicleModelKind::Model1,
+                                              [](double, double& r, double& rdot, double& rddot) { r = rdot = rddot = 0.0; });
+  std::vector<RigidBodySpec> parts;
+  for (std::size_t k = 0; k < full.model.bodies().size(); ++k) {
+    const Body& b = full.model.bodies()[k];
+    parts.push_back({b.mass, full.designPosition({static_cast<int>(k), b.com}), b.inertia});
+  }
+  const RigidBodySpec car = combineBodies(parts);
+  p.mass = car.mass;
+  p.yaw_inertia = car.inertia(2, 2);
+  const double rear_axle_x = full.designPosition({full.wheels[2].body, Vec3::Zero()}).x();
+  p.front_distance = -car.cg.x();
+  p.rear_distance = car.cg.x() - rear_axle_x;
+  const StaticEquilibrium rest = solveStaticEquilibrium(spec, full);
+  p.wheel_load = rest.wheel_load;
+  auto corneringStiffness = [](const TyreSpec& t, double fz) {
+    return t.cornering_stiffness * std::sin(2.0 * std::atan(fz / (2.0 * t.nominal_load))) / std::sin(2.0 * std::atan(0.5));
+  };
+  p.front_cornering = corneringStiffness(spec.tyres.front, p.wheel_load[0]) + corneringStiffness(spec.tyres.front, p.wheel_load[1]);
+  p.rear_cornering = corneringStiffness(spec.tyres.rear, p.wheel_load[2]) + corneringStiffness(spec.tyres.rear, p.wheel_load[3]);
+  SweepGrid design;
+  design.rack = {0.0, 0.0, 1};
+  design.height = {0.0, 0.0, 1};
+  design.roll = {0.0, 0.0, 1};
+  const SweepResult sweep = runSweep(spec, design);
+  p.steer_gain = 0.5 * (sweep.at(Side::Left, 0, 0, 0).ddelta_dr + sweep.at(Side::Right, 0, 0, 0).ddelta_dr);
+  p.rolling_resistance = 0.5 * (spec.tyres.front.rolling_resistance + spec.tyres.rear.rolling_resistance);
+  return p;
+}
+
+SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver, const SimulationOptions& options) {
+  const LinearModelParameters p = linearModelParameters(spec);
+  const double dt = options.integrator == IntegratorKind::Adaptive ? 1e-3 : options.dt;
+  const double interval = options.output_interval > 0.0 ? options.output_interval : dt;
+  const double g = 9.80665;
+  SimulationResult result;
+  result.columns = simulationChannels();
+  struct State {
+    double v = 0.0, r = 0.0, speed = 0.0, heading = 0.0;
+  };
+  struct Rates {
+    State d;
+    double ay = 0.0, front_force = 0.0, rear_force = 0.0, delta = 0.0, rack = 0.0;
+  };
+  auto rates = [&](const State& s, double t) {
+    Rates out;
+    double rdot = 0.0, rddot = 0.0;
+    rackMotion(maneuver, spec.steering.rack_pinion_gain, t, out.rack, rdot, rddot);
+    out.delta = p.steer_gain * out.rack;
+    const double alpha_front = (s.v + p.front_distance * s.r) / s.speed - out.delta;
+    const double alpha_rear = (s.v - p.rear_distance * s.r) / s.speed;
+    out.front_force = -p.front_cornering * alpha_front;
+    out.rear_force = -p.rear_cornering * alpha_rear;
+    out.ay = (out.front_force + out.rear_force) / p.mass;
+    out.d.v = out.ay - s.speed * s.r;
+    out.d.r = (p.front_distance * out.front_force - p.rear_distance * out.rear_force) / p.yaw_inertia;
+    out.d.speed = maneuver.speed_hold ? 0.0 : -p.rolling_resistance * g;
+    out.d.heading = s.r;
+    return out;
+  };
+  auto record = [&](const State& s, double t) {
+    const Rates k = rates(s, t);
+    std::vector<double> row(result.columns.size(), 0.0);
+    auto set = [&](const std::string& name, double value) {
+      for (std::size_t c = 0; c < result.columns.size(); ++c)
+        if (result.columns[c] == name) row[c] = value;
+    };
+    set("t_s", t);
+    set("ay_mps2", k.ay);
+    set("yaw_rate_radps", s.r);
+    set("sideslip_rad", std::atan2(s.v, s.speed));
+    set("speed_mps", std::hypot(s.speed, s.v));
+    set("rack_m", k.rack);
+    set("delta_fl_rad", k.delta);
+    set("delta_fr_rad", k.delta);
+    set("ax_mps2", k.d.speed - s.v * s.r);
+    for (std::size_t w = 0; w < 4; ++w) {
+      const std::string name = wheelPositionName(kWheelPositions[w]);
+      set("fy_" + name + "_n", 0.5 * (w < 2 ? k.front_force : k.rear_force));
+      set("fz_" + name + "_n", p.wheel_load[w]);
+    }
+    result.rows.push_back(std::move(row));
+  };
+  State s;
+  s.speed = maneuver.initial_speed;
+  double t = 0.0, next_output = interval;
+  record(s, t);
+  auto add = [](const State& a, const State& d, double h) {
+    return State{a.v + h * d.v, a.r + h * d.r, a.speed + h * d.speed, a.heading + h * d.heading};
+  };
+  while (t < maneuver.duration - 1e-12) {
+    const double h = std::min(dt, maneuver.duration - t);
+    const State k1 = rates(s, t).d, k2 = rates(add(s, k1, h / 2), t + h / 2).d, k3 = rates(add(s, k2, h / 2), t + h / 2).d,
+                k4 = rates(add(s, k3, h), t + h).d;
+    s = State{s.v + h / 6 * (k1.v + 2 * k2.v + 2 * k3.v + k4.v), s.r + h / 6 * (k1.r + 2 * k2.r + 2 * k3.r + k4.r),
+              s.speed + h / 6 * (k1.speed + 2 * k2.speed + 2 * k3.speed + k4.speed),
+              s.heading + h / 6 * (k1.heading + 2 * k2.heading + 2 * k3.heading + k4.heading)};
+    t += h;
+    result.statistics.steps += 1;
+    result.statistics.rhs_calls += 4;
+    if (!std::isfinite(s.v) || !std::isfinite(s.r) || !(s.speed > 0.0))
+      throw SimulationError("the linear model diverged at t = " + std::to_string(t) + " s: v = " + std::to_string(s.v) +
+                            " m/s, r = " + std::to_string(s.r) + " rad/s, V = " + std::to_string(s.speed) + " m/s");
+    if (t >= next_output - 1e-9 * interval || t >= maneuver.duration - 1e-12) {
+      record(s, t);
+      next_output += interval;
+    }
+  }
+  return result;
+}
+
+}  // namespace steercal::dynamics

@@ -1,0 +1,44 @@
+#include "steercal/dynamics/vehicle/steering_files.hpp"
+
+#include "steercal/fit/coefficient_file.hpp"
+
+namespace steercal::dynamics {
+
+std::array<std::filesystem::path, 4> steeringFileNames(const std::filesystem::path& prefix) {
+  std::array<std::filesystem::path, 4> names;
+  std::size_t k = 0;
+  for (const char* side : {"left", "right"})
+    for (const char* target : {"delta", "gamma"}) {
+      std::filesystem::path p = prefix;
+      p += std::string("_") + target + "_" + side + ".json";
+      names[k++] = p;
+    }
+  return names;
+}
+
+std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(const std::filesystem::path& prefix) {
+  const auto names = steeringFileNames(prefix);
+  std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> out;
+  std::optional<fit::Frame> frame;
+  for (Side side : kBothSides) {
+    auto functions = std::make_shared<WheelSteeringFunctions>();
+    for (fit::Target target : {fit::Target::Delta, fit::Target::Gamma}) {
+      const std::filesystem::path& path = names[2 * sideIndex(side) + (target == fit::Target::Delta ? 0 : 1)];
+      const fit::CoefficientFile file = fit::readCoefficientFile(path);
+      if (file.target != target || file.side != side)
+        throw fit::CoefficientFileError(path.string() + ": holds " + fit::targetName(file.target) + " of the " +
+                                        std::string(sideName(file.side)) + " wheel, expected " + fit::targetName(target) +
+                                        " of the " + std::string(sideName(side)) + " wheel");
+      if (frame && *frame != file.frame)
+        throw fit::CoefficientFileError(path.string() + ": frame " + fit::frameName(file.frame) + ", but the set's other files are in the " +
+                                        fit::frameName(*frame) + " frame");
+      frame = file.frame;
+      (target == fit::Target::Delta ? functions->delta : functions->gamma) = file.function;
+    }
+    functions->frame = *frame;
+    out[sideIndex(side)] = functions;
+  }
+  return out;
+}
+
+}  // namespace steercal::dynamics
