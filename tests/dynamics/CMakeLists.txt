@@ -18,3 +18,6 @@ target_compile_options(test_mbs_allocation PRIVATE -Wno-mismatched-new-delete)
 
 steercal_add_test(test_mbs_elements test_mbs_elements.cpp LIBS steercal_dynamics steercal_kinematics)
 target_include_directories(test_mbs_elements PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
+
+steercal_add_test(test_vehicle test_vehicle.cpp LIBS steercal_vehicle)
+target_include_directories(test_vehicle PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)

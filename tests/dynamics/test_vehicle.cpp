@@ -1,0 +1,283 @@
+// The vehicle models of DESIGN §3 on the reference car: Table 1's counts, mass
+// redistribution, static setup, the reference maneuver's measured responses, agreement
+// between models, symmetry, energy and step-size stability (DESIGN §8).
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+
+#include "steercal/dynamics/mbs/energy.hpp"
+#include "steercal/dynamics/vehicle/linear_model.hpp"
+#include "steercal/dynamics/vehicle/simulation.hpp"
+#include "vehicle_fixtures.hpp"
+
+namespace steercal::dynamics {
+namespace {
+
+using steercal::testing::channelError;
+using steercal::testing::meanOver;
+using steercal::testing::referenceCar;
+using steercal::testing::referenceManeuver;
+
+void noSteer(double, double& r, double& rdot, double& rddot) { r = rdot = rddot = 0.0; }
+
+const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& eq20() {
+  static const auto functions = steercal::testing::fittedEq20(referenceCar());
+  return functions;
+}
+
+TEST(VehicleModels, Table1Counts) {
+  struct Row {
+    VehicleModelKind kind;
+    std::size_t bodies;
+    int coordinates, loops;
+  };
+  for (const Row& row : {Row{VehicleModelKind::Model1, 14, 28, 13}, Row{VehicleModelKind::Model2, 12, 26, 11},
+                         Row{VehicleModelKind::Model3, 12, 26, 11}, Row{VehicleModelKind::Model4, 9, 19, 4}}) {
+    const VehicleModel v = buildVehicleModel(referenceCar(), row.kind, noSteer, eq20());
+    EXPECT_EQ(v.model.bodies().size(), row.bodies) << "Model " << vehicleModelName(row.kind);
+    EXPECT_EQ(v.model.coordinateCount(), row.coordinates) << "Model " << vehicleModelName(row.kind);
+    EXPECT_EQ(v.loop_equations, row.loops) << "Model " << vehicleModelName(row.kind);
+    EXPECT_EQ(v.model.coordinateCount() - v.loop_equations, 15) << "Model " << vehicleModelName(row.kind);
+    // The rack's driving constraint comes on top: 14 independent coordinates in motion.
+    EXPECT_EQ(v.model.constraintEquationCount(), row.loops + 1);
+    EXPECT_EQ(static_cast<int>(v.independent.size()), v.model.degreesOfFreedom());
+    const bool split = row.kind == VehicleModelKind::Model3 || row.kind == VehicleModelKind::Model4;
+    // Model 3: 15 = 11 coupled + 4 wheel spins solved separately.
+    EXPECT_EQ(v.decoupled.size(), split ? 4u : 0u);
+  }
+}
+
+/// Total mass and first moment of all bodies at design, chassis frame.
+std::pair<double, Vec3> massAndMoment(const VehicleModel& v) {
+  double mass = 0.0;
+  Vec3 moment = Vec3::Zero();
+  for (std::size_t k = 0; k < v.model.bodies().size(); ++k) {
+    const Body& b = v.model.bodies()[k];
+    mass += b.mass;
+    moment += b.mass * v.designPosition({static_cast<int>(k), b.com});
+  }
+  return {mass, moment};
+}
+
+TEST(VehicleModels, ReducedModelsPreserveMassAndFirstMoments) {
+  const auto [mass1, moment1] = massAndMoment(buildVehicleModel(referenceCar(), VehicleModelKind::Model1, noSteer));
+  for (VehicleModelKind kind : {VehicleModelKind::Model2, VehicleModelKind::Model3}) {
+    const auto [mass, moment] = massAndMoment(buildVehicleModel(referenceCar(), kind, noSteer));
+    EXPECT_NEAR(mass, mass1, 1e-9) << "Model " << vehicleModelName(kind);
+    EXPECT_NEAR((moment - moment1).norm(), 0.0, 1e-9) << "Model " << vehicleModelName(kind);
+  }
+  // Model 4 keeps the mass; its first moment moves only by the front wheels' design toe and
+  // camber, which turn nothing with mass off its spin axis, so it is preserved too.
+  const auto [mass4, moment4] = massAndMoment(buildVehicleModel(referenceCar(), VehicleModelKind::Model4, noSteer, eq20()));
+  EXPECT_NEAR(mass4, mass1, 1e-9);
+  EXPECT_NEAR((moment4 - moment1).norm(), 0.0, 1e-9);
+}
+
+TEST(StaticSetup, HoldsTheCarAtDesignRideHeight) {
+  const VehicleSpec spec = referenceCar();
+  const VehicleModel v = buildVehicleModel(spec, VehicleModelKind::Model1, noSteer);
+  const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
+  const double weight = massAndMoment(v).first * 9.80665;
+  double total = 0.0;
+  for (double load : rest.wheel_load) total += load;
+  EXPECT_NEAR(total, weight, 1e-6 * weight);
+  EXPECT_NEAR(rest.wheel_load[0], rest.wheel_load[1], 1e-6 * weight);
+  EXPECT_NEAR(rest.wheel_load[2], rest.wheel_load[3], 1e-6 * weight);
+  EXPECT_LT(rest.residual, 1e-6 * weight);
+  // Design ride height: the suspension at design, the tyres carrying the car.
+  EXPECT_EQ(rest.q[v.lca_coordinate[0]], 0.0);
+  // The wheel centre is R0·cos γ above the disc's lowest point (design camber γ).
+  const double camber = spec.front.corner(Side::Left).alignment.camber;
+  EXPECT_NEAR(rest.q[2], spec.tyres.front.unloaded_radius * std::cos(camber) - rest.tyre_deflection[0], 1e-9);
+  EXPECT_NEAR(rest.tyre_deflection[0], rest.wheel_load[0] / spec.tyres.front.vertical_stiffness, 1e-9);
+  // At rest, every independent coordinate's acceleration is zero, up to the longitudinal
+  // component of the front camber thrust on the pitched chassis (about 1e-3 N, which a real
+  // tyre's static friction would hold; the slip-angle tyre model has none at standstill).
+  const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
+  Embedding<double> system(v.model, v.independent);
+  for (const auto& element : forces.elements) system.addForceElement(element);
+  system.setCoordinates(rest.q);
+  const Eigen::VectorXd qdd =
+      system.accelerations(rest.q(v.independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(v.independent.size())), 0.0);
+  for (Eigen::Index i = 0; i < qdd.size(); ++i) EXPECT_LT(std::abs(qdd[i]), 1e-6) << "coordinate " << v.independent[static_cast<std::size_t>(i)];
+}
+
+TEST(ReferenceManeuver, SteadyLateralAccelerationIsInTheNonlinearRange) {
+  SimulationOptions options;
+  options.dt = 2e-3;
+  options.output_interval = 0.01;
+  const SimulationResult r = simulate(referenceCar(), VehicleModelKind::Model1, referenceManeuver(), options);
+  const double ay = meanOver(r, "ay_mps2", 4.0, 5.0);
+  std::printf("Model 1 steady ay %.3f m/s², yaw rate %.4f rad/s, roll %.4f rad, speed at 5 s %.2f m/s\n", ay,
+              meanOver(r, "yaw_rate_radps", 4.0, 5.0), meanOver(r, "roll_rad", 4.0, 5.0), r.column("speed_mps").back());
+  EXPECT_GT(ay, 4.5);
+  EXPECT_LT(ay, 7.0);
+  // A left turn: yaw rate and roll (right side down) positive.
+  EXPECT_GT(meanOver(r, "yaw_rate_radps", 4.0, 5.0), 0.0);
+  EXPECT_GT(meanOver(r, "roll_rad", 4.0, 5.0), 0.0);
+  // Coasting: about 25 m/s by 5 s (DESIGN §7).
+  EXPECT_NEAR(r.column("speed_mps").back(), 25.0, 1.0);
+}
+
+/// Runs on the reference maneuver, cached across tests: (model, integrator, dt).
+const SimulationResult& run(const std::string& model, IntegratorKind integrator = IntegratorKind::RungeKutta4, double dt = 2e-3) {
+  static std::map<std::string, SimulationResult> cache;
+  const std::string key = model + "/" + integratorName(integrator) + "/" + std::to_string(dt);
+  auto found = cache.find(key);
+  if (found != cache.end()) return found->second;
+  SimulationOptions options;
+  options.integrator = integrator;
+  options.dt = dt;
+  options.output_interval = 0.02;  // a common grid: every 20 ms
+  const Maneuver m = referenceManeuver();
+  SimulationResult r = model == "linear" ? simulateLinear(referenceCar(), m, options)
+                       : model == "4"    ? simulate(referenceCar(), VehicleModelKind::Model4, m, options, eq20())
+                                         : simulate(referenceCar(), static_cast<VehicleModelKind>(std::stoi(model) - 1), m, options);
+  return cache.emplace(key, std::move(r)).first->second;
+}
+
+const char* kChannels[] = {"ay_mps2", "yaw_rate_radps", "roll_rate_radps"};
+
+double relativeError(const SimulationResult& a, const SimulationResult& b, const char* channel) {
+  return channelError(a.column(channel), b.column(channel)).relative();
+}
+
+// DESIGN §8, Fig. 3: Models 2 and 3 agree closely with Model 1 (DESIGN: about 2% RMS).
+// Measured on this car: Model 2 within 0.01% (the UCA is light, and its mass is
+// redistributed exactly at design), Model 3 within 0.11% (the dropped spin couplings).
+TEST(ModelAgreement, Models2And3FollowModel1) {
+  for (auto [model, bound] : {std::pair{"2", 0.001}, std::pair{"3", 0.005}})
+    for (const char* channel : kChannels) {
+      const double e = relativeError(run(model), run("1"), channel);
+      std::printf("Model %s vs 1, %s: RMS error %.3f%% of peak\n", model, channel, 100 * e);
+      EXPECT_LT(e, bound) << "Model " << model << ", " << channel;
+    }
+}
+
+// DESIGN §8, Fig. 2: at 6 m/s² the linear model is far off; its error is at least 3× Model 2's.
+TEST(ModelAgreement, LinearModelIsClearlyWorseThanModel2) {
+  for (const char* channel : {"ay_mps2", "yaw_rate_radps"}) {
+    const double linear = relativeError(run("linear"), run("1"), channel), model2 = relativeError(run("2"), run("1"), channel);
+    std::printf("%s RMS error vs Model 1: linear %.2f%%, Model 2 %.3f%% of peak (ratio %.0f)\n", channel, 100 * linear,
+                100 * model2, linear / model2);
+    EXPECT_GT(linear, 3.0 * model2) << channel;
+  }
+}
+
+// DESIGN §8, Fig. 3: untuned Model 4 (eq. 20) against Model 1, in numbers. With this
+// geometry it understeers: a lower steady yaw-rate and lateral-acceleration gain.
+TEST(ModelAgreement, UntunedModel4AgainstModel1) {
+  const SimulationResult &m1 = run("1"), &m4 = run("4");
+  const double ay1 = meanOver(m1, "ay_mps2", 4, 5), ay4 = meanOver(m4, "ay_mps2", 4, 5);
+  const double r1 = meanOver(m1, "yaw_rate_radps", 4, 5), r4 = meanOver(m4, "yaw_rate_radps", 4, 5);
+  const double roll1 = meanOver(m1, "roll_rad", 4, 5), roll4 = meanOver(m4, "roll_rad", 4, 5);
+  std::printf("untuned Model 4 (eq. 20) vs Model 1, steady state: ay gain %+.1f%%, yaw-rate gain %+.1f%%, roll %+.1f%%\n",
+              100 * (ay4 / ay1 - 1), 100 * (r4 / r1 - 1), 100 * (roll4 / roll1 - 1));
+  for (const char* channel : kChannels)
+    std::printf("  %s RMS error %.1f%% of peak\n", channel, 100 * relativeError(m4, m1, channel));
+  EXPECT_LT(r4, r1);   // understeer, as measured; the sign is the geometry's (DESIGN §3)
+  EXPECT_LT(ay4, ay1);
+}
+
+// DESIGN §8, paper §6: explicit Euler at 7 ms and RK4 at 20 ms are stable for every model
+// and agree with an adaptive reference: measured within 0.8% (Euler, roll rate worst) and
+// 0.05% (RK4) of each channel's peak, asserted at 2% and 0.2%.
+TEST(StepSize, PapersStepsAreStableAndAccurate) {
+  for (const char* model : {"1", "2", "3", "4"}) {
+    const SimulationResult& reference = run(model, IntegratorKind::Adaptive, 1e-3);
+    for (auto [integrator, dt, bound] : {std::tuple{IntegratorKind::ExplicitEuler, 7e-3, 0.02},
+                                         std::tuple{IntegratorKind::RungeKutta4, 2e-2, 0.002}}) {
+      const SimulationResult& r = run(model, integrator, dt);
+      for (const char* channel : kChannels) {
+        // The fixed-step grids (7 ms) do not hit every 20 ms output time: compare at the
+        // common times only.
+        std::vector<double> a, b;
+        const std::vector<double> ta = r.column("t_s"), tb = reference.column("t_s"), va = r.column(channel), vb = reference.column(channel);
+        for (std::size_t i = 0, j = 0; i < ta.size(); ++i) {
+          while (j < tb.size() && tb[j] < ta[i] - 1e-9) ++j;
+          if (j < tb.size() && std::abs(tb[j] - ta[i]) < 1e-9) {
+            a.push_back(va[i]);
+            b.push_back(vb[j]);
+          }
+        }
+        const double e = channelError(a, b).relative();
+        std::printf("Model %s, %s at %g ms, %s: %.2f%% of peak against the adaptive reference (%zu samples)\n", model,
+                    integratorName(integrator), dt * 1e3, channel, 100 * e, a.size());
+        EXPECT_LT(e, bound) << "Model " << model << " " << integratorName(integrator) << " " << channel;
+      }
+    }
+  }
+}
+
+// Left and right step steers mirror each other.
+TEST(Symmetry, LeftAndRightStepSteersMirror) {
+  Maneuver left = referenceManeuver(), right = left;
+  right.steering.value = -left.steering.value;
+  left.duration = right.duration = 2.0;
+  SimulationOptions options;
+  options.dt = 2e-3;
+  options.output_interval = 0.02;
+  const SimulationResult a = simulate(referenceCar(), VehicleModelKind::Model1, left, options);
+  const SimulationResult b = simulate(referenceCar(), VehicleModelKind::Model1, right, options);
+  for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad"}) {
+    const std::vector<double> va = a.column(channel), vb = b.column(channel);
+    double worst = 0.0, peak = 0.0;
+    for (std::size_t i = 0; i < va.size(); ++i) {
+      worst = std::max(worst, std::abs(va[i] + vb[i]));
+      peak = std::max(peak, std::abs(va[i]));
+    }
+    EXPECT_LT(worst, 1e-6 * peak) << channel;
+  }
+  const std::vector<double> fl = a.column("delta_fl_rad"), fr = b.column("delta_fr_rad");
+  for (std::size_t i = 0; i < fl.size(); ++i) EXPECT_NEAR(fl[i], -fr[i], 1e-9);
+}
+
+// With the tyres' lateral forces, rolling resistance and every damper off, the car is
+// conservative: a free roll with a bounce keeps its energy, and RK4's error falls at 4th
+// order.
+TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
+  VehicleSpec spec = referenceCar();
+  spec.front.damper.damping = spec.rear.damper.damping = 0.0;
+  for (TyreSpec* t : {&spec.tyres.front, &spec.tyres.rear}) {
+    t->vertical_damping = t->rolling_resistance = 0.0;
+    t->cornering_stiffness = t->camber_stiffness = 0.0;
+  }
+  const VehicleModel v = buildVehicleModel(spec, VehicleModelKind::Model1, noSteer);
+  const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
+  const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
+  Embedding<double> system(v.model, v.independent);
+  for (const auto& element : forces.elements) system.addForceElement(element);
+  auto energy = [&] {
+    return kineticEnergy(v.model, system.bodies()) + gravitationalEnergy(v.model, system.bodies()) + system.potentialEnergy(0.0);
+  };
+  auto drift = [&](double dt) {
+    system.setCoordinates(rest.q);
+    IntegrationState s{0.0, rest.q(v.independent), Eigen::VectorXd::Zero(14)};
+    s.qd[0] = 20.0;   // rolling forward
+    s.qd[2] = 0.15;   // bouncing
+    s.qd[3] = 0.3;    // rolling
+    s.qd[4] = -0.1;   // pitching
+    for (int k = 10; k < 14; ++k) s.qd[k] = 20.0 / 0.284;
+    IntegratorStatistics stats;
+    system.accelerations(s.q, s.qd, s.t);
+    const double e0 = energy();
+    double worst = 0.0;
+    for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
+      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
+      system.accelerations(s.q, s.qd, s.t);
+      worst = std::max(worst, std::abs(energy() - e0));
+    }
+    return std::pair{worst, e0};
+  };
+  const auto [coarse, e0] = drift(2e-3);
+  const auto [fine, e1] = drift(1e-3);
+  std::printf("free roll, RK4: energy error %.3g J at 2 ms, %.3g J at 1 ms (ratio %.1f), of %.4g J\n", coarse, fine,
+              coarse / fine, e0);
+  EXPECT_GT(coarse / fine, 10.0);
+  EXPECT_LT(fine, 1e-6 * std::abs(e0));
+}
+
+}  // namespace
+}  // namespace steercal::dynamics

@@ -1,0 +1,72 @@
+#pragma once
+// Shared set-up of the vehicle-model tests: the reference car, its maneuvers, Model 4
+// functions fitted from a small sweep, and channel error measures.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "reference_car.hpp"
+#include "steercal/dynamics/vehicle/simulation.hpp"
+#include "steercal/fit/fit.hpp"
+#include "steercal/kinematics/sweep.hpp"
+
+namespace steercal::testing {
+
+inline const std::string kManeuvers = STEERCAL_SOURCE_DIR "/data/maneuvers/";
+
+inline dynamics::Maneuver referenceManeuver() { return dynamics::loadManeuverFile(kManeuvers + "step-steer-100kph.yaml"); }
+
+/// RMS of a − b over the samples, and the peak |b|.
+struct ChannelError {
+  double rms = 0.0, peak = 0.0;
+  double relative() const { return rms / peak; }
+};
+inline ChannelError channelError(const std::vector<double>& a, const std::vector<double>& b) {
+  ChannelError e;
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    e.rms += (a[i] - b[i]) * (a[i] - b[i]);
+    e.peak = std::max(e.peak, std::abs(b[i]));
+  }
+  e.rms = std::sqrt(e.rms / static_cast<double>(n));
+  return e;
+}
+
+/// Mean of a channel over [t0, t1].
+inline double meanOver(const dynamics::SimulationResult& r, const std::string& channel, double t0, double t1) {
+  const std::vector<double> t = r.column("t_s"), v = r.column(channel);
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) {
+      sum += v[i];
+      ++count;
+    }
+  return sum / count;
+}
+
+/// Model 4's functions (eq. 20, road frame) fitted to a coarse sweep of the reference car.
+inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedEq20(const VehicleSpec& spec, int degree_r = 1) {
+  SweepGrid grid;
+  grid.rack = {-0.03, 0.03, 13};
+  grid.height = {-0.06, 0.06, 9};
+  grid.roll = {-0.08, 0.08, 5};
+  const SweepResult sweep = runSweep(spec, grid);
+  std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> out;
+  for (Side side : kBothSides) {
+    auto f = std::make_shared<dynamics::WheelSteeringFunctions>();
+    f->frame = fit::Frame::Road;
+    for (fit::Target target : {fit::Target::Delta, fit::Target::Gamma}) {
+      fit::FitOptions options;
+      options.form = fit::Form::Eq20;
+      options.degrees.r = degree_r;
+      const auto samples = fit::samplesFromSweep(sweep, side, target, fit::Frame::Road);
+      (target == fit::Target::Delta ? f->delta : f->gamma) = fit::fitSteeringFunction(samples, options).function;
+    }
+    out[sideIndex(side)] = f;
+  }
+  return out;
+}
+
+}  // namespace steercal::testing
