@@ -40,6 +40,90 @@ struct TyreForces {
   T slip_angle = T(0.0), camber = T(0.0), vx = T(0.0);
 };
 
+/// The tyre law alone, from the wheel's state in the ground frame: its centre, unit spin
+/// axis s, centre velocity, the carrier's angular velocity (the wheel's, spin excluded) and
+/// the spin rate about s. Shared with the Simbody peer model, so both use the same law.
+template <typename T>
+TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vector3<T>& centre, const Vector3<T>& s,
+                         const Vector3<T>& centre_velocity, const Vector3<T>& carrier_omega, const T& spin_rate) {
+  using std::abs;
+  using std::atan;
+  using std::atan2;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
+  constexpr double kRestSpeed = 0.1;     // m/s, smoothing of sign(v_x)
+  constexpr double kMinSlipSpeed = 1.0;  // m/s, floor of the slip ratio's denominator
+  const Vector3<T> n = Vector3<T>::UnitZ();
+  TyreForces<T> f;
+  f.centre = centre;
+  // Down the wheel plane, towards the road.
+  Vector3<T> down = s * s.dot(n) - n;
+  down /= down.norm();
+  const Vector3<T> lowest = centre + T(spec.unloaded_radius) * down;
+  f.heading_x = s.cross(n);
+  f.heading_x /= f.heading_x.norm();
+  f.heading_y = n.cross(f.heading_x);
+  f.contact = lowest;
+  f.contact.z() = T(0.0);
+  f.deflection = -lowest.z();
+  const Vector3<T> v = centre_velocity + carrier_omega.cross(f.contact - centre);
+  f.vx = f.heading_x.dot(v);
+  const T vy = f.heading_y.dot(v);
+  f.camber = atan2(-s.dot(n), sqrt(T(1.0) - s.dot(n) * s.dot(n)));
+  if (!(f.deflection > T(0.0))) return f;  // in the air
+  const T penetration_rate = -v.dot(n);
+  f.fz = T(spec.vertical_stiffness) * f.deflection + T(spec.vertical_damping) * penetration_rate;
+  if (!(f.fz > T(0.0))) {
+    f.fz = T(0.0);
+    return f;
+  }
+  const T mu_fz = T(spec.friction_coefficient) * f.fz;
+  const T c_alpha = T(spec.cornering_stiffness) * sin(T(2.0) * atan(f.fz / T(2.0 * spec.nominal_load))) /
+                    std::sin(2.0 * std::atan(0.5));
+  f.slip_angle = atan2(vy, abs(f.vx));
+  const T sliding_angle = atan(T(3.0) * mu_fz / c_alpha);
+  if (abs(f.slip_angle) < sliding_angle) {
+    const T a = tan(f.slip_angle);
+    f.fy_slip = -c_alpha * a + c_alpha * c_alpha / (T(3.0) * mu_fz) * abs(a) * a -
+                c_alpha * c_alpha * c_alpha / (T(27.0) * mu_fz * mu_fz) * a * a * a;
+    f.mz = -T(spec.pneumatic_trail) * (T(1.0) - abs(f.slip_angle) / sliding_angle) * f.fy_slip;
+  } else {
+    f.fy_slip = f.slip_angle > T(0.0) ? T(-1.0) * mu_fz : mu_fz;
+  }
+  f.fy = f.fy_slip + T(spec.camber_stiffness) * f.camber * f.fz / T(spec.nominal_load);
+  if (mode == LongitudinalMode::Rolling) {
+    f.fx = -T(spec.rolling_resistance) * f.fz * f.vx / sqrt(f.vx * f.vx + T(kRestSpeed * kRestSpeed));
+  } else {
+    const T rolling_radius = T(spec.unloaded_radius) - f.deflection;
+    const T slip = (spin_rate * rolling_radius - f.vx) / (abs(f.vx) > T(kMinSlipSpeed) ? abs(f.vx) : T(kMinSlipSpeed));
+    const T c_kappa = T(spec.longitudinal_stiffness) * f.fz / T(spec.nominal_load);
+    f.fx = c_kappa * slip;
+    const T total = sqrt(f.fx * f.fx + f.fy * f.fy);
+    if (total > mu_fz) {
+      f.fx *= mu_fz / total;
+      f.fy *= mu_fz / total;
+    }
+  }
+  return f;
+}
+
+/// The tyre's force and its moment about `point`, ground frame: Fz, Fy (and Fx in slip
+/// mode) at the contact point, the rolling-mode Fx at the wheel centre, and Mz about n.
+template <typename T>
+void tyreWrench(const TyreForces<T>& f, LongitudinalMode mode, const Vector3<T>& point, Vector3<T>& force,
+                Vector3<T>& torque) {
+  const Vector3<T> n = Vector3<T>::UnitZ();
+  Vector3<T> at_contact = f.fz * n + f.fy * f.heading_y;
+  Vector3<T> at_centre = Vector3<T>::Zero();
+  if (mode == LongitudinalMode::Rolling)
+    at_centre = f.fx * f.heading_x;
+  else
+    at_contact += f.fx * f.heading_x;
+  force = at_contact + at_centre;
+  torque = (f.contact - point).cross(at_contact) + (f.centre - point).cross(at_centre) + f.mz * n;
+}
+
 template <typename T>
 class Tyre final : public ForceElement<T> {
  public:
@@ -47,85 +131,23 @@ class Tyre final : public ForceElement<T> {
       : spec_(spec), body_(wheel_body), spin_coordinate_(spin_coordinate), axis_(spin_axis_in_body), mode_(mode) {}
 
   TyreForces<T> evaluate(const ForceInput<T>& in) const {
-    using std::abs;
-    using std::atan;
-    using std::atan2;
-    using std::sin;
-    using std::sqrt;
     const BodyMotion<T>& wheel = in.bodies[static_cast<std::size_t>(body_)];
-    const Vector3<T> n = Vector3<T>::UnitZ();
     const Vector3<T> s = wheel.rotation * axis_.template cast<T>();
-    TyreForces<T> f;
-    f.centre = wheel.origin;
-    // Down the wheel plane, towards the road.
-    Vector3<T> down = s * s.dot(n) - n;
-    down /= down.norm();
-    const Vector3<T> lowest = f.centre + T(spec_.unloaded_radius) * down;
-    f.heading_x = s.cross(n);
-    f.heading_x /= f.heading_x.norm();
-    f.heading_y = n.cross(f.heading_x);
-    f.contact = lowest;
-    f.contact.z() = T(0.0);
-    f.deflection = -lowest.z();
     const T spin_rate = in.qd[spin_coordinate_];
-    const Vector3<T> carrier_omega = wheel.omega - spin_rate * s;
-    const Vector3<T> v = wheel.velocity + carrier_omega.cross(f.contact - f.centre);
-    f.vx = f.heading_x.dot(v);
-    const T vy = f.heading_y.dot(v);
-    f.camber = atan2(-s.dot(n), sqrt(T(1.0) - s.dot(n) * s.dot(n)));
-    if (!(f.deflection > T(0.0))) return f;  // in the air
-    const T penetration_rate = -v.dot(n);
-    f.fz = T(spec_.vertical_stiffness) * f.deflection + T(spec_.vertical_damping) * penetration_rate;
-    if (!(f.fz > T(0.0))) {
-      f.fz = T(0.0);
-      return f;
-    }
-    const T mu_fz = T(spec_.friction_coefficient) * f.fz;
-    const T c_alpha = T(spec_.cornering_stiffness) * sin(T(2.0) * atan(f.fz / T(2.0 * spec_.nominal_load))) /
-                      std::sin(2.0 * std::atan(0.5));
-    f.slip_angle = atan2(vy, abs(f.vx));
-    const T sliding_angle = atan(T(3.0) * mu_fz / c_alpha);
-    if (abs(f.slip_angle) < sliding_angle) {
-      const T a = tan(f.slip_angle);
-      f.fy_slip = -c_alpha * a + c_alpha * c_alpha / (T(3.0) * mu_fz) * abs(a) * a -
-                  c_alpha * c_alpha * c_alpha / (T(27.0) * mu_fz * mu_fz) * a * a * a;
-      f.mz = -T(spec_.pneumatic_trail) * (T(1.0) - abs(f.slip_angle) / sliding_angle) * f.fy_slip;
-    } else {
-      f.fy_slip = f.slip_angle > T(0.0) ? T(-1.0) * mu_fz : mu_fz;
-    }
-    f.fy = f.fy_slip + T(spec_.camber_stiffness) * f.camber * f.fz / T(spec_.nominal_load);
-    if (mode_ == LongitudinalMode::Rolling) {
-      f.fx = -T(spec_.rolling_resistance) * f.fz * f.vx / sqrt(f.vx * f.vx + T(kRestSpeed * kRestSpeed));
-    } else {
-      const T rolling_radius = T(spec_.unloaded_radius) - f.deflection;
-      const T slip = (spin_rate * rolling_radius - f.vx) / (abs(f.vx) > T(kMinSlipSpeed) ? abs(f.vx) : T(kMinSlipSpeed));
-      const T c_kappa = T(spec_.longitudinal_stiffness) * f.fz / T(spec_.nominal_load);
-      f.fx = c_kappa * slip;
-      const T total = sqrt(f.fx * f.fx + f.fy * f.fy);
-      if (total > mu_fz) {
-        f.fx *= mu_fz / total;
-        f.fy *= mu_fz / total;
-      }
-    }
-    return f;
+    return tyreForces(spec_, mode_, wheel.origin, s, wheel.velocity, Vector3<T>(wheel.omega - spin_rate * s), spin_rate);
   }
 
   void apply(const ForceInput<T>& in, ForceOutput<T>& out) const override {
     const TyreForces<T> f = evaluate(in);
     if (!(f.fz > T(0.0))) return;
     const BodyMotion<T>& wheel = in.bodies[static_cast<std::size_t>(body_)];
-    const Vector3<T> n = Vector3<T>::UnitZ();
-    Vector3<T> at_contact = f.fz * n + f.fy * f.heading_y;
-    Vector3<T> at_centre = Vector3<T>::Zero();
-    if (mode_ == LongitudinalMode::Rolling)
-      at_centre = f.fx * f.heading_x;
-    else
-      at_contact += f.fx * f.heading_x;
-    // The wheel body's frame origin is its centre; loads are taken about its centre of mass.
+    // Loads are taken about the wheel body's centre of mass.
     const Vector3<T> com = wheel.origin + wheel.rotation * in.model.bodies()[static_cast<std::size_t>(body_)].com.template cast<T>();
+    Vector3<T> force, torque;
+    tyreWrench(f, mode_, com, force, torque);
     BodyLoad<T>& load = out.loads[static_cast<std::size_t>(body_)];
-    load.force += at_contact + at_centre;
-    load.torque += (f.contact - com).cross(at_contact) + (f.centre - com).cross(at_centre) + f.mz * n;
+    load.force += force;
+    load.torque += torque;
   }
 
   /// The radial spring's energy, ½·k·Δ² while in contact.
@@ -135,8 +157,6 @@ class Tyre final : public ForceElement<T> {
   }
 
  private:
-  static constexpr double kRestSpeed = 0.1;     // m/s, smoothing of sign(v_x)
-  static constexpr double kMinSlipSpeed = 1.0;  // m/s, floor of the slip ratio's denominator
   TyreSpec spec_;
   int body_, spin_coordinate_;
   Vec3 axis_;
