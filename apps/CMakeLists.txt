@@ -8,6 +8,7 @@ add_library(steercal_cli
   steercal/fit.cpp
   steercal/simulate.cpp
   steercal/simulate_options.cpp
+  steercal/bench.cpp
   report/gnuplot.cpp
   report/sweep_report.cpp
   report/fit_report.cpp

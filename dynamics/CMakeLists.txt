@@ -20,3 +20,14 @@ add_library(steercal_vehicle
 )
 target_include_directories(steercal_vehicle PUBLIC include)
 target_link_libraries(steercal_vehicle PUBLIC steercal_dynamics steercal_kinematics steercal_fit PRIVATE steercal_warnings yaml-cpp)
+
+# The Simbody peer of Model 1 (DESIGN §8). Debian's Simbody needs its consumers compiled
+# without NDEBUG, and Simbody 3.7's headers predate C++20's rewritten comparison operators
+# (ambiguous ==), so this target is C++17. Its public header does not include Simbody.
+find_package(Simbody 3.7 CONFIG REQUIRED)
+add_library(steercal_simbody_peer src/peer/simbody_model1.cpp)
+target_include_directories(steercal_simbody_peer PUBLIC include)
+target_include_directories(steercal_simbody_peer SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_link_libraries(steercal_simbody_peer PUBLIC steercal_vehicle PRIVATE steercal_warnings ${Simbody_LIBRARIES})
+target_compile_options(steercal_simbody_peer PRIVATE -UNDEBUG)
+set_target_properties(steercal_simbody_peer PROPERTIES CXX_STANDARD 17)

@@ -3,6 +3,7 @@
 #include "steercal/dynamics/mbs/driven_joint.hpp"
 #include "steercal/dynamics/mbs/spline_path.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace steercal::dynamics {
@@ -45,6 +46,12 @@ int Model::addBody(Body body) {
   }
   body.first_coordinate = coordinate_count_;
   coordinate_count_ += jointCoordinateCount(body.joint.type);
+  body.support.clear();
+  if (body.joint.parent != kGround) body.support = bodies_[static_cast<std::size_t>(body.joint.parent)].support;
+  for (int c = body.first_coordinate; c < coordinate_count_; ++c) body.support.push_back(c);
+  for (int input : body.joint.driven_inputs) body.support.push_back(input);
+  std::sort(body.support.begin(), body.support.end());
+  body.support.erase(std::unique(body.support.begin(), body.support.end()), body.support.end());
   bodies_.push_back(std::move(body));
   return index;
 }

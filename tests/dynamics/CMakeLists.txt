@@ -21,3 +21,8 @@ target_include_directories(test_mbs_elements PRIVATE ${PROJECT_SOURCE_DIR}/tests
 
 steercal_add_test(test_vehicle test_vehicle.cpp LIBS steercal_vehicle)
 target_include_directories(test_vehicle PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
+
+# Model 1 against its Simbody peer on the reference maneuver (DESIGN §8, Fig. 2). The peer
+# library is compiled the way Simbody needs; this test does not include Simbody's headers.
+steercal_add_test(test_simbody_vehicle test_simbody_vehicle.cpp LIBS steercal_simbody_peer steercal_vehicle)
+target_include_directories(test_simbody_vehicle PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)

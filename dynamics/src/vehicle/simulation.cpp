@@ -1,6 +1,7 @@
 #include "steercal/dynamics/vehicle/simulation.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "steercal/common/atomic_file.hpp"
@@ -45,8 +46,10 @@ std::vector<std::string> simulationChannels() {
 
 namespace {
 
+}  // namespace
+
 /// One output row at the system's last evaluation.
-std::vector<double> channels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
+std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
                              const Eigen::VectorXd& qdd_independent, double t) {
   const auto& bodies = system.bodies();
   const Eigen::VectorXd& q = system.coordinates();
@@ -91,6 +94,8 @@ std::vector<double> channels(const VehicleModel& vehicle, const VehicleForces& f
   return row;
 }
 
+namespace {
+
 std::string stateText(const IntegrationState& s, const std::vector<int>& independent) {
   std::string text;
   for (Eigen::Index i = 0; i < s.q.size(); ++i)
@@ -100,109 +105,129 @@ std::string stateText(const IntegrationState& s, const std::vector<int>& indepen
 
 }  // namespace
 
+namespace {
+
+RackMotion rackOf(const Maneuver& maneuver, double gain) {
+  return [&maneuver, gain](double t, double& r, double& rdot, double& rddot) { rackMotion(maneuver, gain, t, r, rdot, rddot); };
+}
+
+}  // namespace
+
+VehicleRun::VehicleRun(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
+                       const SimulationOptions& options,
+                       const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering)
+    : maneuver_(maneuver),
+      options_(options),
+      vehicle_(buildVehicleModel(spec, kind, rackOf(maneuver_, spec.steering.rack_pinion_gain), steering)),
+      equilibrium_(solveStaticEquilibrium(spec, vehicle_, options.longitudinal)),
+      system_(vehicle_.model, vehicle_.independent) {
+  if (!(options.dt > 0.0)) throw std::invalid_argument(formatted("the step must be positive, got %g s", options.dt));
+  ForceOptions force_options{options.longitudinal, nullptr};
+  double total_mass = 0.0;
+  for (const Body& b : vehicle_.model.bodies()) total_mass += b.mass;
+  if (maneuver.speed_hold)
+    speed_hold_ = force_options.speed_hold =
+        std::make_shared<SpeedHold>(SpeedHold{maneuver.initial_speed, 1.0 * total_mass, 0.2 * total_mass, 0.0});
+  forces_ = makeVehicleForces(spec, vehicle_, equilibrium_.preloads, force_options);
+  for (const auto& element : forces_.elements) system_.addForceElement(element);
+  system_.setDecoupled(vehicle_.decoupled);
+  system_.setCoordinates(equilibrium_.q);
+  // At rest at design ride height, then rolling at the initial speed.
+  state_ = {0.0, equilibrium_.q(vehicle_.independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vehicle_.independent.size()))};
+  state_.qd[0] = maneuver.initial_speed;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const WheelIndices& w = vehicle_.wheels[k];
+    const double radius = (w.front ? spec.tyres.front : spec.tyres.rear).unloaded_radius - equilibrium_.tyre_deflection[k];
+    for (std::size_t i = 0; i < vehicle_.independent.size(); ++i)
+      if (vehicle_.independent[i] == w.spin_coordinate) state_.qd[static_cast<Eigen::Index>(i)] = maneuver.initial_speed / radius;
+  }
+  method_ = options.integrator == IntegratorKind::ExplicitEuler       ? FixedStepMethod::ExplicitEuler
+            : options.integrator == IntegratorKind::SemiImplicitEuler ? FixedStepMethod::SemiImplicitEuler
+                                                                       : FixedStepMethod::RungeKutta4;
+  system_.accelerations(state_.q, state_.qd, state_.t);
+  *vehicle_.steering_speed = maneuver.initial_speed;
+}
+
+void VehicleRun::advance(double until) {
+  const double speed = forwardSpeed(vehicle_, system_.bodies());
+  *vehicle_.steering_speed = speed;
+  const double t0 = state_.t;
+  try {
+    if (options_.integrator == IntegratorKind::Adaptive)
+      integrateAdaptive(system_, state_, until, options_.adaptive, statistics_);
+    else
+      step(system_, state_, std::min(options_.dt, until - state_.t), method_, statistics_);
+  } catch (const std::runtime_error& e) {
+    throw SimulationError(formatted("Model %s stopped at t = %.6g s: %s; state: %s", vehicleModelName(vehicle_.kind), state_.t,
+                                    e.what(), stateText(state_, system_.independent()).c_str()));
+  }
+  if (speed_hold_) speed_hold_->advance(speed, state_.t - t0);
+  for (Eigen::Index i = 0; i < state_.q.size(); ++i)
+    if (!std::isfinite(state_.q[i]) || !std::isfinite(state_.qd[i]))
+      throw SimulationError(formatted("Model %s diverged at t = %.6g s; state: %s", vehicleModelName(vehicle_.kind), state_.t,
+                                      stateText(state_, system_.independent()).c_str()));
+  if (std::abs(system_.coordinates()[3]) > 1.0 || std::abs(system_.coordinates()[4]) > 1.0)
+    throw SimulationError(formatted("Model %s diverged at t = %.6g s: the chassis rolled or pitched beyond 1 rad; state: %s",
+                                    vehicleModelName(vehicle_.kind), state_.t, stateText(state_, system_.independent()).c_str()));
+}
+
+std::vector<double> VehicleRun::channels() {
+  system_.accelerations(state_.q, state_.qd, state_.t, qdd_);
+  return vehicleChannels(vehicle_, forces_, system_, qdd_, state_.t);
+}
+
+std::optional<std::string> VehicleRun::rangeViolation() const {
+  if (vehicle_.kind != VehicleModelKind::Model4) return std::nullopt;
+  const Eigen::VectorXd& q = system_.coordinates();
+  for (Side side : kBothSides) {
+    const WheelSteeringFunctions& f = *vehicle_.steering[sideIndex(side)];
+    const double z = vehicle_.wheelHeight(side, q[vehicle_.lca_coordinate[sideIndex(side)]]), r = q[vehicle_.rack_coordinate],
+                 phi = q[3];
+    for (const fit::SteeringFunction* function : {&f.delta, &f.gamma}) {
+      const bool inside = function->z_range.contains(z) && function->r_range.contains(r) &&
+                          (!function->phi_range || function->phi_range->contains(phi));
+      if (!inside)
+        return formatted("t = %.4g s: the %s front wheel left its coefficient files' validity range at z = %.4g m, "
+                         "r = %.4g m, roll = %.4g rad",
+                         state_.t, std::string(sideName(side)).c_str(), z, r, phi);
+    }
+  }
+  return std::nullopt;
+}
+
 SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
                           const SimulationOptions& options,
                           const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
-  if (!(options.dt > 0.0)) throw std::invalid_argument(formatted("the step must be positive, got %g s", options.dt));
-  const double gain = spec.steering.rack_pinion_gain;
-  RackMotion rack = [&maneuver, gain](double t, double& r, double& rdot, double& rddot) {
-    rackMotion(maneuver, gain, t, r, rdot, rddot);
-  };
-  const VehicleModel vehicle = buildVehicleModel(spec, kind, rack, steering);
+  VehicleRun run(spec, kind, maneuver, options, steering);
   SimulationResult result;
   result.columns = simulationChannels();
-  result.equilibrium = solveStaticEquilibrium(spec, vehicle, options.longitudinal);
-
-  ForceOptions force_options{options.longitudinal, nullptr};
-  double total_mass = 0.0;
-  for (const Body& b : vehicle.model.bodies()) total_mass += b.mass;
-  if (maneuver.speed_hold)
-    force_options.speed_hold = std::make_shared<SpeedHold>(SpeedHold{maneuver.initial_speed, 1.0 * total_mass, 0.2 * total_mass, 0.0});
-  const VehicleForces forces = makeVehicleForces(spec, vehicle, result.equilibrium.preloads, force_options);
-  Embedding<double> system(vehicle.model, vehicle.independent);
-  for (const auto& element : forces.elements) system.addForceElement(element);
-  system.setDecoupled(vehicle.decoupled);
-  system.setCoordinates(result.equilibrium.q);
-
-  // At rest at design ride height, then rolling at the initial speed.
-  IntegrationState state{0.0, result.equilibrium.q(vehicle.independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vehicle.independent.size()))};
-  state.qd[0] = maneuver.initial_speed;
-  for (std::size_t k = 0; k < 4; ++k) {
-    const WheelIndices& w = vehicle.wheels[k];
-    const double radius = (w.front ? spec.tyres.front : spec.tyres.rear).unloaded_radius - result.equilibrium.tyre_deflection[k];
-    for (std::size_t i = 0; i < vehicle.independent.size(); ++i)
-      if (vehicle.independent[i] == w.spin_coordinate) state.qd[static_cast<Eigen::Index>(i)] = maneuver.initial_speed / radius;
-  }
-
+  result.equilibrium = run.equilibrium();
   const bool adaptive = options.integrator == IntegratorKind::Adaptive;
   const double interval = options.output_interval > 0.0 ? options.output_interval : (adaptive ? 0.01 : options.dt);
-  const FixedStepMethod method = options.integrator == IntegratorKind::ExplicitEuler ? FixedStepMethod::ExplicitEuler
-                                 : options.integrator == IntegratorKind::SemiImplicitEuler ? FixedStepMethod::SemiImplicitEuler
-                                                                                            : FixedStepMethod::RungeKutta4;
-  Eigen::VectorXd qdd;
   auto record = [&]() {
-    system.accelerations(state.q, state.qd, state.t, qdd);
-    std::vector<double> row = channels(vehicle, forces, system, qdd, state.t);
+    std::vector<double> row = run.channels();
     for (std::size_t c = 0; c < row.size(); ++c)
       if (!std::isfinite(row[c]))
         throw SimulationError(formatted("Model %s: channel %s is not finite at t = %.6g s; state: %s", vehicleModelName(kind),
-                                        result.columns[c].c_str(), state.t, stateText(state, system.independent()).c_str()));
+                                        result.columns[c].c_str(), run.state().t,
+                                        stateText(run.state(), run.system().independent()).c_str()));
     result.rows.push_back(std::move(row));
   };
-  auto checkRanges = [&]() {
-    if (kind != VehicleModelKind::Model4) return;
-    const Eigen::VectorXd& q = system.coordinates();
-    for (Side side : kBothSides) {
-      const WheelSteeringFunctions& f = *vehicle.steering[sideIndex(side)];
-      const double z = vehicle.wheelHeight(side, q[vehicle.lca_coordinate[sideIndex(side)]]), r = q[vehicle.rack_coordinate], phi = q[3];
-      for (const fit::SteeringFunction* function : {&f.delta, &f.gamma}) {
-        const bool inside = function->z_range.contains(z) && function->r_range.contains(r) &&
-                            (!function->phi_range || function->phi_range->contains(phi));
-        if (inside) continue;
-        const std::string message = formatted("t = %.4g s: the %s front wheel left its coefficient files' validity range at "
-                                              "z = %.4g m, r = %.4g m, roll = %.4g rad",
-                                              state.t, std::string(sideName(side)).c_str(), z, r, phi);
-        if (options.range_policy == RangePolicy::Stop) throw SimulationError(message);
-        if (result.warnings.size() < 20) result.warnings.push_back(message);
-        return;
-      }
+  record();
+  double next_output = interval;
+  const double end = maneuver.duration;
+  while (run.state().t < end - 1e-12) {
+    run.advance(adaptive ? std::min(end, next_output) : end);
+    if (const auto violation = run.rangeViolation()) {
+      if (options.range_policy == RangePolicy::Stop) throw SimulationError(*violation);
+      if (result.warnings.size() < 20) result.warnings.push_back(*violation);
     }
-  };
-  const double forward = maneuver.initial_speed;
-  *vehicle.steering_speed = forward;
-  try {
-    record();
-    double next_output = interval;
-    const double end = maneuver.duration;
-    while (state.t < end - 1e-12) {
-      const double speed = forwardSpeed(vehicle, system.bodies());
-      *vehicle.steering_speed = speed;
-      const double t0 = state.t;
-      if (adaptive) {
-        integrateAdaptive(system, state, std::min(end, next_output), options.adaptive, result.statistics);
-      } else {
-        step(system, state, std::min(options.dt, end - state.t), method, result.statistics);
-      }
-      if (force_options.speed_hold) force_options.speed_hold->advance(speed, state.t - t0);
-      for (Eigen::Index i = 0; i < state.q.size(); ++i)
-        if (!std::isfinite(state.q[i]) || !std::isfinite(state.qd[i]))
-          throw SimulationError(formatted("Model %s diverged at t = %.6g s; state: %s", vehicleModelName(kind), state.t,
-                                          stateText(state, system.independent()).c_str()));
-      if (std::abs(system.coordinates()[3]) > 1.0 || std::abs(system.coordinates()[4]) > 1.0)
-        throw SimulationError(formatted("Model %s diverged at t = %.6g s: the chassis rolled or pitched beyond 1 rad; state: %s",
-                                        vehicleModelName(kind), state.t, stateText(state, system.independent()).c_str()));
-      checkRanges();
-      if (state.t >= next_output - 1e-9 * interval || state.t >= end - 1e-12) {
-        record();
-        next_output += interval;
-      }
+    if (run.state().t >= next_output - 1e-9 * interval || run.state().t >= end - 1e-12) {
+      record();
+      next_output += interval;
     }
-  } catch (const SimulationError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw SimulationError(formatted("Model %s stopped at t = %.6g s: %s; state: %s", vehicleModelName(kind), state.t, e.what(),
-                                    stateText(state, system.independent()).c_str()));
   }
+  result.statistics = run.statistics();
   return result;
 }
 

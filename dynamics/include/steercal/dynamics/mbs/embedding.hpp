@@ -91,7 +91,10 @@ class Embedding {
   const Model& model() const { return model_; }
 
   /// Sets the full coordinates (the warm start for q_d, and q_i itself).
-  void setCoordinates(const VectorX<T>& q) { q_ = q; }
+  void setCoordinates(const VectorX<T>& q) {
+    q_ = q;
+    predictor_valid_ = false;
+  }
 
   /// Solves q_d with q_i held, from the current warm start. Throws std::runtime_error with
   /// the residual if Newton fails.
@@ -132,16 +135,27 @@ class Embedding {
   /// element does.
   void accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t, VectorX<T>& qdd) {
     ++statistics_.evaluations;
+    const int n = model_.coordinateCount(), m = model_.constraintEquationCount();
+    const int ni = static_cast<int>(independent_.size());
+    if constexpr (std::is_same_v<T, double>) {
+      // Predictor for Newton's warm start, from the last evaluation's linearization:
+      // Δq_d = −B_d⁻¹B_i·Δq_i + B_d⁻¹g·Δt. Newton then usually needs a single step.
+      step_i_.resize(ni);
+      if (m > 0 && predictor_valid_) {
+        for (int k = 0; k < ni; ++k)
+          step_i_[k] = q_independent[k] - q_[independent_[static_cast<std::size_t>(k)]];
+        step_m_.noalias() = dep_of_ind_ * step_i_;
+        for (std::size_t k = 0; k < dependent_.size(); ++k)
+          q_[dependent_[k]] += dep_time_rate_[static_cast<Eigen::Index>(k)] * (t - last_time_) - step_m_[static_cast<Eigen::Index>(k)];
+      }
+    }
     for (std::size_t k = 0; k < independent_.size(); ++k) {
       q_[independent_[k]] = q_independent[static_cast<Eigen::Index>(k)];
       qd_[independent_[k]] = qd_independent[static_cast<Eigen::Index>(k)];
     }
     solvePositions(t);
-    const int n = model_.coordinateCount(), m = model_.constraintEquationCount();
-    const int ni = static_cast<int>(independent_.size());
     if (m > 0) {
-      // B at the solved pose (solvePositions left it evaluated there, or this is the first pass).
-      evaluateConstraints(model_, bodies_, q_, t, constraints_);
+      // B at the solved pose: solvePositions' last evaluation was there.
       factorDependent(t);
       gatherColumns(constraints_.B, independent_, bi_);
       step_m_ = constraints_.g;
@@ -173,22 +187,38 @@ class Embedding {
     step_m_ = constraints_.g;
     step_m_.noalias() -= constraints_.B * qd_;
     statistics_.last_velocity_residual = maxAbs(step_m_);
-    // B_di and γ_d in full coordinate order.
+    // E = B_d⁻¹B_i and γ_D = B_d⁻¹γ; B_di = [I; −E] (rows in the independent, then the
+    // dependent order) and γ_d = [0; γ_D]. By blocks of a:
+    //   [A] = a_II − a_ID·E − Eᵀ·a_DI + Eᵀ·a_DD·E,  {R} = f_I − a_ID·γ_D − Eᵀ(f_D − a_DD·γ_D).
+    reduced_rhs_.resize(ni);
+    rhs_d_.resize(m);
     gatherColumns(constraints_.B, independent_, bi_);
     solveInto(lu_, bi_, dep_of_ind_);
     solveInto(lu_, constraints_.gamma, qd_dep_);
-    bdi_.setZero(n, ni);
+    gatherBlock(mass_, independent_, independent_, a_ii_);
+    gatherBlock(mass_, independent_, dependent_, a_id_);
+    gatherBlock(mass_, dependent_, dependent_, a_dd_);
+    a_id_e_.noalias() = a_id_ * dep_of_ind_;
+    a_dd_e_.noalias() = a_dd_ * dep_of_ind_;
+    reduced_mass_ = a_ii_;
+    reduced_mass_ -= a_id_e_;
+    reduced_mass_ -= a_id_e_.transpose();
+    reduced_mass_.noalias() += dep_of_ind_.transpose() * a_dd_e_;
+    for (int k = 0; k < ni; ++k) reduced_rhs_[k] = rhs_[independent_[static_cast<std::size_t>(k)]];
+    for (std::size_t k = 0; k < dependent_.size(); ++k) rhs_d_[static_cast<Eigen::Index>(k)] = rhs_[dependent_[k]];
+    reduced_rhs_.noalias() -= a_id_ * qd_dep_;
+    rhs_d_.noalias() -= a_dd_ * qd_dep_;
+    reduced_rhs_.noalias() -= dep_of_ind_.transpose() * rhs_d_;
+    // γ_d in full order, for fullAccelerations().
     gamma_d_.setZero(n);
-    for (int k = 0; k < ni; ++k) bdi_(independent_[static_cast<std::size_t>(k)], k) = T(1.0);
-    for (std::size_t r = 0; r < dependent_.size(); ++r) {
-      bdi_.row(dependent_[r]) = -dep_of_ind_.row(static_cast<Eigen::Index>(r));
-      gamma_d_[dependent_[r]] = qd_dep_[static_cast<Eigen::Index>(r)];
+    for (std::size_t r = 0; r < dependent_.size(); ++r) gamma_d_[dependent_[r]] = qd_dep_[static_cast<Eigen::Index>(r)];
+    if constexpr (std::is_same_v<T, double>) {
+      // For the next call's predictor: B_d⁻¹g (the constraints' own time rate).
+      step_m_ = constraints_.g;
+      solveInto(lu_, step_m_, dep_time_rate_);
+      last_time_ = t;
+      predictor_valid_ = true;
     }
-    mass_bdi_.noalias() = mass_ * bdi_;
-    reduced_mass_.noalias() = bdi_.transpose() * mass_bdi_;
-    rhs_n_ = rhs_;
-    rhs_n_.noalias() -= mass_ * gamma_d_;
-    reduced_rhs_.noalias() = bdi_.transpose() * rhs_n_;
     decouple(reduced_mass_);
     solveSpd(reduced_mass_, reduced_rhs_, qdd);
   }
@@ -211,8 +241,11 @@ class Embedding {
       for (std::size_t k = 0; k < independent_.size(); ++k) out[independent_[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
       return;
     }
+    // q̈_I = q̈_i and q̈_D = γ_D − E·q̈_i.
     out = gamma_d_;
-    out.noalias() += bdi_ * qdd_independent;
+    for (std::size_t k = 0; k < independent_.size(); ++k) out[independent_[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
+    for (std::size_t r = 0; r < dependent_.size(); ++r)
+      out[dependent_[r]] -= dep_of_ind_.row(static_cast<Eigen::Index>(r)).dot(qdd_independent);
   }
   /// {R} of the last evaluation, in the independent set's order: the generalized forces on
   /// the independent coordinates (zero at a static equilibrium, with q̇ = 0).
@@ -225,6 +258,14 @@ class Embedding {
     return worst;
   }
   static double scalarOf(const T& x) { return scalarValue(x); }
+
+  /// out = b(rows, columns), copied without Eigen's index views.
+  static void gatherBlock(const MatrixX<T>& b, const std::vector<int>& rows, const std::vector<int>& columns, MatrixX<T>& out) {
+    out.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t j = 0; j < columns.size(); ++j)
+      for (std::size_t i = 0; i < rows.size(); ++i)
+        out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = b(rows[i], columns[j]);
+  }
 
   /// out = the given columns of b, copied without Eigen's index views (which copy the
   /// index list, an allocation).
@@ -284,6 +325,7 @@ class Embedding {
       is_independent[static_cast<std::size_t>(i)] = true;
     }
     independent_ = std::move(independent);
+    predictor_valid_ = false;
     dependent_.clear();
     for (int i = 0; i < n; ++i)
       if (!is_independent[static_cast<std::size_t>(i)]) dependent_.push_back(i);
@@ -379,8 +421,12 @@ class Embedding {
   Eigen::LLT<MatrixX<T>> llt_;
   KaneScratch<T> kane_scratch_;
   // Workspace of accelerations(), sized on the first call.
-  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, bdi_, mass_bdi_, reduced_mass_, inverse_, identity_;
-  VectorX<T> q_, qd_, rhs_, rhs_n_, generalized_, step_m_, qd_dep_, gamma_d_, reduced_rhs_;
+  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, a_ii_, a_id_, a_dd_, a_id_e_, a_dd_e_, reduced_mass_, inverse_, identity_;
+  VectorX<T> q_, qd_, rhs_, rhs_d_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, dep_time_rate_;
+  // The Newton predictor's linearization (double only): valid after an evaluation, until
+  // the partition changes.
+  bool predictor_valid_ = false;
+  double last_time_ = 0.0;
   ForceElements<T> elements_;
   EmbeddingStatistics statistics_;
   double last_rcond_ = 1.0;

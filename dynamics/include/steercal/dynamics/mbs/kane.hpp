@@ -33,12 +33,14 @@ void addPointForce(const Model& model, const std::vector<BodyMotion<T>>& bodies,
 /// Scratch space of assembleKane, sized on first use.
 template <typename T>
 struct KaneScratch {
-  Matrix3X<T> v_com, inertia_w;
+  Matrix3X<T> v_com, w, inertia_w;
+  MatrixX<T> block;
 };
 
 /// Accumulates a (n × n) and f − b q̇ (n). `loads` has one entry per body (gravity is added
-/// here, not in `loads`); `generalized` is added to f as is. Allocates nothing once the
-/// outputs and the scratch have their sizes.
+/// here, not in `loads`); `generalized` is added to f as is. Each body contributes on its
+/// support columns only (Body::support), which is what keeps a 28-coordinate vehicle cheap.
+/// Allocates nothing once the outputs and the scratch have their sizes.
 template <typename T>
 void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
                   const std::vector<BodyLoad<T>>& loads, const VectorX<T>& generalized, MatrixX<T>& mass,
@@ -47,25 +49,40 @@ void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
   mass.setZero(n, n);
   rhs = generalized;
   const Vector3<T> gravity = model.gravity.template cast<T>();
-  Matrix3X<T>& v_com = scratch.v_com;
-  v_com.resize(3, n);
+  scratch.v_com.resize(3, n);
+  scratch.w.resize(3, n);
   scratch.inertia_w.resize(3, n);
+  scratch.block.resize(n, n);
   for (std::size_t k = 0; k < model.bodies().size(); ++k) {
     const Body& body = model.bodies()[k];
     const BodyMotion<T>& b = bodies[k];
+    const std::vector<int>& support = body.support;
+    const auto s = static_cast<Eigen::Index>(support.size());
     const Vector3<T> rho = b.rotation * body.com.template cast<T>();
-    v_com = b.V;
-    v_com.noalias() -= skew(rho) * b.W;
+    // The body's support columns, packed: V of the centre of mass, and W.
+    auto v_com = scratch.v_com.leftCols(s);
+    auto w = scratch.w.leftCols(s);
+    for (Eigen::Index i = 0; i < s; ++i) {
+      const int c = support[static_cast<std::size_t>(i)];
+      w.col(i) = b.W.col(c);
+      v_com.col(i) = b.V.col(c) - rho.cross(Vector3<T>(b.W.col(c)));
+    }
     const Vector3<T> accel_bias = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho));
     const Matrix3<T> inertia = b.rotation * body.inertia.template cast<T>() * b.rotation.transpose();
     const T m = T(body.mass);
-    mass.noalias() += m * v_com.transpose() * v_com;
-    scratch.inertia_w.noalias() = inertia * b.W;
-    mass.noalias() += b.W.transpose() * scratch.inertia_w;
+    auto inertia_w = scratch.inertia_w.leftCols(s);
+    // Coefficient-wise (lazy) products: small, and free of the GEMM path's temporaries.
+    inertia_w.noalias() = inertia.lazyProduct(w);
+    auto block = scratch.block.topLeftCorner(s, s);
+    block.noalias() = v_com.transpose().lazyProduct(v_com) * m;
+    block.noalias() += w.transpose().lazyProduct(inertia_w);
     const Vector3<T> force = loads[k].force + m * gravity - m * accel_bias;
     const Vector3<T> torque = loads[k].torque - inertia * b.alpha_bias - b.omega.cross(inertia * b.omega);
-    rhs.noalias() += v_com.transpose() * force;
-    rhs.noalias() += b.W.transpose() * torque;
+    for (Eigen::Index j = 0; j < s; ++j) {
+      const int cj = support[static_cast<std::size_t>(j)];
+      rhs[cj] += v_com.col(j).dot(force) + w.col(j).dot(torque);
+      for (Eigen::Index i = 0; i < s; ++i) mass(support[static_cast<std::size_t>(i)], cj) += block(i, j);
+    }
   }
 }
 

@@ -34,6 +34,7 @@ struct BodyMotion {
   Vector3<T> origin, velocity, omega;  // of the body frame origin
   Vector3<T> accel_bias, alpha_bias;
   Matrix3X<T> V, W;                    // 3 × n partial (angular) velocities of the origin
+  const std::vector<int>* support = nullptr;  // the columns of V and W that can be nonzero
 };
 
 /// Velocity, partial velocities and bias acceleration of a point fixed in a body.
@@ -236,6 +237,7 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
     BodyMotion<T>& out = bodies[k];
     out.V.setZero(3, n);
     out.W.setZero(3, n);
+    out.support = &body.support;
     const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
     const bool driven = joint.driven != nullptr;
     thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
@@ -287,9 +289,11 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
     out.alpha_bias = p.alpha_bias + p.omega.cross(omega_rel) + rpj * m.alpha_bias;
     out.accel_bias = p.accel_bias + p.alpha_bias.cross(d) + p.omega.cross(p.omega.cross(d)) +
                      T(2.0) * p.omega.cross(v_rel) + rpj * m.accel_bias;
-    out.W = p.W;
-    out.V = p.V;
-    out.V.noalias() -= skew(d) * p.W;
+    // The parent's columns carried over, each with the lever d: V_c = V_p − [d]× W_p.
+    for (int c : *p.support) {
+      out.W.col(c) = p.W.col(c);
+      out.V.col(c) = p.V.col(c) - d.cross(Vector3<T>(p.W.col(c)));
+    }
     addJointColumns(rpj, out.W, out.V);
   }
 }
@@ -310,8 +314,8 @@ void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& poin
   out.position = b.origin + rho;
   out.velocity = b.velocity + b.omega.cross(rho);
   out.accel_bias = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho));
-  out.V = b.V;
-  out.V.noalias() -= skew(rho) * b.W;
+  out.V.setZero(3, n);
+  for (int c : *b.support) out.V.col(c) = b.V.col(c) - rho.cross(Vector3<T>(b.W.col(c)));
 }
 
 template <typename T>

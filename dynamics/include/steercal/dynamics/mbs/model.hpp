@@ -70,6 +70,10 @@ struct Body {
   Mat3 inertia = Mat3::Zero();     // about the centre of mass, body frame
   Joint joint;
   int first_coordinate = 0;        // index of the joint's first coordinate in q
+  /// The coordinates whose columns of V and W can be nonzero for this body: its joint's and
+  /// its driven inputs', and its parent's (sorted; set by Model::addBody). The tree pass and
+  /// Kane's assembly work on these columns only.
+  std::vector<int> support;
 };
 
 /// A point fixed in a body (or, with body = kGround, in the ground frame).

@@ -11,6 +11,7 @@
 // centre of mass; delta_*_rad are the road wheels' steer angles relative to the chassis.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,48 @@ class SimulationError : public std::runtime_error {
 
 /// The output channels, in CSV column order.
 std::vector<std::string> simulationChannels();
+
+/// One output row of a model at the system's last evaluation (with its q̈_i).
+std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
+                                    const Eigen::VectorXd& qdd_independent, double t);
+
+/// A model set up for a maneuver: built, in its own static equilibrium, and rolling at the
+/// initial speed with its wheel spins matched to it. Not copyable: the embedding refers to
+/// the model it owns.
+class VehicleRun {
+ public:
+  VehicleRun(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver, const SimulationOptions& options,
+             const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+  VehicleRun(const VehicleRun&) = delete;
+  VehicleRun& operator=(const VehicleRun&) = delete;
+
+  /// One fixed step (not beyond `until`), or adaptive steps up to `until`; then the
+  /// divergence checks. Throws SimulationError with the time and the state.
+  void advance(double until);
+  /// The output channels at the current state.
+  std::vector<double> channels();
+  /// Model 4: a message when a front wheel is outside its coefficient files' ranges.
+  std::optional<std::string> rangeViolation() const;
+
+  const IntegrationState& state() const { return state_; }
+  const Embedding<double>& system() const { return system_; }
+  const VehicleModel& vehicle() const { return vehicle_; }
+  const StaticEquilibrium& equilibrium() const { return equilibrium_; }
+  const IntegratorStatistics& statistics() const { return statistics_; }
+
+ private:
+  Maneuver maneuver_;
+  SimulationOptions options_;
+  VehicleModel vehicle_;
+  StaticEquilibrium equilibrium_;
+  VehicleForces forces_;
+  Embedding<double> system_;
+  std::shared_ptr<SpeedHold> speed_hold_;
+  IntegrationState state_;
+  IntegratorStatistics statistics_;
+  FixedStepMethod method_ = FixedStepMethod::RungeKutta4;
+  Eigen::VectorXd qdd_;
+};
 
 /// Runs `kind` built from `spec` through `maneuver`. Model 4 needs both front wheels'
 /// steering functions.

@@ -1,0 +1,175 @@
+// steercal bench: the paper's Fig. 4 table, measured. For each model, the compute time for
+// 1 s of simulated time (the first second of the maneuver) with RK4 at 20 ms, explicit
+// Euler at 7 ms and RK4 at 1 ms, and the time of one right-hand side; medians over repeats,
+// with the machine named.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "steercal/commands.hpp"
+#include "steercal/common/atomic_file.hpp"
+#include "steercal/common/format.hpp"
+#include "steercal/dynamics/vehicle/linear_model.hpp"
+#include "steercal/dynamics/vehicle/steering_files.hpp"
+#include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/simulate_options.hpp"
+
+namespace steercal::cli {
+namespace {
+
+struct BenchArguments {
+  std::string vehicle, maneuver, coeffs, out;
+  int repeats = 5;
+};
+
+std::string machine() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  int cpus = 0;
+  while (std::getline(cpuinfo, line))
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      ++cpus;
+    }
+  return model + ", " + std::to_string(cpus) + " logical CPUs";
+}
+
+template <typename Work>
+double median(int repeats, Work&& work) {
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) times.push_back(work());
+  std::nth_element(times.begin(), times.begin() + repeats / 2, times.end());
+  return times[static_cast<std::size_t>(repeats / 2)];
+}
+
+double seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+struct Scheme {
+  const char* label;
+  dynamics::IntegratorKind integrator;
+  double dt;
+};
+constexpr Scheme kSchemes[] = {{"RK4 20 ms", dynamics::IntegratorKind::RungeKutta4, 0.02},
+                               {"Euler 7 ms", dynamics::IntegratorKind::ExplicitEuler, 0.007},
+                               {"RK4 1 ms", dynamics::IntegratorKind::RungeKutta4, 0.001}};
+
+struct ModelTiming {
+  std::string model;
+  double rhs_us = 0.0;
+  std::vector<double> seconds_per_simulated_second;  // by scheme
+};
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app) {
+  auto args = std::make_shared<BenchArguments>();
+  auto* command = app.add_subcommand("bench", "Fig. 4: compute time per simulated second and per right-hand side, every model");
+  command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
+  command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML); its first second is timed")->required();
+  command->add_option("--coeffs", args->coeffs, "Model 4's coefficient-file prefix (without it, Model 4 is skipped)");
+  command->add_option("--repeats", args->repeats, "Repeats per figure; medians are reported")->check(CLI::Range(1, 1000));
+  command->add_option("--out", args->out, "Directory for bench.json and bench.md");
+  command->callback([args] {
+    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
+    std::vector<std::string> models = {"1", "2", "3"};
+    std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
+    if (!args->coeffs.empty()) {
+      steering = dynamics::loadSteeringFiles(args->coeffs);
+      models.push_back("4");
+    }
+    std::vector<ModelTiming> timings;
+    for (const std::string& model : models) {
+      const auto kind = static_cast<dynamics::VehicleModelKind>(std::stoi(model) - 1);
+      ModelTiming timing{model, 0.0, {}};
+      for (const Scheme& scheme : kSchemes) {
+        dynamics::SimulationOptions options;
+        options.integrator = scheme.integrator;
+        options.dt = scheme.dt;
+        timing.seconds_per_simulated_second.push_back(median(args->repeats, [&] {
+          dynamics::VehicleRun run(spec, kind, maneuver, options, steering);
+          const auto start = std::chrono::steady_clock::now();
+          while (run.state().t < 1.0 - 1e-12) run.advance(1.0);
+          return seconds(start);
+        }));
+      }
+      // One right-hand side at the states of the first second (RK4 at 20 ms visits them).
+      dynamics::SimulationOptions options;
+      options.integrator = dynamics::IntegratorKind::RungeKutta4;
+      options.dt = 0.02;
+      dynamics::VehicleRun run(spec, kind, maneuver, options, steering);
+      std::vector<dynamics::IntegrationState> states;
+      while (run.state().t < 1.0 - 1e-12) {
+        run.advance(1.0);
+        states.push_back(run.state());
+      }
+      dynamics::Embedding<double>& system = const_cast<dynamics::Embedding<double>&>(run.system());
+      Eigen::VectorXd qdd;
+      const int calls = 2000;
+      timing.rhs_us = 1e6 / calls * median(args->repeats, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        for (int k = 0; k < calls; ++k) {
+          const dynamics::IntegrationState& s = states[static_cast<std::size_t>(k) % states.size()];
+          system.accelerations(s.q, s.qd, s.t, qdd);
+        }
+        return seconds(start);
+      });
+      timings.push_back(timing);
+    }
+    // The linear model, for scale.
+    ModelTiming linear{"linear", 0.0, {}};
+    for (const Scheme& scheme : kSchemes) {
+      dynamics::SimulationOptions options;
+      options.integrator = scheme.integrator;
+      options.dt = scheme.dt;
+      dynamics::Maneuver first = maneuver;
+      first.duration = 1.0;
+      linear.seconds_per_simulated_second.push_back(median(args->repeats, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        dynamics::simulateLinear(spec, first, options);
+        return seconds(start);
+      }));
+    }
+
+    const std::string host = machine();
+    std::string md = "# steercal bench (paper Fig. 4)\n\nMachine: " + host + ". Medians of " + std::to_string(args->repeats) +
+                     " repeats; the first second of `" + maneuver.source + "`.\n\n" +
+                     "| model | RK4 20 ms | Euler 7 ms | RK4 1 ms | one right-hand side | real-time factor at RK4 20 ms |\n"
+                     "|---|---|---|---|---|---|\n";
+    nlohmann::json json = {{"machine", host}, {"repeats", args->repeats}, {"maneuver", maneuver.source}, {"models", nlohmann::json::array()}};
+    auto addRow = [&](const ModelTiming& t) {
+      md += "| " + t.model;
+      for (double s : t.seconds_per_simulated_second) md += formatted(" | %.3f ms", 1e3 * s);
+      md += t.rhs_us > 0.0 ? formatted(" | %.2f µs", t.rhs_us) : std::string(" | —");
+      md += formatted(" | %.0f× |\n", 1.0 / t.seconds_per_simulated_second[0]);
+      json["models"].push_back({{"model", t.model},
+                                {"seconds_per_simulated_second", {{"rk4_20ms", t.seconds_per_simulated_second[0]},
+                                                                  {"euler_7ms", t.seconds_per_simulated_second[1]},
+                                                                  {"rk4_1ms", t.seconds_per_simulated_second[2]}}},
+                                {"rhs_microseconds", t.rhs_us}});
+    };
+    for (const ModelTiming& t : timings) addRow(t);
+    addRow(linear);
+    md += formatted("\nRatios to Model 1 at RK4 20 ms:");
+    for (const ModelTiming& t : timings)
+      md += formatted(" Model %s %.2f;", t.model.c_str(), t.seconds_per_simulated_second[0] / timings[0].seconds_per_simulated_second[0]);
+    md += formatted("\nEuler 7 ms against RK4 20 ms, Model 1: %.2f.\n",
+                    timings[0].seconds_per_simulated_second[1] / timings[0].seconds_per_simulated_second[0]);
+    std::fputs(md.c_str(), stdout);
+    if (!args->out.empty()) {
+      std::filesystem::create_directories(args->out);
+      writeFileAtomically(std::filesystem::path(args->out) / "bench.md", md);
+      writeFileAtomically(std::filesystem::path(args->out) / "bench.json", json.dump(2) + "\n");
+    }
+  });
+}
+
+}  // namespace steercal::cli
