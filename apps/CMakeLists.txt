@@ -9,6 +9,8 @@ add_library(steercal_cli
   steercal/simulate.cpp
   steercal/simulate_options.cpp
   steercal/bench.cpp
+  steercal/compare.cpp
+  steercal/comparison.cpp
   report/gnuplot.cpp
   report/sweep_report.cpp
   report/fit_report.cpp

@@ -16,6 +16,7 @@ int runCommandLine(int argc, const char* const* argv) {
   addSweepCommand(app);
   addFitCommand(app);
   addSimulateCommand(app);
+  addCompareCommand(app);
   addBenchCommand(app);
   try {
     app.parse(argc, argv);

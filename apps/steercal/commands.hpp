@@ -18,6 +18,7 @@ void addSweepCommand(CLI::App& app);
 void addFitCommand(CLI::App& app);
 void addSimulateCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
+void addCompareCommand(CLI::App& app);
 
 /// Parses and runs; returns the process exit code. Errors go to stderr.
 int runCommandLine(int argc, const char* const* argv);

@@ -1,0 +1,113 @@
+// steercal compare: several models through one maneuver against a reference model: RMS and
+// peak error per channel (Markdown and JSON) and the paper's Fig. 2 and Fig. 3 plots.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "report/gnuplot.hpp"
+#include "steercal/commands.hpp"
+#include "steercal/common/atomic_file.hpp"
+#include "steercal/common/format.hpp"
+#include "steercal/comparison.hpp"
+#include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/simulate_options.hpp"
+
+namespace steercal::cli {
+namespace {
+
+struct CompareArguments {
+  std::string vehicle, maneuver, out, reference = "1";
+  std::vector<std::string> models{"1", "2", "3", "4", "linear"};
+  ModelArguments model;
+};
+
+struct Panel {
+  const char* channel;
+  const char* label;
+};
+constexpr Panel kPanels[] = {{"ay_mps2", "lateral acceleration [m/s^2]"},
+                             {"yaw_rate_radps", "yaw rate [rad/s]"},
+                             {"roll_rate_radps", "roll velocity [rad/s]"}};
+
+/// Three stacked panels against time, one curve per model (paper Fig. 2 and Fig. 3 layout).
+void plotFigure(const std::filesystem::path& dir, const std::string& stem, const std::string& title,
+                const std::vector<std::string>& models) {
+  const std::filesystem::path script = dir / (stem + ".gp");
+  std::ofstream gp(script);
+  gp << "set terminal svg size 900,900 font 'sans,11' noenhanced\nset output '" << stem << ".svg'\n"
+     << "set datafile separator ','\nset key top right\nset grid\nset multiplot layout 3,1 title '" << title << "'\n";
+  for (const Panel& panel : kPanels) {
+    gp << "set ylabel '" << panel.label << "'\nset xlabel 'time [s]'\nplot ";
+    for (std::size_t k = 0; k < models.size(); ++k)
+      gp << (k ? ", " : "") << "'run_" << models[k] << ".csv' using 't_s':'" << panel.channel << "' with lines lw 1.5 title '"
+         << (models[k] == "linear" ? std::string("linear") : "Model " + models[k]) << "'";
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  report::closeChecked(gp, script);
+  report::runGnuplot(script);
+}
+
+std::string modelLabel(const std::string& model) { return model == "linear" ? "linear" : "Model " + model; }
+
+}  // namespace
+
+void addCompareCommand(CLI::App& app) {
+  auto args = std::make_shared<CompareArguments>();
+  auto* command = app.add_subcommand("compare", "Run several models through a maneuver and compare them with a reference (Fig. 2, Fig. 3)");
+  command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
+  command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML)")->required();
+  command->add_option("--models", args->models, "Comma-separated: 1, 2, 3, 4, linear")->delimiter(',')
+      ->check(CLI::IsMember({"1", "2", "3", "4", "linear"}));
+  command->add_option("--reference", args->reference, "The model the others are measured against")
+      ->check(CLI::IsMember({"1", "2", "3", "4", "linear"}));
+  command->add_option("--out", args->out, "Output directory: run_<model>.csv, comparison.md/.json, fig2.svg, fig3.svg")->required();
+  addModelOptions(*command, args->model);
+  command->callback([args] {
+    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
+    std::vector<std::string> models = args->models;
+    if (std::find(models.begin(), models.end(), args->reference) == models.end()) models.insert(models.begin(), args->reference);
+    ModelArguments options = args->model;
+    if (options.output_dt == 0.0) options.output_dt = 0.01;  // a common grid for the error measures
+    // The models are independent: run them in parallel.
+    std::map<std::string, std::future<dynamics::SimulationResult>> pending;
+    for (const std::string& model : models)
+      pending[model] = std::async(std::launch::async, [&, model] { return runModel(spec, maneuver, model, options); });
+    std::map<std::string, dynamics::SimulationResult> runs;
+    for (auto& [model, future] : pending) runs.emplace(model, future.get());
+
+    const std::filesystem::path dir = args->out;
+    std::filesystem::create_directories(dir);
+    for (const auto& [model, result] : runs) dynamics::writeSimulationCsv(result, dir / ("run_" + model + ".csv"));
+    const Comparison comparison = compareRuns(runs, args->reference);
+    writeFileAtomically(dir / "comparison.md", comparisonMarkdown(comparison, maneuver.name));
+    writeFileAtomically(dir / "comparison.json", comparisonJson(comparison, maneuver).dump(2) + "\n");
+    std::fputs(comparisonMarkdown(comparison, maneuver.name).c_str(), stdout);
+
+    // Fig. 2: the reference against the linear model; Fig. 3: the multibody models.
+    std::vector<std::string> fig2{args->reference}, fig3;
+    if (runs.count("linear") && args->reference != "linear") fig2.push_back("linear");
+    for (const char* m : {"1", "2", "3", "4"})
+      if (runs.count(m)) fig3.push_back(m);
+    if (fig2.size() > 1) plotFigure(dir, "fig2", modelLabel(args->reference) + " and the linear model: " + maneuver.name, fig2);
+    if (fig3.size() > 1) plotFigure(dir, "fig3", "Models " + [&] {
+                                     std::string list;
+                                     for (const auto& m : fig3) list += (list.empty() ? "" : ", ") + m;
+                                     return list;
+                                   }() + ": " + maneuver.name, fig3);
+    for (const auto& [model, result] : runs)
+      for (const std::string& warning : result.warnings) std::fprintf(stderr, "steercal compare: warning (%s): %s\n", modelLabel(model).c_str(), warning.c_str());
+    std::printf("wrote %s\n", dir.string().c_str());
+  });
+}
+
+}  // namespace steercal::cli

@@ -1,0 +1,32 @@
+#pragma once
+// Error measures of model runs against a reference run (paper Fig. 2–3, DESIGN §8): per
+// channel, the RMS and the largest absolute difference, each also as a fraction of the
+// reference's peak, with the other run interpolated linearly onto the reference's times.
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "steercal/dynamics/vehicle/simulation.hpp"
+
+namespace steercal::cli {
+
+inline constexpr const char* kComparedChannels[] = {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad"};
+
+struct ChannelComparison {
+  std::string channel;
+  double rms = 0.0, max_abs = 0.0, reference_peak = 0.0;
+  double steady_model = 0.0, steady_reference = 0.0;  // means over the last 20 % of the run
+};
+
+struct Comparison {
+  std::string reference;
+  std::map<std::string, std::vector<ChannelComparison>> models;  // by model, in kComparedChannels order
+};
+
+Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& runs, const std::string& reference);
+std::string comparisonMarkdown(const Comparison& comparison, const std::string& title);
+nlohmann::json comparisonJson(const Comparison& comparison, const dynamics::Maneuver& maneuver);
+
+}  // namespace steercal::cli
