@@ -26,3 +26,6 @@ target_include_directories(test_vehicle PRIVATE ${PROJECT_SOURCE_DIR}/tests/kine
 # library is compiled the way Simbody needs; this test does not include Simbody's headers.
 steercal_add_test(test_simbody_vehicle test_simbody_vehicle.cpp LIBS steercal_simbody_peer steercal_vehicle)
 target_include_directories(test_simbody_vehicle PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
+
+steercal_add_test(test_tyre_maneuver test_tyre_maneuver.cpp LIBS steercal_vehicle)
+target_include_directories(test_tyre_maneuver PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)

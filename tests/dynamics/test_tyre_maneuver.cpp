@@ -1,0 +1,153 @@
+// The tyre law of DESIGN §5 in closed-form cases, and maneuver files: shapes, units and
+// error messages.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "reference_car.hpp"
+#include "steercal/dynamics/vehicle/maneuver.hpp"
+#include "steercal/dynamics/vehicle/tyre.hpp"
+
+namespace steercal::dynamics {
+namespace {
+
+const TyreSpec& tyre() { return steercal::testing::referenceCar().tyres.front; }
+
+/// A wheel upright at the given deflection, rolling along x at 20 m/s with a lateral
+/// velocity `vy` (so tan α = vy/20).
+TyreForces<double> rolling(double deflection, double vy, LongitudinalMode mode = LongitudinalMode::Rolling,
+                           double spin_factor = 1.0) {
+  const double radius = tyre().unloaded_radius - deflection;
+  return tyreForces<double>(tyre(), mode, Vec3(0, 0, radius), Vec3::UnitY(), Vec3(20.0, vy, 0.0), Vec3::Zero(),
+                            spin_factor * 20.0 / radius);
+}
+
+TEST(Tyre, VerticalSpringAndNoForceInTheAir) {
+  const TyreForces<double> f = rolling(0.01, 0.0);
+  EXPECT_NEAR(f.fz, tyre().vertical_stiffness * 0.01, 1e-9);
+  EXPECT_NEAR(f.fy, 0.0, 1e-9);
+  const TyreForces<double> air = rolling(-0.01, 1.0);
+  EXPECT_EQ(air.fz, 0.0);
+  EXPECT_EQ(air.fy, 0.0);
+  EXPECT_EQ(air.fx, 0.0);
+}
+
+TEST(Tyre, FialaCubicMatchesItsClosedForm) {
+  const double fz = tyre().nominal_load, deflection = fz / tyre().vertical_stiffness;
+  const double c = tyre().cornering_stiffness, mu = tyre().friction_coefficient;
+  // At nominal load the load-sensitivity law gives C_α,nom exactly.
+  for (double vy : {0.05, 0.4, 1.0}) {
+    const double a = vy / 20.0;
+    const double expected = -c * a + c * c / (3 * mu * fz) * a * a - c * c * c / (27 * mu * mu * fz * fz) * a * a * a;
+    const TyreForces<double> f = rolling(deflection, vy);
+    EXPECT_NEAR(f.fy, expected, 1e-6 * fz) << "vy " << vy;
+    // Odd in the slip angle.
+    EXPECT_NEAR(rolling(deflection, -vy).fy, -f.fy, 1e-9 * fz);
+  }
+  // Small slip: the linear cornering stiffness; sliding: μ·Fz.
+  EXPECT_NEAR(rolling(deflection, 1e-4).fy / (1e-4 / 20.0), -c, 1e-3 * c);
+  EXPECT_NEAR(rolling(deflection, 10.0).fy, -mu * fz, 1e-9 * fz);
+  // The aligning moment: −t_p(α)·Fy, with t_p falling linearly to zero at α_sl.
+  const TyreForces<double> f = rolling(deflection, 0.4);
+  const double sliding = std::atan(3 * mu * fz / c);
+  EXPECT_NEAR(f.mz, -tyre().pneumatic_trail * (1 - std::atan(0.02) / sliding) * f.fy_slip, 1e-9);
+  EXPECT_EQ(rolling(deflection, 10.0).mz, 0.0);
+}
+
+TEST(Tyre, LoadSensitivityAndCamberThrust) {
+  const double fz = 2 * tyre().nominal_load, deflection = fz / tyre().vertical_stiffness;
+  const double expected = tyre().cornering_stiffness * std::sin(2 * std::atan(1.0)) / std::sin(2 * std::atan(0.5));
+  EXPECT_NEAR(rolling(deflection, 1e-4).fy / (1e-4 / 20.0), -expected, 1e-3 * expected);
+  // A wheel leaning left (top towards +y: the spin axis tilted down on its +y end) is pushed
+  // left, with C_γ·ε scaled by Fz/Fz,nom.
+  const double lean = 0.02;
+  const Vec3 s(0.0, std::cos(lean), -std::sin(lean));
+  const double centre_height = tyre().unloaded_radius * std::cos(lean) - 0.01;
+  const TyreForces<double> f =
+      tyreForces<double>(tyre(), LongitudinalMode::Rolling, Vec3(0, 0, centre_height), s, Vec3(20, 0, 0), Vec3::Zero(), 0.0);
+  EXPECT_NEAR(f.camber, lean, 1e-12);
+  EXPECT_NEAR(f.deflection, 0.01, 1e-12);
+  EXPECT_NEAR(f.fy, tyre().camber_stiffness * lean * f.fz / tyre().nominal_load, 1e-9);
+}
+
+TEST(Tyre, RollingResistanceAndSlipMode) {
+  const double deflection = 0.015;
+  const TyreForces<double> f = rolling(deflection, 0.0);
+  EXPECT_NEAR(f.fx, -tyre().rolling_resistance * f.fz, 1e-4 * f.fz);  // v_x = 20 m/s ≫ v_ε
+  // Slip mode: a wheel spinning 1 % fast pushes forward with C_κ·κ; free rolling gives none.
+  EXPECT_NEAR(rolling(deflection, 0.0, LongitudinalMode::Slip).fx, 0.0, 1e-9);
+  const TyreForces<double> driven = rolling(deflection, 0.0, LongitudinalMode::Slip, 1.01);
+  EXPECT_NEAR(driven.fx, tyre().longitudinal_stiffness * driven.fz / tyre().nominal_load * 0.01, 1e-6 * driven.fz);
+  // The friction ellipse holds the resultant to μ·Fz.
+  const TyreForces<double> locked = rolling(deflection, 3.0, LongitudinalMode::Slip, 0.0);
+  EXPECT_NEAR(std::hypot(locked.fx, locked.fy), tyre().friction_coefficient * locked.fz, 1e-9 * locked.fz);
+}
+
+TEST(Maneuver, ReferenceFileAndRampShape) {
+  const Maneuver m = loadManeuverFile(STEERCAL_SOURCE_DIR "/data/maneuvers/step-steer-100kph.yaml");
+  EXPECT_NEAR(m.initial_speed, 100 / 3.6, 1e-12);
+  EXPECT_EQ(m.duration, 5.0);
+  EXPECT_FALSE(m.speed_hold);
+  double r, rdot, rddot;
+  rackMotion(m, 0.008, 0.4, r, rdot, rddot);
+  EXPECT_EQ(r, 0.0);
+  rackMotion(m, 0.008, 0.6, r, rdot, rddot);
+  EXPECT_NEAR(r, -0.003, 1e-15);
+  EXPECT_NEAR(rdot, -0.03, 1e-15);
+  rackMotion(m, 0.008, 3.0, r, rdot, rddot);
+  EXPECT_EQ(r, -0.006);
+  EXPECT_EQ(rdot, 0.0);
+}
+
+TEST(Maneuver, SineTableAndSteeringWheelInput) {
+  const Maneuver sine = parseManeuverText(
+      "schema: steercal.maneuver/1\ninitial_speed: 20\nduration: 5\nsteering: {input: steering_wheel, shape: sine, start: 1, "
+      "amplitude_deg: 90, frequency: 0.5, cycles: 1}\n",
+      "sine.yaml");
+  double r, rdot, rddot;
+  rackMotion(sine, 0.008, 1.5, r, rdot, rddot);  // a quarter period: the peak
+  EXPECT_NEAR(r, 0.008 * std::numbers::pi / 2, 1e-12);
+  EXPECT_NEAR(rdot, 0.0, 1e-12);
+  rackMotion(sine, 0.008, 3.5, r, rdot, rddot);  // after its one cycle
+  EXPECT_EQ(r, 0.0);
+  const Maneuver table = parseManeuverText(
+      "schema: steercal.maneuver/1\ninitial_speed_kph: 50\nduration: 5\nsteering: {input: rack, shape: table, times: [0, 1, 2, 3], "
+      "values: [0, 0.002, 0.001, 0]}\n",
+      "table.yaml");
+  for (auto [t, v] : {std::pair{1.0, 0.002}, std::pair{2.0, 0.001}, std::pair{4.0, 0.0}}) {
+    rackMotion(table, 0.008, t, r, rdot, rddot);
+    EXPECT_NEAR(r, v, 1e-15) << "t = " << t;
+  }
+}
+
+TEST(Maneuver, ErrorsNameTheFileTheFieldTheValueAndTheRule) {
+  auto error = [](const std::string& text) {
+    try {
+      parseManeuverText(text, "bad.yaml");
+    } catch (const ManeuverFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string head = "schema: steercal.maneuver/1\ninitial_speed_kph: 100\nduration: 5\n";
+  std::string e = error(head + "steering: {input: rack, shape: ramp_step, start: 0.7, end: 0.5, value: 0.01}\n");
+  EXPECT_NE(e.find("bad.yaml:4"), std::string::npos) << e;
+  EXPECT_NE(e.find("steering.end"), std::string::npos) << e;
+  EXPECT_NE(e.find("a time after start"), std::string::npos) << e;
+  e = error(head + "steering: {input: rack, shape: ramp_step, start: 0.5, end: 0.7, valu: 0.01}\n");
+  EXPECT_NE(e.find("steering.valu"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+  e = error("schema: steercal.maneuver/1\ninitial_speed_kph: -5\nduration: 5\nsteering: {input: rack, shape: sine, start: 0, "
+            "amplitude: 0.001, frequency: 1}\n");
+  EXPECT_NE(e.find("initial_speed_kph"), std::string::npos) << e;
+  EXPECT_NE(e.find("-5"), std::string::npos) << e;
+  e = error(head + "steering: {input: wheel, shape: sine}\n");
+  EXPECT_NE(e.find("rack or steering_wheel"), std::string::npos) << e;
+  e = error(head + "steering: {input: rack, shape: table, times: [0, 2, 1], values: [0, 1, 2]}\n");
+  EXPECT_NE(e.find("steering.times[2]"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace steercal::dynamics
