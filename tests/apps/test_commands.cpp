@@ -154,5 +154,87 @@ TEST(Commands, FitRefusesASweepWithoutItsSidecarAndBadOptions) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
 }
 
+// ---- simulate and compare -------------------------------------------------------------
+
+/// The reference step steer, shortened to `duration` seconds, as a file.
+std::filesystem::path shortManeuver(const std::string& name, double duration) {
+  const auto path = scratchDir() / name;
+  std::ofstream(path) << "schema: steercal.maneuver/1\nname: short step\ninitial_speed_kph: 100\nduration: " << duration
+                      << "\nsteering: {input: rack, shape: ramp_step, start: 0.2, end: 0.4, value: -0.006}\n";
+  return path;
+}
+
+std::string firstLine(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+TEST(Commands, SimulateWritesThePapersChannels) {
+  const auto out = scratchDir() / "sim" / "run2.csv";
+  const CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "2", "--maneuver", shortManeuver("m1.yaml", 1.0).string(),
+                            "--integrator", "rk4", "--dt", "0.005", "--out", out.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string header = firstLine(out);
+  for (const char* column : {"t_s", "ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad", "speed_mps",
+                             "rack_m", "delta_fl_rad", "delta_fr_rad", "fy_fl_n", "fz_rr_n", "travel_fl_m"})
+    EXPECT_NE(header.find(column), std::string::npos) << column;
+  std::ifstream in(out);
+  const auto rows = std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n');
+  EXPECT_EQ(rows, 1 + 201);  // header, t = 0 and 200 steps
+}
+
+TEST(Commands, SimulateModel4NeedsItsCoefficientFilesAndWritesNothingWithout) {
+  const auto out = scratchDir() / "sim4" / "run4.csv";
+  CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver", shortManeuver("m2.yaml", 1.0).string(),
+                      "--out", out.string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--coeffs"), std::string::npos) << r.err;
+  r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver", shortManeuver("m2.yaml", 1.0).string(), "--coeffs",
+           (scratchDir() / "nowhere").string(), "--out", out.string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("nowhere_delta_left.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Functions fitted over ±10 mm of wheel travel only: the step steer's roll takes the wheels
+// beyond, which --on-range stop refuses, naming the wheel and the pose.
+TEST(Commands, SimulateStopsWhenModel4LeavesItsValidityRange) {
+  const auto dir = scratchDir() / "narrow";
+  const auto sweep = dir / "narrow.csv";
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-20mm:20mm:9", "--height=-10mm:10mm:5", "--roll=-6deg:6deg:5",
+                 "--out", sweep.string(), "--quiet"}).code, 0);
+  for (const char* target : {"delta", "gamma"})
+    ASSERT_EQ(run({"fit", "--sweep", sweep.string(), "--form", "eq20", "--target", target, "--side", "both", "--out",
+                   (dir / (std::string("c_") + target + ".json")).string()}).code, 0);
+  const auto out = dir / "run.csv";
+  const CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver", shortManeuver("m3.yaml", 2.0).string(),
+                            "--coeffs", (dir / "c").string(), "--on-range", "stop", "--dt", "0.005", "--out", out.string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("validity range"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // With warn (the default) it runs, and says so.
+  const CommandRun warned = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver",
+                                 shortManeuver("m3.yaml", 2.0).string(), "--coeffs", (dir / "c").string(), "--dt", "0.005",
+                                 "--out", out.string()});
+  EXPECT_EQ(warned.code, 0) << warned.err;
+  EXPECT_NE(warned.err.find("warning"), std::string::npos);
+}
+
+TEST(Commands, CompareWritesErrorTablesAndFigures) {
+  const auto dir = scratchDir() / "compare";
+  const CommandRun r = run({"compare", "--vehicle", kReference, "--maneuver", shortManeuver("m4.yaml", 1.0).string(), "--models",
+                            "1,2,linear", "--reference", "1", "--dt", "0.005", "--out", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(dir / "comparison.json");
+  const auto doc = nlohmann::json::parse(in);
+  EXPECT_EQ(doc["reference"], "1");
+  // The linear model is far worse than Model 2 against Model 1.
+  EXPECT_GT(doc["models"]["linear"]["ay_mps2"]["rms"].get<double>(), 10 * doc["models"]["2"]["ay_mps2"]["rms"].get<double>());
+  for (const char* file : {"comparison.md", "fig2.svg", "fig3.svg", "run_1.csv", "run_2.csv", "run_linear.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+}
+
 }  // namespace
 }  // namespace steercal::cli
