@@ -57,7 +57,7 @@ TEST(SimbodyVehicle, Model1AgreesOnTheReferenceManeuver) {
   for (const std::string& channel : ours.columns) {
     if (channel == "t_s") continue;
     const auto e = channelError(ours.column(channel), peer.column(channel));
-    std::printf("%-18s %12.4g %12.4g %9.4f%%\n", channel.c_str(), e.rms, e.peak, e.peak > 0.0 ? 100.0 * e.relative() : 0.0);
+    std::printf("%-18s %12.4g %12.4g %11.2e\n", channel.c_str(), e.rms, e.peak, e.peak > 0.0 ? e.relative() : 0.0);
   }
   for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps"}) {
     const auto e = channelError(ours.column(channel), peer.column(channel));
@@ -66,6 +66,35 @@ TEST(SimbodyVehicle, Model1AgreesOnTheReferenceManeuver) {
   // The maneuver must actually exercise the car (DESIGN §7: about 6 m/s² steady).
   const auto ay = peer.column("ay_mps2");
   EXPECT_GT(*std::max_element(ay.begin(), ay.end()), 4.0);
+}
+
+// Beyond the 1% of DESIGN §8: with both codes integrated tightly, every channel agrees to
+// integration accuracy, so any modelling difference shows (the RK4 run above is limited by
+// its own step error, about 2e-5 on roll rate).
+TEST(SimbodyVehicle, EveryChannelAgreesWhenBothIntegrateTightly) {
+  const VehicleSpec& spec = referenceCar();
+  const Maneuver maneuver = referenceManeuver();
+  SimulationOptions options;
+  options.integrator = IntegratorKind::Adaptive;
+  options.output_interval = 0.01;
+  options.adaptive.relative_tolerance = 1e-9;
+  options.adaptive.absolute_tolerance = 1e-11;
+  const SimulationResult ours = simulate(spec, VehicleModelKind::Model1, maneuver, options);
+  SimbodyModel1 model(spec, maneuver);
+  const SimulationResult peer = model.simulate(1e-9, 0.01);
+  ASSERT_EQ(ours.rows.size(), peer.rows.size());
+  double worst = 0.0;
+  std::string worst_channel;
+  for (const std::string& channel : ours.columns) {
+    const auto e = channelError(ours.column(channel), peer.column(channel));
+    if (!(e.peak > 0.0)) continue;
+    EXPECT_LT(e.relative(), 1e-6) << channel << ": RMS error " << e.rms << " against a peak of " << e.peak;
+    if (e.relative() > worst) {
+      worst = e.relative();
+      worst_channel = channel;
+    }
+  }
+  std::printf("largest RMS/peak over all channels, both adaptive: %.2g (%s)\n", worst, worst_channel.c_str());
 }
 
 TEST(SimbodyVehicle, EvaluationTimes) {
@@ -101,51 +130,3 @@ TEST(SimbodyVehicle, EvaluationTimes) {
 
 }  // namespace
 }  // namespace steercal::dynamics
-namespace steercal::dynamics {
-TEST(SimbodyVehicleScratch, Diagnose) {
-  const VehicleSpec& spec = steercal::testing::referenceCar();
-  const Maneuver maneuver = steercal::testing::referenceManeuver();
-  SimulationOptions options;
-  options.integrator = IntegratorKind::RungeKutta4;
-  options.dt = 1e-3;
-  options.output_interval = 0.01;
-  const SimulationResult rk4 = simulate(spec, VehicleModelKind::Model1, maneuver, options);
-  options.integrator = IntegratorKind::Adaptive;
-  options.adaptive.relative_tolerance = 1e-10; options.adaptive.absolute_tolerance = 1e-12;
-  const SimulationResult ad = simulate(spec, VehicleModelKind::Model1, maneuver, options);
-  SimbodyModel1 model(spec, maneuver);
-  const SimulationResult p7 = model.simulate(1e-7, 0.01);
-  const SimulationResult p9 = model.simulate(1e-9, 0.01);
-  const SimulationResult pp = model.simulate(1e-9, 0.01, SimbodyModel1::RackKink::SimbodyProjection);
-  auto cmp = [](const char* what, const SimulationResult& a, const SimulationResult& b) {
-    std::printf("%s:", what);
-    for (const char* c : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "fy_fl_n"}) {
-      const auto e = steercal::testing::channelError(a.column(c), b.column(c));
-      std::printf("  %s %.3g%%", c, 100 * e.relative());
-    }
-    std::printf("\n");
-  };
-  cmp("rk4 vs adaptive(ours)", rk4, ad);
-  cmp("simbody 1e-7 vs 1e-9", p7, p9);
-  cmp("ours adaptive vs simbody 1e-9", ad, p9);
-  cmp("ours rk4 vs simbody 1e-9", rk4, p9);
-  cmp("simbody projection vs hold", pp, p9);
-  cmp("ours adaptive vs simbody projection", ad, pp);
-  for (const std::string& c : ad.columns) { const auto e = steercal::testing::channelError(ad.column(c), p9.column(c)); std::printf("%-16s %.3g %.3g%%\n", c.c_str(), e.rms, 100*e.relative()); }
-  std::printf("stats ours adaptive steps %ld rejected %ld; simbody 1e-9 steps %ld\n", ad.statistics.steps, ad.statistics.rejected_steps, p9.statistics.steps);
-}
-}
-namespace steercal::dynamics {
-TEST(SimbodyVehicleScratch, AtRest) {
-  const VehicleSpec& spec = steercal::testing::referenceCar();
-  Maneuver m = steercal::testing::referenceManeuver();
-  m.initial_speed = 0.0; m.steering.value = 0.0; m.duration = 1.0;
-  SimbodyModel1 model(spec, m);
-  const SimulationResult p = model.simulate(1e-9, 0.01);
-  for (const char* c : {"ax_mps2", "ay_mps2", "roll_rad", "pitch_rad", "travel_fl_m", "travel_fr_m", "travel_rl_m", "travel_rr_m", "fz_fl_n", "fz_rl_n"}) {
-    const auto v = p.column(c);
-    double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
-    std::printf("%-12s first %.3g  min %.3g max %.3g\n", c, v.front(), lo, hi);
-  }
-}
-}

@@ -16,7 +16,7 @@ namespace {
 const TyreSpec& tyre() { return steercal::testing::referenceCar().tyres.front; }
 
 /// A wheel upright at the given deflection, rolling along x at 20 m/s with a lateral
-/// velocity `vy` (so tan α = vy/20).
+/// velocity `vy` (so tan α = vy/√(20² + v_α²), v_α = 0.5 m/s the low-speed floor).
 TyreForces<double> rolling(double deflection, double vy, LongitudinalMode mode = LongitudinalMode::Rolling,
                            double spin_factor = 1.0) {
   const double radius = tyre().unloaded_radius - deflection;
@@ -38,8 +38,9 @@ TEST(Tyre, FialaCubicMatchesItsClosedForm) {
   const double fz = tyre().nominal_load, deflection = fz / tyre().vertical_stiffness;
   const double c = tyre().cornering_stiffness, mu = tyre().friction_coefficient;
   // At nominal load the load-sensitivity law gives C_α,nom exactly.
+  const double vx = std::sqrt(20.0 * 20.0 + 0.25);
   for (double vy : {0.05, 0.4, 1.0}) {
-    const double a = vy / 20.0;
+    const double a = vy / vx;
     const double expected = -c * a + c * c / (3 * mu * fz) * a * a - c * c * c / (27 * mu * mu * fz * fz) * a * a * a;
     const TyreForces<double> f = rolling(deflection, vy);
     EXPECT_NEAR(f.fy, expected, 1e-6 * fz) << "vy " << vy;
@@ -47,19 +48,27 @@ TEST(Tyre, FialaCubicMatchesItsClosedForm) {
     EXPECT_NEAR(rolling(deflection, -vy).fy, -f.fy, 1e-9 * fz);
   }
   // Small slip: the linear cornering stiffness; sliding: μ·Fz.
-  EXPECT_NEAR(rolling(deflection, 1e-4).fy / (1e-4 / 20.0), -c, 1e-3 * c);
+  EXPECT_NEAR(rolling(deflection, 1e-4).fy / (1e-4 / vx), -c, 1e-4 * c);
   EXPECT_NEAR(rolling(deflection, 10.0).fy, -mu * fz, 1e-9 * fz);
   // The aligning moment: −t_p(α)·Fy, with t_p falling linearly to zero at α_sl.
   const TyreForces<double> f = rolling(deflection, 0.4);
   const double sliding = std::atan(3 * mu * fz / c);
-  EXPECT_NEAR(f.mz, -tyre().pneumatic_trail * (1 - std::atan(0.02) / sliding) * f.fy_slip, 1e-9);
+  EXPECT_NEAR(f.mz, -tyre().pneumatic_trail * (1 - std::atan(0.4 / vx) / sliding) * f.fy_slip, 1e-9);
   EXPECT_EQ(rolling(deflection, 10.0).mz, 0.0);
+}
+
+// At standstill the slip angle stays finite: a small sideways creep gives a small force.
+TEST(Tyre, NoSkidAtStandstill) {
+  const double fz = tyre().nominal_load, deflection = fz / tyre().vertical_stiffness;
+  const TyreForces<double> f = tyreForces<double>(tyre(), LongitudinalMode::Rolling, Vec3(0, 0, tyre().unloaded_radius - deflection),
+                                                  Vec3::UnitY(), Vec3(0.0, 1e-6, 0.0), Vec3::Zero(), 0.0);
+  EXPECT_NEAR(f.fy, -tyre().cornering_stiffness * 1e-6 / 0.5, 1e-6 * fz);
 }
 
 TEST(Tyre, LoadSensitivityAndCamberThrust) {
   const double fz = 2 * tyre().nominal_load, deflection = fz / tyre().vertical_stiffness;
   const double expected = tyre().cornering_stiffness * std::sin(2 * std::atan(1.0)) / std::sin(2 * std::atan(0.5));
-  EXPECT_NEAR(rolling(deflection, 1e-4).fy / (1e-4 / 20.0), -expected, 1e-3 * expected);
+  EXPECT_NEAR(rolling(deflection, 1e-4).fy / (1e-4 / std::sqrt(400.25)), -expected, 1e-4 * expected);  // the cubic bends at 2e-5
   // A wheel leaning left (top towards +y: the spin axis tilted down on its +y end) is pushed
   // left, with C_γ·ε scaled by Fz/Fz,nom.
   const double lean = 0.02;

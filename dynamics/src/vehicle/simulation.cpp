@@ -155,8 +155,13 @@ void VehicleRun::advance(double until) {
   try {
     if (options_.integrator == IntegratorKind::Adaptive)
       integrateAdaptive(system_, state_, until, options_.adaptive, statistics_);
-    else
-      step(system_, state_, std::min(options_.dt, until - state_.t), method_, statistics_);
+    else {
+      const bool full = until - t0 >= options_.dt;
+      step(system_, state_, std::min(options_.dt, until - t0), method_, statistics_);
+      // Time as k·dt, not a running sum, so that samples land exactly on the maneuver's
+      // corners (a ramp's start) whatever the rounding.
+      state_.t = full ? static_cast<double>(++steps_) * options_.dt : until;
+    }
   } catch (const std::runtime_error& e) {
     throw SimulationError(formatted("Model %s stopped at t = %.6g s: %s; state: %s", vehicleModelName(vehicle_.kind), state_.t,
                                     e.what(), stateText(state_, system_.independent()).c_str()));

@@ -91,6 +91,7 @@ class VehicleRun {
   IntegrationState state_;
   IntegratorStatistics statistics_;
   FixedStepMethod method_ = FixedStepMethod::RungeKutta4;
+  long steps_ = 0;  // full fixed steps taken
   Eigen::VectorXd qdd_;
 };
 

@@ -8,8 +8,8 @@
 // rolling-mode longitudinal force, which acts at the wheel centre.
 //
 //   Fz = k·Δ + c·Δ̇ for penetration Δ > 0 (never pulling), else 0;
-//   α = atan2(v_y, |v_x|), with (v_x, v_y) the contact point's velocity as fixed to the
-//       wheel carrier (the spin excluded), heading axes;
+//   α = atan2(v_y, √(v_x² + v_α²)), with (v_x, v_y) the contact point's velocity as fixed
+//       to the wheel carrier (the spin excluded), heading axes;
 //   Fy = −Cα·a + Cα²/(3μFz)·|a|·a − Cα³/(27μ²Fz²)·a³ with a = tan α, while |α| < α_sl =
 //       atan(3μFz/Cα); beyond, −μFz·sign α  (the Fiala/DADS cubic);
 //   Cα(Fz) = Cα,nom·sin(2·atan(Fz/(2·Fz,nom)))/sin(2·atan(0.5));
@@ -18,9 +18,12 @@
 //   rolling mode: Fx = −f_r·Fz·v_x/√(v_x² + v_ε²) along x at the wheel centre;
 //   slip mode: Fx = Cκ(Fz)·κ with κ = (ω·R_e − v_x)/max(|v_x|, v_min), and (Fx, Fy) held
 //       inside the friction ellipse of radius μFz, at the contact point.
-// Deviations from DESIGN §5, both for the tyre off the ground: camber thrust scales with
-// Fz/Fz,nom (C_γ is its value at nominal load) so a wheel in the air has none, and sign(v_x)
-// is smoothed over v_ε = 0.1 m/s so a car at rest has no discontinuous force.
+// Deviations from DESIGN §5, all for tyres in the air or at rest: camber thrust scales with
+// Fz/Fz,nom (C_γ is its value at nominal load) so a wheel in the air has none; sign(v_x) is
+// smoothed over v_ε = 0.1 m/s; and the slip angle's denominator has a floor v_α = 0.5 m/s,
+// because DESIGN's atan2(v_y, |v_x|) jumps to ±90° at standstill and flips the side force
+// between ±μFz (a parked car would skid). At 100 km/h the floor changes α by 0.016 %, at
+// 40 km/h by 0.1 %.
 
 #include <cmath>
 
@@ -54,6 +57,7 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   using std::tan;
   constexpr double kRestSpeed = 0.1;     // m/s, smoothing of sign(v_x)
   constexpr double kMinSlipSpeed = 1.0;  // m/s, floor of the slip ratio's denominator
+  constexpr double kSlipAngleSpeed = 0.5;  // m/s, v_α
   const Vector3<T> n = Vector3<T>::UnitZ();
   TyreForces<T> f;
   f.centre = centre;
@@ -81,7 +85,7 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   const T mu_fz = T(spec.friction_coefficient) * f.fz;
   const T c_alpha = T(spec.cornering_stiffness) * sin(T(2.0) * atan(f.fz / T(2.0 * spec.nominal_load))) /
                     std::sin(2.0 * std::atan(0.5));
-  f.slip_angle = atan2(vy, abs(f.vx));
+  f.slip_angle = atan2(vy, sqrt(f.vx * f.vx + T(kSlipAngleSpeed * kSlipAngleSpeed)));
   const T sliding_angle = atan(T(3.0) * mu_fz / c_alpha);
   if (abs(f.slip_angle) < sliding_angle) {
     const T a = tan(f.slip_angle);
