@@ -17,7 +17,7 @@ add_library(steercal_cli
 )
 target_include_directories(steercal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(steercal_cli
-  PUBLIC steercal_kinematics steercal_fit steercal_vehicle CLI11::CLI11
+  PUBLIC steercal_kinematics steercal_fit steercal_vehicle steercal_simbody_peer CLI11::CLI11
   PRIVATE steercal_warnings nlohmann_json::nlohmann_json)
 
 add_executable(steercal steercal/main.cpp)

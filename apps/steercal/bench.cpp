@@ -15,6 +15,7 @@
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
+#include "steercal/dynamics/peer/simbody_model1.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/steering_files.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
@@ -101,27 +102,23 @@ void addBenchCommand(CLI::App& app) {
           return seconds(start);
         }));
       }
-      // One right-hand side at the states of the first second (RK4 at 20 ms visits them).
-      dynamics::SimulationOptions options;
-      options.integrator = dynamics::IntegratorKind::RungeKutta4;
-      options.dt = 0.02;
-      dynamics::VehicleRun run(spec, kind, maneuver, options, steering);
-      std::vector<dynamics::IntegrationState> states;
-      while (run.state().t < 1.0 - 1e-12) {
-        run.advance(1.0);
-        states.push_back(run.state());
+      // One right-hand side as a simulation calls it: RK4 at 1 ms over the first second,
+      // divided by its right-hand-side calls (the integrator's own work is negligible).
+      {
+        dynamics::SimulationOptions options;
+        options.integrator = dynamics::IntegratorKind::RungeKutta4;
+        options.dt = 0.001;
+        long calls = 0;
+        const double total = median(args->repeats, [&] {
+          dynamics::VehicleRun run(spec, kind, maneuver, options, steering);
+          const auto start = std::chrono::steady_clock::now();
+          while (run.state().t < 1.0 - 1e-12) run.advance(1.0);
+          const double elapsed = seconds(start);
+          calls = run.statistics().rhs_calls;
+          return elapsed;
+        });
+        timing.rhs_us = 1e6 * total / static_cast<double>(calls);
       }
-      dynamics::Embedding<double>& system = const_cast<dynamics::Embedding<double>&>(run.system());
-      Eigen::VectorXd qdd;
-      const int calls = 2000;
-      timing.rhs_us = 1e6 / calls * median(args->repeats, [&] {
-        const auto start = std::chrono::steady_clock::now();
-        for (int k = 0; k < calls; ++k) {
-          const dynamics::IntegrationState& s = states[static_cast<std::size_t>(k) % states.size()];
-          system.accelerations(s.q, s.qd, s.t, qdd);
-        }
-        return seconds(start);
-      });
       timings.push_back(timing);
     }
     // The linear model, for scale.
@@ -137,6 +134,26 @@ void addBenchCommand(CLI::App& app) {
         dynamics::simulateLinear(spec, first, options);
         return seconds(start);
       }));
+    }
+
+    // The peer, Simbody, on Model 1 in the same run: one forward-dynamics evaluation, and the
+    // first second with its default Runge–Kutta–Merson at accuracy 1e-3 (it chooses its own
+    // steps).
+    double simbody_rhs_us = 0.0, simbody_second = 0.0;
+    std::string simbody_note;
+    try {
+      dynamics::Maneuver first = maneuver;
+      first.duration = 1.0;
+      dynamics::SimbodyModel1 peer(spec, first);
+      simbody_rhs_us = 1e6 * peer.secondsPerEvaluation(200 * args->repeats);
+      simbody_second = median(args->repeats, [&] {
+        dynamics::SimbodyModel1 fresh(spec, first);
+        const auto start = std::chrono::steady_clock::now();
+        fresh.simulate(1e-3, 0.02);
+        return seconds(start);
+      });
+    } catch (const std::invalid_argument& e) {
+      simbody_note = e.what();
     }
 
     const std::string host = machine();
@@ -158,6 +175,16 @@ void addBenchCommand(CLI::App& app) {
     };
     for (const ModelTiming& t : timings) addRow(t);
     addRow(linear);
+    if (simbody_rhs_us > 0.0) {
+      md += formatted("| Simbody, Model 1 (RK–Merson, accuracy 1e-3) | %.3f ms | — | — | %.2f µs | %.0f× |\n", 1e3 * simbody_second,
+                      simbody_rhs_us, 1.0 / simbody_second);
+      md += formatted("\nSimbody against our Model 1: %.1f× the time per right-hand side, %.1f× the time per simulated second "
+                      "(ours at RK4 20 ms).\n",
+                      simbody_rhs_us / timings[0].rhs_us, simbody_second / timings[0].seconds_per_simulated_second[0]);
+      json["simbody_model1"] = {{"rhs_microseconds", simbody_rhs_us}, {"seconds_per_simulated_second", simbody_second}};
+    } else {
+      md += "\nSimbody not run: " + simbody_note + "\n";
+    }
     md += formatted("\nRatios to Model 1 at RK4 20 ms:");
     for (const ModelTiming& t : timings)
       md += formatted(" Model %s %.2f;", t.model.c_str(), t.seconds_per_simulated_second[0] / timings[0].seconds_per_simulated_second[0]);

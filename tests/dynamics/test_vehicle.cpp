@@ -244,7 +244,9 @@ TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
     t->vertical_damping = t->rolling_resistance = 0.0;
     t->cornering_stiffness = t->camber_stiffness = 0.0;
   }
-  const VehicleModel v = buildVehicleModel(spec, VehicleModelKind::Model1, noSteer);
+  for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model4}) {
+  // Model 4's steered wheels are driven joints: conservation checks their bias terms too.
+  const VehicleModel v = buildVehicleModel(spec, kind, noSteer, eq20());
   const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
   const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
   Embedding<double> system(v.model, v.independent);
@@ -273,10 +275,11 @@ TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
   };
   const auto [coarse, e0] = drift(2e-3);
   const auto [fine, e1] = drift(1e-3);
-  std::printf("free roll, RK4: energy error %.3g J at 2 ms, %.3g J at 1 ms (ratio %.1f), of %.4g J\n", coarse, fine,
-              coarse / fine, e0);
-  EXPECT_GT(coarse / fine, 10.0);
-  EXPECT_LT(fine, 1e-6 * std::abs(e0));
+  std::printf("Model %s free roll, RK4: energy error %.3g J at 2 ms, %.3g J at 1 ms (ratio %.1f), of %.4g J\n",
+              vehicleModelName(kind), coarse, fine, coarse / fine, e0);
+  EXPECT_GT(coarse / fine, 10.0) << "Model " << vehicleModelName(kind);
+  EXPECT_LT(fine, 1e-6 * std::abs(e0)) << "Model " << vehicleModelName(kind);
+  }
 }
 
 }  // namespace

@@ -103,40 +103,73 @@ UcaSplit splitUca(const RigidBodySpec& uca, const FrontCornerSpec& c) {
 }
 
 /// Model 4's front wheel orientation relative to the LCA from the fitted functions (DESIGN
-/// §3): the wheel frame in the chassis is Rz(δ)·Rx(−side·γ), which puts the spin axis at
-/// the angles δ and γ of DESIGN §2, preceded by Rx(−φ) when the functions are in the road
-/// frame. Inputs: the LCA angle (z follows in closed form), the rack, the chassis roll.
-struct FrontWheelOrientation {
-  std::shared_ptr<const WheelSteeringFunctions> functions;
-  std::shared_ptr<double> speed;
-  Vec3 lca_axis;
-  double side = 1.0, amplitude = 0.0, phase = 0.0, offset = 0.0;
+/// §3): the wheel frame in the chassis is Rz(δ)·Rx(−side·γ), which puts the spin axis at the
+/// angles δ and γ of DESIGN §2, preceded by Rx(−φ) when the functions are in the road frame;
+/// relative to the LCA it is A(−θ) times that. Inputs: the LCA angle θ (z(θ) in closed form),
+/// the rack r, the chassis roll φ.
+///
+/// With u1 = a (the LCA axis), u2 = A(−θ)·e_x, u3 = A(−θ)Rx(−φ)·e_z and u4 the next frame's
+/// e_x, the angular velocity is ω = −θ̇·u1 − φ̇·u2 + δ̇·u3 − side·γ̇·u4 (u2 only in the road
+/// frame). Its Jacobian is exact from the functions' gradients; the bias α = J̇·q̇ needs
+/// δ̈ and γ̈ at q̈ = 0, whose Hessian part comes from a central difference of the exact
+/// gradients along the velocity (relative error about 1e-10), as AutoDiffDrivenMotion does.
+class SteeredWheelMotion final : public DrivenMotion {
+ public:
+  SteeredWheelMotion(std::shared_ptr<const WheelSteeringFunctions> functions, std::shared_ptr<double> speed, Vec3 lca_axis,
+                     double side, double amplitude, double phase, double offset)
+      : functions_(std::move(functions)), speed_(std::move(speed)), axis_(lca_axis), side_(side), amplitude_(amplitude),
+        phase_(phase), offset_(offset) {}
+  int inputCount() const override { return 3; }
 
-  template <typename T>
-  T lifted(const fit::SteeringFunction& f, const T& z, const T& r, const T& phi) const {
-    if constexpr (std::is_same_v<T, double>) {
-      return f.value(z, r, phi, *speed);
-    } else {
-      const fit::ValueAndGradient g = f.evaluate(z.a, r.a, phi.a, *speed);
-      T out(g.value);
-      out.v = g.d_dz * z.v + g.d_dr * r.v + g.d_dphi * phi.v;
-      return out;
-    }
+  void evaluate(const double* q, const double* qd, DrivenJointMotion& out) const override {
+    const bool road = functions_->frame == fit::Frame::Road;
+    const double theta = q[0], rack = q[1], phi = road ? q[2] : 0.0;
+    const double z = amplitude_ * std::cos(theta - phase_) - offset_;
+    const double dz = -amplitude_ * std::sin(theta - phase_), ddz = -amplitude_ * std::cos(theta - phase_);
+    const double speed = *speed_;
+    const fit::ValueAndGradient d = functions_->delta.evaluate(z, rack, q[2], speed);
+    const fit::ValueAndGradient g = functions_->gamma.evaluate(z, rack, q[2], speed);
+    const Mat3 r1 = axisAngleRotation(axis_, -theta);
+    const Mat3 r12 = road ? Mat3(r1 * rotationX(-phi)) : r1;
+    const Mat3 r123 = r12 * rotationZ(d.value);
+    out.rotation = r123 * rotationX(-side_ * g.value);
+    out.translation.setZero();
+    const Vec3 u1 = axis_, u2 = r1.col(0), u3 = r12.col(2), u4 = r123.col(0);
+    // Gradients with respect to the inputs (θ, r, φ).
+    const double grad_delta[3] = {d.d_dz * dz, d.d_dr, d.d_dphi}, grad_gamma[3] = {g.d_dz * dz, g.d_dr, g.d_dphi};
+    out.J_omega.resize(3, 3);
+    out.J_v.setZero(3, 3);
+    out.J_omega.col(0) = -u1 + grad_delta[0] * u3 - side_ * grad_gamma[0] * u4;
+    out.J_omega.col(1) = grad_delta[1] * u3 - side_ * grad_gamma[1] * u4;
+    out.J_omega.col(2) = grad_delta[2] * u3 - side_ * grad_gamma[2] * u4;
+    if (road) out.J_omega.col(2) -= u2;
+    // Bias: the rates, the frames' rotation, and δ̈, γ̈ at q̈ = 0.
+    const double theta_dot = qd[0], phi_dot = road ? qd[2] : 0.0;
+    const double delta_dot = grad_delta[0] * qd[0] + grad_delta[1] * qd[1] + grad_delta[2] * qd[2];
+    const double gamma_dot = grad_gamma[0] * qd[0] + grad_gamma[1] * qd[1] + grad_gamma[2] * qd[2];
+    const Vec3 w1 = -theta_dot * u1, w2 = w1 - phi_dot * u2, w3 = w2 + delta_dot * u3;
+    const double dz_dt = dz * theta_dot;
+    // d/dt of ∇_(z,r,φ) along (ż, ṙ, φ̇), by a central difference of the exact gradients.
+    const double h = 1e-6;
+    // d/dt(∇f·q̇) at q̈ = 0: (d∇f/dt)·(ż, ṙ, φ̇), plus the z(θ) curvature term f_z·z''·θ̇².
+    auto secondRate = [&](const fit::SteeringFunction& f, const fit::ValueAndGradient& at) {
+      const fit::ValueAndGradient plus = f.evaluate(z + h * dz_dt, rack + h * qd[1], q[2] + h * qd[2], speed);
+      const fit::ValueAndGradient minus = f.evaluate(z - h * dz_dt, rack - h * qd[1], q[2] - h * qd[2], speed);
+      return ((plus.d_dz - minus.d_dz) * dz_dt + (plus.d_dr - minus.d_dr) * qd[1] + (plus.d_dphi - minus.d_dphi) * qd[2]) /
+                 (2.0 * h) +
+             at.d_dz * ddz * theta_dot * theta_dot;
+    };
+    const double delta_ddot = secondRate(functions_->delta, d), gamma_ddot = secondRate(functions_->gamma, g);
+    out.alpha_bias = -phi_dot * w1.cross(u2) + delta_ddot * u3 + delta_dot * w2.cross(u3) -
+                     side_ * (gamma_ddot * u4 + gamma_dot * w3.cross(u4));
+    out.accel_bias.setZero();
   }
 
-  template <typename T>
-  void operator()(const T* inputs, Eigen::Matrix<T, 3, 3>& rotation, Eigen::Matrix<T, 3, 1>& translation) const {
-    using std::cos;
-    const T& theta = inputs[0];
-    const T& rack = inputs[1];
-    const T& phi = inputs[2];
-    const T z = amplitude * cos(theta - phase) - offset;
-    const T delta = lifted(functions->delta, z, rack, phi), gamma = lifted(functions->gamma, z, rack, phi);
-    Eigen::Matrix<T, 3, 3> wheel = rotationZ(delta) * rotationX(T(-side) * gamma);
-    if (functions->frame == fit::Frame::Road) wheel = rotationX(T(-phi)) * wheel;
-    rotation = axisAngleRotation(lca_axis, T(-theta)) * wheel;
-    translation.setZero();
-  }
+ private:
+  std::shared_ptr<const WheelSteeringFunctions> functions_;
+  std::shared_ptr<double> speed_;
+  Vec3 axis_;
+  double side_, amplitude_, phase_, offset_;
 };
 
 }  // namespace
@@ -212,9 +245,8 @@ VehicleModel buildVehicleModel(const VehicleSpec& spec, VehicleModelKind kind, R
       w.joint.parent = v.lca[s];
       w.joint.origin = spindle - lca_b;
       w.joint.axis = Vec3::UnitY();
-      FrontWheelOrientation orientation{steering[s], v.steering_speed, g.lca_axis, sideSign(side),
-                                        g.lca_height_amplitude, g.lca_height_phase, g.lca_height_offset};
-      w.joint.driven = makeDrivenMotion<3>(orientation);
+      w.joint.driven = std::make_shared<SteeredWheelMotion>(steering[s], v.steering_speed, g.lca_axis, sideSign(side),
+                                                            g.lca_height_amplitude, g.lca_height_phase, g.lca_height_offset);
       w.joint.driven_inputs = {v.lca_coordinate[s], v.rack_coordinate, 3};
       wheel.body = model.addBody(w);
       wheel.spin_axis_in_body = Vec3::UnitY();
