@@ -34,7 +34,6 @@ void addPointForce(const Model& model, const std::vector<BodyMotion<T>>& bodies,
 template <typename T>
 struct KaneScratch {
   Matrix3X<T> v_com, w, inertia_w;
-  MatrixX<T> block;
 };
 
 /// Accumulates a (n × n) and f − b q̇ (n). `loads` has one entry per body (gravity is added
@@ -52,7 +51,6 @@ void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
   scratch.v_com.resize(3, n);
   scratch.w.resize(3, n);
   scratch.inertia_w.resize(3, n);
-  scratch.block.resize(n, n);
   for (std::size_t k = 0; k < model.bodies().size(); ++k) {
     const Body& body = model.bodies()[k];
     const BodyMotion<T>& b = bodies[k];
@@ -71,19 +69,22 @@ void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
     const Matrix3<T> inertia = b.rotation * body.inertia.template cast<T>() * b.rotation.transpose();
     const T m = T(body.mass);
     auto inertia_w = scratch.inertia_w.leftCols(s);
-    // Coefficient-wise (lazy) products: small, and free of the GEMM path's temporaries.
+    // Coefficient-wise (lazy) product: small, and free of the GEMM path's temporaries.
     inertia_w.noalias() = inertia.lazyProduct(w);
-    auto block = scratch.block.topLeftCorner(s, s);
-    block.noalias() = v_com.transpose().lazyProduct(v_com) * m;
-    block.noalias() += w.transpose().lazyProduct(inertia_w);
     const Vector3<T> force = loads[k].force + m * gravity - m * accel_bias;
     const Vector3<T> torque = loads[k].torque - inertia * b.alpha_bias - b.omega.cross(inertia * b.omega);
+    // The upper triangle only (support is sorted, so i ≤ j is a column at or right of the
+    // row); a is symmetric and is mirrored once at the end.
     for (Eigen::Index j = 0; j < s; ++j) {
       const int cj = support[static_cast<std::size_t>(j)];
       rhs[cj] += v_com.col(j).dot(force) + w.col(j).dot(torque);
-      for (Eigen::Index i = 0; i < s; ++i) mass(support[static_cast<std::size_t>(i)], cj) += block(i, j);
+      const Vector3<T> mv = m * v_com.col(j);
+      for (Eigen::Index i = 0; i <= j; ++i)
+        mass(support[static_cast<std::size_t>(i)], cj) += v_com.col(i).dot(mv) + w.col(i).dot(inertia_w.col(j));
     }
   }
+  for (int j = 0; j < n; ++j)
+    for (int i = j + 1; i < n; ++i) mass(i, j) = mass(j, i);
 }
 
 }  // namespace steercal::dynamics
