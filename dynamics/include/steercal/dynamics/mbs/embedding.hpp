@@ -163,7 +163,12 @@ class Embedding {
       solveInto(lu_, step_m_, qd_dep_);
       for (std::size_t k = 0; k < dependent_.size(); ++k) qd_[dependent_[k]] = qd_dep_[static_cast<Eigen::Index>(k)];
     }
-    updateBodyMotion(model_, q_, qd_, bodies_);
+    // With constraints, the poses are those of solvePositions' last pass and only the
+    // velocities are new; without, nothing has been computed yet.
+    if (m > 0)
+      updateBodyVelocities(model_, q_, qd_, bodies_);
+    else
+      updateBodyMotion(model_, q_, qd_, bodies_);
     generalized_.setZero(n);
     for (auto& load : loads_) load = BodyLoad<T>{};
     const ForceInput<T> in{model_, bodies_, q_, qd_, t};

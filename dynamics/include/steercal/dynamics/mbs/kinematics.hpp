@@ -28,15 +28,6 @@ using MatrixX = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 template <typename T>
 using Matrix3X = Eigen::Matrix<T, 3, Eigen::Dynamic>;
 
-template <typename T>
-struct BodyMotion {
-  Matrix3<T> rotation;                 // body frame → ground
-  Vector3<T> origin, velocity, omega;  // of the body frame origin
-  Vector3<T> accel_bias, alpha_bias;
-  Matrix3X<T> V, W;                    // 3 × n partial (angular) velocities of the origin
-  const std::vector<int>* support = nullptr;  // the columns of V and W that can be nonzero
-};
-
 /// Velocity, partial velocities and bias acceleration of a point fixed in a body.
 template <typename T>
 struct PointMotion {
@@ -62,23 +53,63 @@ struct JointMotion {
   Vector3<T> alpha_bias = Vector3<T>::Zero(), accel_bias = Vector3<T>::Zero();
 };
 
-/// Rz(ψ)·Ry(β)·Rx(α) with angles (α, β, ψ) = q[0..2] and rates qd[0..2]: columns of H_ω at
-/// `column`, and the bias of the relative angular acceleration.
 template <typename T>
-void cardanMotion(const T* q, const T* qd, int column, JointMotion<T>& m) {
-  using std::cos;
-  using std::sin;
+struct BodyMotion {
+  Matrix3<T> rotation;                 // body frame → ground
+  Vector3<T> origin, velocity, omega;  // of the body frame origin
+  Vector3<T> accel_bias, alpha_bias;
+  Matrix3X<T> V, W;                    // 3 × n partial (angular) velocities of the origin
+  const std::vector<int>* support = nullptr;  // the columns of V and W that can be nonzero
+  // Kept from the position pass for the velocity pass: the joint's relative motion, the
+  // joint frame's rotation in the ground, and the lever from the parent's origin.
+  JointMotion<T> joint;
+  Matrix3<T> joint_frame;
+  Vector3<T> lever;
+};
+
+
+
+/// The rates of a Cardan joint whose axes are columns `column`..`column + 2` of H_ω (ax, ay,
+/// az, as cardanMotion sets them): ω_rel, and the bias of the relative angular
+/// acceleration. d/dt of the moving axes: ȧy = (az ψ̇) × ay, ȧx = (az ψ̇ + ay β̇) × ax.
+template <typename T>
+void cardanRates(const T* qd, int column, JointMotion<T>& m) {
+  const Vector3<T> ax = m.H_omega.col(column), ay = m.H_omega.col(column + 1), az = m.H_omega.col(column + 2);
+  m.omega = ax * qd[0] + ay * qd[1] + az * qd[2];
+  const Vector3<T> w_z = az * qd[2];
+  m.alpha_bias = w_z.cross(ay) * qd[1] + (w_z + ay * qd[1]).cross(ax) * qd[0];
+}
+
+/// Rz(ψ)·Ry(β)·Rx(α) with angles (α, β, ψ) = q[0..2]: the rotation and the columns of H_ω at
+/// `column`.
+template <typename T>
+void cardanMotion(const T* q, int column, JointMotion<T>& m) {
   const Matrix3<T> rz = rotationZ(q[2]);
   const Matrix3<T> rzy = rz * rotationY(q[1]);
   m.rotation = rzy * rotationX(q[0]);
-  const Vector3<T> ax = rzy.col(0), ay = rz.col(1), az = Vector3<T>::UnitZ();
-  m.H_omega.col(column) = ax;
-  m.H_omega.col(column + 1) = ay;
-  m.H_omega.col(column + 2) = az;
-  m.omega = ax * qd[0] + ay * qd[1] + az * qd[2];
-  // d/dt of the moving axes: ȧy = (az ψ̇) × ay, ȧx = (az ψ̇ + ay β̇) × ax.
-  const Vector3<T> w_z = az * qd[2];
-  m.alpha_bias = w_z.cross(ay) * qd[1] + (w_z + ay * qd[1]).cross(ax) * qd[0];
+  m.H_omega.col(column) = rzy.col(0);
+  m.H_omega.col(column + 1) = rz.col(1);
+  m.H_omega.col(column + 2) = Vector3<T>::UnitZ();
+}
+
+/// A joint's own rates from its Jacobian columns (already in m) at its speeds qd: ω_rel,
+/// v_rel and their bias accelerations, joint frame. Driven joints are not handled here.
+template <typename T>
+void jointRates(JointType type, const T* qd, JointMotion<T>& m) {
+  m.omega.setZero();
+  m.velocity.setZero();
+  m.alpha_bias.setZero();
+  m.accel_bias.setZero();
+  switch (type) {
+    case JointType::Revolute: m.omega = m.H_omega.col(0) * qd[0]; break;
+    case JointType::Prismatic: m.velocity = m.H_v.col(0) * qd[0]; break;
+    case JointType::Spherical: cardanRates(qd, 0, m); break;
+    case JointType::Free:
+      m.velocity << qd[0], qd[1], qd[2];
+      cardanRates(qd + 3, 3, m);
+      break;
+    case JointType::Driven: break;
+  }
 }
 
 template <typename T>
@@ -88,25 +119,23 @@ JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
     case JointType::Revolute:
       m.rotation = axisAngleRotation(joint.axis, q[0]);
       m.H_omega.col(0) = joint.axis.template cast<T>();
-      m.omega = m.H_omega.col(0) * qd[0];
       break;
     case JointType::Prismatic:
       m.translation = joint.axis.template cast<T>() * q[0];
       m.H_v.col(0) = joint.axis.template cast<T>();
-      m.velocity = m.H_v.col(0) * qd[0];
       break;
     case JointType::Spherical:
-      cardanMotion(q, qd, 0, m);
+      cardanMotion(q, 0, m);
       break;
     case JointType::Driven:
       break;  // see drivenJointMotion
     case JointType::Free:
       m.translation << q[0], q[1], q[2];
       m.H_v.template leftCols<3>().setIdentity();
-      m.velocity << qd[0], qd[1], qd[2];
-      cardanMotion(q + 3, qd + 3, 3, m);
+      cardanMotion(q + 3, 3, m);
       break;
   }
+  jointRates(joint.type, qd, m);
   return m;
 }
 
@@ -226,6 +255,43 @@ JointMotion<T> composeJointMotion(const JointMotion<T>& frame, const JointMotion
   return m;
 }
 
+/// A driven joint's relative motion (with its own coordinates' motion composed on, if any),
+/// and its inputs' Jacobian columns.
+template <typename T>
+JointMotion<T> drivenBodyMotion(const Body& body, const VectorX<T>& q, const VectorX<T>& qd,
+                                Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega, Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v) {
+  const Joint& joint = body.joint;
+  const int c0 = body.first_coordinate;
+  const JointMotion<T> frame = drivenJointMotion(joint, q, qd, driven_omega, driven_v);
+  if (jointCoordinateCount(joint.type) == 0) return frame;
+  // A driven frame carrying the joint's own motion (Model 4's front wheel: steered and
+  // cambered by functions, spinning on its own coordinate).
+  return composeJointMotion(frame, jointMotion(joint, q.data() + c0, qd.data() + c0), driven_omega, driven_v);
+}
+
+/// The velocity and bias accelerations of a body from its parent's (none for the ground)
+/// and its joint's rates, with the joint frame and lever of the position pass.
+template <typename T>
+void propagateVelocities(const BodyMotion<T>* parent, BodyMotion<T>& out) {
+  const JointMotion<T>& m = out.joint;
+  const Matrix3<T>& rpj = out.joint_frame;
+  const Vector3<T> omega_rel = rpj * m.omega, v_rel = rpj * m.velocity;
+  if (!parent) {
+    out.omega = omega_rel;
+    out.velocity = v_rel;
+    out.alpha_bias = rpj * m.alpha_bias;
+    out.accel_bias = rpj * m.accel_bias;
+    return;
+  }
+  const BodyMotion<T>& p = *parent;
+  const Vector3<T>& d = out.lever;
+  out.omega = p.omega + omega_rel;
+  out.velocity = p.velocity + p.omega.cross(d) + v_rel;
+  out.alpha_bias = p.alpha_bias + p.omega.cross(omega_rel) + rpj * m.alpha_bias;
+  out.accel_bias = p.accel_bias + p.alpha_bias.cross(d) + p.omega.cross(p.omega.cross(d)) + T(2.0) * p.omega.cross(v_rel) +
+                   rpj * m.accel_bias;
+}
+
 /// All bodies' motion at (q, q̇). `bodies` must have one entry per body; its matrices are
 /// resized on first use only.
 template <typename T>
@@ -241,60 +307,50 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
     const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
     const bool driven = joint.driven != nullptr;
     thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
-    JointMotion<T> m;
-    if (!driven) {
-      m = jointMotion(joint, q.data() + c0, qd.data() + c0);
-    } else if (nc == 0) {
-      m = drivenJointMotion(joint, q, qd, driven_omega, driven_v);
-    } else {
-      // A driven frame carrying the joint's own motion (Model 4's front wheel: steered and
-      // cambered by functions, spinning on its own coordinate).
-      const JointMotion<T> frame = drivenJointMotion(joint, q, qd, driven_omega, driven_v);
-      m = composeJointMotion(frame, jointMotion(joint, q.data() + c0, qd.data() + c0), driven_omega, driven_v);
-    }
-    // Partial (angular) velocity columns of the joint: its own coordinates, and a driven
-    // joint's inputs.
-    auto addJointColumns = [&](const Matrix3<T>& rpj, Matrix3X<T>& W, Matrix3X<T>& V) {
-      if (nc > 0) {
-        W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
-        V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
-      }
-      if (!driven) return;
-      for (std::size_t input = 0; input < joint.driven_inputs.size(); ++input) {
-        W.col(joint.driven_inputs[input]) += rpj * driven_omega.col(static_cast<Eigen::Index>(input));
-        V.col(joint.driven_inputs[input]) += rpj * driven_v.col(static_cast<Eigen::Index>(input));
-      }
-    };
+    out.joint = driven ? drivenBodyMotion(body, q, qd, driven_omega, driven_v) : jointMotion(joint, q.data() + c0, qd.data() + c0);
+    const JointMotion<T>& m = out.joint;
+    const BodyMotion<T>* p = joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(joint.parent)];
     const Matrix3<T> joint_rotation = joint.rotation.template cast<T>();
-    if (joint.parent == kGround) {
-      const Matrix3<T> rpj = joint_rotation;
-      out.rotation = rpj * m.rotation;
-      const Vector3<T> d = joint.origin.template cast<T>() + rpj * m.translation;
-      out.origin = d;
-      out.omega = rpj * m.omega;
-      out.velocity = rpj * m.velocity;
-      out.alpha_bias = rpj * m.alpha_bias;
-      out.accel_bias = rpj * m.accel_bias;
-      addJointColumns(rpj, out.W, out.V);
-      continue;
-    }
-    const BodyMotion<T>& p = bodies[static_cast<std::size_t>(joint.parent)];
-    const Matrix3<T> rpj = p.rotation * joint_rotation;
-    const Vector3<T> d = p.rotation * joint.origin.template cast<T>() + rpj * m.translation;
-    const Vector3<T> omega_rel = rpj * m.omega, v_rel = rpj * m.velocity;
+    out.joint_frame = p ? Matrix3<T>(p->rotation * joint_rotation) : joint_rotation;
+    const Matrix3<T>& rpj = out.joint_frame;
+    out.lever = (p ? Vector3<T>(p->rotation * joint.origin.template cast<T>()) : Vector3<T>(joint.origin.template cast<T>())) +
+                rpj * m.translation;
     out.rotation = rpj * m.rotation;
-    out.origin = p.origin + d;
-    out.omega = p.omega + omega_rel;
-    out.velocity = p.velocity + p.omega.cross(d) + v_rel;
-    out.alpha_bias = p.alpha_bias + p.omega.cross(omega_rel) + rpj * m.alpha_bias;
-    out.accel_bias = p.accel_bias + p.alpha_bias.cross(d) + p.omega.cross(p.omega.cross(d)) +
-                     T(2.0) * p.omega.cross(v_rel) + rpj * m.accel_bias;
-    // The parent's columns carried over, each with the lever d: V_c = V_p − [d]× W_p.
-    for (int c : *p.support) {
-      out.W.col(c) = p.W.col(c);
-      out.V.col(c) = p.V.col(c) - d.cross(Vector3<T>(p.W.col(c)));
+    out.origin = p ? Vector3<T>(p->origin + out.lever) : out.lever;
+    propagateVelocities(p, out);
+    // The parent's columns carried over, each with the lever d: V_c = V_p − [d]× W_p; then
+    // the joint's own columns and a driven joint's inputs'.
+    if (p)
+      for (int c : *p->support) {
+        out.W.col(c) = p->W.col(c);
+        out.V.col(c) = p->V.col(c) - out.lever.cross(Vector3<T>(p->W.col(c)));
+      }
+    if (nc > 0) {
+      out.W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
+      out.V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
     }
-    addJointColumns(rpj, out.W, out.V);
+    if (driven)
+      for (std::size_t input = 0; input < joint.driven_inputs.size(); ++input) {
+        out.W.col(joint.driven_inputs[input]) += rpj * driven_omega.col(static_cast<Eigen::Index>(input));
+        out.V.col(joint.driven_inputs[input]) += rpj * driven_v.col(static_cast<Eigen::Index>(input));
+      }
+  }
+}
+
+/// The velocity pass alone: every body's velocities and bias accelerations at new speeds
+/// q̇, with the poses and partial velocities of the last updateBodyMotion at the same q.
+template <typename T>
+void updateBodyVelocities(const Model& model, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
+  for (std::size_t k = 0; k < model.bodies().size(); ++k) {
+    const Body& body = model.bodies()[k];
+    BodyMotion<T>& out = bodies[k];
+    if (body.joint.driven) {
+      thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
+      out.joint = drivenBodyMotion(body, q, qd, driven_omega, driven_v);
+    } else {
+      jointRates(body.joint.type, qd.data() + body.first_coordinate, out.joint);
+    }
+    propagateVelocities(body.joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(body.joint.parent)], out);
   }
 }
 
