@@ -35,6 +35,11 @@ for target in delta gamma; do
     --out "$out/coefficients/eq20_r3_$target.json" --report "$out/report/fit"
 done | tee "$out/fit_summary.txt"
 
+# The reference step steer (DESIGN §7) with every model against Model 1: the paper's
+# Fig. 2 and Fig. 3 as measured numbers; Model 4 untuned, with the eq. 20 functions.
+"$steercal" compare --vehicle "$vehicle" --maneuver "$STEERCAL_ROOT/data/maneuvers/step-steer-100kph.yaml" \
+  --models 1,2,3,4,linear --reference 1 --coeffs "$out/coefficients/eq20" --dt 0.001 --out "$out/compare"
+
 echo
-echo "demo done; see $out/report/characteristics.md, $out/fit_summary.txt and $out/report/fit/"
+echo "demo done; see $out/report/characteristics.md, $out/fit_summary.txt, $out/report/fit/ and $out/compare/comparison.md"
 
