@@ -211,6 +211,25 @@ TEST(StepSize, PapersStepsAreStableAndAccurate) {
   }
 }
 
+// Speed hold: the PI drive keeps the sine steer at 80 km/h at its initial speed, where the
+// coasting car would lose about 1 m/s.
+TEST(SpeedHold, HoldsTheInitialSpeedThroughASineSteer) {
+  const Maneuver sine = loadManeuverFile(steercal::testing::kManeuvers + "sine-steer-80kph.yaml");
+  ASSERT_TRUE(sine.speed_hold);
+  SimulationOptions options;
+  options.dt = 5e-3;
+  options.output_interval = 0.05;
+  const SimulationResult r = simulate(referenceCar(), VehicleModelKind::Model2, sine, options);
+  double worst = 0.0;
+  for (double v : r.column("speed_mps")) worst = std::max(worst, std::abs(v - sine.initial_speed));
+  std::printf("speed hold: largest speed error %.3f m/s over %g s\n", worst, sine.duration);
+  EXPECT_LT(worst, 0.2);  // measured 0.12 m/s, 0.6 % of 22.2 m/s
+  Maneuver coasting = sine;
+  coasting.speed_hold = false;
+  const SimulationResult c = simulate(referenceCar(), VehicleModelKind::Model2, coasting, options);
+  EXPECT_LT(c.column("speed_mps").back(), sine.initial_speed - 0.5);
+}
+
 // Left and right step steers mirror each other.
 TEST(Symmetry, LeftAndRightStepSteersMirror) {
   Maneuver left = referenceManeuver(), right = left;
