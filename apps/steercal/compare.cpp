@@ -1,6 +1,7 @@
 // steercal compare: several models through one maneuver against a reference model: RMS and
 // peak error per channel (Markdown and JSON) and the paper's Fig. 2 and Fig. 3 plots.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -42,7 +43,9 @@ void plotFigure(const std::filesystem::path& dir, const std::string& stem, const
                 const std::vector<std::string>& models) {
   const std::filesystem::path script = dir / (stem + ".gp");
   std::ofstream gp(script);
-  gp << "set terminal svg size 900,900 font 'sans,11' noenhanced\nset output '" << stem << ".svg'\n"
+  // Rendered under a temporary name and renamed once gnuplot succeeds: never a half-drawn
+  // figure under the final name.
+  gp << "set terminal svg size 900,900 font 'sans,11' noenhanced\nset output '" << stem << ".svg.part'\n"
      << "set datafile separator ','\nset key top right\nset grid\nset multiplot layout 3,1 title '" << title << "'\n";
   for (const Panel& panel : kPanels) {
     gp << "set ylabel '" << panel.label << "'\nset xlabel 'time [s]'\nplot ";
@@ -54,6 +57,7 @@ void plotFigure(const std::filesystem::path& dir, const std::string& stem, const
   gp << "unset multiplot\n";
   report::closeChecked(gp, script);
   report::runGnuplot(script);
+  std::filesystem::rename(dir / (stem + ".svg.part"), dir / (stem + ".svg"));
 }
 
 std::string modelLabel(const std::string& model) { return model == "linear" ? "linear" : "Model " + model; }
@@ -75,6 +79,9 @@ void addCompareCommand(CLI::App& app) {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
     std::vector<std::string> models = args->models;
+    if (std::find(models.begin(), models.end(), "4") != models.end() && args->model.coeffs.empty())
+      throw CommandError("Model 4 is among --models but --coeffs PREFIX is not given (its steering and camber functions "
+                         "PREFIX_{delta,gamma}_{left,right}.json); give it, or leave 4 out of --models");
     if (std::find(models.begin(), models.end(), args->reference) == models.end()) models.insert(models.begin(), args->reference);
     ModelArguments options = args->model;
     if (options.output_dt == 0.0) options.output_dt = 0.01;  // a common grid for the error measures

@@ -62,9 +62,12 @@ std::string comparisonMarkdown(const Comparison& comparison, const std::string& 
                    "reference | steady gain error |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [model, channels] : comparison.models)
     for (const ChannelComparison& e : channels) {
-      const double gain = e.steady_reference != 0.0 ? e.steady_model / e.steady_reference - 1.0 : 0.0;
-      md += formatted("| %s | %s | %.4g | %.2f %% | %.4g | %.4g | %.4g | %+.1f %% |\n", model.c_str(), e.channel.c_str(), e.rms,
-                      100.0 * e.rms / e.reference_peak, e.max_abs, e.steady_model, e.steady_reference, 100.0 * gain);
+      // A reference that does not have the channel (the linear model's roll) gives no ratio.
+      const std::string over_peak = e.reference_peak > 0.0 ? formatted("%.2f %%", 100.0 * e.rms / e.reference_peak) : "n/a";
+      const std::string gain =
+          e.steady_reference != 0.0 ? formatted("%+.1f %%", 100.0 * (e.steady_model / e.steady_reference - 1.0)) : "n/a";
+      md += formatted("| %s | %s | %.4g | %s | %.4g | %.4g | %.4g | %s |\n", model.c_str(), e.channel.c_str(), e.rms,
+                      over_peak.c_str(), e.max_abs, e.steady_model, e.steady_reference, gain.c_str());
     }
   return md;
 }
@@ -74,7 +77,8 @@ nlohmann::json comparisonJson(const Comparison& comparison, const dynamics::Mane
   for (const auto& [model, channels] : comparison.models)
     for (const ChannelComparison& e : channels)
       json["models"][model][e.channel] = {{"rms", e.rms},
-                                          {"rms_over_peak", e.rms / e.reference_peak},
+                                          {"rms_over_peak", e.reference_peak > 0.0 ? nlohmann::json(e.rms / e.reference_peak)
+                                                                                   : nlohmann::json(nullptr)},
                                           {"max_abs", e.max_abs},
                                           {"reference_peak", e.reference_peak},
                                           {"steady_model", e.steady_model},

@@ -230,6 +230,28 @@ TEST(SpeedHold, HoldsTheInitialSpeedThroughASineSteer) {
   EXPECT_LT(c.column("speed_mps").back(), sine.initial_speed - 0.5);
 }
 
+// A bump stop engages once its spring is compressed beyond the clearance, and only then:
+// with a 20 mm clearance the reference step steer's outer wheel (about 25 mm of bump)
+// reaches it, and the stop reduces the roll.
+TEST(BumpStops, EngageBeyondTheirClearanceAndStiffenRoll) {
+  Maneuver m = referenceManeuver();
+  m.duration = 2.0;
+  SimulationOptions options;
+  options.dt = 2e-3;
+  options.output_interval = 0.02;
+  VehicleSpec with = referenceCar();
+  with.front.bump_stop = BumpStopSpec{0.020, 200000.0};
+  with.rear.bump_stop = BumpStopSpec{0.020, 200000.0};
+  const SimulationResult plain = simulate(referenceCar(), VehicleModelKind::Model1, m, options);
+  const SimulationResult stopped = simulate(with, VehicleModelKind::Model1, m, options);
+  EXPECT_LT(meanOver(stopped, "roll_rad", 1.5, 2.0), meanOver(plain, "roll_rad", 1.5, 2.0));
+  // Far clearance: never touched, the same run to the bit.
+  VehicleSpec far = referenceCar();
+  far.front.bump_stop = BumpStopSpec{0.2, 200000.0};
+  const SimulationResult untouched = simulate(far, VehicleModelKind::Model1, m, options);
+  EXPECT_EQ(untouched.column("roll_rad"), plain.column("roll_rad"));
+}
+
 // Left and right step steers mirror each other.
 TEST(Symmetry, LeftAndRightStepSteersMirror) {
   Maneuver left = referenceManeuver(), right = left;

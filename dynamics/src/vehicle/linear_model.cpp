@@ -1,6 +1,8 @@
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "steercal/kinematics/sweep.hpp"
 
@@ -39,6 +41,7 @@ LinearModelParameters linearModelParameters(const VehicleSpec& spec) {
 }
 
 SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver, const SimulationOptions& options) {
+  if (!(options.dt > 0.0)) throw std::invalid_argument("the step must be positive, got " + std::to_string(options.dt) + " s");
   const LinearModelParameters p = linearModelParameters(spec);
   const double dt = options.integrator == IntegratorKind::Adaptive ? 1e-3 : options.dt;
   const double interval = options.output_interval > 0.0 ? options.output_interval : dt;

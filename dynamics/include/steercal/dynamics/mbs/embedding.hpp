@@ -362,7 +362,7 @@ class Embedding {
   double reciprocalCondition() {
     const Eigen::Index m = lu_.rows();
     identity_.setIdentity(m, m);
-    solveInto(lu_, identity_, inverse_);
+    solveInto(lu_, identity_, bd_inverse_);  // not inverse_: solveInto uses it for Jets
     auto oneNorm = [](const MatrixX<T>& a) {
       double worst = 0.0;
       for (Eigen::Index j = 0; j < a.cols(); ++j) {
@@ -372,7 +372,7 @@ class Embedding {
       }
       return worst;
     };
-    const double product = oneNorm(constraints_.B) * oneNorm(inverse_);
+    const double product = oneNorm(constraints_.B) * oneNorm(bd_inverse_);
     return product > 0.0 && std::isfinite(product) ? 1.0 / product : 0.0;
   }
 
@@ -426,7 +426,7 @@ class Embedding {
   Eigen::LLT<MatrixX<T>> llt_;
   KaneScratch<T> kane_scratch_;
   // Workspace of accelerations(), sized on the first call.
-  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, a_ii_, a_id_, a_dd_, a_id_e_, a_dd_e_, reduced_mass_, inverse_, identity_;
+  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, a_ii_, a_id_, a_dd_, a_id_e_, a_dd_e_, reduced_mass_, inverse_, identity_, bd_inverse_;
   VectorX<T> q_, qd_, rhs_, rhs_d_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, dep_time_rate_;
   // The Newton predictor's linearization (double only): valid after an evaluation, until
   // the partition changes.

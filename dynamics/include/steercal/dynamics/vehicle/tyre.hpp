@@ -38,6 +38,7 @@ enum class LongitudinalMode { Rolling, Slip };
 template <typename T>
 struct TyreForces {
   Vector3<T> contact, centre;         // contact point on the road, wheel centre
+  Vector3<T> spin_axis;               // s, unit
   Vector3<T> heading_x, heading_y;    // heading frame (z is the road normal)
   T deflection = T(0.0), fz = T(0.0), fx = T(0.0), fy = T(0.0), fy_slip = T(0.0), mz = T(0.0);
   T slip_angle = T(0.0), camber = T(0.0), vx = T(0.0);
@@ -61,6 +62,7 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   const Vector3<T> n = Vector3<T>::UnitZ();
   TyreForces<T> f;
   f.centre = centre;
+  f.spin_axis = s;
   // Down the wheel plane, towards the road.
   Vector3<T> down = s * s.dot(n) - n;
   down /= down.norm();
@@ -113,7 +115,10 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
 }
 
 /// The tyre's force and its moment about `point`, ground frame: Fz, Fy (and Fx in slip
-/// mode) at the contact point, the rolling-mode Fx at the wheel centre, and Mz about n.
+/// mode) at the contact point, the rolling-mode Fx at the wheel centre, and Mz about n
+/// with its component along the spin axis s removed: the aligning moment is the pneumatic
+/// trail's lever on the side force, which has no moment about s, so a cambered wheel's
+/// spin gets none of it.
 template <typename T>
 void tyreWrench(const TyreForces<T>& f, LongitudinalMode mode, const Vector3<T>& point, Vector3<T>& force,
                 Vector3<T>& torque) {
@@ -125,7 +130,8 @@ void tyreWrench(const TyreForces<T>& f, LongitudinalMode mode, const Vector3<T>&
   else
     at_contact += f.fx * f.heading_x;
   force = at_contact + at_centre;
-  torque = (f.contact - point).cross(at_contact) + (f.centre - point).cross(at_centre) + f.mz * n;
+  torque = (f.contact - point).cross(at_contact) + (f.centre - point).cross(at_centre) +
+           f.mz * (n - f.spin_axis * f.spin_axis.dot(n));
 }
 
 template <typename T>

@@ -1,8 +1,9 @@
 #pragma once
 // The applied forces of a vehicle model (DESIGN §5), as force elements of the core: front
 // coil-overs (spring and damper, chassis to LCA), rear springs and dampers (chassis to
-// axle), the front anti-roll bar on the two LCA angles, four tyres, and an optional
-// speed-hold drive. Gravity comes from the model.
+// axle), the front anti-roll bar on the two LCA angles, bump stops where the vehicle file
+// has them (one-sided springs on the spring lengths), four tyres, and an optional speed-hold
+// drive. Gravity comes from the model.
 
 #include <array>
 #include <memory>
