@@ -30,7 +30,7 @@ struct AxialTerms {
 
 template <typename T, typename Row>
 AxialTerms<T> axialTerms(const std::vector<BodyMotion<T>>& bodies, int body_a, const Vec3& normal_in_a,
-                         ConstraintValues<T>& out, Row&& jacobian_row) {
+                         ConstraintValues<T>& out, Row&& jacobian_row, bool jacobian = true) {
   const PointMotion<T>& centre = out.a;
   const PointMotion<T>& b = out.b;
   const BodyMotion<T>* a = body_a == kGround ? nullptr : &bodies[static_cast<std::size_t>(body_a)];
@@ -45,6 +45,7 @@ AxialTerms<T> axialTerms(const std::vector<BodyMotion<T>>& bodies, int body_a, c
   t.s = u.dot(t.e);
   t.ds = du.dot(t.e) + u.dot(t.de);
   t.dds = ddu.dot(t.e) + T(2.0) * du.dot(t.de) + u.dot(t.dde);
+  if (!jacobian) return t;
   out.relative = b.V - centre.V;
   jacobian_row.noalias() = u.transpose() * out.relative;
   // ∂u/∂q = −[u]× W_a, so ∂(u·e)/∂q gains (u × e)ᵀ W_a.
@@ -55,8 +56,8 @@ AxialTerms<T> axialTerms(const std::vector<BodyMotion<T>>& bodies, int body_a, c
 /// The equation n·e = offset at `row`: value, Jacobian row and acceleration right-hand side.
 template <typename T>
 AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a, const Vec3& normal_in_a,
-                            ConstraintValues<T>& out, int row, double offset) {
-  const AxialTerms<T> t = axialTerms(bodies, body_a, normal_in_a, out, out.B.row(row));
+                            ConstraintValues<T>& out, int row, double offset, bool jacobian = true) {
+  const AxialTerms<T> t = axialTerms(bodies, body_a, normal_in_a, out, out.B.row(row), jacobian);
   out.phi[row] = t.s - T(offset);
   out.gamma[row] = -t.dds;
   return t;
@@ -64,15 +65,17 @@ AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a
 
 /// Φ, B, g and γ of the model's constraints at the motion in `bodies`. With
 /// `include_assembly`, the initial-condition constraints are appended (for assembly).
+/// Without `jacobian`, B is left as it was (the caller's B at the same pose) and only Φ, g
+/// and γ are computed: the velocity-dependent terms after new speeds.
 template <typename T>
 void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& bodies, const VectorX<T>& q,
-                         double time, ConstraintValues<T>& out, bool include_assembly = false) {
+                         double time, ConstraintValues<T>& out, bool include_assembly = false, bool jacobian = true) {
   const int n = model.coordinateCount();
   const int m = model.constraintEquationCount() + (include_assembly ? model.assemblyEquationCount() : 0);
   out.phi.setZero(m);
   out.g.setZero(m);
   out.gamma.setZero(m);
-  out.B.setZero(m, n);
+  if (jacobian) out.B.setZero(m, n);
   int row = 0;
   for (const Constraint& c : model.constraints()) {
     if (c.assemblyOnly() && !include_assembly) continue;
@@ -80,85 +83,91 @@ void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& b
       case ConstraintType::Spherical: {
         PointMotion<T>& a = out.a;
         PointMotion<T>& b = out.b;
-        pointMotion(bodies, c.a, n, a);
-        pointMotion(bodies, c.b, n, b);
+        pointMotion(bodies, c.a, n, a, jacobian);
+        pointMotion(bodies, c.b, n, b, jacobian);
         out.phi.template segment<3>(row) = a.position - b.position;
-        out.B.middleRows(row, 3) = a.V - b.V;
+        if (jacobian) out.B.middleRows(row, 3) = a.V - b.V;
         out.gamma.template segment<3>(row) = b.accel_bias - a.accel_bias;
         break;
       }
       case ConstraintType::Distance: {
         PointMotion<T>& a = out.a;
         PointMotion<T>& b = out.b;
-        pointMotion(bodies, c.a, n, a);
-        pointMotion(bodies, c.b, n, b);
+        pointMotion(bodies, c.a, n, a, jacobian);
+        pointMotion(bodies, c.b, n, b, jacobian);
         const Vector3<T> d = a.position - b.position, dd = a.velocity - b.velocity;
         const T length = T(c.length);
         out.phi[row] = (d.squaredNorm() - length * length) / (T(2.0) * length);
-        out.relative = a.V - b.V;
-        out.B.row(row).noalias() = (d / length).transpose() * out.relative;
+        if (jacobian) {
+          out.relative = a.V - b.V;
+          out.B.row(row).noalias() = (d / length).transpose() * out.relative;
+        }
         out.gamma[row] = -(dd.squaredNorm() + d.dot(a.accel_bias - b.accel_bias)) / length;
         break;
       }
       case ConstraintType::RevoluteSpherical: {
         // p_b on the circle about p_a's axis u (body a): axial offset u·e = offset, and
         // radius² = e·e − (u·e)².
-        pointMotion(bodies, c.a, n, out.a);
-        pointMotion(bodies, c.b, n, out.b);
-        const AxialTerms<T> t = axialEquation(bodies, c.a.body, c.axis, out, row, c.offset);
+        pointMotion(bodies, c.a, n, out.a, jacobian);
+        pointMotion(bodies, c.b, n, out.b, jacobian);
+        const AxialTerms<T> t = axialEquation(bodies, c.a.body, c.axis, out, row, c.offset, jacobian);
         const T radius = T(c.length);
         out.phi[row + 1] = (t.e.squaredNorm() - t.s * t.s - radius * radius) / (T(2.0) * radius);
-        out.B.row(row + 1).noalias() = (t.e / radius).transpose() * out.relative;
-        out.B.row(row + 1) -= (t.s / radius) * out.B.row(row);
+        if (jacobian) {
+          out.B.row(row + 1).noalias() = (t.e / radius).transpose() * out.relative;
+          out.B.row(row + 1) -= (t.s / radius) * out.B.row(row);
+        }
         out.gamma[row + 1] = -(t.de.squaredNorm() + t.e.dot(t.dde) - t.ds * t.ds - t.s * t.dds) / radius;
         break;
       }
       case ConstraintType::PointOnLine: {
         // Two planes through the line: normals n1 ⊥ axis and n2 = axis × n1, in body a.
-        pointMotion(bodies, c.a, n, out.a);
-        pointMotion(bodies, c.b, n, out.b);
+        pointMotion(bodies, c.a, n, out.a, jacobian);
+        pointMotion(bodies, c.b, n, out.b, jacobian);
         const Vec3 n1 = c.axis.unitOrthogonal(), n2 = c.axis.cross(n1);
-        axialEquation(bodies, c.a.body, n1, out, row, 0.0);
-        axialEquation(bodies, c.a.body, n2, out, row + 1, 0.0);
+        axialEquation(bodies, c.a.body, n1, out, row, 0.0, jacobian);
+        axialEquation(bodies, c.a.body, n2, out, row + 1, 0.0, jacobian);
         break;
       }
       case ConstraintType::PointOnPath: {
         // With s the abscissa along the path's chord and w_k the offsets across it, measured
         // in body a: Φ_k = w_k − h_k(s), so B_k = ∂w_k/∂q − h_k'·∂s/∂q and
         // γ_k = −(ẅ_k − h_k''·ṡ² − h_k'·s̈), at q̈ = 0.
-        pointMotion(bodies, c.a, n, out.a);
-        pointMotion(bodies, c.b, n, out.b);
+        pointMotion(bodies, c.a, n, out.a, jacobian);
+        pointMotion(bodies, c.b, n, out.b, jacobian);
         const SplinePath& path = *c.path;
         out.along.resize(n);
-        const AxialTerms<T> along = axialTerms(bodies, c.a.body, path.axis(), out, out.along);
+        const AxialTerms<T> along = axialTerms(bodies, c.a.body, path.axis(), out, out.along, jacobian);
         for (int k = 0; k < 2; ++k) {
           T h, dh, ddh;
           path.offset(k, along.s, h, dh, ddh);
-          axialEquation(bodies, c.a.body, path.normal(k), out, row + k, 0.0);
+          axialEquation(bodies, c.a.body, path.normal(k), out, row + k, 0.0, jacobian);
           out.phi[row + k] -= h;
-          out.B.row(row + k) -= dh * out.along;
+          if (jacobian) out.B.row(row + k) -= dh * out.along;
           out.gamma[row + k] += ddh * along.ds * along.ds + dh * along.dds;
         }
         break;
       }
       case ConstraintType::PointCoordinate: {
-        pointMotion(bodies, c.b, n, out.b);
+        pointMotion(bodies, c.b, n, out.b, jacobian);
         const Vector3<T> axis = c.axis.template cast<T>();
         out.phi[row] = axis.dot(out.b.position) - T(c.value);
-        out.B.row(row).noalias() = axis.transpose() * out.b.V;
+        if (jacobian) out.B.row(row).noalias() = axis.transpose() * out.b.V;
         out.gamma[row] = -axis.dot(out.b.accel_bias);
         break;
       }
       case ConstraintType::Gear:
         out.phi[row] = q[c.coordinate] - T(c.ratio) * q[c.other];
-        out.B(row, c.coordinate) = T(1.0);
-        out.B(row, c.other) = T(-c.ratio);
+        if (jacobian) {
+          out.B(row, c.coordinate) = T(1.0);
+          out.B(row, c.other) = T(-c.ratio);
+        }
         break;
       case ConstraintType::Driving: {
         double f = 0.0, df = 0.0, ddf = 0.0;
         c.motion(time, f, df, ddf);
         out.phi[row] = q[c.coordinate] - T(f);
-        out.B(row, c.coordinate) = T(1.0);
+        if (jacobian) out.B(row, c.coordinate) = T(1.0);
         out.g[row] = T(df);
         out.gamma[row] = T(ddf);
         break;

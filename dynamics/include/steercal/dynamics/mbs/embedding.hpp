@@ -188,7 +188,8 @@ class Embedding {
       solveSpd(reduced_mass_, reduced_rhs_, qdd);
       return;
     }
-    evaluateConstraints(model_, bodies_, q_, t, constraints_);
+    // Φ, g and γ at the new speeds; B (same pose) stays from solvePositions.
+    evaluateConstraints(model_, bodies_, q_, t, constraints_, false, false);
     step_m_ = constraints_.g;
     step_m_.noalias() -= constraints_.B * qd_;
     statistics_.last_velocity_residual = maxAbs(step_m_);

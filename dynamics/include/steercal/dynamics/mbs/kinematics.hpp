@@ -355,14 +355,15 @@ void updateBodyVelocities(const Model& model, const VectorX<T>& q, const VectorX
 }
 
 /// The motion of a point fixed in a body (or in the ground), into `out`, which allocates
-/// only the first time.
+/// only the first time. Without `partials`, V is left as it was.
 template <typename T>
-void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n, PointMotion<T>& out) {
+void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n, PointMotion<T>& out,
+                 bool partials = true) {
   if (point.body == kGround) {
     out.position = point.point.template cast<T>();
     out.velocity.setZero();
     out.accel_bias.setZero();
-    out.V.setZero(3, n);
+    if (partials) out.V.setZero(3, n);
     return;
   }
   const BodyMotion<T>& b = bodies[static_cast<std::size_t>(point.body)];
@@ -370,6 +371,7 @@ void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& poin
   out.position = b.origin + rho;
   out.velocity = b.velocity + b.omega.cross(rho);
   out.accel_bias = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho));
+  if (!partials) return;
   out.V.setZero(3, n);
   for (int c : *b.support) out.V.col(c) = b.V.col(c) - rho.cross(Vector3<T>(b.W.col(c)));
 }
