@@ -15,6 +15,7 @@
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
+#include "steercal/common/timing.hpp"
 #include "steercal/dynamics/peer/simbody_model1.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/steering_files.hpp"
@@ -28,26 +29,6 @@ struct BenchArguments {
   std::string vehicle, maneuver, coeffs, out;
   int repeats = 5;
 };
-
-std::string machine() {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  std::string line, model = "unknown CPU";
-  int cpus = 0;
-  while (std::getline(cpuinfo, line))
-    if (line.rfind("model name", 0) == 0) {
-      model = line.substr(line.find(':') + 2);
-      ++cpus;
-    }
-  return model + ", " + std::to_string(cpus) + " logical CPUs";
-}
-
-template <typename Work>
-double median(int repeats, Work&& work) {
-  std::vector<double> times;
-  for (int i = 0; i < repeats; ++i) times.push_back(work());
-  std::nth_element(times.begin(), times.begin() + repeats / 2, times.end());
-  return times[static_cast<std::size_t>(repeats / 2)];
-}
 
 double seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -95,7 +76,7 @@ void addBenchCommand(CLI::App& app) {
         dynamics::SimulationOptions options;
         options.integrator = scheme.integrator;
         options.dt = scheme.dt;
-        timing.seconds_per_simulated_second.push_back(median(args->repeats, [&] {
+        timing.seconds_per_simulated_second.push_back(medianOf(args->repeats, [&] {
           dynamics::VehicleRun run(spec, kind, maneuver, options, steering);
           const auto start = std::chrono::steady_clock::now();
           while (run.state().t < 1.0 - 1e-12) run.advance(1.0);
@@ -109,7 +90,7 @@ void addBenchCommand(CLI::App& app) {
         options.integrator = dynamics::IntegratorKind::RungeKutta4;
         options.dt = 0.001;
         long calls = 0;
-        const double total = median(args->repeats, [&] {
+        const double total = medianOf(args->repeats, [&] {
           dynamics::VehicleRun run(spec, kind, maneuver, options, steering);
           const auto start = std::chrono::steady_clock::now();
           while (run.state().t < 1.0 - 1e-12) run.advance(1.0);
@@ -129,7 +110,7 @@ void addBenchCommand(CLI::App& app) {
       options.dt = scheme.dt;
       dynamics::Maneuver first = maneuver;
       first.duration = 1.0;
-      linear.seconds_per_simulated_second.push_back(median(args->repeats, [&] {
+      linear.seconds_per_simulated_second.push_back(medianOf(args->repeats, [&] {
         const auto start = std::chrono::steady_clock::now();
         dynamics::simulateLinear(spec, first, options);
         return seconds(start);
@@ -146,7 +127,7 @@ void addBenchCommand(CLI::App& app) {
       first.duration = 1.0;
       dynamics::SimbodyModel1 peer(spec, first);
       simbody_rhs_us = 1e6 * peer.secondsPerEvaluation(200 * args->repeats);
-      simbody_second = median(args->repeats, [&] {
+      simbody_second = medianOf(args->repeats, [&] {
         dynamics::SimbodyModel1 fresh(spec, first);
         const auto start = std::chrono::steady_clock::now();
         fresh.simulate(1e-3, 0.02);
@@ -156,7 +137,7 @@ void addBenchCommand(CLI::App& app) {
       simbody_note = e.what();
     }
 
-    const std::string host = machine();
+    const std::string host = machineDescription();
     std::string md = "# steercal bench (paper Fig. 4)\n\nMachine: " + host + ". Medians of " + std::to_string(args->repeats) +
                      " repeats; the first second of `" + maneuver.source + "`.\n\n" +
                      "| model | RK4 20 ms | Euler 7 ms | RK4 1 ms | one right-hand side | real-time factor at RK4 20 ms |\n"

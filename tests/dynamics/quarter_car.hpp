@@ -35,6 +35,27 @@ inline Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, 
   return b;
 }
 
+/// A spatial slider-crank: the crank turns about z, the connecting rod hangs on a spherical
+/// joint at the crank pin, and its far end (body 1, point (0.3, 0, 0)) is held by `slider`
+/// (a point-on-line or point-on-path constraint, whose other fields the caller sets).
+inline Model sliderCrank(Constraint slider) {
+  Model model;
+  const int crank = model.addBody(revoluteBody("crank", 0.8, {0.05, 0, 0}, Vec3(2e-4, 8e-4, 8e-4).asDiagonal(), kGround,
+                                               Vec3::Zero(), Vec3::UnitZ()));
+  Body rod;
+  rod.name = "rod";
+  rod.mass = 0.5;
+  rod.com = {0.15, 0, 0};
+  rod.inertia = Vec3(1e-4, 4e-3, 4e-3).asDiagonal();
+  rod.joint.type = JointType::Spherical;
+  rod.joint.parent = crank;
+  rod.joint.origin = {0.1, 0, 0};
+  model.addBody(rod);
+  slider.b = {1, {0.3, 0, 0}};
+  model.addConstraint(slider);
+  return model;
+}
+
 /// Rotation about y by f(q) = q + 0.4 sin q, and a translation 0.1·q² along x.
 struct WobblyDrive {
   template <typename T>

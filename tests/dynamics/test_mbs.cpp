@@ -298,24 +298,11 @@ TEST(Mbs, InitialConditionHoldsDuringAssemblyOnly) {
 // joint at the crank pin, and its far end slides on the x axis (point on a line, 2
 // equations). 4 coordinates − 2 = 2 degrees of freedom: the crank and the rod's spin.
 TEST(Mbs, PointOnLineSliderCrankKeepsItsConstraintsAndConservesEnergy) {
-  Model model;
-  const int crank = model.addBody(revoluteBody("crank", 0.8, {0.05, 0, 0}, Vec3(2e-4, 8e-4, 8e-4).asDiagonal(), kGround,
-                                               Vec3::Zero(), Vec3::UnitZ()));
-  Body rod;
-  rod.name = "rod";
-  rod.mass = 0.5;
-  rod.com = {0.15, 0, 0};
-  rod.inertia = Vec3(1e-4, 4e-3, 4e-3).asDiagonal();
-  rod.joint.type = JointType::Spherical;
-  rod.joint.parent = crank;
-  rod.joint.origin = {0.1, 0, 0};
-  model.addBody(rod);
   Constraint slider;
   slider.type = ConstraintType::PointOnLine;
   slider.a = {kGround, Vec3::Zero()};
-  slider.b = {1, {0.3, 0, 0}};
   slider.axis = Vec3::UnitX();
-  model.addConstraint(slider);
+  const Model model = sliderCrank(slider);
   EXPECT_EQ(model.degreesOfFreedom(), 2);
   Eigen::VectorXd q(4);
   q << 0.6, 0.0, 0.0, -0.8;  // crank, rod α (spin), β, ψ
@@ -336,7 +323,7 @@ TEST(Mbs, PointOnLineSliderCrankKeepsItsConstraintsAndConservesEnergy) {
       system.accelerations(s.q, s.qd, s.t);
       worst = std::max(worst, std::abs(totalEnergy(system) - e0));
       residual = std::max(residual, system.statistics().last_position_residual);
-      const Vec3 tip = pointMotion(system.bodies(), slider.b, 4).position;
+      const Vec3 tip = pointMotion(system.bodies(), model.constraints()[0].b, 4).position;
       residual = std::max({residual, std::abs(tip.y()), std::abs(tip.z())});
     }
     return std::pair{worst, residual};

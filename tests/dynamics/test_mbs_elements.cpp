@@ -155,21 +155,8 @@ TEST(PointOnPath, BeadOnATurningWireConservesEnergyAndStaysOnIt) {
 // A two-point path is a straight line: the same accelerations as PointOnLine.
 TEST(PointOnPath, StraightPathEqualsPointOnLine) {
   auto build = [](bool as_path) {
-    Model model;
-    const int crank = model.addBody(revoluteBody("crank", 0.8, {0.05, 0, 0}, Vec3(2e-4, 8e-4, 8e-4).asDiagonal(),
-                                                 kGround, Vec3::Zero(), Vec3::UnitZ()));
-    Body rod;
-    rod.name = "rod";
-    rod.mass = 0.5;
-    rod.com = {0.15, 0, 0};
-    rod.inertia = Vec3(1e-4, 4e-3, 4e-3).asDiagonal();
-    rod.joint.type = JointType::Spherical;
-    rod.joint.parent = crank;
-    rod.joint.origin = {0.1, 0, 0};
-    model.addBody(rod);
     Constraint slider;
     slider.a = {kGround, Vec3(-0.2, 0.01, 0)};
-    slider.b = {1, {0.3, 0, 0}};
     if (as_path) {
       slider.type = ConstraintType::PointOnPath;
       slider.path = std::make_shared<SplinePath>(std::vector<Vec3>{{-0.2, 0.01, 0}, {0.9, 0.01, 0}});
@@ -177,8 +164,7 @@ TEST(PointOnPath, StraightPathEqualsPointOnLine) {
       slider.type = ConstraintType::PointOnLine;
       slider.axis = Vec3::UnitX();
     }
-    model.addConstraint(slider);
-    return model;
+    return sliderCrank(slider);
   };
   const Model line = build(false), path = build(true);
   Eigen::VectorXd q = vec({0.6, 0.0, 0.0, -0.8});
