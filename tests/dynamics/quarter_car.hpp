@@ -6,6 +6,7 @@
 #include "steercal/dynamics/mbs/driven_joint.hpp"
 #include "steercal/dynamics/mbs/embedding.hpp"
 #include "steercal/dynamics/mbs/energy.hpp"
+#include "steercal/dynamics/mbs/integrators.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
 namespace steercal::dynamics {
@@ -20,6 +21,23 @@ inline Eigen::VectorXd vec(std::initializer_list<double> values) {
 /// Kinetic plus gravitational energy at the last evaluation (force elements excluded).
 inline double totalEnergy(const Embedding<double>& s) {
   return kineticEnergy(s.model(), s.bodies()) + gravitationalEnergy(s.model(), s.bodies());
+}
+
+/// Integrates with RK4 and returns the largest energy error and constraint residual.
+inline std::pair<double, double> rk4Run(Embedding<double>& system, IntegrationState state, double dt, double duration) {
+  IntegratorStatistics stats;
+  system.accelerations(state.q, state.qd, state.t);
+  const double e0 = totalEnergy(system);
+  double worst_energy = 0.0, worst_residual = 0.0;
+  const int steps = static_cast<int>(std::lround(duration / dt));
+  for (int k = 0; k < steps; ++k) {
+    step(system, state, dt, FixedStepMethod::RungeKutta4, stats);
+    system.accelerations(state.q, state.qd, state.t);
+    worst_energy = std::max(worst_energy, std::abs(totalEnergy(system) - e0));
+    worst_residual = std::max({worst_residual, system.statistics().last_position_residual,
+                               system.statistics().last_velocity_residual});
+  }
+  return {worst_energy, worst_residual};
 }
 
 inline Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, int parent, Vec3 origin, Vec3 axis) {

@@ -128,18 +128,8 @@ TEST(PointOnPath, BeadOnATurningWireConservesEnergyAndStaysOnIt) {
   Embedding<double> system(bead.model, {0, 1, 4, 5, 6});
   auto run = [&](double dt) {
     system.setCoordinates(bead.q);
-    IntegrationState s{0.0, vec({bead.q[0], bead.q[1], bead.q[4], bead.q[5], bead.q[6]}), vec({1.5, 0.4, 2.0, -1.0, 3.0})};
-    IntegratorStatistics stats;
-    system.accelerations(s.q, s.qd, s.t);
-    const double e0 = totalEnergy(system);
-    double worst = 0.0, off_wire = 0.0;
-    for (int k = 0; k < static_cast<int>(std::lround(0.5 / dt)); ++k) {
-      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
-      system.accelerations(s.q, s.qd, s.t);
-      worst = std::max(worst, std::abs(totalEnergy(system) - e0));
-      off_wire = std::max({off_wire, system.statistics().last_position_residual, system.statistics().last_velocity_residual});
-    }
-    return std::pair{worst, off_wire};
+    const IntegrationState start{0.0, vec({bead.q[0], bead.q[1], bead.q[4], bead.q[5], bead.q[6]}), vec({1.5, 0.4, 2.0, -1.0, 3.0})};
+    return rk4Run(system, start, dt, 0.5);
   };
   const auto [coarse, r1] = run(2e-3);
   const auto [fine, r2] = run(1e-3);
