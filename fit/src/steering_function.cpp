@@ -92,24 +92,40 @@ SteeringFunction::SteeringFunction(Form form, FormDegrees degrees, std::vector<d
     throw std::invalid_argument("the C_r(V) correction term belongs to eq19 only");
 }
 
-ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, double speed) const {
+template <bool kHessian>
+void SteeringFunction::horner(double z, double r, double phi, double speed, ValueGradientHessian& out) const {
   if (!z_range.contains(z) || !r_range.contains(r) || (phi_range && !phi_range->contains(phi))) ++out_of_range_;
   // Nested Horner over φ (innermost), z and r, carrying the partial derivatives: for
-  // p = Σ a_k x^k, p ← p·x + a_k and p' ← p'·x + p (p before its update).
-  ValueAndGradient out;
+  // p = Σ a_k x^k, p'' ← p''·x + 2p', then p' ← p'·x + p, then p ← p·x + a_k (each update
+  // reads the lower derivatives before theirs).
   const double* c = dense_.data();
   for (int j = nr_ - 1; j >= 0; --j) {
-    double p = 0.0, p_z = 0.0, p_phi = 0.0;  // Σ_i z^i Σ_k c_ijk φ^k and its partials
+    // Σ_i z^i Σ_k c_ijk φ^k and its partials.
+    double p = 0.0, p_z = 0.0, p_phi = 0.0, p_zz = 0.0, p_zphi = 0.0, p_phiphi = 0.0;
     for (int i = nz_ - 1; i >= 0; --i) {
       const double* row = c + (j * nz_ + i) * nphi_;
-      double q = 0.0, q_phi = 0.0;
+      double q = 0.0, q_phi = 0.0, q_phiphi = 0.0;
       for (int k = nphi_ - 1; k >= 0; --k) {
+        if constexpr (kHessian) q_phiphi = q_phiphi * phi + 2.0 * q_phi;
         q_phi = q_phi * phi + q;
         q = q * phi + row[k];
+      }
+      if constexpr (kHessian) {
+        p_zz = p_zz * z + 2.0 * p_z;
+        p_zphi = p_zphi * z + p_phi;
+        p_phiphi = p_phiphi * z + q_phiphi;
       }
       p_z = p_z * z + p;
       p = p * z + q;
       p_phi = p_phi * z + q_phi;
+    }
+    if constexpr (kHessian) {
+      out.d_dr_dr = out.d_dr_dr * r + 2.0 * out.d_dr;
+      out.d_dz_dr = out.d_dz_dr * r + out.d_dz;
+      out.d_dr_dphi = out.d_dr_dphi * r + out.d_dphi;
+      out.d_dz_dz = out.d_dz_dz * r + p_zz;
+      out.d_dz_dphi = out.d_dz_dphi * r + p_zphi;
+      out.d_dphi_dphi = out.d_dphi_dphi * r + p_phiphi;
     }
     out.d_dr = out.d_dr * r + out.value;
     out.value = out.value * r + p;
@@ -117,7 +133,8 @@ ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, doub
     out.d_dphi = out.d_dphi * r + p_phi;
   }
   if (correction_.active()) {
-    // −C_r(V)·g(r); g is odd, or the literal r(1 − e^{−r/r0}) for r ≥ 0.
+    // −C_r(V)·g(r); g is odd, or the literal r(1 − e^{−r/r0}) for r ≥ 0. With m = |r| (or r),
+    // g' = (1 − e) + m·e/r0 and g'' = m'·e/r0·(2 − m/r0), e = e^{−m/r0}.
     const double cr = correction_.speedFactor(speed);
     const double magnitude = correction_.literal ? r : std::abs(r);
     const double decay = std::exp(-magnitude / correction_.r0);
@@ -125,7 +142,22 @@ ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, doub
     const double dg = (1.0 - decay) + magnitude * decay / correction_.r0;
     out.value -= cr * g;
     out.d_dr -= cr * dg;
+    if constexpr (kHessian) {
+      const double magnitude_slope = correction_.literal || r >= 0.0 ? 1.0 : -1.0;
+      out.d_dr_dr -= cr * magnitude_slope * decay / correction_.r0 * (2.0 - magnitude / correction_.r0);
+    }
   }
+}
+
+ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, double speed) const {
+  ValueGradientHessian out;
+  horner<false>(z, r, phi, speed, out);
+  return out;
+}
+
+ValueGradientHessian SteeringFunction::evaluateWithHessian(double z, double r, double phi, double speed) const {
+  ValueGradientHessian out;
+  horner<true>(z, r, phi, speed, out);
   return out;
 }
 

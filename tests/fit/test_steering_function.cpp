@@ -58,6 +58,42 @@ TEST(SteeringFunction, GradientMatchesCentralDifferences) {
   }
 }
 
+TEST(SteeringFunction, HessianMatchesCentralDifferencesOfTheGradient) {
+  for (const auto& [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}}, {Form::Eq20, FormDegrees{}},
+                                      {Form::Eq20, FormDegrees{3, 3, 2}}, {Form::Poly, FormDegrees{4, 3, 2}}}) {
+    for (bool literal : {false, true}) {
+      Correction correction;
+      if (form == Form::Eq19) correction.c = {0.5, 0.01, -1e-4, 2e-6};
+      correction.literal = literal;
+      const SteeringFunction f(form, degrees, randomCoefficients(formMonomials(form, degrees).size(), 11), correction);
+      // Rack steps well inside the correction's r0 = 1 mm scale, and no point at r = 0
+      // (the odd correction's second derivative jumps there).
+      const double h = 1e-6, hr = 1e-8;
+      for (auto [z, r, phi] : {std::tuple{0.03, -0.002, 0.05}, {-0.07, 0.0006, -0.1}, {0.01, 0.004, 0.02}}) {
+        const ValueGradientHessian H = f.evaluateWithHessian(z, r, phi, 20.0);
+        const ValueAndGradient g = f.evaluate(z, r, phi, 20.0);
+        EXPECT_EQ(H.value, g.value);
+        EXPECT_EQ(H.d_dz, g.d_dz);
+        EXPECT_EQ(H.d_dr, g.d_dr);
+        EXPECT_EQ(H.d_dphi, g.d_dphi);
+        auto dz = [&](double step) { return (f.evaluate(z + step, r, phi, 20.0).d_dz - f.evaluate(z - step, r, phi, 20.0).d_dz) / (2 * step); };
+        const ValueAndGradient r_plus = f.evaluate(z, r + hr, phi, 20.0), r_minus = f.evaluate(z, r - hr, phi, 20.0);
+        const ValueAndGradient p_plus = f.evaluate(z, r, phi + h, 20.0), p_minus = f.evaluate(z, r, phi - h, 20.0);
+        const double scale = 1.0 + std::abs(H.d_dr_dr) * 1e-6;
+        EXPECT_NEAR(H.d_dz_dz, dz(h), 1e-5);
+        EXPECT_NEAR(H.d_dz_dr, (r_plus.d_dz - r_minus.d_dz) / (2 * hr), 1e-5);
+        EXPECT_NEAR(H.d_dr_dr, (r_plus.d_dr - r_minus.d_dr) / (2 * hr), 1e-4 * scale);
+        EXPECT_NEAR(H.d_dr_dphi, (r_plus.d_dphi - r_minus.d_dphi) / (2 * hr), 1e-5);
+        EXPECT_NEAR(H.d_dz_dphi, (p_plus.d_dz - p_minus.d_dz) / (2 * h), 1e-5);
+        EXPECT_NEAR(H.d_dphi_dphi, (p_plus.d_dphi - p_minus.d_dphi) / (2 * h), 1e-5);
+        EXPECT_NEAR(H.alongTwice(1.0, 2.0, -1.0),
+                    H.d_dz_dz + 4 * H.d_dr_dr + H.d_dphi_dphi + 2 * (2 * H.d_dz_dr - H.d_dz_dphi - 2 * H.d_dr_dphi), 1e-9 * scale);
+      }
+      if (form != Form::Eq19) break;
+    }
+  }
+}
+
 TEST(SteeringFunction, Eq19IsTheFormulaOfThePaper) {
   const std::vector<double> c = {0.01, 0.2, -3.0, 40.0, -7.0, 0.5, -20.0};  // a0..a3, b0..b2
   Correction correction;

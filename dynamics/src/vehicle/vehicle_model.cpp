@@ -110,9 +110,8 @@ UcaSplit splitUca(const RigidBodySpec& uca, const FrontCornerSpec& c) {
 ///
 /// With u1 = a (the LCA axis), u2 = A(−θ)·e_x, u3 = A(−θ)Rx(−φ)·e_z and u4 the next frame's
 /// e_x, the angular velocity is ω = −θ̇·u1 − φ̇·u2 + δ̇·u3 − side·γ̇·u4 (u2 only in the road
-/// frame). Its Jacobian is exact from the functions' gradients; the bias α = J̇·q̇ needs
-/// δ̈ and γ̈ at q̈ = 0, whose Hessian part comes from a central difference of the exact
-/// gradients along the velocity (relative error about 1e-10), as AutoDiffDrivenMotion does.
+/// frame). Its Jacobian is exact from the functions' gradients, and so is the bias α = J̇·q̇,
+/// whose δ̈ and γ̈ at q̈ = 0 come from the functions' Hessians.
 class SteeredWheelMotion final : public DrivenMotion {
  public:
   SteeredWheelMotion(std::shared_ptr<const WheelSteeringFunctions> functions, std::shared_ptr<double> speed, Vec3 lca_axis,
@@ -127,8 +126,8 @@ class SteeredWheelMotion final : public DrivenMotion {
     const double z = amplitude_ * std::cos(theta - phase_) - offset_;
     const double dz = -amplitude_ * std::sin(theta - phase_), ddz = -amplitude_ * std::cos(theta - phase_);
     const double speed = *speed_;
-    const fit::ValueAndGradient d = functions_->delta.evaluate(z, rack, q[2], speed);
-    const fit::ValueAndGradient g = functions_->gamma.evaluate(z, rack, q[2], speed);
+    const fit::ValueGradientHessian d = functions_->delta.evaluateWithHessian(z, rack, q[2], speed);
+    const fit::ValueGradientHessian g = functions_->gamma.evaluateWithHessian(z, rack, q[2], speed);
     const Mat3 r1 = axisAngleRotation(axis_, -theta);
     const Mat3 r12 = road ? Mat3(r1 * rotationX(-phi)) : r1;
     const Mat3 r123 = r12 * rotationZ(d.value);
@@ -149,17 +148,11 @@ class SteeredWheelMotion final : public DrivenMotion {
     const double gamma_dot = grad_gamma[0] * qd[0] + grad_gamma[1] * qd[1] + grad_gamma[2] * qd[2];
     const Vec3 w1 = -theta_dot * u1, w2 = w1 - phi_dot * u2, w3 = w2 + delta_dot * u3;
     const double dz_dt = dz * theta_dot;
-    // d/dt of ∇_(z,r,φ) along (ż, ṙ, φ̇), by a central difference of the exact gradients.
-    const double h = 1e-6;
-    // d/dt(∇f·q̇) at q̈ = 0: (d∇f/dt)·(ż, ṙ, φ̇), plus the z(θ) curvature term f_z·z''·θ̇².
-    auto secondRate = [&](const fit::SteeringFunction& f, const fit::ValueAndGradient& at) {
-      const fit::ValueAndGradient plus = f.evaluate(z + h * dz_dt, rack + h * qd[1], q[2] + h * qd[2], speed);
-      const fit::ValueAndGradient minus = f.evaluate(z - h * dz_dt, rack - h * qd[1], q[2] - h * qd[2], speed);
-      return ((plus.d_dz - minus.d_dz) * dz_dt + (plus.d_dr - minus.d_dr) * qd[1] + (plus.d_dphi - minus.d_dphi) * qd[2]) /
-                 (2.0 * h) +
-             at.d_dz * ddz * theta_dot * theta_dot;
+    // d²f/dt² at q̈ = 0: the Hessian along (ż, ṙ, φ̇), plus the z(θ) curvature term f_z·z''·θ̇².
+    auto secondRate = [&](const fit::ValueGradientHessian& at) {
+      return at.alongTwice(dz_dt, qd[1], qd[2]) + at.d_dz * ddz * theta_dot * theta_dot;
     };
-    const double delta_ddot = secondRate(functions_->delta, d), gamma_ddot = secondRate(functions_->gamma, g);
+    const double delta_ddot = secondRate(d), gamma_ddot = secondRate(g);
     out.alpha_bias = -phi_dot * w1.cross(u2) + delta_ddot * u3 + delta_dot * w2.cross(u3) -
                      side_ * (gamma_ddot * u4 + gamma_dot * w3.cross(u4));
     out.accel_bias.setZero();

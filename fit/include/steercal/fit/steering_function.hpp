@@ -71,6 +71,16 @@ struct ValueAndGradient {
   double d_dz = 0.0, d_dr = 0.0, d_dphi = 0.0;
 };
 
+/// The value, the gradient and the (symmetric) Hessian in (z, r, φ).
+struct ValueGradientHessian : ValueAndGradient {
+  double d_dz_dz = 0.0, d_dz_dr = 0.0, d_dz_dphi = 0.0, d_dr_dr = 0.0, d_dr_dphi = 0.0, d_dphi_dphi = 0.0;
+  /// vᵀ·H·v along v = (ż, ṙ, φ̇): the second time derivative at zero accelerations.
+  double alongTwice(double dz, double dr, double dphi) const {
+    return d_dz_dz * dz * dz + d_dr_dr * dr * dr + d_dphi_dphi * dphi * dphi +
+           2.0 * (d_dz_dr * dz * dr + d_dz_dphi * dz * dphi + d_dr_dphi * dr * dphi);
+  }
+};
+
 class SteeringFunction {
  public:
   SteeringFunction() = default;
@@ -92,6 +102,8 @@ class SteeringFunction {
 
   /// Value and partial derivatives at (z, r, φ) and speed V [m/s].
   ValueAndGradient evaluate(double z, double r, double phi, double speed = 0.0) const;
+  /// With the second partial derivatives too (Model 4's bias accelerations).
+  ValueGradientHessian evaluateWithHessian(double z, double r, double phi, double speed = 0.0) const;
   double value(double z, double r, double phi, double speed = 0.0) const {
     return evaluate(z, r, phi, speed).value;
   }
@@ -108,6 +120,8 @@ class SteeringFunction {
   std::vector<double> coefficients_;
   Correction correction_;
   bool depends_on_roll_ = false;
+  template <bool kHessian>
+  void horner(double z, double r, double phi, double speed, ValueGradientHessian& out) const;
   // The coefficients as a dense (r, z, φ) tensor, zero where a form has no term, for
   // nested Horner evaluation: index (j·nz + i)·nφ + k for z^i r^j φ^k.
   int nz_ = 1, nr_ = 1, nphi_ = 1;

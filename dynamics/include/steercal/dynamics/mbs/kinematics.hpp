@@ -112,45 +112,61 @@ void jointRates(JointType type, const T* qd, JointMotion<T>& m) {
   }
 }
 
+/// A joint's relative motion at its coordinates q and speeds qd, into `m`: every part the
+/// kinematics reads is written (the first jointCoordinateCount columns of H_ω and H_v), so
+/// `m` can be reused from one evaluation to the next without clearing.
 template <typename T>
-JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
-  JointMotion<T> m;
+void jointMotion(const Joint& joint, const T* q, const T* qd, JointMotion<T>& m) {
   switch (joint.type) {
     case JointType::Revolute:
       m.rotation = axisAngleRotation(joint.axis, q[0]);
+      m.translation.setZero();
       m.H_omega.col(0) = joint.axis.template cast<T>();
+      m.H_v.col(0).setZero();
       break;
     case JointType::Prismatic:
+      m.rotation.setIdentity();
       m.translation = joint.axis.template cast<T>() * q[0];
+      m.H_omega.col(0).setZero();
       m.H_v.col(0) = joint.axis.template cast<T>();
       break;
     case JointType::Spherical:
+      m.translation.setZero();
+      m.H_v.template leftCols<3>().setZero();
       cardanMotion(q, 0, m);
       break;
-    case JointType::Driven:
-      break;  // see drivenJointMotion
+    case JointType::Driven:  // see drivenJointMotion
+      m.rotation.setIdentity();
+      m.translation.setZero();
+      break;
     case JointType::Free:
       m.translation << q[0], q[1], q[2];
       m.H_v.template leftCols<3>().setIdentity();
+      m.H_v.template rightCols<3>().setZero();
+      m.H_omega.template leftCols<3>().setZero();
       cardanMotion(q + 3, 3, m);
       break;
   }
   jointRates(joint.type, qd, m);
+}
+
+template <typename T>
+JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
+  JointMotion<T> m;
+  jointMotion(joint, q, qd, m);
   return m;
 }
 
 /// A driven joint's motion in double at input values and rates, with its Jacobian columns.
-inline JointMotion<double> drivenJointMotionAt(const Joint& joint, const double* inputs, const double* rates,
-                                               DrivenJointMotion& d) {
+inline void drivenJointMotionAt(const Joint& joint, const double* inputs, const double* rates, DrivenJointMotion& d,
+                                JointMotion<double>& m) {
   joint.driven->evaluate(inputs, rates, d);
-  JointMotion<double> m;
   m.rotation = d.rotation;
   m.translation = d.translation;
   m.omega = d.J_omega * Eigen::Map<const Eigen::VectorXd>(rates, d.J_omega.cols());
   m.velocity = d.J_v * Eigen::Map<const Eigen::VectorXd>(rates, d.J_v.cols());
   m.alpha_bias = d.alpha_bias;
   m.accel_bias = d.accel_bias;
-  return m;
 }
 
 /// The relative motion of a driven joint, with its Jacobian columns at its inputs. The
@@ -160,8 +176,8 @@ inline JointMotion<double> drivenJointMotionAt(const Joint& joint, const double*
 /// because exact ones would need second-order dual numbers, which Ceres' Jet cannot nest
 /// inside Eigen expressions.
 template <typename T>
-JointMotion<T> drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>& qd,
-                                 Eigen::Matrix<T, 3, Eigen::Dynamic>& J_omega, Eigen::Matrix<T, 3, Eigen::Dynamic>& J_v) {
+void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>& qd, Eigen::Matrix<T, 3, Eigen::Dynamic>& J_omega,
+                       Eigen::Matrix<T, 3, Eigen::Dynamic>& J_v, JointMotion<T>& m) {
   const auto count = static_cast<Eigen::Index>(joint.driven_inputs.size());
   thread_local DrivenJointMotion d;
   thread_local Eigen::VectorXd inputs, rates;
@@ -171,13 +187,13 @@ JointMotion<T> drivenJointMotion(const Joint& joint, const VectorX<T>& q, const 
     inputs[k] = scalarValue(q[joint.driven_inputs[static_cast<std::size_t>(k)]]);
     rates[k] = scalarValue(qd[joint.driven_inputs[static_cast<std::size_t>(k)]]);
   }
-  const JointMotion<double> centre = drivenJointMotionAt(joint, inputs.data(), rates.data(), d);
   if constexpr (std::is_same_v<T, double>) {
+    drivenJointMotionAt(joint, inputs.data(), rates.data(), d, m);
     J_omega = d.J_omega;
     J_v = d.J_v;
-    return centre;
   } else {
-    JointMotion<T> m;
+    JointMotion<double> centre;
+    drivenJointMotionAt(joint, inputs.data(), rates.data(), d, centre);
     J_omega.resize(3, count);
     J_v.resize(3, count);
     auto setValues = [](auto& jet_matrix, const auto& values) {
@@ -207,7 +223,7 @@ JointMotion<T> drivenJointMotion(const Joint& joint, const VectorX<T>& q, const 
           shifted_inputs[k] += sign * h * scalarValue(q[index].v[p]);
           shifted_rates[k] += sign * h * scalarValue(qd[index].v[p]);
         }
-        side[s] = drivenJointMotionAt(joint, shifted_inputs.data(), shifted_rates.data(), d);
+        drivenJointMotionAt(joint, shifted_inputs.data(), shifted_rates.data(), d, side[s]);
         if (s == 0) {
           J_omega_plus = d.J_omega;
           J_v_plus = d.J_v;
@@ -226,19 +242,17 @@ JointMotion<T> drivenJointMotion(const Joint& joint, const VectorX<T>& q, const 
       setDerivative(J_omega, J_omega_plus, d.J_omega);
       setDerivative(J_v, J_v_plus, d.J_v);
     }
-    return m;
   }
 }
 
-/// The joint's own motion `own` carried by a driven frame `frame` (both relative to the
-/// joint frame): the composed relative motion, with the own coordinates' columns rotated into
-/// the joint frame and the driven inputs' translational columns given the lever of the own
-/// translation.
+/// The joint's own motion `own` (with `own_count` coordinates) carried by a driven frame
+/// `frame` (both relative to the joint frame), into `m`: the composed relative motion, with
+/// the own coordinates' columns rotated into the joint frame and the driven inputs'
+/// translational columns given the lever of the own translation.
 template <typename T>
-JointMotion<T> composeJointMotion(const JointMotion<T>& frame, const JointMotion<T>& own,
-                                  const Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega,
-                                  Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v) {
-  JointMotion<T> m;
+void composeJointMotion(const JointMotion<T>& frame, const JointMotion<T>& own, int own_count,
+                        const Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega, Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v,
+                        JointMotion<T>& m) {
   const Matrix3<T>& r = frame.rotation;
   const Vector3<T> lever = r * own.translation;
   const Vector3<T> omega_own = r * own.omega, v_own = r * own.velocity;
@@ -249,24 +263,28 @@ JointMotion<T> composeJointMotion(const JointMotion<T>& frame, const JointMotion
   m.alpha_bias = frame.alpha_bias + frame.omega.cross(omega_own) + r * own.alpha_bias;
   m.accel_bias = frame.accel_bias + frame.alpha_bias.cross(lever) + frame.omega.cross(frame.omega.cross(lever)) +
                  T(2.0) * frame.omega.cross(v_own) + r * own.accel_bias;
-  m.H_omega.noalias() = r * own.H_omega;
-  m.H_v.noalias() = r * own.H_v;
+  m.H_omega.leftCols(own_count).noalias() = r * own.H_omega.leftCols(own_count);
+  m.H_v.leftCols(own_count).noalias() = r * own.H_v.leftCols(own_count);
   driven_v.noalias() -= skew(lever) * driven_omega;
-  return m;
 }
 
-/// A driven joint's relative motion (with its own coordinates' motion composed on, if any),
-/// and its inputs' Jacobian columns.
+/// A driven joint's relative motion (with its own coordinates' motion composed on, if any)
+/// into `m`, and its inputs' Jacobian columns.
 template <typename T>
-JointMotion<T> drivenBodyMotion(const Body& body, const VectorX<T>& q, const VectorX<T>& qd,
-                                Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega, Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v) {
+void drivenBodyMotion(const Body& body, const VectorX<T>& q, const VectorX<T>& qd, Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega,
+                      Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v, JointMotion<T>& m) {
   const Joint& joint = body.joint;
-  const int c0 = body.first_coordinate;
-  const JointMotion<T> frame = drivenJointMotion(joint, q, qd, driven_omega, driven_v);
-  if (jointCoordinateCount(joint.type) == 0) return frame;
+  const int c0 = body.first_coordinate, own_count = jointCoordinateCount(joint.type);
+  if (own_count == 0) {
+    drivenJointMotion(joint, q, qd, driven_omega, driven_v, m);
+    return;
+  }
   // A driven frame carrying the joint's own motion (Model 4's front wheel: steered and
   // cambered by functions, spinning on its own coordinate).
-  return composeJointMotion(frame, jointMotion(joint, q.data() + c0, qd.data() + c0), driven_omega, driven_v);
+  thread_local JointMotion<T> frame, own;
+  drivenJointMotion(joint, q, qd, driven_omega, driven_v, frame);
+  jointMotion(joint, q.data() + c0, qd.data() + c0, own);
+  composeJointMotion(frame, own, own_count, driven_omega, driven_v, m);
 }
 
 /// The velocity and bias accelerations of a body from its parent's (none for the ground)
@@ -307,7 +325,10 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
     const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
     const bool driven = joint.driven != nullptr;
     thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
-    out.joint = driven ? drivenBodyMotion(body, q, qd, driven_omega, driven_v) : jointMotion(joint, q.data() + c0, qd.data() + c0);
+    if (driven)
+      drivenBodyMotion(body, q, qd, driven_omega, driven_v, out.joint);
+    else
+      jointMotion(joint, q.data() + c0, qd.data() + c0, out.joint);
     const JointMotion<T>& m = out.joint;
     const BodyMotion<T>* p = joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(joint.parent)];
     const Matrix3<T> joint_rotation = joint.rotation.template cast<T>();
@@ -346,7 +367,7 @@ void updateBodyVelocities(const Model& model, const VectorX<T>& q, const VectorX
     BodyMotion<T>& out = bodies[k];
     if (body.joint.driven) {
       thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
-      out.joint = drivenBodyMotion(body, q, qd, driven_omega, driven_v);
+      drivenBodyMotion(body, q, qd, driven_omega, driven_v, out.joint);
     } else {
       jointRates(body.joint.type, qd.data() + body.first_coordinate, out.joint);
     }
