@@ -144,7 +144,7 @@ class Embedding {
       if (m > 0 && predictor_valid_) {
         for (int k = 0; k < ni; ++k)
           step_i_[k] = q_independent[k] - q_[independent_[static_cast<std::size_t>(k)]];
-        step_m_.noalias() = dep_of_ind_ * step_i_;
+        step_m_.noalias() = dep_of_ind_.lazyProduct(step_i_);
         for (std::size_t k = 0; k < dependent_.size(); ++k)
           q_[dependent_[k]] += dep_time_rate_[static_cast<Eigen::Index>(k)] * (t - last_time_) - step_m_[static_cast<Eigen::Index>(k)];
       }
@@ -155,12 +155,18 @@ class Embedding {
     }
     solvePositions(t);
     if (m > 0) {
-      // B at the solved pose: solvePositions' last evaluation was there.
+      // B at the solved pose: solvePositions' last evaluation was there. One solve gives
+      // E = B_d⁻¹B_i and B_d⁻¹g, then q̇_d = B_d⁻¹g − E·q̇_i.
       factorDependent(t);
       gatherColumns(constraints_.B, independent_, bi_);
-      step_m_ = constraints_.g;
-      step_m_.noalias() -= bi_ * qd_independent;
-      solveInto(lu_, step_m_, qd_dep_);
+      bi_g_.resize(m, ni + 1);
+      bi_g_.leftCols(ni) = bi_;
+      bi_g_.col(ni) = constraints_.g;
+      solveInto(lu_, bi_g_, dep_solution_);
+      dep_of_ind_ = dep_solution_.leftCols(ni);
+      dep_time_rate_ = dep_solution_.col(ni);
+      qd_dep_ = dep_time_rate_;
+      qd_dep_.noalias() -= dep_of_ind_.lazyProduct(qd_independent);
       for (std::size_t k = 0; k < dependent_.size(); ++k) qd_[dependent_[k]] = qd_dep_[static_cast<Eigen::Index>(k)];
     }
     // With constraints, the poses are those of solvePositions' last pass and only the
@@ -191,37 +197,34 @@ class Embedding {
     // Φ, g and γ at the new speeds; B (same pose) stays from solvePositions.
     evaluateConstraints(model_, bodies_, q_, t, constraints_, false, false);
     step_m_ = constraints_.g;
-    step_m_.noalias() -= constraints_.B * qd_;
+    step_m_.noalias() -= constraints_.B.lazyProduct(qd_);
     statistics_.last_velocity_residual = maxAbs(step_m_);
     // E = B_d⁻¹B_i and γ_D = B_d⁻¹γ; B_di = [I; −E] (rows in the independent, then the
     // dependent order) and γ_d = [0; γ_D]. By blocks of a:
     //   [A] = a_II − a_ID·E − Eᵀ·a_DI + Eᵀ·a_DD·E,  {R} = f_I − a_ID·γ_D − Eᵀ(f_D − a_DD·γ_D).
+    // The products are small (tens of rows): coefficient-wise, without GEMM's packing.
     reduced_rhs_.resize(ni);
     rhs_d_.resize(m);
-    gatherColumns(constraints_.B, independent_, bi_);
-    solveInto(lu_, bi_, dep_of_ind_);
     solveInto(lu_, constraints_.gamma, qd_dep_);
     gatherBlock(mass_, independent_, independent_, a_ii_);
     gatherBlock(mass_, independent_, dependent_, a_id_);
     gatherBlock(mass_, dependent_, dependent_, a_dd_);
-    a_id_e_.noalias() = a_id_ * dep_of_ind_;
-    a_dd_e_.noalias() = a_dd_ * dep_of_ind_;
+    a_id_e_.noalias() = a_id_.lazyProduct(dep_of_ind_);
+    a_dd_e_.noalias() = a_dd_.lazyProduct(dep_of_ind_);
     reduced_mass_ = a_ii_;
     reduced_mass_ -= a_id_e_;
     reduced_mass_ -= a_id_e_.transpose();
-    reduced_mass_.noalias() += dep_of_ind_.transpose() * a_dd_e_;
+    reduced_mass_.noalias() += dep_of_ind_.transpose().lazyProduct(a_dd_e_);
     for (int k = 0; k < ni; ++k) reduced_rhs_[k] = rhs_[independent_[static_cast<std::size_t>(k)]];
     for (std::size_t k = 0; k < dependent_.size(); ++k) rhs_d_[static_cast<Eigen::Index>(k)] = rhs_[dependent_[k]];
-    reduced_rhs_.noalias() -= a_id_ * qd_dep_;
-    rhs_d_.noalias() -= a_dd_ * qd_dep_;
-    reduced_rhs_.noalias() -= dep_of_ind_.transpose() * rhs_d_;
+    reduced_rhs_.noalias() -= a_id_.lazyProduct(qd_dep_);
+    rhs_d_.noalias() -= a_dd_.lazyProduct(qd_dep_);
+    reduced_rhs_.noalias() -= dep_of_ind_.transpose().lazyProduct(rhs_d_);
     // γ_d in full order, for fullAccelerations().
     gamma_d_.setZero(n);
     for (std::size_t r = 0; r < dependent_.size(); ++r) gamma_d_[dependent_[r]] = qd_dep_[static_cast<Eigen::Index>(r)];
     if constexpr (std::is_same_v<T, double>) {
-      // For the next call's predictor: B_d⁻¹g (the constraints' own time rate).
-      step_m_ = constraints_.g;
-      solveInto(lu_, step_m_, dep_time_rate_);
+      // For the next call's predictor, E and B_d⁻¹g (the constraints' own time rate) stay.
       last_time_ = t;
       predictor_valid_ = true;
     }
@@ -427,7 +430,7 @@ class Embedding {
   Eigen::LLT<MatrixX<T>> llt_;
   KaneScratch<T> kane_scratch_;
   // Workspace of accelerations(), sized on the first call.
-  MatrixX<T> mass_, bd_, bi_, dep_of_ind_, a_ii_, a_id_, a_dd_, a_id_e_, a_dd_e_, reduced_mass_, inverse_, identity_, bd_inverse_;
+  MatrixX<T> mass_, bd_, bi_, bi_g_, dep_solution_, dep_of_ind_, a_ii_, a_id_, a_dd_, a_id_e_, a_dd_e_, reduced_mass_, inverse_, identity_, bd_inverse_;
   VectorX<T> q_, qd_, rhs_, rhs_d_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, dep_time_rate_;
   // The Newton predictor's linearization (double only): valid after an evaluation, until
   // the partition changes.
