@@ -49,6 +49,7 @@ add_subdirectory(common)
 add_subdirectory(kinematics)
 add_subdirectory(fit)
 add_subdirectory(dynamics)
+add_subdirectory(calibration)
 add_subdirectory(apps)
 add_subdirectory(bench)
 

@@ -10,14 +10,15 @@ add_library(steercal_cli
   steercal/simulate_options.cpp
   steercal/bench.cpp
   steercal/compare.cpp
-  steercal/comparison.cpp
+  steercal/crv.cpp
+  steercal/tune.cpp
   report/gnuplot.cpp
   report/sweep_report.cpp
   report/fit_report.cpp
 )
 target_include_directories(steercal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(steercal_cli
-  PUBLIC steercal_kinematics steercal_fit steercal_vehicle steercal_simbody_peer CLI11::CLI11
+  PUBLIC steercal_kinematics steercal_fit steercal_vehicle steercal_calibration steercal_simbody_peer CLI11::CLI11
   PRIVATE steercal_warnings nlohmann_json::nlohmann_json)
 
 add_executable(steercal steercal/main.cpp)

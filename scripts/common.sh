@@ -5,7 +5,7 @@
 STEERCAL_PACKAGES=(
   g++ cmake make ccache pkg-config
   libeigen3-dev libceres-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libssl-dev
-  libgtest-dev libsimbody-dev gnuplot-nox
+  libgtest-dev libsimbody-dev libnlopt-cxx-dev gnuplot-nox
 )
 
 steercal_install_dependencies() {

@@ -17,6 +17,8 @@ int runCommandLine(int argc, const char* const* argv) {
   addFitCommand(app);
   addSimulateCommand(app);
   addCompareCommand(app);
+  addCrvCommand(app);
+  addTuneCommand(app);
   addBenchCommand(app);
   try {
     app.parse(argc, argv);

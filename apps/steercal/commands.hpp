@@ -19,6 +19,8 @@ void addFitCommand(CLI::App& app);
 void addSimulateCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addCompareCommand(CLI::App& app);
+void addCrvCommand(CLI::App& app);
+void addTuneCommand(CLI::App& app);
 
 /// Parses and runs; returns the process exit code. Errors go to stderr.
 int runCommandLine(int argc, const char* const* argv);

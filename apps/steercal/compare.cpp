@@ -17,7 +17,7 @@
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
-#include "steercal/comparison.hpp"
+#include "steercal/calibration/comparison.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/simulate_options.hpp"
 
@@ -95,10 +95,10 @@ void addCompareCommand(CLI::App& app) {
     const std::filesystem::path dir = args->out;
     std::filesystem::create_directories(dir);
     for (const auto& [model, result] : runs) dynamics::writeSimulationCsv(result, dir / ("run_" + model + ".csv"));
-    const Comparison comparison = compareRuns(runs, args->reference);
-    writeFileAtomically(dir / "comparison.md", comparisonMarkdown(comparison, maneuver.name));
-    writeFileAtomically(dir / "comparison.json", comparisonJson(comparison, maneuver).dump(2) + "\n");
-    std::fputs(comparisonMarkdown(comparison, maneuver.name).c_str(), stdout);
+    const calibration::Comparison comparison = calibration::compareRuns(runs, args->reference);
+    writeFileAtomically(dir / "comparison.md", calibration::comparisonMarkdown(comparison, maneuver.name));
+    writeFileAtomically(dir / "comparison.json", calibration::comparisonJson(comparison, maneuver).dump(2) + "\n");
+    std::fputs(calibration::comparisonMarkdown(comparison, maneuver.name).c_str(), stdout);
 
     // Fig. 2: the reference against the linear model; Fig. 3: the multibody models.
     std::vector<std::string> fig2{args->reference}, fig3;

@@ -136,6 +136,17 @@ std::string coefficientFileText(const CoefficientFile& file) {
                    {"vehicle_file", p.vehicle_file},
                    {"vehicle_sha256", p.vehicle_sha256},
                    {"grid", {{"r_m", axisJson(p.grid.rack)}, {"z_m", axisJson(p.grid.height)}, {"phi_rad", axisJson(p.grid.roll)}}}};
+  if (!file.calibration.empty()) {
+    Json steps = Json::array();
+    for (const CalibrationRecord& c : file.calibration) {
+      Json parameters = Json::object();
+      for (const auto& [name, value] : c.parameters) parameters[name] = value;
+      steps.push_back({{"step", c.step}, {"description", c.description}, {"training", c.training}, {"objective", c.objective},
+                       {"objective_before", c.objective_before}, {"objective_after", c.objective_after},
+                       {"parameters", parameters}});
+    }
+    doc["calibration"] = steps;
+  }
   return doc.dump(2) + "\n";
 }
 
@@ -280,6 +291,30 @@ CoefficientFile parseDocument(const std::string& text, const std::string& source
     if (!(a->min <= a->max)) in.fail(std::string("source.grid.") + key, &grid[key], "min <= max");
   if (p.vehicle_sha256.size() != 64 || p.vehicle_sha256.find_first_not_of("0123456789abcdef") != std::string::npos)
     in.fail("source.vehicle_sha256", &src["vehicle_sha256"], "64 lower-case hex digits (a SHA-256)");
+  if (doc.contains("calibration")) {
+    const Json& steps = doc["calibration"];
+    if (!steps.is_array()) in.fail("calibration", &steps, "a list of calibration steps");
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      const std::string field = "calibration[" + std::to_string(k) + "].";
+      const Json& step = steps[k];
+      CalibrationRecord c;
+      c.step = in.text(step, field, "step");
+      c.description = in.text(step, field, "description");
+      c.objective = in.text(step, field, "objective");
+      c.objective_before = in.number(step, field, "objective_before");
+      c.objective_after = in.number(step, field, "objective_after");
+      const Json& training = in.at(step, field, "training");
+      if (!training.is_array()) in.fail(field + "training", &training, "a list of maneuvers");
+      for (std::size_t t = 0; t < training.size(); ++t) {
+        if (!training[t].is_string()) in.fail(field + "training[" + std::to_string(t) + "]", &training[t], "a string");
+        c.training.push_back(training[t].get<std::string>());
+      }
+      const Json& parameters = in.at(step, field, "parameters");
+      if (!parameters.is_object()) in.fail(field + "parameters", &parameters, "an object of named values");
+      for (const auto& [name, value] : parameters.items()) c.parameters.emplace_back(name, in.number(parameters, field + "parameters.", name));
+      file.calibration.push_back(std::move(c));
+    }
+  }
   return file;
 }
 

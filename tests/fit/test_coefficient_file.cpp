@@ -47,6 +47,27 @@ TEST(CoefficientFile, RoundTripsBitForBit) {
   }
 }
 
+TEST(CoefficientFile, CalibrationRecordsRoundTripAndAreChecked) {
+  CoefficientFile file = fittedFile(Form::Eq20);
+  file.calibration.push_back({"tune", "scale factors on the roll terms", {"data/maneuvers/step-steer-100kph.yaml at 100 km/h"},
+                              "weighted RMS", 0.25, 0.125, {{"delta_p_1", 1.5}, {"gamma_q_2", 0.75}}});
+  const std::string text = coefficientFileText(file);
+  const CoefficientFile back = parseCoefficientFile(text, "mem.json");
+  ASSERT_EQ(back.calibration.size(), 1u);
+  EXPECT_EQ(back.calibration[0].step, "tune");
+  EXPECT_EQ(back.calibration[0].objective_after, 0.125);
+  EXPECT_EQ(back.calibration[0].parameters, file.calibration[0].parameters);
+  EXPECT_EQ(coefficientFileText(back), text);
+  std::string bad = text;
+  bad.replace(bad.find("\"objective_after\": 0.125"), 24, "\"objective_after\": \"x\"");
+  try {
+    parseCoefficientFile(bad, "bad.json");
+    ADD_FAILURE() << "accepted a non-numeric objective";
+  } catch (const CoefficientFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration[0].objective_after"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CoefficientFile, WritesAtomicallyAndReadsBack) {
   const auto path = std::filesystem::temp_directory_path() / ("steercal_coeff_" + std::to_string(::getpid()) + ".json");
   const CoefficientFile file = fittedFile(Form::Eq20);

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "steercal/fit/fit.hpp"
 #include "steercal/fit/steering_function.hpp"
@@ -24,6 +26,17 @@ struct CoefficientProvenance {
   SweepGrid grid;
 };
 
+/// One calibration step applied after the fit (`steercal crv`, `steercal tune`): what it
+/// changed, against what, and the objective before and after.
+struct CalibrationRecord {
+  std::string step;                    // "crv" or "tune"
+  std::string description;             // what the step changed
+  std::vector<std::string> training;   // the maneuvers it ran, with their speeds
+  std::string objective;               // the objective's definition
+  double objective_before = 0.0, objective_after = 0.0;
+  std::vector<std::pair<std::string, double>> parameters;  // the values it chose
+};
+
 struct CoefficientFile {
   SteeringFunction function;
   Target target = Target::Delta;
@@ -36,6 +49,7 @@ struct CoefficientFile {
   int solver_iterations = 0;
   std::string solver_termination;  // Ceres' message
   CoefficientProvenance provenance;
+  std::vector<CalibrationRecord> calibration;  // in the order applied; empty for a plain fit
 };
 
 class CoefficientFileError : public std::runtime_error {

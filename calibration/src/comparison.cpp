@@ -1,14 +1,12 @@
-#include "steercal/comparison.hpp"
+#include "steercal/calibration/comparison.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "steercal/common/format.hpp"
 
-namespace steercal::cli {
-namespace {
+namespace steercal::calibration {
 
-/// v(t) by linear interpolation in a run's samples (t increasing), held at the ends.
 double sampleAt(const std::vector<double>& t, const std::vector<double>& v, double at) {
   if (at <= t.front()) return v.front();
   if (at >= t.back()) return v.back();
@@ -17,8 +15,6 @@ double sampleAt(const std::vector<double>& t, const std::vector<double>& v, doub
   const double w = (at - t[i - 1]) / (t[i] - t[i - 1]);
   return (1.0 - w) * v[i - 1] + w * v[i];
 }
-
-}  // namespace
 
 Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& runs, const std::string& reference) {
   Comparison c;
@@ -86,4 +82,4 @@ nlohmann::json comparisonJson(const Comparison& comparison, const dynamics::Mane
   return json;
 }
 
-}  // namespace steercal::cli
+}  // namespace steercal::calibration

@@ -10,7 +10,7 @@
 
 #include "steercal/dynamics/vehicle/simulation.hpp"
 
-namespace steercal::cli {
+namespace steercal::calibration {
 
 inline constexpr const char* kComparedChannels[] = {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad"};
 
@@ -25,8 +25,11 @@ struct Comparison {
   std::map<std::string, std::vector<ChannelComparison>> models;  // by model, in kComparedChannels order
 };
 
+/// v(t) by linear interpolation in a run's samples (t increasing), held at the ends.
+double sampleAt(const std::vector<double>& t, const std::vector<double>& v, double at);
+
 Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& runs, const std::string& reference);
 std::string comparisonMarkdown(const Comparison& comparison, const std::string& title);
 nlohmann::json comparisonJson(const Comparison& comparison, const dynamics::Maneuver& maneuver);
 
-}  // namespace steercal::cli
+}  // namespace steercal::calibration

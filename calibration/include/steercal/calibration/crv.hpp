@@ -1,0 +1,55 @@
+#pragma once
+// C_r(V), the speed-dependent steer correction of eq. 19 (paper §4–5, DESIGN §6): at each
+// speed of a list, the constant C_r that makes Model 4 with eq. 19 match Model 1 best on the
+// same rack input (least squares on yaw rate and lateral acceleration), then the cubic
+// C_r(V) = c0 + c1·V + c2·V² + c3·V³ (V in m/s) through those points, both with Ceres.
+//
+// −C_r·g(r) changes the steer gain ∂δ/∂r by −C_r, so a C_r of the gain's sign takes steer
+// angle away (Model 4 oversteers without it, as the paper's did, whose +r steered left) and
+// the other sign adds it (Model 4 understeers). Either sign is fitted the same way.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "steercal/calibration/steering_set.hpp"
+#include "steercal/dynamics/vehicle/simulation.hpp"
+
+namespace steercal::calibration {
+
+struct CrvOptions {
+  std::vector<double> speeds_kph{40, 60, 80, 100, 120, 140};
+  /// Scale the maneuver's steering input by (V_maneuver / V)² at each speed, so that every
+  /// speed sees about the same lateral acceleration (linear range); otherwise use it as is.
+  bool hold_lateral_acceleration = true;
+  dynamics::SimulationOptions simulation{dynamics::IntegratorKind::RungeKutta4, 0.01};
+  double max_abs_cr = 50.0;  // rad/m, the per-speed search's bound
+};
+
+struct CrvPoint {
+  double speed_kph = 0.0, speed_mps = 0.0;
+  double input_scale = 1.0;  // the steering input's factor at this speed
+  double cr = 0.0;           // rad/m, best constant C_r at this speed
+  double cubic_cr = 0.0;     // the fitted cubic there
+  // RMS error over the reference's peak, Model 4 against Model 1.
+  double yaw_error_uncorrected = 0.0, ay_error_uncorrected = 0.0;
+  double yaw_error_corrected = 0.0, ay_error_corrected = 0.0;  // with the cubic C_r(V)
+  double steady_yaw_gain_error_uncorrected = 0.0;              // Model 4 / Model 1 − 1, last 20 %
+  int model4_runs = 0;
+};
+
+struct CrvResult {
+  std::vector<CrvPoint> points;
+  std::array<double, 4> c{};  // c0..c3 of C_r(V), V in m/s
+  double cubic_rms_residual = 0.0, cubic_max_residual = 0.0;  // rad/m, cubic against the points
+  std::string tendency;  // what the uncorrected Model 4 does at the reference speed, in words
+};
+
+/// The maneuver at another initial speed, with its steering input scaled (name and source
+/// say so).
+dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double speed_kph, double input_scale);
+
+/// Fits C_r(V) for Model 4 with the eq. 19 set `eq19` (its current correction is ignored).
+CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamics::Maneuver& maneuver, const CrvOptions& options);
+
+}  // namespace steercal::calibration

@@ -1,0 +1,73 @@
+#pragma once
+// Tuning Model 4 against Model 1 with NLopt (paper §5, DESIGN §6). The free parameters are
+// scale factors on the roll-dependent terms of eq. 20, one per group and target, on both
+// wheels alike:
+//   p1: the p_j1 (terms in z^j·φ),    p2: the p_j2 (z^j·φ²),
+//   q1: the q_j1 (terms in z^j·r·φ),  q2: the q_j2 (z^j·r·φ²),
+// for δ and for γ: eight in all, each within [scale_min, scale_max], starting at 1.
+// The objective, over a training set of maneuvers (each run in parallel), is
+//   J = mean over maneuvers of the weighted RMS error (response_error.hpp)
+//       + oscillation_weight · mean over maneuvers of the roll-rate oscillation excess.
+// BOBYQA (local, derivative-free) by default; DIRECT-L or CRS2 for a global search. Runs are
+// deterministic: CRS2's random numbers come from the seed.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "steercal/calibration/response_error.hpp"
+#include "steercal/calibration/steering_set.hpp"
+
+namespace steercal::calibration {
+
+enum class TuningAlgorithm { Bobyqa, DirectL, Crs2 };
+const char* tuningAlgorithmName(TuningAlgorithm algorithm);  // bobyqa, direct-l, crs2
+
+struct TuningOptions {
+  TuningAlgorithm algorithm = TuningAlgorithm::Bobyqa;
+  int max_evaluations = 120;
+  unsigned seed = 1;
+  ChannelWeights weights;
+  double oscillation_cutoff_hz = 4.0;
+  double oscillation_weight = 1.0;
+  double scale_min = -1.0, scale_max = 3.0;
+  dynamics::SimulationOptions simulation{dynamics::IntegratorKind::RungeKutta4, 0.01};
+  /// Called after every objective evaluation: the count, the best objective so far, seconds.
+  std::function<void(int evaluations, double best, double seconds)> progress;
+};
+
+/// The eight parameter names, in order (delta.p1 … gamma.q2).
+std::vector<std::string> tuningParameterNames();
+/// The set with the eight scale factors applied.
+SteeringSet scaledRollTerms(const SteeringSet& eq20, const std::vector<double>& scales);
+
+/// Model 1's runs of the maneuvers, the fixed side of every comparison.
+struct ReferenceRuns {
+  std::vector<dynamics::Maneuver> maneuvers;
+  std::vector<dynamics::SimulationResult> model1;
+};
+ReferenceRuns referenceRuns(const VehicleSpec& spec, const std::vector<dynamics::Maneuver>& maneuvers,
+                            const dynamics::SimulationOptions& options);
+
+struct Evaluation {
+  double objective = 0.0;
+  std::vector<ResponseError> cases;  // per maneuver
+  bool failed = false;               // a run stopped (diverged): objective is a penalty
+  std::string failure;
+};
+/// J for a set, all maneuvers in parallel.
+Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set, const ReferenceRuns& references, const TuningOptions& options);
+
+struct TuningResult {
+  std::vector<std::string> parameter_names;
+  std::vector<double> before, after;  // the scale factors
+  Evaluation untuned, tuned;
+  int evaluations = 0, failed_evaluations = 0;
+  double seconds = 0.0;
+  std::string termination;  // NLopt's result
+  SteeringSet functions;    // the tuned set
+};
+
+TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20, const ReferenceRuns& training, const TuningOptions& options);
+
+}  // namespace steercal::calibration

@@ -1,0 +1,191 @@
+#include "steercal/calibration/crv.hpp"
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <future>
+
+#include "steercal/calibration/comparison.hpp"
+#include "steercal/common/format.hpp"
+
+namespace steercal::calibration {
+namespace {
+
+constexpr double kKph = 1.0 / 3.6;
+
+/// RMS of (model − reference) over the reference's peak for one channel, and the samples
+/// of that difference scaled so that their sum of squares is the squared ratio.
+double relativeError(const dynamics::SimulationResult& model, const dynamics::SimulationResult& reference, const char* channel,
+                     double* residuals = nullptr) {
+  const std::vector<double> t_ref = reference.column("t_s"), t = model.column("t_s");
+  const std::vector<double> v_ref = reference.column(channel), v = model.column(channel);
+  double peak = 0.0;
+  for (double x : v_ref) peak = std::max(peak, std::abs(x));
+  const double scale = 1.0 / (peak * std::sqrt(static_cast<double>(t_ref.size())));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < t_ref.size(); ++i) {
+    const double d = (sampleAt(t, v, t_ref[i]) - v_ref[i]) * scale;
+    if (residuals) residuals[i] = d;
+    sum += d * d;
+  }
+  return std::sqrt(sum);
+}
+
+double steadyMean(const dynamics::SimulationResult& run, const char* channel) {
+  const std::vector<double> t = run.column("t_s"), v = run.column(channel);
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= 0.8 * t.back()) {
+      sum += v[i];
+      ++count;
+    }
+  return sum / count;
+}
+
+/// Model 4's yaw-rate and lateral-acceleration residuals against Model 1 at a constant C_r.
+struct ConstantCrResiduals {
+  const VehicleSpec& spec;
+  const SteeringSet& eq19;
+  const dynamics::Maneuver& maneuver;
+  const dynamics::SimulationOptions& options;
+  const dynamics::SimulationResult& reference;
+  int* runs;
+
+  bool operator()(double const* const* parameters, double* residuals) const {
+    ++*runs;
+    try {
+      const dynamics::SimulationResult run = dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, maneuver, options,
+                                                                withCorrection(eq19, {parameters[0][0], 0.0, 0.0, 0.0}));
+      const std::size_t n = reference.rows.size();
+      relativeError(run, reference, "yaw_rate_radps", residuals);
+      relativeError(run, reference, "ay_mps2", residuals + n);
+      return true;
+    } catch (const dynamics::SimulationError&) {
+      return false;  // Ceres shortens the step
+    }
+  }
+};
+
+struct CubicResidual {
+  double speed, cr;
+  template <typename T>
+  bool operator()(const T* c, T* residual) const {
+    residual[0] = c[0] + speed * (c[1] + speed * (c[2] + speed * c[3])) - cr;
+    return true;
+  }
+};
+
+double cubicAt(const std::array<double, 4>& c, double v) { return c[0] + v * (c[1] + v * (c[2] + v * c[3])); }
+
+}  // namespace
+
+dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double speed_kph, double input_scale) {
+  dynamics::Maneuver m = maneuver;
+  m.initial_speed = speed_kph * kKph;
+  dynamics::SteeringProfile& s = m.steering;
+  s.value *= input_scale;
+  s.amplitude *= input_scale;
+  for (double& v : s.table_values) v *= input_scale;
+  if (!s.table_values.empty()) s.table = NaturalCubicSpline(s.table_times, s.table_values);
+  m.name = formatted("%s at %g km/h", maneuver.name.c_str(), speed_kph) +
+           (input_scale != 1.0 ? formatted(", steering x%.3g", input_scale) : std::string());
+  return m;
+}
+
+CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamics::Maneuver& maneuver, const CrvOptions& options) {
+  if (options.speeds_kph.size() < 4)
+    throw std::invalid_argument("C_r(V) is a cubic: it needs four or more speeds, got " + std::to_string(options.speeds_kph.size()));
+  for (const auto& wheel : eq19)
+    if (wheel->delta.form() != fit::Form::Eq19)
+      throw std::invalid_argument(std::string("C_r(V) belongs to eq. 19; the steer-angle files are ") + fit::formName(wheel->delta.form()));
+  CrvResult result;
+  const SteeringSet uncorrected = withCorrection(eq19, {0.0, 0.0, 0.0, 0.0});
+  const double reference_kph = maneuver.initial_speed / kKph;
+  // Each speed is independent: fit them in parallel, one task per speed.
+  std::vector<std::future<CrvPoint>> tasks;
+  for (double kph : options.speeds_kph) {
+    tasks.push_back(std::async(std::launch::async, [&, kph] {
+      CrvPoint p;
+      p.speed_kph = kph;
+      p.speed_mps = kph * kKph;
+      p.input_scale = options.hold_lateral_acceleration ? std::pow(reference_kph / kph, 2) : 1.0;
+      const dynamics::Maneuver m = maneuverAtSpeed(maneuver, kph, p.input_scale);
+      const dynamics::SimulationResult reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
+      const dynamics::SimulationResult plain =
+          dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, m, options.simulation, copied(uncorrected));
+      p.yaw_error_uncorrected = relativeError(plain, reference, "yaw_rate_radps");
+      p.ay_error_uncorrected = relativeError(plain, reference, "ay_mps2");
+      p.steady_yaw_gain_error_uncorrected = steadyMean(plain, "yaw_rate_radps") / steadyMean(reference, "yaw_rate_radps") - 1.0;
+      double cr = 0.0;
+      ceres::Problem problem;
+      auto* cost = new ceres::DynamicNumericDiffCostFunction<ConstantCrResiduals, ceres::CENTRAL>(
+          new ConstantCrResiduals{spec, uncorrected, m, options.simulation, reference, &p.model4_runs});
+      cost->AddParameterBlock(1);
+      cost->SetNumResiduals(static_cast<int>(2 * reference.rows.size()));
+      problem.AddResidualBlock(cost, nullptr, &cr);
+      problem.SetParameterLowerBound(&cr, 0, -options.max_abs_cr);
+      problem.SetParameterUpperBound(&cr, 0, options.max_abs_cr);
+      ceres::Solver::Options solver;
+      solver.max_num_iterations = 20;
+      solver.function_tolerance = 1e-10;
+      solver.logging_type = ceres::SILENT;
+      ceres::Solver::Summary summary;
+      ceres::Solve(solver, &problem, &summary);
+      if (!summary.IsSolutionUsable())
+        throw std::runtime_error(formatted("C_r at %g km/h: the fit failed: ", kph) + summary.message);
+      p.cr = cr;
+      return p;
+    }));
+  }
+  for (auto& task : tasks) result.points.push_back(task.get());
+
+  ceres::Problem cubic;
+  for (const CrvPoint& p : result.points)
+    cubic.AddResidualBlock(new ceres::AutoDiffCostFunction<CubicResidual, 1, 4>(new CubicResidual{p.speed_mps, p.cr}), nullptr,
+                           result.c.data());
+  ceres::Solver::Options solver;
+  solver.logging_type = ceres::SILENT;
+  solver.function_tolerance = 1e-16;
+  solver.gradient_tolerance = 1e-16;
+  solver.parameter_tolerance = 1e-16;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &cubic, &summary);
+  double sum = 0.0;
+  for (CrvPoint& p : result.points) {
+    p.cubic_cr = cubicAt(result.c, p.speed_mps);
+    const double d = p.cubic_cr - p.cr;
+    sum += d * d;
+    result.cubic_max_residual = std::max(result.cubic_max_residual, std::abs(d));
+  }
+  result.cubic_rms_residual = std::sqrt(sum / static_cast<double>(result.points.size()));
+
+  // What remains with the cubic, speed by speed (C_r now follows the run's speed).
+  const SteeringSet corrected = withCorrection(eq19, result.c);
+  std::vector<std::future<void>> checks;
+  for (CrvPoint& p : result.points)
+    checks.push_back(std::async(std::launch::async, [&] {
+      const dynamics::Maneuver m = maneuverAtSpeed(maneuver, p.speed_kph, p.input_scale);
+      const dynamics::SimulationResult reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
+      const dynamics::SimulationResult run =
+          dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, m, options.simulation, copied(corrected));
+      p.yaw_error_corrected = relativeError(run, reference, "yaw_rate_radps");
+      p.ay_error_corrected = relativeError(run, reference, "ay_mps2");
+    }));
+  for (auto& check : checks) check.get();
+
+  const CrvPoint* nearest = &result.points.front();
+  for (const CrvPoint& p : result.points)
+    if (std::abs(p.speed_kph - reference_kph) < std::abs(nearest->speed_kph - reference_kph)) nearest = &p;
+  const double gain = nearest->steady_yaw_gain_error_uncorrected;
+  // −C_r·g(r) changes the steer gain ∂δ/∂r by −C_r: it takes steer angle away when C_r has
+  // the gain's sign (the paper's, with +r steering left, is positive).
+  const double steer_gain = uncorrected[0]->delta.evaluate(0.0, 0.0, 0.0).d_dr;
+  result.tendency = formatted("Without C_r, Model 4 with eq. 19 %s at %g km/h: its steady yaw-rate gain is %+.1f %% of Model 1's. "
+                              "C_r there is %.3g rad/m, which %s steer angle (the design steer gain dδ/dr is %.3g rad/m).",
+                              gain > 0.0 ? "oversteers" : "understeers", nearest->speed_kph, 100.0 * gain, nearest->cr,
+                              nearest->cr * steer_gain > 0.0 ? "takes away" : "adds", steer_gain);
+  return result;
+}
+
+}  // namespace steercal::calibration
