@@ -46,12 +46,9 @@ inline double meanOver(const dynamics::SimulationResult& r, const std::string& c
   return sum / count;
 }
 
-/// Model 4's functions (eq. 20, road frame) fitted to a coarse sweep of the reference car.
-inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedEq20(const VehicleSpec& spec, int degree_r = 1) {
-  SweepGrid grid;
-  grid.rack = {-0.03, 0.03, 13};
-  grid.height = {-0.06, 0.06, 9};
-  grid.roll = {-0.08, 0.08, 5};
+/// Model 4's functions (road frame) fitted to a sweep of the car on `grid`.
+inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedSet(const VehicleSpec& spec, const SweepGrid& grid,
+                                                                                       fit::Form form, int degree_r = 1) {
   const SweepResult sweep = runSweep(spec, grid);
   std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> out;
   for (Side side : kBothSides) {
@@ -59,14 +56,22 @@ inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fi
     f->frame = fit::Frame::Road;
     for (fit::Target target : {fit::Target::Delta, fit::Target::Gamma}) {
       fit::FitOptions options;
-      options.form = fit::Form::Eq20;
+      options.form = form;
       options.degrees.r = degree_r;
-      const auto samples = fit::samplesFromSweep(sweep, side, target, fit::Frame::Road);
+      const auto samples = fit::samplesFromSweep(sweep, side, target, fit::Frame::Road, form == fit::Form::Eq19);
       (target == fit::Target::Delta ? f->delta : f->gamma) = fit::fitSteeringFunction(samples, options).function;
     }
     out[sideIndex(side)] = f;
   }
   return out;
 }
+
+/// Eq. 20 on a coarse sweep (±30 mm of rack, ±60 mm of wheel travel, ±0.08 rad of roll).
+inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedEq20(const VehicleSpec& spec, int degree_r = 1) {
+  return fittedSet(spec, {{-0.03, 0.03, 13}, {-0.06, 0.06, 9}, {-0.08, 0.08, 5}}, fit::Form::Eq20, degree_r);
+}
+
+/// The demo's sweep (scripts/demo.sh): full rack travel, ±80 mm, ±6° of roll.
+inline SweepGrid demoGrid() { return {{-0.0745, 0.0745, 41}, {-0.08, 0.08, 21}, {-6 * 0.017453292519943295, 6 * 0.017453292519943295, 11}}; }
 
 }  // namespace steercal::testing

@@ -1,0 +1,175 @@
+// Calibration of Model 4 against Model 1 (DESIGN §6, issue 6): the oscillation measure in
+// closed form, the coefficient edits, C_r(V), and NLopt tuning on the reference car.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "steercal/calibration/crv.hpp"
+#include "steercal/calibration/tuning.hpp"
+#include "vehicle_fixtures.hpp"
+
+namespace steercal::calibration {
+namespace {
+
+std::vector<double> times(double dt, int n) {
+  std::vector<double> t(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) t[static_cast<std::size_t>(i)] = i * dt;
+  return t;
+}
+
+TEST(OscillationMeasure, ButterworthHighPassInClosedForm) {
+  // Forward and backward, |H|⁴ of a 2nd-order Butterworth: 1/(1 + (fc/f)⁴)², so a sine far
+  // above the cut-off keeps its energy A²T/2, one at the cut-off keeps a quarter, and one far
+  // below loses nearly all of it.
+  const double dt = 1e-3, fc = 4.0;
+  const std::vector<double> t = times(dt, 20001);
+  for (const double f : {40.0, 4.0, 0.4}) {
+    std::vector<double> x(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) x[i] = std::sin(2 * std::numbers::pi * f * t[i]);
+    const double gain = 1.0 / std::pow(1.0 + std::pow(fc / f, 4), 2);
+    // The digital filter's pre-warped response at f (bilinear transform).
+    const double warped = std::tan(std::numbers::pi * f * dt) / std::tan(std::numbers::pi * fc * dt);
+    const double digital = 1.0 / std::pow(1.0 + std::pow(1.0 / warped, 4), 2);
+    const double energy = highFrequencyEnergy(t, x, fc), full = signalEnergy(t, x);
+    EXPECT_NEAR(full, 10.0, 1e-3);
+    EXPECT_NEAR(energy / full, digital, 0.01) << "f = " << f << " Hz";
+    EXPECT_NEAR(digital, gain, 0.01);
+  }
+  EXPECT_THROW(highFrequencyEnergy(t, std::vector<double>(t.size()), 600.0), std::invalid_argument);  // above Nyquist
+  std::vector<double> uneven = t;
+  uneven[5] += 3e-4;
+  EXPECT_THROW(highFrequencyEnergy(uneven, std::vector<double>(t.size()), 4.0), std::invalid_argument);
+}
+
+TEST(SteeringSetEdits, ScalingTheRollTermsLeavesTheRestAndTheMirror) {
+  const VehicleSpec spec = testing::referenceCar();
+  const SteeringSet eq20 = testing::fittedEq20(spec);
+  const SteeringSet scaled = scaledRollTerms(eq20, {2.0, 0.5, 1.5, 0.0, 3.0, -1.0, 0.25, 1.0});
+  for (std::size_t s = 0; s < 2; ++s) {
+    const double mirror = s == 0 ? 1.0 : -1.0;
+    // At zero roll the functions are unchanged; with roll they are not.
+    EXPECT_EQ(scaled[s]->delta.value(0.02, mirror * 0.01, 0.0), eq20[s]->delta.value(0.02, mirror * 0.01, 0.0));
+    EXPECT_NE(scaled[s]->delta.value(0.02, mirror * 0.01, 0.05), eq20[s]->delta.value(0.02, mirror * 0.01, 0.05));
+  }
+  // The right wheel stays the mirror image of the left: δ_R(z, r, φ) = −δ_L(z, −r, −φ).
+  for (auto [z, r, phi] : {std::tuple{0.02, 0.01, 0.05}, {-0.03, -0.02, 0.03}})
+    EXPECT_NEAR(scaled[1]->delta.value(z, r, phi), -scaled[0]->delta.value(z, -r, -phi), 2e-4)
+        << "the fitted pair mirrors to this accuracy before scaling: "
+        << eq20[1]->delta.value(z, r, phi) + eq20[0]->delta.value(z, -r, -phi);
+  EXPECT_THROW(scaledRollTerms(eq20, {1.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(scaledRollTerms(testing::fittedSet(spec, testing::demoGrid(), fit::Form::Eq19), std::vector<double>(8, 1.0)), std::invalid_argument);
+}
+
+TEST(Crv, FittedCorrectionReducesModel4sYawRateErrorAt100Kph) {
+  const VehicleSpec spec = testing::referenceCar();
+  const SteeringSet eq19 = testing::fittedSet(spec, testing::demoGrid(), fit::Form::Eq19);
+  CrvOptions options;
+  options.speeds_kph = {70, 85, 100, 115, 130};
+  const CrvResult result = fitCrv(spec, eq19, testing::referenceManeuver(), options);
+  ASSERT_EQ(result.points.size(), 5u);
+  std::printf("%s\nC_r(V) = %.5g %+.5g V %+.5g V² %+.5g V³; cubic residual RMS %.3g rad/m\n", result.tendency.c_str(), result.c[0],
+              result.c[1], result.c[2], result.c[3], result.cubic_rms_residual);
+  for (const CrvPoint& p : result.points) {
+    std::printf("%5.0f km/h: C_r %.4f rad/m (cubic %.4f); yaw error %.2f %% -> %.2f %%, ay %.2f %% -> %.2f %%\n", p.speed_kph, p.cr,
+                p.cubic_cr, 100 * p.yaw_error_uncorrected, 100 * p.yaw_error_corrected, 100 * p.ay_error_uncorrected,
+                100 * p.ay_error_corrected);
+    EXPECT_LT(std::abs(p.cubic_cr - p.cr), 0.05 * std::abs(p.cr) + 1e-3) << p.speed_kph << " km/h";
+  }
+  const CrvPoint& at100 = result.points[2];
+  ASSERT_EQ(at100.speed_kph, 100.0);
+  EXPECT_NE(at100.cr, 0.0);
+  EXPECT_LT(at100.yaw_error_corrected, 0.5 * at100.yaw_error_uncorrected);
+  EXPECT_LT(at100.ay_error_corrected, at100.ay_error_uncorrected);
+}
+
+TEST(Crv, RejectsTooFewSpeedsAndOtherForms) {
+  const VehicleSpec spec = testing::referenceCar();
+  CrvOptions options;
+  options.speeds_kph = {80, 100, 120};
+  EXPECT_THROW(fitCrv(spec, testing::fittedSet(spec, testing::demoGrid(), fit::Form::Eq19), testing::referenceManeuver(), options), std::invalid_argument);
+  options.speeds_kph = {60, 80, 100, 120};
+  EXPECT_THROW(fitCrv(spec, testing::fittedEq20(spec), testing::referenceManeuver(), options), std::invalid_argument);
+}
+
+class TuningOnTheReferenceCar : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    spec_ = new VehicleSpec(testing::referenceCar());
+    // The functions the demo and the pipeline fit, on the full rack travel.
+    eq20_ = new SteeringSet(testing::fittedSet(*spec_, testing::demoGrid(), fit::Form::Eq20));
+    options_ = new TuningOptions;
+    options_->max_evaluations = 60;
+    training_ = new ReferenceRuns(referenceRuns(*spec_,
+                                                {dynamics::loadManeuverFile(testing::kManeuvers + "step-steer-100kph.yaml"),
+                                                 dynamics::loadManeuverFile(testing::kManeuvers + "ramp-steer-100kph.yaml")},
+                                                options_->simulation));
+    result_ = new TuningResult(tuneModel4(*spec_, *eq20_, *training_, *options_));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete training_;
+    delete options_;
+    delete eq20_;
+    delete spec_;
+  }
+  static VehicleSpec* spec_;
+  static SteeringSet* eq20_;
+  static TuningOptions* options_;
+  static ReferenceRuns* training_;
+  static TuningResult* result_;
+};
+VehicleSpec* TuningOnTheReferenceCar::spec_ = nullptr;
+SteeringSet* TuningOnTheReferenceCar::eq20_ = nullptr;
+TuningOptions* TuningOnTheReferenceCar::options_ = nullptr;
+ReferenceRuns* TuningOnTheReferenceCar::training_ = nullptr;
+TuningResult* TuningOnTheReferenceCar::result_ = nullptr;
+
+TEST_F(TuningOnTheReferenceCar, HalvesTheTrainingObjective) {
+  const TuningResult& r = *result_;
+  std::printf("objective %.5f -> %.5f in %d evaluations (%s)\n", r.untuned.objective, r.tuned.objective, r.evaluations,
+              r.termination.c_str());
+  for (std::size_t k = 0; k < r.after.size(); ++k) std::printf("  %s = %.4f\n", r.parameter_names[k].c_str(), r.after[k]);
+  EXPECT_LE(r.tuned.objective, 0.5 * r.untuned.objective);
+  EXPECT_EQ(r.failed_evaluations, 0);
+  for (double x : r.after) {
+    EXPECT_GE(x, options_->scale_min);
+    EXPECT_LE(x, options_->scale_max);
+  }
+}
+
+TEST_F(TuningOnTheReferenceCar, HeldOutSineSteerDoesNotGetWorse) {
+  const ReferenceRuns holdout =
+      referenceRuns(*spec_, {dynamics::loadManeuverFile(testing::kManeuvers + "sine-steer-80kph.yaml")}, options_->simulation);
+  const Evaluation before = evaluateModel4(*spec_, *eq20_, holdout, *options_);
+  const Evaluation after = evaluateModel4(*spec_, result_->functions, holdout, *options_);
+  std::printf("held-out sine steer: weighted error %.4f -> %.4f\n", before.cases[0].weighted, after.cases[0].weighted);
+  EXPECT_LE(after.cases[0].weighted, before.cases[0].weighted);
+}
+
+TEST_F(TuningOnTheReferenceCar, AddsNoOscillationByThePenaltysOwnMeasure) {
+  for (std::size_t k = 0; k < result_->tuned.cases.size(); ++k) {
+    std::printf("%s: oscillation %.3g -> %.3g\n", training_->maneuvers[k].name.c_str(), result_->untuned.cases[k].oscillation,
+                result_->tuned.cases[k].oscillation);
+    EXPECT_LE(result_->tuned.cases[k].oscillation, std::max(result_->untuned.cases[k].oscillation, 1e-3));
+  }
+}
+
+TEST_F(TuningOnTheReferenceCar, IsDeterministic) {
+  TuningOptions short_run = *options_;
+  short_run.max_evaluations = 20;
+  const TuningResult a = tuneModel4(*spec_, *eq20_, *training_, short_run);
+  const TuningResult b = tuneModel4(*spec_, *eq20_, *training_, short_run);
+  EXPECT_EQ(a.after, b.after);
+  EXPECT_EQ(a.tuned.objective, b.tuned.objective);
+  short_run.algorithm = TuningAlgorithm::Crs2;
+  short_run.seed = 7;
+  const TuningResult c = tuneModel4(*spec_, *eq20_, *training_, short_run);
+  const TuningResult d = tuneModel4(*spec_, *eq20_, *training_, short_run);
+  EXPECT_EQ(c.after, d.after);
+  EXPECT_LE(c.tuned.objective, c.untuned.objective);
+}
+
+}  // namespace
+}  // namespace steercal::calibration
