@@ -40,6 +40,17 @@ done | tee "$out/fit_summary.txt"
 "$steercal" compare --vehicle "$vehicle" --maneuver "$STEERCAL_ROOT/data/maneuvers/step-steer-100kph.yaml" \
   --models 1,2,3,4,linear --reference 1 --coeffs "$out/coefficients/eq20" --dt 0.001 --out "$out/compare"
 
+# Calibration (paper §5, DESIGN §6): C_r(V) for eq. 19 from Model 1/Model 4 runs at six
+# speeds, and NLopt tuning of eq. 20's roll terms on the step and ramp steers, with the sine
+# steer held out.
+"$steercal" crv --vehicle "$vehicle" --coeffs "$out/coefficients/eq19" \
+  --maneuver "$STEERCAL_ROOT/data/maneuvers/step-steer-100kph.yaml" \
+  --out "$out/coefficients/eq19_crv" --report "$out/calibration"
+"$steercal" tune --vehicle "$vehicle" --coeffs "$out/coefficients/eq20" \
+  --train "$STEERCAL_ROOT/data/maneuvers/step-steer-100kph.yaml,$STEERCAL_ROOT/data/maneuvers/ramp-steer-100kph.yaml" \
+  --holdout "$STEERCAL_ROOT/data/maneuvers/sine-steer-80kph.yaml" \
+  --out "$out/coefficients/eq20_tuned" --report "$out/calibration"
+
 echo
-echo "demo done; see $out/report/characteristics.md, $out/fit_summary.txt, $out/report/fit/ and $out/compare/comparison.md"
+echo "demo done; see $out/report/characteristics.md, $out/fit_summary.txt, $out/report/fit/, $out/compare/comparison.md, $out/calibration/crv.md and $out/calibration/tuning.md"
 
