@@ -236,5 +236,47 @@ TEST(Commands, CompareWritesErrorTablesAndFigures) {
     EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
 }
 
+// crv and tune on a small sweep's functions and a 1.5 s step steer: each writes its set and
+// its report, records the step in the files, and refuses the other form's files.
+TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
+  const auto dir = scratchDir() / "calibrate";
+  const auto sweep = dir / "sweep.csv";
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-30mm:30mm:9", "--height=-60mm:60mm:7", "--roll=-6deg:6deg:5", "--out",
+                 sweep.string(), "--quiet"}).code, 0);
+  for (const char* form : {"eq19", "eq20"})
+    for (const char* target : {"delta", "gamma"})
+      ASSERT_EQ(run({"fit", "--sweep", sweep.string(), "--form", form, "--target", target, "--side", "both", "--out",
+                     (dir / (std::string(form) + "_" + target + ".json")).string()}).code, 0);
+  const std::string maneuver = shortManeuver("m5.yaml", 1.5).string();
+  CommandRun r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "eq19").string(), "--train", maneuver, "--out",
+                      (dir / "bad").string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("eq20"), std::string::npos) << r.err;
+  r = run({"crv", "--vehicle", kReference, "--coeffs", (dir / "eq20").string(), "--maneuver", maneuver, "--out", (dir / "bad").string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("eq19"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad_delta_left.json"));
+
+  r = run({"crv", "--vehicle", kReference, "--coeffs", (dir / "eq19").string(), "--maneuver", maneuver, "--speeds", "80,100,120,140",
+           "--out", (dir / "eq19_crv").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream crv_file(dir / "eq19_crv_delta_right.json");
+  const auto crv = nlohmann::json::parse(crv_file);
+  EXPECT_NE(crv["function"]["correction"]["c"][0].get<double>(), 0.0);
+  EXPECT_EQ(crv["calibration"][0]["step"], "crv");
+  EXPECT_TRUE(std::filesystem::exists(dir / "crv.md"));
+
+  r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "eq20").string(), "--train", maneuver, "--evaluations", "17", "--out",
+           (dir / "eq20_tuned").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream tuned_file(dir / "eq20_tuned_gamma_left.json");
+  const auto tuned = nlohmann::json::parse(tuned_file);
+  const auto& record = tuned["calibration"][0];
+  EXPECT_EQ(record["step"], "tune");
+  EXPECT_LE(record["objective_after"].get<double>(), record["objective_before"].get<double>());
+  EXPECT_EQ(record["parameters"].size(), 8u);
+  for (const char* file : {"tuning.md", "tuning.json", "tuning.log"}) EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+}
+
 }  // namespace
 }  // namespace steercal::cli
