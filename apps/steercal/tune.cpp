@@ -170,7 +170,14 @@ void addTuneCommand(CLI::App& app) {
           "oscillation |\n|---|---|---|---|---|---|---|---|\n";
     md += errorRows("training", training, result.untuned, result.tuned);
     if (!holdout.empty()) md += errorRows("held out", holdout, holdout_before, holdout_after);
-    md += "\nProduced by `steercal tune --vehicle " + args->vehicle + " --coeffs " + args->coeffs + " --out " + args->out + "`.\n";
+    auto joined = [](const std::vector<std::string>& files) {
+      std::string text;
+      for (const std::string& f : files) text += (text.empty() ? "" : ",") + f;
+      return text;
+    };
+    md += "\nProduced by `steercal tune --vehicle " + args->vehicle + " --coeffs " + args->coeffs + " --train " + joined(args->train) +
+          (holdout.empty() ? std::string() : " --holdout " + joined(args->holdout)) + " --algorithm " + args->algorithm +
+          " --evaluations " + std::to_string(args->evaluations) + " --out " + args->out + "`.\n";
     nlohmann::json json = {{"algorithm", tuningAlgorithmName(options.algorithm)}, {"evaluations", result.evaluations},
                            {"termination", result.termination}, {"seconds", result.seconds}, {"parameters", nlohmann::json::object()},
                            {"training", {{"untuned", evaluationJson(training, result.untuned)}, {"tuned", evaluationJson(training, result.tuned)}}}};
