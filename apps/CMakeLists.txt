@@ -12,9 +12,11 @@ add_library(steercal_cli
   steercal/compare.cpp
   steercal/crv.cpp
   steercal/tune.cpp
+  steercal/pipeline.cpp
   report/gnuplot.cpp
   report/sweep_report.cpp
   report/fit_report.cpp
+  report/pipeline_report.cpp
 )
 target_include_directories(steercal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(steercal_cli

@@ -6,9 +6,9 @@
 
 namespace steercal::cli {
 
-int runCommandLine(int argc, const char* const* argv) {
-  CLI::App app{"steercal: front-suspension kinematics, steering functions and vehicle models "
-               "for driving simulators. Values are SI unless they carry a unit (mm, deg)."};
+namespace {
+
+void addCommands(CLI::App& app) {
   app.set_version_flag("--version", std::string("steercal ") + kToolVersion);
   app.require_subcommand(1);
   addCheckCommand(app);
@@ -20,6 +20,30 @@ int runCommandLine(int argc, const char* const* argv) {
   addCrvCommand(app);
   addTuneCommand(app);
   addBenchCommand(app);
+  addPipelineCommand(app);
+}
+
+}  // namespace
+
+std::string runSubcommand(const std::vector<std::string>& args) {
+  CLI::App app{"steercal"};
+  addCommands(app);
+  std::vector<const char*> argv{"steercal"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    return std::string("bad arguments: ") + e.what();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+int runCommandLine(int argc, const char* const* argv) {
+  CLI::App app{"steercal: front-suspension kinematics, steering functions and vehicle models "
+               "for driving simulators. Values are SI unless they carry a unit (mm, deg)."};
+  addCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace steercal::cli {
 
@@ -21,8 +23,13 @@ void addBenchCommand(CLI::App& app);
 void addCompareCommand(CLI::App& app);
 void addCrvCommand(CLI::App& app);
 void addTuneCommand(CLI::App& app);
+void addPipelineCommand(CLI::App& app);
 
 /// Parses and runs; returns the process exit code. Errors go to stderr.
 int runCommandLine(int argc, const char* const* argv);
+
+/// Runs one subcommand in this process (args without the program name); returns the error
+/// message, empty on success. The pipeline's stages run this way.
+std::string runSubcommand(const std::vector<std::string>& args);
 
 }  // namespace steercal::cli

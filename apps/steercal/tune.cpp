@@ -15,6 +15,7 @@
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
+#include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 
 namespace steercal::cli {
@@ -22,7 +23,8 @@ namespace {
 
 struct TuneArguments {
   std::string vehicle, coeffs, out, report, algorithm = "bobyqa";
-  std::vector<std::string> train{"data/maneuvers/step-steer-100kph.yaml", "data/maneuvers/ramp-steer-100kph.yaml"};
+  std::vector<std::string> train{std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml",
+                                 std::string(kDataDirectory) + "/maneuvers/ramp-steer-100kph.yaml"};
   std::vector<std::string> holdout;
   std::vector<double> speeds_kph;
   int evaluations = 120;

@@ -1,0 +1,226 @@
+// steercal pipeline: the project's main job (DESIGN §1, issue 6). From a vehicle file to a
+// tuned real-time model: check, sweep, the eq. 19 and eq. 20 fits, C_r(V), tuning,
+// validation runs, the Fig. 4 timing table and report.html. Every stage is one steercal
+// subcommand, run in this process, so the report can name the command behind each number.
+// A stage whose command and input files are unchanged since it last completed is skipped
+// (keyed on SHA-256 of the files' contents, in DIR/pipeline.json); its outputs are written
+// atomically, and the state after each stage, so an interrupted run resumes where it stopped.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "report/pipeline_report.hpp"
+#include "steercal/commands.hpp"
+#include "steercal/common/atomic_file.hpp"
+#include "steercal/common/format.hpp"
+#include "steercal/common/sha256.hpp"
+#include "steercal/common/version.hpp"
+#include "steercal/kinematics/vehicle_file.hpp"
+
+namespace steercal::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+inline constexpr const char* kPipelineSchema = "steercal.pipeline/1";
+
+struct PipelineArguments {
+  std::string vehicle, out;
+  std::string maneuver = std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml";
+  std::vector<std::string> train{std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml",
+                                 std::string(kDataDirectory) + "/maneuvers/ramp-steer-100kph.yaml"};
+  std::vector<std::string> holdout{std::string(kDataDirectory) + "/maneuvers/sine-steer-80kph.yaml"};
+  std::string height = "-80mm:80mm:21", roll = "-6deg:6deg:11";
+  int evaluations = 120, bench_repeats = 3;
+  bool force = false, no_bench = false;
+};
+
+struct Stage {
+  std::string name, purpose;
+  std::vector<std::string> args;  // the subcommand, without the program name
+  std::vector<fs::path> inputs;   // files whose contents key the stage (besides its command)
+  std::vector<fs::path> outputs;  // what it must leave behind
+  bool always = false;            // run every time (cheap, and the first line of defence)
+};
+
+std::string commandLine(const std::vector<std::string>& args) {
+  std::string line = "steercal";
+  for (const std::string& a : args) line += " " + (a.find(' ') == std::string::npos ? a : "'" + a + "'");
+  return line;
+}
+
+std::string stageKey(const Stage& stage) {
+  std::string material = commandLine(stage.args) + "\n" + kToolVersion + "\n";
+  for (const fs::path& input : stage.inputs) material += input.string() + " " + sha256OfFile(input) + "\n";
+  return sha256OfBytes(material);
+}
+
+std::vector<fs::path> coefficientFiles(const fs::path& prefix) {
+  std::vector<fs::path> files;
+  for (const char* side : {"left", "right"})
+    for (const char* target : {"delta", "gamma"}) files.push_back(fs::path(prefix.string() + "_" + target + "_" + side + ".json"));
+  return files;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : ",") + item;
+  return text;
+}
+
+std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& vehicle, const VehicleSpec& spec, const fs::path& dir) {
+  const fs::path coefficients = dir / "coefficients", calibration = dir / "calibration", validation = dir / "validation";
+  const std::string v = vehicle.string();
+  const fs::path maneuver = fs::absolute(a.maneuver);
+  std::vector<fs::path> train_files, holdout_files;
+  std::vector<std::string> train, holdout;
+  for (const auto& t : a.train) train_files.push_back(fs::absolute(t)), train.push_back(fs::absolute(t).string());
+  for (const auto& h : a.holdout) holdout_files.push_back(fs::absolute(h)), holdout.push_back(fs::absolute(h).string());
+  auto plus = [](std::vector<fs::path> x, const std::vector<fs::path>& y) {
+    x.insert(x.end(), y.begin(), y.end());
+    return x;
+  };
+  std::vector<Stage> stages;
+  stages.push_back({"check", "the vehicle file parses, validates and assembles at design", {"check", "--vehicle", v}, {vehicle}, {}, true});
+  const std::string rack = formatted("--rack=%.6gmm:%.6gmm:41", -1e3 * spec.steering.rack_travel, 1e3 * spec.steering.rack_travel);
+  stages.push_back({"sweep", "the kinematic sweep over the whole rack travel",
+                    {"sweep", "--vehicle", v, rack, "--height=" + a.height, "--roll=" + a.roll, "--out", (dir / "sweep.csv").string(),
+                     "--report", (dir / "report").string(), "--quiet"},
+                    {vehicle},
+                    {dir / "sweep.csv", dir / "sweep.json"}});
+  for (const char* form : {"eq19", "eq20"})
+    for (const char* target : {"delta", "gamma"}) {
+      const fs::path out = coefficients / (std::string(form) + "_" + target + ".json");
+      std::vector<fs::path> files;
+      for (const char* side : {"left", "right"}) files.push_back(coefficients / (std::string(form) + "_" + target + "_" + side + ".json"));
+      stages.push_back({std::string("fit-") + form + "-" + target, std::string("the ") + form + " fit of " + target + ", both wheels",
+                        {"fit", "--sweep", (dir / "sweep.csv").string(), "--form", form, "--target", target, "--side", "both", "--frame",
+                         "road", "--out", out.string(), "--report", (dir / "report" / "fit").string()},
+                        {dir / "sweep.csv"},
+                        files});
+    }
+  stages.push_back({"crv", "C_r(V) of eq. 19 from Model 1 and Model 4 runs at six speeds",
+                    {"crv", "--vehicle", v, "--coeffs", (coefficients / "eq19").string(), "--maneuver", maneuver.string(), "--out",
+                     (coefficients / "eq19_crv").string(), "--report", calibration.string()},
+                    plus({vehicle, maneuver}, coefficientFiles(coefficients / "eq19")),
+                    plus({calibration / "crv.json", calibration / "crv.md"}, coefficientFiles(coefficients / "eq19_crv"))});
+  std::vector<std::string> tune{"tune", "--vehicle", v, "--coeffs", (coefficients / "eq20").string(), "--train", joined(train),
+                                "--evaluations", std::to_string(a.evaluations), "--out", (coefficients / "eq20_tuned").string(),
+                                "--report", calibration.string()};
+  if (!holdout.empty()) tune.insert(tune.end(), {"--holdout", joined(holdout)});
+  stages.push_back({"tune", "NLopt tuning of eq. 20's roll terms against Model 1", tune,
+                    plus(plus({vehicle}, coefficientFiles(coefficients / "eq20")), plus(train_files, holdout_files)),
+                    plus({calibration / "tuning.json", calibration / "tuning.md", calibration / "tuning.log"},
+                         coefficientFiles(coefficients / "eq20_tuned"))});
+  for (const auto& [name, prefix, models] : {std::tuple{"untuned", "eq20", "1,2,3,4,linear"}, {"tuned", "eq20_tuned", "1,4"},
+                                             {"eq19_crv", "eq19_crv", "1,4"}}) {
+    const fs::path out = validation / name;
+    std::vector<fs::path> outputs{out / "comparison.json", out / "fig3.svg"};
+    if (std::string(models).find("linear") != std::string::npos) outputs.push_back(out / "fig2.svg");
+    stages.push_back({std::string("validate-") + name,
+                      std::string("the reference maneuver, Model 4 with ") + prefix + " against Model 1",
+                      {"compare", "--vehicle", v, "--maneuver", maneuver.string(), "--models", models, "--reference", "1", "--coeffs",
+                       (coefficients / prefix).string(), "--dt", "0.005", "--out", out.string()},
+                      plus({vehicle, maneuver}, coefficientFiles(coefficients / prefix)),
+                      outputs});
+  }
+  if (!a.no_bench)
+    stages.push_back({"bench", "the Fig. 4 timing table, with Simbody's Model 1 in the same run",
+                      {"bench", "--vehicle", v, "--maneuver", maneuver.string(), "--coeffs", (coefficients / "eq20_tuned").string(),
+                       "--repeats", std::to_string(a.bench_repeats), "--out", (dir / "bench").string()},
+                      plus({vehicle, maneuver}, coefficientFiles(coefficients / "eq20_tuned")),
+                      {dir / "bench" / "bench.json"}});
+  return stages;
+}
+
+nlohmann::json readState(const fs::path& path) {
+  if (!fs::exists(path)) return nlohmann::json::object();
+  try {
+    std::ifstream in(path);
+    nlohmann::json state = nlohmann::json::parse(in);
+    if (state.value("schema", "") == kPipelineSchema && state.contains("stages") && state["stages"].is_object()) return state["stages"];
+  } catch (const nlohmann::json::exception&) {
+  }
+  std::fprintf(stderr, "steercal pipeline: warning: %s is not a pipeline state file this steercal reads; every stage runs\n",
+               path.string().c_str());
+  return nlohmann::json::object();
+}
+
+}  // namespace
+
+void addPipelineCommand(CLI::App& app) {
+  auto args = std::make_shared<PipelineArguments>();
+  auto* command = app.add_subcommand("pipeline", "From a vehicle file to a tuned Model 4 and report.html: every stage, resumable");
+  command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
+  command->add_option("--out", args->out, "Output directory")->required();
+  command->add_option("--maneuver", args->maneuver, "The reference maneuver: C_r(V), validation and bench");
+  command->add_option("--train", args->train, "Training maneuvers of the tuning, comma-separated")->delimiter(',');
+  command->add_option("--holdout", args->holdout, "Held-out maneuvers, reported but not tuned on")->delimiter(',');
+  command->add_option("--height", args->height, "The sweep's wheel-height range MIN:MAX:N");
+  command->add_option("--roll", args->roll, "The sweep's roll range MIN:MAX:N");
+  command->add_option("--evaluations", args->evaluations, "The tuning's budget of objective evaluations")->check(CLI::Range(17, 100000));
+  command->add_option("--bench-repeats", args->bench_repeats, "Repeats of the timing table")->check(CLI::Range(1, 1000));
+  command->add_flag("--no-bench", args->no_bench, "Leave out the timing table");
+  command->add_flag("--force", args->force, "Run every stage, even those that are up to date");
+  command->callback([args] {
+    const auto start = std::chrono::steady_clock::now();
+    const fs::path vehicle = fs::absolute(args->vehicle), dir = fs::absolute(args->out);
+    fs::create_directories(dir);
+    const fs::path state_path = dir / "pipeline.json";
+    nlohmann::json state = args->force ? nlohmann::json::object() : readState(state_path);
+    // The vehicle is read here only for the sweep's rack travel; a broken file fails in the
+    // check stage, with the check's own message.
+    VehicleSpec spec;
+    std::string check_error;
+    try {
+      spec = loadVehicleFile(vehicle);
+    } catch (const std::exception& e) {
+      check_error = e.what();
+    }
+    if (!check_error.empty())
+      throw CommandError("stage 'check' failed: " + check_error + "\n  command: " + commandLine({"check", "--vehicle", vehicle.string()}) +
+                         "\n  nothing after it ran; fix the vehicle file and run the pipeline again");
+    std::vector<report::PipelineStageRecord> records;
+    for (const Stage& stage : pipelineStages(*args, vehicle, spec, dir)) {
+      report::PipelineStageRecord record{stage.name, stage.purpose, commandLine(stage.args), "ran", 0.0};
+      const std::string key = stageKey(stage);
+      bool outputs_present = true;
+      for (const fs::path& output : stage.outputs) outputs_present = outputs_present && fs::exists(output);
+      if (!stage.always && outputs_present && state.contains(stage.name) && state[stage.name].value("key", "") == key) {
+        record.status = "up to date";
+        record.seconds = state[stage.name].value("seconds", 0.0);
+        std::printf("== %s: up to date, skipped\n", stage.name.c_str());
+        std::fflush(stdout);
+        records.push_back(record);
+        continue;
+      }
+      std::printf("== %s: %s\n   %s\n", stage.name.c_str(), stage.purpose.c_str(), record.command.c_str());
+      std::fflush(stdout);
+      const auto stage_start = std::chrono::steady_clock::now();
+      const std::string error = runSubcommand(stage.args);
+      record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+      if (!error.empty())
+        throw CommandError("stage '" + stage.name + "' failed: " + error + "\n  command: " + record.command +
+                           "\n  the stages before it are kept; run the pipeline again to resume from this one");
+      for (const fs::path& output : stage.outputs)
+        if (!fs::exists(output))
+          throw CommandError("stage '" + stage.name + "' finished but did not write " + output.string() + "\n  command: " + record.command);
+      state[stage.name] = {{"key", key}, {"command", record.command}, {"seconds", record.seconds}};
+      writeFileAtomically(state_path, nlohmann::json{{"schema", kPipelineSchema}, {"stages", state}}.dump(2) + "\n");
+      records.push_back(record);
+    }
+    report::PipelineReportInputs inputs{dir, vehicle, sha256OfFile(vehicle), spec.name, records,
+                                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+    writeFileAtomically(dir / "report.html", report::pipelineReportHtml(inputs));
+    std::printf("pipeline done in %.1f s: %s\n", inputs.wall_seconds, (dir / "report.html").string().c_str());
+  });
+}
+
+}  // namespace steercal::cli
