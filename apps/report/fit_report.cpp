@@ -121,7 +121,9 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
        << formatted("%.1f", g.roll.value(iphi0) * kDeg) << " deg'\nset xlabel 'rack r [mm]'\nset ylabel 'wheel height z [mm]'\n"
        << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset autoscale xfix\nset autoscale yfix\n"
        << "stats '" << stem << "_residual.dat' using 3 nooutput\nlimit = (abs(STATS_min) > abs(STATS_max) ? abs(STATS_min) : abs(STATS_max))\n"
-       << "set cbrange [-limit:limit]\nplot '" << stem << "_residual.dat' using 1:2:3 with image notitle\n";
+       // pm3d leaves the cells of unassemblable poses ('?') blank; `with image` cannot.
+       << "set cbrange [-limit:limit]\nset view map\nset pm3d map corners2color c1\nsplot '" << stem
+       << "_residual.dat' using 1:2:3 with pm3d notitle\n";
     closeChecked(gp, gp_path);
   }
   runGnuplot(directory / (stem + ".gp"));

@@ -102,6 +102,13 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
   CrvResult result;
   const SteeringSet uncorrected = withCorrection(eq19, {0.0, 0.0, 0.0, 0.0});
   const double reference_kph = maneuver.initial_speed / kKph;
+  // The lateral acceleration every speed is held at: Model 1's steady value on the maneuver.
+  const double target_ay =
+      options.hold_lateral_acceleration
+          ? std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, maneuver, options.simulation), "ay_mps2"))
+          : 0.0;
+  if (options.hold_lateral_acceleration && !(target_ay > 0.1))
+    throw std::invalid_argument(formatted("the maneuver's steady lateral acceleration is %.3g m/s²: too small to hold across speeds", target_ay));
   // Each speed is independent: fit them in parallel, one task per speed.
   std::vector<std::future<CrvPoint>> tasks;
   for (double kph : options.speeds_kph) {
@@ -110,10 +117,36 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
       p.speed_kph = kph;
       p.speed_mps = kph * kKph;
       p.input_scale = options.hold_lateral_acceleration ? std::pow(reference_kph / kph, 2) : 1.0;
-      const dynamics::Maneuver m = maneuverAtSpeed(maneuver, kph, p.input_scale);
-      const dynamics::SimulationResult reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
-      const dynamics::SimulationResult plain =
-          dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, m, options.simulation, copied(uncorrected));
+      dynamics::Maneuver m = maneuverAtSpeed(maneuver, kph, p.input_scale);
+      dynamics::SimulationResult reference;
+      if (options.hold_lateral_acceleration) {
+        // (V_m/V)² is the kinematic guess; Model 1's understeer and the tyres' limit move the
+        // steady ay away from the target, so correct the scale on Model 1's own runs, and
+        // halve it when the run fails (the car leaving its geometry's range).
+        for (int attempt = 0;; ++attempt) {
+          try {
+            reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
+            const double ay = std::abs(steadyMean(reference, "ay_mps2"));
+            if (std::abs(ay / target_ay - 1.0) < 0.03 || attempt >= 5) break;
+            p.input_scale *= target_ay / ay;
+          } catch (const std::runtime_error& e) {
+            if (attempt >= 5)
+              throw std::runtime_error(formatted("C_r at %g km/h: Model 1 fails on the maneuver even with its steering x%.3g: ", kph,
+                                                 p.input_scale) + e.what());
+            p.input_scale *= 0.5;
+          }
+          m = maneuverAtSpeed(maneuver, kph, p.input_scale);
+        }
+      } else {
+        reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
+      }
+      dynamics::SimulationResult plain;
+      try {
+        plain = dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, m, options.simulation, copied(uncorrected));
+      } catch (const dynamics::SimulationError& e) {
+        throw std::runtime_error(formatted("C_r at %g km/h: Model 4 without C_r fails on the maneuver (steering x%.3g): ", kph,
+                                           p.input_scale) + e.what());
+      }
       p.yaw_error_uncorrected = relativeError(plain, reference, "yaw_rate_radps");
       p.ay_error_uncorrected = relativeError(plain, reference, "ay_mps2");
       p.steady_yaw_gain_error_uncorrected = steadyMean(plain, "yaw_rate_radps") / steadyMean(reference, "yaw_rate_radps") - 1.0;

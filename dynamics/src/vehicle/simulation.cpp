@@ -163,8 +163,7 @@ void VehicleRun::advance(double until) {
       state_.t = full ? static_cast<double>(++steps_) * options_.dt : until;
     }
   } catch (const std::runtime_error& e) {
-    throw SimulationError(formatted("Model %s stopped at t = %.6g s: %s; state: %s", vehicleModelName(vehicle_.kind), state_.t,
-                                    e.what(), stateText(state_, system_.independent()).c_str()));
+    throw stopped(e);
   }
   if (speed_hold_) speed_hold_->advance(speed, state_.t - t0);
   for (Eigen::Index i = 0; i < state_.q.size(); ++i)
@@ -176,8 +175,17 @@ void VehicleRun::advance(double until) {
                                     vehicleModelName(vehicle_.kind), state_.t, stateText(state_, system_.independent()).c_str()));
 }
 
+SimulationError VehicleRun::stopped(const std::runtime_error& e) const {
+  return SimulationError(formatted("Model %s stopped at t = %.6g s: %s; state: %s", vehicleModelName(vehicle_.kind), state_.t, e.what(),
+                                   stateText(state_, system_.independent()).c_str()));
+}
+
 std::vector<double> VehicleRun::channels() {
-  system_.accelerations(state_.q, state_.qd, state_.t, qdd_);
+  try {
+    system_.accelerations(state_.q, state_.qd, state_.t, qdd_);
+  } catch (const std::runtime_error& e) {
+    throw stopped(e);
+  }
   return vehicleChannels(vehicle_, forces_, system_, qdd_, state_.t);
 }
 

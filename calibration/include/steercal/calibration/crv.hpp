@@ -19,8 +19,10 @@ namespace steercal::calibration {
 
 struct CrvOptions {
   std::vector<double> speeds_kph{40, 60, 80, 100, 120, 140};
-  /// Scale the maneuver's steering input by (V_maneuver / V)² at each speed, so that every
-  /// speed sees about the same lateral acceleration (linear range); otherwise use it as is.
+  /// Scale the maneuver's steering input at each speed so that Model 1's steady lateral
+  /// acceleration is the one it has on the maneuver as written (within 3 %; the kinematic
+  /// (V_maneuver / V)² first, then corrected on Model 1's runs, halved if a run fails);
+  /// otherwise use it as is.
   bool hold_lateral_acceleration = true;
   dynamics::SimulationOptions simulation{dynamics::IntegratorKind::RungeKutta4, 0.01};
   double max_abs_cr = 50.0;  // rad/m, the per-speed search's bound

@@ -81,6 +81,9 @@ class VehicleRun {
   const IntegratorStatistics& statistics() const { return statistics_; }
 
  private:
+  /// A core error (Newton, a singular B_d) as a SimulationError with the time and the state.
+  SimulationError stopped(const std::runtime_error& e) const;
+
   Maneuver maneuver_;
   SimulationOptions options_;
   VehicleModel vehicle_;

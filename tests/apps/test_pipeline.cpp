@@ -1,0 +1,167 @@
+// steercal pipeline end to end (issue 6): the reference car and a second, differently
+// shaped one; a clean failure on a tie rod that cannot reach; and an interrupted run that
+// resumes without redoing finished stages.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "steercal/commands.hpp"
+
+namespace steercal::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kVehicles = STEERCAL_SOURCE_DIR "/data/vehicles/";
+
+struct CommandRun {
+  int code;
+  std::string out, err;
+};
+
+/// Runs in this process, capturing what goes through std::cout/cerr (the stage headers
+/// and the subcommands' C stdio output go to the real stdout).
+CommandRun run(std::vector<std::string> args) {
+  args.insert(args.begin(), "steercal");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  auto* old_out = std::cout.rdbuf(out.rdbuf());
+  auto* old_err = std::cerr.rdbuf(err.rdbuf());
+  const int code = runCommandLine(static_cast<int>(argv.size()), argv.data());
+  std::cout.rdbuf(old_out);
+  std::cerr.rdbuf(old_err);
+  return {code, out.str(), err.str()};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("steercal_pipeline_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+nlohmann::json stages(const fs::path& dir) {
+  std::ifstream in(dir / "pipeline.json");
+  return nlohmann::json::parse(in)["stages"];
+}
+
+std::string text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::vector<std::string> kAllStages{"check",   "sweep", "fit-eq19-delta", "fit-eq19-gamma", "fit-eq20-delta", "fit-eq20-gamma", "crv",
+                                          "tune",    "validate-untuned", "validate-tuned", "validate-eq19_crv"};
+
+void expectComplete(const fs::path& dir) {
+  const nlohmann::json s = stages(dir);
+  for (const std::string& stage : kAllStages) EXPECT_TRUE(s.contains(stage)) << stage;
+  const std::string html = text(dir / "report.html");
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  // Fig. 2, and Fig. 3 before and after tuning, inlined; no external references.
+  std::size_t svgs = 0;
+  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  EXPECT_EQ(svgs, 3u);
+  EXPECT_EQ(html.find("src=\""), std::string::npos);
+  for (const char* section : {"Fig. 2", "Fig. 3 before tuning", "Fig. 3 after tuning", "Tuning", "C_r(V)", "steercal tune --vehicle"})
+    EXPECT_NE(html.find(section), std::string::npos) << section;
+  for (const char* prefix : {"eq19", "eq20", "eq19_crv", "eq20_tuned"})
+    for (const char* file : {"_delta_left.json", "_gamma_right.json"})
+      EXPECT_TRUE(fs::exists(dir / "coefficients" / (std::string(prefix) + file))) << prefix << file;
+}
+
+TEST(Pipeline, RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate) {
+  const fs::path dir = scratch("reference");
+  const std::vector<std::string> args{"pipeline", "--vehicle", kVehicles + "reference.yaml", "--out", dir.string(), "--evaluations", "20",
+                                      "--no-bench"};
+  const CommandRun first = run(args);
+  ASSERT_EQ(first.code, 0) << first.err;
+  expectComplete(dir);
+  const auto tuned_time = fs::last_write_time(dir / "coefficients" / "eq20_tuned_delta_left.json");
+  const CommandRun second = run(args);
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_EQ(fs::last_write_time(dir / "coefficients" / "eq20_tuned_delta_left.json"), tuned_time);  // not redone
+  EXPECT_NE(text(dir / "report.html").find("up to date"), std::string::npos);
+  // A changed input reruns the stages that depend on it, and only those: a new budget
+  // reruns the tuning and what follows, not the fits.
+  const auto fit_time = fs::last_write_time(dir / "coefficients" / "eq20_delta_left.json");
+  std::vector<std::string> changed = args;
+  changed[6] = "21";
+  ASSERT_EQ(run(changed).code, 0);
+  EXPECT_EQ(fs::last_write_time(dir / "coefficients" / "eq20_delta_left.json"), fit_time);
+  EXPECT_NE(stages(dir)["tune"]["command"].get<std::string>().find("--evaluations 21"), std::string::npos);
+}
+
+TEST(Pipeline, RunsOnASecondDifferentlyShapedCar) {
+  const fs::path dir = scratch("compact");
+  const CommandRun r = run({"pipeline", "--vehicle", kVehicles + "compact.yaml", "--out", dir.string(), "--evaluations", "20", "--no-bench"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  expectComplete(dir);
+  // Its rack is ahead of the axle, so its steer gain has the other sign from the reference car's.
+  std::ifstream crv_file(dir / "calibration" / "crv.json");
+  const auto crv = nlohmann::json::parse(crv_file);
+  EXPECT_NE(crv["tendency"].get<std::string>().find("design steer gain dδ/dr is 8."), std::string::npos) << crv["tendency"];
+}
+
+TEST(Pipeline, FailsCleanlyWithTheStageAndTheReasonWhenTheTieRodCannotReach) {
+  const fs::path dir = scratch("short_tie_rod");
+  std::string vehicle = text(kVehicles + "reference.yaml");
+  const std::string key = "  # tie_rod_length is left out";
+  const auto at = vehicle.find(key);
+  ASSERT_NE(at, std::string::npos);
+  vehicle.replace(at, vehicle.find('\n', at) - at, "  tie_rod_length: 0.25");
+  const fs::path file = dir / "short_tie_rod.yaml";
+  std::ofstream(file) << vehicle;
+  const CommandRun r = run({"pipeline", "--vehicle", file.string(), "--out", (dir / "out").string(), "--no-bench"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("stage 'check' failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the tie rod cannot reach"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("tie_rod_length"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv"));
+}
+
+// The steercal program is stopped with SIGTERM part-way through (once the sweep is done,
+// during the fits or C_r(V)); the stages it finished are in pipeline.json, and the rerun
+// skips every one of them and completes the rest.
+TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
+  const fs::path dir = scratch("interrupted");
+  const std::string state = (dir / "pipeline.json").string();
+  const std::string command = std::string("bash -c '") + STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle " + kVehicles +
+                              "reference.yaml --out " + dir.string() + " --evaluations 20 --no-bench > " + (dir / "first.log").string() +
+                              " 2>&1 & pid=$!; for i in $(seq 3000); do grep -q \"\\\"sweep\\\"\" " + state +
+                              " 2>/dev/null && break; sleep 0.02; done; kill -TERM $pid; wait $pid'";
+  const int status = std::system(command.c_str());
+  ASSERT_NE(status, 0) << "the first run finished before it was stopped, so nothing was interrupted";
+  ASSERT_TRUE(fs::exists(dir / "pipeline.json")) << text(dir / "first.log");
+  const nlohmann::json finished = stages(dir);
+  ASSERT_GE(finished.size(), 2u) << "too little finished to test resuming: " << finished.dump();
+  ASSERT_LT(finished.size(), kAllStages.size());
+  std::map<std::string, std::string> keys;
+  for (const auto& [name, stage] : finished.items()) keys[name] = stage["key"];
+  const CommandRun resumed = run({"pipeline", "--vehicle", kVehicles + "reference.yaml", "--out", dir.string(), "--evaluations", "20", "--no-bench"});
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  expectComplete(dir);
+  const std::string html = text(dir / "report.html");
+  // Every finished stage keeps its key, and all but the check (which always runs) are
+  // reported up to date in the resumed run's report.
+  for (const auto& [name, key] : keys) {
+    EXPECT_EQ(stages(dir)[name]["key"], key) << name;
+    if (name == "check") continue;
+    const auto row = html.find("<tr><td>" + name + "</td>");
+    ASSERT_NE(row, std::string::npos) << name;
+    EXPECT_NE(html.substr(row, html.find("</tr>", row) - row).find("up to date"), std::string::npos) << name;
+  }
+}
+
+}  // namespace
+}  // namespace steercal::cli
