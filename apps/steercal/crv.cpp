@@ -19,7 +19,7 @@ struct CrvArguments {
   std::string vehicle, coeffs, maneuver, out, report;
   std::vector<double> speeds_kph{40, 60, 80, 100, 120, 140};
   bool same_input = false;
-  double dt = 0.01;
+  double dt = 0.01, ay = 3.0;
 };
 
 std::string crvMarkdown(const calibration::CrvResult& r, const std::string& command) {
@@ -49,9 +49,11 @@ void addCrvCommand(CLI::App& app) {
   command->add_option("--out", args->out, "Prefix of the corrected eq. 19 files")->required();
   command->add_option("--report", args->report, "Directory for crv.md and crv.json (default: beside --out)");
   command->add_option("--speeds", args->speeds_kph, "Speeds, km/h (four or more)")->delimiter(',');
-  command->add_flag("--same-input", args->same_input,
-                    "Run the maneuver's steering input unchanged at every speed (default: scaled by (V_maneuver/V)² for about "
-                    "the same lateral acceleration)");
+  command->add_option("--ay", args->ay,
+                      "Steady lateral acceleration every speed is run at, m/s², by scaling the steering input on Model 1's runs "
+                      "(0: Model 1's on the maneuver as written)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_flag("--same-input", args->same_input, "Run the maneuver's steering input unchanged at every speed instead");
   command->add_option("--dt", args->dt, "RK4 step of the runs, s")->check(CLI::PositiveNumber);
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
@@ -64,6 +66,7 @@ void addCrvCommand(CLI::App& app) {
     calibration::CrvOptions options;
     options.speeds_kph = args->speeds_kph;
     options.hold_lateral_acceleration = !args->same_input;
+    options.lateral_acceleration = args->ay;
     options.simulation.dt = args->dt;
     const calibration::CrvResult result = calibration::fitCrv(spec, set.functions(), maneuver, options);
     fit::CalibrationRecord record;

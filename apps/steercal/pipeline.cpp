@@ -2,8 +2,9 @@
 // tuned real-time model: check, sweep, the eq. 19 and eq. 20 fits, C_r(V), tuning,
 // validation runs, the Fig. 4 timing table and report.html. Every stage is one steercal
 // subcommand, run in this process, so the report can name the command behind each number.
-// A stage whose command and input files are unchanged since it last completed is skipped
-// (keyed on SHA-256 of the files' contents, in DIR/pipeline.json); its outputs are written
+// A stage whose command, input files and program are unchanged since it last completed is
+// skipped (keyed on SHA-256 of the files' contents and of the steercal executable, in
+// DIR/pipeline.json); its outputs are written
 // atomically, and the state after each stage, so an interrupted run resumes where it stopped.
 
 #include <chrono>
@@ -56,8 +57,21 @@ std::string commandLine(const std::vector<std::string>& args) {
   return line;
 }
 
+/// What the program itself contributes to every key: its version and the SHA-256 of its own
+/// executable, so that a rebuilt steercal (a changed method) reruns every stage.
+const std::string& programKey() {
+  static const std::string key = [] {
+    std::string k = kToolVersion;
+    std::error_code error;
+    const fs::path self = fs::read_symlink("/proc/self/exe", error);
+    if (!error) k += " " + sha256OfFile(self);
+    return k;
+  }();
+  return key;
+}
+
 std::string stageKey(const Stage& stage) {
-  std::string material = commandLine(stage.args) + "\n" + kToolVersion + "\n";
+  std::string material = commandLine(stage.args) + "\n" + programKey() + "\n";
   for (const fs::path& input : stage.inputs) material += input.string() + " " + sha256OfFile(input) + "\n";
   return sha256OfBytes(material);
 }

@@ -102,11 +102,12 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
   CrvResult result;
   const SteeringSet uncorrected = withCorrection(eq19, {0.0, 0.0, 0.0, 0.0});
   const double reference_kph = maneuver.initial_speed / kKph;
-  // The lateral acceleration every speed is held at: Model 1's steady value on the maneuver.
+  // The lateral acceleration every speed is held at.
   const double target_ay =
-      options.hold_lateral_acceleration
-          ? std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, maneuver, options.simulation), "ay_mps2"))
-          : 0.0;
+      !options.hold_lateral_acceleration ? 0.0
+      : options.lateral_acceleration > 0.0
+          ? options.lateral_acceleration
+          : std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, maneuver, options.simulation), "ay_mps2"));
   if (options.hold_lateral_acceleration && !(target_ay > 0.1))
     throw std::invalid_argument(formatted("the maneuver's steady lateral acceleration is %.3g m/s²: too small to hold across speeds", target_ay));
   // Each speed is independent: fit them in parallel, one task per speed.

@@ -71,11 +71,15 @@ TEST(Crv, FittedCorrectionReducesModel4sYawRateErrorAt100Kph) {
   ASSERT_EQ(result.points.size(), 5u);
   std::printf("%s\nC_r(V) = %.5g %+.5g V %+.5g V² %+.5g V³; cubic residual RMS %.3g rad/m\n", result.tendency.c_str(), result.c[0],
               result.c[1], result.c[2], result.c[3], result.cubic_rms_residual);
+  // The cubic through the points, to 2 % of C_r's range over the speeds (C_r crosses zero
+  // near 115 km/h on this car, so a bound relative to each point would be meaningless).
+  double largest = 0.0;
+  for (const CrvPoint& p : result.points) largest = std::max(largest, std::abs(p.cr));
   for (const CrvPoint& p : result.points) {
     std::printf("%5.0f km/h: C_r %.4f rad/m (cubic %.4f); yaw error %.2f %% -> %.2f %%, ay %.2f %% -> %.2f %%\n", p.speed_kph, p.cr,
                 p.cubic_cr, 100 * p.yaw_error_uncorrected, 100 * p.yaw_error_corrected, 100 * p.ay_error_uncorrected,
                 100 * p.ay_error_corrected);
-    EXPECT_LT(std::abs(p.cubic_cr - p.cr), 0.05 * std::abs(p.cr) + 1e-3) << p.speed_kph << " km/h";
+    EXPECT_LT(std::abs(p.cubic_cr - p.cr), 0.02 * largest) << p.speed_kph << " km/h";
   }
   const CrvPoint& at100 = result.points[2];
   ASSERT_EQ(at100.speed_kph, 100.0);

@@ -20,10 +20,12 @@ namespace steercal::calibration {
 struct CrvOptions {
   std::vector<double> speeds_kph{40, 60, 80, 100, 120, 140};
   /// Scale the maneuver's steering input at each speed so that Model 1's steady lateral
-  /// acceleration is the one it has on the maneuver as written (within 3 %; the kinematic
-  /// (V_maneuver / V)² first, then corrected on Model 1's runs, halved if a run fails);
-  /// otherwise use it as is.
+  /// acceleration is `lateral_acceleration` (within 3 %; the kinematic (V_maneuver / V)²
+  /// first, then corrected on Model 1's runs, halved if a run fails); otherwise use the
+  /// input as is. C_r corrects the linear-range steer response, so the default level is a
+  /// linear-range one; 0 holds Model 1's own level on the maneuver as written.
   bool hold_lateral_acceleration = true;
+  double lateral_acceleration = 3.0;  // m/s²
   dynamics::SimulationOptions simulation{dynamics::IntegratorKind::RungeKutta4, 0.01};
   double max_abs_cr = 50.0;  // rad/m, the per-speed search's bound
 };
