@@ -1,5 +1,6 @@
 #include "report/pipeline_report.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -144,7 +145,9 @@ std::string pipelineReportHtml(const PipelineReportInputs& in) {
   html += "<h3>Model 4 with eq. 19 and C_r(V) against Model 1</h3>\n" +
           comparisonTable(d / "validation" / "eq19_crv" / "comparison.json", "eq19 + C_r(V)") + commandOf(in.stages, "validate-eq19_crv");
 
-  if (fs::exists(d / "bench" / "bench.json")) {
+  // Only a table this run's stages vouch for (a bench.json left from another run is not).
+  const bool benched = std::any_of(in.stages.begin(), in.stages.end(), [](const PipelineStageRecord& s) { return s.name == "bench"; });
+  if (benched) {
     const Json bench = readJson(d / "bench" / "bench.json");
     html += "<h2>Fig. 4: compute time per simulated second</h2>\n<p>" + escaped(bench["machine"].get<std::string>()) +
             formatted(", medians of %d repeats.</p>\n", bench["repeats"].get<int>()) +

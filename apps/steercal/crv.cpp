@@ -10,6 +10,7 @@
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
+#include "steercal/common/sha256.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 
 namespace steercal::cli {
@@ -61,7 +62,7 @@ void addCrvCommand(CLI::App& app) {
     calibration::CoefficientSet set = calibration::readCoefficientSet(args->coeffs);
     for (const auto& file : set.files)
       if (file.function.form() != fit::Form::Eq19)
-        throw CommandError(std::string("steercal crv: --coeffs ") + args->coeffs + " holds " + fit::formName(file.function.form()) +
+        throw CommandError(std::string("--coeffs ") + args->coeffs + " holds " + fit::formName(file.function.form()) +
                            " files; C_r(V) belongs to eq19");
     calibration::CrvOptions options;
     options.speeds_kph = args->speeds_kph;
@@ -69,9 +70,18 @@ void addCrvCommand(CLI::App& app) {
     options.lateral_acceleration = args->ay;
     options.simulation.dt = args->dt;
     const calibration::CrvResult result = calibration::fitCrv(spec, set.functions(), maneuver, options);
+    std::string speeds;
+    for (double kph : args->speeds_kph) speeds += (speeds.empty() ? "" : ",") + formatted("%g", kph);
+    const std::string invocation = "steercal crv --vehicle " + args->vehicle + " --coeffs " + args->coeffs + " --maneuver " +
+                                   args->maneuver + " --speeds " + speeds +
+                                   (args->same_input ? std::string(" --same-input") : formatted(" --ay %g", args->ay)) +
+                                   formatted(" --dt %g", args->dt) + " --out " + args->out;
     fit::CalibrationRecord record;
     record.step = "crv";
-    record.description = "C_r(V) coefficients c0..c3 of the delta functions, from Model 4 against Model 1";
+    record.description = "C_r(V) coefficients c0..c3 of the delta functions, from Model 4 against Model 1 at a held speed; by `" +
+                         invocation + "`";
+    record.vehicle_file = args->vehicle;
+    record.vehicle_sha256 = sha256OfFile(args->vehicle);
     double before = 0.0, after = 0.0;
     for (const auto& p : result.points) {
       record.training.push_back(formatted("%s at %g km/h, steering x%.4g", maneuver.source.c_str(), p.speed_kph, p.input_scale));
@@ -91,8 +101,6 @@ void addCrvCommand(CLI::App& app) {
     calibration::writeCoefficientSet(set, out);
     const std::filesystem::path dir = args->report.empty() ? (out.parent_path().empty() ? "." : out.parent_path()) : std::filesystem::path(args->report);
     std::filesystem::create_directories(dir);
-    const std::string invocation = "steercal crv --vehicle " + args->vehicle + " --coeffs " + args->coeffs + " --maneuver " +
-                                   args->maneuver + " --out " + args->out;
     const std::string md = crvMarkdown(result, invocation);
     nlohmann::json json = {{"c", result.c}, {"cubic_rms_residual", result.cubic_rms_residual},
                            {"cubic_max_residual", result.cubic_max_residual}, {"tendency", result.tendency}, {"points", nlohmann::json::array()}};

@@ -2,9 +2,9 @@
 // tuned real-time model: check, sweep, the eq. 19 and eq. 20 fits, C_r(V), tuning,
 // validation runs, the Fig. 4 timing table and report.html. Every stage is one steercal
 // subcommand, run in this process, so the report can name the command behind each number.
-// A stage whose command, input files and program are unchanged since it last completed is
-// skipped (keyed on SHA-256 of the files' contents and of the steercal executable, in
-// DIR/pipeline.json); its outputs are written
+// A stage whose command, input files and program are unchanged since it last completed, and
+// whose outputs are the ones it wrote, is skipped (keyed on SHA-256 of the files' contents
+// and of the steercal executable, in DIR/pipeline.json); its outputs are written
 // atomically, and the state after each stage, so an interrupted run resumes where it stopped.
 
 #include <chrono>
@@ -154,16 +154,33 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
   return stages;
 }
 
+/// True when every output the stage recorded still has the contents it recorded.
+bool outputsUnchanged(const Stage& stage, const nlohmann::json& recorded) {
+  const nlohmann::json& outputs = recorded["outputs"];
+  for (const fs::path& output : stage.outputs) {
+    const auto at = outputs.find(output.string());
+    if (at == outputs.end() || !fs::exists(output) || *at != sha256OfFile(output)) return false;
+  }
+  return true;
+}
+
+/// The recorded stages, each checked for its shape; anything else is ignored with a warning.
 nlohmann::json readState(const fs::path& path) {
   if (!fs::exists(path)) return nlohmann::json::object();
   try {
     std::ifstream in(path);
     nlohmann::json state = nlohmann::json::parse(in);
-    if (state.value("schema", "") == kPipelineSchema && state.contains("stages") && state["stages"].is_object()) return state["stages"];
+    if (state.is_object() && state.value("schema", "") == kPipelineSchema && state.contains("stages") && state["stages"].is_object()) {
+      bool valid = true;
+      for (const auto& [name, stage] : state["stages"].items())
+        valid = valid && stage.is_object() && stage.contains("key") && stage["key"].is_string() && stage.contains("seconds") &&
+                stage["seconds"].is_number() && stage.contains("outputs") && stage["outputs"].is_object();
+      if (valid) return state["stages"];
+    }
   } catch (const nlohmann::json::exception&) {
   }
-  std::fprintf(stderr, "steercal pipeline: warning: %s is not a pipeline state file this steercal reads; every stage runs\n",
-               path.string().c_str());
+  std::fprintf(stderr, "steercal pipeline: warning: %s is not a pipeline state file this steercal reads (schema %s); every stage runs\n",
+               path.string().c_str(), kPipelineSchema);
   return nlohmann::json::object();
 }
 
@@ -202,18 +219,23 @@ void addPipelineCommand(CLI::App& app) {
       throw CommandError("stage 'check' failed: " + check_error + "\n  command: " + commandLine({"check", "--vehicle", vehicle.string()}) +
                          "\n  nothing after it ran; fix the vehicle file and run the pipeline again");
     std::vector<report::PipelineStageRecord> records;
+    auto saveState = [&] { writeFileAtomically(state_path, nlohmann::json{{"schema", kPipelineSchema}, {"stages", state}}.dump(2) + "\n"); };
     for (const Stage& stage : pipelineStages(*args, vehicle, spec, dir)) {
       report::PipelineStageRecord record{stage.name, stage.purpose, commandLine(stage.args), "ran", 0.0};
       const std::string key = stageKey(stage);
-      bool outputs_present = true;
-      for (const fs::path& output : stage.outputs) outputs_present = outputs_present && fs::exists(output);
-      if (!stage.always && outputs_present && state.contains(stage.name) && state[stage.name].value("key", "") == key) {
+      if (!stage.always && state.contains(stage.name) && state[stage.name]["key"] == key && outputsUnchanged(stage, state[stage.name])) {
         record.status = "up to date";
-        record.seconds = state[stage.name].value("seconds", 0.0);
+        record.seconds = state[stage.name]["seconds"].get<double>();
         std::printf("== %s: up to date, skipped\n", stage.name.c_str());
         std::fflush(stdout);
         records.push_back(record);
         continue;
+      }
+      // Forget the stage before it runs: if it is stopped half-way, its old key must not
+      // vouch for the outputs it has partly replaced.
+      if (state.contains(stage.name)) {
+        state.erase(stage.name);
+        saveState();
       }
       std::printf("== %s: %s\n   %s\n", stage.name.c_str(), stage.purpose.c_str(), record.command.c_str());
       std::fflush(stdout);
@@ -223,11 +245,14 @@ void addPipelineCommand(CLI::App& app) {
       if (!error.empty())
         throw CommandError("stage '" + stage.name + "' failed: " + error + "\n  command: " + record.command +
                            "\n  the stages before it are kept; run the pipeline again to resume from this one");
-      for (const fs::path& output : stage.outputs)
+      nlohmann::json outputs = nlohmann::json::object();
+      for (const fs::path& output : stage.outputs) {
         if (!fs::exists(output))
           throw CommandError("stage '" + stage.name + "' finished but did not write " + output.string() + "\n  command: " + record.command);
-      state[stage.name] = {{"key", key}, {"command", record.command}, {"seconds", record.seconds}};
-      writeFileAtomically(state_path, nlohmann::json{{"schema", kPipelineSchema}, {"stages", state}}.dump(2) + "\n");
+        outputs[output.string()] = sha256OfFile(output);
+      }
+      state[stage.name] = {{"key", key}, {"command", record.command}, {"seconds", record.seconds}, {"outputs", outputs}};
+      saveState();
       records.push_back(record);
     }
     report::PipelineReportInputs inputs{dir, vehicle, sha256OfFile(vehicle), spec.name, records,

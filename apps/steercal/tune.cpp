@@ -15,6 +15,7 @@
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
+#include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 
@@ -55,6 +56,11 @@ std::string errorRows(const std::string& set, const std::vector<dynamics::Maneuv
     const auto& b = before.cases[k];
     const auto& a = after.cases[k];
     md += formatted("| %s | %s |", set.c_str(), maneuvers[k].name.c_str());
+    if (!before.failures[k].empty() || !after.failures[k].empty()) {  // no numbers for a run that stopped
+      md += " run failed: " + (before.failures[k].empty() ? "tuned: " + after.failures[k] : "untuned: " + before.failures[k]) +
+            " | | | | | |\n";
+      continue;
+    }
     for (std::size_t c = 0; c < calibration::kTunedChannels.size(); ++c)
       md += formatted(" %.2f %% → %.2f %% |", 100 * b.rms_over_peak[c], 100 * a.rms_over_peak[c]);
     md += formatted(" %.4f → %.4f | %.2g → %.2g |\n", b.weighted, a.weighted, b.oscillation, a.oscillation);
@@ -65,13 +71,17 @@ std::string errorRows(const std::string& set, const std::vector<dynamics::Maneuv
 nlohmann::json evaluationJson(const std::vector<dynamics::Maneuver>& maneuvers, const calibration::Evaluation& e) {
   nlohmann::json cases = nlohmann::json::array();
   for (std::size_t k = 0; k < maneuvers.size(); ++k) {
+    if (!e.failures[k].empty()) {
+      cases.push_back({{"maneuver", maneuvers[k].name}, {"failed", e.failures[k]}});
+      continue;
+    }
     nlohmann::json channels;
     for (std::size_t c = 0; c < calibration::kTunedChannels.size(); ++c)
       channels[calibration::kTunedChannels[c]] = e.cases[k].rms_over_peak[c];
     cases.push_back({{"maneuver", maneuvers[k].name}, {"rms_over_peak", channels}, {"weighted", e.cases[k].weighted},
                      {"oscillation", e.cases[k].oscillation}});
   }
-  return {{"objective", e.objective}, {"cases", cases}};
+  return {{"objective", e.failed ? nlohmann::json(nullptr) : nlohmann::json(e.objective)}, {"cases", cases}};
 }
 
 }  // namespace
@@ -100,8 +110,10 @@ void addTuneCommand(CLI::App& app) {
     calibration::CoefficientSet set = calibration::readCoefficientSet(args->coeffs);
     for (const auto& file : set.files)
       if (file.function.form() != fit::Form::Eq20)
-        throw CommandError(std::string("steercal tune: --coeffs ") + args->coeffs + " holds " + fit::formName(file.function.form()) +
+        throw CommandError(std::string("--coeffs ") + args->coeffs + " holds " + fit::formName(file.function.form()) +
                            " files; tuning scales the roll terms of eq20");
+    for (double kph : args->speeds_kph)
+      if (!(std::isfinite(kph) && kph > 0.0)) throw CommandError(formatted("--speeds: %g km/h: expected a finite speed above zero", kph));
     const std::vector<dynamics::Maneuver> training = maneuvers(args->train, args->speeds_kph);
     const std::vector<dynamics::Maneuver> holdout = maneuvers(args->holdout, {});
     calibration::TuningOptions options;
@@ -137,11 +149,26 @@ void addTuneCommand(CLI::App& app) {
       holdout_after = calibration::evaluateModel4(spec, result.functions, holdout_references, options);
     }
 
+    auto joined = [](const auto& items) {
+      std::string text;
+      for (const std::string& item : items) text += (text.empty() ? "" : ",") + item;
+      return text;
+    };
+    std::string speeds;
+    for (double kph : args->speeds_kph) speeds += (speeds.empty() ? "" : ",") + formatted("%g", kph);
+    const std::string invocation =
+        "steercal tune --vehicle " + args->vehicle + " --coeffs " + args->coeffs + " --train " + joined(args->train) +
+        (args->holdout.empty() ? std::string() : " --holdout " + joined(args->holdout)) + (speeds.empty() ? "" : " --speeds " + speeds) +
+        " --algorithm " + args->algorithm + formatted(" --evaluations %d --seed %u --dt %g --oscillation-weight %g --cutoff %g",
+                                                       args->evaluations, args->seed, args->dt, args->oscillation_weight, args->cutoff_hz) +
+        " --out " + args->out;
     fit::CalibrationRecord record;
     record.step = "tune";
     record.description = std::string("scale factors on the roll-dependent eq20 terms (p_j1, p_j2, q_j1, q_j2 of delta and gamma), ") +
-                         tuningAlgorithmName(options.algorithm) + ", " + std::to_string(result.evaluations) + " evaluations: " +
-                         result.termination;
+                         tuningAlgorithmName(options.algorithm) + formatted(", seed %u, RK4 at %g s, ", args->seed, args->dt) +
+                         std::to_string(result.evaluations) + " evaluations: " + result.termination + "; by `" + invocation + "`";
+    record.vehicle_file = args->vehicle;
+    record.vehicle_sha256 = sha256OfFile(args->vehicle);
     for (const auto& m : training) record.training.push_back(m.name + " (" + m.source + ")");
     record.objective = formatted("mean over the training maneuvers of the mean RMS error / Model 1's peak of ay, yaw rate, roll "
                                  "rate and roll, plus %g x the roll-rate energy above %g Hz in excess of Model 1's, over Model 1's",
@@ -172,14 +199,7 @@ void addTuneCommand(CLI::App& app) {
           "oscillation |\n|---|---|---|---|---|---|---|---|\n";
     md += errorRows("training", training, result.untuned, result.tuned);
     if (!holdout.empty()) md += errorRows("held out", holdout, holdout_before, holdout_after);
-    auto joined = [](const std::vector<std::string>& files) {
-      std::string text;
-      for (const std::string& f : files) text += (text.empty() ? "" : ",") + f;
-      return text;
-    };
-    md += "\nProduced by `steercal tune --vehicle " + args->vehicle + " --coeffs " + args->coeffs + " --train " + joined(args->train) +
-          (holdout.empty() ? std::string() : " --holdout " + joined(args->holdout)) + " --algorithm " + args->algorithm +
-          " --evaluations " + std::to_string(args->evaluations) + " --out " + args->out + "`.\n";
+    md += "\nProduced by `" + invocation + "`.\n";
     nlohmann::json json = {{"algorithm", tuningAlgorithmName(options.algorithm)}, {"evaluations", result.evaluations},
                            {"termination", result.termination}, {"seconds", result.seconds}, {"parameters", nlohmann::json::object()},
                            {"training", {{"untuned", evaluationJson(training, result.untuned)}, {"tuned", evaluationJson(training, result.tuned)}}}};

@@ -2,10 +2,12 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
 #include <future>
 
 #include "steercal/calibration/comparison.hpp"
+#include "steercal/calibration/tuning.hpp"
 #include "steercal/common/format.hpp"
 
 namespace steercal::calibration {
@@ -94,8 +96,18 @@ dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double sp
 }
 
 CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamics::Maneuver& maneuver, const CrvOptions& options) {
-  if (options.speeds_kph.size() < 4)
-    throw std::invalid_argument("C_r(V) is a cubic: it needs four or more speeds, got " + std::to_string(options.speeds_kph.size()));
+  std::vector<double> distinct;
+  for (double kph : options.speeds_kph) {
+    if (!(std::isfinite(kph) && kph > 0.0))
+      throw std::invalid_argument(formatted("C_r(V): speed %g km/h: expected a finite speed above zero", kph));
+    if (std::find(distinct.begin(), distinct.end(), kph) == distinct.end()) distinct.push_back(kph);
+  }
+  if (distinct.size() < 4)
+    throw std::invalid_argument("C_r(V) is a cubic: it needs four or more distinct speeds, got " + std::to_string(distinct.size()));
+  if (options.hold_lateral_acceleration && maneuver.steering.shape != dynamics::SteeringShape::RampStep)
+    throw std::invalid_argument("C_r(V) holds a steady lateral acceleration, so it needs a ramp-step maneuver; " + maneuver.source +
+                                " is not one (or run its input unchanged, without holding the lateral acceleration)");
+  checkWholeSteps({maneuver}, options.simulation.dt);
   for (const auto& wheel : eq19)
     if (wheel->delta.form() != fit::Form::Eq19)
       throw std::invalid_argument(std::string("C_r(V) belongs to eq. 19; the steer-angle files are ") + fit::formName(wheel->delta.form()));
@@ -109,7 +121,7 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
           ? options.lateral_acceleration
           : std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, maneuver, options.simulation), "ay_mps2"));
   if (options.hold_lateral_acceleration && !(target_ay > 0.1))
-    throw std::invalid_argument(formatted("the maneuver's steady lateral acceleration is %.3g m/s²: too small to hold across speeds", target_ay));
+    throw std::invalid_argument(formatted("C_r(V): a steady lateral acceleration of %.3g m/s² is too small to fit against", target_ay));
   // Each speed is independent: fit them in parallel, one task per speed.
   std::vector<std::future<CrvPoint>> tasks;
   for (double kph : options.speeds_kph) {
@@ -118,25 +130,40 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
       p.speed_kph = kph;
       p.speed_mps = kph * kKph;
       p.input_scale = options.hold_lateral_acceleration ? std::pow(reference_kph / kph, 2) : 1.0;
-      dynamics::Maneuver m = maneuverAtSpeed(maneuver, kph, p.input_scale);
+      // The speed is held, so that each C_r belongs to one speed (the car would coast down).
+      const auto atSpeed = [&](double scale) {
+        dynamics::Maneuver held = maneuverAtSpeed(maneuver, kph, scale);
+        held.speed_hold = true;
+        return held;
+      };
+      dynamics::Maneuver m = atSpeed(p.input_scale);
       dynamics::SimulationResult reference;
       if (options.hold_lateral_acceleration) {
         // (V_m/V)² is the kinematic guess; Model 1's understeer and the tyres' limit move the
         // steady ay away from the target, so correct the scale on Model 1's own runs, and
         // halve it when the run fails (the car leaving its geometry's range).
         for (int attempt = 0;; ++attempt) {
+          std::string failure;
           try {
             reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
-            const double ay = std::abs(steadyMean(reference, "ay_mps2"));
-            if (std::abs(ay / target_ay - 1.0) < 0.03 || attempt >= 5) break;
-            p.input_scale *= target_ay / ay;
           } catch (const std::runtime_error& e) {
+            failure = e.what();
+          }
+          if (!failure.empty()) {
             if (attempt >= 5)
               throw std::runtime_error(formatted("C_r at %g km/h: Model 1 fails on the maneuver even with its steering x%.3g: ", kph,
-                                                 p.input_scale) + e.what());
+                                                 p.input_scale) + failure);
             p.input_scale *= 0.5;
+          } else {
+            const double ay = std::abs(steadyMean(reference, "ay_mps2"));
+            if (std::abs(ay / target_ay - 1.0) < 0.03) break;
+            if (attempt >= 5)
+              throw std::runtime_error(formatted("C_r at %g km/h: Model 1 reaches a steady %.3g m/s² (steering x%.3g), not the %.3g "
+                                                 "m/s² asked for; ask for less lateral acceleration",
+                                                 kph, ay, p.input_scale, target_ay));
+            p.input_scale *= target_ay / ay;
           }
-          m = maneuverAtSpeed(maneuver, kph, p.input_scale);
+          m = atSpeed(p.input_scale);
         }
       } else {
         reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
@@ -199,7 +226,8 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
   std::vector<std::future<void>> checks;
   for (CrvPoint& p : result.points)
     checks.push_back(std::async(std::launch::async, [&] {
-      const dynamics::Maneuver m = maneuverAtSpeed(maneuver, p.speed_kph, p.input_scale);
+      dynamics::Maneuver m = maneuverAtSpeed(maneuver, p.speed_kph, p.input_scale);
+      m.speed_hold = true;
       const dynamics::SimulationResult reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
       const dynamics::SimulationResult run =
           dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, m, options.simulation, copied(corrected));

@@ -3,6 +3,8 @@
 #include <nlopt.hpp>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <future>
 #include <stdexcept>
 
@@ -27,12 +29,21 @@ struct ObjectiveData {
   std::chrono::steady_clock::time_point start;
   int evaluations = 0, failed = 0;
   double best = std::numeric_limits<double>::infinity();
+  nlopt::opt* opt = nullptr;
+  std::string error;  // an exception inside the objective, which NLopt's wrapper would hide
 };
 
 double objective(unsigned n, const double* x, double* gradient, void* data) {
   if (gradient) throw std::logic_error("the tuning objective has no gradient: use a derivative-free algorithm");
   auto& d = *static_cast<ObjectiveData*>(data);
-  const Evaluation e = evaluateModel4(d.spec, scaledRollTerms(d.eq20, std::vector<double>(x, x + n)), d.training, d.options);
+  Evaluation e;
+  try {
+    e = evaluateModel4(d.spec, scaledRollTerms(d.eq20, std::vector<double>(x, x + n)), d.training, d.options);
+  } catch (const std::exception& failure) {
+    d.error = failure.what();
+    d.opt->force_stop();
+    return kFailedObjective;
+  }
   ++d.evaluations;
   if (e.failed) ++d.failed;
   d.best = std::min(d.best, e.objective);
@@ -70,8 +81,18 @@ SteeringSet scaledRollTerms(const SteeringSet& eq20, const std::vector<double>& 
   });
 }
 
+void checkWholeSteps(const std::vector<dynamics::Maneuver>& maneuvers, double dt) {
+  for (const dynamics::Maneuver& m : maneuvers) {
+    const double steps = m.duration / dt;
+    if (std::abs(steps - std::round(steps)) > 1e-6 * steps)
+      throw std::invalid_argument("maneuver " + m.source + " lasts " + std::to_string(m.duration) + " s, not a whole number of " +
+                                  std::to_string(dt) + " s steps: choose a step that divides it (the error measures need uniform samples)");
+  }
+}
+
 ReferenceRuns referenceRuns(const VehicleSpec& spec, const std::vector<dynamics::Maneuver>& maneuvers,
                             const dynamics::SimulationOptions& options) {
+  checkWholeSteps(maneuvers, options.dt);
   ReferenceRuns r;
   r.maneuvers = maneuvers;
   std::vector<std::future<dynamics::SimulationResult>> runs;
@@ -94,11 +115,13 @@ Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set, const
   for (std::size_t k = 0; k < runs.size(); ++k) {
     try {
       e.cases.push_back(runs[k].get());
+      e.failures.emplace_back();
       error += e.cases.back().weighted;
       oscillation += e.cases.back().oscillation;
     } catch (const dynamics::SimulationError& failure) {
       e.failed = true;
-      e.failure = references.maneuvers[k].name + ": " + failure.what();
+      e.failures.push_back(failure.what());
+      e.failure += (e.failure.empty() ? "" : "\n") + references.maneuvers[k].name + ": " + failure.what();
       e.cases.push_back({});
     }
   }
@@ -131,7 +154,7 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20, const 
   opt.set_xtol_abs(1e-3);
   opt.set_ftol_rel(1e-6);
   if (options.algorithm == TuningAlgorithm::Bobyqa) opt.set_initial_step(0.25 * (options.scale_max - options.scale_min));
-  ObjectiveData data{spec, eq20, training, options, std::chrono::steady_clock::now()};
+  ObjectiveData data{spec, eq20, training, options, std::chrono::steady_clock::now(), 0, 0, std::numeric_limits<double>::infinity(), &opt, {}};
   opt.set_min_objective(objective, &data);
   std::vector<double> x = result.before;
   double best = 0.0;
@@ -143,7 +166,11 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20, const 
                                                      : "stopped (NLopt result " + std::to_string(static_cast<int>(r)) + ")";
   } catch (const nlopt::roundoff_limited&) {
     result.termination = "round-off limited (the best point is kept)";
+  } catch (const nlopt::forced_stop&) {
+    if (!data.error.empty()) throw std::runtime_error("tuning stopped: " + data.error);
+    result.termination = "stopped";
   }
+  if (!data.error.empty()) throw std::runtime_error("tuning stopped: " + data.error);
   result.evaluations = data.evaluations;
   result.failed_evaluations = data.failed;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - data.start).count();

@@ -141,7 +141,8 @@ std::string coefficientFileText(const CoefficientFile& file) {
     for (const CalibrationRecord& c : file.calibration) {
       Json parameters = Json::object();
       for (const auto& [name, value] : c.parameters) parameters[name] = value;
-      steps.push_back({{"step", c.step}, {"description", c.description}, {"training", c.training}, {"objective", c.objective},
+      steps.push_back({{"step", c.step}, {"description", c.description}, {"vehicle_file", c.vehicle_file},
+                       {"vehicle_sha256", c.vehicle_sha256}, {"training", c.training}, {"objective", c.objective},
                        {"objective_before", c.objective_before}, {"objective_after", c.objective_after},
                        {"parameters", parameters}});
     }
@@ -300,6 +301,10 @@ CoefficientFile parseDocument(const std::string& text, const std::string& source
       CalibrationRecord c;
       c.step = in.text(step, field, "step");
       c.description = in.text(step, field, "description");
+      c.vehicle_file = in.text(step, field, "vehicle_file");
+      c.vehicle_sha256 = in.text(step, field, "vehicle_sha256");
+      if (c.vehicle_sha256.size() != 64 || c.vehicle_sha256.find_first_not_of("0123456789abcdef") != std::string::npos)
+        in.fail(field + "vehicle_sha256", &step["vehicle_sha256"], "64 lower-case hex digits (a SHA-256)");
       c.objective = in.text(step, field, "objective");
       c.objective_before = in.number(step, field, "objective_before");
       c.objective_after = in.number(step, field, "objective_after");

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "steercal/commands.hpp"
+#include "steercal/common/sha256.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -92,6 +93,14 @@ TEST(Pipeline, RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate) {
   ASSERT_EQ(second.code, 0) << second.err;
   EXPECT_EQ(fs::last_write_time(dir / "coefficients" / "eq20_tuned_delta_left.json"), tuned_time);  // not redone
   EXPECT_NE(text(dir / "report.html").find("up to date"), std::string::npos);
+  // An output that is not what its stage wrote (say, one file of a set replaced by an
+  // interrupted rerun with other inputs) reruns that stage, even with its key unchanged.
+  const fs::path left = dir / "coefficients" / "eq19_delta_left.json";
+  const std::string written = text(left);
+  std::ofstream(left) << written << "\n";
+  ASSERT_EQ(run(args).code, 0);
+  EXPECT_EQ(text(left), written);
+  EXPECT_EQ(stages(dir)["fit-eq19-delta"]["outputs"][left.string()], sha256OfFile(left));
   // A changed input reruns the stages that depend on it, and only those: a new budget
   // reruns the tuning and what follows, not the fits.
   const auto fit_time = fs::last_write_time(dir / "coefficients" / "eq20_delta_left.json");
@@ -148,8 +157,10 @@ TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
   ASSERT_LT(finished.size(), kAllStages.size());
   std::map<std::string, std::string> keys;
   for (const auto& [name, stage] : finished.items()) keys[name] = stage["key"];
-  const CommandRun resumed = run({"pipeline", "--vehicle", kVehicles + "reference.yaml", "--out", dir.string(), "--evaluations", "20", "--no-bench"});
-  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  // The same program again (a stage's key includes the executable's own digest).
+  const std::string rerun = std::string(STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle ") + kVehicles + "reference.yaml --out " +
+                            dir.string() + " --evaluations 20 --no-bench > " + (dir / "second.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(rerun.c_str()), 0) << text(dir / "second.log");
   expectComplete(dir);
   const std::string html = text(dir / "report.html");
   // Every finished stage keeps its key, and all but the check (which always runs) are

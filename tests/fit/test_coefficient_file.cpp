@@ -49,7 +49,8 @@ TEST(CoefficientFile, RoundTripsBitForBit) {
 
 TEST(CoefficientFile, CalibrationRecordsRoundTripAndAreChecked) {
   CoefficientFile file = fittedFile(Form::Eq20);
-  file.calibration.push_back({"tune", "scale factors on the roll terms", {"data/maneuvers/step-steer-100kph.yaml at 100 km/h"},
+  file.calibration.push_back({"tune", "scale factors on the roll terms", "data/vehicles/reference.yaml", std::string(64, 'b'),
+                              {"data/maneuvers/step-steer-100kph.yaml at 100 km/h"},
                               "weighted RMS", 0.25, 0.125, {{"delta_p_1", 1.5}, {"gamma_q_2", 0.75}}});
   const std::string text = coefficientFileText(file);
   const CoefficientFile back = parseCoefficientFile(text, "mem.json");

@@ -38,6 +38,10 @@ struct TuningOptions {
 
 /// The eight parameter names, in order (delta.p1 … gamma.q2).
 std::vector<std::string> tuningParameterNames();
+/// Checks that every maneuver's duration is a whole number of steps `dt` (the error
+/// measures need uniform samples); throws std::invalid_argument naming the maneuver.
+void checkWholeSteps(const std::vector<dynamics::Maneuver>& maneuvers, double dt);
+
 /// The set with the eight scale factors applied.
 SteeringSet scaledRollTerms(const SteeringSet& eq20, const std::vector<double>& scales);
 
@@ -51,9 +55,10 @@ ReferenceRuns referenceRuns(const VehicleSpec& spec, const std::vector<dynamics:
 
 struct Evaluation {
   double objective = 0.0;
-  std::vector<ResponseError> cases;  // per maneuver
-  bool failed = false;               // a run stopped (diverged): objective is a penalty
-  std::string failure;
+  std::vector<ResponseError> cases;   // per maneuver (zeros where the run failed)
+  std::vector<std::string> failures;  // per maneuver: empty, or why its run stopped
+  bool failed = false;                // some run stopped (diverged): objective is a penalty
+  std::string failure;                // all the failures, one per line
 };
 /// J for a set, all maneuvers in parallel.
 Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set, const ReferenceRuns& references, const TuningOptions& options);

@@ -31,6 +31,7 @@ struct CoefficientProvenance {
 struct CalibrationRecord {
   std::string step;                    // "crv" or "tune"
   std::string description;             // what the step changed
+  std::string vehicle_file, vehicle_sha256;  // the car it simulated (not necessarily the fit's)
   std::vector<std::string> training;   // the maneuvers it ran, with their speeds
   std::string objective;               // the objective's definition
   double objective_before = 0.0, objective_after = 0.0;
