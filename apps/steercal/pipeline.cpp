@@ -117,7 +117,7 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
       stages.push_back({std::string("fit-") + form + "-" + target, std::string("the ") + form + " fit of " + target + ", both wheels",
                         {"fit", "--sweep", (dir / "sweep.csv").string(), "--form", form, "--target", target, "--side", "both", "--frame",
                          "road", "--out", out.string(), "--report", (dir / "report" / "fit").string()},
-                        {dir / "sweep.csv"},
+                        {dir / "sweep.csv", dir / "sweep.json"},
                         files});
     }
   stages.push_back({"crv", "C_r(V) of eq. 19 from Model 1 and Model 4 runs at six speeds",

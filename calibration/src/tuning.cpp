@@ -31,6 +31,7 @@ struct ObjectiveData {
   double best = std::numeric_limits<double>::infinity();
   nlopt::opt* opt = nullptr;
   std::string error;  // an exception inside the objective, which NLopt's wrapper would hide
+  double penalty = kFailedObjective;  // what a failed run scores: worse than the start, not absurdly
 };
 
 double objective(unsigned n, const double* x, double* gradient, void* data) {
@@ -45,7 +46,10 @@ double objective(unsigned n, const double* x, double* gradient, void* data) {
     return kFailedObjective;
   }
   ++d.evaluations;
-  if (e.failed) ++d.failed;
+  if (e.failed) {
+    ++d.failed;
+    e.objective = d.penalty;
+  }
   d.best = std::min(d.best, e.objective);
   if (d.options.progress)
     d.options.progress(d.evaluations, d.best, std::chrono::duration<double>(std::chrono::steady_clock::now() - d.start).count());
@@ -154,7 +158,8 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20, const 
   opt.set_xtol_abs(1e-3);
   opt.set_ftol_rel(1e-6);
   if (options.algorithm == TuningAlgorithm::Bobyqa) opt.set_initial_step(0.25 * (options.scale_max - options.scale_min));
-  ObjectiveData data{spec, eq20, training, options, std::chrono::steady_clock::now(), 0, 0, std::numeric_limits<double>::infinity(), &opt, {}};
+  ObjectiveData data{spec, eq20, training, options, std::chrono::steady_clock::now(), 0, 0, std::numeric_limits<double>::infinity(), &opt, {},
+                     10.0 * result.untuned.objective};
   opt.set_min_objective(objective, &data);
   std::vector<double> x = result.before;
   double best = 0.0;

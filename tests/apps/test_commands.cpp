@@ -276,6 +276,20 @@ TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
   EXPECT_LE(record["objective_after"].get<double>(), record["objective_before"].get<double>());
   EXPECT_EQ(record["parameters"].size(), 8u);
   for (const char* file : {"tuning.md", "tuning.json", "tuning.log"}) EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+
+  // A set whose files were fitted to different cars is refused, naming the odd file.
+  for (const char* name : {"_delta_left.json", "_gamma_left.json", "_delta_right.json", "_gamma_right.json"})
+    std::filesystem::copy_file(dir / (std::string("eq20") + name), dir / (std::string("mixed") + name));
+  const auto odd = dir / "mixed_gamma_right.json";
+  std::ifstream odd_in(odd);
+  auto doc = nlohmann::json::parse(odd_in);
+  odd_in.close();
+  doc["source"]["vehicle_sha256"] = std::string(64, 'c');
+  std::ofstream(odd) << doc.dump(2);
+  r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "mixed").string(), "--train", maneuver, "--out", (dir / "bad").string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("mixes fits of different cars"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mixed_gamma_right.json"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include "steercal/fit/coefficient_file.hpp"
 
+#include <optional>
+
 namespace steercal::dynamics {
 
 std::array<std::filesystem::path, 4> steeringFileNames(const std::filesystem::path& prefix) {
@@ -20,6 +22,7 @@ std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(c
   const auto names = steeringFileNames(prefix);
   std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> out;
   std::optional<fit::Frame> frame;
+  std::optional<fit::CoefficientFile> first;  // the set's provenance, from its first file
   for (Side side : kBothSides) {
     auto functions = std::make_shared<WheelSteeringFunctions>();
     for (fit::Target target : {fit::Target::Delta, fit::Target::Gamma}) {
@@ -33,6 +36,21 @@ std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(c
         throw fit::CoefficientFileError(path.string() + ": frame " + fit::frameName(file.frame) + ", but the set's other files are in the " +
                                         fit::frameName(*frame) + " frame");
       frame = file.frame;
+      // One set, one fit: a set whose files come from different cars or grids (say, half
+      // rewritten by an interrupted run) is refused rather than simulated.
+      if (!first) {
+        first = file;
+      } else if (file.provenance.vehicle_sha256 != first->provenance.vehicle_sha256 ||
+                 file.provenance.grid.rack.count != first->provenance.grid.rack.count ||
+                 file.provenance.grid.height.count != first->provenance.grid.height.count ||
+                 file.provenance.grid.roll.count != first->provenance.grid.roll.count ||
+                 file.provenance.grid.rack.max != first->provenance.grid.rack.max ||
+                 file.provenance.grid.height.max != first->provenance.grid.height.max ||
+                 file.provenance.grid.roll.max != first->provenance.grid.roll.max) {
+        throw fit::CoefficientFileError(path.string() + ": fitted to vehicle " + file.provenance.vehicle_sha256 + " on its own grid, but " +
+                                        names[0].string() + " to vehicle " + first->provenance.vehicle_sha256 +
+                                        ": the set mixes fits of different cars or sweeps");
+      }
       (target == fit::Target::Delta ? functions->delta : functions->gamma) = file.function;
     }
     functions->frame = *frame;

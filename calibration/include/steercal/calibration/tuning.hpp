@@ -57,7 +57,8 @@ struct Evaluation {
   double objective = 0.0;
   std::vector<ResponseError> cases;   // per maneuver (zeros where the run failed)
   std::vector<std::string> failures;  // per maneuver: empty, or why its run stopped
-  bool failed = false;                // some run stopped (diverged): objective is a penalty
+  bool failed = false;                // some run stopped (diverged): objective is a penalty (1000;
+                                      // inside tuneModel4, 10× the untuned objective)
   std::string failure;                // all the failures, one per line
 };
 /// J for a set, all maneuvers in parallel.
