@@ -10,6 +10,7 @@ add_library(steercal_cli
   steercal/simulate_options.cpp
   steercal/bench.cpp
   steercal/compare.cpp
+  steercal/calibration_arguments.cpp
   steercal/crv.cpp
   steercal/tune.cpp
   steercal/pipeline.cpp

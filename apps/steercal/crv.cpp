@@ -7,6 +7,7 @@
 #include <string>
 
 #include "steercal/calibration/crv.hpp"
+#include "steercal/calibration_arguments.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
@@ -59,11 +60,7 @@ void addCrvCommand(CLI::App& app) {
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
-    calibration::CoefficientSet set = calibration::readCoefficientSet(args->coeffs);
-    for (const auto& file : set.files)
-      if (file.function.form() != fit::Form::Eq19)
-        throw CommandError(std::string("--coeffs ") + args->coeffs + " holds " + fit::formName(file.function.form()) +
-                           " files; C_r(V) belongs to eq19");
+    calibration::CoefficientSet set = readCoefficientSetOfForm(args->coeffs, fit::Form::Eq19, "C_r(V) belongs to eq19");
     calibration::CrvOptions options;
     options.speeds_kph = args->speeds_kph;
     options.hold_lateral_acceleration = !args->same_input;
@@ -99,7 +96,7 @@ void addCrvCommand(CLI::App& app) {
     const std::filesystem::path out = args->out;
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
     calibration::writeCoefficientSet(set, out);
-    const std::filesystem::path dir = args->report.empty() ? (out.parent_path().empty() ? "." : out.parent_path()) : std::filesystem::path(args->report);
+    const std::filesystem::path dir = reportDirectory(args->report, out);
     std::filesystem::create_directories(dir);
     const std::string md = crvMarkdown(result, invocation);
     nlohmann::json json = {{"c", result.c}, {"cubic_rms_residual", result.cubic_rms_residual},

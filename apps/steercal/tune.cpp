@@ -12,6 +12,7 @@
 
 #include "steercal/calibration/crv.hpp"
 #include "steercal/calibration/tuning.hpp"
+#include "steercal/calibration_arguments.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
@@ -107,11 +108,7 @@ void addTuneCommand(CLI::App& app) {
   command->add_option("--cutoff", args->cutoff_hz, "The penalty's high-pass cut-off, Hz")->check(CLI::PositiveNumber);
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
-    calibration::CoefficientSet set = calibration::readCoefficientSet(args->coeffs);
-    for (const auto& file : set.files)
-      if (file.function.form() != fit::Form::Eq20)
-        throw CommandError(std::string("--coeffs ") + args->coeffs + " holds " + fit::formName(file.function.form()) +
-                           " files; tuning scales the roll terms of eq20");
+    calibration::CoefficientSet set = readCoefficientSetOfForm(args->coeffs, fit::Form::Eq20, "tuning scales the roll terms of eq20");
     for (double kph : args->speeds_kph)
       if (!(std::isfinite(kph) && kph > 0.0)) throw CommandError(formatted("--speeds: %g km/h: expected a finite speed above zero", kph));
     const std::vector<dynamics::Maneuver> training = maneuvers(args->train, args->speeds_kph);
@@ -126,7 +123,7 @@ void addTuneCommand(CLI::App& app) {
     options.oscillation_weight = args->oscillation_weight;
     options.oscillation_cutoff_hz = args->cutoff_hz;
     const std::filesystem::path out = args->out;
-    const std::filesystem::path dir = args->report.empty() ? (out.parent_path().empty() ? "." : out.parent_path()) : std::filesystem::path(args->report);
+    const std::filesystem::path dir = reportDirectory(args->report, out);
     std::filesystem::create_directories(dir);
     std::string log;
     // One progress line, rewritten in place on a terminal; every tenth evaluation otherwise.

@@ -9,30 +9,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "steercal/commands.hpp"
+#include "command_run.hpp"
 
 namespace steercal::cli {
 namespace {
 
 const std::string kReference = STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
 
-struct CommandRun {
-  int code;
-  std::string out, err;
-};
-
-CommandRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "steercal");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  auto* old_out = std::cout.rdbuf(out.rdbuf());
-  auto* old_err = std::cerr.rdbuf(err.rdbuf());
-  const int code = runCommandLine(static_cast<int>(argv.size()), argv.data());
-  std::cout.rdbuf(old_out);
-  std::cerr.rdbuf(old_err);
-  return {code, out.str(), err.str()};
-}
+using testing::CommandRun;
+using testing::run;
 
 std::filesystem::path scratchDir() {
   auto dir = std::filesystem::temp_directory_path() / ("steercal_cmd_" + std::to_string(::getpid()));

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "steercal/commands.hpp"
+#include "command_run.hpp"
 #include "steercal/common/sha256.hpp"
 
 namespace steercal::cli {
@@ -22,25 +22,8 @@ namespace fs = std::filesystem;
 
 const std::string kVehicles = STEERCAL_SOURCE_DIR "/data/vehicles/";
 
-struct CommandRun {
-  int code;
-  std::string out, err;
-};
-
-/// Runs in this process, capturing what goes through std::cout/cerr (the stage headers
-/// and the subcommands' C stdio output go to the real stdout).
-CommandRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "steercal");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  auto* old_out = std::cout.rdbuf(out.rdbuf());
-  auto* old_err = std::cerr.rdbuf(err.rdbuf());
-  const int code = runCommandLine(static_cast<int>(argv.size()), argv.data());
-  std::cout.rdbuf(old_out);
-  std::cerr.rdbuf(old_err);
-  return {code, out.str(), err.str()};
-}
+using testing::CommandRun;
+using testing::run;
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("steercal_pipeline_" + std::to_string(::getpid())) / name;
