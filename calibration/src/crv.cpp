@@ -7,6 +7,7 @@
 #include <future>
 
 #include "steercal/calibration/comparison.hpp"
+#include "steercal/calibration/response_error.hpp"
 #include "steercal/calibration/tuning.hpp"
 #include "steercal/common/format.hpp"
 
@@ -14,24 +15,6 @@ namespace steercal::calibration {
 namespace {
 
 constexpr double kKph = 1.0 / 3.6;
-
-/// RMS of (model − reference) over the reference's peak for one channel, and the samples
-/// of that difference scaled so that their sum of squares is the squared ratio.
-double relativeError(const dynamics::SimulationResult& model, const dynamics::SimulationResult& reference, const char* channel,
-                     double* residuals = nullptr) {
-  const std::vector<double> t_ref = reference.column("t_s"), t = model.column("t_s");
-  const std::vector<double> v_ref = reference.column(channel), v = model.column(channel);
-  double peak = 0.0;
-  for (double x : v_ref) peak = std::max(peak, std::abs(x));
-  const double scale = 1.0 / (peak * std::sqrt(static_cast<double>(t_ref.size())));
-  double sum = 0.0;
-  for (std::size_t i = 0; i < t_ref.size(); ++i) {
-    const double d = (sampleAt(t, v, t_ref[i]) - v_ref[i]) * scale;
-    if (residuals) residuals[i] = d;
-    sum += d * d;
-  }
-  return std::sqrt(sum);
-}
 
 double steadyMean(const dynamics::SimulationResult& run, const char* channel) {
   const std::vector<double> t = run.column("t_s"), v = run.column(channel);
@@ -60,8 +43,8 @@ struct ConstantCrResiduals {
       const dynamics::SimulationResult run = dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, maneuver, options,
                                                                 withCorrection(eq19, {parameters[0][0], 0.0, 0.0, 0.0}));
       const std::size_t n = reference.rows.size();
-      relativeError(run, reference, "yaw_rate_radps", residuals);
-      relativeError(run, reference, "ay_mps2", residuals + n);
+      rmsOverPeak(run, reference, "yaw_rate_radps", residuals);
+      rmsOverPeak(run, reference, "ay_mps2", residuals + n);
       return true;
     } catch (const dynamics::SimulationError&) {
       return false;  // Ceres shortens the step
@@ -123,9 +106,14 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
   if (options.hold_lateral_acceleration && !(target_ay > 0.1))
     throw std::invalid_argument(formatted("C_r(V): a steady lateral acceleration of %.3g m/s² is too small to fit against", target_ay));
   // Each speed is independent: fit them in parallel, one task per speed.
+  // Each speed's Model 1 run and held maneuver, kept for the check with the cubic below.
+  const std::size_t speed_count = options.speeds_kph.size();
+  std::vector<dynamics::SimulationResult> references(speed_count);
+  std::vector<dynamics::Maneuver> held_maneuvers(speed_count);
   std::vector<std::future<CrvPoint>> tasks;
-  for (double kph : options.speeds_kph) {
-    tasks.push_back(std::async(std::launch::async, [&, kph] {
+  for (std::size_t k = 0; k < speed_count; ++k) {
+    const double kph = options.speeds_kph[k];
+    tasks.push_back(std::async(std::launch::async, [&, k, kph] {
       CrvPoint p;
       p.speed_kph = kph;
       p.speed_mps = kph * kKph;
@@ -175,8 +163,8 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
         throw std::runtime_error(formatted("C_r at %g km/h: Model 4 without C_r fails on the maneuver (steering x%.3g): ", kph,
                                            p.input_scale) + e.what());
       }
-      p.yaw_error_uncorrected = relativeError(plain, reference, "yaw_rate_radps");
-      p.ay_error_uncorrected = relativeError(plain, reference, "ay_mps2");
+      p.yaw_error_uncorrected = rmsOverPeak(plain, reference, "yaw_rate_radps");
+      p.ay_error_uncorrected = rmsOverPeak(plain, reference, "ay_mps2");
       p.steady_yaw_gain_error_uncorrected = steadyMean(plain, "yaw_rate_radps") / steadyMean(reference, "yaw_rate_radps") - 1.0;
       double cr = 0.0;
       ceres::Problem problem;
@@ -196,6 +184,8 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
       if (!summary.IsSolutionUsable())
         throw std::runtime_error(formatted("C_r at %g km/h: the fit failed: ", kph) + summary.message);
       p.cr = cr;
+      references[k] = std::move(reference);
+      held_maneuvers[k] = std::move(m);
       return p;
     }));
   }
@@ -224,15 +214,12 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
   // What remains with the cubic, speed by speed (C_r now follows the run's speed).
   const SteeringSet corrected = withCorrection(eq19, result.c);
   std::vector<std::future<void>> checks;
-  for (CrvPoint& p : result.points)
-    checks.push_back(std::async(std::launch::async, [&] {
-      dynamics::Maneuver m = maneuverAtSpeed(maneuver, p.speed_kph, p.input_scale);
-      m.speed_hold = true;
-      const dynamics::SimulationResult reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
+  for (std::size_t k = 0; k < speed_count; ++k)
+    checks.push_back(std::async(std::launch::async, [&, k] {
       const dynamics::SimulationResult run =
-          dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, m, options.simulation, copied(corrected));
-      p.yaw_error_corrected = relativeError(run, reference, "yaw_rate_radps");
-      p.ay_error_corrected = relativeError(run, reference, "ay_mps2");
+          dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, held_maneuvers[k], options.simulation, copied(corrected));
+      result.points[k].yaw_error_corrected = rmsOverPeak(run, references[k], "yaw_rate_radps");
+      result.points[k].ay_error_corrected = rmsOverPeak(run, references[k], "ay_mps2");
     }));
   for (auto& check : checks) check.get();
 

@@ -50,22 +50,30 @@ double highFrequencyEnergy(const std::vector<double>& t, const std::vector<doubl
   return signalEnergy(t, reversed);  // the energy does not depend on the direction of time
 }
 
+double rmsOverPeak(const dynamics::SimulationResult& model, const dynamics::SimulationResult& reference, const char* channel,
+                   double* residuals) {
+  const std::vector<double> t_ref = reference.column("t_s"), t = model.column("t_s");
+  const std::vector<double> v_ref = reference.column(channel), v = model.column(channel);
+  double peak = 0.0;
+  for (double x : v_ref) peak = std::max(peak, std::abs(x));
+  if (!(peak > 0.0)) throw std::invalid_argument(std::string("the reference run's ") + channel + " is zero throughout: nothing to match");
+  const double scale = 1.0 / (peak * std::sqrt(static_cast<double>(t_ref.size())));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < t_ref.size(); ++i) {
+    const double d = (sampleAt(t, v, t_ref[i]) - v_ref[i]) * scale;
+    if (residuals) residuals[i] = d;
+    sum += d * d;
+  }
+  return std::sqrt(sum);
+}
+
 ResponseError responseError(const dynamics::SimulationResult& model, const dynamics::SimulationResult& reference,
                             const ChannelWeights& weights, double oscillation_cutoff_hz) {
   ResponseError e;
   const std::vector<double> t_ref = reference.column("t_s"), t = model.column("t_s");
   double weight_sum = 0.0;
   for (std::size_t c = 0; c < kTunedChannels.size(); ++c) {
-    const std::vector<double> v_ref = reference.column(kTunedChannels[c]), v = model.column(kTunedChannels[c]);
-    double sum = 0.0, peak = 0.0;
-    for (std::size_t i = 0; i < t_ref.size(); ++i) {
-      const double d = sampleAt(t, v, t_ref[i]) - v_ref[i];
-      sum += d * d;
-      peak = std::max(peak, std::abs(v_ref[i]));
-    }
-    if (!(peak > 0.0))
-      throw std::invalid_argument(std::string("the reference run's ") + kTunedChannels[c] + " is zero throughout: nothing to match");
-    e.rms_over_peak[c] = std::sqrt(sum / static_cast<double>(t_ref.size())) / peak;
+    e.rms_over_peak[c] = rmsOverPeak(model, reference, kTunedChannels[c]);
     e.weighted += weights.weight[c] * e.rms_over_peak[c];
     weight_sum += weights.weight[c];
   }

@@ -36,6 +36,13 @@ double highFrequencyEnergy(const std::vector<double>& t, const std::vector<doubl
 /// ∫ x² dt, trapezoidal.
 double signalEnergy(const std::vector<double>& t, const std::vector<double>& x);
 
+/// RMS of (model − reference) over the reference's peak for one channel, the model's samples
+/// interpolated onto the reference's times. With `residuals`, also the differences scaled so
+/// that their sum of squares is the squared result (a least-squares fit's residuals).
+/// Throws std::invalid_argument when the reference's channel is zero throughout.
+double rmsOverPeak(const dynamics::SimulationResult& model, const dynamics::SimulationResult& reference, const char* channel,
+                   double* residuals = nullptr);
+
 /// The model's errors against the reference; the model's samples are interpolated onto the
 /// reference's times.
 ResponseError responseError(const dynamics::SimulationResult& model, const dynamics::SimulationResult& reference,
