@@ -1,6 +1,7 @@
 # The multibody core: mostly templates on the scalar type (headers), plus the model builder.
 add_library(steercal_dynamics
   src/model.cpp
+  src/embedding_pattern.cpp
   src/spline_path.cpp
 )
 target_include_directories(steercal_dynamics PUBLIC include)

@@ -27,7 +27,9 @@ namespace {
 
 struct BenchArguments {
   std::string vehicle, maneuver, coeffs, out;
+  std::vector<std::string> models;  // empty: every model the inputs allow
   int repeats = 5;
+  bool peer = true;
 };
 
 double seconds(std::chrono::steady_clock::time_point start) {
@@ -59,6 +61,10 @@ void addBenchCommand(CLI::App& app) {
   command->add_option("--coeffs", args->coeffs, "Model 4's coefficient-file prefix (without it, Model 4 is skipped)");
   command->add_option("--repeats", args->repeats, "Repeats per figure; medians are reported")->check(CLI::Range(1, 1000));
   command->add_option("--out", args->out, "Directory for bench.json and bench.md");
+  command->add_option("--models", args->models, "Only these multibody models (1,2,3,4; 4 needs --coeffs)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"1", "2", "3", "4"}));
+  command->add_flag("!--no-peer", args->peer, "Skip the linear model and the Simbody peer");
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
     dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
@@ -67,6 +73,11 @@ void addBenchCommand(CLI::App& app) {
     if (!args->coeffs.empty()) {
       steering = dynamics::loadSteeringFiles(args->coeffs);
       models.push_back("4");
+    }
+    if (!args->models.empty()) {
+      if (std::find(args->models.begin(), args->models.end(), "4") != args->models.end() && args->coeffs.empty())
+        throw std::invalid_argument("--models 4: Model 4 needs --coeffs, its coefficient-file prefix");
+      models = args->models;
     }
     std::vector<ModelTiming> timings;
     for (const std::string& model : models) {
@@ -105,6 +116,7 @@ void addBenchCommand(CLI::App& app) {
     // The linear model, for scale.
     ModelTiming linear{"linear", 0.0, {}};
     for (const Scheme& scheme : kSchemes) {
+      if (!args->peer) break;
       dynamics::SimulationOptions options;
       options.integrator = scheme.integrator;
       options.dt = scheme.dt;
@@ -121,8 +133,8 @@ void addBenchCommand(CLI::App& app) {
     // first second with its default Runge–Kutta–Merson at accuracy 1e-3 (it chooses its own
     // steps).
     double simbody_rhs_us = 0.0, simbody_second = 0.0;
-    std::string simbody_note;
-    try {
+    std::string simbody_note = "--no-peer";
+    if (args->peer) try {
       dynamics::Maneuver first = maneuver;
       first.duration = 1.0;
       dynamics::SimbodyModel1 peer(spec, first);
@@ -155,8 +167,9 @@ void addBenchCommand(CLI::App& app) {
                                 {"rhs_microseconds", t.rhs_us}});
     };
     for (const ModelTiming& t : timings) addRow(t);
-    addRow(linear);
-    if (simbody_rhs_us > 0.0) {
+    if (args->peer) addRow(linear);
+    const bool model1 = timings.front().model == "1";
+    if (simbody_rhs_us > 0.0 && model1) {
       md += formatted("| Simbody, Model 1 (RK–Merson, accuracy 1e-3) | %.3f ms | — | — | %.2f µs | %.0f× |\n", 1e3 * simbody_second,
                       simbody_rhs_us, 1.0 / simbody_second);
       md += formatted("\nSimbody against our Model 1: %.1f× the time per right-hand side, %.1f× the time per simulated second "
@@ -164,13 +177,15 @@ void addBenchCommand(CLI::App& app) {
                       simbody_rhs_us / timings[0].rhs_us, simbody_second / timings[0].seconds_per_simulated_second[0]);
       json["simbody_model1"] = {{"rhs_microseconds", simbody_rhs_us}, {"seconds_per_simulated_second", simbody_second}};
     } else {
-      md += "\nSimbody not run: " + simbody_note + "\n";
+      md += "\nSimbody not run: " + (model1 ? simbody_note : std::string("Model 1 not benched")) + "\n";
     }
-    md += formatted("\nRatios to Model 1 at RK4 20 ms:");
-    for (const ModelTiming& t : timings)
-      md += formatted(" Model %s %.2f;", t.model.c_str(), t.seconds_per_simulated_second[0] / timings[0].seconds_per_simulated_second[0]);
-    md += formatted("\nEuler 7 ms against RK4 20 ms, Model 1: %.2f.\n",
-                    timings[0].seconds_per_simulated_second[1] / timings[0].seconds_per_simulated_second[0]);
+    if (model1) {
+      md += formatted("\nRatios to Model 1 at RK4 20 ms:");
+      for (const ModelTiming& t : timings)
+        md += formatted(" Model %s %.2f;", t.model.c_str(), t.seconds_per_simulated_second[0] / timings[0].seconds_per_simulated_second[0]);
+      md += formatted("\nEuler 7 ms against RK4 20 ms, Model 1: %.2f.\n",
+                      timings[0].seconds_per_simulated_second[1] / timings[0].seconds_per_simulated_second[0]);
+    }
     std::fputs(md.c_str(), stdout);
     if (!args->out.empty()) {
       std::filesystem::create_directories(args->out);

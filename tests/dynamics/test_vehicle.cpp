@@ -275,6 +275,70 @@ TEST(Symmetry, LeftAndRightStepSteersMirror) {
   for (std::size_t i = 0; i < fl.size(); ++i) EXPECT_NEAR(fl[i], -fr[i], 1e-9);
 }
 
+// DESIGN §4: the embedded equations are assembled body by body, on the columns that the
+// structural pattern of E = B_d⁻¹B_i allows. They must equal the textbook reduction of the
+// full equations, [A] = B_diᵀ·a·B_di and {R} = B_diᵀ(f − b q̇ − a γ_d), for every model, at a
+// moving, steered state, with the vehicle's own independent set and with one re-chosen by
+// full-pivoting LU (Wehage–Haug), which changes the pattern.
+TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
+  const VehicleSpec& spec = referenceCar();
+  SimulationOptions options;
+  options.dt = 2e-3;
+  for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model2, VehicleModelKind::Model3, VehicleModelKind::Model4}) {
+    VehicleRun run(spec, kind, referenceManeuver(), options, eq20());
+    while (run.state().t < 0.6 - 1e-12) run.advance(1.0);
+    const VehicleModel& v = run.vehicle();
+    const Eigen::VectorXd q = run.system().coordinates(), qd = run.system().speeds();
+    const double t = run.state().t;
+    const VehicleForces forces = makeVehicleForces(spec, v, run.equilibrium().preloads);
+    std::vector<int> rechosen;
+    {
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(run.system().constraintValues().B);
+      for (Eigen::Index k = lu.rank(); k < lu.permutationQ().indices().size(); ++k) rechosen.push_back(lu.permutationQ().indices()[k]);
+      std::sort(rechosen.begin(), rechosen.end());
+    }
+    for (const std::vector<int>& independent : {v.independent, rechosen}) {
+      Embedding<double> system(v.model, independent);
+      for (const auto& element : forces.elements) system.addForceElement(element);
+      system.setDecoupled(v.decoupled);
+      system.setCoordinates(q);
+      const Eigen::VectorXd qdd = system.accelerations(q(independent), qd(independent), t);
+      // The reference: the full a and f, B_di and γ_d from B and γ at the solved state.
+      const int n = v.model.coordinateCount();
+      const auto ni = static_cast<Eigen::Index>(independent.size());
+      std::vector<int> dependent;
+      for (int c = 0; c < n; ++c)
+        if (std::find(independent.begin(), independent.end(), c) == independent.end()) dependent.push_back(c);
+      const ConstraintValues<double>& c = system.constraintValues();
+      const Eigen::PartialPivLU<Eigen::MatrixXd> bd(Eigen::MatrixXd(c.B(Eigen::all, dependent)));
+      const Eigen::MatrixXd e = bd.solve(Eigen::MatrixXd(c.B(Eigen::all, independent)));
+      const Eigen::VectorXd gamma_dependent = bd.solve(c.gamma);
+      Eigen::MatrixXd b_di = Eigen::MatrixXd::Zero(n, ni);
+      Eigen::VectorXd gamma_d = Eigen::VectorXd::Zero(n);
+      for (Eigen::Index k = 0; k < ni; ++k) b_di(independent[static_cast<std::size_t>(k)], k) = 1.0;
+      for (std::size_t r = 0; r < dependent.size(); ++r) {
+        b_di.row(dependent[r]) = -e.row(static_cast<Eigen::Index>(r));
+        gamma_d[dependent[r]] = gamma_dependent[static_cast<Eigen::Index>(r)];
+      }
+      const Eigen::MatrixXd a = system.massMatrix();
+      Eigen::MatrixXd reduced_mass = b_di.transpose() * a * b_di;
+      const Eigen::VectorXd reduced_rhs = b_di.transpose() * (system.kaneRightHandSide() - a * gamma_d);
+      for (int spin : v.decoupled) {
+        const auto d = static_cast<Eigen::Index>(std::find(independent.begin(), independent.end(), spin) - independent.begin());
+        const double diagonal = reduced_mass(d, d);
+        reduced_mass.row(d).setZero();
+        reduced_mass.col(d).setZero();
+        reduced_mass(d, d) = diagonal;
+      }
+      const std::string label = std::string("Model ") + vehicleModelName(kind) + (independent == v.independent ? ", own set" : ", re-chosen set");
+      EXPECT_LT((system.reducedMassMatrix() - reduced_mass).norm(), 1e-12 * reduced_mass.norm()) << label;
+      EXPECT_LT((system.reducedRightHandSide() - reduced_rhs).norm(), 1e-11 * reduced_rhs.norm()) << label;
+      EXPECT_LT((qdd - reduced_mass.llt().solve(reduced_rhs)).norm(), 1e-9 * (1.0 + qdd.norm())) << label;
+    }
+    EXPECT_NE(rechosen, v.independent) << "the re-chosen set should differ, to exercise another pattern";
+  }
+}
+
 // With the tyres' lateral forces, rolling resistance and every damper off, the car is
 // conservative: a free roll with a bounce keeps its energy, and RK4's error falls at 4th
 // order.

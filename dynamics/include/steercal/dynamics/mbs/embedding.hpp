@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "steercal/dynamics/mbs/constraints.hpp"
@@ -171,62 +172,34 @@ class Embedding {
     }
     // With constraints, the poses are those of solvePositions' last pass and only the
     // velocities are new; without, nothing has been computed yet.
-    if (m > 0)
+    if (m > 0) {
       updateBodyVelocities(model_, q_, qd_, bodies_);
-    else
+      // Φ, g and γ at the new speeds; B (same pose) stays from solvePositions. γ_D = B_d⁻¹γ.
+      evaluateConstraints(model_, bodies_, q_, t, constraints_, false, false);
+      step_m_ = constraints_.g;
+      step_m_.noalias() -= constraints_.B.lazyProduct(qd_);
+      statistics_.last_velocity_residual = maxAbs(step_m_);
+      solveInto(lu_, constraints_.gamma, qd_dep_);
+    } else {
       updateBodyMotion(model_, q_, qd_, bodies_);
+      dep_of_ind_.resize(0, ni);
+      qd_dep_.resize(0);
+    }
     generalized_.setZero(n);
     for (auto& load : loads_) load = BodyLoad<T>{};
     const ForceInput<T> in{model_, bodies_, q_, qd_, t};
     ForceOutput<T> out{loads_, generalized_};
     for (const auto& element : elements_) element->apply(in, out);
-    assembleKane(model_, bodies_, loads_, generalized_, mass_, rhs_, kane_scratch_);
-    if (m == 0) {
-      // In the order of the independent set, which need not be the model's.
-      reduced_mass_.resize(ni, ni);
-      reduced_rhs_.resize(ni);
-      for (int i = 0; i < ni; ++i) {
-        reduced_rhs_[i] = rhs_[independent_[static_cast<std::size_t>(i)]];
-        for (int j = 0; j < ni; ++j)
-          reduced_mass_(i, j) = mass_(independent_[static_cast<std::size_t>(i)], independent_[static_cast<std::size_t>(j)]);
-      }
-      decouple(reduced_mass_);
-      solveSpd(reduced_mass_, reduced_rhs_, qdd);
-      return;
-    }
-    // Φ, g and γ at the new speeds; B (same pose) stays from solvePositions.
-    evaluateConstraints(model_, bodies_, q_, t, constraints_, false, false);
-    step_m_ = constraints_.g;
-    step_m_.noalias() -= constraints_.B.lazyProduct(qd_);
-    statistics_.last_velocity_residual = maxAbs(step_m_);
-    // E = B_d⁻¹B_i and γ_D = B_d⁻¹γ; B_di = [I; −E] (rows in the independent, then the
-    // dependent order) and γ_d = [0; γ_D]. By blocks of a:
-    //   [A] = a_II − a_ID·E − Eᵀ·a_DI + Eᵀ·a_DD·E,  {R} = f_I − a_ID·γ_D − Eᵀ(f_D − a_DD·γ_D).
-    // The products are small (tens of rows): coefficient-wise, without GEMM's packing.
-    reduced_rhs_.resize(ni);
-    rhs_d_.resize(m);
-    solveInto(lu_, constraints_.gamma, qd_dep_);
-    gatherBlock(mass_, independent_, independent_, a_ii_);
-    gatherBlock(mass_, independent_, dependent_, a_id_);
-    gatherBlock(mass_, dependent_, dependent_, a_dd_);
-    a_id_e_.noalias() = a_id_.lazyProduct(dep_of_ind_);
-    a_dd_e_.noalias() = a_dd_.lazyProduct(dep_of_ind_);
-    reduced_mass_ = a_ii_;
-    reduced_mass_ -= a_id_e_;
-    reduced_mass_ -= a_id_e_.transpose();
-    reduced_mass_.noalias() += dep_of_ind_.transpose().lazyProduct(a_dd_e_);
-    for (int k = 0; k < ni; ++k) reduced_rhs_[k] = rhs_[independent_[static_cast<std::size_t>(k)]];
-    for (std::size_t k = 0; k < dependent_.size(); ++k) rhs_d_[static_cast<Eigen::Index>(k)] = rhs_[dependent_[k]];
-    reduced_rhs_.noalias() -= a_id_.lazyProduct(qd_dep_);
-    rhs_d_.noalias() -= a_dd_.lazyProduct(qd_dep_);
-    reduced_rhs_.noalias() -= dep_of_ind_.transpose().lazyProduct(rhs_d_);
+    // [A] and {R} body by body on the embedded columns (B_di = [I; −E], γ_d = [0; γ_D]).
+    assembleEmbeddedKane(model_, pattern_, independent_, dependent_, bodies_, loads_, generalized_, dep_of_ind_, qd_dep_,
+                         reduced_mass_, reduced_rhs_, kane_scratch_);
     // γ_d in full order, for fullAccelerations().
     gamma_d_.setZero(n);
     for (std::size_t r = 0; r < dependent_.size(); ++r) gamma_d_[dependent_[r]] = qd_dep_[static_cast<Eigen::Index>(r)];
     if constexpr (std::is_same_v<T, double>) {
       // For the next call's predictor, E and B_d⁻¹g (the constraints' own time rate) stay.
       last_time_ = t;
-      predictor_valid_ = true;
+      predictor_valid_ = m > 0;
     }
     decouple(reduced_mass_);
     solveSpd(reduced_mass_, reduced_rhs_, qdd);
@@ -238,9 +211,14 @@ class Embedding {
     return qdd;
   }
 
-  /// Full q̇ after the last accelerations() call, and the reduced mass matrix's use.
-  const MatrixX<T>& massMatrix() const { return mass_; }
-  const VectorX<T>& kaneRightHandSide() const { return rhs_; }
+  /// Kane's a and f − b q̇ in all n coordinates at the last evaluation's motion and loads.
+  /// The embedded equations are assembled without them; these are for inspection and
+  /// checks, and allocate.
+  MatrixX<T> massMatrix() const { return fullKane().first; }
+  VectorX<T> kaneRightHandSide() const { return fullKane().second; }
+  /// [A] of the last evaluation, in the independent set's order, with the decoupled
+  /// coordinates' coupling terms dropped.
+  const MatrixX<T>& reducedMassMatrix() const { return reduced_mass_; }
   const ConstraintValues<T>& constraintValues() const { return constraints_; }
   /// All of q̈ from the independent accelerations of the last evaluation:
   /// q̈ = B_di·q̈_i + γ_d (paper eq. 14).
@@ -267,6 +245,13 @@ class Embedding {
     return worst;
   }
   static double scalarOf(const T& x) { return scalarValue(x); }
+
+  std::pair<MatrixX<T>, VectorX<T>> fullKane() const {
+    std::pair<MatrixX<T>, VectorX<T>> a_f;
+    KaneScratch<T> scratch;
+    assembleKane(model_, bodies_, loads_, generalized_, a_f.first, a_f.second, scratch);
+    return a_f;
+  }
 
   /// out = b(rows, columns), copied without Eigen's index views.
   static void gatherBlock(const MatrixX<T>& b, const std::vector<int>& rows, const std::vector<int>& columns, MatrixX<T>& out) {
@@ -338,6 +323,7 @@ class Embedding {
     dependent_.clear();
     for (int i = 0; i < n; ++i)
       if (!is_independent[static_cast<std::size_t>(i)]) dependent_.push_back(i);
+    pattern_ = embeddingPattern(model_, independent_, dependent_);
   }
 
   /// A cheap, allocation-free conditioning measure of the factored B_d: its smallest LU
@@ -430,8 +416,9 @@ class Embedding {
   Eigen::LLT<MatrixX<T>> llt_;
   KaneScratch<T> kane_scratch_;
   // Workspace of accelerations(), sized on the first call.
-  MatrixX<T> mass_, bd_, bi_, bi_g_, dep_solution_, dep_of_ind_, a_ii_, a_id_, a_dd_, a_id_e_, a_dd_e_, reduced_mass_, inverse_, identity_, bd_inverse_;
-  VectorX<T> q_, qd_, rhs_, rhs_d_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, dep_time_rate_;
+  MatrixX<T> bd_, bi_, bi_g_, dep_solution_, dep_of_ind_, reduced_mass_, inverse_, identity_, bd_inverse_;
+  VectorX<T> q_, qd_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, dep_time_rate_;
+  EmbeddingPattern pattern_;  // of the current partition
   // The Newton predictor's linearization (double only): valid after an evaluation, until
   // the partition changes.
   bool predictor_valid_ = false;
