@@ -2,6 +2,7 @@
 add_library(steercal_dynamics
   src/model.cpp
   src/embedding_pattern.cpp
+  src/embedding_double.cpp
   src/spline_path.cpp
 )
 target_include_directories(steercal_dynamics PUBLIC include)

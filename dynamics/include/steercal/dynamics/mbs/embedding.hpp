@@ -61,6 +61,13 @@ class Embedding {
                                   " coordinates; the model has " + std::to_string(model.degreesOfFreedom()) +
                                   " degrees of freedom");
     setPartition(std::move(independent));
+    // The bodies that enter Φ: those the constraints' points are on, and their ancestors.
+    in_loop_.assign(model.bodies().size(), false);
+    for (const Constraint& c : model.constraints())
+      if (!c.assemblyOnly())
+        for (int body : {c.a.body, c.b.body})
+          for (; body != kGround && !in_loop_[static_cast<std::size_t>(body)]; body = model.bodies()[static_cast<std::size_t>(body)].joint.parent)
+            in_loop_[static_cast<std::size_t>(body)] = true;
     q_ = VectorX<T>::Zero(n);
     qd_ = VectorX<T>::Zero(n);
   }
@@ -97,38 +104,12 @@ class Embedding {
     predictor_valid_ = false;
   }
 
-  /// Solves q_d with q_i held, from the current warm start. Throws std::runtime_error with
-  /// the residual if Newton fails.
+  /// Solves q_d with q_i held, from the current warm start, and updates every body's motion.
+  /// Throws std::runtime_error with the residual if Newton fails.
   void solvePositions(double t) {
-    const int m = model_.constraintEquationCount();
-    if (m == 0) return;
-    for (int iteration = 0;; ++iteration) {
-      updateBodyMotion(model_, q_, qd_, bodies_);
-      evaluateConstraints(model_, bodies_, q_, t, constraints_);
-      const double residual = maxAbs(constraints_.phi);
-      statistics_.last_position_residual = residual;
-      if (residual <= options_.position_tolerance) {
-        // With dual numbers, convergence of the values says nothing about the derivative
-        // parts: one more Newton step from the converged point sets them exactly,
-        // ∂q_d = −B_d⁻¹ ∂Φ (the implicit-function theorem).
-        if constexpr (!std::is_same_v<T, double>) {
-          factorDependent(t);
-          solveInto(lu_, constraints_.phi, step_m_);
-          for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step_m_[static_cast<Eigen::Index>(k)];
-          updateBodyMotion(model_, q_, qd_, bodies_);
-          evaluateConstraints(model_, bodies_, q_, t, constraints_);
-        }
-        return;
-      }
-      if (iteration == options_.max_newton_iterations || !std::isfinite(residual))
-        throw std::runtime_error("the constraints could not be solved at t = " + std::to_string(t) +
-                                 " s: |Phi| = " + std::to_string(residual) + " after " + std::to_string(iteration) +
-                                 " Newton iterations");
-      factorDependent(t);
-      solveInto(lu_, constraints_.phi, step_m_);
-      for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step_m_[static_cast<Eigen::Index>(k)];
-      ++statistics_.newton_iterations;
-    }
+    solveLoopPositions(t);
+    for (std::size_t k = 0; k < bodies_.size(); ++k)
+      if (!in_loop_[k]) updateBodyMotion(model_, k, q_, qd_, bodies_);
   }
 
   /// q̈_i for independent coordinates and speeds (q_i, q̇_i) at time t, into `qdd`. Once the
@@ -154,7 +135,7 @@ class Embedding {
       q_[independent_[k]] = q_independent[static_cast<Eigen::Index>(k)];
       qd_[independent_[k]] = qd_independent[static_cast<Eigen::Index>(k)];
     }
-    solvePositions(t);
+    solveLoopPositions(t);
     if (m > 0) {
       // B at the solved pose: solvePositions' last evaluation was there. One solve gives
       // E = B_d⁻¹B_i and B_d⁻¹g, then q̇_d = B_d⁻¹g − E·q̇_i.
@@ -170,10 +151,15 @@ class Embedding {
       qd_dep_.noalias() -= dep_of_ind_.lazyProduct(qd_independent);
       for (std::size_t k = 0; k < dependent_.size(); ++k) qd_[dependent_[k]] = qd_dep_[static_cast<Eigen::Index>(k)];
     }
-    // With constraints, the poses are those of solvePositions' last pass and only the
-    // velocities are new; without, nothing has been computed yet.
+    // With constraints, the loop bodies' poses are those of Newton's last pass and only
+    // their velocities are new; the other bodies get their whole motion once, here.
+    // Without constraints, nothing has been computed yet.
     if (m > 0) {
-      updateBodyVelocities(model_, q_, qd_, bodies_);
+      for (std::size_t k = 0; k < bodies_.size(); ++k)
+        if (in_loop_[k])
+          updateBodyVelocities(model_, k, q_, qd_, bodies_);
+        else
+          updateBodyMotion(model_, k, q_, qd_, bodies_);
       // Φ, g and γ at the new speeds; B (same pose) stays from solvePositions. γ_D = B_d⁻¹γ.
       evaluateConstraints(model_, bodies_, q_, t, constraints_, false, false);
       step_m_ = constraints_.g;
@@ -239,6 +225,44 @@ class Embedding {
   const VectorX<T>& reducedRightHandSide() const { return reduced_rhs_; }
 
  private:
+  /// Newton for q_d on the bodies of the constraint loops only (the others do not enter Φ).
+  void solveLoopPositions(double t) {
+    const int m = model_.constraintEquationCount();
+    if (m == 0) return;
+    for (int iteration = 0;; ++iteration) {
+      updateLoopBodyMotion();
+      evaluateConstraints(model_, bodies_, q_, t, constraints_);
+      const double residual = maxAbs(constraints_.phi);
+      statistics_.last_position_residual = residual;
+      if (residual <= options_.position_tolerance) {
+        // With dual numbers, convergence of the values says nothing about the derivative
+        // parts: one more Newton step from the converged point sets them exactly,
+        // ∂q_d = −B_d⁻¹ ∂Φ (the implicit-function theorem).
+        if constexpr (!std::is_same_v<T, double>) {
+          factorDependent(t);
+          solveInto(lu_, constraints_.phi, step_m_);
+          for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step_m_[static_cast<Eigen::Index>(k)];
+          updateLoopBodyMotion();
+          evaluateConstraints(model_, bodies_, q_, t, constraints_);
+        }
+        return;
+      }
+      if (iteration == options_.max_newton_iterations || !std::isfinite(residual))
+        throw std::runtime_error("the constraints could not be solved at t = " + std::to_string(t) +
+                                 " s: |Phi| = " + std::to_string(residual) + " after " + std::to_string(iteration) +
+                                 " Newton iterations");
+      factorDependent(t);
+      solveInto(lu_, constraints_.phi, step_m_);
+      for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step_m_[static_cast<Eigen::Index>(k)];
+      ++statistics_.newton_iterations;
+    }
+  }
+
+  void updateLoopBodyMotion() {
+    for (std::size_t k = 0; k < bodies_.size(); ++k)
+      if (in_loop_[k]) updateBodyMotion(model_, k, q_, qd_, bodies_);
+  }
+
   static double maxAbs(const VectorX<T>& v) {
     double worst = 0.0;
     for (Eigen::Index i = 0; i < v.size(); ++i) worst = std::max(worst, std::abs(scalarOf(v[i])));
@@ -419,6 +443,7 @@ class Embedding {
   MatrixX<T> bd_, bi_, bi_g_, dep_solution_, dep_of_ind_, reduced_mass_, inverse_, identity_, bd_inverse_;
   VectorX<T> q_, qd_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, dep_time_rate_;
   EmbeddingPattern pattern_;  // of the current partition
+  std::vector<bool> in_loop_;  // per body: enters the constraint equations
   // The Newton predictor's linearization (double only): valid after an evaluation, until
   // the partition changes.
   bool predictor_valid_ = false;
@@ -427,5 +452,8 @@ class Embedding {
   EmbeddingStatistics statistics_;
   double last_rcond_ = 1.0;
 };
+
+// Instantiated in src/embedding_double.cpp.
+extern template class Embedding<double>;
 
 }  // namespace steercal::dynamics

@@ -310,69 +310,79 @@ void propagateVelocities(const BodyMotion<T>* parent, BodyMotion<T>& out) {
                    rpj * m.accel_bias;
 }
 
-/// All bodies' motion at (q, q̇). `bodies` must have one entry per body; its matrices are
-/// resized on first use only.
+/// Body k's motion at (q, q̇), from its parent's (which must be up to date). `bodies` must
+/// have one entry per body; its matrices are resized on first use only.
 template <typename T>
-void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
+void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
   const int n = model.coordinateCount();
-  for (std::size_t k = 0; k < model.bodies().size(); ++k) {
-    const Body& body = model.bodies()[k];
-    const Joint& joint = body.joint;
-    BodyMotion<T>& out = bodies[k];
-    out.V.setZero(3, n);
-    out.W.setZero(3, n);
-    out.support = &body.support;
-    const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
-    const bool driven = joint.driven != nullptr;
-    thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
-    if (driven)
-      drivenBodyMotion(body, q, qd, driven_omega, driven_v, out.joint);
-    else
-      jointMotion(joint, q.data() + c0, qd.data() + c0, out.joint);
-    const JointMotion<T>& m = out.joint;
-    const BodyMotion<T>* p = joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(joint.parent)];
-    const Matrix3<T> joint_rotation = joint.rotation.template cast<T>();
-    out.joint_frame = p ? Matrix3<T>(p->rotation * joint_rotation) : joint_rotation;
-    const Matrix3<T>& rpj = out.joint_frame;
-    out.lever = (p ? Vector3<T>(p->rotation * joint.origin.template cast<T>()) : Vector3<T>(joint.origin.template cast<T>())) +
-                rpj * m.translation;
-    out.rotation = rpj * m.rotation;
-    out.origin = p ? Vector3<T>(p->origin + out.lever) : out.lever;
-    propagateVelocities(p, out);
-    // The parent's columns carried over, each with the lever d: V_c = V_p − [d]× W_p; then
-    // the joint's own columns and a driven joint's inputs'.
-    if (p)
-      for (int c : *p->support) {
-        out.W.col(c) = p->W.col(c);
-        out.V.col(c) = p->V.col(c) - out.lever.cross(Vector3<T>(p->W.col(c)));
-      }
-    if (nc > 0) {
-      out.W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
-      out.V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
+  const Body& body = model.bodies()[k];
+  const Joint& joint = body.joint;
+  BodyMotion<T>& out = bodies[k];
+  out.V.setZero(3, n);
+  out.W.setZero(3, n);
+  out.support = &body.support;
+  const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
+  const bool driven = joint.driven != nullptr;
+  thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
+  if (driven)
+    drivenBodyMotion(body, q, qd, driven_omega, driven_v, out.joint);
+  else
+    jointMotion(joint, q.data() + c0, qd.data() + c0, out.joint);
+  const JointMotion<T>& m = out.joint;
+  const BodyMotion<T>* p = joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(joint.parent)];
+  const Matrix3<T> joint_rotation = joint.rotation.template cast<T>();
+  out.joint_frame = p ? Matrix3<T>(p->rotation * joint_rotation) : joint_rotation;
+  const Matrix3<T>& rpj = out.joint_frame;
+  out.lever = (p ? Vector3<T>(p->rotation * joint.origin.template cast<T>()) : Vector3<T>(joint.origin.template cast<T>())) +
+              rpj * m.translation;
+  out.rotation = rpj * m.rotation;
+  out.origin = p ? Vector3<T>(p->origin + out.lever) : out.lever;
+  propagateVelocities(p, out);
+  // The parent's columns carried over, each with the lever d: V_c = V_p − [d]× W_p; then
+  // the joint's own columns and a driven joint's inputs'.
+  if (p)
+    for (int c : *p->support) {
+      out.W.col(c) = p->W.col(c);
+      out.V.col(c) = p->V.col(c) - out.lever.cross(Vector3<T>(p->W.col(c)));
     }
-    if (driven)
-      for (std::size_t input = 0; input < joint.driven_inputs.size(); ++input) {
-        out.W.col(joint.driven_inputs[input]) += rpj * driven_omega.col(static_cast<Eigen::Index>(input));
-        out.V.col(joint.driven_inputs[input]) += rpj * driven_v.col(static_cast<Eigen::Index>(input));
-      }
+  if (nc > 0) {
+    out.W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
+    out.V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
   }
+  if (driven)
+    for (std::size_t input = 0; input < joint.driven_inputs.size(); ++input) {
+      out.W.col(joint.driven_inputs[input]) += rpj * driven_omega.col(static_cast<Eigen::Index>(input));
+      out.V.col(joint.driven_inputs[input]) += rpj * driven_v.col(static_cast<Eigen::Index>(input));
+    }
 }
 
-/// The velocity pass alone: every body's velocities and bias accelerations at new speeds
-/// q̇, with the poses and partial velocities of the last updateBodyMotion at the same q.
+/// All bodies' motion at (q, q̇).
+template <typename T>
+void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
+  for (std::size_t k = 0; k < model.bodies().size(); ++k) updateBodyMotion(model, k, q, qd, bodies);
+}
+
+/// The velocity pass alone for body k: its velocities and bias accelerations at new speeds
+/// q̇, with the pose and partial velocities of its last updateBodyMotion at the same q, and
+/// its parent's velocities (which must be up to date).
+template <typename T>
+void updateBodyVelocities(const Model& model, std::size_t k, const VectorX<T>& q, const VectorX<T>& qd,
+                          std::vector<BodyMotion<T>>& bodies) {
+  const Body& body = model.bodies()[k];
+  BodyMotion<T>& out = bodies[k];
+  if (body.joint.driven) {
+    thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
+    drivenBodyMotion(body, q, qd, driven_omega, driven_v, out.joint);
+  } else {
+    jointRates(body.joint.type, qd.data() + body.first_coordinate, out.joint);
+  }
+  propagateVelocities(body.joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(body.joint.parent)], out);
+}
+
+/// The velocity pass of every body.
 template <typename T>
 void updateBodyVelocities(const Model& model, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
-  for (std::size_t k = 0; k < model.bodies().size(); ++k) {
-    const Body& body = model.bodies()[k];
-    BodyMotion<T>& out = bodies[k];
-    if (body.joint.driven) {
-      thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
-      drivenBodyMotion(body, q, qd, driven_omega, driven_v, out.joint);
-    } else {
-      jointRates(body.joint.type, qd.data() + body.first_coordinate, out.joint);
-    }
-    propagateVelocities(body.joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(body.joint.parent)], out);
-  }
+  for (std::size_t k = 0; k < model.bodies().size(); ++k) updateBodyVelocities(model, k, q, qd, bodies);
 }
 
 /// The motion of a point fixed in a body (or in the ground), into `out`, which allocates
