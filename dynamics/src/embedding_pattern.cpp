@@ -91,7 +91,12 @@ EmbeddingPattern embeddingPattern(const Model& model, const std::vector<int>& in
         }
     }
   }
-  for (const auto& row : e_columns) pattern.e_columns.emplace_back(row.begin(), row.end());
+  std::set<int> active;
+  for (const auto& row : e_columns) {
+    pattern.e_columns.emplace_back(row.begin(), row.end());
+    active.insert(row.begin(), row.end());
+  }
+  pattern.e_active_columns.assign(active.begin(), active.end());
 
   for (const Body& body : model.bodies()) {
     EmbeddedBodyColumns columns;

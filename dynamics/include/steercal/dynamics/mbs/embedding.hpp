@@ -139,14 +139,17 @@ class Embedding {
     if (m > 0) {
       // B at the solved pose: solvePositions' last evaluation was there. One solve gives
       // E = B_d⁻¹B_i and B_d⁻¹g, then q̇_d = B_d⁻¹g − E·q̇_i.
+      // Only E's structurally nonzero columns are solved for; the others are exact zeros.
       factorDependent(t);
-      gatherColumns(constraints_.B, independent_, bi_);
-      bi_g_.resize(m, ni + 1);
-      bi_g_.leftCols(ni) = bi_;
-      bi_g_.col(ni) = constraints_.g;
+      const std::vector<int>& active = pattern_.e_active_columns;
+      const auto na = static_cast<Eigen::Index>(active.size());
+      bi_g_.resize(m, na + 1);
+      for (Eigen::Index k = 0; k < na; ++k) bi_g_.col(k) = constraints_.B.col(independent_[static_cast<std::size_t>(active[static_cast<std::size_t>(k)])]);
+      bi_g_.col(na) = constraints_.g;
       solveInto(lu_, bi_g_, dep_solution_);
-      dep_of_ind_ = dep_solution_.leftCols(ni);
-      dep_time_rate_ = dep_solution_.col(ni);
+      dep_of_ind_.setZero(m, ni);
+      for (Eigen::Index k = 0; k < na; ++k) dep_of_ind_.col(active[static_cast<std::size_t>(k)]) = dep_solution_.col(k);
+      dep_time_rate_ = dep_solution_.col(na);
       qd_dep_ = dep_time_rate_;
       qd_dep_.noalias() -= dep_of_ind_.lazyProduct(qd_independent);
       for (std::size_t k = 0; k < dependent_.size(); ++k) qd_[dependent_[k]] = qd_dep_[static_cast<Eigen::Index>(k)];
@@ -178,7 +181,7 @@ class Embedding {
     for (const auto& element : elements_) element->apply(in, out);
     // [A] and {R} body by body on the embedded columns (B_di = [I; −E], γ_d = [0; γ_D]).
     assembleEmbeddedKane(model_, pattern_, independent_, dependent_, bodies_, loads_, generalized_, dep_of_ind_, qd_dep_,
-                         reduced_mass_, reduced_rhs_, kane_scratch_);
+                         decoupled_flags_, reduced_mass_, reduced_rhs_, kane_scratch_);
     // γ_d in full order, for fullAccelerations().
     gamma_d_.setZero(n);
     for (std::size_t r = 0; r < dependent_.size(); ++r) gamma_d_[dependent_[r]] = qd_dep_[static_cast<Eigen::Index>(r)];
@@ -187,8 +190,7 @@ class Embedding {
       last_time_ = t;
       predictor_valid_ = m > 0;
     }
-    decouple(reduced_mass_);
-    solveSpd(reduced_mass_, reduced_rhs_, qdd);
+    solveReduced(qdd);
   }
 
   VectorX<T> accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t) {
@@ -292,12 +294,28 @@ class Embedding {
     for (std::size_t k = 0; k < columns.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = b.col(columns[k]);
   }
 
-  void decouple(MatrixX<T>& reduced_mass) const {
+  /// [A] q̈_i = {R}. With decoupled coordinates (Model 3, paper §3), [A] has only their
+  /// diagonal (the assembly leaves the coupling out): each is a 1×1 equation, and the rest
+  /// is one smaller system.
+  void solveReduced(VectorX<T>& qdd) {
+    if (decoupled_.empty()) {
+      solveSpd(reduced_mass_, reduced_rhs_, qdd);
+      return;
+    }
+    const auto nc = static_cast<Eigen::Index>(coupled_.size());
+    coupled_mass_.resize(nc, nc);
+    coupled_rhs_.resize(nc);
+    for (Eigen::Index j = 0; j < nc; ++j) {
+      coupled_rhs_[j] = reduced_rhs_[coupled_[static_cast<std::size_t>(j)]];
+      for (Eigen::Index i = 0; i < nc; ++i) coupled_mass_(i, j) = reduced_mass_(coupled_[static_cast<std::size_t>(i)], coupled_[static_cast<std::size_t>(j)]);
+    }
+    solveSpd(coupled_mass_, coupled_rhs_, coupled_qdd_);
+    qdd.resize(reduced_rhs_.size());
+    for (Eigen::Index j = 0; j < nc; ++j) qdd[coupled_[static_cast<std::size_t>(j)]] = coupled_qdd_[j];
     for (int d : decoupled_) {
-      const T diagonal = reduced_mass(d, d);
-      reduced_mass.row(d).setZero();
-      reduced_mass.col(d).setZero();
-      reduced_mass(d, d) = diagonal;
+      if (!(scalarOf(reduced_mass_(d, d)) > 0.0))
+        throw std::runtime_error("the reduced mass matrix is not positive definite (a decoupled coordinate's diagonal)");
+      qdd[d] = reduced_rhs_[d] / reduced_mass_(d, d);
     }
   }
 
@@ -332,6 +350,11 @@ class Embedding {
         throw std::invalid_argument("coordinate " + std::to_string(q) + " is not independent, so it cannot be decoupled");
       decoupled_.push_back(static_cast<int>(at - independent_.begin()));
     }
+    decoupled_flags_.assign(independent_.size(), false);
+    for (int d : decoupled_) decoupled_flags_[static_cast<std::size_t>(d)] = true;
+    coupled_.clear();
+    for (std::size_t k = 0; k < independent_.size(); ++k)
+      if (!decoupled_flags_[k]) coupled_.push_back(static_cast<int>(k));
   }
 
   void setPartition(std::vector<int> independent) {
@@ -433,6 +456,8 @@ class Embedding {
   std::vector<int> independent_, dependent_;
   std::vector<int> decoupled_coordinates_;  // as given, indices in q
   std::vector<int> decoupled_;              // their positions in independent_
+  std::vector<bool> decoupled_flags_;       // per position in independent_ (empty: none)
+  std::vector<int> coupled_;                // the other positions
   std::vector<BodyMotion<T>> bodies_;
   std::vector<BodyLoad<T>> loads_;
   ConstraintValues<T> constraints_;
@@ -440,8 +465,8 @@ class Embedding {
   Eigen::LLT<MatrixX<T>> llt_;
   KaneScratch<T> kane_scratch_;
   // Workspace of accelerations(), sized on the first call.
-  MatrixX<T> bd_, bi_, bi_g_, dep_solution_, dep_of_ind_, reduced_mass_, inverse_, identity_, bd_inverse_;
-  VectorX<T> q_, qd_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, dep_time_rate_;
+  MatrixX<T> bd_, bi_g_, dep_solution_, dep_of_ind_, reduced_mass_, coupled_mass_, inverse_, identity_, bd_inverse_;
+  VectorX<T> q_, qd_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, coupled_rhs_, coupled_qdd_, dep_time_rate_;
   EmbeddingPattern pattern_;  // of the current partition
   std::vector<bool> in_loop_;  // per body: enters the constraint equations
   // The Newton predictor's linearization (double only): valid after an evaluation, until

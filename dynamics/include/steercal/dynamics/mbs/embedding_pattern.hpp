@@ -29,6 +29,9 @@ struct EmbeddedBodyColumns {
 struct EmbeddingPattern {
   /// Per dependent position: the independent positions where E's row can be nonzero, sorted.
   std::vector<std::vector<int>> e_columns;
+  /// Their union: the columns of E that can be nonzero at all (B_i's structurally nonzero
+  /// columns), sorted.
+  std::vector<int> e_active_columns;
   std::vector<EmbeddedBodyColumns> bodies;  // one per body
 };
 

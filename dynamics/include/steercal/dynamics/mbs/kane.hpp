@@ -31,10 +31,13 @@ void addPointForce(const Model& model, const std::vector<BodyMotion<T>>& bodies,
   loads[k].torque += arm.cross(force);
 }
 
-/// Scratch space of the assemblies, sized on first use.
+
+/// Scratch space of the assemblies, sized on first use. A body's packed columns are 6-vectors
+/// [ṽ of the centre of mass; w̃], so that each entry of a is one contiguous 6-vector dot.
 template <typename T>
 struct KaneScratch {
-  Matrix3X<T> v_com, w, inertia_w, v_dependent, w_dependent;
+  Eigen::Matrix<T, 6, Eigen::Dynamic> jacobian, inertia_jacobian;  // J̃ and diag(m, I)·J̃
+  Eigen::Matrix<T, 6, Eigen::Dynamic> dependent;                   // a body's dependent columns
 };
 
 namespace detail {
@@ -44,42 +47,61 @@ namespace detail {
 /// the centre of mass and the body (the embedding's γ_d terms).
 template <typename T>
 struct BodyInertialTerms {
-  Vector3<T> rho, force, torque;
+  Vector3<T> rho;
+  Eigen::Matrix<T, 6, 1> wrench;  // [force; torque]
   Matrix3<T> inertia;
   T mass;
 };
 
 template <typename T>
 BodyInertialTerms<T> bodyInertialTerms(const Model& model, std::size_t k, const BodyMotion<T>& b, const BodyLoad<T>& load,
-                                       const Vector3<T>& extra_accel, const Vector3<T>& extra_alpha) {
+                                       const Eigen::Matrix<T, 6, 1>& extra) {
   const Body& body = model.bodies()[k];
   BodyInertialTerms<T> terms;
   terms.rho = b.rotation * body.com.template cast<T>();
   terms.inertia = b.rotation * body.inertia.template cast<T>() * b.rotation.transpose();
   terms.mass = T(body.mass);
-  const Vector3<T> accel = b.accel_bias + b.alpha_bias.cross(terms.rho) + b.omega.cross(b.omega.cross(terms.rho)) + extra_accel;
-  terms.force = load.force + terms.mass * (model.gravity.template cast<T>() - accel);
-  terms.torque = load.torque - terms.inertia * (b.alpha_bias + extra_alpha) - b.omega.cross(terms.inertia * b.omega);
+  const Vector3<T> accel =
+      b.accel_bias + b.alpha_bias.cross(terms.rho) + b.omega.cross(b.omega.cross(terms.rho)) + extra.template head<3>();
+  terms.wrench.template head<3>() = load.force + terms.mass * (model.gravity.template cast<T>() - accel);
+  terms.wrench.template tail<3>() =
+      load.torque - terms.inertia * (b.alpha_bias + extra.template tail<3>()) - b.omega.cross(terms.inertia * b.omega);
   return terms;
 }
 
-/// Adds one body's Σ m·ṽᵢ·ṽⱼ + w̃ᵢ·I·w̃ⱼ and ṽⱼ·F + w̃ⱼ·T on its packed columns (3 × s each,
-/// output indices `index`, ascending) to the upper triangle of `mass` and to `rhs`.
+/// Column c of a body's [V of its centre of mass; W], with the centre of mass at ρ from the
+/// body origin: V_com = V − [ρ]×W.
+template <typename T, typename Column>
+void packColumn(const BodyMotion<T>& b, const Vector3<T>& rho, int c, Column&& out) {
+  const Vector3<T> w = b.W.col(c);
+  out.template head<3>() = b.V.col(c) - rho.cross(w);
+  out.template tail<3>() = w;
+}
+
+/// Adds one body's Σ m·ṽᵢ·ṽⱼ + w̃ᵢ·I·w̃ⱼ and ṽⱼ·F + w̃ⱼ·T on its packed columns (the first s
+/// of scratch.jacobian, output indices `index`, ascending) to the upper triangle of `mass`
+/// and to `rhs`. With `decoupled` (per output index, or empty), the coupling terms of
+/// decoupled coordinates are skipped and only their diagonal is kept (Model 3, paper §3).
 template <typename T>
-void accumulateBody(const BodyInertialTerms<T>& terms, Eigen::Index s, const int* index, KaneScratch<T>& scratch,
-                    MatrixX<T>& mass, VectorX<T>& rhs) {
-  const auto v_com = scratch.v_com.leftCols(s);
-  const auto w = scratch.w.leftCols(s);
-  auto inertia_w = scratch.inertia_w.leftCols(s);
+void accumulateBody(const BodyInertialTerms<T>& terms, Eigen::Index s, const int* index, const std::vector<bool>& decoupled,
+                    KaneScratch<T>& scratch, MatrixX<T>& mass, VectorX<T>& rhs) {
+  const auto jacobian = scratch.jacobian.leftCols(s);
+  auto inertia_jacobian = scratch.inertia_jacobian.leftCols(s);
+  inertia_jacobian.template topRows<3>() = terms.mass * jacobian.template topRows<3>();
   // Coefficient-wise (lazy) product: small, and free of the GEMM path's temporaries.
-  inertia_w.noalias() = terms.inertia.lazyProduct(w);
+  inertia_jacobian.template bottomRows<3>().noalias() = terms.inertia.lazyProduct(jacobian.template bottomRows<3>());
+  auto isDecoupled = [&](int c) { return !decoupled.empty() && decoupled[static_cast<std::size_t>(c)]; };
   // The upper triangle only (the index is ascending, so i ≤ j is a column at or right of
   // the row); the caller mirrors it.
   for (Eigen::Index j = 0; j < s; ++j) {
     const int cj = index[j];
-    rhs[cj] += v_com.col(j).dot(terms.force) + w.col(j).dot(terms.torque);
-    const Vector3<T> mv = terms.mass * v_com.col(j);
-    for (Eigen::Index i = 0; i <= j; ++i) mass(index[i], cj) += v_com.col(i).dot(mv) + w.col(i).dot(inertia_w.col(j));
+    rhs[cj] += jacobian.col(j).dot(terms.wrench);
+    if (isDecoupled(cj)) {
+      mass(cj, cj) += jacobian.col(j).dot(inertia_jacobian.col(j));
+      continue;
+    }
+    for (Eigen::Index i = 0; i <= j; ++i)
+      if (!isDecoupled(index[i])) mass(index[i], cj) += jacobian.col(i).dot(inertia_jacobian.col(j));
   }
 }
 
@@ -91,11 +113,9 @@ void mirrorUpperTriangle(MatrixX<T>& mass) {
 
 template <typename T>
 void sizeScratch(KaneScratch<T>& scratch, Eigen::Index columns, Eigen::Index dependent) {
-  scratch.v_com.resize(3, columns);
-  scratch.w.resize(3, columns);
-  scratch.inertia_w.resize(3, columns);
-  scratch.v_dependent.resize(3, dependent);
-  scratch.w_dependent.resize(3, dependent);
+  scratch.jacobian.resize(6, columns);
+  scratch.inertia_jacobian.resize(6, columns);
+  scratch.dependent.resize(6, dependent);
 }
 
 }  // namespace detail
@@ -112,18 +132,14 @@ void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
   mass.setZero(n, n);
   rhs = generalized;
   detail::sizeScratch(scratch, n, 0);
-  const Vector3<T> zero = Vector3<T>::Zero();
   for (std::size_t k = 0; k < model.bodies().size(); ++k) {
     const std::vector<int>& support = model.bodies()[k].support;
-    const BodyMotion<T>& b = bodies[k];
-    const detail::BodyInertialTerms<T> terms = detail::bodyInertialTerms(model, k, b, loads[k], zero, zero);
+    const detail::BodyInertialTerms<T> terms =
+        detail::bodyInertialTerms(model, k, bodies[k], loads[k], Eigen::Matrix<T, 6, 1>::Zero().eval());
     const auto s = static_cast<Eigen::Index>(support.size());
-    for (Eigen::Index i = 0; i < s; ++i) {
-      const int c = support[static_cast<std::size_t>(i)];
-      scratch.w.col(i) = b.W.col(c);
-      scratch.v_com.col(i) = b.V.col(c) - terms.rho.cross(Vector3<T>(b.W.col(c)));
-    }
-    detail::accumulateBody(terms, s, support.data(), scratch, mass, rhs);
+    for (Eigen::Index i = 0; i < s; ++i)
+      detail::packColumn(bodies[k], terms.rho, support[static_cast<std::size_t>(i)], scratch.jacobian.col(i));
+    detail::accumulateBody(terms, s, support.data(), {}, scratch, mass, rhs);
   }
   detail::mirrorUpperTriangle(mass);
 }
@@ -133,12 +149,14 @@ void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
 /// independent speeds, Ṽ = V_I − V_D·E, with q̈_D = γ_D − E·q̈_i in their bias accelerations.
 /// `e` is E = B_d⁻¹B_i (dependent × independent), `gamma_dependent` is γ_D = B_d⁻¹γ, both in
 /// the orders of `pattern`'s partition. [A] and {R} are in the independent set's order.
-/// Allocates nothing once the outputs and the scratch have their sizes.
+/// `decoupled` flags the independent positions whose coupling terms are left out (or is
+/// empty). Allocates nothing once the outputs and the scratch have their sizes.
 template <typename T>
 void assembleEmbeddedKane(const Model& model, const EmbeddingPattern& pattern, const std::vector<int>& independent,
                           const std::vector<int>& dependent, const std::vector<BodyMotion<T>>& bodies,
                           const std::vector<BodyLoad<T>>& loads, const VectorX<T>& generalized, const MatrixX<T>& e,
-                          const VectorX<T>& gamma_dependent, MatrixX<T>& mass, VectorX<T>& rhs, KaneScratch<T>& scratch) {
+                          const VectorX<T>& gamma_dependent, const std::vector<bool>& decoupled, MatrixX<T>& mass,
+                          VectorX<T>& rhs, KaneScratch<T>& scratch) {
   const auto ni = static_cast<Eigen::Index>(independent.size());
   mass.setZero(ni, ni);
   rhs.resize(ni);
@@ -152,37 +170,33 @@ void assembleEmbeddedKane(const Model& model, const EmbeddingPattern& pattern, c
     const EmbeddedBodyColumns& columns = pattern.bodies[k];
     const BodyMotion<T>& b = bodies[k];
     const Vector3<T> rho = b.rotation * model.bodies()[k].com.template cast<T>();
-    // The dependent columns of the centre of mass's V and of W, and what γ_D adds to its
-    // accelerations.
+    // The dependent columns, and what γ_D adds to the accelerations: J·q̈ = J̃·q̈_i + J_D·γ_D.
     const auto nd = static_cast<Eigen::Index>(columns.dependent.size());
-    Vector3<T> extra_accel = Vector3<T>::Zero(), extra_alpha = Vector3<T>::Zero();
+    Eigen::Matrix<T, 6, 1> extra = Eigen::Matrix<T, 6, 1>::Zero();
     for (Eigen::Index t = 0; t < nd; ++t) {
-      const int c = columns.dependent[static_cast<std::size_t>(t)];
-      scratch.w_dependent.col(t) = b.W.col(c);
-      scratch.v_dependent.col(t) = b.V.col(c) - rho.cross(Vector3<T>(b.W.col(c)));
-      const T gamma = gamma_dependent[columns.dependent_row[static_cast<std::size_t>(t)]];
-      extra_accel += scratch.v_dependent.col(t) * gamma;
-      extra_alpha += scratch.w_dependent.col(t) * gamma;
+      detail::packColumn(b, rho, columns.dependent[static_cast<std::size_t>(t)], scratch.dependent.col(t));
+      extra += scratch.dependent.col(t) * gamma_dependent[columns.dependent_row[static_cast<std::size_t>(t)]];
     }
-    const detail::BodyInertialTerms<T> terms = detail::bodyInertialTerms(model, k, b, loads[k], extra_accel, extra_alpha);
+    const detail::BodyInertialTerms<T> terms = detail::bodyInertialTerms(model, k, b, loads[k], extra);
     const auto s = static_cast<Eigen::Index>(columns.columns.size());
     for (Eigen::Index i = 0; i < s; ++i) {
+      // In 3-vector locals: the halves are read as they were written (a 6-vector's middle
+      // packet would straddle two stores and stall their forwarding).
+      Vector3<T> v = Vector3<T>::Zero(), w = Vector3<T>::Zero();
       const int source = columns.source[static_cast<std::size_t>(i)];
       if (source >= 0) {
-        scratch.w.col(i) = b.W.col(source);
-        scratch.v_com.col(i) = b.V.col(source) - rho.cross(Vector3<T>(b.W.col(source)));
-      } else {
-        scratch.w.col(i).setZero();
-        scratch.v_com.col(i).setZero();
+        w = b.W.col(source);
+        v = b.V.col(source) - rho.cross(w);
       }
-      const int column = columns.columns[static_cast<std::size_t>(i)];
+      const int position = columns.columns[static_cast<std::size_t>(i)];
       for (Eigen::Index t = 0; t < nd; ++t) {
-        const T factor = e(columns.dependent_row[static_cast<std::size_t>(t)], column);
-        scratch.w.col(i) -= scratch.w_dependent.col(t) * factor;
-        scratch.v_com.col(i) -= scratch.v_dependent.col(t) * factor;
+        const T factor = e(columns.dependent_row[static_cast<std::size_t>(t)], position);
+        v -= factor * scratch.dependent.col(t).template head<3>();
+        w -= factor * scratch.dependent.col(t).template tail<3>();
       }
+      scratch.jacobian.col(i) << v, w;
     }
-    detail::accumulateBody(terms, s, columns.columns.data(), scratch, mass, rhs);
+    detail::accumulateBody(terms, s, columns.columns.data(), decoupled, scratch, mass, rhs);
   }
   detail::mirrorUpperTriangle(mass);
 }
