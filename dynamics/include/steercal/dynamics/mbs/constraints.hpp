@@ -18,6 +18,28 @@ struct ConstraintValues {
   Eigen::Matrix<T, 1, Eigen::Dynamic> along;  // a path's abscissa row
 };
 
+/// Adds sign·∂(u·p)/∂q to the Jacobian row `row`, p a point of `point`'s body at `offset`
+/// from its origin: u·V_c − (u × ρ)·W_c on the body's support columns only, without
+/// forming the point's 3 × n partial velocities.
+template <typename T, typename Row>
+void addPointJacobianRow(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, const Vector3<T>& offset,
+                         const Vector3<T>& u, double sign, Row&& row) {
+  if (point.body == kGround) return;
+  const BodyMotion<T>& b = bodies[static_cast<std::size_t>(point.body)];
+  const Vector3<T> su = T(sign) * u, su_rho = su.cross(offset);
+  for (int c : *b.support) row[c] += su.dot(b.V.col(c)) - su_rho.dot(b.W.col(c));
+}
+
+/// Adds sign·∂p/∂q (3 rows) for a point of `point`'s body at `offset` from its origin:
+/// V_c − ρ × W_c on the body's support columns only.
+template <typename T, typename Rows>
+void addPointJacobian(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, const Vector3<T>& offset, double sign,
+                      Rows&& rows) {
+  if (point.body == kGround) return;
+  const BodyMotion<T>& b = bodies[static_cast<std::size_t>(point.body)];
+  for (int c : *b.support) rows.col(c) += T(sign) * (b.V.col(c) - offset.cross(Vector3<T>(b.W.col(c))));
+}
+
 /// n(R_a)·(p_b − p_a), with n fixed in body a (or the ground): its value and time
 /// derivatives, with its Jacobian row written to `jacobian_row`; the revolute–spherical
 /// and path equations reuse the pieces. The point motions must be in out.a (p_a) and
@@ -83,24 +105,28 @@ void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& b
       case ConstraintType::Spherical: {
         PointMotion<T>& a = out.a;
         PointMotion<T>& b = out.b;
-        pointMotion(bodies, c.a, n, a, jacobian);
-        pointMotion(bodies, c.b, n, b, jacobian);
+        pointMotion(bodies, c.a, n, a, false);
+        pointMotion(bodies, c.b, n, b, false);
         out.phi.template segment<3>(row) = a.position - b.position;
-        if (jacobian) out.B.middleRows(row, 3) = a.V - b.V;
+        if (jacobian) {
+          addPointJacobian(bodies, c.a, a.offset, 1.0, out.B.middleRows(row, 3));
+          addPointJacobian(bodies, c.b, b.offset, -1.0, out.B.middleRows(row, 3));
+        }
         out.gamma.template segment<3>(row) = b.accel_bias - a.accel_bias;
         break;
       }
       case ConstraintType::Distance: {
         PointMotion<T>& a = out.a;
         PointMotion<T>& b = out.b;
-        pointMotion(bodies, c.a, n, a, jacobian);
-        pointMotion(bodies, c.b, n, b, jacobian);
+        pointMotion(bodies, c.a, n, a, false);
+        pointMotion(bodies, c.b, n, b, false);
         const Vector3<T> d = a.position - b.position, dd = a.velocity - b.velocity;
         const T length = T(c.length);
         out.phi[row] = (d.squaredNorm() - length * length) / (T(2.0) * length);
         if (jacobian) {
-          out.relative = a.V - b.V;
-          out.B.row(row).noalias() = (d / length).transpose() * out.relative;
+          const Vector3<T> u = d / length;
+          addPointJacobianRow(bodies, c.a, a.offset, u, 1.0, out.B.row(row));
+          addPointJacobianRow(bodies, c.b, b.offset, u, -1.0, out.B.row(row));
         }
         out.gamma[row] = -(dd.squaredNorm() + d.dot(a.accel_bias - b.accel_bias)) / length;
         break;

@@ -32,6 +32,7 @@ using Matrix3X = Eigen::Matrix<T, 3, Eigen::Dynamic>;
 template <typename T>
 struct PointMotion {
   Vector3<T> position, velocity, accel_bias;
+  Vector3<T> offset;  // from the body origin, ground axes (zero for a ground point)
   Matrix3X<T> V;
 };
 
@@ -392,6 +393,7 @@ void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& poin
                  bool partials = true) {
   if (point.body == kGround) {
     out.position = point.point.template cast<T>();
+    out.offset.setZero();
     out.velocity.setZero();
     out.accel_bias.setZero();
     if (partials) out.V.setZero(3, n);
@@ -399,6 +401,7 @@ void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& poin
   }
   const BodyMotion<T>& b = bodies[static_cast<std::size_t>(point.body)];
   const Vector3<T> rho = b.rotation * point.point.template cast<T>();
+  out.offset = rho;
   out.position = b.origin + rho;
   out.velocity = b.velocity + b.omega.cross(rho);
   out.accel_bias = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho));
