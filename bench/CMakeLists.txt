@@ -21,5 +21,3 @@ target_include_directories(bench_mbs PRIVATE ${PROJECT_SOURCE_DIR}/tests/dynamic
 target_compile_options(bench_mbs PRIVATE -UNDEBUG)
 target_compile_definitions(bench_mbs PRIVATE STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_mbs PROPERTIES CXX_STANDARD 17)  # Simbody 3.7's headers predate C++20
-add_executable(tmp_stages /tmp/stages/stages.cpp)
-target_link_libraries(tmp_stages PRIVATE steercal_vehicle steercal_dynamics steercal_kinematics)
