@@ -334,6 +334,16 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
       EXPECT_LT((system.reducedMassMatrix() - reduced_mass).norm(), 1e-12 * reduced_mass.norm()) << label;
       EXPECT_LT((system.reducedRightHandSide() - reduced_rhs).norm(), 1e-11 * reduced_rhs.norm()) << label;
       EXPECT_LT((qdd - reduced_mass.llt().solve(reduced_rhs)).norm(), 1e-9 * (1.0 + qdd.norm())) << label;
+      // The pattern's structural zeros of E (including those of the constraints' invariance
+      // under the chassis pose) are numerical zeros of the full E = B_d⁻¹B_i.
+      const EmbeddingPattern pattern = embeddingPattern(v.model, independent, dependent);
+      double outside = 0.0;
+      for (std::size_t r = 0; r < dependent.size(); ++r)
+        for (Eigen::Index k = 0; k < ni; ++k) {
+          const std::vector<int>& row = pattern.e_columns[r];
+          if (!std::binary_search(row.begin(), row.end(), static_cast<int>(k))) outside = std::max(outside, std::abs(e(static_cast<Eigen::Index>(r), k)));
+        }
+      EXPECT_LT(outside, 1e-12 * (1.0 + e.lpNorm<Eigen::Infinity>())) << label;
     }
     EXPECT_NE(rechosen, v.independent) << "the re-chosen set should differ, to exercise another pattern";
   }

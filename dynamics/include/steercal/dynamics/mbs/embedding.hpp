@@ -350,8 +350,8 @@ class Embedding {
         throw std::invalid_argument("coordinate " + std::to_string(q) + " is not independent, so it cannot be decoupled");
       decoupled_.push_back(static_cast<int>(at - independent_.begin()));
     }
-    decoupled_flags_.assign(independent_.size(), false);
-    for (int d : decoupled_) decoupled_flags_[static_cast<std::size_t>(d)] = true;
+    decoupled_flags_.assign(independent_.size(), 0);
+    for (int d : decoupled_) decoupled_flags_[static_cast<std::size_t>(d)] = 1;
     coupled_.clear();
     for (std::size_t k = 0; k < independent_.size(); ++k)
       if (!decoupled_flags_[k]) coupled_.push_back(static_cast<int>(k));
@@ -456,7 +456,7 @@ class Embedding {
   std::vector<int> independent_, dependent_;
   std::vector<int> decoupled_coordinates_;  // as given, indices in q
   std::vector<int> decoupled_;              // their positions in independent_
-  std::vector<bool> decoupled_flags_;       // per position in independent_ (empty: none)
+  std::vector<unsigned char> decoupled_flags_;  // per position in independent_ (empty: none)
   std::vector<int> coupled_;                // the other positions
   std::vector<BodyMotion<T>> bodies_;
   std::vector<BodyLoad<T>> loads_;

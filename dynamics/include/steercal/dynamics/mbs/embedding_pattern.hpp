@@ -10,7 +10,8 @@
 // transitively). The pattern is structural, so it holds at every pose.
 //
 // Kane's assembly then runs on the reduced columns directly (assembleEmbeddedKane), which
-// replaces the full a and its reduction B_diᵀ·a·B_di by sums over smaller supports.
+// replaces the full a and its reduction B_diᵀ·a·B_di by sums over smaller supports, with
+// rigidly carried bodies folded into composites.
 
 #include <vector>
 
@@ -24,6 +25,16 @@ struct EmbeddedBodyColumns {
   std::vector<int> source;         // per column: the coordinate in q whose V, W column it starts from, or −1
   std::vector<int> dependent;      // the body's dependent support coordinates (indices in q)
   std::vector<int> dependent_row;  // their positions in the dependent set (rows of E)
+  /// Whether every column of the parent's is, in this body, the parent's column carried
+  /// rigidly (no joint coordinate or driven input of this body, and no row of E that only
+  /// this body adds, touches it). Then this body's inertia can join the parent's as a
+  /// composite for those columns (as in the composite-rigid-body algorithm), and the body
+  /// itself only contributes the entries of its own columns.
+  bool folds_into_parent = false;
+  std::vector<unsigned char> own;  // per column: 1 if not one of the parent's (all 1 if it does not fold)
+  /// Per column i, the dependent slots t (into `dependent`) whose row of E can be nonzero at
+  /// that column: correction_slot[correction_offset[i] .. correction_offset[i + 1]).
+  std::vector<int> correction_offset, correction_slot;
 };
 
 struct EmbeddingPattern {

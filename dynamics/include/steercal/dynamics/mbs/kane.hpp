@@ -7,6 +7,9 @@
 // velocities, and the bias accelerations those at q̈ = 0. This routine returns the
 // right-hand side with the velocity-product terms already folded in.
 
+#include <algorithm>
+#include <vector>
+
 #include "steercal/dynamics/mbs/embedding_pattern.hpp"
 #include "steercal/dynamics/mbs/kinematics.hpp"
 
@@ -32,41 +35,67 @@ void addPointForce(const Model& model, const std::vector<BodyMotion<T>>& bodies,
 }
 
 
+namespace detail {
+
+/// Inertia and wrench of one body, or of a composite of rigidly carried bodies, about a
+/// reference point (the body's centre of mass): mass m, first moment h = Σ m_k·r_k, inertia
+/// I about the point, and the applied minus inertial force and moment at q̈ = 0. For a
+/// column (v of the point, w) its inertial image is [m·v − h × w; h × v + I·w].
+template <typename T>
+struct Composite {
+  T mass = T(0.0);
+  Vector3<T> first_moment = Vector3<T>::Zero();
+  Matrix3<T> inertia = Matrix3<T>::Zero();
+  Eigen::Matrix<T, 6, 1> wrench = Eigen::Matrix<T, 6, 1>::Zero();  // [force; moment about the point]
+};
+
+}  // namespace detail
+
 /// Scratch space of the assemblies, sized on first use. A body's packed columns are 6-vectors
 /// [ṽ of the centre of mass; w̃], so that each entry of a is one contiguous 6-vector dot.
 template <typename T>
 struct KaneScratch {
-  Eigen::Matrix<T, 6, Eigen::Dynamic> jacobian, inertia_jacobian;  // J̃ and diag(m, I)·J̃
+  Eigen::Matrix<T, 6, Eigen::Dynamic> jacobian;                    // J̃
   Eigen::Matrix<T, 6, Eigen::Dynamic> dependent;                   // a body's dependent columns
+  std::vector<detail::Composite<T>> composites;                    // per body
+  std::vector<unsigned char> column_flags;                         // of the body being added
+  std::vector<int> packed_index;                                   // its packed columns' outputs
+  std::vector<unsigned char> packed_own;                           // and whether each is its own
 };
 
 namespace detail {
 
-/// A body's centre-of-mass offset (ground axes), its inertia in the ground frame, and the
-/// applied minus inertial force and torque at q̈ = 0 on top of extra bias accelerations of
-/// the centre of mass and the body (the embedding's γ_d terms).
+/// Adds body k's own inertia (about its centre of mass, ground axes) and its applied minus
+/// inertial wrench at q̈ = 0 to `out`, on top of extra bias accelerations of the centre of mass
+/// and the body (the embedding's γ_d terms). Returns the centre of mass's offset ρ from the
+/// body origin.
 template <typename T>
-struct BodyInertialTerms {
-  Vector3<T> rho;
-  Eigen::Matrix<T, 6, 1> wrench;  // [force; torque]
-  Matrix3<T> inertia;
-  T mass;
-};
-
-template <typename T>
-BodyInertialTerms<T> bodyInertialTerms(const Model& model, std::size_t k, const BodyMotion<T>& b, const BodyLoad<T>& load,
-                                       const Eigen::Matrix<T, 6, 1>& extra) {
+Vector3<T> addBodyInertia(const Model& model, std::size_t k, const BodyMotion<T>& b, const BodyLoad<T>& load,
+                          const Eigen::Matrix<T, 6, 1>& extra, Composite<T>& out) {
   const Body& body = model.bodies()[k];
-  BodyInertialTerms<T> terms;
-  terms.rho = b.rotation * body.com.template cast<T>();
-  terms.inertia = b.rotation * body.inertia.template cast<T>() * b.rotation.transpose();
-  terms.mass = T(body.mass);
-  const Vector3<T> accel =
-      b.accel_bias + b.alpha_bias.cross(terms.rho) + b.omega.cross(b.omega.cross(terms.rho)) + extra.template head<3>();
-  terms.wrench.template head<3>() = load.force + terms.mass * (model.gravity.template cast<T>() - accel);
-  terms.wrench.template tail<3>() =
-      load.torque - terms.inertia * (b.alpha_bias + extra.template tail<3>()) - b.omega.cross(terms.inertia * b.omega);
-  return terms;
+  const Vector3<T> rho = b.rotation * body.com.template cast<T>();
+  const Matrix3<T> inertia = b.rotation * body.inertia.template cast<T>() * b.rotation.transpose();
+  const T mass = T(body.mass);
+  const Vector3<T> accel = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho)) + extra.template head<3>();
+  out.mass += mass;
+  out.inertia += inertia;
+  out.wrench.template head<3>() += load.force + mass * (model.gravity.template cast<T>() - accel);
+  out.wrench.template tail<3>() += load.torque - inertia * (b.alpha_bias + extra.template tail<3>()) - b.omega.cross(inertia * b.omega);
+  return rho;
+}
+
+/// Adds composite `c`, about point A, to `to`, about point B: d = A − B, h_B = h_A + m·d,
+/// I_B = I_A + S(d)ᵀS(h_A) + S(h_A)ᵀS(d) + m·S(d)ᵀS(d) with S(x)ᵀS(y) = (x·y)·1 − y·xᵀ, and the
+/// moment gains d × F.
+template <typename T>
+void addShiftedComposite(const Composite<T>& c, const Vector3<T>& d, Composite<T>& to) {
+  const Vector3<T>& h = c.first_moment;
+  const Matrix3<T> cross_terms = T(2.0) * d.dot(h) * Matrix3<T>::Identity() - h * d.transpose() - d * h.transpose();
+  to.mass += c.mass;
+  to.first_moment += h + c.mass * d;
+  to.inertia += c.inertia + cross_terms + c.mass * (d.squaredNorm() * Matrix3<T>::Identity() - d * d.transpose());
+  to.wrench.template head<3>() += c.wrench.template head<3>();
+  to.wrench.template tail<3>() += c.wrench.template tail<3>() + d.cross(Vector3<T>(c.wrench.template head<3>()));
 }
 
 /// Column c of a body's [V of its centre of mass; W], with the centre of mass at ρ from the
@@ -78,30 +107,49 @@ void packColumn(const BodyMotion<T>& b, const Vector3<T>& rho, int c, Column&& o
   out.template tail<3>() = w;
 }
 
-/// Adds one body's Σ m·ṽᵢ·ṽⱼ + w̃ᵢ·I·w̃ⱼ and ṽⱼ·F + w̃ⱼ·T on its packed columns (the first s
-/// of scratch.jacobian, output indices `index`, ascending) to the upper triangle of `mass`
-/// and to `rhs`. With `decoupled` (per output index, or empty), the coupling terms of
-/// decoupled coordinates are skipped and only their diagonal is kept (Model 3, paper §3).
+/// Adds Σ J̃ᵢᵀ·M·J̃ⱼ and J̃ⱼᵀ·wrench of composite `c` on its packed columns (the first s of
+/// scratch.jacobian, output indices `index`, ascending) to the upper triangle of `mass` and
+/// to `rhs`, for the entries with at least one own column (`own` per packed column, or null
+/// for all): the others are summed in the parent's composite. With `decoupled` (per output
+/// index, or empty), the coupling terms of decoupled coordinates are skipped and only their
+/// diagonal is kept (Model 3, paper §3).
 template <typename T>
-void accumulateBody(const BodyInertialTerms<T>& terms, Eigen::Index s, const int* index, const std::vector<bool>& decoupled,
-                    KaneScratch<T>& scratch, MatrixX<T>& mass, VectorX<T>& rhs) {
+void accumulateBody(const Composite<T>& c, Eigen::Index s, const int* index, const unsigned char* own,
+                    const std::vector<unsigned char>& decoupled, KaneScratch<T>& scratch, MatrixX<T>& mass, VectorX<T>& rhs) {
   const auto jacobian = scratch.jacobian.leftCols(s);
-  auto inertia_jacobian = scratch.inertia_jacobian.leftCols(s);
-  inertia_jacobian.template topRows<3>() = terms.mass * jacobian.template topRows<3>();
-  // Coefficient-wise (lazy) product: small, and free of the GEMM path's temporaries.
-  inertia_jacobian.template bottomRows<3>().noalias() = terms.inertia.lazyProduct(jacobian.template bottomRows<3>());
-  auto isDecoupled = [&](int c) { return !decoupled.empty() && decoupled[static_cast<std::size_t>(c)]; };
-  // The upper triangle only (the index is ascending, so i ≤ j is a column at or right of
-  // the row); the caller mirrors it.
+  // Per packed column: bit 1 own, bit 2 decoupled.
+  std::vector<unsigned char>& flags = scratch.column_flags;
+  flags.resize(static_cast<std::size_t>(s));
+  for (Eigen::Index i = 0; i < s; ++i)
+    flags[static_cast<std::size_t>(i)] = static_cast<unsigned char>((!own || own[i] ? 1 : 0) |
+                                                                    (!decoupled.empty() && decoupled[static_cast<std::size_t>(index[i])] ? 2 : 0));
   for (Eigen::Index j = 0; j < s; ++j) {
+    const unsigned char flag_j = flags[static_cast<std::size_t>(j)];
+    if (!(flag_j & 1)) continue;
     const int cj = index[j];
-    rhs[cj] += jacobian.col(j).dot(terms.wrench);
-    if (isDecoupled(cj)) {
-      mass(cj, cj) += jacobian.col(j).dot(inertia_jacobian.col(j));
+    // The column's inertial image M·J̃ⱼ = [m·v − h × w; h × v + I·w], kept in 3-vector
+    // halves: a 6-vector written in halves and read at once would stall store forwarding.
+    const Vector3<T> v = jacobian.col(j).template head<3>(), w = jacobian.col(j).template tail<3>();
+    const Vector3<T> image_v = c.mass * v - c.first_moment.cross(w), image_w = c.first_moment.cross(v) + c.inertia * w;
+    auto dotImage = [&](Eigen::Index i) {
+      return jacobian.col(i).template head<3>().dot(image_v) + jacobian.col(i).template tail<3>().dot(image_w);
+    };
+    rhs[cj] += jacobian.col(j).dot(c.wrench);
+    if (flag_j & 2) {
+      mass(cj, cj) += dotImage(j);
       continue;
     }
-    for (Eigen::Index i = 0; i <= j; ++i)
-      if (!isDecoupled(index[i])) mass(index[i], cj) += jacobian.col(i).dot(inertia_jacobian.col(j));
+    // The upper triangle only (the index is ascending); the caller mirrors it. An own pair
+    // is summed once, from its right column.
+    for (Eigen::Index i = 0; i < s; ++i) {
+      const unsigned char flag_i = flags[static_cast<std::size_t>(i)];
+      if ((flag_i & 2) || ((flag_i & 1) && i > j)) continue;
+      const T entry = dotImage(i);
+      if (i <= j)
+        mass(index[i], cj) += entry;
+      else
+        mass(cj, index[i]) += entry;
+    }
   }
 }
 
@@ -112,18 +160,20 @@ void mirrorUpperTriangle(MatrixX<T>& mass) {
 }
 
 template <typename T>
-void sizeScratch(KaneScratch<T>& scratch, Eigen::Index columns, Eigen::Index dependent) {
+void sizeScratch(KaneScratch<T>& scratch, Eigen::Index columns, Eigen::Index dependent, std::size_t bodies) {
   scratch.jacobian.resize(6, columns);
-  scratch.inertia_jacobian.resize(6, columns);
   scratch.dependent.resize(6, dependent);
+  scratch.composites.assign(bodies, Composite<T>{});
+  scratch.packed_index.resize(static_cast<std::size_t>(columns));
+  scratch.packed_own.resize(static_cast<std::size_t>(columns));
 }
 
 }  // namespace detail
 
 /// Accumulates a (n × n) and f − b q̇ (n). `loads` has one entry per body (gravity is added
 /// here, not in `loads`); `generalized` is added to f as is. Each body contributes on its
-/// support columns only (Body::support), which is what keeps a 28-coordinate vehicle cheap.
-/// Allocates nothing once the outputs and the scratch have their sizes.
+/// support columns only (Body::support). Allocates nothing once the outputs and the scratch
+/// have their sizes.
 template <typename T>
 void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
                   const std::vector<BodyLoad<T>>& loads, const VectorX<T>& generalized, MatrixX<T>& mass,
@@ -131,15 +181,14 @@ void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
   const int n = model.coordinateCount();
   mass.setZero(n, n);
   rhs = generalized;
-  detail::sizeScratch(scratch, n, 0);
+  detail::sizeScratch(scratch, n, 0, model.bodies().size());
   for (std::size_t k = 0; k < model.bodies().size(); ++k) {
     const std::vector<int>& support = model.bodies()[k].support;
-    const detail::BodyInertialTerms<T> terms =
-        detail::bodyInertialTerms(model, k, bodies[k], loads[k], Eigen::Matrix<T, 6, 1>::Zero().eval());
+    detail::Composite<T>& body = scratch.composites[k];
+    const Vector3<T> rho = detail::addBodyInertia(model, k, bodies[k], loads[k], Eigen::Matrix<T, 6, 1>::Zero().eval(), body);
     const auto s = static_cast<Eigen::Index>(support.size());
-    for (Eigen::Index i = 0; i < s; ++i)
-      detail::packColumn(bodies[k], terms.rho, support[static_cast<std::size_t>(i)], scratch.jacobian.col(i));
-    detail::accumulateBody(terms, s, support.data(), {}, scratch, mass, rhs);
+    for (Eigen::Index i = 0; i < s; ++i) detail::packColumn(bodies[k], rho, support[static_cast<std::size_t>(i)], scratch.jacobian.col(i));
+    detail::accumulateBody(body, s, support.data(), nullptr, {}, scratch, mass, rhs);
   }
   detail::mirrorUpperTriangle(mass);
 }
@@ -147,15 +196,18 @@ void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
 /// The embedded equations directly (DESIGN §4, paper eq. 15–18): [A] = B_diᵀ·a·B_di and
 /// {R} = B_diᵀ(f − b q̇ − a γ_d), as sums over the bodies of their partial velocities in the
 /// independent speeds, Ṽ = V_I − V_D·E, with q̈_D = γ_D − E·q̈_i in their bias accelerations.
-/// `e` is E = B_d⁻¹B_i (dependent × independent), `gamma_dependent` is γ_D = B_d⁻¹γ, both in
-/// the orders of `pattern`'s partition. [A] and {R} are in the independent set's order.
-/// `decoupled` flags the independent positions whose coupling terms are left out (or is
-/// empty). Allocates nothing once the outputs and the scratch have their sizes.
+/// Bodies carried rigidly on their parent's columns (EmbeddedBodyColumns::folds_into_parent)
+/// join the parent's composite for those columns, children first, so each entry is summed
+/// once per composite instead of once per body. `e` is E = B_d⁻¹B_i (dependent ×
+/// independent), `gamma_dependent` is γ_D = B_d⁻¹γ, both in the orders of `pattern`'s
+/// partition. [A] and {R} are in the independent set's order. `decoupled` flags the
+/// independent positions whose coupling terms are left out (or is empty). Allocates
+/// nothing once the outputs and the scratch have their sizes.
 template <typename T>
 void assembleEmbeddedKane(const Model& model, const EmbeddingPattern& pattern, const std::vector<int>& independent,
                           const std::vector<int>& dependent, const std::vector<BodyMotion<T>>& bodies,
                           const std::vector<BodyLoad<T>>& loads, const VectorX<T>& generalized, const MatrixX<T>& e,
-                          const VectorX<T>& gamma_dependent, const std::vector<bool>& decoupled, MatrixX<T>& mass,
+                          const VectorX<T>& gamma_dependent, const std::vector<unsigned char>& decoupled, MatrixX<T>& mass,
                           VectorX<T>& rhs, KaneScratch<T>& scratch) {
   const auto ni = static_cast<Eigen::Index>(independent.size());
   mass.setZero(ni, ni);
@@ -165,38 +217,60 @@ void assembleEmbeddedKane(const Model& model, const EmbeddingPattern& pattern, c
     rhs[j] = generalized[independent[static_cast<std::size_t>(j)]];
     for (std::size_t r = 0; r < dependent.size(); ++r) rhs[j] -= e(static_cast<Eigen::Index>(r), j) * generalized[dependent[r]];
   }
-  detail::sizeScratch(scratch, ni, static_cast<Eigen::Index>(dependent.size()));
-  for (std::size_t k = 0; k < model.bodies().size(); ++k) {
+  detail::sizeScratch(scratch, ni, static_cast<Eigen::Index>(dependent.size()), model.bodies().size());
+  for (std::size_t k = model.bodies().size(); k-- > 0;) {
     const EmbeddedBodyColumns& columns = pattern.bodies[k];
     const BodyMotion<T>& b = bodies[k];
-    const Vector3<T> rho = b.rotation * model.bodies()[k].com.template cast<T>();
+    detail::Composite<T>& composite = scratch.composites[k];  // holds the folded children already
     // The dependent columns, and what γ_D adds to the accelerations: J·q̈ = J̃·q̈_i + J_D·γ_D.
+    const Vector3<T> rho = b.rotation * model.bodies()[k].com.template cast<T>();
     const auto nd = static_cast<Eigen::Index>(columns.dependent.size());
     Eigen::Matrix<T, 6, 1> extra = Eigen::Matrix<T, 6, 1>::Zero();
     for (Eigen::Index t = 0; t < nd; ++t) {
       detail::packColumn(b, rho, columns.dependent[static_cast<std::size_t>(t)], scratch.dependent.col(t));
       extra += scratch.dependent.col(t) * gamma_dependent[columns.dependent_row[static_cast<std::size_t>(t)]];
     }
-    const detail::BodyInertialTerms<T> terms = detail::bodyInertialTerms(model, k, b, loads[k], extra);
-    const auto s = static_cast<Eigen::Index>(columns.columns.size());
-    for (Eigen::Index i = 0; i < s; ++i) {
-      // In 3-vector locals: the halves are read as they were written (a 6-vector's middle
-      // packet would straddle two stores and stall their forwarding).
-      Vector3<T> v = Vector3<T>::Zero(), w = Vector3<T>::Zero();
-      const int source = columns.source[static_cast<std::size_t>(i)];
-      if (source >= 0) {
-        w = b.W.col(source);
-        v = b.V.col(source) - rho.cross(w);
+    detail::addBodyInertia(model, k, b, loads[k], extra, composite);
+    // The packed columns: all of them when an own column is coupled (its entries pair with
+    // every column), else the own ones alone (a spinning wheel's decoupled spin).
+    bool any_own = false, own_coupled = false;
+    for (std::size_t i = 0; i < columns.columns.size(); ++i)
+      if (columns.own[i]) {
+        any_own = true;
+        own_coupled = own_coupled || decoupled.empty() || !decoupled[static_cast<std::size_t>(columns.columns[i])];
       }
-      const int position = columns.columns[static_cast<std::size_t>(i)];
-      for (Eigen::Index t = 0; t < nd; ++t) {
-        const T factor = e(columns.dependent_row[static_cast<std::size_t>(t)], position);
-        v -= factor * scratch.dependent.col(t).template head<3>();
-        w -= factor * scratch.dependent.col(t).template tail<3>();
+    if (any_own) {
+      Eigen::Index s = 0;
+      for (std::size_t i = 0; i < columns.columns.size(); ++i) {
+        if (!own_coupled && !columns.own[i]) continue;
+        // In 3-vector locals: the halves are read as they were written (a 6-vector's middle
+        // packet would straddle two stores and stall their forwarding).
+        Vector3<T> v = Vector3<T>::Zero(), w = Vector3<T>::Zero();
+        const int source = columns.source[i];
+        if (source >= 0) {
+          w = b.W.col(source);
+          v = b.V.col(source) - rho.cross(w);
+        }
+        const int position = columns.columns[i];
+        for (int c = columns.correction_offset[i]; c < columns.correction_offset[i + 1]; ++c) {
+          const auto t = static_cast<Eigen::Index>(columns.correction_slot[static_cast<std::size_t>(c)]);
+          const T factor = e(columns.dependent_row[static_cast<std::size_t>(t)], position);
+          v -= factor * scratch.dependent.col(t).template head<3>();
+          w -= factor * scratch.dependent.col(t).template tail<3>();
+        }
+        scratch.jacobian.col(s) << v, w;
+        scratch.packed_index[static_cast<std::size_t>(s)] = position;
+        scratch.packed_own[static_cast<std::size_t>(s)] = columns.own[i];
+        ++s;
       }
-      scratch.jacobian.col(i) << v, w;
+      detail::accumulateBody(composite, s, scratch.packed_index.data(), scratch.packed_own.data(), decoupled, scratch, mass, rhs);
     }
-    detail::accumulateBody(terms, s, columns.columns.data(), decoupled, scratch, mass, rhs);
+    if (columns.folds_into_parent) {
+      const auto parent = static_cast<std::size_t>(model.bodies()[k].joint.parent);
+      const BodyMotion<T>& p = bodies[parent];
+      const Vector3<T> parent_com = p.origin + p.rotation * model.bodies()[parent].com.template cast<T>();
+      detail::addShiftedComposite(composite, Vector3<T>(b.origin + rho - parent_com), scratch.composites[parent]);
+    }
   }
   detail::mirrorUpperTriangle(mass);
 }
