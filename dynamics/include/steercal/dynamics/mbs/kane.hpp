@@ -71,16 +71,16 @@ namespace detail {
 /// body origin.
 template <typename T>
 Vector3<T> addBodyInertia(const Model& model, std::size_t k, const BodyMotion<T>& b, const BodyLoad<T>& load,
-                          const Eigen::Matrix<T, 6, 1>& extra, Composite<T>& out) {
+                          const Vector3<T>& extra_accel, const Vector3<T>& extra_alpha, Composite<T>& out) {
   const Body& body = model.bodies()[k];
   const Vector3<T> rho = b.rotation * body.com.template cast<T>();
   const Matrix3<T> inertia = b.rotation * body.inertia.template cast<T>() * b.rotation.transpose();
   const T mass = T(body.mass);
-  const Vector3<T> accel = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho)) + extra.template head<3>();
+  const Vector3<T> accel = b.accel_bias + b.alpha_bias.cross(rho) + b.omega.cross(b.omega.cross(rho)) + extra_accel;
   out.mass += mass;
   out.inertia += inertia;
   out.wrench.template head<3>() += load.force + mass * (model.gravity.template cast<T>() - accel);
-  out.wrench.template tail<3>() += load.torque - inertia * (b.alpha_bias + extra.template tail<3>()) - b.omega.cross(inertia * b.omega);
+  out.wrench.template tail<3>() += load.torque - inertia * (b.alpha_bias + extra_alpha) - b.omega.cross(inertia * b.omega);
   return rho;
 }
 
@@ -134,7 +134,7 @@ void accumulateBody(const Composite<T>& c, Eigen::Index s, const int* index, con
     auto dotImage = [&](Eigen::Index i) {
       return jacobian.col(i).template head<3>().dot(image_v) + jacobian.col(i).template tail<3>().dot(image_w);
     };
-    rhs[cj] += jacobian.col(j).dot(c.wrench);
+    rhs[cj] += v.dot(c.wrench.template head<3>()) + w.dot(c.wrench.template tail<3>());
     if (flag_j & 2) {
       mass(cj, cj) += dotImage(j);
       continue;
@@ -185,7 +185,7 @@ void assembleKane(const Model& model, const std::vector<BodyMotion<T>>& bodies,
   for (std::size_t k = 0; k < model.bodies().size(); ++k) {
     const std::vector<int>& support = model.bodies()[k].support;
     detail::Composite<T>& body = scratch.composites[k];
-    const Vector3<T> rho = detail::addBodyInertia(model, k, bodies[k], loads[k], Eigen::Matrix<T, 6, 1>::Zero().eval(), body);
+    const Vector3<T> rho = detail::addBodyInertia(model, k, bodies[k], loads[k], Vector3<T>::Zero().eval(), Vector3<T>::Zero().eval(), body);
     const auto s = static_cast<Eigen::Index>(support.size());
     for (Eigen::Index i = 0; i < s; ++i) detail::packColumn(bodies[k], rho, support[static_cast<std::size_t>(i)], scratch.jacobian.col(i));
     detail::accumulateBody(body, s, support.data(), nullptr, {}, scratch, mass, rhs);
@@ -214,8 +214,9 @@ void assembleEmbeddedKane(const Model& model, const EmbeddingPattern& pattern, c
   rhs.resize(ni);
   // B_diᵀ applied to the generalized forces: f_I − Eᵀ f_D.
   for (Eigen::Index j = 0; j < ni; ++j) {
-    rhs[j] = generalized[independent[static_cast<std::size_t>(j)]];
-    for (std::size_t r = 0; r < dependent.size(); ++r) rhs[j] -= e(static_cast<Eigen::Index>(r), j) * generalized[dependent[r]];
+    T value = generalized[independent[static_cast<std::size_t>(j)]];
+    for (std::size_t r = 0; r < dependent.size(); ++r) value -= e(static_cast<Eigen::Index>(r), j) * generalized[dependent[r]];
+    rhs[j] = value;
   }
   detail::sizeScratch(scratch, ni, static_cast<Eigen::Index>(dependent.size()), model.bodies().size());
   for (std::size_t k = model.bodies().size(); k-- > 0;) {
@@ -225,12 +226,18 @@ void assembleEmbeddedKane(const Model& model, const EmbeddingPattern& pattern, c
     // The dependent columns, and what γ_D adds to the accelerations: J·q̈ = J̃·q̈_i + J_D·γ_D.
     const Vector3<T> rho = b.rotation * model.bodies()[k].com.template cast<T>();
     const auto nd = static_cast<Eigen::Index>(columns.dependent.size());
-    Eigen::Matrix<T, 6, 1> extra = Eigen::Matrix<T, 6, 1>::Zero();
+    // In 3-vector locals: the halves are read as they were written (a 6-vector's middle
+    // packet would straddle two stores and stall their forwarding).
+    Vector3<T> extra_v = Vector3<T>::Zero(), extra_w = Vector3<T>::Zero();
     for (Eigen::Index t = 0; t < nd; ++t) {
-      detail::packColumn(b, rho, columns.dependent[static_cast<std::size_t>(t)], scratch.dependent.col(t));
-      extra += scratch.dependent.col(t) * gamma_dependent[columns.dependent_row[static_cast<std::size_t>(t)]];
+      const int c = columns.dependent[static_cast<std::size_t>(t)];
+      const Vector3<T> w = b.W.col(c), v = b.V.col(c) - rho.cross(w);
+      scratch.dependent.col(t) << v, w;
+      const T rate = gamma_dependent[columns.dependent_row[static_cast<std::size_t>(t)]];
+      extra_v += rate * v;
+      extra_w += rate * w;
     }
-    detail::addBodyInertia(model, k, b, loads[k], extra, composite);
+    detail::addBodyInertia(model, k, b, loads[k], extra_v, extra_w, composite);
     // The packed columns: all of them when an own column is coupled (its entries pair with
     // every column), else the own ones alone (a spinning wheel's decoupled spin).
     bool any_own = false, own_coupled = false;
@@ -243,8 +250,6 @@ void assembleEmbeddedKane(const Model& model, const EmbeddingPattern& pattern, c
       Eigen::Index s = 0;
       for (std::size_t i = 0; i < columns.columns.size(); ++i) {
         if (!own_coupled && !columns.own[i]) continue;
-        // In 3-vector locals: the halves are read as they were written (a 6-vector's middle
-        // packet would straddle two stores and stall their forwarding).
         Vector3<T> v = Vector3<T>::Zero(), w = Vector3<T>::Zero();
         const int source = columns.source[i];
         if (source >= 0) {
