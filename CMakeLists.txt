@@ -35,6 +35,34 @@ if(STEERCAL_SANITIZE)
   target_link_options(steercal_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+option(STEERCAL_AVX2 "Compile for x86-64-v3 (AVX2, FMA) when the building machine has it" ON)
+
+# The numeric core is small dense linear algebra on 3- and 6-vectors, and AVX2/FMA are worth
+# several percent on a right-hand side (docs/performance.md). x86-64-v3 rather than
+# -march=native: the same code on every machine that has it, and no AVX-512 (GCC 12 warns
+# falsely inside its AVX-512 intrinsics, bug 105593). Every target gets the same flags, so
+# the Eigen types our libraries pass each other have one layout; no Eigen type crosses the
+# interfaces of the Debian libraries we link (Ceres takes double arrays). Turn it off for a
+# binary that must run on an older machine.
+if(STEERCAL_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)
+  check_cxx_source_runs([[
+    int main() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? 0 : 1; }
+  ]] STEERCAL_HOST_HAS_AVX2)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(STEERCAL_HOST_HAS_AVX2)
+    # No contraction into FMAs: a·b + c keeps its two roundings, so results (the sweep
+    # axes' exact mirror symmetry, say) are those of the baseline x86-64 build.
+    add_compile_options(-march=x86-64-v3 -ffp-contract=off)
+    # GCC 12 reports Eigen's 256-bit packet paths for 3-vectors, which the size checks never
+    # take, as out of bounds (a false positive of its -Warray-bounds with Eigen 3.4).
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      target_compile_options(steercal_warnings INTERFACE -Wno-array-bounds)
+    endif()
+  endif()
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(yaml-cpp REQUIRED)

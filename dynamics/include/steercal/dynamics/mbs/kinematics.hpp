@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
@@ -319,9 +320,12 @@ void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, co
   const Body& body = model.bodies()[k];
   const Joint& joint = body.joint;
   BodyMotion<T>& out = bodies[k];
-  out.V.setZero(3, n);
-  out.W.setZero(3, n);
-  out.support = &body.support;
+  // Only the support columns are ever written, so the others stay zero from the first pass.
+  if (out.support != &body.support || out.V.cols() != n) {
+    out.V.setZero(3, n);
+    out.W.setZero(3, n);
+    out.support = &body.support;
+  }
   const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
   const bool driven = joint.driven != nullptr;
   thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
@@ -347,13 +351,19 @@ void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, co
       out.V.col(c) = p->V.col(c) - out.lever.cross(Vector3<T>(p->W.col(c)));
     }
   if (nc > 0) {
-    out.W.middleCols(c0, nc).noalias() += rpj * m.H_omega.leftCols(nc);
-    out.V.middleCols(c0, nc).noalias() += rpj * m.H_v.leftCols(nc);
+    out.W.middleCols(c0, nc).noalias() = rpj * m.H_omega.leftCols(nc);
+    out.V.middleCols(c0, nc).noalias() = rpj * m.H_v.leftCols(nc);
   }
   if (driven)
     for (std::size_t input = 0; input < joint.driven_inputs.size(); ++input) {
-      out.W.col(joint.driven_inputs[input]) += rpj * driven_omega.col(static_cast<Eigen::Index>(input));
-      out.V.col(joint.driven_inputs[input]) += rpj * driven_v.col(static_cast<Eigen::Index>(input));
+      // On top of the parent's column, or alone where the parent has none.
+      const int c = joint.driven_inputs[input];
+      if (!p || !std::binary_search(p->support->begin(), p->support->end(), c)) {
+        out.W.col(c).setZero();
+        out.V.col(c).setZero();
+      }
+      out.W.col(c) += rpj * driven_omega.col(static_cast<Eigen::Index>(input));
+      out.V.col(c) += rpj * driven_v.col(static_cast<Eigen::Index>(input));
     }
 }
 
