@@ -60,7 +60,6 @@ class Embedding {
       throw std::invalid_argument("the independent set has " + std::to_string(independent.size()) +
                                   " coordinates; the model has " + std::to_string(model.degreesOfFreedom()) +
                                   " degrees of freedom");
-    setPartition(std::move(independent));
     // The bodies that enter Φ: those the constraints' points are on, and their ancestors.
     in_loop_.assign(model.bodies().size(), false);
     for (const Constraint& c : model.constraints())
@@ -68,6 +67,7 @@ class Embedding {
         for (int body : {c.a.body, c.b.body})
           for (; body != kGround && !in_loop_[static_cast<std::size_t>(body)]; body = model.bodies()[static_cast<std::size_t>(body)].joint.parent)
             in_loop_[static_cast<std::size_t>(body)] = true;
+    setPartition(std::move(independent));
     q_ = VectorX<T>::Zero(n);
     qd_ = VectorX<T>::Zero(n);
   }
@@ -120,15 +120,20 @@ class Embedding {
     const int n = model_.coordinateCount(), m = model_.constraintEquationCount();
     const int ni = static_cast<int>(independent_.size());
     if constexpr (std::is_same_v<T, double>) {
-      // Predictor for Newton's warm start, from the last evaluation's linearization:
-      // Δq_d = −B_d⁻¹B_i·Δq_i + B_d⁻¹g·Δt. Newton then usually needs a single step.
+      // Predictor for Newton's warm start, from the last evaluation's linearization and
+      // its constraint curvature: Δq_d = −B_d⁻¹B_i·Δq_i + B_d⁻¹g·Δt + ½γ_D·Δt², with
+      // γ_D = B_d⁻¹γ. The last term is q̈_d's part that −E·Δq_i does not carry, exact to
+      // second order for a step along q̇ (each RK4 stage's, and Euler's). Newton then
+      // usually needs no step.
       step_i_.resize(ni);
       if (m > 0 && predictor_valid_) {
         for (int k = 0; k < ni; ++k)
           step_i_[k] = q_independent[k] - q_[independent_[static_cast<std::size_t>(k)]];
         step_m_.noalias() = dep_of_ind_.lazyProduct(step_i_);
+        const double dt = t - last_time_;
         for (std::size_t k = 0; k < dependent_.size(); ++k)
-          q_[dependent_[k]] += dep_time_rate_[static_cast<Eigen::Index>(k)] * (t - last_time_) - step_m_[static_cast<Eigen::Index>(k)];
+          q_[dependent_[k]] += dep_time_rate_[static_cast<Eigen::Index>(k)] * dt - step_m_[static_cast<Eigen::Index>(k)] +
+                               0.5 * gamma_d_[dependent_[k]] * dt * dt;
       }
     }
     for (std::size_t k = 0; k < independent_.size(); ++k) {
@@ -232,7 +237,9 @@ class Embedding {
     const int m = model_.constraintEquationCount();
     if (m == 0) return;
     for (int iteration = 0;; ++iteration) {
-      updateLoopBodyMotion();
+      // After the first pass only q_d changes, so only the bodies it moves are updated.
+      for (std::size_t k = 0; k < bodies_.size(); ++k)
+        if (iteration == 0 ? in_loop_[k] : newton_moving_[k]) updateBodyMotion(model_, k, q_, qd_, bodies_);
       evaluateConstraints(model_, bodies_, q_, t, constraints_);
       const double residual = maxAbs(constraints_.phi);
       statistics_.last_position_residual = residual;
@@ -371,6 +378,11 @@ class Embedding {
     for (int i = 0; i < n; ++i)
       if (!is_independent[static_cast<std::size_t>(i)]) dependent_.push_back(i);
     pattern_ = embeddingPattern(model_, independent_, dependent_);
+    // The loop bodies that Newton moves: those with a dependent coordinate in their support.
+    newton_moving_.assign(model_.bodies().size(), false);
+    for (std::size_t k = 0; k < model_.bodies().size(); ++k)
+      for (int c : model_.bodies()[k].support)
+        if (in_loop_[k] && !is_independent[static_cast<std::size_t>(c)]) newton_moving_[k] = true;
   }
 
   /// A cheap, allocation-free conditioning measure of the factored B_d: its smallest LU
@@ -468,7 +480,8 @@ class Embedding {
   MatrixX<T> bd_, bi_g_, dep_solution_, dep_of_ind_, reduced_mass_, coupled_mass_, inverse_, identity_, bd_inverse_;
   VectorX<T> q_, qd_, generalized_, step_m_, step_i_, qd_dep_, gamma_d_, reduced_rhs_, coupled_rhs_, coupled_qdd_, dep_time_rate_;
   EmbeddingPattern pattern_;  // of the current partition
-  std::vector<bool> in_loop_;  // per body: enters the constraint equations
+  std::vector<bool> in_loop_;        // per body: enters the constraint equations
+  std::vector<bool> newton_moving_;  // per body: in a loop, and moved by q_d
   // The Newton predictor's linearization (double only): valid after an evaluation, until
   // the partition changes.
   bool predictor_valid_ = false;
