@@ -238,8 +238,7 @@ class Embedding {
     if (m == 0) return;
     for (int iteration = 0;; ++iteration) {
       // After the first pass only q_d changes, so only the bodies it moves are updated.
-      for (std::size_t k = 0; k < bodies_.size(); ++k)
-        if (iteration == 0 ? in_loop_[k] : newton_moving_[k]) updateBodyMotion(model_, k, q_, qd_, bodies_);
+      updateBodyMotions(iteration == 0 ? in_loop_ : newton_moving_);
       evaluateConstraints(model_, bodies_, q_, t, constraints_);
       const double residual = maxAbs(constraints_.phi);
       statistics_.last_position_residual = residual;
@@ -251,7 +250,7 @@ class Embedding {
           factorDependent(t);
           solveInto(lu_, constraints_.phi, step_m_);
           for (std::size_t k = 0; k < dependent_.size(); ++k) q_[dependent_[k]] -= step_m_[static_cast<Eigen::Index>(k)];
-          updateLoopBodyMotion();
+          updateBodyMotions(newton_moving_);
           evaluateConstraints(model_, bodies_, q_, t, constraints_);
         }
         return;
@@ -267,9 +266,10 @@ class Embedding {
     }
   }
 
-  void updateLoopBodyMotion() {
+  /// The motion of the bodies flagged in `which` (per body), in tree order.
+  void updateBodyMotions(const std::vector<bool>& which) {
     for (std::size_t k = 0; k < bodies_.size(); ++k)
-      if (in_loop_[k]) updateBodyMotion(model_, k, q_, qd_, bodies_);
+      if (which[k]) updateBodyMotion(model_, k, q_, qd_, bodies_);
   }
 
   static double maxAbs(const VectorX<T>& v) {

@@ -52,7 +52,7 @@ struct Composite {
 }  // namespace detail
 
 /// Scratch space of the assemblies, sized on first use. A body's packed columns are 6-vectors
-/// [ṽ of the centre of mass; w̃], so that each entry of a is one contiguous 6-vector dot.
+/// [ṽ of the centre of mass; w̃], read back in their 3-vector halves.
 template <typename T>
 struct KaneScratch {
   Eigen::Matrix<T, 6, Eigen::Dynamic> jacobian;                    // J̃
