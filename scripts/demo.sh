@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The main job on the bundled reference car (DESIGN §1): installs what is missing, builds, and
-# runs `steercal pipeline`: the kinematic sweep, the eq. 19 and eq. 20 fits, C_r(V), the
-# NLopt tuning of Model 4 against Model 1, the validation runs, the Fig. 4 timing table and
-# out/report.html. A rerun skips the stages whose inputs have not changed.
+# The main job on the bundled reference car (docs/architecture.md): installs what is
+# missing, builds, and runs `steercal pipeline`: the kinematic sweep, the eq. 19 and eq. 20
+# fits, C_r(V), the NLopt tuning of Model 4 against Model 1, the validation runs, the Fig. 4
+# timing table and out/report.html. A rerun skips the stages whose inputs have not changed.
 set -euo pipefail
 STEERCAL_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$STEERCAL_ROOT/scripts/common.sh"
