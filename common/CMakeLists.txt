@@ -1,7 +1,13 @@
 add_library(steercal_common
   src/atomic_file.cpp
+  src/file_bytes.cpp
   src/sha256.cpp
   src/cubic_spline.cpp
+  src/input_error.cpp
+  src/yaml_input.cpp
+  src/json_input.cpp
 )
 target_include_directories(steercal_common PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(steercal_common PUBLIC Eigen3::Eigen PRIVATE steercal_warnings OpenSSL::Crypto)
+target_link_libraries(steercal_common
+  PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE steercal_warnings OpenSSL::Crypto)

@@ -6,7 +6,6 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -64,14 +63,6 @@ void writeFileAtomically(const std::filesystem::path& target, std::string_view c
   AtomicOutputFile file(target);
   file.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
   file.commit();
-}
-
-std::string readFileBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("open", path, errno);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail("read", path, errno);
-  return bytes;
 }
 
 }  // namespace steercal

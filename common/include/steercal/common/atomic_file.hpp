@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string_view>
 
+#include "steercal/common/file_bytes.hpp"  // readFileBytes, the reading side
+
 namespace steercal {
 
 class AtomicOutputFile {
@@ -34,8 +36,5 @@ class AtomicOutputFile {
 
 /// Convenience for small files.
 void writeFileAtomically(const std::filesystem::path& target, std::string_view contents);
-
-/// The whole file as bytes. Throws std::runtime_error naming the path and the reason.
-std::string readFileBytes(const std::filesystem::path& path);
 
 }  // namespace steercal

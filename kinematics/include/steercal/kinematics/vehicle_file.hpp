@@ -9,22 +9,19 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "steercal/common/input_error.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
 namespace steercal {
 
-class VehicleFileError : public std::runtime_error {
+/// problems(): one line per problem, "FILE:LINE:COL: FIELD: got VALUE; expected RULE".
+class VehicleFileError : public InputFileError {
  public:
-  VehicleFileError(std::string file, std::vector<std::string> problems);
-  const std::string& file() const { return file_; }
-  /// One human-readable line per problem: "FILE:LINE:COL: FIELD: got VALUE; RULE".
-  const std::vector<std::string>& problems() const { return problems_; }
-
- private:
-  std::string file_;
-  std::vector<std::string> problems_;
+  VehicleFileError(std::string file, std::vector<std::string> problems)
+      : InputFileError("vehicle", std::move(file), std::move(problems)) {}
 };
 
 /// Reads, converts to SI, mirrors the right side and validates. Throws VehicleFileError.

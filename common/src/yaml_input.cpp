@@ -1,0 +1,275 @@
+#include "steercal/common/yaml_input.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <system_error>
+#include <utility>
+
+namespace steercal {
+namespace {
+
+constexpr std::size_t kMaxShownValue = 60;
+
+std::string lowercase(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+/// A YAML 1.2 core-schema number, including .inf and .nan (rejected later as non-finite).
+/// Out-of-range values come back as infinities for the same reason.
+std::optional<double> parseNumber(std::string_view text) {
+  double sign = 1.0;
+  std::string_view digits = text;
+  if (!digits.empty() && (digits.front() == '+' || digits.front() == '-')) {
+    sign = digits.front() == '-' ? -1.0 : 1.0;
+    digits.remove_prefix(1);
+  }
+  const std::string special = lowercase(digits);
+  if (special == ".inf") return sign * std::numeric_limits<double>::infinity();
+  if (special == ".nan") return std::numeric_limits<double>::quiet_NaN();
+  if (digits.empty() || digits.front() == '+' || digits.front() == '-') return std::nullopt;
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (end != digits.data() + digits.size()) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) return sign * std::numeric_limits<double>::infinity();
+  if (ec != std::errc()) return std::nullopt;
+  return sign * value;
+}
+
+std::string numberRule(std::string_view unit) {
+  return unit.empty() ? "a number" : "a number in " + std::string(unit);
+}
+
+/// A plain (unquoted) scalar: a quoted one is a string in YAML, whatever its text.
+bool plainScalar(const YAML::Node& v) { return v.IsScalar() && v.Tag() != "!"; }
+
+bool withinScope(std::string_view field, std::string_view scope) {
+  if (scope.empty() || field == scope) return true;
+  return field.starts_with(scope) && (field[scope.size()] == '.' || field[scope.size()] == ' ');
+}
+
+}  // namespace
+
+InputPosition positionOf(const YAML::Mark& mark) {
+  if (mark.is_null()) return {};
+  return {mark.line + 1, mark.column + 1};
+}
+
+std::string describeYaml(const YAML::Node& node) {
+  std::string out;
+  switch (node.Type()) {
+    case YAML::NodeType::Undefined:
+      return "nothing";
+    case YAML::NodeType::Null:
+      return "null";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Scalar:
+      out = node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar();
+      break;
+    case YAML::NodeType::Sequence:
+      out = "[";
+      for (std::size_t i = 0; i < node.size(); ++i) out += (i ? ", " : "") + describeYaml(node[i]);
+      out += "]";
+      break;
+  }
+  if (out.size() > kMaxShownValue) out = out.substr(0, kMaxShownValue) + "...";
+  return out;
+}
+
+// ---- YamlReader -----------------------------------------------------------------------
+
+YamlReader::YamlReader(InputProblems& problems, Conventions conventions)
+    : problems_(problems), conventions_(std::move(conventions)) {}
+
+std::string YamlReader::scopeOf(const std::string& field) const {
+  if (conventions_.failure_scope) return conventions_.failure_scope(field);
+  return field.substr(0, field.find('.'));
+}
+
+void YamlReader::fail(const YAML::Mark& mark, const std::string& field, std::string_view got,
+                      std::string_view rule) {
+  failed_.insert(scopeOf(field));
+  report(mark, field, got, rule);
+}
+
+void YamlReader::report(const YAML::Mark& mark, std::string_view field, std::string_view got,
+                        std::string_view rule) {
+  problems_.add(positionOf(mark), field, got, rule);
+}
+
+void YamlReader::check(const std::string& field, std::string_view got, std::string_view rule) {
+  const bool echoes_failure = std::any_of(failed_.begin(), failed_.end(), [&](const auto& scope) {
+    return withinScope(field, scope);
+  });
+  if (!echoes_failure) report(markOf(field), field, got, rule);
+}
+
+YAML::Mark YamlReader::markOf(const std::string& field) const {
+  for (std::string path = field.substr(0, field.find(' ')); !path.empty();) {
+    std::vector<std::string> candidates{path};
+    if (conventions_.twin) candidates.push_back(conventions_.twin(path));
+    for (const auto& candidate : candidates) {
+      if (auto it = marks_.find(candidate); it != marks_.end()) return it->second;
+    }
+    const std::size_t dot = path.rfind('.');
+    path = dot == std::string::npos ? "" : path.substr(0, dot);
+  }
+  const auto top = marks_.find("");
+  return top != marks_.end() ? top->second : YAML::Mark::null_mark();
+}
+
+std::optional<YAML::Node> YamlReader::loadDocument(std::string_view text) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(std::string(text));
+  } catch (const YAML::Exception& e) {
+    report(e.mark, "YAML syntax", "\"" + e.msg + "\"", "well-formed YAML");
+    return std::nullopt;
+  }
+  if (documents.empty()) return YAML::Node(YAML::NodeType::Null);
+  if (documents.size() > 1) {
+    const YAML::Node& second = documents[1];
+    report(second.IsDefined() && !second.IsNull() ? second.Mark() : YAML::Mark::null_mark(),
+           "document 2", "a second YAML document", "one document per file");
+  }
+  return documents.front();
+}
+
+// ---- YamlMap --------------------------------------------------------------------------
+
+YamlMap::YamlMap(YamlReader& reader, const YAML::Node& node, std::string path, YAML::Mark mark)
+    : reader_(reader), node_(node), path_(std::move(path)), mark_(mark) {
+  reader_.remember(path_, mark_);
+}
+
+void YamlMap::number(std::string_view key, std::string_view unit, double& out, Need need,
+                     double scale) {
+  read(key, need, numberRule(unit), [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+    if (auto x = toNumber(v, f, unit)) out = *x * scale;
+  });
+}
+
+void YamlMap::number(std::string_view key, std::string_view unit, std::optional<double>& out) {
+  read(key, Need::Optional, numberRule(unit),
+       [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+         if (auto x = toNumber(v, f, unit)) out = *x;
+       });
+}
+
+void YamlMap::numbers(std::string_view key, std::string_view unit, std::vector<double>& out,
+                      std::size_t min_count, double scale) {
+  const std::string rule = "a list of at least " + std::to_string(min_count) + " numbers";
+  read(key, Need::Required, rule, [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+    if (!v.IsSequence() || v.size() < min_count) {
+      reader_.fail(v.Mark(), f, describeYaml(v), rule);
+      return;
+    }
+    std::vector<double> values;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto x = toNumber(v[i], f + "[" + std::to_string(i) + "]", unit);
+      if (x) values.push_back(*x * scale);
+    }
+    if (values.size() == v.size()) out = std::move(values);
+  });
+}
+
+void YamlMap::boolean(std::string_view key, bool& out, Need need) {
+  constexpr std::string_view rule = "true or false";
+  read(key, need, rule, [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+    bool value = false;
+    if (plainScalar(v) && YAML::convert<bool>::decode(v, value)) {
+      out = value;
+    } else {
+      reader_.fail(v.Mark(), f, describeYaml(v), rule);
+    }
+  });
+}
+
+void YamlMap::text(std::string_view key, std::string& out, Need need) {
+  read(key, need, "a string", [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+    if (v.IsScalar() && !v.Scalar().empty()) {
+      out = v.Scalar();
+    } else {
+      reader_.fail(v.Mark(), f, describeYaml(v), "a non-empty string");
+    }
+  });
+}
+
+std::optional<std::string> YamlMap::choice(std::string_view key,
+                                           std::initializer_list<std::string_view> options) {
+  std::vector<std::string> names(options.begin(), options.end());
+  const std::string rule = orList(names);
+  std::optional<std::string> chosen;
+  read(key, Need::Required, rule, [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+    const bool valid =
+        v.IsScalar() && std::find(names.begin(), names.end(), v.Scalar()) != names.end();
+    if (valid) {
+      chosen = v.Scalar();
+    } else {
+      reader_.fail(v.Mark(), f, describeYaml(v), rule);
+    }
+  });
+  return chosen;
+}
+
+bool YamlMap::has(std::string_view key) {
+  const auto entry = find(key);
+  return entry && !entry->value.IsNull();
+}
+
+std::optional<double> YamlMap::toNumber(const YAML::Node& v, const std::string& name,
+                                        std::string_view unit, const std::string& label) {
+  const std::string got = label + describeYaml(v);
+  const auto x = plainScalar(v) ? parseNumber(v.Scalar()) : std::nullopt;
+  if (!x) {
+    reader_.fail(v.Mark(), name, got, numberRule(unit));
+    return std::nullopt;
+  }
+  if (!std::isfinite(*x)) {
+    reader_.fail(v.Mark(), name, got,
+                 "a finite number" + (unit.empty() ? "" : " in " + std::string(unit)));
+    return std::nullopt;
+  }
+  return x;
+}
+
+void YamlMap::fail(std::string_view key, std::string_view got, std::string_view rule) {
+  const auto entry = find(key);
+  reader_.fail(entry ? entry->value.Mark() : mark_, field(key), got, rule);
+}
+
+void YamlMap::rejectUnknownKeys() const {
+  std::set<std::string> seen;
+  for (const auto& entry : node_) {
+    const std::string key =
+        entry.first.IsScalar() ? entry.first.Scalar() : describeYaml(entry.first);
+    const YAML::Mark mark = entry.first.Mark();
+    if (!seen.insert(key).second) {
+      reader_.report(mark, field(key), "a duplicate key", kDuplicateKeyRule);
+    } else if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
+      reader_.report(mark, field(key), "an unknown key", unknownKeyRule(key, known_, where()));
+    }
+  }
+}
+
+std::string YamlMap::field(std::string_view key) const {
+  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+std::optional<YamlMap::Entry> YamlMap::find(std::string_view key) {
+  if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.emplace_back(key);
+  for (const auto& entry : node_) {
+    if (entry.first.IsScalar() && entry.first.Scalar() == key) {
+      return Entry{entry.first, entry.second};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace steercal
