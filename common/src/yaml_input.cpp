@@ -239,9 +239,16 @@ std::optional<double> YamlMap::toNumber(const YAML::Node& v, const std::string& 
   return x;
 }
 
-void YamlMap::fail(std::string_view key, std::string_view got, std::string_view rule) {
+void YamlMap::fail(std::string_view key, std::string_view rule, std::optional<std::size_t> index) {
   const auto entry = find(key);
-  reader_.fail(entry ? entry->value.Mark() : mark_, field(key), got, rule);
+  if (!entry) {
+    reader_.fail(mark_, field(key), describeYaml(YAML::Node()), rule);
+    return;
+  }
+  const bool element = index && entry->value.IsSequence() && *index < entry->value.size();
+  const YAML::Node v = element ? entry->value[*index] : entry->value;
+  const std::string name = field(key) + (element ? "[" + std::to_string(*index) + "]" : "");
+  reader_.fail(v.Mark(), name, describeYaml(v), rule);
 }
 
 void YamlMap::rejectUnknownKeys() const {

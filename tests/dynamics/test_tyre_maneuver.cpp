@@ -158,5 +158,56 @@ TEST(Maneuver, ErrorsNameTheFileTheFieldTheValueAndTheRule) {
   EXPECT_NE(e.find("steering.times[2]"), std::string::npos) << e;
 }
 
+/// The problem lines of a maneuver file that must be refused.
+std::vector<std::string> maneuverProblems(const std::string& text) {
+  try {
+    parseManeuverText(text, "bad.yaml");
+  } catch (const ManeuverFileError& e) {
+    return e.problems();
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return {};
+}
+
+TEST(Maneuver, RefusesADuplicateKey) {
+  const auto problems = maneuverProblems(
+      "schema: steercal.maneuver/1\nduration: 5\ninitial_speed: 20\nduration: 6\n"
+      "steering: {input: rack, shape: ramp_step, start: 0, end: 1, value: 0.01}\n");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0], "bad.yaml:4:1: duration: got a duplicate key; expected each key once");
+}
+
+TEST(Maneuver, ReportsEveryProblemAtOnceInFileOrder) {
+  const auto problems = maneuverProblems(
+      "schema: steercal.maneuver/1\ninitial_speed: \"20\"\nduration: -1\nspeed_hold: \"yes\"\n"
+      "steering: {input: rack, shape: sine, start: 0, amplitude: 0.001, frequncy: 1}\n");
+  ASSERT_EQ(problems.size(), 5u) << ::testing::PrintToString(problems);
+  // A quoted number is a string, and so is a quoted bool.
+  EXPECT_EQ(problems[0], "bad.yaml:2:16: initial_speed: got \"20\"; expected a number in m/s");
+  EXPECT_EQ(problems[1], "bad.yaml:3:11: duration: got -1; expected a positive number in s");
+  EXPECT_EQ(problems[2], "bad.yaml:4:13: speed_hold: got \"yes\"; expected true or false");
+  EXPECT_NE(problems[3].find("steering.frequency: got nothing (key missing)"), std::string::npos);
+  EXPECT_NE(problems[4].find("steering.frequncy: got an unknown key; expected a key of steering; "
+                             "did you mean frequency?"),
+            std::string::npos)
+      << problems[4];
+}
+
+TEST(Maneuver, RefusesASecondDocument) {
+  const auto problems = maneuverProblems(
+      "schema: steercal.maneuver/1\ninitial_speed: 20\nduration: 5\n"
+      "steering: {input: rack, shape: ramp_step, start: 0, end: 1, value: 0.01}\n---\nduration: 6\n");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("bad.yaml:6:1: document 2: got a second YAML document"), std::string::npos)
+      << problems[0];
+}
+
+TEST(Maneuver, ReadsTheShippedFilesAsBefore) {
+  const Maneuver step = loadManeuverFile(std::string(STEERCAL_SOURCE_DIR) + "/data/maneuvers/step-steer-100kph.yaml");
+  EXPECT_EQ(step.initial_speed, 100.0 / 3.6);
+  EXPECT_GT(step.duration, 0.0);
+  EXPECT_THROW(loadManeuverFile("/nonexistent/m.yaml"), ManeuverFileError);
+}
+
 }  // namespace
 }  // namespace steercal::dynamics

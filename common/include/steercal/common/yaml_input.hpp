@@ -142,8 +142,10 @@ class YamlMap {
   /// A finite number, or a problem at the node.
   std::optional<double> toNumber(const YAML::Node& v, const std::string& field,
                                  std::string_view unit, const std::string& label = "");
-  /// A problem with the value of `key` (or at this map, if it is absent).
-  void fail(std::string_view key, std::string_view got, std::string_view rule);
+  /// A problem with the value of `key` as written (or of its element `index`), or at this
+  /// map if the key is absent.
+  void fail(std::string_view key, std::string_view rule,
+            std::optional<std::size_t> index = std::nullopt);
 
   void rejectUnknownKeys() const;
   std::string field(std::string_view key) const;

@@ -7,16 +7,24 @@
 // gain c. Rack displacement is positive to the left (+y).
 
 #include <filesystem>
-#include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
 #include "steercal/common/cubic_spline.hpp"
+#include "steercal/common/enum_names.hpp"
+#include "steercal/common/input_error.hpp"
 
 namespace steercal::dynamics {
 
 enum class SteeringInput { Rack, SteeringWheel };
 enum class SteeringShape { RampStep, Sine, Table };
+
+inline constexpr EnumNames<SteeringInput, 2> kSteeringInputNames{
+    {{"rack", SteeringInput::Rack}, {"steering_wheel", SteeringInput::SteeringWheel}}};
+inline constexpr EnumNames<SteeringShape, 3> kSteeringShapeNames{{{"ramp_step", SteeringShape::RampStep},
+                                                                  {"sine", SteeringShape::Sine},
+                                                                  {"table", SteeringShape::Table}}};
 
 struct SteeringProfile {
   SteeringInput input = SteeringInput::Rack;
@@ -44,12 +52,14 @@ struct Maneuver {
   SteeringProfile steering;
 };
 
-class ManeuverFileError : public std::runtime_error {
-  using std::runtime_error::runtime_error;
+class ManeuverFileError : public InputFileError {
+ public:
+  ManeuverFileError(std::string file, std::vector<std::string> problems)
+      : InputFileError("maneuver", std::move(file), std::move(problems)) {}
 };
 
-/// Reads and checks a maneuver; every problem names file:line:col, the field, the value and
-/// what was expected.
+/// Reads and checks a maneuver; every problem of the file is reported at once, each naming
+/// file:line:col, the field, the value and what was expected.
 Maneuver loadManeuverFile(const std::filesystem::path& path);
 Maneuver parseManeuverText(const std::string& text, const std::string& source_name);
 
