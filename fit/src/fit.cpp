@@ -169,15 +169,7 @@ void requireZeroInside(const Range& range, const char* variable) {
 
 }  // namespace
 
-const char* lossName(Loss loss) {
-  switch (loss) {
-    case Loss::None: return "none";
-    case Loss::Huber: return "huber";
-    case Loss::Cauchy: return "cauchy";
-    case Loss::SoftL1: return "soft_l1";
-  }
-  return "?";
-}
+const char* lossName(Loss loss) { return enumName(kLossNames, loss).data(); }
 
 double sampleValue(const SweepPoint& point, Target target, Frame frame) {
   const CornerCharacteristics<double>& c = point.values;

@@ -23,16 +23,9 @@ Monomial monomial(int z, int r, int phi, std::string name) {
 
 }  // namespace
 
-const char* formName(Form form) {
-  switch (form) {
-    case Form::Eq19: return "eq19";
-    case Form::Eq20: return "eq20";
-    case Form::Poly: return "poly";
-  }
-  return "?";
-}
-const char* targetName(Target target) { return target == Target::Delta ? "delta" : "gamma"; }
-const char* frameName(Frame frame) { return frame == Frame::Road ? "road" : "chassis"; }
+const char* formName(Form form) { return enumName(kFormNames, form).data(); }
+const char* targetName(Target target) { return enumName(kTargetNames, target).data(); }
+const char* frameName(Frame frame) { return enumName(kFrameNames, frame).data(); }
 
 std::vector<Monomial> formMonomials(Form form, const FormDegrees& d) {
   std::vector<Monomial> terms;

@@ -98,7 +98,8 @@ void expectRejected(const std::string& text, std::initializer_list<std::string> 
 
 TEST(CoefficientFile, RejectsAnUnknownSchemaVersion) {
   expectRejected(edited("\"steercal.coefficients/1\"", "\"steercal.coefficients/2\""),
-                 {"field 'schema'", "steercal.coefficients/2", "expected 'steercal.coefficients/1'"});
+                 {"bad.json:2:3: schema: got \"steercal.coefficients/2\"",
+                  "expected 'steercal.coefficients/1'"});
 }
 
 TEST(CoefficientFile, RejectsAMissingCoefficient) {
@@ -138,6 +139,44 @@ TEST(CoefficientFile, RejectsOverflowingNumbersInconsistentDegreesAndBadProvenan
   expectRejected(text, {"bad.json"});
   expectRejected(edited("\"z\": 3,\n      \"r\": 1", "\"z\": 7,\n      \"r\": 1"), {"function.degrees", "the degrees of eq20"});
   expectRejected(edited(std::string(64, 'a'), "abc"), {"source.vehicle_sha256", "64 lower-case hex digits"});
+}
+
+TEST(CoefficientFile, RefusesAnUnknownKeyNamingItAndTheNearKey) {
+  const std::string text = edited("\"loss_scale_rad\":", "\"loss_scael_rad\":");
+  expectRejected(text, {"fit.loss_scael_rad: got an unknown key; expected a key of fit; "
+                        "did you mean loss_scale_rad?",
+                        "fit.loss_scale_rad: got nothing (key missing)"});
+  expectRejected(edited("\"tool\": {", "\"colour\": \"red\",\n  \"tool\": {"),
+                 {"bad.json:3:3: colour: got an unknown key; expected one of the keys of the top level: "
+                  "schema, tool, function"});
+}
+
+TEST(CoefficientFile, RefusesADuplicateKeyWithItsLine) {
+  const std::string text = edited("\"schema\": \"steercal.coefficients/1\",",
+                                  "\"schema\": \"steercal.coefficients/1\",\n  \"schema\": \"x\",");
+  expectRejected(text, {"bad.json:3:3: schema: got a duplicate key; expected each key once"});
+}
+
+TEST(CoefficientFile, ReportsEveryProblemAtOnceInFileOrder) {
+  std::string text = edited("\"side\": \"right\"", "\"side\": \"centre\"");
+  // r_squared quoted, and an unknown key x after it on the same line.
+  text.replace(text.find("\"r_squared\": "), 13, "\"r_squared\": \"0.5\", \"x\":");
+  text.replace(text.find(std::string(64, 'a')), 64, "abc");
+  try {
+    parseCoefficientFile(text, "bad.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const CoefficientFileError& e) {
+    ASSERT_EQ(e.problems().size(), 4u) << e.what();
+    EXPECT_NE(e.problems()[0].find("function.side: got \"centre\"; expected one of 'left', 'right'"),
+              std::string::npos) << e.what();
+    // A quoted number is a string.
+    EXPECT_NE(e.problems()[1].find("fit.r_squared: got \"0.5\"; expected a finite number"),
+              std::string::npos) << e.what();
+    EXPECT_NE(e.problems()[2].find("fit.x: got an unknown key"), std::string::npos) << e.what();
+    EXPECT_NE(e.problems()[3].find("source.vehicle_sha256: got \"abc\"; expected 64 lower-case hex"),
+              std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).substr(0, 39), "coefficient file bad.json: 4 problem(s)");
+  }
 }
 
 TEST(CoefficientFile, MissingFileIsNamed) {

@@ -4,11 +4,11 @@
 // provenance. The format is documented in docs/coefficient-file.md.
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "steercal/common/input_error.hpp"
 #include "steercal/fit/fit.hpp"
 #include "steercal/fit/steering_function.hpp"
 #include "steercal/kinematics/sweep.hpp"
@@ -53,8 +53,12 @@ struct CoefficientFile {
   std::vector<CalibrationRecord> calibration;  // in the order applied; empty for a plain fit
 };
 
-class CoefficientFileError : public std::runtime_error {
-  using std::runtime_error::runtime_error;
+class CoefficientFileError : public InputFileError {
+ public:
+  CoefficientFileError(std::string file, std::vector<std::string> problems)
+      : InputFileError("coefficient", std::move(file), std::move(problems)) {}
+  /// A problem of a set of files, not of one place in one file.
+  explicit CoefficientFileError(const std::string& message) : InputFileError(message) {}
 };
 
 /// The file's text: deterministic, and every number written so it reads back bit for bit.
@@ -63,8 +67,9 @@ std::string coefficientFileText(const CoefficientFile& file);
 /// back: a file steercal writes is always one it can load.
 void writeCoefficientFile(const CoefficientFile& file, const std::filesystem::path& path);
 
-/// Throws CoefficientFileError naming the file, the field, the value and what was expected:
-/// unknown schema, missing or extra coefficients, non-finite numbers, ranges without zero.
+/// Throws CoefficientFileError listing every problem, each naming the file, the line, the
+/// field, the value and what was expected: unknown schema, unknown or duplicate keys,
+/// missing or extra coefficients, non-finite numbers, ranges without zero.
 CoefficientFile parseCoefficientFile(const std::string& text, const std::string& source_name);
 CoefficientFile readCoefficientFile(const std::filesystem::path& path);
 

@@ -22,6 +22,10 @@ struct FitSample {
 };
 
 enum class Loss { None, Huber, Cauchy, SoftL1 };
+inline constexpr EnumNames<Loss, 4> kLossNames{{{"none", Loss::None},
+                                                {"huber", Loss::Huber},
+                                                {"cauchy", Loss::Cauchy},
+                                                {"soft_l1", Loss::SoftL1}}};
 const char* lossName(Loss loss);
 
 struct FitOptions {

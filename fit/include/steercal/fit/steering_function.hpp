@@ -25,11 +25,19 @@
 #include <string>
 #include <vector>
 
+#include "steercal/common/enum_names.hpp"
+
 namespace steercal::fit {
 
 enum class Form { Eq19, Eq20, Poly };
 enum class Target { Delta, Gamma };
 enum class Frame { Road, Chassis };
+
+inline constexpr EnumNames<Form, 3> kFormNames{
+    {{"eq19", Form::Eq19}, {"eq20", Form::Eq20}, {"poly", Form::Poly}}};
+inline constexpr EnumNames<Target, 2> kTargetNames{
+    {{"delta", Target::Delta}, {"gamma", Target::Gamma}}};
+inline constexpr EnumNames<Frame, 2> kFrameNames{{{"road", Frame::Road}, {"chassis", Frame::Chassis}}};
 
 const char* formName(Form form);
 const char* targetName(Target target);

@@ -15,6 +15,8 @@
 #include <string>
 #include <string_view>
 
+#include "steercal/common/enum_names.hpp"
+
 namespace steercal {
 
 using Vec3 = Eigen::Vector3d;
@@ -22,7 +24,8 @@ using Mat3 = Eigen::Matrix3d;
 
 enum class Side { Left, Right };
 constexpr double sideSign(Side side) { return side == Side::Left ? 1.0 : -1.0; }
-constexpr std::string_view sideName(Side side) { return side == Side::Left ? "left" : "right"; }
+inline constexpr EnumNames<Side, 2> kSideNames{{{"left", Side::Left}, {"right", Side::Right}}};
+constexpr std::string_view sideName(Side side) { return enumName(kSideNames, side); }
 constexpr std::array<Side, 2> kBothSides = {Side::Left, Side::Right};
 
 /// Hardpoints of a double-wishbone front corner, named as in Chrono::Vehicle.
