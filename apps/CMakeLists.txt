@@ -14,6 +14,7 @@ add_library(steercal_cli
   steercal/crv.cpp
   steercal/tune.cpp
   steercal/pipeline.cpp
+  steercal/pipeline_state.cpp
   report/gnuplot.cpp
   report/sweep_report.cpp
   report/fit_report.cpp

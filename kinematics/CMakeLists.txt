@@ -4,6 +4,7 @@ add_library(steercal_kinematics
   src/corner_geometry.cpp
   src/corner_solver.cpp
   src/sweep.cpp
+  src/sweep_sidecar.cpp
 )
 target_include_directories(steercal_kinematics PUBLIC include)
 target_link_libraries(steercal_kinematics

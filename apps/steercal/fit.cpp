@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
+#include <tuple>
 #include <numbers>
 #include <optional>
 
@@ -17,6 +17,7 @@
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/fit/coefficient_file.hpp"
+#include "steercal/kinematics/sweep_sidecar.hpp"
 #include "steercal/quantity.hpp"
 
 namespace steercal::cli {
@@ -50,34 +51,25 @@ std::optional<fit::Range> parseSubRange(const char* option, const std::string& t
 
 /// The sweep's sidecar (sweep.csv → sweep.json) gives the vehicle file and its digest; it
 /// must belong to this very table (its recorded table digest and grid).
-nlohmann::json readSidecar(const std::filesystem::path& csv, const std::string& table_sha256, const SweepGrid& grid) {
-  std::filesystem::path sidecar = csv;
-  sidecar.replace_extension(".json");
-  std::ifstream in(sidecar);
-  if (!in)
-    throw CommandError("--sweep '" + csv.string() + "': its sidecar " + sidecar.string() +
+SweepSidecar readSidecar(const std::filesystem::path& csv, const std::string& table_sha256, const SweepGrid& grid) {
+  std::filesystem::path path = csv;
+  path.replace_extension(".json");
+  if (!std::filesystem::exists(path))
+    throw CommandError("--sweep '" + csv.string() + "': its sidecar " + path.string() +
                        " is missing; the coefficient file must record the vehicle file's SHA-256 (write both with "
                        "steercal sweep)");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-    const std::string recorded = doc.at("table_sha256").get<std::string>();
-    if (recorded != table_sha256)
-      throw CommandError("sidecar " + sidecar.string() + ": field 'table_sha256': got " + recorded +
-                         "; expected " + table_sha256 + ", the digest of " + csv.string() +
-                         " (the sidecar belongs to another table)");
-    for (const auto& [key, axis] : {std::pair{"r_m", &grid.rack}, {"z_m", &grid.height}, {"phi_rad", &grid.roll}}) {
-      const auto& a = doc.at("grid").at(key);
-      if (a.at("count").get<int>() != axis->count || a.at("min").get<double>() != axis->min ||
-          a.at("max").get<double>() != axis->max)
-        throw CommandError("sidecar " + sidecar.string() + ": field 'grid." + key + "' does not match the table's grid");
-    }
-    doc.at("vehicle").at("file").get<std::string>();
-    doc.at("vehicle").at("sha256").get<std::string>();
-  } catch (const nlohmann::json::exception& e) {
-    throw CommandError("sidecar " + sidecar.string() + ": " + e.what());
+  const SweepSidecar sidecar = parseSweepSidecar(readFileBytes(path), path.string());
+  if (sidecar.table_sha256 != table_sha256)
+    throw CommandError("sidecar " + path.string() + ": field 'table_sha256': got " + sidecar.table_sha256 +
+                       "; expected " + table_sha256 + ", the digest of " + csv.string() +
+                       " (the sidecar belongs to another table)");
+  for (const auto& [key, recorded, axis] : {std::tuple{"r_m", &sidecar.grid.rack, &grid.rack},
+                                            {"z_m", &sidecar.grid.height, &grid.height},
+                                            {"phi_rad", &sidecar.grid.roll, &grid.roll}}) {
+    if (recorded->count != axis->count || recorded->min != axis->min || recorded->max != axis->max)
+      throw CommandError("sidecar " + path.string() + ": field 'grid." + key + "' does not match the table's grid");
   }
-  return doc;
+  return sidecar;
 }
 
 std::filesystem::path outputFor(const std::filesystem::path& out, Side side, bool both) {
@@ -118,13 +110,6 @@ void reportMirrorIdentity(const fit::SteeringFunction& left, const fit::Steering
   std::cout << line << '\n';
 }
 
-template <typename Enum>
-std::map<std::string, Enum> choices(std::initializer_list<std::pair<const char*, Enum>> list) {
-  std::map<std::string, Enum> map;
-  for (const auto& [name, value] : list) map[name] = value;
-  return map;
-}
-
 }  // namespace
 
 void addFitCommand(CLI::App& app) {
@@ -133,19 +118,20 @@ void addFitCommand(CLI::App& app) {
   command->add_option("--sweep", args->sweep, "Sweep table written by `steercal sweep` (its .json sidecar beside it)")->required();
   command->add_option("--form", args->form, "eq19, eq20 or poly")
       ->required()
-      ->transform(CLI::CheckedTransformer(choices<fit::Form>({{"eq19", fit::Form::Eq19}, {"eq20", fit::Form::Eq20}, {"poly", fit::Form::Poly}})));
+      ->transform(CLI::CheckedTransformer(enumNameMap(fit::kFormNames)));
   command->add_option("--target", args->target, "delta (steer) or gamma (camber)")
-      ->transform(CLI::CheckedTransformer(choices<fit::Target>({{"delta", fit::Target::Delta}, {"gamma", fit::Target::Gamma}})));
-  command->add_option("--side", args->side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}));
+      ->transform(CLI::CheckedTransformer(enumNameMap(fit::kTargetNames)));
+  std::vector<std::string> sides = enumNameList(kSideNames);
+  sides.emplace_back("both");
+  command->add_option("--side", args->side, "left, right or both")->check(CLI::IsMember(sides));
   command->add_option("--frame", args->frame, "road (default) or chassis")
-      ->transform(CLI::CheckedTransformer(choices<fit::Frame>({{"road", fit::Frame::Road}, {"chassis", fit::Frame::Chassis}})));
+      ->transform(CLI::CheckedTransformer(enumNameMap(fit::kFrameNames)));
   command->add_option("--degree-z", args->degrees.z, "poly: degree in z")->check(CLI::Range(0, fit::kMaxDegree));
   command->add_option("--degree-r", args->degrees.r, "eq20 and poly: degree in r (eq20 default 1, the paper's)")
       ->check(CLI::Range(0, fit::kMaxDegree));
   command->add_option("--degree-phi", args->degrees.phi, "poly: degree in phi")->check(CLI::Range(0, fit::kMaxDegree));
   command->add_option("--loss", args->loss, "Robust loss: none, huber, cauchy or soft_l1")
-      ->transform(CLI::CheckedTransformer(choices<fit::Loss>({{"none", fit::Loss::None}, {"huber", fit::Loss::Huber},
-                                                              {"cauchy", fit::Loss::Cauchy}, {"soft_l1", fit::Loss::SoftL1}})));
+      ->transform(CLI::CheckedTransformer(enumNameMap(fit::kLossNames)));
   command->add_option("--loss-scale", args->loss_scale, "Residual at which the loss starts to down-weight (rad, or deg)");
   command->add_option("--z-range", args->z_range, "Fit only z in MIN:MAX (m, or mm)");
   command->add_option("--r-range", args->r_range, "Fit only r in MIN:MAX (m, or mm)");
@@ -174,7 +160,7 @@ void addFitCommand(CLI::App& app) {
 
     const std::string table = readFileBytes(args->sweep);
     const SweepResult sweep = parseSweepCsv(table, args->sweep);
-    const nlohmann::json sidecar = readSidecar(args->sweep, sha256OfBytes(table), sweep.grid);
+    const SweepSidecar sidecar = readSidecar(args->sweep, sha256OfBytes(table), sweep.grid);
     const bool zero_roll_only = args->form == fit::Form::Eq19;
     const std::vector<double> rolls = sweep.grid.roll.values();
     if (zero_roll_only && std::find(rolls.begin(), rolls.end(), 0.0) == rolls.end())
@@ -202,8 +188,7 @@ void addFitCommand(CLI::App& app) {
       file.statistics = result.statistics;
       file.solver_iterations = result.solver.iterations;
       file.solver_termination = result.solver.message;
-      file.provenance = {args->sweep, sidecar.at("vehicle").at("file").get<std::string>(),
-                         sidecar.at("vehicle").at("sha256").get<std::string>(), kToolVersion, sweep.grid};
+      file.provenance = {args->sweep, sidecar.vehicle_file, sidecar.vehicle_sha256, kToolVersion, sweep.grid};
       const std::filesystem::path path = outputFor(out, side, both);
       fit::writeCoefficientFile(file, path);
       const auto page = report::writeFitReport(file, sweep, path, report_dir);

@@ -10,9 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,13 +22,12 @@
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/pipeline_state.hpp"
 
 namespace steercal::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-inline constexpr const char* kPipelineSchema = "steercal.pipeline/1";
 
 struct PipelineArguments {
   std::string vehicle, out;
@@ -155,33 +152,24 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
 }
 
 /// True when every output the stage recorded still has the contents it recorded.
-bool outputsUnchanged(const Stage& stage, const nlohmann::json& recorded) {
-  const nlohmann::json& outputs = recorded["outputs"];
+bool outputsUnchanged(const Stage& stage, const PipelineStageState& recorded) {
   for (const fs::path& output : stage.outputs) {
-    const auto at = outputs.find(output.string());
-    if (at == outputs.end() || !fs::exists(output) || *at != sha256OfFile(output)) return false;
+    const auto at = recorded.outputs.find(output.string());
+    if (at == recorded.outputs.end() || !fs::exists(output) || at->second != sha256OfFile(output)) return false;
   }
   return true;
 }
 
 /// The recorded stages, each checked for its shape; anything else is ignored with a warning.
-nlohmann::json readState(const fs::path& path) {
-  if (!fs::exists(path)) return nlohmann::json::object();
+PipelineState readState(const fs::path& path) {
+  if (!fs::exists(path)) return {};
   try {
-    std::ifstream in(path);
-    nlohmann::json state = nlohmann::json::parse(in);
-    if (state.is_object() && state.value("schema", "") == kPipelineSchema && state.contains("stages") && state["stages"].is_object()) {
-      bool valid = true;
-      for (const auto& [name, stage] : state["stages"].items())
-        valid = valid && stage.is_object() && stage.contains("key") && stage["key"].is_string() && stage.contains("seconds") &&
-                stage["seconds"].is_number() && stage.contains("outputs") && stage["outputs"].is_object();
-      if (valid) return state["stages"];
-    }
-  } catch (const nlohmann::json::exception&) {
+    return parsePipelineState(readFileBytes(path), path.string());
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "steercal pipeline: warning: %s is not a pipeline state file this steercal reads (schema %s); every stage runs\n%s\n",
+                 path.string().c_str(), kPipelineSchema, e.what());
   }
-  std::fprintf(stderr, "steercal pipeline: warning: %s is not a pipeline state file this steercal reads (schema %s); every stage runs\n",
-               path.string().c_str(), kPipelineSchema);
-  return nlohmann::json::object();
+  return {};
 }
 
 }  // namespace
@@ -205,7 +193,7 @@ void addPipelineCommand(CLI::App& app) {
     const fs::path vehicle = fs::absolute(args->vehicle), dir = fs::absolute(args->out);
     fs::create_directories(dir);
     const fs::path state_path = dir / "pipeline.json";
-    nlohmann::json state = args->force ? nlohmann::json::object() : readState(state_path);
+    PipelineState state = args->force ? PipelineState{} : readState(state_path);
     // The vehicle is read here only for the sweep's rack travel; a broken file fails in the
     // check stage, with the check's own message.
     VehicleSpec spec;
@@ -219,13 +207,15 @@ void addPipelineCommand(CLI::App& app) {
       throw CommandError("stage 'check' failed: " + check_error + "\n  command: " + commandLine({"check", "--vehicle", vehicle.string()}) +
                          "\n  nothing after it ran; fix the vehicle file and run the pipeline again");
     std::vector<report::PipelineStageRecord> records;
-    auto saveState = [&] { writeFileAtomically(state_path, nlohmann::json{{"schema", kPipelineSchema}, {"stages", state}}.dump(2) + "\n"); };
+    auto saveState = [&] { writeFileAtomically(state_path, pipelineStateText(state)); };
     for (const Stage& stage : pipelineStages(*args, vehicle, spec, dir)) {
       report::PipelineStageRecord record{stage.name, stage.purpose, commandLine(stage.args), "ran", 0.0};
       const std::string key = stageKey(stage);
-      if (!stage.always && state.contains(stage.name) && state[stage.name]["key"] == key && outputsUnchanged(stage, state[stage.name])) {
+      const auto recorded = state.stages.find(stage.name);
+      if (!stage.always && recorded != state.stages.end() && recorded->second.key == key &&
+          outputsUnchanged(stage, recorded->second)) {
         record.status = "up to date";
-        record.seconds = state[stage.name]["seconds"].get<double>();
+        record.seconds = recorded->second.seconds;
         std::printf("== %s: up to date, skipped\n", stage.name.c_str());
         std::fflush(stdout);
         records.push_back(record);
@@ -233,8 +223,8 @@ void addPipelineCommand(CLI::App& app) {
       }
       // Forget the stage before it runs: if it is stopped half-way, its old key must not
       // vouch for the outputs it has partly replaced.
-      if (state.contains(stage.name)) {
-        state.erase(stage.name);
+      if (recorded != state.stages.end()) {
+        state.stages.erase(recorded);
         saveState();
       }
       std::printf("== %s: %s\n   %s\n", stage.name.c_str(), stage.purpose.c_str(), record.command.c_str());
@@ -245,13 +235,13 @@ void addPipelineCommand(CLI::App& app) {
       if (!error.empty())
         throw CommandError("stage '" + stage.name + "' failed: " + error + "\n  command: " + record.command +
                            "\n  the stages before it are kept; run the pipeline again to resume from this one");
-      nlohmann::json outputs = nlohmann::json::object();
+      std::map<std::string, std::string> outputs;
       for (const fs::path& output : stage.outputs) {
         if (!fs::exists(output))
           throw CommandError("stage '" + stage.name + "' finished but did not write " + output.string() + "\n  command: " + record.command);
         outputs[output.string()] = sha256OfFile(output);
       }
-      state[stage.name] = {{"key", key}, {"command", record.command}, {"seconds", record.seconds}, {"outputs", outputs}};
+      state.stages[stage.name] = {key, record.command, record.seconds, outputs};
       saveState();
       records.push_back(record);
     }

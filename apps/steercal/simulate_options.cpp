@@ -10,26 +10,24 @@ void addModelOptions(CLI::App& command, ModelArguments& args) {
   command.add_option("--coeffs", args.coeffs,
                      "Model 4: coefficient-file prefix P of P_{delta,gamma}_{left,right}.json (as `steercal fit --side both` writes)");
   command.add_option("--integrator", args.integrator, "euler, semi-euler, rk4 or adaptive")
-      ->check(CLI::IsMember({"euler", "semi-euler", "rk4", "adaptive"}));
+      ->check(CLI::IsMember(enumNameList(dynamics::kIntegratorNames)));
   command.add_option("--dt", args.dt, "Fixed step, s (the adaptive method's first step)")->check(CLI::PositiveNumber);
   command.add_option("--output-dt", args.output_dt, "Output interval, s (default: every step; 0.01 s adaptive)")
       ->check(CLI::NonNegativeNumber);
   command.add_option("--on-range", args.on_range, "Model 4 leaving its coefficient files' validity range: warn or stop")
-      ->check(CLI::IsMember({"warn", "stop"}));
+      ->check(CLI::IsMember(enumNameList(dynamics::kRangePolicyNames)));
   command.add_option("--longitudinal", args.longitudinal, "Tyre longitudinal mode: rolling or slip")
-      ->check(CLI::IsMember({"rolling", "slip"}));
+      ->check(CLI::IsMember(enumNameList(dynamics::kLongitudinalModeNames)));
 }
 
 dynamics::SimulationOptions simulationOptions(const ModelArguments& args) {
   dynamics::SimulationOptions o;
-  o.integrator = args.integrator == "euler"        ? dynamics::IntegratorKind::ExplicitEuler
-                 : args.integrator == "semi-euler" ? dynamics::IntegratorKind::SemiImplicitEuler
-                 : args.integrator == "adaptive"   ? dynamics::IntegratorKind::Adaptive
-                                                   : dynamics::IntegratorKind::RungeKutta4;
+  // The option checks admit only the tables' names.
+  o.integrator = *enumValue(dynamics::kIntegratorNames, args.integrator);
   o.dt = args.dt;
   o.output_interval = args.output_dt;
-  o.range_policy = args.on_range == "stop" ? dynamics::RangePolicy::Stop : dynamics::RangePolicy::Warn;
-  o.longitudinal = args.longitudinal == "slip" ? dynamics::LongitudinalMode::Slip : dynamics::LongitudinalMode::Rolling;
+  o.range_policy = *enumValue(dynamics::kRangePolicyNames, args.on_range);
+  o.longitudinal = *enumValue(dynamics::kLongitudinalModeNames, args.longitudinal);
   return o;
 }
 

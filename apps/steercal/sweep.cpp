@@ -5,9 +5,7 @@
 
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <sstream>
-#include <nlohmann/json.hpp>
 
 #include "report/sweep_report.hpp"
 #include "steercal/commands.hpp"
@@ -15,6 +13,7 @@
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/sweep.hpp"
+#include "steercal/kinematics/sweep_sidecar.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/quantity.hpp"
 
@@ -34,37 +33,30 @@ std::filesystem::path sidecarPath(const std::filesystem::path& csv) {
   return sidecar;
 }
 
-nlohmann::json axisJson(const SweepAxis& axis) {
-  return {{"min", axis.min}, {"max", axis.max}, {"count", axis.count}};
-}
-
-nlohmann::json sidecarJson(const SweepArguments& args, const std::string& sha, const std::string& table_sha,
-                           const VehicleSpec& spec, const SweepResult& result, const CornerSolverOptions& options) {
-  std::map<std::string, std::size_t> counts;
-  for (const SweepPoint& p : result.points) ++counts[std::string(statusWord(p.status))];
-  nlohmann::json doc;
-  doc["schema"] = "steercal.sweep/1";
-  doc["tool"] = {{"name", "steercal"}, {"version", kToolVersion}};
-  doc["vehicle"] = {{"file", args.vehicle}, {"sha256", sha}, {"name", spec.name}};
-  doc["table"] = std::filesystem::path(args.out).filename().string();
-  doc["table_sha256"] = table_sha;
-  doc["grid"] = {{"r_m", axisJson(result.grid.rack)},
-                 {"z_m", axisJson(result.grid.height)},
-                 {"phi_rad", axisJson(result.grid.roll)},
-                 {"row_order", "side, r, z, phi (phi fastest)"}};
-  doc["columns"] = sweepCsvColumns();
-  doc["conventions"] = {
-      {"axes", "ISO 8855 chassis frame: x forward, y left, z up"},
-      {"z", "vertical displacement of LCA_U from design, chassis frame, + bump"},
-      {"r", "rack displacement from centre, + to the left"},
-      {"delta", "steer angle, + to the left; delta = atan2(-s_x, s_y)"},
-      {"gamma", "camber, + top of wheel away from the car"},
-      {"road_frame", "angles of Rx(phi)·s"},
-      {"derivatives", "exact (automatic differentiation), rad/m"}};
-  doc["solver"] = {{"residual_tolerance_m", options.residual_tolerance},
-                   {"travel_limits_enforced", options.enforce_travel_limits}};
-  doc["rows"] = {{"total", result.points.size()}, {"by_status", counts}};
-  return doc;
+SweepSidecar sidecarOf(const SweepArguments& args, const std::string& sha, const std::string& table_sha,
+                       const VehicleSpec& spec, const SweepResult& result, const CornerSolverOptions& options) {
+  SweepSidecar s;
+  s.tool_version = kToolVersion;
+  s.vehicle_file = args.vehicle;
+  s.vehicle_sha256 = sha;
+  s.vehicle_name = spec.name;
+  s.table = std::filesystem::path(args.out).filename().string();
+  s.table_sha256 = table_sha;
+  s.grid = result.grid;
+  s.row_order = "side, r, z, phi (phi fastest)";
+  s.columns = sweepCsvColumns();
+  s.conventions = {{"axes", "ISO 8855 chassis frame: x forward, y left, z up"},
+                   {"z", "vertical displacement of LCA_U from design, chassis frame, + bump"},
+                   {"r", "rack displacement from centre, + to the left"},
+                   {"delta", "steer angle, + to the left; delta = atan2(-s_x, s_y)"},
+                   {"gamma", "camber, + top of wheel away from the car"},
+                   {"road_frame", "angles of Rx(phi)·s"},
+                   {"derivatives", "exact (automatic differentiation), rad/m"}};
+  s.residual_tolerance = options.residual_tolerance;
+  s.travel_limits_enforced = options.enforce_travel_limits;
+  s.rows_total = result.points.size();
+  for (const SweepPoint& p : result.points) ++s.rows_by_status[std::string(statusWord(p.status))];
+  return s;
 }
 
 class ProgressBar {
@@ -122,7 +114,7 @@ void addSweepCommand(CLI::App& app) {
     const std::string text = csv.str();
     AtomicOutputFile table(out), sidecar(sidecarPath(out));
     table.stream() << text;
-    sidecar.stream() << sidecarJson(*args, sha, sha256OfBytes(text), spec, result, options).dump(2) << '\n';
+    sidecar.stream() << sweepSidecarText(sidecarOf(*args, sha, sha256OfBytes(text), spec, result, options));
     table.sync();
     sidecar.sync();
     table.commit();

@@ -100,7 +100,7 @@ void addTuneCommand(CLI::App& app) {
                       "Run each training maneuver at these speeds, km/h, steering scaled by (V_file/V)² (default: as written)")
       ->delimiter(',');
   command->add_option("--algorithm", args->algorithm, "bobyqa (local), direct-l or crs2 (global)")
-      ->check(CLI::IsMember({"bobyqa", "direct-l", "crs2"}));
+      ->check(CLI::IsMember(enumNameList(calibration::kTuningAlgorithmNames)));
   command->add_option("--evaluations", args->evaluations, "Budget of objective evaluations")->check(CLI::Range(17, 100000));
   command->add_option("--seed", args->seed, "Seed of CRS2's random numbers");
   command->add_option("--dt", args->dt, "RK4 step of the runs, s")->check(CLI::PositiveNumber);
@@ -114,9 +114,7 @@ void addTuneCommand(CLI::App& app) {
     const std::vector<dynamics::Maneuver> training = maneuvers(args->train, args->speeds_kph);
     const std::vector<dynamics::Maneuver> holdout = maneuvers(args->holdout, {});
     calibration::TuningOptions options;
-    options.algorithm = args->algorithm == "bobyqa" ? calibration::TuningAlgorithm::Bobyqa
-                        : args->algorithm == "direct-l" ? calibration::TuningAlgorithm::DirectL
-                                                        : calibration::TuningAlgorithm::Crs2;
+    options.algorithm = *enumValue(calibration::kTuningAlgorithmNames, args->algorithm);
     options.max_evaluations = args->evaluations;
     options.seed = args->seed;
     options.simulation.dt = args->dt;

@@ -59,12 +59,7 @@ double objective(unsigned n, const double* x, double* gradient, void* data) {
 }  // namespace
 
 const char* tuningAlgorithmName(TuningAlgorithm algorithm) {
-  switch (algorithm) {
-    case TuningAlgorithm::Bobyqa: return "bobyqa";
-    case TuningAlgorithm::DirectL: return "direct-l";
-    case TuningAlgorithm::Crs2: return "crs2";
-  }
-  return "?";
+  return enumName(kTuningAlgorithmNames, algorithm).data();
 }
 
 std::vector<std::string> tuningParameterNames() {

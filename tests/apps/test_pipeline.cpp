@@ -14,6 +14,7 @@
 
 #include "command_run.hpp"
 #include "steercal/common/sha256.hpp"
+#include "steercal/pipeline_state.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -62,6 +63,31 @@ void expectComplete(const fs::path& dir) {
   for (const char* prefix : {"eq19", "eq20", "eq19_crv", "eq20_tuned"})
     for (const char* file : {"_delta_left.json", "_gamma_right.json"})
       EXPECT_TRUE(fs::exists(dir / "coefficients" / (std::string(prefix) + file))) << prefix << file;
+}
+
+TEST(PipelineState, RoundTripsAndReportsEveryProblemAtOnce) {
+  PipelineState state;
+  state.stages["check"] = {std::string(64, 'a'), "steercal check --vehicle car.yaml", 0.25, {}};
+  state.stages["sweep"] = {std::string(64, 'b'), "steercal sweep", 1.5, {{"/o/sweep.csv", std::string(64, 'c')}}};
+  const std::string text = pipelineStateText(state);
+  EXPECT_EQ(pipelineStateText(parsePipelineState(text, "pipeline.json")), text);
+  EXPECT_EQ(nlohmann::json::parse(text)["stages"]["sweep"]["seconds"], 1.5);
+
+  std::string bad = text;
+  bad.replace(bad.find("\"seconds\": 0.25"), 15, "\"seconds\": \"0.25\"");
+  bad.replace(bad.find("\"key\": \"b"), 6, "\"kye\":");
+  try {
+    parsePipelineState(bad, "pipeline.json");
+    FAIL() << "accepted";
+  } catch (const PipelineStateError& e) {
+    ASSERT_EQ(e.problems().size(), 3u) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("stages.check.seconds: got \"0.25\"; expected a finite number"), std::string::npos) << what;
+    EXPECT_NE(what.find("stages.sweep.key: got nothing (key missing)"), std::string::npos) << what;
+    EXPECT_NE(what.find("stages.sweep.kye: got an unknown key; expected a key of stages.sweep; did you mean key?"),
+              std::string::npos)
+        << what;
+  }
 }
 
 TEST(Pipeline, RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate) {

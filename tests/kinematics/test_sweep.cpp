@@ -14,6 +14,7 @@
 
 #include "reference_car.hpp"
 #include "steercal/kinematics/sweep.hpp"
+#include "steercal/kinematics/sweep_sidecar.hpp"
 
 namespace steercal {
 namespace {
@@ -193,6 +194,60 @@ TEST(SweepCsv, MalformedTablesAreRejectedWithLineColumnAndValue) {
   expectReadError("side,r\n", {":1:", "(header)", "the columns side,r_m"});
   expectReadError(good.substr(0, good.rfind('\n', good.size() - 2) + 1), {"rows", "both sides at every grid point"});
   expectReadError("", {":1:", "the header row"});
+}
+
+SweepSidecar exampleSidecar() {
+  SweepSidecar s;
+  s.tool_version = "0.1.0";
+  s.vehicle_file = "data/vehicles/reference.yaml";
+  s.vehicle_sha256 = std::string(64, 'a');
+  s.vehicle_name = "reference";
+  s.table = "sweep.csv";
+  s.table_sha256 = std::string(64, 'b');
+  s.grid = {{-0.0745, 0.0745, 41}, {-0.08, 0.08, 21}, {-0.1, 0.1, 11}};
+  s.row_order = "side, r, z, phi (phi fastest)";
+  s.columns = sweepCsvColumns();
+  s.conventions = {{"axes", "ISO 8855"}, {"z", "+ bump"}};
+  s.residual_tolerance = 1e-12;
+  s.rows_total = 2 * 41 * 21 * 11;
+  s.rows_by_status = {{"ok", s.rows_total}};
+  return s;
+}
+
+TEST(SweepSidecar, RoundTripsBitForBit) {
+  const std::string text = sweepSidecarText(exampleSidecar());
+  const SweepSidecar back = parseSweepSidecar(text, "sweep.json");
+  EXPECT_EQ(sweepSidecarText(back), text);
+  EXPECT_EQ(back.grid.rack.min, -0.0745);
+  EXPECT_EQ(back.grid.roll.count, 11);
+  EXPECT_EQ(back.rows_by_status.at("ok"), back.rows_total);
+}
+
+TEST(SweepSidecar, ReportsEveryProblemAtOnce) {
+  std::string text = sweepSidecarText(exampleSidecar());
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("\"count\": 41", "\"count\": \"41\"");
+  replace("\"table_sha256\":", "\"table_sha265\":");
+  replace("\"travel_limits_enforced\": true", "\"travel_limits_enforced\": 1");
+  try {
+    parseSweepSidecar(text, "sweep.json");
+    FAIL() << "accepted";
+  } catch (const SweepSidecarError& e) {
+    ASSERT_EQ(e.problems().size(), 4u) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("grid.r_m.count: got \"41\"; expected a whole number"), std::string::npos) << what;
+    EXPECT_NE(what.find("solver.travel_limits_enforced: got 1; expected true or false"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("table_sha265: got an unknown key; expected a key of the top level; "
+                        "did you mean table_sha256?"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("table_sha256: got nothing (key missing)"), std::string::npos) << what;
+  }
 }
 
 }  // namespace

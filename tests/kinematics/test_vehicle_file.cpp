@@ -456,6 +456,19 @@ TEST(VehicleFileErrors, EveryProblemIsReported) {
   }
 }
 
+TEST(VehicleFileErrors, SecondDocumentIsRefused) {
+  const std::string text = referenceText() + "---\nschema: steercal.vehicle/1\n";
+  const auto second = 2 + std::count(referenceText().begin(), referenceText().end(), '\n');
+  expectSingleProblem(text, {kSource + ":" + std::to_string(second) + ":1: document 2: got a second "
+                             "YAML document; expected one document per file"});
+}
+
+TEST(VehicleFileErrors, QuotedBoolOrNumberIsAString) {
+  expectSingleProblem(edited("mass: 14,", "mass: \"14\","),
+                      {at(edited("mass: 14,", "mass: \"14\","), "mass: \"14\""), "bodies.knuckle.mass",
+                       "got \"14\"; expected a number in kg"});
+}
+
 TEST(VehicleFileErrors, MissingFileNamesThePath) {
   const std::string path = "/nonexistent/steercal/car.yaml";
   try {

@@ -9,15 +9,7 @@
 
 namespace steercal::dynamics {
 
-const char* integratorName(IntegratorKind kind) {
-  switch (kind) {
-    case IntegratorKind::ExplicitEuler: return "euler";
-    case IntegratorKind::SemiImplicitEuler: return "semi-euler";
-    case IntegratorKind::RungeKutta4: return "rk4";
-    case IntegratorKind::Adaptive: return "adaptive";
-  }
-  return "?";
-}
+const char* integratorName(IntegratorKind kind) { return enumName(kIntegratorNames, kind).data(); }
 
 std::vector<double> SimulationResult::column(const std::string& name) const {
   for (std::size_t c = 0; c < columns.size(); ++c)

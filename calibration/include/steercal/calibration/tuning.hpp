@@ -17,10 +17,13 @@
 
 #include "steercal/calibration/response_error.hpp"
 #include "steercal/calibration/steering_set.hpp"
+#include "steercal/common/enum_names.hpp"
 
 namespace steercal::calibration {
 
 enum class TuningAlgorithm { Bobyqa, DirectL, Crs2 };
+inline constexpr EnumNames<TuningAlgorithm, 3> kTuningAlgorithmNames{
+    {{"bobyqa", TuningAlgorithm::Bobyqa}, {"direct-l", TuningAlgorithm::DirectL}, {"crs2", TuningAlgorithm::Crs2}}};
 const char* tuningAlgorithmName(TuningAlgorithm algorithm);  // bobyqa, direct-l, crs2
 
 struct TuningOptions {

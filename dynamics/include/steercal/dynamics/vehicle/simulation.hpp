@@ -22,9 +22,17 @@
 namespace steercal::dynamics {
 
 enum class IntegratorKind { ExplicitEuler, SemiImplicitEuler, RungeKutta4, Adaptive };
+inline constexpr EnumNames<IntegratorKind, 4> kIntegratorNames{
+    {{"euler", IntegratorKind::ExplicitEuler},
+     {"semi-euler", IntegratorKind::SemiImplicitEuler},
+     {"rk4", IntegratorKind::RungeKutta4},
+     {"adaptive", IntegratorKind::Adaptive}}};
 const char* integratorName(IntegratorKind kind);  // euler, semi-euler, rk4, adaptive
 
+/// What a Model 4 run does on leaving its coefficient files' validity range.
 enum class RangePolicy { Warn, Stop };
+inline constexpr EnumNames<RangePolicy, 2> kRangePolicyNames{
+    {{"warn", RangePolicy::Warn}, {"stop", RangePolicy::Stop}}};
 
 struct SimulationOptions {
   IntegratorKind integrator = IntegratorKind::RungeKutta4;

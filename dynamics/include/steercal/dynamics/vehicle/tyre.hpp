@@ -27,12 +27,15 @@
 
 #include <cmath>
 
+#include "steercal/common/enum_names.hpp"
 #include "steercal/dynamics/mbs/force_element.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
 namespace steercal::dynamics {
 
 enum class LongitudinalMode { Rolling, Slip };
+inline constexpr EnumNames<LongitudinalMode, 2> kLongitudinalModeNames{
+    {{"rolling", LongitudinalMode::Rolling}, {"slip", LongitudinalMode::Slip}}};
 
 /// Forces of one tyre, ground frame, and the quantities they came from.
 template <typename T>
