@@ -1,7 +1,9 @@
+find_package(Threads REQUIRED)
 add_library(steercal_common
   src/atomic_file.cpp
   src/sha256.cpp
   src/cubic_spline.cpp
+  src/worker_pool.cpp
 )
 target_include_directories(steercal_common PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(steercal_common PUBLIC Eigen3::Eigen PRIVATE steercal_warnings OpenSSL::Crypto)
+target_link_libraries(steercal_common PUBLIC Eigen3::Eigen Threads::Threads PRIVATE steercal_warnings OpenSSL::Crypto)

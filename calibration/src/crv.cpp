@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
 
 #include "steercal/calibration/comparison.hpp"
 #include "steercal/calibration/response_error.hpp"
 #include "steercal/calibration/tuning.hpp"
 #include "steercal/common/format.hpp"
+#include "steercal/common/worker_pool.hpp"
 
 namespace steercal::calibration {
 namespace {
@@ -105,15 +105,13 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
           : std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, maneuver, options.simulation), "ay_mps2"));
   if (options.hold_lateral_acceleration && !(target_ay > 0.1))
     throw std::invalid_argument(formatted("C_r(V): a steady lateral acceleration of %.3g m/s² is too small to fit against", target_ay));
-  // Each speed is independent: fit them in parallel, one task per speed.
+  // Each speed is independent: fit them in parallel, one task per speed, on the cores.
   // Each speed's Model 1 run and held maneuver, kept for the check with the cubic below.
   const std::size_t speed_count = options.speeds_kph.size();
   std::vector<dynamics::SimulationResult> references(speed_count);
   std::vector<dynamics::Maneuver> held_maneuvers(speed_count);
-  std::vector<std::future<CrvPoint>> tasks;
-  for (std::size_t k = 0; k < speed_count; ++k) {
-    const double kph = options.speeds_kph[k];
-    tasks.push_back(std::async(std::launch::async, [&, k, kph] {
+  result.points = parallelMap(speed_count, [&](std::size_t k) {
+      const double kph = options.speeds_kph[k];
       CrvPoint p;
       p.speed_kph = kph;
       p.speed_mps = kph * kKph;
@@ -187,9 +185,7 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
       references[k] = std::move(reference);
       held_maneuvers[k] = std::move(m);
       return p;
-    }));
-  }
-  for (auto& task : tasks) result.points.push_back(task.get());
+  });
 
   ceres::Problem cubic;
   for (const CrvPoint& p : result.points)
@@ -213,15 +209,12 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
 
   // What remains with the cubic, speed by speed (C_r now follows the run's speed).
   const SteeringSet corrected = withCorrection(eq19, result.c);
-  std::vector<std::future<void>> checks;
-  for (std::size_t k = 0; k < speed_count; ++k)
-    checks.push_back(std::async(std::launch::async, [&, k] {
-      const dynamics::SimulationResult run =
-          dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, held_maneuvers[k], options.simulation, copied(corrected));
-      result.points[k].yaw_error_corrected = rmsOverPeak(run, references[k], "yaw_rate_radps");
-      result.points[k].ay_error_corrected = rmsOverPeak(run, references[k], "ay_mps2");
-    }));
-  for (auto& check : checks) check.get();
+  parallelFor(speed_count, [&](std::size_t k) {
+    const dynamics::SimulationResult run =
+        dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, held_maneuvers[k], options.simulation, copied(corrected));
+    result.points[k].yaw_error_corrected = rmsOverPeak(run, references[k], "yaw_rate_radps");
+    result.points[k].ay_error_corrected = rmsOverPeak(run, references[k], "ay_mps2");
+  });
 
   const CrvPoint* nearest = &result.points.front();
   for (const CrvPoint& p : result.points)

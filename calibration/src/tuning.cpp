@@ -5,8 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <future>
 #include <stdexcept>
+
+#include "steercal/common/worker_pool.hpp"
 
 namespace steercal::calibration {
 namespace {
@@ -99,22 +100,20 @@ ReferenceRuns referenceRuns(const VehicleSpec& spec, const std::vector<dynamics:
   checkWholeSteps(maneuvers, options.dt);
   ReferenceRuns r;
   r.maneuvers = maneuvers;
-  std::vector<std::future<dynamics::SimulationResult>> runs;
-  for (const dynamics::Maneuver& m : r.maneuvers)
-    runs.push_back(std::async(std::launch::async, [&] { return dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options); }));
-  for (auto& run : runs) r.model1.push_back(run.get());
+  r.model1 = parallelMap(r.maneuvers.size(), [&](std::size_t k) {
+    return dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, r.maneuvers[k], options);
+  });
   return r;
 }
 
 Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set, const ReferenceRuns& references, const TuningOptions& options) {
   Evaluation e;
-  std::vector<std::future<ResponseError>> runs;
-  for (std::size_t k = 0; k < references.maneuvers.size(); ++k)
-    runs.push_back(std::async(std::launch::async, [&, k] {
-      const dynamics::SimulationResult run =
-          dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, references.maneuvers[k], options.simulation, copied(set));
-      return responseError(run, references.model1[k], options.weights, options.oscillation_cutoff_hz);
-    }));
+  // Every run has finished when runTasks returns; each failure stays in its own future.
+  auto runs = runTasks(references.maneuvers.size(), [&](std::size_t k) {
+    const dynamics::SimulationResult run =
+        dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, references.maneuvers[k], options.simulation, copied(set));
+    return responseError(run, references.model1[k], options.weights, options.oscillation_cutoff_hz);
+  });
   double error = 0.0, oscillation = 0.0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     try {

@@ -1,1 +1,1 @@
-steercal_add_test(test_atomic_file test_atomic_file.cpp LIBS steercal_common)
+steercal_add_test(test_atomic_file test_atomic_file.cpp test_worker_pool.cpp LIBS steercal_common)
