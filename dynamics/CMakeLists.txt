@@ -16,6 +16,7 @@ add_library(steercal_vehicle
   src/vehicle/maneuver.cpp
   src/vehicle/vehicle_forces.cpp
   src/vehicle/static_equilibrium.cpp
+  src/vehicle/channels.cpp
   src/vehicle/simulation.cpp
   src/vehicle/steering_files.cpp
   src/vehicle/linear_model.cpp

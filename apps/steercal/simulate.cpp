@@ -8,6 +8,7 @@
 
 #include "steercal/commands.hpp"
 #include "steercal/common/format.hpp"
+#include "steercal/dynamics/vehicle/channels.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/simulation.hpp"
 #include "steercal/dynamics/vehicle/steering_files.hpp"
@@ -32,6 +33,14 @@ void addSimulateCommand(CLI::App& app) {
   command->add_option("--model", args->model.model, "1, 2, 3, 4 or linear")->required()->check(CLI::IsMember({"1", "2", "3", "4", "linear"}));
   command->add_option("--out", args->out, "Output CSV (written atomically)")->required();
   addModelOptions(*command, args->model);
+  // Runs while parsing, before the required options are checked: it needs none of them.
+  command->add_flag_callback(
+      "--list-channels",
+      [] {
+        std::cout << dynamics::channelTableMarkdown();
+        throw CLI::Success();
+      },
+      "Print the output CSV's channels (name, unit, description) as a Markdown table, and exit");
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);

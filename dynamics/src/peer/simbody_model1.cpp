@@ -16,6 +16,7 @@
 
 #include "steercal/common/format.hpp"
 #include "steercal/dynamics/mbs/embedding.hpp"
+#include "steercal/dynamics/vehicle/channels.hpp"
 #include "steercal/dynamics/vehicle/vehicle_forces.hpp"
 
 namespace steercal::dynamics {
@@ -494,32 +495,35 @@ struct SimbodyModel1::Impl {
       const SimTK::Vec3 axis = ~r * (w.body.getBodyRotation(s) * w.axis);
       return std::atan2(-axis[0], axis[1]);
     };
-    std::vector<double> row = {s.getTime(),
-                               acceleration[1],
-                               omega[2],
-                               omega[0],
-                               roll,
-                               std::atan2(velocity[1], velocity[0]),
-                               velocity.norm(),
-                               rack.getOneQ(s, 0),
-                               steer(0),
-                               steer(1),
-                               acceleration[0],
-                               pitch};
-    for (const TyreWheel& w : wheels) {
-      const TyreForces<double> f = tyreState(w, mode, s);
-      row.insert(row.end(), {f.fx, f.fy, f.fz});
+    ChannelSample sample;
+    sample.t_s = s.getTime();
+    sample.ay_mps2 = acceleration[1];
+    sample.yaw_rate_radps = omega[2];
+    sample.roll_rate_radps = omega[0];
+    sample.roll_rad = roll;
+    sample.sideslip_rad = std::atan2(velocity[1], velocity[0]);
+    sample.speed_mps = velocity.norm();
+    sample.rack_m = rack.getOneQ(s, 0);
+    sample.delta_fl_rad = steer(0);
+    sample.delta_fr_rad = steer(1);
+    sample.ax_mps2 = acceleration[0];
+    sample.pitch_rad = pitch;
+    for (std::size_t k = 0; k < wheels.size(); ++k) {
+      const TyreForces<double> f = tyreState(wheels[k], mode, s);
+      sample.fx_n[k] = f.fx;
+      sample.fy_n[k] = f.fy;
+      sample.fz_n[k] = f.fz;
     }
     const SimTK::Vec3& origin = chassis.getBodyOriginLocation(s);
     for (std::size_t k = 0; k < 2; ++k) {
       const SimTK::Vec3 p = ~r * (lca[k].findStationLocationInGround(s, lca_u_on_lca[k]) - origin);
-      row.push_back(p[2] - lca_u_design[k].z());
+      sample.travel_m[k] = p[2] - lca_u_design[k].z();
     }
     for (std::size_t k = 0; k < 2; ++k) {
       const SimTK::Vec3 p = ~r * (wheels[2 + k].body.getBodyOriginLocation(s) - origin);
-      row.push_back(p[2] - rear_centre_design[k].z());
+      sample.travel_m[2 + k] = p[2] - rear_centre_design[k].z();
     }
-    return row;
+    return channelRow(sample);
   }
 };
 

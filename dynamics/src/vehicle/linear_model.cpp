@@ -73,26 +73,21 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
   };
   auto record = [&](const State& s, double t) {
     const Rates k = rates(s, t);
-    std::vector<double> row(result.columns.size(), 0.0);
-    auto set = [&](const std::string& name, double value) {
-      for (std::size_t c = 0; c < result.columns.size(); ++c)
-        if (result.columns[c] == name) row[c] = value;
-    };
-    set("t_s", t);
-    set("ay_mps2", k.ay);
-    set("yaw_rate_radps", s.r);
-    set("sideslip_rad", std::atan2(s.v, s.speed));
-    set("speed_mps", std::hypot(s.speed, s.v));
-    set("rack_m", k.rack);
-    set("delta_fl_rad", k.delta);
-    set("delta_fr_rad", k.delta);
-    set("ax_mps2", k.d.speed - s.v * s.r);
+    ChannelSample sample;  // what the model does not have (roll, pitch, fx, travel) stays 0
+    sample.t_s = t;
+    sample.ay_mps2 = k.ay;
+    sample.yaw_rate_radps = s.r;
+    sample.sideslip_rad = std::atan2(s.v, s.speed);
+    sample.speed_mps = std::hypot(s.speed, s.v);
+    sample.rack_m = k.rack;
+    sample.delta_fl_rad = k.delta;
+    sample.delta_fr_rad = k.delta;
+    sample.ax_mps2 = k.d.speed - s.v * s.r;
     for (std::size_t w = 0; w < 4; ++w) {
-      const std::string name = wheelPositionName(kWheelPositions[w]);
-      set("fy_" + name + "_n", 0.5 * (w < 2 ? k.front_force : k.rear_force));
-      set("fz_" + name + "_n", p.wheel_load[w]);
+      sample.fy_n[w] = 0.5 * (w < 2 ? k.front_force : k.rear_force);
+      sample.fz_n[w] = p.wheel_load[w];
     }
-    result.rows.push_back(std::move(row));
+    result.rows.push_back(channelRow(sample));
   };
   State s;
   s.speed = maneuver.initial_speed;

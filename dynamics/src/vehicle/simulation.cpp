@@ -30,24 +30,6 @@ std::vector<double> SimulationResult::column(const std::string& name) const {
   throw std::out_of_range("no output channel named '" + name + "'");
 }
 
-namespace {
-
-}  // namespace
-
-std::vector<std::string> simulationChannels() {
-  std::vector<std::string> names = {"t_s",      "ay_mps2",   "yaw_rate_radps", "roll_rate_radps", "roll_rad",
-                                    "sideslip_rad", "speed_mps", "rack_m",    "delta_fl_rad",    "delta_fr_rad",
-                                    "ax_mps2",  "pitch_rad"};
-  for (WheelPosition p : kWheelPositions)
-    for (const char* force : {"fx", "fy", "fz"}) names.push_back(std::string(force) + "_" + wheelPositionName(p) + "_n");
-  for (WheelPosition p : kWheelPositions) names.push_back(std::string("travel_") + wheelPositionName(p) + "_m");
-  return names;
-}
-
-namespace {
-
-}  // namespace
-
 /// One output row at the system's last evaluation.
 std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
                              const Eigen::VectorXd& qdd_independent, double t) {
@@ -67,31 +49,35 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
     const Vec3 s = r.transpose() * bodies[static_cast<std::size_t>(w.body)].rotation * w.spin_axis_in_body;
     return std::atan2(-s.x(), s.y());
   };
-  std::vector<double> row = {t,
-                             acceleration.y(),
-                             omega.z(),
-                             omega.x(),
-                             q[3],
-                             std::atan2(velocity.y(), velocity.x()),
-                             velocity.norm(),
-                             q[vehicle.rack_coordinate],
-                             steer(0),
-                             steer(1),
-                             acceleration.x(),
-                             q[4]};
+  ChannelSample sample;
+  sample.t_s = t;
+  sample.ay_mps2 = acceleration.y();
+  sample.yaw_rate_radps = omega.z();
+  sample.roll_rate_radps = omega.x();
+  sample.roll_rad = q[3];
+  sample.sideslip_rad = std::atan2(velocity.y(), velocity.x());
+  sample.speed_mps = velocity.norm();
+  sample.rack_m = q[vehicle.rack_coordinate];
+  sample.delta_fl_rad = steer(0);
+  sample.delta_fr_rad = steer(1);
+  sample.ax_mps2 = acceleration.x();
+  sample.pitch_rad = q[4];
   const ForceInput<double> in{vehicle.model, bodies, q, system.speeds(), t};
-  for (const auto& tyre : forces.tyres) {
-    const TyreForces<double> f = tyre->evaluate(in);
-    row.insert(row.end(), {f.fx, f.fy, f.fz});
+  for (std::size_t k = 0; k < forces.tyres.size(); ++k) {
+    const TyreForces<double> f = forces.tyres[k]->evaluate(in);
+    sample.fx_n[k] = f.fx;
+    sample.fy_n[k] = f.fy;
+    sample.fz_n[k] = f.fz;
   }
-  for (Side side : kBothSides) row.push_back(vehicle.wheelHeight(side, q[vehicle.lca_coordinate[sideIndex(side)]]));
+  for (Side side : kBothSides)
+    sample.travel_m[sideIndex(side)] = vehicle.wheelHeight(side, q[vehicle.lca_coordinate[sideIndex(side)]]);
   const Vec3 origin = bodies[static_cast<std::size_t>(vehicle.chassis)].origin;
   for (std::size_t k = 2; k < 4; ++k) {
     const WheelIndices& w = vehicle.wheels[k];
     const Vec3 centre = r.transpose() * (bodies[static_cast<std::size_t>(w.body)].origin - origin);
-    row.push_back(centre.z() - vehicle.designPosition({w.body, Vec3::Zero()}).z());
+    sample.travel_m[k] = centre.z() - vehicle.designPosition({w.body, Vec3::Zero()}).z();
   }
-  return row;
+  return channelRow(sample);
 }
 
 namespace {

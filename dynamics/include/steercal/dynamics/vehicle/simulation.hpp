@@ -5,10 +5,7 @@
 // constraints, a diverging state, or (by option) Model 4 leaving its coefficient files'
 // validity ranges.
 //
-// Channels, chassis body axes unless said otherwise: ay_mps2 is the lateral acceleration of
-// the chassis's centre of mass; yaw_rate_radps and roll_rate_radps are ω_z and ω_x of the
-// chassis; roll_rad and pitch_rad are its φ and θ; sideslip_rad is atan2(v_y, v_x) of its
-// centre of mass; delta_*_rad are the road wheels' steer angles relative to the chassis.
+// The channels are those of channels.hpp's table.
 
 #include <filesystem>
 #include <optional>
@@ -16,6 +13,7 @@
 #include <vector>
 
 #include "steercal/dynamics/mbs/integrators.hpp"
+#include "steercal/dynamics/vehicle/channels.hpp"
 #include "steercal/dynamics/vehicle/maneuver.hpp"
 #include "steercal/dynamics/vehicle/static_equilibrium.hpp"
 
@@ -48,9 +46,6 @@ struct SimulationResult {
 class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-/// The output channels, in CSV column order.
-std::vector<std::string> simulationChannels();
 
 /// One output row of a model at the system's last evaluation (with its q̈_i).
 std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
