@@ -9,6 +9,8 @@ add_library(steercal_cli
   steercal/simulate.cpp
   steercal/simulate_options.cpp
   steercal/bench.cpp
+  steercal/bench_file.cpp
+  steercal/output_files.cpp
   steercal/compare.cpp
   steercal/calibration_arguments.cpp
   steercal/crv.cpp

@@ -2,6 +2,9 @@
 find_package(NLopt REQUIRED)
 add_library(steercal_calibration
   src/comparison.cpp
+  src/comparison_file.cpp
+  src/crv_file.cpp
+  src/tuning_file.cpp
   src/response_error.cpp
   src/steering_set.cpp
   src/crv.cpp

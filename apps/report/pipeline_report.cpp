@@ -2,11 +2,17 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "steercal/bench_file.hpp"
+#include "steercal/calibration/comparison_file.hpp"
+#include "steercal/calibration/crv_file.hpp"
+#include "steercal/calibration/tuning_file.hpp"
 #include "steercal/common/format.hpp"
+#include "steercal/output_files.hpp"
 #include "steercal/common/version.hpp"
 
 namespace steercal::report {
@@ -23,11 +29,13 @@ std::string readText(const fs::path& path) {
   return text.str();
 }
 
-Json readJson(const fs::path& path) {
+/// A stage's JSON output as its typed record.
+template <class Record>
+Record readRecord(const fs::path& path) {
   try {
-    return Json::parse(readText(path));
+    return Json::parse(readText(path)).get<Record>();
   } catch (const Json::exception& e) {
-    throw std::runtime_error("report.html: " + path.string() + " is not valid JSON: " + e.what());
+    throw std::runtime_error("report.html: " + path.string() + " is not valid JSON of its kind: " + e.what());
   }
 }
 
@@ -63,19 +71,41 @@ std::string percent(double fraction) { return formatted("%.2f %%", 100.0 * fract
 
 /// The comparison.json of a validation stage as a table: RMS over peak and steady gain error.
 std::string comparisonTable(const fs::path& file, const std::string& label) {
-  const Json doc = readJson(file);
+  const auto doc = readRecord<calibration::ComparisonFile>(file);
   std::string html = "<table><tr><th>model</th><th>channel</th><th>RMS / Model 1 peak</th><th>max error</th><th>steady gain error</th></tr>\n";
-  for (const auto& [model, channels] : doc["models"].items())
-    for (const auto& [channel, e] : channels.items()) {
-      const double steady_ref = e["steady_reference"].get<double>();
+  for (const auto& [model, channels] : doc.models)
+    for (const auto& [channel, e] : channels) {
       const std::string gain =
-          steady_ref != 0.0 ? formatted("%+.1f %%", 100.0 * (e["steady_model"].get<double>() / steady_ref - 1.0)) : "n/a";
-      const std::string over = e["rms_over_peak"].is_number() ? percent(e["rms_over_peak"].get<double>()) : "n/a";
+          e.steady_reference != 0.0 ? formatted("%+.1f %%", 100.0 * (e.steady_model / e.steady_reference - 1.0)) : "n/a";
+      const std::string over = e.rms_over_peak ? percent(*e.rms_over_peak) : "n/a";
       html += "<tr><td>" + escaped(model == "linear" ? "linear" : "Model " + model + (model == "4" ? " (" + label + ")" : "")) +
-              "</td><td>" + escaped(channel) + "</td><td>" + over + "</td><td>" + formatted("%.4g", e["max_abs"].get<double>()) +
+              "</td><td>" + escaped(channel) + "</td><td>" + over + "</td><td>" + formatted("%.4g", e.max_abs) +
               "</td><td>" + gain + "</td></tr>\n";
     }
   return html + "</table>\n";
+}
+
+/// An evaluation's objective; NaN (printed as such) when one of its runs failed.
+double objectiveOf(const calibration::TuningEvaluationRecord& e) {
+  return e.objective.value_or(std::numeric_limits<double>::quiet_NaN());
+}
+
+/// One set's rows of the tuning table: each maneuver's errors untuned → tuned.
+std::string tuningRows(const std::string& set, const calibration::TuningSetRecord& record) {
+  std::string html;
+  for (std::size_t k = 0; k < record.untuned.cases.size(); ++k) {
+    const calibration::TuningCaseRecord& before = record.untuned.cases[k];
+    const calibration::TuningCaseRecord& after = record.tuned.cases[k];
+    html += "<tr><td>" + set + "</td><td>" + escaped(before.maneuver) + "</td>";
+    if (before.failed || after.failed) {
+      html += "<td colspan=\"5\">run failed: " + escaped(before.failed ? *before.failed : *after.failed) + "</td></tr>\n";
+      continue;
+    }
+    for (const char* channel : calibration::kTunedChannels)
+      html += "<td>" + percent(before.rms_over_peak.at(channel)) + " → " + percent(after.rms_over_peak.at(channel)) + "</td>";
+    html += formatted("<td>%.2g → %.2g</td></tr>\n", before.oscillation, after.oscillation);
+  }
+  return html;
 }
 
 }  // namespace
@@ -97,73 +127,59 @@ std::string pipelineReportHtml(const PipelineReportInputs& in) {
             formatted("%.2f", s.seconds) + "</td><td style=\"text-align:left\"><code>" + escaped(s.command) + "</code></td></tr>\n";
   html += "</table>\n";
 
-  html += "<h2>Fig. 2: Model 1 and the linear model</h2>\n" + inlineSvg(d / "validation" / "untuned" / "fig2.svg") +
-          commandOf(in.stages, "validate-untuned");
-  html += "<h2>Fig. 3 before tuning: Models 1–4 (Model 4 with the fitted eq. 20)</h2>\n" +
-          inlineSvg(d / "validation" / "untuned" / "fig3.svg") + comparisonTable(d / "validation" / "untuned" / "comparison.json", "eq20") +
-          commandOf(in.stages, "validate-untuned");
-  html += "<h2>Fig. 3 after tuning: Model 1 and the tuned Model 4</h2>\n" + inlineSvg(d / "validation" / "tuned" / "fig3.svg") +
-          comparisonTable(d / "validation" / "tuned" / "comparison.json", "eq20 tuned") + commandOf(in.stages, "validate-tuned");
+  const cli::PipelineFiles files = cli::pipelineFiles(d);
+  const cli::ValidationFiles untuned = files.validation("untuned"), tuned = files.validation("tuned"),
+                             eq19_crv = files.validation("eq19_crv");
+  html += "<h2>Fig. 2: Model 1 and the linear model</h2>\n" + inlineSvg(untuned.fig2_svg) + commandOf(in.stages, "validate-untuned");
+  html += "<h2>Fig. 3 before tuning: Models 1–4 (Model 4 with the fitted eq. 20)</h2>\n" + inlineSvg(untuned.fig3_svg) +
+          comparisonTable(untuned.comparison_json, "eq20") + commandOf(in.stages, "validate-untuned");
+  html += "<h2>Fig. 3 after tuning: Model 1 and the tuned Model 4</h2>\n" + inlineSvg(tuned.fig3_svg) +
+          comparisonTable(tuned.comparison_json, "eq20 tuned") + commandOf(in.stages, "validate-tuned");
 
-  const Json tuning = readJson(d / "calibration" / "tuning.json");
-  const double before = tuning["training"]["untuned"]["objective"].get<double>(), after = tuning["training"]["tuned"]["objective"].get<double>();
-  html += "<h2>Tuning</h2>\n<p>" + escaped(tuning["algorithm"].get<std::string>()) +
-          formatted(", %d evaluations, %.1f s: ", tuning["evaluations"].get<int>(), tuning["seconds"].get<double>()) +
-          escaped(tuning["termination"].get<std::string>()) +
+  const auto tuning = readRecord<calibration::TuningFile>(files.tuning_json);
+  const double before = objectiveOf(tuning.training.untuned), after = objectiveOf(tuning.training.tuned);
+  html += "<h2>Tuning</h2>\n<p>" + escaped(tuning.algorithm) +
+          formatted(", %d evaluations, %.1f s: ", tuning.evaluations, tuning.seconds) + escaped(tuning.termination) +
           formatted(". Objective %.5f → %.5f (%.0f %% of the untuned).</p>\n", before, after, 100.0 * after / before);
   html += "<table><tr><th>parameter</th><th>before</th><th>after</th></tr>\n";
-  for (const auto& [name, p] : tuning["parameters"].items())
-    html += "<tr><td>" + escaped(name) + formatted("</td><td>%.4g</td><td>%.4g</td></tr>\n", p["before"].get<double>(), p["after"].get<double>());
+  for (const auto& [name, p] : tuning.parameters)
+    html += "<tr><td>" + escaped(name) + formatted("</td><td>%.4g</td><td>%.4g</td></tr>\n", p.before, p.after);
   html += "</table>\n<table><tr><th>set</th><th>maneuver</th><th>ay</th><th>yaw rate</th><th>roll rate</th><th>roll</th><th>oscillation</th></tr>\n";
-  for (const char* set : {"training", "holdout"}) {
-    if (!tuning.contains(set)) continue;
-    const Json& untuned = tuning[set]["untuned"]["cases"];
-    const Json& tuned = tuning[set]["tuned"]["cases"];
-    for (std::size_t k = 0; k < untuned.size(); ++k) {
-      html += "<tr><td>" + std::string(set == std::string("holdout") ? "held out" : "training") + "</td><td>" +
-              escaped(untuned[k]["maneuver"].get<std::string>()) + "</td>";
-      for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad"})
-        html += "<td>" + percent(untuned[k]["rms_over_peak"][channel].get<double>()) + " → " +
-                percent(tuned[k]["rms_over_peak"][channel].get<double>()) + "</td>";
-      html += formatted("<td>%.2g → %.2g</td></tr>\n", untuned[k]["oscillation"].get<double>(), tuned[k]["oscillation"].get<double>());
-    }
-  }
+  html += tuningRows("training", tuning.training);
+  if (tuning.holdout) html += tuningRows("held out", *tuning.holdout);
   html += "</table>\n" + commandOf(in.stages, "tune");
 
-  const Json crv = readJson(d / "calibration" / "crv.json");
-  const Json& c = crv["c"];
-  html += "<h2>C_r(V) of eq. 19</h2>\n<p>" + escaped(crv["tendency"].get<std::string>()) +
-          formatted(" C_r(V) = %.6g %+.6g·V %+.6g·V² %+.6g·V³ rad/m, V in m/s; residual RMS %.3g rad/m.</p>\n", c[0].get<double>(),
-                    c[1].get<double>(), c[2].get<double>(), c[3].get<double>(), crv["cubic_rms_residual"].get<double>());
+  const auto crv = readRecord<calibration::CrvFile>(files.crv_json);
+  const auto& c = crv.c;
+  html += "<h2>C_r(V) of eq. 19</h2>\n<p>" + escaped(crv.tendency) +
+          formatted(" C_r(V) = %.6g %+.6g·V %+.6g·V² %+.6g·V³ rad/m, V in m/s; residual RMS %.3g rad/m.</p>\n", c[0], c[1], c[2],
+                    c[3], crv.cubic_rms_residual);
   html += "<table><tr><th>speed km/h</th><th>best C_r</th><th>cubic</th><th>yaw error without → with</th><th>ay error without → with</th></tr>\n";
-  for (const Json& p : crv["points"])
-    html += formatted("<tr><td>%g</td><td>%.4g</td><td>%.4g</td><td>", p["speed_kph"].get<double>(), p["cr"].get<double>(),
-                      p["cubic_cr"].get<double>()) +
-            percent(p["yaw_error_uncorrected"].get<double>()) + " → " + percent(p["yaw_error_corrected"].get<double>()) + "</td><td>" +
-            percent(p["ay_error_uncorrected"].get<double>()) + " → " + percent(p["ay_error_corrected"].get<double>()) + "</td></tr>\n";
+  for (const calibration::CrvPointRecord& p : crv.points)
+    html += formatted("<tr><td>%g</td><td>%.4g</td><td>%.4g</td><td>", p.speed_kph, p.cr, p.cubic_cr) +
+            percent(p.yaw_error_uncorrected) + " → " + percent(p.yaw_error_corrected) + "</td><td>" +
+            percent(p.ay_error_uncorrected) + " → " + percent(p.ay_error_corrected) + "</td></tr>\n";
   html += "</table>\n" + commandOf(in.stages, "crv");
-  html += "<h3>Model 4 with eq. 19 and C_r(V) against Model 1</h3>\n" +
-          comparisonTable(d / "validation" / "eq19_crv" / "comparison.json", "eq19 + C_r(V)") + commandOf(in.stages, "validate-eq19_crv");
+  html += "<h3>Model 4 with eq. 19 and C_r(V) against Model 1</h3>\n" + comparisonTable(eq19_crv.comparison_json, "eq19 + C_r(V)") +
+          commandOf(in.stages, "validate-eq19_crv");
 
   // Only a table this run's stages vouch for (a bench.json left from another run is not).
   const bool benched = std::any_of(in.stages.begin(), in.stages.end(), [](const PipelineStageRecord& s) { return s.name == "bench"; });
   if (benched) {
-    const Json bench = readJson(d / "bench" / "bench.json");
-    html += "<h2>Fig. 4: compute time per simulated second</h2>\n<p>" + escaped(bench["machine"].get<std::string>()) +
-            formatted(", medians of %d repeats.</p>\n", bench["repeats"].get<int>()) +
+    const auto bench = readRecord<cli::BenchFile>(files.bench_json);
+    html += "<h2>Fig. 4: compute time per simulated second</h2>\n<p>" + escaped(bench.machine) +
+            formatted(", medians of %d repeats.</p>\n", bench.repeats) +
             "<table><tr><th>model</th><th>RK4 20 ms</th><th>Euler 7 ms</th><th>RK4 1 ms</th><th>one right-hand side</th></tr>\n";
-    for (const Json& m : bench["models"]) {
-      const Json& s = m["seconds_per_simulated_second"];
-      const double rhs = m["rhs_microseconds"].get<double>();
-      html += "<tr><td>" + escaped(m["model"].get<std::string>()) +
-              formatted("</td><td>%.3f ms</td><td>%.3f ms</td><td>%.3f ms</td><td>", 1e3 * s["rk4_20ms"].get<double>(),
-                        1e3 * s["euler_7ms"].get<double>(), 1e3 * s["rk4_1ms"].get<double>()) +
-              (rhs > 0.0 ? formatted("%.2f µs", rhs) : std::string("—")) + "</td></tr>\n";
+    for (const cli::BenchModelRecord& m : bench.models) {
+      const cli::BenchSchemesRecord& s = m.seconds_per_simulated_second;
+      html += "<tr><td>" + escaped(m.model) +
+              formatted("</td><td>%.3f ms</td><td>%.3f ms</td><td>%.3f ms</td><td>", 1e3 * s.rk4_20ms, 1e3 * s.euler_7ms,
+                        1e3 * s.rk4_1ms) +
+              (m.rhs_microseconds > 0.0 ? formatted("%.2f µs", m.rhs_microseconds) : std::string("—")) + "</td></tr>\n";
     }
-    if (bench.contains("simbody_model1"))
+    if (bench.simbody_model1)
       html += formatted("<tr><td>Simbody, Model 1</td><td>%.3f ms</td><td>—</td><td>—</td><td>%.2f µs</td></tr>\n",
-                        1e3 * bench["simbody_model1"]["seconds_per_simulated_second"].get<double>(),
-                        bench["simbody_model1"]["rhs_microseconds"].get<double>());
+                        1e3 * bench.simbody_model1->seconds_per_simulated_second, bench.simbody_model1->rhs_microseconds);
     html += "</table>\n" + commandOf(in.stages, "bench");
   }
   html += "<p>Every other output of the stages is under <code>" + escaped(d.string()) +

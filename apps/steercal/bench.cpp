@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "steercal/bench_file.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
@@ -20,6 +21,7 @@
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/steering_files.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/output_files.hpp"
 #include "steercal/simulate_options.hpp"
 
 namespace steercal::cli {
@@ -154,17 +156,14 @@ void addBenchCommand(CLI::App& app) {
                      " repeats; the first second of `" + maneuver.source + "`.\n\n" +
                      "| model | RK4 20 ms | Euler 7 ms | RK4 1 ms | one right-hand side | real-time factor at RK4 20 ms |\n"
                      "|---|---|---|---|---|---|\n";
-    nlohmann::json json = {{"machine", host}, {"repeats", args->repeats}, {"maneuver", maneuver.source}, {"models", nlohmann::json::array()}};
+    BenchFile file{host, args->repeats, maneuver.source, {}, std::nullopt};
     auto addRow = [&](const ModelTiming& t) {
       md += "| " + t.model;
       for (double s : t.seconds_per_simulated_second) md += formatted(" | %.3f ms", 1e3 * s);
       md += t.rhs_us > 0.0 ? formatted(" | %.2f µs", t.rhs_us) : std::string(" | —");
       md += formatted(" | %.0f× |\n", 1.0 / t.seconds_per_simulated_second[0]);
-      json["models"].push_back({{"model", t.model},
-                                {"seconds_per_simulated_second", {{"rk4_20ms", t.seconds_per_simulated_second[0]},
-                                                                  {"euler_7ms", t.seconds_per_simulated_second[1]},
-                                                                  {"rk4_1ms", t.seconds_per_simulated_second[2]}}},
-                                {"rhs_microseconds", t.rhs_us}});
+      const std::vector<double>& per_scheme = t.seconds_per_simulated_second;  // kSchemes order
+      file.models.push_back({t.model, t.rhs_us, {per_scheme[0], per_scheme[1], per_scheme[2]}});
     };
     for (const ModelTiming& t : timings) addRow(t);
     if (args->peer) addRow(linear);
@@ -175,7 +174,7 @@ void addBenchCommand(CLI::App& app) {
       md += formatted("\nSimbody against our Model 1: %.1f× the time per right-hand side, %.1f× the time per simulated second "
                       "(ours at RK4 20 ms).\n",
                       simbody_rhs_us / timings[0].rhs_us, simbody_second / timings[0].seconds_per_simulated_second[0]);
-      json["simbody_model1"] = {{"rhs_microseconds", simbody_rhs_us}, {"seconds_per_simulated_second", simbody_second}};
+      file.simbody_model1 = BenchPeerRecord{simbody_rhs_us, simbody_second};
     } else {
       md += "\nSimbody not run: " + (model1 ? simbody_note : std::string("Model 1 not benched")) + "\n";
     }
@@ -189,8 +188,8 @@ void addBenchCommand(CLI::App& app) {
     std::fputs(md.c_str(), stdout);
     if (!args->out.empty()) {
       std::filesystem::create_directories(args->out);
-      writeFileAtomically(std::filesystem::path(args->out) / "bench.md", md);
-      writeFileAtomically(std::filesystem::path(args->out) / "bench.json", json.dump(2) + "\n");
+      writeFileAtomically(std::filesystem::path(args->out) / kBenchMarkdown, md);
+      writeFileAtomically(std::filesystem::path(args->out) / kBenchJson, nlohmann::json(file).dump(2) + "\n");
     }
   });
 }

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <future>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,8 +17,10 @@
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
-#include "steercal/calibration/comparison.hpp"
+#include "steercal/common/worker_pool.hpp"
+#include "steercal/calibration/comparison_file.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/output_files.hpp"
 #include "steercal/simulate_options.hpp"
 
 namespace steercal::cli {
@@ -85,19 +87,21 @@ void addCompareCommand(CLI::App& app) {
     if (std::find(models.begin(), models.end(), args->reference) == models.end()) models.insert(models.begin(), args->reference);
     ModelArguments options = args->model;
     if (options.output_dt == 0.0) options.output_dt = 0.01;  // a common grid for the error measures
-    // The models are independent: run them in parallel.
-    std::map<std::string, std::future<dynamics::SimulationResult>> pending;
-    for (const std::string& model : models)
-      pending[model] = std::async(std::launch::async, [&, model] { return runModel(spec, maneuver, model, options); });
+    // The models are independent: run them in parallel, each once, in the order of their names.
+    const std::set<std::string> distinct(models.begin(), models.end());
+    const std::vector<std::string> order(distinct.begin(), distinct.end());
+    std::vector<dynamics::SimulationResult> results =
+        parallelMap(order.size(), [&](std::size_t k) { return runModel(spec, maneuver, order[k], options); });
     std::map<std::string, dynamics::SimulationResult> runs;
-    for (auto& [model, future] : pending) runs.emplace(model, future.get());
+    for (std::size_t k = 0; k < order.size(); ++k) runs.emplace(order[k], std::move(results[k]));
 
     const std::filesystem::path dir = args->out;
     std::filesystem::create_directories(dir);
     for (const auto& [model, result] : runs) dynamics::writeSimulationCsv(result, dir / ("run_" + model + ".csv"));
     const calibration::Comparison comparison = calibration::compareRuns(runs, args->reference);
-    writeFileAtomically(dir / "comparison.md", calibration::comparisonMarkdown(comparison, maneuver.name));
-    writeFileAtomically(dir / "comparison.json", calibration::comparisonJson(comparison, maneuver).dump(2) + "\n");
+    writeFileAtomically(dir / kComparisonMarkdown, calibration::comparisonMarkdown(comparison, maneuver.name));
+    const nlohmann::json json = calibration::comparisonFile(comparison, maneuver);
+    writeFileAtomically(dir / kComparisonJson, json.dump(2) + "\n");
     std::fputs(calibration::comparisonMarkdown(comparison, maneuver.name).c_str(), stdout);
 
     // Fig. 2: the reference against the linear model; Fig. 3: the multibody models.
@@ -105,8 +109,8 @@ void addCompareCommand(CLI::App& app) {
     if (runs.count("linear") && args->reference != "linear") fig2.push_back("linear");
     for (const char* m : {"1", "2", "3", "4"})
       if (runs.count(m)) fig3.push_back(m);
-    if (fig2.size() > 1) plotFigure(dir, "fig2", modelLabel(args->reference) + " and the linear model: " + maneuver.name, fig2);
-    if (fig3.size() > 1) plotFigure(dir, "fig3", "Models " + [&] {
+    if (fig2.size() > 1) plotFigure(dir, kFig2, modelLabel(args->reference) + " and the linear model: " + maneuver.name, fig2);
+    if (fig3.size() > 1) plotFigure(dir, kFig3, "Models " + [&] {
                                      std::string list;
                                      for (const auto& m : fig3) list += (list.empty() ? "" : ", ") + m;
                                      return list;

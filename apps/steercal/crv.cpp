@@ -6,13 +6,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "steercal/calibration/crv.hpp"
+#include "steercal/calibration/crv_file.hpp"
 #include "steercal/calibration_arguments.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
 #include "steercal/common/sha256.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/output_files.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -99,17 +100,11 @@ void addCrvCommand(CLI::App& app) {
     const std::filesystem::path dir = reportDirectory(args->report, out);
     std::filesystem::create_directories(dir);
     const std::string md = crvMarkdown(result, invocation);
-    nlohmann::json json = {{"c", result.c}, {"cubic_rms_residual", result.cubic_rms_residual},
-                           {"cubic_max_residual", result.cubic_max_residual}, {"tendency", result.tendency}, {"points", nlohmann::json::array()}};
-    for (const auto& p : result.points)
-      json["points"].push_back({{"speed_kph", p.speed_kph}, {"input_scale", p.input_scale}, {"cr", p.cr}, {"cubic_cr", p.cubic_cr},
-                                {"yaw_error_uncorrected", p.yaw_error_uncorrected}, {"yaw_error_corrected", p.yaw_error_corrected},
-                                {"ay_error_uncorrected", p.ay_error_uncorrected}, {"ay_error_corrected", p.ay_error_corrected},
-                                {"steady_yaw_gain_error_uncorrected", p.steady_yaw_gain_error_uncorrected}});
-    writeFileAtomically(dir / "crv.md", md);
-    writeFileAtomically(dir / "crv.json", json.dump(2) + "\n");
+    const nlohmann::json json = calibration::crvFile(result);
+    writeFileAtomically(dir / kCrvMarkdown, md);
+    writeFileAtomically(dir / kCrvJson, json.dump(2) + "\n");
     std::fputs(md.c_str(), stdout);
-    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(), (dir / "crv.md").string().c_str());
+    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(), (dir / kCrvMarkdown).string().c_str());
   });
 }
 

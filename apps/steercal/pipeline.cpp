@@ -24,6 +24,7 @@
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/output_files.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -76,21 +77,13 @@ std::string stageKey(const Stage& stage) {
   return sha256OfBytes(material);
 }
 
-std::vector<fs::path> coefficientFiles(const fs::path& prefix) {
-  std::vector<fs::path> files;
-  for (const char* side : {"left", "right"})
-    for (const char* target : {"delta", "gamma"}) files.push_back(fs::path(prefix.string() + "_" + target + "_" + side + ".json"));
-  return files;
-}
-
 std::string joined(const std::vector<std::string>& items) {
   std::string text;
   for (const std::string& item : items) text += (text.empty() ? "" : ",") + item;
   return text;
 }
 
-std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& vehicle, const VehicleSpec& spec, const fs::path& dir) {
-  const fs::path coefficients = dir / "coefficients", calibration = dir / "calibration", validation = dir / "validation";
+std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& vehicle, const VehicleSpec& spec, const PipelineFiles& f) {
   const std::string v = vehicle.string();
   const fs::path maneuver = fs::absolute(a.maneuver);
   std::vector<fs::path> train_files, holdout_files;
@@ -105,52 +98,51 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
   stages.push_back({"check", "the vehicle file parses, validates and assembles at design", {"check", "--vehicle", v}, {vehicle}, {}, true});
   const std::string rack = formatted("--rack=%.6gmm:%.6gmm:41", -1e3 * spec.steering.rack_travel, 1e3 * spec.steering.rack_travel);
   stages.push_back({"sweep", "the kinematic sweep over the whole rack travel",
-                    {"sweep", "--vehicle", v, rack, "--height=" + a.height, "--roll=" + a.roll, "--out", (dir / "sweep.csv").string(),
-                     "--report", (dir / "report").string(), "--quiet"},
+                    {"sweep", "--vehicle", v, rack, "--height=" + a.height, "--roll=" + a.roll, "--out", f.sweep_csv.string(),
+                     "--report", f.sweep_report.string(), "--quiet"},
                     {vehicle},
-                    {dir / "sweep.csv", dir / "sweep.json"}});
+                    {f.sweep_csv, f.sweep_json}});
   for (const char* form : {"eq19", "eq20"})
     for (const char* target : {"delta", "gamma"}) {
-      const fs::path out = coefficients / (std::string(form) + "_" + target + ".json");
+      const fs::path out = f.coefficients / (std::string(form) + "_" + target + ".json");
       std::vector<fs::path> files;
-      for (const char* side : {"left", "right"}) files.push_back(coefficients / (std::string(form) + "_" + target + "_" + side + ".json"));
+      for (const char* side : {"left", "right"}) files.push_back(f.coefficients / (std::string(form) + "_" + target + "_" + side + ".json"));
       stages.push_back({std::string("fit-") + form + "-" + target, std::string("the ") + form + " fit of " + target + ", both wheels",
-                        {"fit", "--sweep", (dir / "sweep.csv").string(), "--form", form, "--target", target, "--side", "both", "--frame",
-                         "road", "--out", out.string(), "--report", (dir / "report" / "fit").string()},
-                        {dir / "sweep.csv", dir / "sweep.json"},
+                        {"fit", "--sweep", f.sweep_csv.string(), "--form", form, "--target", target, "--side", "both", "--frame",
+                         "road", "--out", out.string(), "--report", f.fit_report.string()},
+                        {f.sweep_csv, f.sweep_json},
                         files});
     }
   stages.push_back({"crv", "C_r(V) of eq. 19 from Model 1 and Model 4 runs at six speeds",
-                    {"crv", "--vehicle", v, "--coeffs", (coefficients / "eq19").string(), "--maneuver", maneuver.string(), "--out",
-                     (coefficients / "eq19_crv").string(), "--report", calibration.string()},
-                    plus({vehicle, maneuver}, coefficientFiles(coefficients / "eq19")),
-                    plus({calibration / "crv.json", calibration / "crv.md"}, coefficientFiles(coefficients / "eq19_crv"))});
-  std::vector<std::string> tune{"tune", "--vehicle", v, "--coeffs", (coefficients / "eq20").string(), "--train", joined(train),
-                                "--evaluations", std::to_string(a.evaluations), "--out", (coefficients / "eq20_tuned").string(),
-                                "--report", calibration.string()};
+                    {"crv", "--vehicle", v, "--coeffs", f.coefficientPrefix("eq19").string(), "--maneuver", maneuver.string(), "--out",
+                     f.coefficientPrefix("eq19_crv").string(), "--report", f.calibration.string()},
+                    plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix("eq19"))),
+                    plus({f.crv_json, f.crv_md}, coefficientFiles(f.coefficientPrefix("eq19_crv")))});
+  std::vector<std::string> tune{"tune", "--vehicle", v, "--coeffs", f.coefficientPrefix("eq20").string(), "--train", joined(train),
+                                "--evaluations", std::to_string(a.evaluations), "--out", f.coefficientPrefix("eq20_tuned").string(),
+                                "--report", f.calibration.string()};
   if (!holdout.empty()) tune.insert(tune.end(), {"--holdout", joined(holdout)});
   stages.push_back({"tune", "NLopt tuning of eq. 20's roll terms against Model 1", tune,
-                    plus(plus({vehicle}, coefficientFiles(coefficients / "eq20")), plus(train_files, holdout_files)),
-                    plus({calibration / "tuning.json", calibration / "tuning.md", calibration / "tuning.log"},
-                         coefficientFiles(coefficients / "eq20_tuned"))});
+                    plus(plus({vehicle}, coefficientFiles(f.coefficientPrefix("eq20"))), plus(train_files, holdout_files)),
+                    plus({f.tuning_json, f.tuning_md, f.tuning_log}, coefficientFiles(f.coefficientPrefix("eq20_tuned")))});
   for (const auto& [name, prefix, models] : {std::tuple{"untuned", "eq20", "1,2,3,4,linear"}, {"tuned", "eq20_tuned", "1,4"},
                                              {"eq19_crv", "eq19_crv", "1,4"}}) {
-    const fs::path out = validation / name;
-    std::vector<fs::path> outputs{out / "comparison.json", out / "fig3.svg"};
-    if (std::string(models).find("linear") != std::string::npos) outputs.push_back(out / "fig2.svg");
+    const ValidationFiles out = f.validation(name);
+    std::vector<fs::path> outputs{out.comparison_json, out.fig3_svg};
+    if (std::string(models).find("linear") != std::string::npos) outputs.push_back(out.fig2_svg);
     stages.push_back({std::string("validate-") + name,
                       std::string("the reference maneuver, Model 4 with ") + prefix + " against Model 1",
                       {"compare", "--vehicle", v, "--maneuver", maneuver.string(), "--models", models, "--reference", "1", "--coeffs",
-                       (coefficients / prefix).string(), "--dt", "0.005", "--out", out.string()},
-                      plus({vehicle, maneuver}, coefficientFiles(coefficients / prefix)),
+                       f.coefficientPrefix(prefix).string(), "--dt", "0.005", "--out", out.dir.string()},
+                      plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix(prefix))),
                       outputs});
   }
   if (!a.no_bench)
     stages.push_back({"bench", "the Fig. 4 timing table, with Simbody's Model 1 in the same run",
-                      {"bench", "--vehicle", v, "--maneuver", maneuver.string(), "--coeffs", (coefficients / "eq20_tuned").string(),
-                       "--repeats", std::to_string(a.bench_repeats), "--out", (dir / "bench").string()},
-                      plus({vehicle, maneuver}, coefficientFiles(coefficients / "eq20_tuned")),
-                      {dir / "bench" / "bench.json"}});
+                      {"bench", "--vehicle", v, "--maneuver", maneuver.string(), "--coeffs", f.coefficientPrefix("eq20_tuned").string(),
+                       "--repeats", std::to_string(a.bench_repeats), "--out", f.bench.string()},
+                      plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix("eq20_tuned"))),
+                      {f.bench_json}});
   return stages;
 }
 
@@ -204,7 +196,8 @@ void addPipelineCommand(CLI::App& app) {
     const auto start = std::chrono::steady_clock::now();
     const fs::path vehicle = fs::absolute(args->vehicle), dir = fs::absolute(args->out);
     fs::create_directories(dir);
-    const fs::path state_path = dir / "pipeline.json";
+    const PipelineFiles files = pipelineFiles(dir);
+    const fs::path state_path = files.state_json;
     nlohmann::json state = args->force ? nlohmann::json::object() : readState(state_path);
     // The vehicle is read here only for the sweep's rack travel; a broken file fails in the
     // check stage, with the check's own message.
@@ -220,7 +213,7 @@ void addPipelineCommand(CLI::App& app) {
                          "\n  nothing after it ran; fix the vehicle file and run the pipeline again");
     std::vector<report::PipelineStageRecord> records;
     auto saveState = [&] { writeFileAtomically(state_path, nlohmann::json{{"schema", kPipelineSchema}, {"stages", state}}.dump(2) + "\n"); };
-    for (const Stage& stage : pipelineStages(*args, vehicle, spec, dir)) {
+    for (const Stage& stage : pipelineStages(*args, vehicle, spec, files)) {
       report::PipelineStageRecord record{stage.name, stage.purpose, commandLine(stage.args), "ran", 0.0};
       const std::string key = stageKey(stage);
       if (!stage.always && state.contains(stage.name) && state[stage.name]["key"] == key && outputsUnchanged(stage, state[stage.name])) {
@@ -257,8 +250,8 @@ void addPipelineCommand(CLI::App& app) {
     }
     report::PipelineReportInputs inputs{dir, vehicle, sha256OfFile(vehicle), spec.name, records,
                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-    writeFileAtomically(dir / "report.html", report::pipelineReportHtml(inputs));
-    std::printf("pipeline done in %.1f s: %s\n", inputs.wall_seconds, (dir / "report.html").string().c_str());
+    writeFileAtomically(files.report_html, report::pipelineReportHtml(inputs));
+    std::printf("pipeline done in %.1f s: %s\n", inputs.wall_seconds, files.report_html.string().c_str());
   });
 }
 

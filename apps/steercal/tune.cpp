@@ -11,7 +11,7 @@
 #include <string>
 
 #include "steercal/calibration/crv.hpp"
-#include "steercal/calibration/tuning.hpp"
+#include "steercal/calibration/tuning_file.hpp"
 #include "steercal/calibration_arguments.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
@@ -19,6 +19,7 @@
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/output_files.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -67,22 +68,6 @@ std::string errorRows(const std::string& set, const std::vector<dynamics::Maneuv
     md += formatted(" %.4f → %.4f | %.2g → %.2g |\n", b.weighted, a.weighted, b.oscillation, a.oscillation);
   }
   return md;
-}
-
-nlohmann::json evaluationJson(const std::vector<dynamics::Maneuver>& maneuvers, const calibration::Evaluation& e) {
-  nlohmann::json cases = nlohmann::json::array();
-  for (std::size_t k = 0; k < maneuvers.size(); ++k) {
-    if (!e.failures[k].empty()) {
-      cases.push_back({{"maneuver", maneuvers[k].name}, {"failed", e.failures[k]}});
-      continue;
-    }
-    nlohmann::json channels;
-    for (std::size_t c = 0; c < calibration::kTunedChannels.size(); ++c)
-      channels[calibration::kTunedChannels[c]] = e.cases[k].rms_over_peak[c];
-    cases.push_back({{"maneuver", maneuvers[k].name}, {"rms_over_peak", channels}, {"weighted", e.cases[k].weighted},
-                     {"oscillation", e.cases[k].oscillation}});
-  }
-  return {{"objective", e.failed ? nlohmann::json(nullptr) : nlohmann::json(e.objective)}, {"cases", cases}};
 }
 
 }  // namespace
@@ -197,18 +182,13 @@ void addTuneCommand(CLI::App& app) {
     md += errorRows("training", training, result.untuned, result.tuned);
     if (!holdout.empty()) md += errorRows("held out", holdout, holdout_before, holdout_after);
     md += "\nProduced by `" + invocation + "`.\n";
-    nlohmann::json json = {{"algorithm", tuningAlgorithmName(options.algorithm)}, {"evaluations", result.evaluations},
-                           {"termination", result.termination}, {"seconds", result.seconds}, {"parameters", nlohmann::json::object()},
-                           {"training", {{"untuned", evaluationJson(training, result.untuned)}, {"tuned", evaluationJson(training, result.tuned)}}}};
-    for (std::size_t k = 0; k < result.parameter_names.size(); ++k)
-      json["parameters"][result.parameter_names[k]] = {{"before", result.before[k]}, {"after", result.after[k]}};
-    if (!holdout.empty())
-      json["holdout"] = {{"untuned", evaluationJson(holdout, holdout_before)}, {"tuned", evaluationJson(holdout, holdout_after)}};
-    writeFileAtomically(dir / "tuning.md", md);
-    writeFileAtomically(dir / "tuning.json", json.dump(2) + "\n");
-    writeFileAtomically(dir / "tuning.log", log);
+    const nlohmann::json json =
+        calibration::tuningFile(result, options.algorithm, training, holdout, holdout_before, holdout_after);
+    writeFileAtomically(dir / kTuningMarkdown, md);
+    writeFileAtomically(dir / kTuningJson, json.dump(2) + "\n");
+    writeFileAtomically(dir / kTuningLog, log);
     std::fputs(md.c_str(), stdout);
-    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(), (dir / "tuning.md").string().c_str());
+    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(), (dir / kTuningMarkdown).string().c_str());
   });
 }
 

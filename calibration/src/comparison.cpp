@@ -68,18 +68,4 @@ std::string comparisonMarkdown(const Comparison& comparison, const std::string& 
   return md;
 }
 
-nlohmann::json comparisonJson(const Comparison& comparison, const dynamics::Maneuver& maneuver) {
-  nlohmann::json json = {{"maneuver", maneuver.source}, {"reference", comparison.reference}, {"models", nlohmann::json::object()}};
-  for (const auto& [model, channels] : comparison.models)
-    for (const ChannelComparison& e : channels)
-      json["models"][model][e.channel] = {{"rms", e.rms},
-                                          {"rms_over_peak", e.reference_peak > 0.0 ? nlohmann::json(e.rms / e.reference_peak)
-                                                                                   : nlohmann::json(nullptr)},
-                                          {"max_abs", e.max_abs},
-                                          {"reference_peak", e.reference_peak},
-                                          {"steady_model", e.steady_model},
-                                          {"steady_reference", e.steady_reference}};
-  return json;
-}
-
 }  // namespace steercal::calibration

@@ -4,7 +4,6 @@
 // reference's peak, with the other run interpolated linearly onto the reference's times.
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -30,6 +29,5 @@ double sampleAt(const std::vector<double>& t, const std::vector<double>& v, doub
 
 Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& runs, const std::string& reference);
 std::string comparisonMarkdown(const Comparison& comparison, const std::string& title);
-nlohmann::json comparisonJson(const Comparison& comparison, const dynamics::Maneuver& maneuver);
 
 }  // namespace steercal::calibration
