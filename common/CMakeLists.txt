@@ -1,3 +1,4 @@
+find_package(Threads REQUIRED)
 add_library(steercal_common
   src/atomic_file.cpp
   src/file_bytes.cpp
@@ -6,8 +7,9 @@ add_library(steercal_common
   src/input_error.cpp
   src/yaml_input.cpp
   src/json_input.cpp
+  src/worker_pool.cpp
 )
 target_include_directories(steercal_common PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(steercal_common
-  PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE steercal_warnings OpenSSL::Crypto)
