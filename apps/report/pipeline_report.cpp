@@ -12,8 +12,8 @@
 #include "steercal/calibration/crv_file.hpp"
 #include "steercal/calibration/tuning_file.hpp"
 #include "steercal/common/format.hpp"
-#include "steercal/output_files.hpp"
 #include "steercal/common/version.hpp"
+#include "steercal/output_files.hpp"
 
 namespace steercal::report {
 namespace {
@@ -35,7 +35,8 @@ Record readRecord(const fs::path& path) {
   try {
     return Json::parse(readText(path)).get<Record>();
   } catch (const Json::exception& e) {
-    throw std::runtime_error("report.html: " + path.string() + " is not valid JSON of its kind: " + e.what());
+    throw std::runtime_error("report.html: " + path.string() +
+                             " is not valid JSON of its kind: " + e.what());
   }
 }
 
@@ -76,11 +77,16 @@ std::string comparisonTable(const fs::path& file, const std::string& label) {
   for (const auto& [model, channels] : doc.models)
     for (const auto& [channel, e] : channels) {
       const std::string gain =
-          e.steady_reference != 0.0 ? formatted("%+.1f %%", 100.0 * (e.steady_model / e.steady_reference - 1.0)) : "n/a";
+          e.steady_reference != 0.0
+              ? formatted("%+.1f %%", 100.0 * (e.steady_model / e.steady_reference - 1.0))
+              : "n/a";
       const std::string over = e.rms_over_peak ? percent(*e.rms_over_peak) : "n/a";
-      html += "<tr><td>" + escaped(model == "linear" ? "linear" : "Model " + model + (model == "4" ? " (" + label + ")" : "")) +
-              "</td><td>" + escaped(channel) + "</td><td>" + over + "</td><td>" + formatted("%.4g", e.max_abs) +
-              "</td><td>" + gain + "</td></tr>\n";
+      html +=
+          "<tr><td>" +
+          escaped(model == "linear" ? "linear"
+                                    : "Model " + model + (model == "4" ? " (" + label + ")" : "")) +
+          "</td><td>" + escaped(channel) + "</td><td>" + over + "</td><td>" +
+          formatted("%.4g", e.max_abs) + "</td><td>" + gain + "</td></tr>\n";
     }
   return html + "</table>\n";
 }
@@ -98,11 +104,13 @@ std::string tuningRows(const std::string& set, const calibration::TuningSetRecor
     const calibration::TuningCaseRecord& after = record.tuned.cases[k];
     html += "<tr><td>" + set + "</td><td>" + escaped(before.maneuver) + "</td>";
     if (before.failed || after.failed) {
-      html += "<td colspan=\"5\">run failed: " + escaped(before.failed ? *before.failed : *after.failed) + "</td></tr>\n";
+      html += "<td colspan=\"5\">run failed: " +
+              escaped(before.failed ? *before.failed : *after.failed) + "</td></tr>\n";
       continue;
     }
     for (const char* channel : calibration::kTunedChannels)
-      html += "<td>" + percent(before.rms_over_peak.at(channel)) + " → " + percent(after.rms_over_peak.at(channel)) + "</td>";
+      html += "<td>" + percent(before.rms_over_peak.at(channel)) + " → " +
+              percent(after.rms_over_peak.at(channel)) + "</td>";
     html += formatted("<td>%.2g → %.2g</td></tr>\n", before.oscillation, after.oscillation);
   }
   return html;
@@ -128,22 +136,30 @@ std::string pipelineReportHtml(const PipelineReportInputs& in) {
   html += "</table>\n";
 
   const cli::PipelineFiles files = cli::pipelineFiles(d);
-  const cli::ValidationFiles untuned = files.validation("untuned"), tuned = files.validation("tuned"),
+  const cli::ValidationFiles untuned = files.validation("untuned"),
+                             tuned = files.validation("tuned"),
                              eq19_crv = files.validation("eq19_crv");
-  html += "<h2>Fig. 2: Model 1 and the linear model</h2>\n" + inlineSvg(untuned.fig2_svg) + commandOf(in.stages, "validate-untuned");
-  html += "<h2>Fig. 3 before tuning: Models 1–4 (Model 4 with the fitted eq. 20)</h2>\n" + inlineSvg(untuned.fig3_svg) +
-          comparisonTable(untuned.comparison_json, "eq20") + commandOf(in.stages, "validate-untuned");
-  html += "<h2>Fig. 3 after tuning: Model 1 and the tuned Model 4</h2>\n" + inlineSvg(tuned.fig3_svg) +
-          comparisonTable(tuned.comparison_json, "eq20 tuned") + commandOf(in.stages, "validate-tuned");
+  html += "<h2>Fig. 2: Model 1 and the linear model</h2>\n" + inlineSvg(untuned.fig2_svg) +
+          commandOf(in.stages, "validate-untuned");
+  html += "<h2>Fig. 3 before tuning: Models 1–4 (Model 4 with the fitted eq. 20)</h2>\n" +
+          inlineSvg(untuned.fig3_svg) + comparisonTable(untuned.comparison_json, "eq20") +
+          commandOf(in.stages, "validate-untuned");
+  html += "<h2>Fig. 3 after tuning: Model 1 and the tuned Model 4</h2>\n" +
+          inlineSvg(tuned.fig3_svg) + comparisonTable(tuned.comparison_json, "eq20 tuned") +
+          commandOf(in.stages, "validate-tuned");
 
   const auto tuning = readRecord<calibration::TuningFile>(files.tuning_json);
-  const double before = objectiveOf(tuning.training.untuned), after = objectiveOf(tuning.training.tuned);
+  const double before = objectiveOf(tuning.training.untuned),
+               after = objectiveOf(tuning.training.tuned);
   html += "<h2>Tuning</h2>\n<p>" + escaped(tuning.algorithm) +
-          formatted(", %d evaluations, %.1f s: ", tuning.evaluations, tuning.seconds) + escaped(tuning.termination) +
-          formatted(". Objective %.5f → %.5f (%.0f %% of the untuned).</p>\n", before, after, 100.0 * after / before);
+          formatted(", %d evaluations, %.1f s: ", tuning.evaluations, tuning.seconds) +
+          escaped(tuning.termination) +
+          formatted(". Objective %.5f → %.5f (%.0f %% of the untuned).</p>\n", before, after,
+                    100.0 * after / before);
   html += "<table><tr><th>parameter</th><th>before</th><th>after</th></tr>\n";
   for (const auto& [name, p] : tuning.parameters)
-    html += "<tr><td>" + escaped(name) + formatted("</td><td>%.4g</td><td>%.4g</td></tr>\n", p.before, p.after);
+    html += "<tr><td>" + escaped(name) +
+            formatted("</td><td>%.4g</td><td>%.4g</td></tr>\n", p.before, p.after);
   html += "</table>\n<table><tr><th>set</th><th>maneuver</th><th>ay</th><th>yaw rate</th><th>roll rate</th><th>roll</th><th>oscillation</th></tr>\n";
   html += tuningRows("training", tuning.training);
   if (tuning.holdout) html += tuningRows("held out", *tuning.holdout);
@@ -152,15 +168,19 @@ std::string pipelineReportHtml(const PipelineReportInputs& in) {
   const auto crv = readRecord<calibration::CrvFile>(files.crv_json);
   const auto& c = crv.c;
   html += "<h2>C_r(V) of eq. 19</h2>\n<p>" + escaped(crv.tendency) +
-          formatted(" C_r(V) = %.6g %+.6g·V %+.6g·V² %+.6g·V³ rad/m, V in m/s; residual RMS %.3g rad/m.</p>\n", c[0], c[1], c[2],
-                    c[3], crv.cubic_rms_residual);
+          formatted(
+              " C_r(V) = %.6g %+.6g·V %+.6g·V² %+.6g·V³ rad/m, V in m/s; residual RMS %.3g "
+              "rad/m.</p>\n",
+              c[0], c[1], c[2], c[3], crv.cubic_rms_residual);
   html += "<table><tr><th>speed km/h</th><th>best C_r</th><th>cubic</th><th>yaw error without → with</th><th>ay error without → with</th></tr>\n";
   for (const calibration::CrvPointRecord& p : crv.points)
-    html += formatted("<tr><td>%g</td><td>%.4g</td><td>%.4g</td><td>", p.speed_kph, p.cr, p.cubic_cr) +
-            percent(p.yaw_error_uncorrected) + " → " + percent(p.yaw_error_corrected) + "</td><td>" +
-            percent(p.ay_error_uncorrected) + " → " + percent(p.ay_error_corrected) + "</td></tr>\n";
+    html +=
+        formatted("<tr><td>%g</td><td>%.4g</td><td>%.4g</td><td>", p.speed_kph, p.cr, p.cubic_cr) +
+        percent(p.yaw_error_uncorrected) + " → " + percent(p.yaw_error_corrected) + "</td><td>" +
+        percent(p.ay_error_uncorrected) + " → " + percent(p.ay_error_corrected) + "</td></tr>\n";
   html += "</table>\n" + commandOf(in.stages, "crv");
-  html += "<h3>Model 4 with eq. 19 and C_r(V) against Model 1</h3>\n" + comparisonTable(eq19_crv.comparison_json, "eq19 + C_r(V)") +
+  html += "<h3>Model 4 with eq. 19 and C_r(V) against Model 1</h3>\n" +
+          comparisonTable(eq19_crv.comparison_json, "eq19 + C_r(V)") +
           commandOf(in.stages, "validate-eq19_crv");
 
   // Only a table this run's stages vouch for (a bench.json left from another run is not).
@@ -169,17 +189,23 @@ std::string pipelineReportHtml(const PipelineReportInputs& in) {
     const auto bench = readRecord<cli::BenchFile>(files.bench_json);
     html += "<h2>Fig. 4: compute time per simulated second</h2>\n<p>" + escaped(bench.machine) +
             formatted(", medians of %d repeats.</p>\n", bench.repeats) +
-            "<table><tr><th>model</th><th>RK4 20 ms</th><th>Euler 7 ms</th><th>RK4 1 ms</th><th>one right-hand side</th></tr>\n";
+            "<table><tr><th>model</th><th>RK4 20 ms</th><th>Euler 7 ms</th><th>RK4 1 "
+            "ms</th><th>one right-hand side</th></tr>\n";
     for (const cli::BenchModelRecord& m : bench.models) {
       const cli::BenchSchemesRecord& s = m.seconds_per_simulated_second;
-      html += "<tr><td>" + escaped(m.model) +
-              formatted("</td><td>%.3f ms</td><td>%.3f ms</td><td>%.3f ms</td><td>", 1e3 * s.rk4_20ms, 1e3 * s.euler_7ms,
-                        1e3 * s.rk4_1ms) +
-              (m.rhs_microseconds > 0.0 ? formatted("%.2f µs", m.rhs_microseconds) : std::string("—")) + "</td></tr>\n";
+      html +=
+          "<tr><td>" + escaped(m.model) +
+          formatted("</td><td>%.3f ms</td><td>%.3f ms</td><td>%.3f ms</td><td>", 1e3 * s.rk4_20ms,
+                    1e3 * s.euler_7ms, 1e3 * s.rk4_1ms) +
+          (m.rhs_microseconds > 0.0 ? formatted("%.2f µs", m.rhs_microseconds) : std::string("—")) +
+          "</td></tr>\n";
     }
     if (bench.simbody_model1)
-      html += formatted("<tr><td>Simbody, Model 1</td><td>%.3f ms</td><td>—</td><td>—</td><td>%.2f µs</td></tr>\n",
-                        1e3 * bench.simbody_model1->seconds_per_simulated_second, bench.simbody_model1->rhs_microseconds);
+      html += formatted(
+          "<tr><td>Simbody, Model 1</td><td>%.3f ms</td><td>—</td><td>—</td><td>%.2f "
+          "µs</td></tr>\n",
+          1e3 * bench.simbody_model1->seconds_per_simulated_second,
+          bench.simbody_model1->rhs_microseconds);
     html += "</table>\n" + commandOf(in.stages, "bench");
   }
   html += "<p>Every other output of the stages is under <code>" + escaped(d.string()) +

@@ -189,7 +189,8 @@ void addBenchCommand(CLI::App& app) {
     if (!args->out.empty()) {
       std::filesystem::create_directories(args->out);
       writeFileAtomically(std::filesystem::path(args->out) / kBenchMarkdown, md);
-      writeFileAtomically(std::filesystem::path(args->out) / kBenchJson, nlohmann::json(file).dump(2) + "\n");
+      writeFileAtomically(std::filesystem::path(args->out) / kBenchJson,
+                          nlohmann::json(file).dump(2) + "\n");
     }
   });
 }

@@ -3,7 +3,10 @@
 namespace steercal::cli {
 
 void to_json(nlohmann::json& json, const BenchFile& file) {
-  json = {{"machine", file.machine}, {"repeats", file.repeats}, {"maneuver", file.maneuver}, {"models", file.models}};
+  json = {{"machine", file.machine},
+          {"repeats", file.repeats},
+          {"maneuver", file.maneuver},
+          {"models", file.models}};
   if (file.simbody_model1) json["simbody_model1"] = *file.simbody_model1;
 }
 
@@ -12,9 +15,10 @@ void from_json(const nlohmann::json& json, BenchFile& file) {
   json.at("repeats").get_to(file.repeats);
   json.at("maneuver").get_to(file.maneuver);
   json.at("models").get_to(file.models);
-  file.simbody_model1 = json.contains("simbody_model1")
-                            ? std::optional<BenchPeerRecord>(json.at("simbody_model1").get<BenchPeerRecord>())
-                            : std::nullopt;
+  file.simbody_model1 =
+      json.contains("simbody_model1")
+          ? std::optional<BenchPeerRecord>(json.at("simbody_model1").get<BenchPeerRecord>())
+          : std::nullopt;
 }
 
 }  // namespace steercal::cli

@@ -33,7 +33,8 @@ struct BenchFile {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchSchemesRecord, rk4_20ms, euler_7ms, rk4_1ms)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchModelRecord, model, rhs_microseconds, seconds_per_simulated_second)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchModelRecord, model, rhs_microseconds,
+                                   seconds_per_simulated_second)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchPeerRecord, rhs_microseconds, seconds_per_simulated_second)
 void to_json(nlohmann::json& json, const BenchFile& file);
 void from_json(const nlohmann::json& json, BenchFile& file);

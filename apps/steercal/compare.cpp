@@ -14,11 +14,11 @@
 #include <vector>
 
 #include "report/gnuplot.hpp"
+#include "steercal/calibration/comparison_file.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
 #include "steercal/common/worker_pool.hpp"
-#include "steercal/calibration/comparison_file.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/output_files.hpp"
 #include "steercal/simulate_options.hpp"
@@ -90,8 +90,8 @@ void addCompareCommand(CLI::App& app) {
     // The models are independent: run them in parallel, each once, in the order of their names.
     const std::set<std::string> distinct(models.begin(), models.end());
     const std::vector<std::string> order(distinct.begin(), distinct.end());
-    std::vector<dynamics::SimulationResult> results =
-        parallelMap(order.size(), [&](std::size_t k) { return runModel(spec, maneuver, order[k], options); });
+    std::vector<dynamics::SimulationResult> results = parallelMap(
+        order.size(), [&](std::size_t k) { return runModel(spec, maneuver, order[k], options); });
     std::map<std::string, dynamics::SimulationResult> runs;
     for (std::size_t k = 0; k < order.size(); ++k) runs.emplace(order[k], std::move(results[k]));
 
@@ -99,7 +99,8 @@ void addCompareCommand(CLI::App& app) {
     std::filesystem::create_directories(dir);
     for (const auto& [model, result] : runs) dynamics::writeSimulationCsv(result, dir / ("run_" + model + ".csv"));
     const calibration::Comparison comparison = calibration::compareRuns(runs, args->reference);
-    writeFileAtomically(dir / kComparisonMarkdown, calibration::comparisonMarkdown(comparison, maneuver.name));
+    writeFileAtomically(dir / kComparisonMarkdown,
+                        calibration::comparisonMarkdown(comparison, maneuver.name));
     const nlohmann::json json = calibration::comparisonFile(comparison, maneuver);
     writeFileAtomically(dir / kComparisonJson, json.dump(2) + "\n");
     std::fputs(calibration::comparisonMarkdown(comparison, maneuver.name).c_str(), stdout);
@@ -109,12 +110,20 @@ void addCompareCommand(CLI::App& app) {
     if (runs.count("linear") && args->reference != "linear") fig2.push_back("linear");
     for (const char* m : {"1", "2", "3", "4"})
       if (runs.count(m)) fig3.push_back(m);
-    if (fig2.size() > 1) plotFigure(dir, kFig2, modelLabel(args->reference) + " and the linear model: " + maneuver.name, fig2);
-    if (fig3.size() > 1) plotFigure(dir, kFig3, "Models " + [&] {
-                                     std::string list;
-                                     for (const auto& m : fig3) list += (list.empty() ? "" : ", ") + m;
-                                     return list;
-                                   }() + ": " + maneuver.name, fig3);
+    if (fig2.size() > 1)
+      plotFigure(dir, kFig2,
+                 modelLabel(args->reference) + " and the linear model: " + maneuver.name, fig2);
+    if (fig3.size() > 1)
+      plotFigure(
+          dir, kFig3,
+          "Models " +
+              [&] {
+                std::string list;
+                for (const auto& m : fig3) list += (list.empty() ? "" : ", ") + m;
+                return list;
+              }() +
+              ": " + maneuver.name,
+          fig3);
     for (const auto& [model, result] : runs)
       for (const std::string& warning : result.warnings) std::fprintf(stderr, "steercal compare: warning (%s): %s\n", modelLabel(model).c_str(), warning.c_str());
     std::printf("wrote %s\n", dir.string().c_str());

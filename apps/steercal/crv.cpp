@@ -104,7 +104,8 @@ void addCrvCommand(CLI::App& app) {
     writeFileAtomically(dir / kCrvMarkdown, md);
     writeFileAtomically(dir / kCrvJson, json.dump(2) + "\n");
     std::fputs(md.c_str(), stdout);
-    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(), (dir / kCrvMarkdown).string().c_str());
+    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(),
+                (dir / kCrvMarkdown).string().c_str());
   });
 }
 

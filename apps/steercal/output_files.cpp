@@ -7,15 +7,19 @@ namespace fs = std::filesystem;
 std::vector<fs::path> coefficientFiles(const fs::path& prefix) {
   std::vector<fs::path> files;
   for (const char* side : {"left", "right"})
-    for (const char* target : {"delta", "gamma"}) files.push_back(fs::path(prefix.string() + "_" + target + "_" + side + ".json"));
+    for (const char* target : {"delta", "gamma"})
+      files.push_back(fs::path(prefix.string() + "_" + target + "_" + side + ".json"));
   return files;
 }
 
-fs::path PipelineFiles::coefficientPrefix(const std::string& name) const { return coefficients / name; }
+fs::path PipelineFiles::coefficientPrefix(const std::string& name) const {
+  return coefficients / name;
+}
 
 ValidationFiles PipelineFiles::validation(const std::string& name) const {
   const fs::path out = dir / "validation" / name;
-  return {out, out / kComparisonJson, out / (std::string(kFig2) + ".svg"), out / (std::string(kFig3) + ".svg")};
+  return {out, out / kComparisonJson, out / (std::string(kFig2) + ".svg"),
+          out / (std::string(kFig3) + ".svg")};
 }
 
 PipelineFiles pipelineFiles(const fs::path& dir) {

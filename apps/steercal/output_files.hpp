@@ -35,12 +35,12 @@ struct ValidationFiles {
 /// Every path of a pipeline run under its directory.
 struct PipelineFiles {
   std::filesystem::path dir;
-  std::filesystem::path state_json;                       // pipeline.json
+  std::filesystem::path state_json;  // pipeline.json
   std::filesystem::path sweep_csv, sweep_json, sweep_report;
-  std::filesystem::path coefficients, fit_report;         // the fits' prefixes and reports
-  std::filesystem::path calibration;                      // crv's and tune's --report
+  std::filesystem::path coefficients, fit_report;  // the fits' prefixes and reports
+  std::filesystem::path calibration;               // crv's and tune's --report
   std::filesystem::path crv_json, crv_md, tuning_json, tuning_md, tuning_log;
-  std::filesystem::path bench, bench_json;                // bench's --out
+  std::filesystem::path bench, bench_json;  // bench's --out
   std::filesystem::path report_html;
 
   /// The coefficient set `name` (eq19, eq20_tuned, …) as a prefix for --coeffs and --out.

@@ -83,7 +83,8 @@ std::string joined(const std::vector<std::string>& items) {
   return text;
 }
 
-std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& vehicle, const VehicleSpec& spec, const PipelineFiles& f) {
+std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& vehicle,
+                                  const VehicleSpec& spec, const PipelineFiles& f) {
   const std::string v = vehicle.string();
   const fs::path maneuver = fs::absolute(a.maneuver);
   std::vector<fs::path> train_files, holdout_files;
@@ -97,52 +98,76 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
   std::vector<Stage> stages;
   stages.push_back({"check", "the vehicle file parses, validates and assembles at design", {"check", "--vehicle", v}, {vehicle}, {}, true});
   const std::string rack = formatted("--rack=%.6gmm:%.6gmm:41", -1e3 * spec.steering.rack_travel, 1e3 * spec.steering.rack_travel);
-  stages.push_back({"sweep", "the kinematic sweep over the whole rack travel",
-                    {"sweep", "--vehicle", v, rack, "--height=" + a.height, "--roll=" + a.roll, "--out", f.sweep_csv.string(),
-                     "--report", f.sweep_report.string(), "--quiet"},
+  stages.push_back({"sweep",
+                    "the kinematic sweep over the whole rack travel",
+                    {"sweep", "--vehicle", v, rack, "--height=" + a.height, "--roll=" + a.roll,
+                     "--out", f.sweep_csv.string(), "--report", f.sweep_report.string(), "--quiet"},
                     {vehicle},
                     {f.sweep_csv, f.sweep_json}});
   for (const char* form : {"eq19", "eq20"})
     for (const char* target : {"delta", "gamma"}) {
       const fs::path out = f.coefficients / (std::string(form) + "_" + target + ".json");
       std::vector<fs::path> files;
-      for (const char* side : {"left", "right"}) files.push_back(f.coefficients / (std::string(form) + "_" + target + "_" + side + ".json"));
-      stages.push_back({std::string("fit-") + form + "-" + target, std::string("the ") + form + " fit of " + target + ", both wheels",
-                        {"fit", "--sweep", f.sweep_csv.string(), "--form", form, "--target", target, "--side", "both", "--frame",
-                         "road", "--out", out.string(), "--report", f.fit_report.string()},
-                        {f.sweep_csv, f.sweep_json},
-                        files});
+      for (const char* side : {"left", "right"})
+        files.push_back(f.coefficients / (std::string(form) + "_" + target + "_" + side + ".json"));
+      stages.push_back(
+          {std::string("fit-") + form + "-" + target,
+           std::string("the ") + form + " fit of " + target + ", both wheels",
+           {"fit", "--sweep", f.sweep_csv.string(), "--form", form, "--target", target, "--side",
+            "both", "--frame", "road", "--out", out.string(), "--report", f.fit_report.string()},
+           {f.sweep_csv, f.sweep_json},
+           files});
     }
-  stages.push_back({"crv", "C_r(V) of eq. 19 from Model 1 and Model 4 runs at six speeds",
-                    {"crv", "--vehicle", v, "--coeffs", f.coefficientPrefix("eq19").string(), "--maneuver", maneuver.string(), "--out",
-                     f.coefficientPrefix("eq19_crv").string(), "--report", f.calibration.string()},
-                    plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix("eq19"))),
-                    plus({f.crv_json, f.crv_md}, coefficientFiles(f.coefficientPrefix("eq19_crv")))});
-  std::vector<std::string> tune{"tune", "--vehicle", v, "--coeffs", f.coefficientPrefix("eq20").string(), "--train", joined(train),
-                                "--evaluations", std::to_string(a.evaluations), "--out", f.coefficientPrefix("eq20_tuned").string(),
-                                "--report", f.calibration.string()};
+  stages.push_back(
+      {"crv",
+       "C_r(V) of eq. 19 from Model 1 and Model 4 runs at six speeds",
+       {"crv", "--vehicle", v, "--coeffs", f.coefficientPrefix("eq19").string(), "--maneuver",
+        maneuver.string(), "--out", f.coefficientPrefix("eq19_crv").string(), "--report",
+        f.calibration.string()},
+       plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix("eq19"))),
+       plus({f.crv_json, f.crv_md}, coefficientFiles(f.coefficientPrefix("eq19_crv")))});
+  std::vector<std::string> tune{"tune",
+                                "--vehicle",
+                                v,
+                                "--coeffs",
+                                f.coefficientPrefix("eq20").string(),
+                                "--train",
+                                joined(train),
+                                "--evaluations",
+                                std::to_string(a.evaluations),
+                                "--out",
+                                f.coefficientPrefix("eq20_tuned").string(),
+                                "--report",
+                                f.calibration.string()};
   if (!holdout.empty()) tune.insert(tune.end(), {"--holdout", joined(holdout)});
   stages.push_back({"tune", "NLopt tuning of eq. 20's roll terms against Model 1", tune,
-                    plus(plus({vehicle}, coefficientFiles(f.coefficientPrefix("eq20"))), plus(train_files, holdout_files)),
-                    plus({f.tuning_json, f.tuning_md, f.tuning_log}, coefficientFiles(f.coefficientPrefix("eq20_tuned")))});
+                    plus(plus({vehicle}, coefficientFiles(f.coefficientPrefix("eq20"))),
+                         plus(train_files, holdout_files)),
+                    plus({f.tuning_json, f.tuning_md, f.tuning_log},
+                         coefficientFiles(f.coefficientPrefix("eq20_tuned")))});
   for (const auto& [name, prefix, models] : {std::tuple{"untuned", "eq20", "1,2,3,4,linear"}, {"tuned", "eq20_tuned", "1,4"},
                                              {"eq19_crv", "eq19_crv", "1,4"}}) {
     const ValidationFiles out = f.validation(name);
     std::vector<fs::path> outputs{out.comparison_json, out.fig3_svg};
     if (std::string(models).find("linear") != std::string::npos) outputs.push_back(out.fig2_svg);
-    stages.push_back({std::string("validate-") + name,
-                      std::string("the reference maneuver, Model 4 with ") + prefix + " against Model 1",
-                      {"compare", "--vehicle", v, "--maneuver", maneuver.string(), "--models", models, "--reference", "1", "--coeffs",
-                       f.coefficientPrefix(prefix).string(), "--dt", "0.005", "--out", out.dir.string()},
-                      plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix(prefix))),
-                      outputs});
+    stages.push_back(
+        {std::string("validate-") + name,
+         std::string("the reference maneuver, Model 4 with ") + prefix + " against Model 1",
+         {"compare", "--vehicle", v, "--maneuver", maneuver.string(), "--models", models,
+          "--reference", "1", "--coeffs", f.coefficientPrefix(prefix).string(), "--dt", "0.005",
+          "--out", out.dir.string()},
+         plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix(prefix))),
+         outputs});
   }
   if (!a.no_bench)
-    stages.push_back({"bench", "the Fig. 4 timing table, with Simbody's Model 1 in the same run",
-                      {"bench", "--vehicle", v, "--maneuver", maneuver.string(), "--coeffs", f.coefficientPrefix("eq20_tuned").string(),
-                       "--repeats", std::to_string(a.bench_repeats), "--out", f.bench.string()},
-                      plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix("eq20_tuned"))),
-                      {f.bench_json}});
+    stages.push_back(
+        {"bench",
+         "the Fig. 4 timing table, with Simbody's Model 1 in the same run",
+         {"bench", "--vehicle", v, "--maneuver", maneuver.string(), "--coeffs",
+          f.coefficientPrefix("eq20_tuned").string(), "--repeats", std::to_string(a.bench_repeats),
+          "--out", f.bench.string()},
+         plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix("eq20_tuned"))),
+         {f.bench_json}});
   return stages;
 }
 
@@ -251,7 +276,8 @@ void addPipelineCommand(CLI::App& app) {
     report::PipelineReportInputs inputs{dir, vehicle, sha256OfFile(vehicle), spec.name, records,
                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
     writeFileAtomically(files.report_html, report::pipelineReportHtml(inputs));
-    std::printf("pipeline done in %.1f s: %s\n", inputs.wall_seconds, files.report_html.string().c_str());
+    std::printf("pipeline done in %.1f s: %s\n", inputs.wall_seconds,
+                files.report_html.string().c_str());
   });
 }
 

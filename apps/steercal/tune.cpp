@@ -182,13 +182,14 @@ void addTuneCommand(CLI::App& app) {
     md += errorRows("training", training, result.untuned, result.tuned);
     if (!holdout.empty()) md += errorRows("held out", holdout, holdout_before, holdout_after);
     md += "\nProduced by `" + invocation + "`.\n";
-    const nlohmann::json json =
-        calibration::tuningFile(result, options.algorithm, training, holdout, holdout_before, holdout_after);
+    const nlohmann::json json = calibration::tuningFile(result, options.algorithm, training,
+                                                        holdout, holdout_before, holdout_after);
     writeFileAtomically(dir / kTuningMarkdown, md);
     writeFileAtomically(dir / kTuningJson, json.dump(2) + "\n");
     writeFileAtomically(dir / kTuningLog, log);
     std::fputs(md.c_str(), stdout);
-    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(), (dir / kTuningMarkdown).string().c_str());
+    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(),
+                (dir / kTuningMarkdown).string().c_str());
   });
 }
 

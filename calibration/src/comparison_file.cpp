@@ -17,7 +17,8 @@ ComparisonFile comparisonFile(const Comparison& comparison, const dynamics::Mane
 
 void to_json(nlohmann::json& json, const ChannelErrorRecord& r) {
   json = {{"rms", r.rms},
-          {"rms_over_peak", r.rms_over_peak ? nlohmann::json(*r.rms_over_peak) : nlohmann::json(nullptr)},
+          {"rms_over_peak",
+           r.rms_over_peak ? nlohmann::json(*r.rms_over_peak) : nlohmann::json(nullptr)},
           {"max_abs", r.max_abs},
           {"reference_peak", r.reference_peak},
           {"steady_model", r.steady_model},
@@ -35,7 +36,9 @@ void from_json(const nlohmann::json& json, ChannelErrorRecord& r) {
 }
 
 void to_json(nlohmann::json& json, const ComparisonFile& file) {
-  json = {{"maneuver", file.maneuver}, {"reference", file.reference}, {"models", nlohmann::json::object()}};
+  json = {{"maneuver", file.maneuver},
+          {"reference", file.reference},
+          {"models", nlohmann::json::object()}};
   for (const auto& [model, channels] : file.models) json["models"][model] = channels;
 }
 

@@ -111,80 +111,92 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
   std::vector<dynamics::SimulationResult> references(speed_count);
   std::vector<dynamics::Maneuver> held_maneuvers(speed_count);
   result.points = parallelMap(speed_count, [&](std::size_t k) {
-      const double kph = options.speeds_kph[k];
-      CrvPoint p;
-      p.speed_kph = kph;
-      p.speed_mps = kph * kKph;
-      p.input_scale = options.hold_lateral_acceleration ? std::pow(reference_kph / kph, 2) : 1.0;
-      // The speed is held, so that each C_r belongs to one speed (the car would coast down).
-      const auto atSpeed = [&](double scale) {
-        dynamics::Maneuver held = maneuverAtSpeed(maneuver, kph, scale);
-        held.speed_hold = true;
-        return held;
-      };
-      dynamics::Maneuver m = atSpeed(p.input_scale);
-      dynamics::SimulationResult reference;
-      if (options.hold_lateral_acceleration) {
-        // (V_m/V)² is the kinematic guess; Model 1's understeer and the tyres' limit move the
-        // steady ay away from the target, so correct the scale on Model 1's own runs, and
-        // halve it when the run fails (the car leaving its geometry's range).
-        for (int attempt = 0;; ++attempt) {
-          std::string failure;
-          try {
-            reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
-          } catch (const std::runtime_error& e) {
-            failure = e.what();
-          }
-          if (!failure.empty()) {
-            if (attempt >= 5)
-              throw std::runtime_error(formatted("C_r at %g km/h: Model 1 fails on the maneuver even with its steering x%.3g: ", kph,
-                                                 p.input_scale) + failure);
-            p.input_scale *= 0.5;
-          } else {
-            const double ay = std::abs(steadyMean(reference, "ay_mps2"));
-            if (std::abs(ay / target_ay - 1.0) < 0.03) break;
-            if (attempt >= 5)
-              throw std::runtime_error(formatted("C_r at %g km/h: Model 1 reaches a steady %.3g m/s² (steering x%.3g), not the %.3g "
-                                                 "m/s² asked for; ask for less lateral acceleration",
-                                                 kph, ay, p.input_scale, target_ay));
-            p.input_scale *= target_ay / ay;
-          }
-          m = atSpeed(p.input_scale);
+    const double kph = options.speeds_kph[k];
+    CrvPoint p;
+    p.speed_kph = kph;
+    p.speed_mps = kph * kKph;
+    p.input_scale = options.hold_lateral_acceleration ? std::pow(reference_kph / kph, 2) : 1.0;
+    // The speed is held, so that each C_r belongs to one speed (the car would coast down).
+    const auto atSpeed = [&](double scale) {
+      dynamics::Maneuver held = maneuverAtSpeed(maneuver, kph, scale);
+      held.speed_hold = true;
+      return held;
+    };
+    dynamics::Maneuver m = atSpeed(p.input_scale);
+    dynamics::SimulationResult reference;
+    if (options.hold_lateral_acceleration) {
+      // (V_m/V)² is the kinematic guess; Model 1's understeer and the tyres' limit move the
+      // steady ay away from the target, so correct the scale on Model 1's own runs, and
+      // halve it when the run fails (the car leaving its geometry's range).
+      for (int attempt = 0;; ++attempt) {
+        std::string failure;
+        try {
+          reference =
+              dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
+        } catch (const std::runtime_error& e) {
+          failure = e.what();
         }
-      } else {
-        reference = dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
+        if (!failure.empty()) {
+          if (attempt >= 5)
+            throw std::runtime_error(
+                formatted(
+                    "C_r at %g km/h: Model 1 fails on the maneuver even with its steering x%.3g: ",
+                    kph, p.input_scale) +
+                failure);
+          p.input_scale *= 0.5;
+        } else {
+          const double ay = std::abs(steadyMean(reference, "ay_mps2"));
+          if (std::abs(ay / target_ay - 1.0) < 0.03) break;
+          if (attempt >= 5)
+            throw std::runtime_error(formatted(
+                "C_r at %g km/h: Model 1 reaches a steady %.3g m/s² (steering x%.3g), not the %.3g "
+                "m/s² asked for; ask for less lateral acceleration",
+                kph, ay, p.input_scale, target_ay));
+          p.input_scale *= target_ay / ay;
+        }
+        m = atSpeed(p.input_scale);
       }
-      dynamics::SimulationResult plain;
-      try {
-        plain = dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, m, options.simulation, copied(uncorrected));
-      } catch (const dynamics::SimulationError& e) {
-        throw std::runtime_error(formatted("C_r at %g km/h: Model 4 without C_r fails on the maneuver (steering x%.3g): ", kph,
-                                           p.input_scale) + e.what());
-      }
-      p.yaw_error_uncorrected = rmsOverPeak(plain, reference, "yaw_rate_radps");
-      p.ay_error_uncorrected = rmsOverPeak(plain, reference, "ay_mps2");
-      p.steady_yaw_gain_error_uncorrected = steadyMean(plain, "yaw_rate_radps") / steadyMean(reference, "yaw_rate_radps") - 1.0;
-      double cr = 0.0;
-      ceres::Problem problem;
-      auto* cost = new ceres::DynamicNumericDiffCostFunction<ConstantCrResiduals, ceres::CENTRAL>(
-          new ConstantCrResiduals{spec, uncorrected, m, options.simulation, reference, &p.model4_runs});
-      cost->AddParameterBlock(1);
-      cost->SetNumResiduals(static_cast<int>(2 * reference.rows.size()));
-      problem.AddResidualBlock(cost, nullptr, &cr);
-      problem.SetParameterLowerBound(&cr, 0, -options.max_abs_cr);
-      problem.SetParameterUpperBound(&cr, 0, options.max_abs_cr);
-      ceres::Solver::Options solver;
-      solver.max_num_iterations = 20;
-      solver.function_tolerance = 1e-10;
-      solver.logging_type = ceres::SILENT;
-      ceres::Solver::Summary summary;
-      ceres::Solve(solver, &problem, &summary);
-      if (!summary.IsSolutionUsable())
-        throw std::runtime_error(formatted("C_r at %g km/h: the fit failed: ", kph) + summary.message);
-      p.cr = cr;
-      references[k] = std::move(reference);
-      held_maneuvers[k] = std::move(m);
-      return p;
+    } else {
+      reference =
+          dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, m, options.simulation);
+    }
+    dynamics::SimulationResult plain;
+    try {
+      plain = dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, m, options.simulation,
+                                 copied(uncorrected));
+    } catch (const dynamics::SimulationError& e) {
+      throw std::runtime_error(
+          formatted("C_r at %g km/h: Model 4 without C_r fails on the maneuver (steering x%.3g): ",
+                    kph, p.input_scale) +
+          e.what());
+    }
+    p.yaw_error_uncorrected = rmsOverPeak(plain, reference, "yaw_rate_radps");
+    p.ay_error_uncorrected = rmsOverPeak(plain, reference, "ay_mps2");
+    p.steady_yaw_gain_error_uncorrected =
+        steadyMean(plain, "yaw_rate_radps") / steadyMean(reference, "yaw_rate_radps") - 1.0;
+    double cr = 0.0;
+    ceres::Problem problem;
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<ConstantCrResiduals, ceres::CENTRAL>(
+        new ConstantCrResiduals{spec, uncorrected, m, options.simulation, reference,
+                                &p.model4_runs});
+    cost->AddParameterBlock(1);
+    cost->SetNumResiduals(static_cast<int>(2 * reference.rows.size()));
+    problem.AddResidualBlock(cost, nullptr, &cr);
+    problem.SetParameterLowerBound(&cr, 0, -options.max_abs_cr);
+    problem.SetParameterUpperBound(&cr, 0, options.max_abs_cr);
+    ceres::Solver::Options solver;
+    solver.max_num_iterations = 20;
+    solver.function_tolerance = 1e-10;
+    solver.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+    if (!summary.IsSolutionUsable())
+      throw std::runtime_error(formatted("C_r at %g km/h: the fit failed: ", kph) +
+                               summary.message);
+    p.cr = cr;
+    references[k] = std::move(reference);
+    held_maneuvers[k] = std::move(m);
+    return p;
   });
 
   ceres::Problem cubic;
@@ -211,7 +223,8 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
   const SteeringSet corrected = withCorrection(eq19, result.c);
   parallelFor(speed_count, [&](std::size_t k) {
     const dynamics::SimulationResult run =
-        dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, held_maneuvers[k], options.simulation, copied(corrected));
+        dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, held_maneuvers[k],
+                           options.simulation, copied(corrected));
     result.points[k].yaw_error_corrected = rmsOverPeak(run, references[k], "yaw_rate_radps");
     result.points[k].ay_error_corrected = rmsOverPeak(run, references[k], "ay_mps2");
   });

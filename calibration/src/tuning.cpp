@@ -111,7 +111,8 @@ Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set, const
   // Every run has finished when runTasks returns; each failure stays in its own future.
   auto runs = runTasks(references.maneuvers.size(), [&](std::size_t k) {
     const dynamics::SimulationResult run =
-        dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, references.maneuvers[k], options.simulation, copied(set));
+        dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, references.maneuvers[k],
+                           options.simulation, copied(set));
     return responseError(run, references.model1[k], options.weights, options.oscillation_cutoff_hz);
   });
   double error = 0.0, oscillation = 0.0;

@@ -23,8 +23,8 @@ TuningEvaluationRecord tuningEvaluationRecord(const std::vector<dynamics::Maneuv
 
 TuningFile tuningFile(const TuningResult& result, TuningAlgorithm algorithm,
                       const std::vector<dynamics::Maneuver>& training,
-                      const std::vector<dynamics::Maneuver>& holdout, const Evaluation& holdout_before,
-                      const Evaluation& holdout_after) {
+                      const std::vector<dynamics::Maneuver>& holdout,
+                      const Evaluation& holdout_before, const Evaluation& holdout_after) {
   TuningFile file;
   file.algorithm = tuningAlgorithmName(algorithm);
   file.evaluations = result.evaluations;
@@ -32,9 +32,11 @@ TuningFile tuningFile(const TuningResult& result, TuningAlgorithm algorithm,
   file.seconds = result.seconds;
   for (std::size_t k = 0; k < result.parameter_names.size(); ++k)
     file.parameters[result.parameter_names[k]] = {result.before[k], result.after[k]};
-  file.training = {tuningEvaluationRecord(training, result.untuned), tuningEvaluationRecord(training, result.tuned)};
+  file.training = {tuningEvaluationRecord(training, result.untuned),
+                   tuningEvaluationRecord(training, result.tuned)};
   if (!holdout.empty())
-    file.holdout = {tuningEvaluationRecord(holdout, holdout_before), tuningEvaluationRecord(holdout, holdout_after)};
+    file.holdout = {tuningEvaluationRecord(holdout, holdout_before),
+                    tuningEvaluationRecord(holdout, holdout_after)};
   return file;
 }
 
@@ -43,7 +45,9 @@ void to_json(nlohmann::json& json, const TuningCaseRecord& c) {
     json = {{"maneuver", c.maneuver}, {"failed", *c.failed}};
     return;
   }
-  json = {{"maneuver", c.maneuver}, {"rms_over_peak", c.rms_over_peak}, {"weighted", c.weighted},
+  json = {{"maneuver", c.maneuver},
+          {"rms_over_peak", c.rms_over_peak},
+          {"weighted", c.weighted},
           {"oscillation", c.oscillation}};
 }
 
@@ -60,7 +64,8 @@ void from_json(const nlohmann::json& json, TuningCaseRecord& c) {
 }
 
 void to_json(nlohmann::json& json, const TuningEvaluationRecord& e) {
-  json = {{"objective", e.objective ? nlohmann::json(*e.objective) : nlohmann::json(nullptr)}, {"cases", e.cases}};
+  json = {{"objective", e.objective ? nlohmann::json(*e.objective) : nlohmann::json(nullptr)},
+          {"cases", e.cases}};
 }
 
 void from_json(const nlohmann::json& json, TuningEvaluationRecord& e) {
@@ -70,8 +75,9 @@ void from_json(const nlohmann::json& json, TuningEvaluationRecord& e) {
 }
 
 void to_json(nlohmann::json& json, const TuningFile& file) {
-  json = {{"algorithm", file.algorithm}, {"evaluations", file.evaluations}, {"termination", file.termination},
-          {"seconds", file.seconds},     {"parameters", file.parameters},   {"training", file.training}};
+  json = {{"algorithm", file.algorithm},     {"evaluations", file.evaluations},
+          {"termination", file.termination}, {"seconds", file.seconds},
+          {"parameters", file.parameters},   {"training", file.training}};
   if (file.holdout) json["holdout"] = *file.holdout;
 }
 
@@ -82,8 +88,9 @@ void from_json(const nlohmann::json& json, TuningFile& file) {
   json.at("seconds").get_to(file.seconds);
   json.at("parameters").get_to(file.parameters);
   json.at("training").get_to(file.training);
-  file.holdout = json.contains("holdout") ? std::optional<TuningSetRecord>(json.at("holdout").get<TuningSetRecord>())
-                                          : std::nullopt;
+  file.holdout = json.contains("holdout")
+                     ? std::optional<TuningSetRecord>(json.at("holdout").get<TuningSetRecord>())
+                     : std::nullopt;
 }
 
 }  // namespace steercal::calibration

@@ -2,7 +2,9 @@
 
 namespace steercal {
 
-std::size_t hardwareWorkerCount() { return std::max(1u, std::thread::hardware_concurrency()); }
+std::size_t hardwareWorkerCount() {
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 WorkerPool::WorkerPool(std::size_t workers, std::size_t queue_capacity)
     : capacity_(queue_capacity > 0 ? queue_capacity : 2 * std::max<std::size_t>(1, workers)) {

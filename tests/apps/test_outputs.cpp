@@ -23,10 +23,13 @@ using nlohmann::json;
 
 TEST(Channels, TheCsvHeaderIsTheTablesNamesInOrder) {
   std::string header;
-  for (const std::string& name : dynamics::simulationChannels()) header += (header.empty() ? "" : ",") + name;
+  for (const std::string& name : dynamics::simulationChannels())
+    header += (header.empty() ? "" : ",") + name;
   EXPECT_EQ(header,
-            "t_s,ay_mps2,yaw_rate_radps,roll_rate_radps,roll_rad,sideslip_rad,speed_mps,rack_m,delta_fl_rad,delta_fr_rad,"
-            "ax_mps2,pitch_rad,fx_fl_n,fy_fl_n,fz_fl_n,fx_fr_n,fy_fr_n,fz_fr_n,fx_rl_n,fy_rl_n,fz_rl_n,fx_rr_n,fy_rr_n,"
+            "t_s,ay_mps2,yaw_rate_radps,roll_rate_radps,roll_rad,sideslip_rad,speed_mps,rack_m,"
+            "delta_fl_rad,delta_fr_rad,"
+            "ax_mps2,pitch_rad,fx_fl_n,fy_fl_n,fz_fl_n,fx_fr_n,fy_fr_n,fz_fr_n,fx_rl_n,fy_rl_n,fz_"
+            "rl_n,fx_rr_n,fy_rr_n,"
             "fz_rr_n,travel_fl_m,travel_fr_m,travel_rl_m,travel_rr_m");
   std::set<std::string> names;
   for (const dynamics::Channel& c : dynamics::channelTable()) {
@@ -38,8 +41,10 @@ TEST(Channels, TheCsvHeaderIsTheTablesNamesInOrder) {
 
 TEST(Channels, ARowReadsEachFieldOfTheSampleIntoItsColumn) {
   dynamics::ChannelSample s;
-  s.t_s = 1, s.ay_mps2 = 2, s.yaw_rate_radps = 3, s.roll_rate_radps = 4, s.roll_rad = 5, s.sideslip_rad = 6;
-  s.speed_mps = 7, s.rack_m = 8, s.delta_fl_rad = 9, s.delta_fr_rad = 10, s.ax_mps2 = 11, s.pitch_rad = 12;
+  s.t_s = 1, s.ay_mps2 = 2, s.yaw_rate_radps = 3, s.roll_rate_radps = 4, s.roll_rad = 5,
+  s.sideslip_rad = 6;
+  s.speed_mps = 7, s.rack_m = 8, s.delta_fl_rad = 9, s.delta_fr_rad = 10, s.ax_mps2 = 11,
+  s.pitch_rad = 12;
   for (std::size_t w = 0; w < 4; ++w) {
     s.fx_n[w] = 13.0 + 3.0 * static_cast<double>(w);
     s.fy_n[w] = 14.0 + 3.0 * static_cast<double>(w);
@@ -48,14 +53,16 @@ TEST(Channels, ARowReadsEachFieldOfTheSampleIntoItsColumn) {
   }
   const std::vector<double> row = dynamics::channelRow(s);
   ASSERT_EQ(row.size(), dynamics::kChannelCount);
-  for (std::size_t c = 0; c < row.size(); ++c) EXPECT_EQ(row[c], static_cast<double>(c + 1)) << dynamics::channelTable()[c].name;
+  for (std::size_t c = 0; c < row.size(); ++c)
+    EXPECT_EQ(row[c], static_cast<double>(c + 1)) << dynamics::channelTable()[c].name;
 }
 
 TEST(Channels, SimulateListsTheTableAsMarkdownWithoutOtherOptions) {
   const cli::testing::CommandRun r = cli::testing::run({"simulate", "--list-channels"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, dynamics::channelTableMarkdown());
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2 + static_cast<long>(dynamics::kChannelCount));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'),
+            2 + static_cast<long>(dynamics::kChannelCount));
   EXPECT_NE(r.out.find("| `fz_rr_n` | N | tyre normal load |"), std::string::npos) << r.out;
 }
 
@@ -69,7 +76,8 @@ void expectRoundTrip(const std::string& text) {
 }
 
 TEST(StageFiles, ComparisonJsonRoundTripsWithANullRatio) {
-  expectRoundTrip<calibration::ComparisonFile>(R"({"maneuver": "m.yaml", "reference": "1", "models": {
+  expectRoundTrip<calibration::ComparisonFile>(
+      R"({"maneuver": "m.yaml", "reference": "1", "models": {
     "4": {"ay_mps2": {"max_abs": 0.13, "reference_peak": 6.5, "rms": 0.06, "rms_over_peak": 0.0098,
                       "steady_model": 5.99, "steady_reference": 5.98}},
     "linear": {"roll_rad": {"max_abs": 0.01, "reference_peak": 0.0, "rms": 0.005, "rms_over_peak": null,
@@ -83,19 +91,25 @@ TEST(StageFiles, ComparisonJsonRoundTripsWithANullRatio) {
 }
 
 TEST(StageFiles, TuningJsonRoundTripsWithAFailedRunAndWithoutHeldOutManeuvers) {
-  const std::string evaluation = R"({"objective": 0.14, "cases": [{"maneuver": "step", "oscillation": 0.0,
+  const std::string evaluation =
+      R"({"objective": 0.14, "cases": [{"maneuver": "step", "oscillation": 0.0,
       "rms_over_peak": {"ay_mps2": 0.1, "roll_rad": 0.2, "roll_rate_radps": 0.3, "yaw_rate_radps": 0.4},
       "weighted": 0.25}]})";
-  const std::string failed = R"({"objective": null, "cases": [{"maneuver": "step", "failed": "diverged"}]})";
-  const std::string head = R"({"algorithm": "bobyqa", "evaluations": 120, "termination": "budget", "seconds": 5.25,
+  const std::string failed =
+      R"({"objective": null, "cases": [{"maneuver": "step", "failed": "diverged"}]})";
+  const std::string head =
+      R"({"algorithm": "bobyqa", "evaluations": 120, "termination": "budget", "seconds": 5.25,
       "parameters": {"delta.p1": {"after": 2.5, "before": 1.0}}, )";
-  expectRoundTrip<calibration::TuningFile>(head + R"("training": {"untuned": )" + evaluation + R"(, "tuned": )" + failed + "}}");
-  expectRoundTrip<calibration::TuningFile>(head + R"("training": {"untuned": )" + evaluation + R"(, "tuned": )" + evaluation +
-                                           R"(}, "holdout": {"untuned": )" + failed + R"(, "tuned": )" + evaluation + "}}");
+  expectRoundTrip<calibration::TuningFile>(head + R"("training": {"untuned": )" + evaluation +
+                                           R"(, "tuned": )" + failed + "}}");
+  expectRoundTrip<calibration::TuningFile>(
+      head + R"("training": {"untuned": )" + evaluation + R"(, "tuned": )" + evaluation +
+      R"(}, "holdout": {"untuned": )" + failed + R"(, "tuned": )" + evaluation + "}}");
 }
 
 TEST(StageFiles, CrvJsonRoundTrips) {
-  expectRoundTrip<calibration::CrvFile>(R"({"c": [0.1, -0.02, 0.003, -4e-05], "cubic_max_residual": 0.5,
+  expectRoundTrip<calibration::CrvFile>(
+      R"({"c": [0.1, -0.02, 0.003, -4e-05], "cubic_max_residual": 0.5,
       "cubic_rms_residual": 0.25, "tendency": "Without C_r, Model 4 oversteers.", "points": [
       {"ay_error_corrected": 0.01, "ay_error_uncorrected": 0.02, "cr": 1.5, "cubic_cr": 1.25, "input_scale": 6.25,
        "speed_kph": 40.0, "steady_yaw_gain_error_uncorrected": 0.03, "yaw_error_corrected": 0.04,
@@ -103,14 +117,16 @@ TEST(StageFiles, CrvJsonRoundTrips) {
 }
 
 TEST(StageFiles, BenchJsonRoundTripsWithAndWithoutSimbody) {
-  const std::string models = R"("machine": "AMD EPYC, 2 logical CPUs", "maneuver": "m.yaml", "repeats": 3, "models": [
+  const std::string models =
+      R"("machine": "AMD EPYC, 2 logical CPUs", "maneuver": "m.yaml", "repeats": 3, "models": [
       {"model": "1", "rhs_microseconds": 8.25, "seconds_per_simulated_second":
         {"euler_7ms": 0.0015, "rk4_1ms": 0.033, "rk4_20ms": 0.0019}},
       {"model": "linear", "rhs_microseconds": 0.0, "seconds_per_simulated_second":
         {"euler_7ms": 0.0006, "rk4_1ms": 0.0011, "rk4_20ms": 0.0006}}])";
   expectRoundTrip<cli::BenchFile>("{" + models + "}");
-  expectRoundTrip<cli::BenchFile>("{" + models +
-                                  R"(, "simbody_model1": {"rhs_microseconds": 133.0, "seconds_per_simulated_second": 0.0625}})");
+  expectRoundTrip<cli::BenchFile>(
+      "{" + models +
+      R"(, "simbody_model1": {"rhs_microseconds": 133.0, "seconds_per_simulated_second": 0.0625}})");
 }
 
 TEST(StageFiles, ThePipelinesPathsUseTheCommandsFileNames) {
@@ -120,7 +136,8 @@ TEST(StageFiles, ThePipelinesPathsUseTheCommandsFileNames) {
   EXPECT_EQ(files.crv_json, std::filesystem::path("/run/calibration") / cli::kCrvJson);
   EXPECT_EQ(files.bench_json, std::filesystem::path("/run/bench") / cli::kBenchJson);
   const cli::ValidationFiles tuned = files.validation("tuned");
-  EXPECT_EQ(tuned.comparison_json, std::filesystem::path("/run/validation/tuned") / cli::kComparisonJson);
+  EXPECT_EQ(tuned.comparison_json,
+            std::filesystem::path("/run/validation/tuned") / cli::kComparisonJson);
   EXPECT_EQ(tuned.fig3_svg, "/run/validation/tuned/fig3.svg");
   EXPECT_EQ(files.coefficientPrefix("eq20_tuned"), "/run/coefficients/eq20_tuned");
   EXPECT_EQ(cli::coefficientFiles("/p/eq19").front(), "/p/eq19_delta_left.json");

@@ -83,7 +83,8 @@ TEST(WorkerPool, ResultsInIndexOrder) {
   const std::vector<std::size_t> squares = parallelMap(
       64,
       [](std::size_t k) {
-        std::this_thread::sleep_for(std::chrono::microseconds(50 * ((k * 7) % 5)));  // finish out of order
+        std::this_thread::sleep_for(
+            std::chrono::microseconds(50 * ((k * 7) % 5)));  // finish out of order
         return k * k;
       },
       4);

@@ -6,20 +6,29 @@ namespace {
 using Sample = ChannelSample;
 
 template <std::size_t wheel>
-double fx(const Sample& s) { return s.fx_n[wheel]; }
+double fx(const Sample& s) {
+  return s.fx_n[wheel];
+}
 template <std::size_t wheel>
-double fy(const Sample& s) { return s.fy_n[wheel]; }
+double fy(const Sample& s) {
+  return s.fy_n[wheel];
+}
 template <std::size_t wheel>
-double fz(const Sample& s) { return s.fz_n[wheel]; }
+double fz(const Sample& s) {
+  return s.fz_n[wheel];
+}
 template <std::size_t wheel>
-double travel(const Sample& s) { return s.travel_m[wheel]; }
+double travel(const Sample& s) {
+  return s.travel_m[wheel];
+}
 
 constexpr const char* kFx = "longitudinal tyre force, along the wheel's heading (road plane)";
 constexpr const char* kFy = "lateral tyre force, across the wheel's heading (road plane)";
 constexpr const char* kFz = "tyre normal load";
-constexpr const char* kFrontTravel = "wheel travel: LCA_U's height change from design, chassis axes";
-constexpr const char* kRearTravel = "wheel travel: the wheel centre's height change from design, "
-                                    "chassis axes";
+constexpr const char* kFrontTravel =
+    "wheel travel: LCA_U's height change from design, chassis axes";
+constexpr const char* kRearTravel =
+    "wheel travel: the wheel centre's height change from design, chassis axes";
 
 constexpr std::array<Channel, kChannelCount> kChannels = {{
     {"t_s", "s", "time", [](const Sample& s) { return s.t_s; }},
@@ -30,7 +39,8 @@ constexpr std::array<Channel, kChannelCount> kChannels = {{
     {"roll_rate_radps", "rad/s", "roll rate, ω_x of the chassis, chassis axes",
      [](const Sample& s) { return s.roll_rate_radps; }},
     {"roll_rad", "rad", "roll angle φ of the chassis", [](const Sample& s) { return s.roll_rad; }},
-    {"sideslip_rad", "rad", "sideslip atan2(v_y, v_x) of the chassis's centre of mass, chassis axes",
+    {"sideslip_rad", "rad",
+     "sideslip atan2(v_y, v_x) of the chassis's centre of mass, chassis axes",
      [](const Sample& s) { return s.sideslip_rad; }},
     {"speed_mps", "m/s", "speed of the chassis's centre of mass",
      [](const Sample& s) { return s.speed_mps; }},
@@ -42,7 +52,8 @@ constexpr std::array<Channel, kChannelCount> kChannels = {{
      [](const Sample& s) { return s.delta_fr_rad; }},
     {"ax_mps2", "m/s²", "longitudinal acceleration of the chassis's centre of mass, chassis axes",
      [](const Sample& s) { return s.ax_mps2; }},
-    {"pitch_rad", "rad", "pitch angle θ of the chassis", [](const Sample& s) { return s.pitch_rad; }},
+    {"pitch_rad", "rad", "pitch angle θ of the chassis",
+     [](const Sample& s) { return s.pitch_rad; }},
     {"fx_fl_n", "N", kFx, fx<0>},
     {"fy_fl_n", "N", kFy, fy<0>},
     {"fz_fl_n", "N", kFz, fz<0>},
@@ -63,7 +74,9 @@ constexpr std::array<Channel, kChannelCount> kChannels = {{
 
 }  // namespace
 
-const std::array<Channel, kChannelCount>& channelTable() { return kChannels; }
+const std::array<Channel, kChannelCount>& channelTable() {
+  return kChannels;
+}
 
 std::vector<std::string> simulationChannels() {
   std::vector<std::string> names;

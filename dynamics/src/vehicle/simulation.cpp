@@ -70,7 +70,8 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
     sample.fz_n[k] = f.fz;
   }
   for (Side side : kBothSides)
-    sample.travel_m[sideIndex(side)] = vehicle.wheelHeight(side, q[vehicle.lca_coordinate[sideIndex(side)]]);
+    sample.travel_m[sideIndex(side)] =
+        vehicle.wheelHeight(side, q[vehicle.lca_coordinate[sideIndex(side)]]);
   const Vec3 origin = bodies[static_cast<std::size_t>(vehicle.chassis)].origin;
   for (std::size_t k = 2; k < 4; ++k) {
     const WheelIndices& w = vehicle.wheels[k];

@@ -19,8 +19,8 @@ struct ChannelErrorRecord {
 };
 
 struct ComparisonFile {
-  std::string maneuver;   // the maneuver file
-  std::string reference;  // the reference model
+  std::string maneuver;                                                     // the maneuver file
+  std::string reference;                                                    // the reference model
   std::map<std::string, std::map<std::string, ChannelErrorRecord>> models;  // model → channel
 };
 

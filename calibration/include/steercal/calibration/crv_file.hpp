@@ -27,9 +27,10 @@ struct CrvFile {
 
 CrvFile crvFile(const CrvResult& result);
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CrvPointRecord, speed_kph, input_scale, cr, cubic_cr, yaw_error_uncorrected,
-                                   yaw_error_corrected, ay_error_uncorrected, ay_error_corrected,
-                                   steady_yaw_gain_error_uncorrected)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CrvFile, c, cubic_rms_residual, cubic_max_residual, tendency, points)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CrvPointRecord, speed_kph, input_scale, cr, cubic_cr,
+                                   yaw_error_uncorrected, yaw_error_corrected, ay_error_uncorrected,
+                                   ay_error_corrected, steady_yaw_gain_error_uncorrected)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CrvFile, c, cubic_rms_residual, cubic_max_residual, tendency,
+                                   points)
 
 }  // namespace steercal::calibration

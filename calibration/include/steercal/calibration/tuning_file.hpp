@@ -51,8 +51,8 @@ TuningEvaluationRecord tuningEvaluationRecord(const std::vector<dynamics::Maneuv
 /// before and after.
 TuningFile tuningFile(const TuningResult& result, TuningAlgorithm algorithm,
                       const std::vector<dynamics::Maneuver>& training,
-                      const std::vector<dynamics::Maneuver>& holdout, const Evaluation& holdout_before,
-                      const Evaluation& holdout_after);
+                      const std::vector<dynamics::Maneuver>& holdout,
+                      const Evaluation& holdout_before, const Evaluation& holdout_after);
 
 void to_json(nlohmann::json& json, const TuningCaseRecord& record);
 void from_json(const nlohmann::json& json, TuningCaseRecord& record);

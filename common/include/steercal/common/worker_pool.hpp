@@ -76,7 +76,8 @@ auto runTasks(std::size_t count, F task, std::size_t workers = hardwareWorkerCou
   futures.reserve(count);
   {
     WorkerPool pool(std::max<std::size_t>(1, std::min(count, workers)));
-    for (std::size_t k = 0; k < count; ++k) futures.push_back(pool.submit([&task, k] { return task(k); }));
+    for (std::size_t k = 0; k < count; ++k)
+      futures.push_back(pool.submit([&task, k] { return task(k); }));
   }  // the pool's destructor waits for every task
   return futures;
 }

@@ -19,14 +19,14 @@ namespace steercal::dynamics {
 /// order (fl, fr, rl, rr).
 struct ChannelSample {
   double t_s = 0.0;
-  double ay_mps2 = 0.0, ax_mps2 = 0.0;                  // the chassis's centre of mass
-  double yaw_rate_radps = 0.0, roll_rate_radps = 0.0;   // ω_z, ω_x of the chassis
-  double roll_rad = 0.0, pitch_rad = 0.0;               // φ, θ of the chassis
-  double sideslip_rad = 0.0, speed_mps = 0.0;           // of the chassis's centre of mass
+  double ay_mps2 = 0.0, ax_mps2 = 0.0;                 // the chassis's centre of mass
+  double yaw_rate_radps = 0.0, roll_rate_radps = 0.0;  // ω_z, ω_x of the chassis
+  double roll_rad = 0.0, pitch_rad = 0.0;              // φ, θ of the chassis
+  double sideslip_rad = 0.0, speed_mps = 0.0;          // of the chassis's centre of mass
   double rack_m = 0.0;
-  double delta_fl_rad = 0.0, delta_fr_rad = 0.0;        // road wheels' steer, to the chassis
-  std::array<double, 4> fx_n{}, fy_n{}, fz_n{};         // tyre forces
-  std::array<double, 4> travel_m{};                     // wheel travel from design
+  double delta_fl_rad = 0.0, delta_fr_rad = 0.0;  // road wheels' steer, to the chassis
+  std::array<double, 4> fx_n{}, fy_n{}, fz_n{};   // tyre forces
+  std::array<double, 4> travel_m{};               // wheel travel from design
 };
 
 struct Channel {
