@@ -3,6 +3,7 @@ add_library(steercal_kinematics
   src/validate.cpp
   src/corner_geometry.cpp
   src/corner_solver.cpp
+  src/characteristics.cpp
   src/sweep.cpp
 )
 target_include_directories(steercal_kinematics PUBLIC include)

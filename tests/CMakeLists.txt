@@ -1,19 +1,65 @@
 include(GoogleTest)
 
-# steercal_add_test(NAME SOURCES... [LIBS ...]): one GoogleTest executable, registered with ctest.
+# steercal_add_test(NAME SOURCES... [LIBS ...]): one GoogleTest executable, registered with
+# ctest. Its tests are listed when ctest runs (PRE_TEST), not as a step of the build.
 function(steercal_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main steercal_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kinematics
+                                             ${CMAKE_CURRENT_SOURCE_DIR}/dynamics)
   target_compile_definitions(${name} PRIVATE
     STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEERCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()
 
-add_subdirectory(common)
-add_subdirectory(kinematics)
-add_subdirectory(fit)
-add_subdirectory(dynamics)
-add_subdirectory(calibration)
-add_subdirectory(apps)
+# A few executables rather than one per source file: each link and each executable's
+# headers cost build time. The tests keep their names; ctest runs each one on its own.
+steercal_add_test(test_core
+  common/test_atomic_file.cpp
+  kinematics/test_vehicle_file.cpp
+  kinematics/test_corner_solver.cpp
+  kinematics/test_characteristics.cpp
+  kinematics/test_sweep.cpp
+  fit/test_steering_function.cpp
+  fit/test_fit.cpp
+  fit/test_coefficient_file.cpp
+  LIBS steercal_fit)
+
+# Model 1's Simbody peer is a library compiled the way Simbody needs; these tests do not
+# include Simbody's headers.
+steercal_add_test(test_dynamics
+  dynamics/test_mbs.cpp
+  dynamics/test_mbs_elements.cpp
+  dynamics/test_vehicle.cpp
+  dynamics/test_tyre_maneuver.cpp
+  dynamics/test_simbody_vehicle.cpp
+  LIBS steercal_vehicle steercal_simbody_peer)
+
+# The pipeline end to end; the interruption test runs the steercal program itself.
+steercal_add_test(test_apps
+  calibration/test_calibration.cpp
+  apps/test_quantity.cpp
+  apps/test_commands.cpp
+  apps/test_pipeline.cpp
+  LIBS steercal_cli nlohmann_json::nlohmann_json)
+add_dependencies(test_apps steercal)
+
+steercal_share_precompiled_headers(test_core test_dynamics test_apps EXTRA <gtest/gtest.h>)
+
+# The peer comparison with Simbody's own corner. Debian's Simbody needs its consumers
+# compiled without NDEBUG, and Simbody 3.7's headers predate C++20's rewritten comparison
+# operators (ambiguous ==), so this executable is C++17 without NDEBUG.
+find_package(Simbody 3.7 CONFIG REQUIRED)
+steercal_add_test(test_simbody_peer dynamics/test_simbody_peer.cpp
+  LIBS steercal_dynamics steercal_kinematics ${Simbody_LIBRARIES})
+target_include_directories(test_simbody_peer SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_compile_options(test_simbody_peer PRIVATE -UNDEBUG)
+set_target_properties(test_simbody_peer PROPERTIES CXX_STANDARD 17)
+
+# Replaces the global operator new/delete with counting malloc/free, on purpose, so it
+# stays an executable of its own.
+steercal_add_test(test_mbs_allocation dynamics/test_mbs_allocation.cpp
+  LIBS steercal_dynamics steercal_kinematics)
+target_compile_options(test_mbs_allocation PRIVATE -Wno-mismatched-new-delete)

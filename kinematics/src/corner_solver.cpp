@@ -213,4 +213,9 @@ CornerSolver::Outcome CornerSolver::diagnose(double lca_angle, double rack, doub
   return outcome;
 }
 
+// The scalars the library and its users solve in (the header declares them extern).
+template CornerPose<double> CornerSolver::solve(const double&, const double&);
+template CornerPose<ceres::Jet<double, 2>> CornerSolver::solve(const ceres::Jet<double, 2>&,
+                                                              const ceres::Jet<double, 2>&);
+
 }  // namespace steercal

@@ -13,6 +13,7 @@
 //   intersection, trail is positive when that intersection lies ahead of the contact point.
 //   Both are measured along the wheel's heading frame (x = s × n normalised, y = n × x).
 
+#include <ceres/jet.h>
 #include <cmath>
 
 #include "steercal/kinematics/corner_geometry.hpp"
@@ -70,5 +71,11 @@ CornerCharacteristics<T> characteristics(const CornerGeometry& g, const CornerPo
   c.wheel_centre_travel = pose.wheel_centre.z() - g.wheel_centre.z();
   return c;
 }
+
+// Compiled once, in characteristics.cpp, for the scalars CornerSolver::solve is compiled for.
+extern template CornerCharacteristics<double> characteristics(const CornerGeometry&,
+                                                              const CornerPose<double>&, double);
+extern template CornerCharacteristics<ceres::Jet<double, 2>> characteristics(
+    const CornerGeometry&, const CornerPose<ceres::Jet<double, 2>>&, double);
 
 }  // namespace steercal

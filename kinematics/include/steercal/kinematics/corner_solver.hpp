@@ -15,6 +15,7 @@
 // coordinates are NaN).
 
 #include <Eigen/LU>
+#include <ceres/jet.h>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -160,5 +161,10 @@ CornerPose<T> CornerSolver::solve(const T& rack, const T& height) {
   assemblePose(geometry_, q, rack, pose);
   return pose;
 }
+
+// The scalars the library and its users solve in, compiled once in corner_solver.cpp.
+extern template CornerPose<double> CornerSolver::solve(const double&, const double&);
+extern template CornerPose<ceres::Jet<double, 2>> CornerSolver::solve(
+    const ceres::Jet<double, 2>&, const ceres::Jet<double, 2>&);
 
 }  // namespace steercal

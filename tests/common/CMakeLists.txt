@@ -1,1 +1,0 @@
-steercal_add_test(test_atomic_file test_atomic_file.cpp LIBS steercal_common)

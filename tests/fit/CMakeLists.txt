@@ -1,5 +1,0 @@
-steercal_add_test(test_steering_function test_steering_function.cpp LIBS steercal_fit)
-steercal_add_test(test_fit test_fit.cpp LIBS steercal_fit)
-steercal_add_test(test_coefficient_file test_coefficient_file.cpp LIBS steercal_fit)
-target_include_directories(test_fit PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
-target_include_directories(test_coefficient_file PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)

@@ -1,4 +1,0 @@
-steercal_add_test(test_vehicle_file test_vehicle_file.cpp LIBS steercal_kinematics)
-steercal_add_test(test_corner_solver test_corner_solver.cpp LIBS steercal_kinematics)
-steercal_add_test(test_characteristics test_characteristics.cpp LIBS steercal_kinematics)
-steercal_add_test(test_sweep test_sweep.cpp LIBS steercal_kinematics)
