@@ -30,6 +30,7 @@ steercal_add_test(test_core
 # Model 1's Simbody peer is a library compiled the way Simbody needs; these tests do not
 # include Simbody's headers.
 steercal_add_test(test_dynamics
+  dynamics/embedding_jet.cpp
   dynamics/test_mbs.cpp
   dynamics/test_mbs_elements.cpp
   dynamics/test_vehicle.cpp

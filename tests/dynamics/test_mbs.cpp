@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 
+#include "embedding_jet.hpp"
 #include "quarter_car.hpp"
 #include "reference_car.hpp"
 #include "steercal/dynamics/mbs/assembly.hpp"

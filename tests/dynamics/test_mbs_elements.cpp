@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "embedding_jet.hpp"
 #include "quarter_car.hpp"
 #include "reference_car.hpp"
 #include "steercal/dynamics/mbs/assembly.hpp"

@@ -1,0 +1,6 @@
+#include "embedding_jet.hpp"
+
+namespace steercal::dynamics {
+template class Embedding<ceres::Jet<double, 1>>;
+template class Embedding<ceres::Jet<double, 2>>;
+}  // namespace steercal::dynamics
