@@ -15,12 +15,12 @@ find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
   if(STEERCAL_PRECOMPILED_HEADERS)
-    # ccache caches files compiled with a precompiled header only with these settings
-    # (ccache's manual, "Precompiled headers").
+    # ccache caches files compiled with a precompiled header only with these settings and
+    # -fpch-preprocess (ccache's manual, "Precompiled headers"; the flag is added to the
+    # targets that use one, cmake/precompiled_headers.cmake).
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
         CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
         ${CCACHE_PROGRAM})
-    add_compile_options(-fpch-preprocess)
   endif()
 endif()
 
