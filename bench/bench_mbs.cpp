@@ -51,9 +51,10 @@ int run(int argc, char** argv) {
 
   constexpr int kSteps = 1000;  // 1 s at 1 ms
   IntegratorStatistics stats;
+  StepWorkspace workspace;
   const double ours_step = bench::medianSeconds(repeats, [&] {
     IntegrationState s{0.0, q, u};
-    for (int k = 0; k < kSteps; ++k) step(ours, s, 1e-3, FixedStepMethod::RungeKutta4, stats);
+    for (int k = 0; k < kSteps; ++k) step(ours, s, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
     bench::keep(s.q);
   }) / kSteps;
   const double peer_step = bench::medianSeconds(repeats, [&] {

@@ -26,12 +26,13 @@ inline double totalEnergy(const Embedding<double>& s) {
 /// Integrates with RK4 and returns the largest energy error and constraint residual.
 inline std::pair<double, double> rk4Run(Embedding<double>& system, IntegrationState state, double dt, double duration) {
   IntegratorStatistics stats;
+  StepWorkspace workspace;
   system.accelerations(state.q, state.qd, state.t);
   const double e0 = totalEnergy(system);
   double worst_energy = 0.0, worst_residual = 0.0;
   const int steps = static_cast<int>(std::lround(duration / dt));
   for (int k = 0; k < steps; ++k) {
-    step(system, state, dt, FixedStepMethod::RungeKutta4, stats);
+    step(system, state, dt, FixedStepMethod::RungeKutta4, stats, workspace);
     system.accelerations(state.q, state.qd, state.t);
     worst_energy = std::max(worst_energy, std::abs(totalEnergy(system) - e0));
     worst_residual = std::max({worst_residual, system.statistics().last_position_residual,

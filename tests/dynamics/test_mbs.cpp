@@ -106,7 +106,8 @@ TEST(Mbs, IllConditionedPartitionIsReplacedBetweenSteps) {
   Embedding<double> system(model, {0});
   IntegrationState state{0.0, vec({2e-10}), vec({0.0})};
   IntegratorStatistics stats;
-  step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats);
+  StepWorkspace workspace;
+  step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
   EXPECT_EQ(stats.repartitions, 1);
   EXPECT_EQ(system.independent(), std::vector<int>{1});
   // The state now holds q1 = q0 / 1e-9 = 0.2 rad, moved by one 1 ms step of the pendulum.
@@ -205,11 +206,12 @@ TEST(Mbs, QuarterCarConservesEnergyAndKeepsItsConstraints) {
   auto run = [&](double dt) {
     IntegrationState s = state;
     IntegratorStatistics stats;
+    StepWorkspace workspace;
     system.accelerations(s.q, s.qd, s.t);
     const double e0 = totalEnergy(system) + system.potentialEnergy(0.0);
     double worst = 0.0, residual = 0.0;
     for (int k = 0; k < static_cast<int>(std::lround(0.3 / dt)); ++k) {
-      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
+      step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace);
       system.accelerations(s.q, s.qd, s.t);
       worst = std::max(worst, std::abs(totalEnergy(system) + system.potentialEnergy(0.0) - e0));
       residual = std::max(residual, system.statistics().last_position_residual);
@@ -273,7 +275,8 @@ TEST(Mbs, InitialConditionHoldsDuringAssemblyOnly) {
   // Released: the corner falls under gravity (no spring here), so the wheel centre moves.
   IntegrationState state{0.0, q.head(1), Eigen::VectorXd::Zero(1)};
   IntegratorStatistics stats;
-  for (int k = 0; k < 50; ++k) step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats);
+  StepWorkspace workspace;
+  for (int k = 0; k < 50; ++k) step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
   EXPECT_LT(pointMotion(system.bodies(), height.b, n).position.z(), height.value - 1e-4);
 }
 
@@ -297,12 +300,13 @@ TEST(Mbs, PointOnLineSliderCrankKeepsItsConstraintsAndConservesEnergy) {
   auto run = [&](double dt) {
     IntegrationState s = state;
     IntegratorStatistics stats;
+    StepWorkspace workspace;
     system.setCoordinates(q);
     system.accelerations(s.q, s.qd, s.t);
     const double e0 = totalEnergy(system);
     double worst = 0.0, residual = 0.0;
     for (int k = 0; k < static_cast<int>(std::lround(0.3 / dt)); ++k) {
-      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
+      step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace);
       system.accelerations(s.q, s.qd, s.t);
       worst = std::max(worst, std::abs(totalEnergy(system) - e0));
       residual = std::max(residual, system.statistics().last_position_residual);
@@ -324,7 +328,7 @@ TEST(Mbs, DrivenJointDerivativesMatchTheClosedForm) {
   const auto motion = makeDrivenMotion<1>(WobblyDrive{});
   const double q = 0.7, qd = 1.3;
   DrivenJointMotion m;
-  motion->evaluate(&q, &qd, m);
+  motion->evaluate(&q, &qd, {}, m);
   // By hand, with f = q + 0.4 sin q about y: ω = f'(q) q̇, and at q̈ = 0, ω̇ = f''(q) q̇²;
   // t = 0.1 q² along x: v = 0.2 q q̇, and at q̈ = 0, a = 0.2 q̇².
   EXPECT_LT((m.J_omega.col(0) * qd - Vec3(0, (1 + 0.4 * std::cos(q)) * qd, 0)).norm(), 1e-14);
@@ -375,11 +379,12 @@ TEST(Mbs, NonlinearDrivenJointConservesEnergy) {
   auto run = [&](double dt) {
     IntegrationState s{0.0, vec({1.0}), vec({2.0})};
     IntegratorStatistics stats;
+    StepWorkspace workspace;
     system.accelerations(s.q, s.qd, s.t);
     const double e0 = totalEnergy(system);
     double worst = 0.0;
     for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
-      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
+      step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace);
       system.accelerations(s.q, s.qd, s.t);
       worst = std::max(worst, std::abs(totalEnergy(system) - e0));
     }
@@ -546,7 +551,8 @@ TEST(Mbs, RepartitionRefusesToMakeADecoupledCoordinateDependent) {
   system.setDecoupled({0});
   IntegrationState state{0.0, vec({2e-10}), vec({0.0})};
   IntegratorStatistics stats;
-  EXPECT_THROW(step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats), std::runtime_error);
+  StepWorkspace workspace;
+  EXPECT_THROW(step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace), std::runtime_error);
 }
 
 // Without constraints, accelerations come back in the order of the independent set.
@@ -567,8 +573,9 @@ TEST(Mbs, AdaptiveIntegratorMatchesRk4OnThePendulum) {
   Embedding<double> system(model, {0});
   IntegrationState adaptive{0.0, vec({1.0}), vec({0.0})}, fixed = adaptive;
   IntegratorStatistics stats_adaptive, stats_fixed;
+  StepWorkspace workspace;
   integrateAdaptive(system, adaptive, 1.0, {}, stats_adaptive);
-  for (int k = 0; k < 1000; ++k) step(system, fixed, 1e-3, FixedStepMethod::RungeKutta4, stats_fixed);
+  for (int k = 0; k < 1000; ++k) step(system, fixed, 1e-3, FixedStepMethod::RungeKutta4, stats_fixed, workspace);
   EXPECT_NEAR(adaptive.t, 1.0, 1e-12);
   EXPECT_NEAR(adaptive.q[0], fixed.q[0], 1e-9);
   EXPECT_NEAR(adaptive.qd[0], fixed.qd[0], 1e-8);

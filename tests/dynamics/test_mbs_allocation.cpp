@@ -68,11 +68,12 @@ TEST(MbsAllocation, Rk4StepsAllocateNothing) {
   u << 0.7;
   IntegrationState state{0.0, q, u};
   IntegratorStatistics stats;
-  step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats);  // sizes the scratch
+  StepWorkspace workspace;
+  step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);  // sizes the scratch
   Eigen::internal::set_is_malloc_allowed(false);
   const long before = g_news.load();
   try {
-    for (int k = 0; k < 20; ++k) step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats);
+    for (int k = 0; k < 20; ++k) step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
   } catch (const EigenAllocation& e) {
     Eigen::internal::set_is_malloc_allowed(true);
     FAIL() << "Eigen allocated inside an RK4 step: " << e.what();

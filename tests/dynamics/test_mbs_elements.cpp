@@ -178,12 +178,13 @@ TEST(ForceElements, CoordinateSpringDamperStoresAndDissipatesEnergy) {
     system.addForceElement(std::make_shared<CoordinateSpringDamper<double>>(0, -1, 40.0, damping, 0.1));
     IntegrationState s{0.0, vec({0.9}), vec({0.0})};
     IntegratorStatistics stats;
+    StepWorkspace workspace;
     system.accelerations(s.q, s.qd, s.t);
     double previous = totalEnergy(system) + system.potentialEnergy(s.t);
     const double e0 = previous;
     double drift = 0.0, rise = 0.0;
     for (int k = 0; k < 1000; ++k) {
-      step(system, s, 1e-3, FixedStepMethod::RungeKutta4, stats);
+      step(system, s, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
       system.accelerations(s.q, s.qd, s.t);
       const double e = totalEnergy(system) + system.potentialEnergy(s.t);
       drift = std::max(drift, std::abs(e - e0));

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <map>
+#include <string>
+#include <thread>
 
 #include "steercal/dynamics/mbs/energy.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
@@ -302,7 +305,7 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
       for (const auto& element : forces.elements) system.addForceElement(element);
       system.setDecoupled(v.decoupled);
       system.setCoordinates(q);
-      const Eigen::VectorXd qdd = system.accelerations(q(independent), qd(independent), t);
+      const Eigen::VectorXd qdd = system.accelerations(q(independent), qd(independent), t, run.inputs());
       // The reference: the full a and f, B_di and γ_d from B and γ at the solved state.
       const int n = v.model.coordinateCount();
       const auto ni = static_cast<Eigen::Index>(independent.size());
@@ -366,6 +369,8 @@ TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
   const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
   Embedding<double> system(v.model, v.independent);
   for (const auto& element : forces.elements) system.addForceElement(element);
+  const std::array<double, kVehicleInputCount> at_rest{};  // C_r(V) at V = 0
+  const IntegratorInputs inputs{at_rest, {}};
   auto energy = [&] {
     return kineticEnergy(v.model, system.bodies()) + gravitationalEnergy(v.model, system.bodies()) + system.potentialEnergy(0.0);
   };
@@ -378,12 +383,13 @@ TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
     s.qd[4] = -0.1;   // pitching
     for (int k = 10; k < 14; ++k) s.qd[k] = 20.0 / 0.284;
     IntegratorStatistics stats;
-    system.accelerations(s.q, s.qd, s.t);
+    StepWorkspace workspace;
+    system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
     const double e0 = energy();
     double worst = 0.0;
     for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
-      step(system, s, dt, FixedStepMethod::RungeKutta4, stats);
-      system.accelerations(s.q, s.qd, s.t);
+      step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace, inputs);
+      system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
       worst = std::max(worst, std::abs(energy() - e0));
     }
     return std::pair{worst, e0};
@@ -394,6 +400,41 @@ TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
               vehicleModelName(kind), coarse, fine, coarse / fine, e0);
   EXPECT_GT(coarse / fine, 10.0) << "Model " << vehicleModelName(kind);
   EXPECT_LT(fine, 1e-6 * std::abs(e0)) << "Model " << vehicleModelName(kind);
+  }
+}
+
+// Two runs on one shared vehicle model (one mbs Model, one set of force elements and
+// steering functions), side by side on two threads, give the bits of a run alone: all a
+// run changes (embedding data, state with the speed hold's integral, inputs, integrator
+// workspace) is its own.
+TEST(Threads, TwoRunsOnOneSharedModelGiveTheBitsOfOneRun) {
+  SimulationOptions options;
+  options.dt = 2e-3;
+  Maneuver m = referenceManeuver();
+  m.duration = 1.0;      // through the steering ramp at 0.5 s
+  m.speed_hold = true;   // an auxiliary state, z, in each run
+  for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model4}) {
+    const std::shared_ptr<const VehicleModel> vehicle = buildVehicleForManeuver(referenceCar(), kind, m, eq20());
+    const SimulationResult alone = simulate(vehicle, referenceCar(), m, options);
+    std::array<SimulationResult, 2> side;
+    std::array<std::string, 2> errors;
+    auto run = [&](std::size_t k) {
+      try {
+        side[k] = simulate(vehicle, referenceCar(), m, options);
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
+    };
+    std::thread first(run, 0), second(run, 1);
+    first.join();
+    second.join();
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::string label = std::string("Model ") + vehicleModelName(kind) + ", thread " + std::to_string(k);
+      ASSERT_EQ(errors[k], "") << label;
+      ASSERT_EQ(side[k].rows.size(), alone.rows.size()) << label;
+      ASSERT_GT(alone.rows.size(), 400u);
+      for (std::size_t r = 0; r < alone.rows.size(); ++r) ASSERT_EQ(side[k].rows[r], alone.rows[r]) << label << ", row " << r;
+    }
   }
 }
 

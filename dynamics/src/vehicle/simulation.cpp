@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/format.hpp"
@@ -79,7 +80,7 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
                              steer(1),
                              acceleration.x(),
                              q[4]};
-  const ForceInput<double> in{vehicle.model, bodies, q, system.speeds(), t};
+  const ForceInput<double> in{vehicle.model, bodies, q, system.speeds(), t, {}};  // tyres read no inputs
   for (const auto& tyre : forces.tyres) {
     const TyreForces<double> f = tyre->evaluate(in);
     row.insert(row.end(), {f.fx, f.fy, f.fz});
@@ -113,88 +114,125 @@ RackMotion rackOf(const Maneuver& maneuver, double gain) {
 
 }  // namespace
 
+std::shared_ptr<const VehicleModel> buildVehicleForManeuver(
+    const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
+  return std::make_shared<const VehicleModel>(
+      buildVehicleModel(spec, kind, rackOf(maneuver, spec.steering.rack_pinion_gain), steering));
+}
+
 VehicleRun::VehicleRun(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
                        const SimulationOptions& options,
                        const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering)
     : maneuver_(maneuver),
       options_(options),
-      vehicle_(buildVehicleModel(spec, kind, rackOf(maneuver_, spec.steering.rack_pinion_gain), steering)),
-      equilibrium_(solveStaticEquilibrium(spec, vehicle_, options.longitudinal)),
-      system_(vehicle_.model, vehicle_.independent) {
-  if (!(options.dt > 0.0)) throw std::invalid_argument(formatted("the step must be positive, got %g s", options.dt));
-  ForceOptions force_options{options.longitudinal, nullptr};
+      vehicle_(buildVehicleForManeuver(spec, kind, maneuver_, steering)),
+      equilibrium_(solveStaticEquilibrium(spec, *vehicle_, options.longitudinal)),
+      system_(vehicle_->model, vehicle_->independent) {
+  setUp(spec);
+}
+
+VehicleRun::VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec, const Maneuver& maneuver,
+                       const SimulationOptions& options)
+    : maneuver_(maneuver),
+      options_(options),
+      vehicle_(std::move(vehicle)),
+      equilibrium_(solveStaticEquilibrium(spec, *vehicle_, options.longitudinal)),
+      system_(vehicle_->model, vehicle_->independent) {
+  setUp(spec);
+}
+
+void VehicleRun::setUp(const VehicleSpec& spec) {
+  const VehicleModel& vehicle = *vehicle_;
+  const Maneuver& maneuver = maneuver_;
+  if (!(options_.dt > 0.0)) throw std::invalid_argument(formatted("the step must be positive, got %g s", options_.dt));
+  ForceOptions force_options{options_.longitudinal, std::nullopt};
   double total_mass = 0.0;
-  for (const Body& b : vehicle_.model.bodies()) total_mass += b.mass;
-  if (maneuver.speed_hold)
-    speed_hold_ = force_options.speed_hold =
-        std::make_shared<SpeedHold>(SpeedHold{maneuver.initial_speed, 1.0 * total_mass, 0.2 * total_mass, 0.0});
-  forces_ = makeVehicleForces(spec, vehicle_, equilibrium_.preloads, force_options);
+  for (const Body& b : vehicle.model.bodies()) total_mass += b.mass;
+  if (maneuver.speed_hold) {
+    const SpeedHold hold{maneuver.initial_speed, 1.0 * total_mass, 0.2 * total_mass};
+    force_options.speed_hold = hold;
+    state_.z = Eigen::VectorXd::Zero(kSpeedHoldStateCount);
+    integrator_inputs_.z_rate = [hold](const IntegrationState&, ValueView u, Eigen::VectorXd& z_rate) {
+      z_rate[kSpeedHoldIntegral] = hold.integralRate(u[kSteeringSpeed]);
+    };
+  }
+  integrator_inputs_.u = u_;
+  forces_ = makeVehicleForces(spec, vehicle, equilibrium_.preloads, force_options);
   for (const auto& element : forces_.elements) system_.addForceElement(element);
-  system_.setDecoupled(vehicle_.decoupled);
+  system_.setDecoupled(vehicle.decoupled);
   system_.setCoordinates(equilibrium_.q);
   // At rest at design ride height, then rolling at the initial speed.
-  state_ = {0.0, equilibrium_.q(vehicle_.independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vehicle_.independent.size()))};
+  state_.q = equilibrium_.q(vehicle.independent);
+  state_.qd = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vehicle.independent.size()));
   state_.qd[0] = maneuver.initial_speed;
   for (std::size_t k = 0; k < 4; ++k) {
-    const WheelIndices& w = vehicle_.wheels[k];
+    const WheelIndices& w = vehicle.wheels[k];
     const double radius = (w.front ? spec.tyres.front : spec.tyres.rear).unloaded_radius - equilibrium_.tyre_deflection[k];
-    for (std::size_t i = 0; i < vehicle_.independent.size(); ++i)
-      if (vehicle_.independent[i] == w.spin_coordinate) state_.qd[static_cast<Eigen::Index>(i)] = maneuver.initial_speed / radius;
+    for (std::size_t i = 0; i < vehicle.independent.size(); ++i)
+      if (vehicle.independent[i] == w.spin_coordinate) state_.qd[static_cast<Eigen::Index>(i)] = maneuver.initial_speed / radius;
   }
-  method_ = options.integrator == IntegratorKind::ExplicitEuler       ? FixedStepMethod::ExplicitEuler
-            : options.integrator == IntegratorKind::SemiImplicitEuler ? FixedStepMethod::SemiImplicitEuler
-                                                                       : FixedStepMethod::RungeKutta4;
-  system_.accelerations(state_.q, state_.qd, state_.t);
-  *vehicle_.steering_speed = maneuver.initial_speed;
+  method_ = options_.integrator == IntegratorKind::ExplicitEuler       ? FixedStepMethod::ExplicitEuler
+            : options_.integrator == IntegratorKind::SemiImplicitEuler ? FixedStepMethod::SemiImplicitEuler
+                                                                        : FixedStepMethod::RungeKutta4;
+  // The first evaluation sees V = 0, as the static setup; outputs from then on see the
+  // initial speed, and each step the speed of the evaluation before it.
+  system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());
+  u_[kSteeringSpeed] = maneuver.initial_speed;
+}
+
+EvaluationInputs VehicleRun::inputs() const {
+  return {u_, state_.z};
 }
 
 void VehicleRun::advance(double until) {
-  const double speed = forwardSpeed(vehicle_, system_.bodies());
-  *vehicle_.steering_speed = speed;
+  // u held over the step: the speed of the last evaluation.
+  u_[kSteeringSpeed] = forwardSpeed(*vehicle_, system_.bodies());
   const double t0 = state_.t;
   try {
-    if (options_.integrator == IntegratorKind::Adaptive)
-      integrateAdaptive(system_, state_, until, options_.adaptive, statistics_);
-    else {
-      const bool full = until - t0 >= options_.dt;
-      step(system_, state_, std::min(options_.dt, until - t0), method_, statistics_);
+    if (options_.integrator == IntegratorKind::Adaptive) {
+      integrateAdaptive(system_, state_, until, options_.adaptive, statistics_, {}, integrator_inputs_);
+    } else {
       // Time as k·dt, not a running sum, so that samples land exactly on the maneuver's
       // corners (a ramp's start) whatever the rounding.
-      state_.t = full ? static_cast<double>(++steps_) * options_.dt : until;
+      const bool full = until - t0 >= options_.dt;
+      const double t_end = full ? static_cast<double>(steps_ + 1) * options_.dt : until;
+      step(system_, state_, std::min(options_.dt, until - t0), method_, statistics_, workspace_, integrator_inputs_,
+           t_end);
+      if (full) ++steps_;
     }
   } catch (const std::runtime_error& e) {
     throw stopped(e);
   }
-  if (speed_hold_) speed_hold_->advance(speed, state_.t - t0);
   for (Eigen::Index i = 0; i < state_.q.size(); ++i)
     if (!std::isfinite(state_.q[i]) || !std::isfinite(state_.qd[i]))
-      throw SimulationError(formatted("Model %s diverged at t = %.6g s; state: %s", vehicleModelName(vehicle_.kind), state_.t,
+      throw SimulationError(formatted("Model %s diverged at t = %.6g s; state: %s", vehicleModelName(vehicle_->kind), state_.t,
                                       stateText(state_, system_.independent()).c_str()));
   if (std::abs(system_.coordinates()[3]) > 1.0 || std::abs(system_.coordinates()[4]) > 1.0)
     throw SimulationError(formatted("Model %s diverged at t = %.6g s: the chassis rolled or pitched beyond 1 rad; state: %s",
-                                    vehicleModelName(vehicle_.kind), state_.t, stateText(state_, system_.independent()).c_str()));
+                                    vehicleModelName(vehicle_->kind), state_.t, stateText(state_, system_.independent()).c_str()));
 }
 
 SimulationError VehicleRun::stopped(const std::runtime_error& e) const {
-  return SimulationError(formatted("Model %s stopped at t = %.6g s: %s; state: %s", vehicleModelName(vehicle_.kind), state_.t, e.what(),
+  return SimulationError(formatted("Model %s stopped at t = %.6g s: %s; state: %s", vehicleModelName(vehicle_->kind), state_.t, e.what(),
                                    stateText(state_, system_.independent()).c_str()));
 }
 
 std::vector<double> VehicleRun::channels() {
   try {
-    system_.accelerations(state_.q, state_.qd, state_.t, qdd_);
+    system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());
   } catch (const std::runtime_error& e) {
     throw stopped(e);
   }
-  return vehicleChannels(vehicle_, forces_, system_, qdd_, state_.t);
+  return vehicleChannels(*vehicle_, forces_, system_, qdd_, state_.t);
 }
 
 std::optional<std::string> VehicleRun::rangeViolation() const {
-  if (vehicle_.kind != VehicleModelKind::Model4) return std::nullopt;
+  if (vehicle_->kind != VehicleModelKind::Model4) return std::nullopt;
   const Eigen::VectorXd& q = system_.coordinates();
   for (Side side : kBothSides) {
-    const WheelSteeringFunctions& f = *vehicle_.steering[sideIndex(side)];
-    const double z = vehicle_.wheelHeight(side, q[vehicle_.lca_coordinate[sideIndex(side)]]), r = q[vehicle_.rack_coordinate],
+    const WheelSteeringFunctions& f = *vehicle_->steering[sideIndex(side)];
+    const double z = vehicle_->wheelHeight(side, q[vehicle_->lca_coordinate[sideIndex(side)]]), r = q[vehicle_->rack_coordinate],
                  phi = q[3];
     for (const fit::SteeringFunction* function : {&f.delta, &f.gamma}) {
       const bool inside = function->z_range.contains(z) && function->r_range.contains(r) &&
@@ -208,10 +246,11 @@ std::optional<std::string> VehicleRun::rangeViolation() const {
   return std::nullopt;
 }
 
-SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
-                          const SimulationOptions& options,
-                          const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
-  VehicleRun run(spec, kind, maneuver, options, steering);
+namespace {
+
+/// The run through its maneuver, with the output rows every interval.
+SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver, const SimulationOptions& options) {
+  const VehicleModelKind kind = run.vehicle().kind;
   SimulationResult result;
   result.columns = simulationChannels();
   result.equilibrium = run.equilibrium();
@@ -242,6 +281,21 @@ SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const 
   }
   result.statistics = run.statistics();
   return result;
+}
+
+}  // namespace
+
+SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
+                          const SimulationOptions& options,
+                          const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
+  VehicleRun run(spec, kind, maneuver, options, steering);
+  return simulateRun(run, maneuver, options);
+}
+
+SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
+                          const Maneuver& maneuver, const SimulationOptions& options) {
+  VehicleRun run(std::move(vehicle), spec, maneuver, options);
+  return simulateRun(run, maneuver, options);
 }
 
 std::string simulationCsv(const SimulationResult& result) {

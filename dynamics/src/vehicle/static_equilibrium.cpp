@@ -37,9 +37,12 @@ StaticEquilibrium solveStaticEquilibrium(const VehicleSpec& spec, const VehicleM
                                                         position(vehicle.rear_axle_coordinate + 2),
                                                         position(vehicle.rear_axle_coordinate + 3)};
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.coordinateCount());
+  // At rest: C_r(V) at V = 0.
+  const std::array<double, kVehicleInputCount> speed_zero{};
+  const EvaluationInputs at_rest{speed_zero, {}};
   auto evaluate = [&](const Eigen::Matrix<double, kUnknowns, 1>& u) {
     Evaluation e;
-    e.forces = makeVehicleForces(spec, vehicle, preloadsOf(u), {mode, nullptr});
+    e.forces = makeVehicleForces(spec, vehicle, preloadsOf(u), {mode, std::nullopt});
     Embedding<double> system(model, independent);
     for (const auto& element : e.forces.elements) system.addForceElement(element);
     q[2] = u[0];
@@ -47,7 +50,7 @@ StaticEquilibrium solveStaticEquilibrium(const VehicleSpec& spec, const VehicleM
     q[4] = u[2];
     system.setCoordinates(q);
     const Eigen::VectorXd qi = q(independent), zero = Eigen::VectorXd::Zero(qi.size());
-    system.accelerations(qi, zero, 0.0);
+    system.accelerations(qi, zero, 0.0, at_rest);
     q = system.coordinates();  // keep the solved dependents as the next warm start
     e.q = q;
     for (int k = 0; k < kUnknowns; ++k) e.residual[k] = system.reducedRightHandSide()[balanced[static_cast<std::size_t>(k)]];
@@ -108,8 +111,9 @@ StaticEquilibrium solveStaticEquilibrium(const VehicleSpec& spec, const VehicleM
   Embedding<double> system(model, independent);
   for (const auto& element : e.forces.elements) system.addForceElement(element);
   system.setCoordinates(result.q);
-  system.accelerations(result.q(independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(independent.size())), 0.0);
-  const ForceInput<double> in{model, system.bodies(), system.coordinates(), system.speeds(), 0.0};
+  system.accelerations(result.q(independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(independent.size())), 0.0,
+                       at_rest);
+  const ForceInput<double> in{model, system.bodies(), system.coordinates(), system.speeds(), 0.0, at_rest};
   for (std::size_t k = 0; k < 4; ++k) {
     const TyreForces<double> f = e.forces.tyres[k]->evaluate(in);
     result.wheel_load[k] = f.fz;

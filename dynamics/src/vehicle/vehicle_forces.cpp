@@ -1,5 +1,7 @@
 #include "steercal/dynamics/vehicle/vehicle_forces.hpp"
 
+#include <stdexcept>
+
 namespace steercal::dynamics {
 
 double forwardSpeed(const VehicleModel& vehicle, const std::vector<BodyMotion<double>>& bodies) {
@@ -48,9 +50,11 @@ class BumpStop final : public ForceElement<double> {
 
 class SpeedHoldDrive final : public ForceElement<double> {
  public:
-  SpeedHoldDrive(const VehicleModel& vehicle, std::shared_ptr<SpeedHold> hold) : vehicle_(vehicle), hold_(std::move(hold)) {}
+  SpeedHoldDrive(const VehicleModel& vehicle, const SpeedHold& hold) : vehicle_(vehicle), hold_(hold) {}
   void apply(const ForceInput<double>& in, ForceOutput<double>& out) const override {
-    const double force = hold_->force(forwardSpeed(vehicle_, in.bodies));
+    if (in.inputs.z.size() < static_cast<std::size_t>(kSpeedHoldStateCount))
+      throw std::invalid_argument("the speed hold needs its integral in the auxiliary states");
+    const double force = hold_.force(forwardSpeed(vehicle_, in.bodies), in.inputs.z[kSpeedHoldIntegral]);
     for (int k = 0; k < 2; ++k) {
       const WheelIndices& w = vehicle_.wheels[static_cast<std::size_t>(k)];
       const BodyMotion<double>& b = in.bodies[static_cast<std::size_t>(w.body)];
@@ -62,7 +66,7 @@ class SpeedHoldDrive final : public ForceElement<double> {
 
  private:
   const VehicleModel& vehicle_;
-  std::shared_ptr<SpeedHold> hold_;
+  SpeedHold hold_;
 };
 
 }  // namespace
@@ -105,7 +109,7 @@ VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& veh
     forces.tyres[static_cast<std::size_t>(p)] = tyre;
     forces.elements.push_back(tyre);
   }
-  if (options.speed_hold) forces.elements.push_back(std::make_shared<SpeedHoldDrive>(vehicle, options.speed_hold));
+  if (options.speed_hold) forces.elements.push_back(std::make_shared<SpeedHoldDrive>(vehicle, *options.speed_hold));
   return forces;
 }
 

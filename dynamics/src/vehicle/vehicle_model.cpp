@@ -114,18 +114,21 @@ UcaSplit splitUca(const RigidBodySpec& uca, const FrontCornerSpec& c) {
 /// whose δ̈ and γ̈ at q̈ = 0 come from the functions' Hessians.
 class SteeredWheelMotion final : public DrivenMotion {
  public:
-  SteeredWheelMotion(std::shared_ptr<const WheelSteeringFunctions> functions, std::shared_ptr<double> speed, Vec3 lca_axis,
+  SteeredWheelMotion(std::shared_ptr<const WheelSteeringFunctions> functions, Vec3 lca_axis,
                      double side, double amplitude, double phase, double offset)
-      : functions_(std::move(functions)), speed_(std::move(speed)), axis_(lca_axis), side_(side), amplitude_(amplitude),
+      : functions_(std::move(functions)), axis_(lca_axis), side_(side), amplitude_(amplitude),
         phase_(phase), offset_(offset) {}
   int inputCount() const override { return 3; }
 
-  void evaluate(const double* q, const double* qd, DrivenJointMotion& out) const override {
+  void evaluate(const double* q, const double* qd, ValueView u,
+                DrivenJointMotion& out) const override {
+    if (u.size() < static_cast<std::size_t>(kVehicleInputCount))
+      throw std::invalid_argument("Model 4's steering functions need the speed input (VehicleInput)");
     const bool road = functions_->frame == fit::Frame::Road;
     const double theta = q[0], rack = q[1], phi = road ? q[2] : 0.0;
     const double z = amplitude_ * std::cos(theta - phase_) - offset_;
     const double dz = -amplitude_ * std::sin(theta - phase_), ddz = -amplitude_ * std::cos(theta - phase_);
-    const double speed = *speed_;
+    const double speed = u[kSteeringSpeed];
     const fit::ValueGradientHessian d = functions_->delta.evaluateWithHessian(z, rack, q[2], speed);
     const fit::ValueGradientHessian g = functions_->gamma.evaluateWithHessian(z, rack, q[2], speed);
     const Mat3 r1 = axisAngleRotation(axis_, -theta);
@@ -160,7 +163,6 @@ class SteeredWheelMotion final : public DrivenMotion {
 
  private:
   std::shared_ptr<const WheelSteeringFunctions> functions_;
-  std::shared_ptr<double> speed_;
   Vec3 axis_;
   double side_, amplitude_, phase_, offset_;
 };
@@ -238,7 +240,7 @@ VehicleModel buildVehicleModel(const VehicleSpec& spec, VehicleModelKind kind, R
       w.joint.parent = v.lca[s];
       w.joint.origin = spindle - lca_b;
       w.joint.axis = Vec3::UnitY();
-      w.joint.driven = std::make_shared<SteeredWheelMotion>(steering[s], v.steering_speed, g.lca_axis, sideSign(side),
+      w.joint.driven = std::make_shared<SteeredWheelMotion>(steering[s], g.lca_axis, sideSign(side),
                                                             g.lca_height_amplitude, g.lca_height_phase, g.lca_height_offset);
       w.joint.driven_inputs = {v.lca_coordinate[s], v.rack_coordinate, 3};
       wheel.body = model.addBody(w);

@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include "steercal/dynamics/mbs/evaluation_inputs.hpp"
 #include "steercal/dynamics/mbs/model.hpp"
 
 namespace steercal::dynamics {
@@ -30,8 +31,10 @@ class DrivenMotion {
  public:
   virtual ~DrivenMotion() = default;
   virtual int inputCount() const = 0;
-  /// At input values `q` and rates `qd` (inputCount() each).
-  virtual void evaluate(const double* q, const double* qd, DrivenJointMotion& out) const = 0;
+  /// At input values `q` and rates `qd` (inputCount() each), with the evaluation's
+  /// exogenous inputs `u` (evaluation_inputs.hpp), which most motions ignore.
+  virtual void evaluate(const double* q, const double* qd, ValueView u,
+                        DrivenJointMotion& out) const = 0;
 };
 
 /// Functor: template <typename T> void operator()(const T* inputs, Eigen::Matrix<T,3,3>& R,
@@ -42,7 +45,8 @@ class AutoDiffDrivenMotion final : public DrivenMotion {
   explicit AutoDiffDrivenMotion(Functor f) : f_(std::move(f)) {}
   int inputCount() const override { return K; }
 
-  void evaluate(const double* q, const double* qd, DrivenJointMotion& out) const override {
+  void evaluate(const double* q, const double* qd, ValueView /*u*/,
+                DrivenJointMotion& out) const override {
     // Fixed-size storage throughout: evaluation allocates nothing once `out` has its size.
     Jacobians centre, plus, minus;
     firstDerivatives(q, centre);

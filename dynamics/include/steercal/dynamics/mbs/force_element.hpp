@@ -12,11 +12,13 @@
 #include <memory>
 #include <vector>
 
+#include "steercal/dynamics/mbs/evaluation_inputs.hpp"
 #include "steercal/dynamics/mbs/kane.hpp"
 
 namespace steercal::dynamics {
 
-/// What an element sees: the model, every body's motion, the full q and q̇, and the time.
+/// What an element sees: the model, every body's motion, the full q and q̇, the time, and
+/// the evaluation's inputs u and auxiliary states z (evaluation_inputs.hpp).
 template <typename T>
 struct ForceInput {
   const Model& model;
@@ -24,6 +26,7 @@ struct ForceInput {
   const VectorX<T>& q;
   const VectorX<T>& qd;
   double t;
+  EvaluationInputs inputs;
 };
 
 /// Where an element writes: one load per body and one generalized force per coordinate,

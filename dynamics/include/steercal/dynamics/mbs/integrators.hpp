@@ -1,21 +1,43 @@
 #pragma once
 // Time integration of the embedded equations (DESIGN §4): fixed-step explicit Euler,
 // semi-implicit (symplectic) Euler and classical RK4, as in paper §6, and an adaptive
-// Dormand–Prince 5(4) for reference solutions. The state is (t, q_i, q̇_i).
+// Dormand–Prince 5(4) for reference solutions. The state is (t, q_i, q̇_i, z): z are
+// auxiliary states (a controller's integral) whose rates ż, like the exogenous inputs u,
+// are evaluated once at the start of a step (of a whole adaptive call) and held over it, so
+// z advances by Δt·ż: the zero-order hold of a discrete controller. Each integrator's
+// stage storage is its caller's (StepWorkspace), so nothing is shared between runs.
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "steercal/dynamics/mbs/embedding.hpp"
 
 namespace steercal::dynamics {
 
 struct IntegrationState {
+  IntegrationState() = default;
+  IntegrationState(double time, Eigen::VectorXd coordinates, Eigen::VectorXd speeds, Eigen::VectorXd auxiliary = {})
+      : t(time), q(std::move(coordinates)), qd(std::move(speeds)), z(std::move(auxiliary)) {}
   double t = 0.0;
   Eigen::VectorXd q, qd;  // independent coordinates and speeds
+  Eigen::VectorXd z;      // auxiliary states (none unless the caller sizes it)
+};
+
+/// What a run feeds its integrator besides the state: the exogenous inputs u, and ż as a
+/// function of the state and u (none: z stays). Both are held over a step (see above).
+struct IntegratorInputs {
+  ValueView u;
+  std::function<void(const IntegrationState&, ValueView u, Eigen::VectorXd& z_rate)> z_rate;
+};
+
+/// Stage storage of the fixed-step methods, the caller's, reused from step to step.
+struct StepWorkspace {
+  Eigen::VectorXd a1, a2, a3, a4, v2, v3, v4, q_stage, z_rate;
 };
 
 struct IntegratorStatistics {
@@ -32,9 +54,9 @@ namespace detail {
 
 /// q̈_i at a state into `qdd`; a non-finite result stops the run with the time and state.
 inline void evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double t,
-                     IntegratorStatistics& stats, Eigen::VectorXd& qdd) {
+                     const EvaluationInputs& inputs, IntegratorStatistics& stats, Eigen::VectorXd& qdd) {
   ++stats.rhs_calls;
-  system.accelerations(q, qd, t, qdd);
+  system.accelerations(q, qd, t, qdd, inputs);
   for (Eigen::Index i = 0; i < qdd.size(); ++i)
     if (!std::isfinite(qdd[i]))
       throw std::runtime_error("the simulation diverged at t = " + std::to_string(t) + " s: q_i[" + std::to_string(i) +
@@ -42,19 +64,21 @@ inline void evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const 
 }
 
 inline Eigen::VectorXd evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                double t, IntegratorStatistics& stats) {
+                                double t, const EvaluationInputs& inputs, IntegratorStatistics& stats) {
   Eigen::VectorXd qdd;
-  evaluate(system, q, qd, t, stats, qdd);
+  evaluate(system, q, qd, t, inputs, stats, qdd);
   return qdd;
 }
 
-/// Stage storage of the fixed-step methods, reused from step to step.
-struct FixedStepScratch {
-  Eigen::VectorXd a1, a2, a3, a4, v2, v3, v4, q_stage;
-};
+/// ż at the start of a step, into `z_rate` (zero without a rate function).
+inline void auxiliaryRates(const IntegrationState& s, const IntegratorInputs& inputs, Eigen::VectorXd& z_rate) {
+  z_rate.setZero(s.z.size());
+  if (inputs.z_rate) inputs.z_rate(s, inputs.u, z_rate);
+}
 
-inline void carryOverPartition(Embedding<double>& system, IntegrationState& state, IntegratorStatistics& stats) {
-  if (!system.repartition(state.t)) return;
+inline void carryOverPartition(Embedding<double>& system, IntegrationState& state, const EvaluationInputs& inputs,
+                               IntegratorStatistics& stats) {
+  if (!system.repartition(state.t, inputs)) return;
   ++stats.repartitions;
   state.q = system.coordinates()(system.independent());
   state.qd = system.speeds()(system.independent());
@@ -62,15 +86,21 @@ inline void carryOverPartition(Embedding<double>& system, IntegrationState& stat
 
 }  // namespace detail
 
-/// One fixed step of size dt. Allocates nothing once its scratch has the state's size.
+/// One fixed step of size dt, landing at t_end (default t + dt; a caller on a grid k·dt
+/// passes it, so that the time is not a running sum). Allocates nothing once the workspace
+/// has the state's size.
 inline void step(Embedding<double>& system, IntegrationState& s, double dt, FixedStepMethod method,
-                 IntegratorStatistics& stats) {
-  thread_local detail::FixedStepScratch w;
+                 IntegratorStatistics& stats, StepWorkspace& w, const IntegratorInputs& inputs = {},
+                 std::optional<double> t_end = std::nullopt) {
   const long newton_before = system.statistics().newton_iterations;
-  detail::evaluate(system, s.q, s.qd, s.t, stats, w.a1);
+  const double t0 = s.t;
+  detail::auxiliaryRates(s, inputs, w.z_rate);
+  // z is held over the step: every stage reads its value at the step's start.
+  const EvaluationInputs held{inputs.u, s.z};
+  detail::evaluate(system, s.q, s.qd, s.t, held, stats, w.a1);
   const long repartitions = stats.repartitions;
-  detail::carryOverPartition(system, s, stats);
-  if (stats.repartitions != repartitions) detail::evaluate(system, s.q, s.qd, s.t, stats, w.a1);
+  detail::carryOverPartition(system, s, held, stats);
+  if (stats.repartitions != repartitions) detail::evaluate(system, s.q, s.qd, s.t, held, stats, w.a1);
   switch (method) {
     case FixedStepMethod::ExplicitEuler:
       s.q += dt * s.qd;
@@ -84,19 +114,20 @@ inline void step(Embedding<double>& system, IntegrationState& s, double dt, Fixe
       // Stage k: position q + c·dt·v_(k−1), speed v_k = q̇ + c·dt·a_(k−1).
       w.v2 = s.qd + 0.5 * dt * w.a1;
       w.q_stage = s.q + 0.5 * dt * s.qd;
-      detail::evaluate(system, w.q_stage, w.v2, s.t + 0.5 * dt, stats, w.a2);
+      detail::evaluate(system, w.q_stage, w.v2, s.t + 0.5 * dt, held, stats, w.a2);
       w.v3 = s.qd + 0.5 * dt * w.a2;
       w.q_stage = s.q + 0.5 * dt * w.v2;
-      detail::evaluate(system, w.q_stage, w.v3, s.t + 0.5 * dt, stats, w.a3);
+      detail::evaluate(system, w.q_stage, w.v3, s.t + 0.5 * dt, held, stats, w.a3);
       w.v4 = s.qd + dt * w.a3;
       w.q_stage = s.q + dt * w.v3;
-      detail::evaluate(system, w.q_stage, w.v4, s.t + dt, stats, w.a4);
+      detail::evaluate(system, w.q_stage, w.v4, s.t + dt, held, stats, w.a4);
       s.q += dt / 6.0 * (s.qd + 2.0 * w.v2 + 2.0 * w.v3 + w.v4);
       s.qd += dt / 6.0 * (w.a1 + 2.0 * w.a2 + 2.0 * w.a3 + w.a4);
       break;
     }
   }
-  s.t += dt;
+  s.t = t_end ? *t_end : s.t + dt;
+  s.z += (s.t - t0) * w.z_rate;
   ++stats.steps;
   stats.newton_iterations += system.statistics().newton_iterations - newton_before;
 }
@@ -110,10 +141,11 @@ struct AdaptiveOptions {
 };
 
 /// Dormand–Prince 5(4) with error control from t to t_end; `observer` (optional) is called
-/// after every accepted step.
+/// after every accepted step. ż is held over the whole call: z advances once, at its end.
 inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, double t_end,
                               const AdaptiveOptions& options, IntegratorStatistics& stats,
-                              const std::function<void(const IntegrationState&)>& observer = {}) {
+                              const std::function<void(const IntegrationState&)>& observer = {},
+                              const IntegratorInputs& inputs = {}) {
   // Butcher tableau of Dormand & Prince (1980).
   static constexpr double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
   static constexpr double a[7][6] = {{},
@@ -127,6 +159,11 @@ inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, do
   static constexpr double b4[7] = {5179.0 / 57600, 0, 7571.0 / 16695, 393.0 / 640, -92097.0 / 339200, 187.0 / 2100, 1.0 / 40};
   const long newton_before = system.statistics().newton_iterations;
   const Eigen::Index n = s.q.size();
+  const double t0 = s.t;
+  Eigen::VectorXd z_rate;
+  detail::auxiliaryRates(s, inputs, z_rate);
+  const Eigen::VectorXd z_held = s.z;
+  const EvaluationInputs held{inputs.u, z_held};
   double h = options.initial_step;
   Eigen::VectorXd kq[7], kv[7];
   while (s.t < t_end) {
@@ -141,7 +178,7 @@ inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, do
         v += h * a[i][j] * kv[j];
       }
       kq[i] = v;
-      kv[i] = detail::evaluate(system, q, v, s.t + c[i] * h, stats);
+      kv[i] = detail::evaluate(system, q, v, s.t + c[i] * h, held, stats);
     }
     Eigen::VectorXd q5 = s.q, v5 = s.qd, error_q = Eigen::VectorXd::Zero(n), error_v = Eigen::VectorXd::Zero(n);
     for (int i = 0; i < 7; ++i) {
@@ -161,7 +198,7 @@ inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, do
       s.q = q5;
       s.qd = v5;
       ++stats.steps;
-      detail::carryOverPartition(system, s, stats);
+      detail::carryOverPartition(system, s, held, stats);
       if (observer) observer(s);
     } else {
       ++stats.rejected_steps;
@@ -169,6 +206,7 @@ inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, do
     const double factor = error == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(error, -0.2), 0.2, 5.0);
     h = std::min(options.max_step, h * factor);
   }
+  s.z += (s.t - t0) * z_rate;
   stats.newton_iterations += system.statistics().newton_iterations - newton_before;
 }
 

@@ -55,6 +55,18 @@ struct JointMotion {
   Vector3<T> alpha_bias = Vector3<T>::Zero(), accel_bias = Vector3<T>::Zero();
 };
 
+/// A driven joint's evaluation workspace, kept with its body's motion so that the tree
+/// pass writes only into caller-owned data (sized on first use, then reused).
+template <typename T>
+struct DrivenJointData {
+  DrivenJointMotion motion;  // the double evaluation
+  Eigen::VectorXd inputs, rates;
+  Eigen::VectorXd shifted_inputs, shifted_rates;  // dual numbers: the central differences
+  Eigen::MatrixXd J_omega_plus, J_v_plus;
+  JointMotion<T> frame, own;  // a driven frame carrying the joint's own coordinates
+  Matrix3X<T> J_omega, J_v;   // the driven inputs' Jacobian columns, joint frame
+};
+
 template <typename T>
 struct BodyMotion {
   Matrix3<T> rotation;                 // body frame → ground
@@ -67,6 +79,7 @@ struct BodyMotion {
   JointMotion<T> joint;
   Matrix3<T> joint_frame;
   Vector3<T> lever;
+  DrivenJointData<T> driven;  // driven joints only
 };
 
 
@@ -160,9 +173,10 @@ JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
 }
 
 /// A driven joint's motion in double at input values and rates, with its Jacobian columns.
-inline void drivenJointMotionAt(const Joint& joint, const double* inputs, const double* rates, DrivenJointMotion& d,
+inline void drivenJointMotionAt(const Joint& joint, const double* inputs, const double* rates,
+                                ValueView u, DrivenJointMotion& d,
                                 JointMotion<double>& m) {
-  joint.driven->evaluate(inputs, rates, d);
+  joint.driven->evaluate(inputs, rates, u, d);
   m.rotation = d.rotation;
   m.translation = d.translation;
   m.omega = d.J_omega * Eigen::Map<const Eigen::VectorXd>(rates, d.J_omega.cols());
@@ -178,11 +192,12 @@ inline void drivenJointMotionAt(const Joint& joint, const double* inputs, const 
 /// because exact ones would need second-order dual numbers, which Ceres' Jet cannot nest
 /// inside Eigen expressions.
 template <typename T>
-void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>& qd, Eigen::Matrix<T, 3, Eigen::Dynamic>& J_omega,
-                       Eigen::Matrix<T, 3, Eigen::Dynamic>& J_v, JointMotion<T>& m) {
+void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>& qd,
+                       ValueView u, DrivenJointData<T>& w, JointMotion<T>& m) {
   const auto count = static_cast<Eigen::Index>(joint.driven_inputs.size());
-  thread_local DrivenJointMotion d;
-  thread_local Eigen::VectorXd inputs, rates;
+  DrivenJointMotion& d = w.motion;
+  Eigen::VectorXd &inputs = w.inputs, &rates = w.rates;
+  Matrix3X<T> &J_omega = w.J_omega, &J_v = w.J_v;
   inputs.resize(count);
   rates.resize(count);
   for (Eigen::Index k = 0; k < count; ++k) {
@@ -190,12 +205,12 @@ void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>
     rates[k] = scalarValue(qd[joint.driven_inputs[static_cast<std::size_t>(k)]]);
   }
   if constexpr (std::is_same_v<T, double>) {
-    drivenJointMotionAt(joint, inputs.data(), rates.data(), d, m);
+    drivenJointMotionAt(joint, inputs.data(), rates.data(), u, d, m);
     J_omega = d.J_omega;
     J_v = d.J_v;
   } else {
     JointMotion<double> centre;
-    drivenJointMotionAt(joint, inputs.data(), rates.data(), d, centre);
+    drivenJointMotionAt(joint, inputs.data(), rates.data(), u, d, centre);
     J_omega.resize(3, count);
     J_v.resize(3, count);
     auto setValues = [](auto& jet_matrix, const auto& values) {
@@ -210,8 +225,8 @@ void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>
     setValues(m.accel_bias, centre.accel_bias);
     setValues(J_omega, d.J_omega);
     setValues(J_v, d.J_v);
-    thread_local Eigen::VectorXd shifted_inputs, shifted_rates;
-    thread_local Eigen::MatrixXd J_omega_plus, J_v_plus;
+    Eigen::VectorXd &shifted_inputs = w.shifted_inputs, &shifted_rates = w.shifted_rates;
+    Eigen::MatrixXd &J_omega_plus = w.J_omega_plus, &J_v_plus = w.J_v_plus;
     constexpr double h = 1e-6;
     constexpr int dimension = decltype(T::v)::RowsAtCompileTime;
     for (int p = 0; p < dimension; ++p) {
@@ -225,7 +240,7 @@ void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>
           shifted_inputs[k] += sign * h * scalarValue(q[index].v[p]);
           shifted_rates[k] += sign * h * scalarValue(qd[index].v[p]);
         }
-        drivenJointMotionAt(joint, shifted_inputs.data(), shifted_rates.data(), d, side[s]);
+        drivenJointMotionAt(joint, shifted_inputs.data(), shifted_rates.data(), u, d, side[s]);
         if (s == 0) {
           J_omega_plus = d.J_omega;
           J_v_plus = d.J_v;
@@ -271,22 +286,21 @@ void composeJointMotion(const JointMotion<T>& frame, const JointMotion<T>& own, 
 }
 
 /// A driven joint's relative motion (with its own coordinates' motion composed on, if any)
-/// into `m`, and its inputs' Jacobian columns.
+/// into `m`, and its inputs' Jacobian columns into w.J_omega and w.J_v.
 template <typename T>
-void drivenBodyMotion(const Body& body, const VectorX<T>& q, const VectorX<T>& qd, Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega,
-                      Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v, JointMotion<T>& m) {
+void drivenBodyMotion(const Body& body, const VectorX<T>& q, const VectorX<T>& qd,
+                      ValueView u, DrivenJointData<T>& w, JointMotion<T>& m) {
   const Joint& joint = body.joint;
   const int c0 = body.first_coordinate, own_count = jointCoordinateCount(joint.type);
   if (own_count == 0) {
-    drivenJointMotion(joint, q, qd, driven_omega, driven_v, m);
+    drivenJointMotion(joint, q, qd, u, w, m);
     return;
   }
   // A driven frame carrying the joint's own motion (Model 4's front wheel: steered and
   // cambered by functions, spinning on its own coordinate).
-  thread_local JointMotion<T> frame, own;
-  drivenJointMotion(joint, q, qd, driven_omega, driven_v, frame);
-  jointMotion(joint, q.data() + c0, qd.data() + c0, own);
-  composeJointMotion(frame, own, own_count, driven_omega, driven_v, m);
+  drivenJointMotion(joint, q, qd, u, w, w.frame);
+  jointMotion(joint, q.data() + c0, qd.data() + c0, w.own);
+  composeJointMotion(w.frame, w.own, own_count, w.J_omega, w.J_v, m);
 }
 
 /// The velocity and bias accelerations of a body from its parent's (none for the ground)
@@ -312,10 +326,12 @@ void propagateVelocities(const BodyMotion<T>* parent, BodyMotion<T>& out) {
                    rpj * m.accel_bias;
 }
 
-/// Body k's motion at (q, q̇), from its parent's (which must be up to date). `bodies` must
-/// have one entry per body; its matrices are resized on first use only.
+/// Body k's motion at (q, q̇) and exogenous inputs u (read by driven joints only), from its
+/// parent's (which must be up to date). `bodies` must have one entry per body; its matrices
+/// are resized on first use only.
 template <typename T>
-void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
+void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, const VectorX<T>& qd,
+                      std::vector<BodyMotion<T>>& bodies, ValueView u = {}) {
   const int n = model.coordinateCount();
   const Body& body = model.bodies()[k];
   const Joint& joint = body.joint;
@@ -328,9 +344,9 @@ void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, co
   }
   const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
   const bool driven = joint.driven != nullptr;
-  thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
+  const Matrix3X<T> &driven_omega = out.driven.J_omega, &driven_v = out.driven.J_v;
   if (driven)
-    drivenBodyMotion(body, q, qd, driven_omega, driven_v, out.joint);
+    drivenBodyMotion(body, q, qd, u, out.driven, out.joint);
   else
     jointMotion(joint, q.data() + c0, qd.data() + c0, out.joint);
   const JointMotion<T>& m = out.joint;
@@ -367,10 +383,11 @@ void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, co
     }
 }
 
-/// All bodies' motion at (q, q̇).
+/// All bodies' motion at (q, q̇) and inputs u.
 template <typename T>
-void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
-  for (std::size_t k = 0; k < model.bodies().size(); ++k) updateBodyMotion(model, k, q, qd, bodies);
+void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>& qd,
+                      std::vector<BodyMotion<T>>& bodies, ValueView u = {}) {
+  for (std::size_t k = 0; k < model.bodies().size(); ++k) updateBodyMotion(model, k, q, qd, bodies, u);
 }
 
 /// The velocity pass alone for body k: its velocities and bias accelerations at new speeds
@@ -378,12 +395,11 @@ void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>&
 /// its parent's velocities (which must be up to date).
 template <typename T>
 void updateBodyVelocities(const Model& model, std::size_t k, const VectorX<T>& q, const VectorX<T>& qd,
-                          std::vector<BodyMotion<T>>& bodies) {
+                          std::vector<BodyMotion<T>>& bodies, ValueView u = {}) {
   const Body& body = model.bodies()[k];
   BodyMotion<T>& out = bodies[k];
   if (body.joint.driven) {
-    thread_local Eigen::Matrix<T, 3, Eigen::Dynamic> driven_omega, driven_v;
-    drivenBodyMotion(body, q, qd, driven_omega, driven_v, out.joint);
+    drivenBodyMotion(body, q, qd, u, out.driven, out.joint);
   } else {
     jointRates(body.joint.type, qd.data() + body.first_coordinate, out.joint);
   }
@@ -392,8 +408,9 @@ void updateBodyVelocities(const Model& model, std::size_t k, const VectorX<T>& q
 
 /// The velocity pass of every body.
 template <typename T>
-void updateBodyVelocities(const Model& model, const VectorX<T>& q, const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies) {
-  for (std::size_t k = 0; k < model.bodies().size(); ++k) updateBodyVelocities(model, k, q, qd, bodies);
+void updateBodyVelocities(const Model& model, const VectorX<T>& q, const VectorX<T>& qd,
+                          std::vector<BodyMotion<T>>& bodies, ValueView u = {}) {
+  for (std::size_t k = 0; k < model.bodies().size(); ++k) updateBodyVelocities(model, k, q, qd, bodies, u);
 }
 
 /// The motion of a point fixed in a body (or in the ground), into `out`, which allocates

@@ -10,7 +10,9 @@
 // chassis; roll_rad and pitch_rad are its φ and θ; sideslip_rad is atan2(v_y, v_x) of its
 // centre of mass; delta_*_rad are the road wheels' steer angles relative to the chassis.
 
+#include <array>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,13 +58,24 @@ std::vector<std::string> simulationChannels();
 std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
                                     const Eigen::VectorXd& qdd_independent, double t);
 
+/// A vehicle model built for a maneuver, to be shared (read only) by any number of runs,
+/// also on several threads. Its rack follows `maneuver`, which must outlive it.
+std::shared_ptr<const VehicleModel> buildVehicleForManeuver(
+    const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+
 /// A model set up for a maneuver: built, in its own static equilibrium, and rolling at the
-/// initial speed with its wheel spins matched to it. Not copyable: the embedding refers to
-/// the model it owns.
+/// initial speed with its wheel spins matched to it. The vehicle model is constant and may
+/// be shared; everything the run changes is its own: the embedding's data, the state
+/// (q_i, q̇_i and the speed hold's integral z), the inputs u and the integrator's
+/// workspace. Not copyable: the embedding and the inputs' views refer to its members.
 class VehicleRun {
  public:
   VehicleRun(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver, const SimulationOptions& options,
              const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+  /// On a shared model built for the same maneuver (buildVehicleForManeuver).
+  VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec, const Maneuver& maneuver,
+             const SimulationOptions& options);
   VehicleRun(const VehicleRun&) = delete;
   VehicleRun& operator=(const VehicleRun&) = delete;
 
@@ -76,22 +89,29 @@ class VehicleRun {
 
   const IntegrationState& state() const { return state_; }
   const Embedding<double>& system() const { return system_; }
-  const VehicleModel& vehicle() const { return vehicle_; }
+  const VehicleModel& vehicle() const { return *vehicle_; }
+  /// The inputs u and auxiliary states z the next evaluation at the current state reads.
+  EvaluationInputs inputs() const;
   const StaticEquilibrium& equilibrium() const { return equilibrium_; }
   const IntegratorStatistics& statistics() const { return statistics_; }
 
  private:
+  /// The forces, the initial state and the first evaluation, after the members are built.
+  void setUp(const VehicleSpec& spec);
   /// A core error (Newton, a singular B_d) as a SimulationError with the time and the state.
   SimulationError stopped(const std::runtime_error& e) const;
 
   Maneuver maneuver_;
   SimulationOptions options_;
-  VehicleModel vehicle_;
+  std::shared_ptr<const VehicleModel> vehicle_;
   StaticEquilibrium equilibrium_;
   VehicleForces forces_;
   Embedding<double> system_;
-  std::shared_ptr<SpeedHold> speed_hold_;
   IntegrationState state_;
+  // u: the speed for C_r(V), held over each step; ż: the speed hold's, if any.
+  std::array<double, kVehicleInputCount> u_{};
+  IntegratorInputs integrator_inputs_;
+  StepWorkspace workspace_;
   IntegratorStatistics statistics_;
   FixedStepMethod method_ = FixedStepMethod::RungeKutta4;
   long steps_ = 0;  // full fixed steps taken
@@ -103,6 +123,10 @@ class VehicleRun {
 SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
                           const SimulationOptions& options,
                           const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+/// The same on a shared model built for `maneuver` (buildVehicleForManeuver); runs on one
+/// model may go on side by side on several threads.
+SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
+                          const Maneuver& maneuver, const SimulationOptions& options);
 
 /// The result as CSV (one header line), written atomically.
 std::string simulationCsv(const SimulationResult& result);

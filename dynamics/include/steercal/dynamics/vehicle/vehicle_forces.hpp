@@ -7,6 +7,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "steercal/dynamics/mbs/embedding.hpp"
@@ -22,20 +23,27 @@ struct SpringPreloads {
 };
 
 /// A PI controller on the chassis's forward speed, driving the front wheels with a force at
-/// their centres along their heading. The integral is state of the simulation, advanced
-/// between steps (advance()), so the right-hand side stays a function of (t, q, q̇).
+/// their centres along their heading. Its integral ∫(target − V) dt, m, is the auxiliary
+/// state z[kSpeedHoldIntegral] of the simulation (IntegrationState::z), which the integrator
+/// advances by Δt·integralRate(V) per step, V held from the step's start: the discrete
+/// update of a sampled controller, as the output reproduces to the last digit.
 struct SpeedHold {
   double target = 0.0;              // m/s
   double proportional_gain = 0.0;   // N per m/s
   double integral_gain = 0.0;       // N per m
-  double integral = 0.0;            // ∫(target − V) dt, m
-  double force(double speed) const { return proportional_gain * (target - speed) + integral_gain * integral; }
-  void advance(double speed, double dt) { integral += (target - speed) * dt; }
+  double force(double speed, double integral) const {
+    return proportional_gain * (target - speed) + integral_gain * integral;
+  }
+  double integralRate(double speed) const { return target - speed; }
 };
+
+/// The speed hold's integral in the auxiliary states z, and their count with a speed hold.
+inline constexpr int kSpeedHoldIntegral = 0;
+inline constexpr int kSpeedHoldStateCount = 1;
 
 struct ForceOptions {
   LongitudinalMode longitudinal = LongitudinalMode::Rolling;
-  std::shared_ptr<SpeedHold> speed_hold;  // none: coasting
+  std::optional<SpeedHold> speed_hold;  // none: coasting
 };
 
 struct VehicleForces {

@@ -61,6 +61,11 @@ struct SuspensionAttachments {
   std::array<BodyPoint, 2> rear_damper_top, rear_damper_bottom;
 };
 
+/// The layout of a vehicle model's exogenous inputs u (evaluation_inputs.hpp), which every
+/// evaluation is given: the forward speed, m/s, that Model 4's eq. 19 correction C_r(V) is
+/// evaluated at (the simulation holds it over each step; the static setup uses 0).
+enum VehicleInput { kSteeringSpeed = 0, kVehicleInputCount };
+
 struct VehicleModel {
   VehicleModelKind kind = VehicleModelKind::Model1;
   Model model;                  // with the rack's driving constraint as its last constraint
@@ -72,9 +77,7 @@ struct VehicleModel {
   std::array<int, 2> lca{}, lca_coordinate{};          // by side
   std::array<WheelIndices, 4> wheels{};                // by WheelPosition
   SuspensionAttachments attachments;
-  /// Model 4: the wheel's (z, r, φ) for the validity check, and the speed the eq. 19
-  /// correction C_r(V) is evaluated at (set by the simulation each step).
-  std::shared_ptr<double> steering_speed = std::make_shared<double>(0.0);
+  /// Model 4: the wheel's (z, r, φ) for the validity check.
   std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> steering;  // by side, Model 4
   std::array<double, 2> lca_height_amplitude{}, lca_height_phase{}, lca_height_offset{};
   /// LCA_U's height change z(θ) of one side, as the kinematics defines it.
