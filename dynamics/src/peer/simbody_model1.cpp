@@ -370,7 +370,7 @@ struct SimbodyModel1::Impl {
   /// Fits every mobilizer to our assembled initial state: the equilibrium pose rolling at the
   /// maneuver's speed, as simulate() starts it.
   void fitInitialState() {
-    const VehicleForces our_forces = makeVehicleForces(spec, ours, equilibrium.preloads, {mode, nullptr});
+    const VehicleForces our_forces = makeVehicleForces(spec, ours, equilibrium.preloads, {mode, std::nullopt});
     Embedding<double> system_ours(ours.model, ours.independent);
     for (const auto& element : our_forces.elements) system_ours.addForceElement(element);
     system_ours.setCoordinates(equilibrium.q);

@@ -17,9 +17,9 @@
 // the force elements, the decoupled coordinates) and one EmbeddingData, everything its
 // evaluations write; one Embedding per simulation. The State (t, q_i, q̇_i, z) is the
 // caller's (IntegrationState), and the inputs u and z come with each evaluation
-// (EvaluationInputs). The kernels (tree pass, Φ, B and γ, Kane's assembly) do not branch
-// on values of the state; Newton, the LU pivoting and repartition() are the driver code
-// around them.
+// (EvaluationInputs). The kernels (tree pass, Φ, B and γ, Kane's assembly) branch on the
+// structure only (joint and constraint types, patterns), never on values of the state;
+// Newton, the LU pivoting and repartition() are the driver code around them.
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
