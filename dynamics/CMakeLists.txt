@@ -10,9 +10,22 @@ target_link_libraries(steercal_dynamics PUBLIC steercal_common Eigen3::Eigen PRI
 # Driven joints differentiate their functions with ceres::Jet (header-only use).
 target_link_libraries(steercal_dynamics PUBLIC Ceres::ceres)
 
-# The vehicle models of DESIGN §3 on the core: builders, forces, static setup, maneuvers.
+# The vehicle models of DESIGN §3 on the core: the model registry and the subsystem
+# builders (src/vehicle/subsystems), forces, static setup, maneuvers.
 add_library(steercal_vehicle
   src/vehicle/vehicle_model.cpp
+  src/vehicle/model_registry.cpp
+  src/vehicle/subsystems/vehicle_build.cpp
+  src/vehicle/subsystems/chassis.cpp
+  src/vehicle/subsystems/steering.cpp
+  src/vehicle/subsystems/front_corner.cpp
+  src/vehicle/subsystems/uca_split.cpp
+  src/vehicle/subsystems/front_double_wishbone.cpp
+  src/vehicle/subsystems/front_rs_composite.cpp
+  src/vehicle/subsystems/front_swing_arm.cpp
+  src/vehicle/subsystems/rear_axle.cpp
+  src/vehicle/subsystems/suspension_forces.cpp
+  src/vehicle/subsystems/tyres.cpp
   src/vehicle/maneuver.cpp
   src/vehicle/vehicle_forces.cpp
   src/vehicle/static_equilibrium.cpp

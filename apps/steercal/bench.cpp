@@ -51,6 +51,15 @@ struct ModelTiming {
   std::vector<double> seconds_per_simulated_second;  // by scheme
 };
 
+/// "1,2,3,4; 4 needs --coeffs", from the registry.
+std::string modelListHelp() {
+  std::vector<std::string> needing;
+  for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
+    if (entry.needs_coefficients) needing.emplace_back(entry.name);
+  return joinedNames(modelChoices(false), ",", ",") + "; " + joinedNames(needing, ", ", " and ") +
+         (needing.size() == 1 ? " needs" : " need") + " --coeffs";
+}
+
 }  // namespace
 
 void addBenchCommand(CLI::App& app) {
@@ -61,27 +70,28 @@ void addBenchCommand(CLI::App& app) {
   command->add_option("--coeffs", args->coeffs, "Model 4's coefficient-file prefix (without it, Model 4 is skipped)");
   command->add_option("--repeats", args->repeats, "Repeats per figure; medians are reported")->check(CLI::Range(1, 1000));
   command->add_option("--out", args->out, "Directory for bench.json and bench.md");
-  command->add_option("--models", args->models, "Only these multibody models (1,2,3,4; 4 needs --coeffs)")
+  command->add_option("--models", args->models, "Only these multibody models (" + modelListHelp() + ")")
       ->delimiter(',')
-      ->check(CLI::IsMember({"1", "2", "3", "4"}));
+      ->check(CLI::IsMember(modelChoices(false)));
   command->add_flag("!--no-peer", args->peer, "Skip the linear model and the Simbody peer");
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
     dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
-    std::vector<std::string> models = {"1", "2", "3"};
     std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
-    if (!args->coeffs.empty()) {
-      steering = dynamics::loadSteeringFiles(args->coeffs);
-      models.push_back("4");
-    }
+    if (!args->coeffs.empty()) steering = dynamics::loadSteeringFiles(args->coeffs);
+    std::vector<std::string> models;
+    for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
+      if (!entry.needs_coefficients || !args->coeffs.empty()) models.emplace_back(entry.name);
     if (!args->models.empty()) {
-      if (std::find(args->models.begin(), args->models.end(), "4") != args->models.end() && args->coeffs.empty())
-        throw std::invalid_argument("--models 4: Model 4 needs --coeffs, its coefficient-file prefix");
+      for (const std::string& model : args->models)
+        if (dynamics::findVehicleModel(model)->needs_coefficients && args->coeffs.empty())
+          throw std::invalid_argument("--models " + model + ": Model " + model +
+                                      " needs --coeffs, its coefficient-file prefix");
       models = args->models;
     }
     std::vector<ModelTiming> timings;
     for (const std::string& model : models) {
-      const auto kind = static_cast<dynamics::VehicleModelKind>(std::stoi(model) - 1);
+      const dynamics::VehicleModelKind kind = dynamics::findVehicleModel(model)->kind;
       ModelTiming timing{model, 0.0, {}};
       for (const Scheme& scheme : kSchemes) {
         dynamics::SimulationOptions options;
@@ -168,7 +178,7 @@ void addBenchCommand(CLI::App& app) {
     };
     for (const ModelTiming& t : timings) addRow(t);
     if (args->peer) addRow(linear);
-    const bool model1 = timings.front().model == "1";
+    const bool model1 = timings.front().model == dynamics::vehicleModelName(dynamics::VehicleModelKind::Model1);
     if (simbody_rhs_us > 0.0 && model1) {
       md += formatted("| Simbody, Model 1 (RK–Merson, accuracy 1e-3) | %.3f ms | — | — | %.2f µs | %.0f× |\n", 1e3 * simbody_second,
                       simbody_rhs_us, 1.0 / simbody_second);

@@ -26,7 +26,7 @@ namespace {
 
 struct CompareArguments {
   std::string vehicle, maneuver, out, reference = "1";
-  std::vector<std::string> models{"1", "2", "3", "4", "linear"};
+  std::vector<std::string> models = modelChoices(true);
   ModelArguments model;
 };
 
@@ -69,19 +69,20 @@ void addCompareCommand(CLI::App& app) {
   auto* command = app.add_subcommand("compare", "Run several models through a maneuver and compare them with a reference (Fig. 2, Fig. 3)");
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
   command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML)")->required();
-  command->add_option("--models", args->models, "Comma-separated: 1, 2, 3, 4, linear")->delimiter(',')
-      ->check(CLI::IsMember({"1", "2", "3", "4", "linear"}));
+  command->add_option("--models", args->models, "Comma-separated: " + joinedNames(modelChoices(true), ", ", ", "))->delimiter(',')
+      ->check(CLI::IsMember(modelChoices(true)));
   command->add_option("--reference", args->reference, "The model the others are measured against")
-      ->check(CLI::IsMember({"1", "2", "3", "4", "linear"}));
+      ->check(CLI::IsMember(modelChoices(true)));
   command->add_option("--out", args->out, "Output directory: run_<model>.csv, comparison.md/.json, fig2.svg, fig3.svg")->required();
   addModelOptions(*command, args->model);
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
     std::vector<std::string> models = args->models;
-    if (std::find(models.begin(), models.end(), "4") != models.end() && args->model.coeffs.empty())
-      throw CommandError("Model 4 is among --models but --coeffs PREFIX is not given (its steering and camber functions "
-                         "PREFIX_{delta,gamma}_{left,right}.json); give it, or leave 4 out of --models");
+    for (const std::string& model : models)
+      if (const auto* entry = dynamics::findVehicleModel(model); entry && entry->needs_coefficients && args->model.coeffs.empty())
+        throw CommandError("Model " + model + " is among --models but --coeffs PREFIX is not given (its steering and camber "
+                           "functions PREFIX_{delta,gamma}_{left,right}.json); give it, or leave " + model + " out of --models");
     if (std::find(models.begin(), models.end(), args->reference) == models.end()) models.insert(models.begin(), args->reference);
     ModelArguments options = args->model;
     if (options.output_dt == 0.0) options.output_dt = 0.01;  // a common grid for the error measures
@@ -103,7 +104,7 @@ void addCompareCommand(CLI::App& app) {
     // Fig. 2: the reference against the linear model; Fig. 3: the multibody models.
     std::vector<std::string> fig2{args->reference}, fig3;
     if (runs.count("linear") && args->reference != "linear") fig2.push_back("linear");
-    for (const char* m : {"1", "2", "3", "4"})
+    for (const std::string& m : dynamics::vehicleModelNames())
       if (runs.count(m)) fig3.push_back(m);
     if (fig2.size() > 1) plotFigure(dir, "fig2", modelLabel(args->reference) + " and the linear model: " + maneuver.name, fig2);
     if (fig3.size() > 1) plotFigure(dir, "fig3", "Models " + [&] {

@@ -29,7 +29,7 @@ void addSimulateCommand(CLI::App& app) {
   auto* command = app.add_subcommand("simulate", "Run one vehicle model through a maneuver (DESIGN §3, §7)");
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
   command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML, docs/maneuver-file.md)")->required();
-  command->add_option("--model", args->model.model, "1, 2, 3, 4 or linear")->required()->check(CLI::IsMember({"1", "2", "3", "4", "linear"}));
+  command->add_option("--model", args->model.model, modelChoiceText(true))->required()->check(CLI::IsMember(modelChoices(true)));
   command->add_option("--out", args->out, "Output CSV (written atomically)")->required();
   addModelOptions(*command, args->model);
   command->callback([args] {

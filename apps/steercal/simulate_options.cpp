@@ -6,6 +6,20 @@
 
 namespace steercal::cli {
 
+std::vector<std::string> modelChoices(bool with_linear) {
+  std::vector<std::string> names = dynamics::vehicleModelNames();
+  if (with_linear) names.emplace_back("linear");
+  return names;
+}
+
+std::string joinedNames(const std::vector<std::string>& names, const std::string& separator, const std::string& last) {
+  std::string text;
+  for (std::size_t k = 0; k < names.size(); ++k) text += (k == 0 ? "" : k + 1 == names.size() ? last : separator) + names[k];
+  return text;
+}
+
+std::string modelChoiceText(bool with_linear) { return joinedNames(modelChoices(with_linear), ", ", " or "); }
+
 void addModelOptions(CLI::App& command, ModelArguments& args) {
   command.add_option("--coeffs", args.coeffs,
                      "Model 4: coefficient-file prefix P of P_{delta,gamma}_{left,right}.json (as `steercal fit --side both` writes)");
@@ -37,18 +51,16 @@ dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Man
                                     const ModelArguments& args) {
   const dynamics::SimulationOptions options = simulationOptions(args);
   if (model == "linear") return dynamics::simulateLinear(spec, maneuver, options);
-  const dynamics::VehicleModelKind kind = model == "1"   ? dynamics::VehicleModelKind::Model1
-                                          : model == "2" ? dynamics::VehicleModelKind::Model2
-                                          : model == "3" ? dynamics::VehicleModelKind::Model3
-                                          : model == "4" ? dynamics::VehicleModelKind::Model4
-                                                         : throw CommandError("--model '" + model + "': expected 1, 2, 3, 4 or linear");
+  const dynamics::VehicleModelEntry* entry = dynamics::findVehicleModel(model);
+  if (!entry) throw CommandError("--model '" + model + "': expected " + modelChoiceText(true));
   std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
-  if (kind == dynamics::VehicleModelKind::Model4) {
+  if (entry->needs_coefficients) {
     if (args.coeffs.empty())
-      throw CommandError("--model 4 needs --coeffs PREFIX: the steering and camber functions PREFIX_{delta,gamma}_{left,right}.json");
+      throw CommandError("--model " + model + " needs --coeffs PREFIX: the steering and camber functions "
+                         "PREFIX_{delta,gamma}_{left,right}.json");
     steering = dynamics::loadSteeringFiles(args.coeffs);
   }
-  return dynamics::simulate(spec, kind, maneuver, options, steering);
+  return dynamics::simulate(spec, entry->kind, maneuver, options, steering);
 }
 
 }  // namespace steercal::cli

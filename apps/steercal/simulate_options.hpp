@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "steercal/dynamics/vehicle/simulation.hpp"
 
@@ -18,10 +19,19 @@ struct ModelArguments {
   std::string longitudinal = "rolling";
 };
 
+/// The model names the CLI accepts: the registry's (dynamics/vehicle/model_registry.hpp) and,
+/// when asked, "linear".
+std::vector<std::string> modelChoices(bool with_linear);
+/// Names joined for a help text: `separator` between them, `last` before the last one.
+std::string joinedNames(const std::vector<std::string>& names, const std::string& separator, const std::string& last);
+/// The choices for a help text or a message: "1, 2, 3, 4 or linear".
+std::string modelChoiceText(bool with_linear);
+
 void addModelOptions(CLI::App& command, ModelArguments& args);
 dynamics::SimulationOptions simulationOptions(const ModelArguments& args);
 
-/// Runs "1".."4" or "linear"; Model 4 reads args.coeffs (a CommandError if missing).
+/// Runs a registered model or "linear"; a model that needs coefficient files reads
+/// args.coeffs (a CommandError if missing).
 dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver, const std::string& model,
                                     const ModelArguments& args);
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "command_run.hpp"
+#include "steercal/dynamics/vehicle/model_registry.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -61,6 +62,26 @@ TEST(Commands, BadUnitIsAUsageError) {
   const CommandRun r = run({"corner", "--vehicle", kReference, "--rack", "5deg", "--height", "0"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--rack '5deg'"), std::string::npos) << r.err;
+}
+
+// The CLI's model choices are the registry's: each command's --model(s) check lists exactly
+// the registered names (and linear where the command runs the linear model), and a name
+// the registry lacks is refused.
+TEST(Commands, ModelChoicesComeFromTheRegistry) {
+  std::string names;
+  for (const std::string& name : dynamics::vehicleModelNames()) names += (names.empty() ? "" : ",") + name;
+  ASSERT_FALSE(names.empty());
+  for (const auto& [command, choices] : {std::pair<std::string, std::string>{"simulate", "{" + names + ",linear}"},
+                                         {"compare", "{" + names + ",linear}"}, {"bench", "{" + names + "}"}}) {
+    const CommandRun r = run({command, "--help"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("TEXT:" + choices), std::string::npos) << command << ":\n" << r.out;
+  }
+  const std::string unknown = "model-" + names;  // no model is named so
+  ASSERT_EQ(dynamics::findVehicleModel(unknown), nullptr);
+  const CommandRun r = run({"simulate", "--vehicle", kReference, "--maneuver", "m.yaml", "--model", unknown, "--out", "x.csv"});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find(unknown), std::string::npos) << r.err;
 }
 
 TEST(Commands, SweepWritesTableAndSidecarWithProvenance) {

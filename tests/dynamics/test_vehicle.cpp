@@ -46,6 +46,12 @@ TEST(VehicleModels, Table1Counts) {
     const bool split = row.kind == VehicleModelKind::Model3 || row.kind == VehicleModelKind::Model4;
     // Model 3: 15 = 11 coupled + 4 wheel spins solved separately.
     EXPECT_EQ(v.decoupled.size(), split ? 4u : 0u);
+    // The registry holds the same row, which the builder checks every model against.
+    const TableOneCounts& counts = vehicleModel(row.kind).counts;
+    EXPECT_EQ(counts.bodies, static_cast<int>(row.bodies)) << "Model " << vehicleModelName(row.kind);
+    EXPECT_EQ(counts.coordinates, row.coordinates) << "Model " << vehicleModelName(row.kind);
+    EXPECT_EQ(counts.loop_equations, row.loops) << "Model " << vehicleModelName(row.kind);
+    EXPECT_EQ(counts.degrees_of_freedom, 15) << "Model " << vehicleModelName(row.kind);
   }
 }
 
@@ -87,10 +93,10 @@ TEST(StaticSetup, HoldsTheCarAtDesignRideHeight) {
   EXPECT_NEAR(rest.wheel_load[2], rest.wheel_load[3], 1e-6 * weight);
   EXPECT_LT(rest.residual, 1e-6 * weight);
   // Design ride height: the suspension at design, the tyres carrying the car.
-  EXPECT_EQ(rest.q[v.lca_coordinate[0]], 0.0);
+  EXPECT_EQ(rest.q[v.coordinate(VehicleCoordinate::LcaLeft)], 0.0);
   // The wheel centre is R0·cos γ above the disc's lowest point (design camber γ).
   const double camber = spec.front.corner(Side::Left).alignment.camber;
-  EXPECT_NEAR(rest.q[2], spec.tyres.front.unloaded_radius * std::cos(camber) - rest.tyre_deflection[0], 1e-9);
+  EXPECT_NEAR(rest.q[v.coordinate(VehicleCoordinate::ChassisZ)], spec.tyres.front.unloaded_radius * std::cos(camber) - rest.tyre_deflection[0], 1e-9);
   EXPECT_NEAR(rest.tyre_deflection[0], rest.wheel_load[0] / spec.tyres.front.vertical_stiffness, 1e-9);
   // At rest, every independent coordinate's acceleration is zero, up to the longitudinal
   // component of the front camber thrust on the pitched chassis (about 1e-3 N, which a real
@@ -134,7 +140,7 @@ const SimulationResult& run(const std::string& model, IntegratorKind integrator 
   const Maneuver m = referenceManeuver();
   SimulationResult r = model == "linear" ? simulateLinear(referenceCar(), m, options)
                        : model == "4"    ? simulate(referenceCar(), VehicleModelKind::Model4, m, options, eq20())
-                                         : simulate(referenceCar(), static_cast<VehicleModelKind>(std::stoi(model) - 1), m, options);
+                                         : simulate(referenceCar(), findVehicleModel(model)->kind, m, options);
   return cache.emplace(key, std::move(r)).first->second;
 }
 
@@ -372,11 +378,11 @@ TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
   auto drift = [&](double dt) {
     system.setCoordinates(rest.q);
     IntegrationState s{0.0, rest.q(v.independent), Eigen::VectorXd::Zero(14)};
-    s.qd[0] = 20.0;   // rolling forward
-    s.qd[2] = 0.15;   // bouncing
-    s.qd[3] = 0.3;    // rolling
-    s.qd[4] = -0.1;   // pitching
-    for (int k = 10; k < 14; ++k) s.qd[k] = 20.0 / 0.284;
+    s.qd[v.independentIndex(VehicleCoordinate::ChassisX)] = 20.0;       // rolling forward
+    s.qd[v.independentIndex(VehicleCoordinate::ChassisZ)] = 0.15;       // bouncing
+    s.qd[v.independentIndex(VehicleCoordinate::ChassisRoll)] = 0.3;     // rolling
+    s.qd[v.independentIndex(VehicleCoordinate::ChassisPitch)] = -0.1;   // pitching
+    for (WheelPosition p : kWheelPositions) s.qd[v.independentIndex(wheelSpin(p))] = 20.0 / 0.284;
     IntegratorStatistics stats;
     system.accelerations(s.q, s.qd, s.t);
     const double e0 = energy();

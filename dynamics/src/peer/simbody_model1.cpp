@@ -375,14 +375,7 @@ struct SimbodyModel1::Impl {
     for (const auto& element : our_forces.elements) system_ours.addForceElement(element);
     system_ours.setCoordinates(equilibrium.q);
     Eigen::VectorXd qi = equilibrium.q(ours.independent);
-    Eigen::VectorXd qdi = Eigen::VectorXd::Zero(qi.size());
-    qdi[0] = maneuver.initial_speed;
-    for (std::size_t k = 0; k < 4; ++k) {
-      const WheelIndices& w = ours.wheels[k];
-      const double radius = (w.front ? spec.tyres.front : spec.tyres.rear).unloaded_radius - equilibrium.tyre_deflection[k];
-      for (std::size_t i = 0; i < ours.independent.size(); ++i)
-        if (ours.independent[i] == w.spin_coordinate) qdi[static_cast<Eigen::Index>(i)] = maneuver.initial_speed / radius;
-    }
+    const Eigen::VectorXd qdi = rollingSpeeds(spec, ours, equilibrium, maneuver.initial_speed);
     system_ours.accelerations(qi, qdi, 0.0);
     const std::vector<BodyMotion<double>>& motion = system_ours.bodies();
 

@@ -71,20 +71,20 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
                              acceleration.y(),
                              omega.z(),
                              omega.x(),
-                             q[3],
+                             q[vehicle.coordinate(VehicleCoordinate::ChassisRoll)],
                              std::atan2(velocity.y(), velocity.x()),
                              velocity.norm(),
-                             q[vehicle.rack_coordinate],
+                             q[vehicle.coordinate(VehicleCoordinate::Rack)],
                              steer(0),
                              steer(1),
                              acceleration.x(),
-                             q[4]};
+                             q[vehicle.coordinate(VehicleCoordinate::ChassisPitch)]};
   const ForceInput<double> in{vehicle.model, bodies, q, system.speeds(), t};
   for (const auto& tyre : forces.tyres) {
     const TyreForces<double> f = tyre->evaluate(in);
     row.insert(row.end(), {f.fx, f.fy, f.fz});
   }
-  for (Side side : kBothSides) row.push_back(vehicle.wheelHeight(side, q[vehicle.lca_coordinate[sideIndex(side)]]));
+  for (Side side : kBothSides) row.push_back(vehicle.wheelHeight(side, q[vehicle.coordinate(lcaAngle(side))]));
   const Vec3 origin = bodies[static_cast<std::size_t>(vehicle.chassis)].origin;
   for (std::size_t k = 2; k < 4; ++k) {
     const WheelIndices& w = vehicle.wheels[k];
@@ -134,13 +134,7 @@ VehicleRun::VehicleRun(const VehicleSpec& spec, VehicleModelKind kind, const Man
   system_.setCoordinates(equilibrium_.q);
   // At rest at design ride height, then rolling at the initial speed.
   state_ = {0.0, equilibrium_.q(vehicle_.independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vehicle_.independent.size()))};
-  state_.qd[0] = maneuver.initial_speed;
-  for (std::size_t k = 0; k < 4; ++k) {
-    const WheelIndices& w = vehicle_.wheels[k];
-    const double radius = (w.front ? spec.tyres.front : spec.tyres.rear).unloaded_radius - equilibrium_.tyre_deflection[k];
-    for (std::size_t i = 0; i < vehicle_.independent.size(); ++i)
-      if (vehicle_.independent[i] == w.spin_coordinate) state_.qd[static_cast<Eigen::Index>(i)] = maneuver.initial_speed / radius;
-  }
+  state_.qd = rollingSpeeds(spec, vehicle_, equilibrium_, maneuver.initial_speed);
   method_ = options.integrator == IntegratorKind::ExplicitEuler       ? FixedStepMethod::ExplicitEuler
             : options.integrator == IntegratorKind::SemiImplicitEuler ? FixedStepMethod::SemiImplicitEuler
                                                                        : FixedStepMethod::RungeKutta4;
@@ -170,7 +164,9 @@ void VehicleRun::advance(double until) {
     if (!std::isfinite(state_.q[i]) || !std::isfinite(state_.qd[i]))
       throw SimulationError(formatted("Model %s diverged at t = %.6g s; state: %s", vehicleModelName(vehicle_.kind), state_.t,
                                       stateText(state_, system_.independent()).c_str()));
-  if (std::abs(system_.coordinates()[3]) > 1.0 || std::abs(system_.coordinates()[4]) > 1.0)
+  const Eigen::VectorXd& q = system_.coordinates();
+  if (std::abs(q[vehicle_.coordinate(VehicleCoordinate::ChassisRoll)]) > 1.0 ||
+      std::abs(q[vehicle_.coordinate(VehicleCoordinate::ChassisPitch)]) > 1.0)
     throw SimulationError(formatted("Model %s diverged at t = %.6g s: the chassis rolled or pitched beyond 1 rad; state: %s",
                                     vehicleModelName(vehicle_.kind), state_.t, stateText(state_, system_.independent()).c_str()));
 }
@@ -190,12 +186,12 @@ std::vector<double> VehicleRun::channels() {
 }
 
 std::optional<std::string> VehicleRun::rangeViolation() const {
-  if (vehicle_.kind != VehicleModelKind::Model4) return std::nullopt;
+  if (!vehicleModel(vehicle_.kind).needs_coefficients) return std::nullopt;
   const Eigen::VectorXd& q = system_.coordinates();
   for (Side side : kBothSides) {
     const WheelSteeringFunctions& f = *vehicle_.steering[sideIndex(side)];
-    const double z = vehicle_.wheelHeight(side, q[vehicle_.lca_coordinate[sideIndex(side)]]), r = q[vehicle_.rack_coordinate],
-                 phi = q[3];
+    const double z = vehicle_.wheelHeight(side, q[vehicle_.coordinate(lcaAngle(side))]),
+                 r = q[vehicle_.coordinate(VehicleCoordinate::Rack)], phi = q[vehicle_.coordinate(VehicleCoordinate::ChassisRoll)];
     for (const fit::SteeringFunction* function : {&f.delta, &f.gamma}) {
       const bool inside = function->z_range.contains(z) && function->r_range.contains(r) &&
                           (!function->phi_range || function->phi_range->contains(phi));

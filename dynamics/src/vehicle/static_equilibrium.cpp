@@ -11,6 +11,14 @@ namespace steercal::dynamics {
 namespace {
 
 constexpr int kUnknowns = 7;  // chassis z, φ, θ; spring preloads front L, R, rear L, R
+// The coordinates the first unknowns place, and the generalized forces that must vanish.
+constexpr std::size_t kPlacedCount = 3;
+constexpr std::array<VehicleCoordinate, kPlacedCount> kPlaced = {
+    VehicleCoordinate::ChassisZ, VehicleCoordinate::ChassisRoll, VehicleCoordinate::ChassisPitch};
+constexpr std::array<VehicleCoordinate, kUnknowns> kBalanced = {
+    VehicleCoordinate::ChassisZ, VehicleCoordinate::ChassisRoll, VehicleCoordinate::ChassisPitch,
+    VehicleCoordinate::LcaLeft,  VehicleCoordinate::LcaRight,    VehicleCoordinate::RearAxleZ,
+    VehicleCoordinate::RearAxleRoll};
 
 struct Evaluation {
   Eigen::Matrix<double, kUnknowns, 1> residual;
@@ -27,24 +35,17 @@ StaticEquilibrium solveStaticEquilibrium(const VehicleSpec& spec, const VehicleM
   // The independent coordinates whose generalized forces must vanish: chassis z, φ, θ, the
   // LCA angles, the axle's bounce and roll.
   const std::vector<int>& independent = vehicle.independent;
-  auto position = [&](int coordinate) {
-    for (std::size_t k = 0; k < independent.size(); ++k)
-      if (independent[k] == coordinate) return static_cast<Eigen::Index>(k);
-    throw std::logic_error("coordinate is not independent");
-  };
-  const std::array<Eigen::Index, kUnknowns> balanced = {position(2), position(3), position(4),
-                                                        position(vehicle.lca_coordinate[0]), position(vehicle.lca_coordinate[1]),
-                                                        position(vehicle.rear_axle_coordinate + 2),
-                                                        position(vehicle.rear_axle_coordinate + 3)};
+  std::array<Eigen::Index, kUnknowns> balanced{};
+  for (std::size_t k = 0; k < kUnknowns; ++k) balanced[k] = vehicle.independentIndex(kBalanced[k]);
+  std::array<int, kPlacedCount> placed{};
+  for (std::size_t k = 0; k < kPlacedCount; ++k) placed[k] = vehicle.coordinate(kPlaced[k]);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.coordinateCount());
   auto evaluate = [&](const Eigen::Matrix<double, kUnknowns, 1>& u) {
     Evaluation e;
     e.forces = makeVehicleForces(spec, vehicle, preloadsOf(u), {mode, nullptr});
     Embedding<double> system(model, independent);
     for (const auto& element : e.forces.elements) system.addForceElement(element);
-    q[2] = u[0];
-    q[3] = u[1];
-    q[4] = u[2];
+    for (std::size_t k = 0; k < kPlacedCount; ++k) q[placed[k]] = u[static_cast<Eigen::Index>(k)];
     system.setCoordinates(q);
     const Eigen::VectorXd qi = q(independent), zero = Eigen::VectorXd::Zero(qi.size());
     system.accelerations(qi, zero, 0.0);
@@ -116,6 +117,19 @@ StaticEquilibrium solveStaticEquilibrium(const VehicleSpec& spec, const VehicleM
     result.tyre_deflection[k] = f.deflection;
   }
   return result;
+}
+
+Eigen::VectorXd rollingSpeeds(const VehicleSpec& spec, const VehicleModel& vehicle, const StaticEquilibrium& rest,
+                              double speed) {
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vehicle.independent.size()));
+  qd[vehicle.independentIndex(VehicleCoordinate::ChassisX)] = speed;
+  for (WheelPosition p : kWheelPositions) {
+    const std::size_t k = static_cast<std::size_t>(p);
+    const WheelIndices& w = vehicle.wheels[k];
+    const double radius = (w.front ? spec.tyres.front : spec.tyres.rear).unloaded_radius - rest.tyre_deflection[k];
+    qd[vehicle.independentIndex(wheelSpin(p))] = speed / radius;
+  }
+  return qd;
 }
 
 }  // namespace steercal::dynamics

@@ -24,4 +24,9 @@ struct StaticEquilibrium {
 StaticEquilibrium solveStaticEquilibrium(const VehicleSpec& spec, const VehicleModel& vehicle,
                                          LongitudinalMode mode = LongitudinalMode::Rolling);
 
+/// The independent speeds of the car at rest in `rest` set rolling straight at `speed`, m/s:
+/// the chassis's forward speed, and each wheel's spin at its loaded radius.
+Eigen::VectorXd rollingSpeeds(const VehicleSpec& spec, const VehicleModel& vehicle, const StaticEquilibrium& rest,
+                              double speed);
+
 }  // namespace steercal::dynamics

@@ -1,150 +1,31 @@
 #pragma once
-// The tyre of DESIGN §5 (paper §5 and its reference 2) as a force element.
-//
-// Frames: the road is z = 0 of the ground frame, normal n = +z. The heading frame of a wheel
-// has x = normalize(s × n) (forward), y = n × x (left) and z = n, with s the unit spin axis
-// (pointing left on both sides). The contact point is the lowest point of the wheel disc
-// of unloaded radius R0; the tyre forces act at its projection onto the road, except the
-// rolling-mode longitudinal force, which acts at the wheel centre.
-//
-//   Fz = k·Δ + c·Δ̇ for penetration Δ > 0 (never pulling), else 0;
-//   α = atan2(v_y, √(v_x² + v_α²)), with (v_x, v_y) the contact point's velocity as fixed
-//       to the wheel carrier (the spin excluded), heading axes;
-//   Fy = −Cα·a + Cα²/(3μFz)·|a|·a − Cα³/(27μ²Fz²)·a³ with a = tan α, while |α| < α_sl =
-//       atan(3μFz/Cα); beyond, −μFz·sign α  (the Fiala/DADS cubic);
-//   Cα(Fz) = Cα,nom·sin(2·atan(Fz/(2·Fz,nom)))/sin(2·atan(0.5));
-//   camber thrust C_γ·ε·Fz/Fz,nom along y, ε the wheel plane's lean toward +y;
-//   Mz = −t_p(α)·Fy,slip, t_p falling linearly from t_p0 at α = 0 to 0 at α_sl;
-//   rolling mode: Fx = −f_r·Fz·v_x/√(v_x² + v_ε²) along x at the wheel centre;
-//   slip mode: Fx = Cκ(Fz)·κ with κ = (ω·R_e − v_x)/max(|v_x|, v_min), and (Fx, Fy) held
-//       inside the friction ellipse of radius μFz, at the contact point.
-// Deviations from DESIGN §5, all for tyres in the air or at rest: camber thrust scales with
-// Fz/Fz,nom (C_γ is its value at nominal load) so a wheel in the air has none; sign(v_x) is
-// smoothed over v_ε = 0.1 m/s; and the slip angle's denominator has a floor v_α = 0.5 m/s,
-// because DESIGN's atan2(v_y, |v_x|) jumps to ±90° at standstill and flips the side force
-// between ±μFz (a parked car would skid). At 100 km/h the floor changes α by 0.016 %, at
-// 40 km/h by 0.1 %.
+// A tyre as a force element: one tyre law (tyre_laws.hpp) on a wheel body. The forces act
+// at the contact point on the road, the rolling-mode longitudinal force at the wheel
+// centre (tyre_forces.hpp).
 
-#include <cmath>
+#include <utility>
+#include <variant>
 
 #include "steercal/dynamics/mbs/force_element.hpp"
-#include "steercal/kinematics/vehicle_spec.hpp"
+#include "steercal/dynamics/vehicle/tyre_forces.hpp"
+#include "steercal/dynamics/vehicle/tyre_laws.hpp"
 
 namespace steercal::dynamics {
-
-enum class LongitudinalMode { Rolling, Slip };
-
-/// Forces of one tyre, ground frame, and the quantities they came from.
-template <typename T>
-struct TyreForces {
-  Vector3<T> contact, centre;         // contact point on the road, wheel centre
-  Vector3<T> spin_axis;               // s, unit
-  Vector3<T> heading_x, heading_y;    // heading frame (z is the road normal)
-  T deflection = T(0.0), fz = T(0.0), fx = T(0.0), fy = T(0.0), fy_slip = T(0.0), mz = T(0.0);
-  T slip_angle = T(0.0), camber = T(0.0), vx = T(0.0);
-};
-
-/// The tyre law alone, from the wheel's state in the ground frame: its centre, unit spin
-/// axis s, centre velocity, the carrier's angular velocity (the wheel's, spin excluded) and
-/// the spin rate about s. Shared with the Simbody peer model, so both use the same law.
-template <typename T>
-TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vector3<T>& centre, const Vector3<T>& s,
-                         const Vector3<T>& centre_velocity, const Vector3<T>& carrier_omega, const T& spin_rate) {
-  using std::abs;
-  using std::atan;
-  using std::atan2;
-  using std::sin;
-  using std::sqrt;
-  using std::tan;
-  constexpr double kRestSpeed = 0.1;     // m/s, smoothing of sign(v_x)
-  constexpr double kMinSlipSpeed = 1.0;  // m/s, floor of the slip ratio's denominator
-  constexpr double kSlipAngleSpeed = 0.5;  // m/s, v_α
-  const Vector3<T> n = Vector3<T>::UnitZ();
-  TyreForces<T> f;
-  f.centre = centre;
-  f.spin_axis = s;
-  // Down the wheel plane, towards the road.
-  Vector3<T> down = s * s.dot(n) - n;
-  down /= down.norm();
-  const Vector3<T> lowest = centre + T(spec.unloaded_radius) * down;
-  f.heading_x = s.cross(n);
-  f.heading_x /= f.heading_x.norm();
-  f.heading_y = n.cross(f.heading_x);
-  f.contact = lowest;
-  f.contact.z() = T(0.0);
-  f.deflection = -lowest.z();
-  const Vector3<T> v = centre_velocity + carrier_omega.cross(f.contact - centre);
-  f.vx = f.heading_x.dot(v);
-  const T vy = f.heading_y.dot(v);
-  f.camber = atan2(-s.dot(n), sqrt(T(1.0) - s.dot(n) * s.dot(n)));
-  if (!(f.deflection > T(0.0))) return f;  // in the air
-  const T penetration_rate = -v.dot(n);
-  f.fz = T(spec.vertical_stiffness) * f.deflection + T(spec.vertical_damping) * penetration_rate;
-  if (!(f.fz > T(0.0))) {
-    f.fz = T(0.0);
-    return f;
-  }
-  const T mu_fz = T(spec.friction_coefficient) * f.fz;
-  const T c_alpha = T(spec.cornering_stiffness) * sin(T(2.0) * atan(f.fz / T(2.0 * spec.nominal_load))) /
-                    std::sin(2.0 * std::atan(0.5));
-  f.slip_angle = atan2(vy, sqrt(f.vx * f.vx + T(kSlipAngleSpeed * kSlipAngleSpeed)));
-  const T sliding_angle = atan(T(3.0) * mu_fz / c_alpha);
-  if (abs(f.slip_angle) < sliding_angle) {
-    const T a = tan(f.slip_angle);
-    f.fy_slip = -c_alpha * a + c_alpha * c_alpha / (T(3.0) * mu_fz) * abs(a) * a -
-                c_alpha * c_alpha * c_alpha / (T(27.0) * mu_fz * mu_fz) * a * a * a;
-    f.mz = -T(spec.pneumatic_trail) * (T(1.0) - abs(f.slip_angle) / sliding_angle) * f.fy_slip;
-  } else {
-    f.fy_slip = f.slip_angle > T(0.0) ? T(-1.0) * mu_fz : mu_fz;
-  }
-  f.fy = f.fy_slip + T(spec.camber_stiffness) * f.camber * f.fz / T(spec.nominal_load);
-  if (mode == LongitudinalMode::Rolling) {
-    f.fx = -T(spec.rolling_resistance) * f.fz * f.vx / sqrt(f.vx * f.vx + T(kRestSpeed * kRestSpeed));
-  } else {
-    const T rolling_radius = T(spec.unloaded_radius) - f.deflection;
-    const T slip = (spin_rate * rolling_radius - f.vx) / (abs(f.vx) > T(kMinSlipSpeed) ? abs(f.vx) : T(kMinSlipSpeed));
-    const T c_kappa = T(spec.longitudinal_stiffness) * f.fz / T(spec.nominal_load);
-    f.fx = c_kappa * slip;
-    const T total = sqrt(f.fx * f.fx + f.fy * f.fy);
-    if (total > mu_fz) {
-      f.fx *= mu_fz / total;
-      f.fy *= mu_fz / total;
-    }
-  }
-  return f;
-}
-
-/// The tyre's force and its moment about `point`, ground frame: Fz, Fy (and Fx in slip
-/// mode) at the contact point, the rolling-mode Fx at the wheel centre, and Mz about n
-/// with its component along the spin axis s removed: the aligning moment is the pneumatic
-/// trail's lever on the side force, which has no moment about s, so a cambered wheel's
-/// spin gets none of it.
-template <typename T>
-void tyreWrench(const TyreForces<T>& f, LongitudinalMode mode, const Vector3<T>& point, Vector3<T>& force,
-                Vector3<T>& torque) {
-  const Vector3<T> n = Vector3<T>::UnitZ();
-  Vector3<T> at_contact = f.fz * n + f.fy * f.heading_y;
-  Vector3<T> at_centre = Vector3<T>::Zero();
-  if (mode == LongitudinalMode::Rolling)
-    at_centre = f.fx * f.heading_x;
-  else
-    at_contact += f.fx * f.heading_x;
-  force = at_contact + at_centre;
-  torque = (f.contact - point).cross(at_contact) + (f.centre - point).cross(at_centre) +
-           f.mz * (n - f.spin_axis * f.spin_axis.dot(n));
-}
 
 template <typename T>
 class Tyre final : public ForceElement<T> {
  public:
-  Tyre(const TyreSpec& spec, int wheel_body, int spin_coordinate, const Vec3& spin_axis_in_body, LongitudinalMode mode)
-      : spec_(spec), body_(wheel_body), spin_coordinate_(spin_coordinate), axis_(spin_axis_in_body), mode_(mode) {}
+  Tyre(TyreLaw law, int wheel_body, int spin_coordinate, const Vec3& spin_axis_in_body, LongitudinalMode mode)
+      : law_(std::move(law)), body_(wheel_body), spin_coordinate_(spin_coordinate), axis_(spin_axis_in_body), mode_(mode) {}
 
   TyreForces<T> evaluate(const ForceInput<T>& in) const {
     const BodyMotion<T>& wheel = in.bodies[static_cast<std::size_t>(body_)];
     const Vector3<T> s = wheel.rotation * axis_.template cast<T>();
     const T spin_rate = in.qd[spin_coordinate_];
-    return tyreForces(spec_, mode_, wheel.origin, s, wheel.velocity, Vector3<T>(wheel.omega - spin_rate * s), spin_rate);
+    const Vector3<T> carrier_omega = wheel.omega - spin_rate * s;
+    return std::visit(
+        [&](const auto& law) { return law.forces(mode_, wheel.origin, s, wheel.velocity, carrier_omega, spin_rate); },
+        law_);
   }
 
   void apply(const ForceInput<T>& in, ForceOutput<T>& out) const override {
@@ -163,11 +44,12 @@ class Tyre final : public ForceElement<T> {
   /// The radial spring's energy, ½·k·Δ² while in contact.
   double potentialEnergy(const ForceInput<T>& in) const override {
     const double deflection = scalarValue(evaluate(in).deflection);
-    return deflection > 0.0 ? 0.5 * spec_.vertical_stiffness * deflection * deflection : 0.0;
+    if (!(deflection > 0.0)) return 0.0;
+    return std::visit([&](const auto& law) { return law.radialEnergy(deflection); }, law_);
   }
 
  private:
-  TyreSpec spec_;
+  TyreLaw law_;
   int body_, spin_coordinate_;
   Vec3 axis_;
   LongitudinalMode mode_;

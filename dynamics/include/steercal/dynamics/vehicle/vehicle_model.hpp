@@ -1,6 +1,7 @@
 #pragma once
 // The four multibody vehicle models of DESIGN §3 (paper §3, Table 1), built from a vehicle
-// file on the shared core (dynamics/mbs).
+// file on the shared core (dynamics/mbs) by the subsystem builders of
+// dynamics/src/vehicle/subsystems, following each model's recipe in model_registry.hpp.
 //
 // Frames: the ground frame is ISO 8855 (x forward, y left, z up) with the road at z = 0.
 // The chassis body frame is the chassis frame of the vehicle file (origin at the midpoint
@@ -15,7 +16,8 @@
 // |   2   |   12   |     26      |      11        | 15  |
 // |   3   |   12   |     26      |      11        | 15 (4 spins decoupled) |
 // |   4   |    9   |     19      |       4        | 15  |
-// The rack's driving constraint r = r(t) comes on top of the loop equations.
+// The rack's driving constraint r = r(t) comes on top of the loop equations. The registry
+// holds these counts, and the builder checks every model it builds against them.
 
 #include <array>
 #include <functional>
@@ -24,13 +26,12 @@
 #include <vector>
 
 #include "steercal/dynamics/mbs/model.hpp"
+#include "steercal/dynamics/vehicle/model_registry.hpp"
+#include "steercal/dynamics/vehicle/vehicle_coordinates.hpp"
 #include "steercal/fit/steering_function.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
 namespace steercal::dynamics {
-
-enum class VehicleModelKind { Model1, Model2, Model3, Model4 };
-const char* vehicleModelName(VehicleModelKind kind);
 
 /// The steering function pair of one front wheel for Model 4 (DESIGN §3, §6).
 struct WheelSteeringFunctions {
@@ -45,6 +46,11 @@ enum class WheelPosition { FrontLeft, FrontRight, RearLeft, RearRight };
 inline constexpr std::array<WheelPosition, 4> kWheelPositions = {WheelPosition::FrontLeft, WheelPosition::FrontRight,
                                                                  WheelPosition::RearLeft, WheelPosition::RearRight};
 const char* wheelPositionName(WheelPosition position);  // "fl", "fr", "rl", "rr"
+/// The spin coordinate of one wheel.
+constexpr VehicleCoordinate wheelSpin(WheelPosition position) {
+  return static_cast<VehicleCoordinate>(static_cast<int>(VehicleCoordinate::SpinFrontLeft) +
+                                        static_cast<int>(position));
+}
 
 struct WheelIndices {
   int body = 0;               // the spinning wheel
@@ -65,11 +71,11 @@ struct VehicleModel {
   VehicleModelKind kind = VehicleModelKind::Model1;
   Model model;                  // with the rack's driving constraint as its last constraint
   int loop_equations = 0;       // Table 1's count: constraint equations without the driver
+  CoordinateHandles coordinates;  // where each named coordinate is in q
   std::vector<int> independent;  // 14: chassis 6, LCA angles 2, axle z and roll, 4 spins
   std::vector<int> decoupled;   // Models 3 and 4: the spin coordinates
   int chassis = 0, rack = 0, rear_axle = 0;
-  int rack_coordinate = 0, rear_axle_coordinate = 0;  // the axle's first (x) coordinate
-  std::array<int, 2> lca{}, lca_coordinate{};          // by side
+  std::array<int, 2> lca{};                            // by side
   std::array<WheelIndices, 4> wheels{};                // by WheelPosition
   SuspensionAttachments attachments;
   /// Model 4: the wheel's (z, r, φ) for the validity check, and the speed the eq. 19
@@ -77,6 +83,11 @@ struct VehicleModel {
   std::shared_ptr<double> steering_speed = std::make_shared<double>(0.0);
   std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> steering;  // by side, Model 4
   std::array<double, 2> lca_height_amplitude{}, lca_height_phase{}, lca_height_offset{};
+  /// The index of a named coordinate in q.
+  int coordinate(VehicleCoordinate name) const { return coordinates[name]; }
+  /// Its position among the independent coordinates; throws std::logic_error when the
+  /// coordinate is not independent.
+  Eigen::Index independentIndex(VehicleCoordinate name) const;
   /// LCA_U's height change z(θ) of one side, as the kinematics defines it.
   double wheelHeight(Side side, double lca_angle) const;
   /// Where a body point is, chassis frame, with every coordinate zero (chassis at the
@@ -84,8 +95,9 @@ struct VehicleModel {
   Vec3 designPosition(const BodyPoint& point) const;
 };
 
-/// Builds a model. Model 4 needs both front wheels' functions (left, right); the others
-/// ignore them. Throws std::invalid_argument when Model 4's functions are missing.
+/// Builds a model from its registry recipe and checks it against its Table 1 counts. A model
+/// that needs coefficient files (Model 4) needs both front wheels' functions (left, right);
+/// the others ignore them. Throws std::invalid_argument when they are missing.
 VehicleModel buildVehicleModel(const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
                                const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
 

@@ -1,0 +1,13 @@
+#pragma once
+#include "vehicle_build.hpp"
+
+namespace steercal::dynamics {
+
+/// The pinion and column (when the recipe has them) and the rack, on the chassis.
+void addSteering(VehicleBuild& build);
+/// The rack–pinion gear r = c·θ_pinion, when the recipe has a pinion.
+void addRackPinionGear(VehicleBuild& build);
+/// The rack's driving constraint r = r(t), the model's last constraint.
+void addRackDriver(VehicleBuild& build, RackMotion rack);
+
+}  // namespace steercal::dynamics
