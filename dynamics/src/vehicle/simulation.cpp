@@ -47,14 +47,14 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
   sample.ay_mps2 = acceleration.y();
   sample.yaw_rate_radps = omega.z();
   sample.roll_rate_radps = omega.x();
-  sample.roll_rad = q[3];
+  sample.roll_rad = q[vehicle.coordinate(VehicleCoordinate::ChassisRoll)];
   sample.sideslip_rad = std::atan2(velocity.y(), velocity.x());
   sample.speed_mps = velocity.norm();
-  sample.rack_m = q[vehicle.rack_coordinate];
+  sample.rack_m = q[vehicle.coordinate(VehicleCoordinate::Rack)];
   sample.delta_fl_rad = steer(0);
   sample.delta_fr_rad = steer(1);
   sample.ax_mps2 = acceleration.x();
-  sample.pitch_rad = q[4];
+  sample.pitch_rad = q[vehicle.coordinate(VehicleCoordinate::ChassisPitch)];
   const ForceInput<double> in{vehicle.model, bodies, q, system.speeds(), t, {}};  // tyres read no inputs
   for (std::size_t k = 0; k < forces.tyres.size(); ++k) {
     const TyreForces<double> f = forces.tyres[k]->evaluate(in);
@@ -64,7 +64,7 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
   }
   for (Side side : kBothSides)
     sample.travel_m[sideIndex(side)] =
-        vehicle.wheelHeight(side, q[vehicle.lca_coordinate[sideIndex(side)]]);
+        vehicle.wheelHeight(side, q[vehicle.coordinate(lcaAngle(side))]);
   const Vec3 origin = bodies[static_cast<std::size_t>(vehicle.chassis)].origin;
   for (std::size_t k = 2; k < 4; ++k) {
     const WheelIndices& w = vehicle.wheels[k];
@@ -143,14 +143,7 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   system_.setCoordinates(equilibrium_.q);
   // At rest at design ride height, then rolling at the initial speed.
   state_.q = equilibrium_.q(vehicle.independent);
-  state_.qd = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vehicle.independent.size()));
-  state_.qd[0] = maneuver.initial_speed;
-  for (std::size_t k = 0; k < 4; ++k) {
-    const WheelIndices& w = vehicle.wheels[k];
-    const double radius = (w.front ? spec.tyres.front : spec.tyres.rear).unloaded_radius - equilibrium_.tyre_deflection[k];
-    for (std::size_t i = 0; i < vehicle.independent.size(); ++i)
-      if (vehicle.independent[i] == w.spin_coordinate) state_.qd[static_cast<Eigen::Index>(i)] = maneuver.initial_speed / radius;
-  }
+  state_.qd = rollingSpeeds(spec, vehicle, equilibrium_, maneuver.initial_speed);
   method_ = options_.integrator == IntegratorKind::ExplicitEuler       ? FixedStepMethod::ExplicitEuler
             : options_.integrator == IntegratorKind::SemiImplicitEuler ? FixedStepMethod::SemiImplicitEuler
                                                                         : FixedStepMethod::RungeKutta4;
@@ -187,7 +180,9 @@ void VehicleRun::advance(double until) {
     if (!std::isfinite(state_.q[i]) || !std::isfinite(state_.qd[i]))
       throw SimulationError(formatted("Model %s diverged at t = %.6g s; state: %s", vehicleModelName(vehicle_->kind), state_.t,
                                       stateText(state_, system_.independent()).c_str()));
-  if (std::abs(system_.coordinates()[3]) > 1.0 || std::abs(system_.coordinates()[4]) > 1.0)
+  const Eigen::VectorXd& q = system_.coordinates();
+  if (std::abs(q[vehicle_->coordinate(VehicleCoordinate::ChassisRoll)]) > 1.0 ||
+      std::abs(q[vehicle_->coordinate(VehicleCoordinate::ChassisPitch)]) > 1.0)
     throw SimulationError(formatted("Model %s diverged at t = %.6g s: the chassis rolled or pitched beyond 1 rad; state: %s",
                                     vehicleModelName(vehicle_->kind), state_.t, stateText(state_, system_.independent()).c_str()));
 }
@@ -207,12 +202,13 @@ std::vector<double> VehicleRun::channels() {
 }
 
 std::optional<std::string> VehicleRun::rangeViolation() const {
-  if (vehicle_->kind != VehicleModelKind::Model4) return std::nullopt;
+  if (!vehicleModel(vehicle_->kind).needs_coefficients) return std::nullopt;
   const Eigen::VectorXd& q = system_.coordinates();
   for (Side side : kBothSides) {
     const WheelSteeringFunctions& f = *vehicle_->steering[sideIndex(side)];
-    const double z = vehicle_->wheelHeight(side, q[vehicle_->lca_coordinate[sideIndex(side)]]), r = q[vehicle_->rack_coordinate],
-                 phi = q[3];
+    const double z = vehicle_->wheelHeight(side, q[vehicle_->coordinate(lcaAngle(side))]),
+                 r = q[vehicle_->coordinate(VehicleCoordinate::Rack)],
+                 phi = q[vehicle_->coordinate(VehicleCoordinate::ChassisRoll)];
     for (const fit::SteeringFunction* function : {&f.delta, &f.gamma}) {
       const bool inside = function->z_range.contains(z) && function->r_range.contains(r) &&
                           (!function->phi_range || function->phi_range->contains(phi));
