@@ -104,7 +104,7 @@ TEST(InputFile, JsonRecordsKeyPositionsDuplicatesAndUnknownKeys) {
   JsonReader again(second);
   const auto root = again.parse(
       "{\n  \"speed\": 1.5,\n  \"list\": [1, \"x\", 3],\n  \"colour\": \"blue\",\n"
-      "  \"nested\": {\"a\\\"b\": true, \"cuont\": 7}\n}\n");
+      "  \"nested\": {\"a\\\"b\": true, \"cont\": 7}\n}\n");
   ASSERT_TRUE(root.has_value());
   JsonObject doc(again, &*root, "");
   EXPECT_EQ(doc.number("speed"), 1.5);
@@ -119,7 +119,7 @@ TEST(InputFile, JsonRecordsKeyPositionsDuplicatesAndUnknownKeys) {
       "t.json:3:15: list[1]: got \"x\"; expected a finite number",
       "t.json:4:3: colour: got \"blue\"; expected one of 'red', 'green'",
       "t.json:5:3: nested.count: got nothing (key missing); expected a whole number from 0 to 10",
-      "t.json:5:28: nested.cuont: got an unknown key; expected a key of nested; did you mean count?"};
+      "t.json:5:28: nested.cont: got an unknown key; expected a key of nested; did you mean count?"};
   EXPECT_EQ(second.lines(), expected);
 }
 

@@ -463,7 +463,7 @@ TEST(VehicleFileErrors, SecondDocumentIsRefused) {
                              "YAML document; expected one document per file"});
 }
 
-TEST(VehicleFileErrors, QuotedBoolOrNumberIsAString) {
+TEST(VehicleFileErrors, QuotedNumberIsAString) {
   expectSingleProblem(edited("mass: 14,", "mass: \"14\","),
                       {at(edited("mass: 14,", "mass: \"14\","), "mass: \"14\""), "bodies.knuckle.mass",
                        "got \"14\"; expected a number in kg"});
