@@ -84,7 +84,7 @@ TEST(PipelineState, RoundTripsAndReportsEveryProblemAtOnce) {
     const std::string what = e.what();
     EXPECT_NE(what.find("stages.check.seconds: got \"0.25\"; expected a finite number"), std::string::npos) << what;
     EXPECT_NE(what.find("stages.sweep.key: got nothing (key missing)"), std::string::npos) << what;
-    EXPECT_NE(what.find("stages.sweep.kye: got an unknown key; expected a key of stages.sweep; did you mean key?"),
+    EXPECT_NE(what.find("stages.sweep.kye: got an unknown key; expected one of the keys of stages.sweep: key, command"),
               std::string::npos)
         << what;
   }
