@@ -1,5 +1,5 @@
-// Kinematic sweep throughput on one thread over the demo grid (DESIGN §9: at least 500,000
-// solved corner poses per second, warm-started Newton).
+// Kinematic sweep throughput on one thread over the demo grid (target in docs/performance.md: at
+// least 500,000 solved corner poses per second, warm-started Newton).
 //
 //   build/bench/bench_corner [vehicle.yaml] [repeats]
 //
@@ -8,10 +8,11 @@
 // as the in-run baseline, cold solves that restart from the design position every time.
 
 #include <ceres/jet.h>
+#include <fmt/format.h>
 
 #include <cstdio>
-#include <exception>
 #include <cstdlib>
+#include <exception>
 #include <numbers>
 #include <string>
 
@@ -22,7 +23,8 @@
 using namespace steercal;
 
 int run(int argc, char** argv) {
-  const std::string vehicle = argc > 1 ? argv[1] : STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
+  const std::string vehicle =
+      argc > 1 ? argv[1] : STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 15;
   const VehicleSpec spec = loadVehicleFile(vehicle);
   const SweepGrid grid = bench::demoGrid(spec);
@@ -55,19 +57,28 @@ int run(int argc, char** argv) {
   const double cold_iterations = static_cast<double>(iterations) / static_cast<double>(poses);
   const double sweep = bench::medianSeconds(repeats, [&] { bench::keep(runSweep(spec, grid)); });
 
-  std::printf("bench_corner: Model 1 front-corner kinematics, one thread\n");
-  std::printf("machine : %s\n", bench::machineDescription().c_str());
-  std::printf("vehicle : %s\n", vehicle.c_str());
-  std::printf("grid    : r %d x z %d x phi %d, both sides = %zu (r, z) poses, %zu table rows; %d repeats, medians\n",
-              grid.rack.count, grid.height.count, grid.roll.count, poses, 2 * grid.poseCount(), repeats);
-  std::printf("poses that did not assemble: %zu; Newton iterations per pose: warm %.2f, cold %.2f\n\n",
-              warm_failures, warm_iterations, cold_iterations);
-  std::printf("%-52s %12s %14s\n", "case", "median [ms]", "poses/s");
-  std::printf("%-52s %12.3f %14.0f\n", "warm-started solve, double (target >= 500000)", warm * 1e3, static_cast<double>(poses) / warm);
-  std::printf("%-52s %12.3f %14.0f\n", "baseline: cold solve from design, double", cold * 1e3, static_cast<double>(poses) / cold);
-  std::printf("%-52s %12.3f %14.0f\n", "full sweep: Jet derivatives + 11 roll evaluations", sweep * 1e3, static_cast<double>(poses) / sweep);
-  std::printf("\nratios: warm / cold speed-up %.2fx; full sweep costs %.2fx a warm solve\n", cold / warm, sweep / warm);
+  fmt::print("bench_corner: Model 1 front-corner kinematics, one thread\n");
+  fmt::print("machine : {}\n", bench::machineDescription().c_str());
+  fmt::print("vehicle : {}\n", vehicle.c_str());
+  fmt::print(
+      "grid    : r {} x z {} x phi {}, both sides = {} (r, z) poses, {} table rows; {} repeats, "
+      "medians\n",
+      grid.rack.count, grid.height.count, grid.roll.count, poses, 2 * grid.poseCount(), repeats);
+  fmt::print(
+      "poses that did not assemble: {}; Newton iterations per pose: warm {:.2f}, cold {:.2f}\n\n",
+      warm_failures, warm_iterations, cold_iterations);
+  fmt::print("{:<52} {:>12} {:>14}\n", "case", "median [ms]", "poses/s");
+  fmt::print("{:<52} {:>12.3f} {:>14.0f}\n", "warm-started solve, double (target >= 500000)",
+             warm * 1e3, static_cast<double>(poses) / warm);
+  fmt::print("{:<52} {:>12.3f} {:>14.0f}\n", "baseline: cold solve from design, double", cold * 1e3,
+             static_cast<double>(poses) / cold);
+  fmt::print("{:<52} {:>12.3f} {:>14.0f}\n", "full sweep: Jet derivatives + 11 roll evaluations",
+             sweep * 1e3, static_cast<double>(poses) / sweep);
+  fmt::print("\nratios: warm / cold speed-up {:.2f}x; full sweep costs {:.2f}x a warm solve\n",
+             cold / warm, sweep / warm);
   return warm_failures == 0 ? 0 : 1;
 }
 
-int main(int argc, char** argv) { return bench::runBenchmark(argc, argv, run); }
+int main(int argc, char** argv) {
+  return bench::runBenchmark(argc, argv, run);
+}

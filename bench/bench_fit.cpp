@@ -1,5 +1,5 @@
-// Fitting and evaluating steering functions (DESIGN §9: the 21-coefficient eq. 20 fit on a
-// 41 × 21 × 11 grid in under 50 ms; issue 3: 50 ns per value + gradient).
+// Fitting and evaluating steering functions (target in docs/performance.md: the 21-coefficient eq.
+// 20 fit on a 41 × 21 × 11 grid in under 50 ms; issue 3: 50 ns per value + gradient).
 //
 //   build/bench/bench_fit [vehicle.yaml] [repeats]
 //
@@ -7,9 +7,11 @@
 // direct column-pivoting QR solve of the same least-squares problem (Eigen). Evaluation is
 // timed over a fixed set of random points inside the validity range.
 
+#include <fmt/format.h>
+
 #include <cstdio>
-#include <exception>
 #include <cstdlib>
+#include <exception>
 #include <numbers>
 #include <random>
 #include <string>
@@ -22,18 +24,21 @@ using namespace steercal;
 using namespace steercal::fit;
 
 int run(int argc, char** argv) {
-  const std::string vehicle = argc > 1 ? argv[1] : STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
+  const std::string vehicle =
+      argc > 1 ? argv[1] : STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 21;
   const VehicleSpec spec = loadVehicleFile(vehicle);
   const double deg = std::numbers::pi / 180.0;
   const SweepGrid grid = bench::demoGrid(spec);
   const SweepResult sweep = runSweep(spec, grid);
-  const std::vector<FitSample> samples = samplesFromSweep(sweep, Side::Left, Target::Delta, Frame::Road);
+  const std::vector<FitSample> samples =
+      samplesFromSweep(sweep, Side::Left, Target::Delta, Frame::Road);
 
-  std::printf("bench_fit: steering-function fit and evaluation, one thread\n");
-  std::printf("machine : %s\n", bench::machineDescription().c_str());
-  std::printf("data    : left delta, road frame, %zu samples (41 x 21 x 11); %d repeats, medians\n\n", samples.size(), repeats);
-  std::printf("%-44s %12s %12s\n", "fit", "median [ms]", "vs QR");
+  fmt::print("bench_fit: steering-function fit and evaluation, one thread\n");
+  fmt::print("machine : {}\n", bench::machineDescription().c_str());
+  fmt::print("data    : left delta, road frame, {} samples (41 x 21 x 11); {} repeats, medians\n\n",
+             samples.size(), repeats);
+  fmt::print("{:<44} {:>12} {:>12}\n", "fit", "median [ms]", "vs QR");
   struct FitCase {
     const char* name;
     FitOptions options;
@@ -41,25 +46,31 @@ int run(int argc, char** argv) {
   FitOptions eq20, eq20_r3, eq19;
   eq20_r3.degrees.r = 3;
   eq19.form = Form::Eq19;
-  const std::vector<FitSample> zero_roll = samplesFromSweep(sweep, Side::Left, Target::Delta, Frame::Road, true);
+  const std::vector<FitSample> zero_roll =
+      samplesFromSweep(sweep, Side::Left, Target::Delta, Frame::Road, true);
   for (const auto& [name, options, data] :
-       {std::tuple{"eq20, 21 coefficients (target < 50 ms)", eq20, &samples}, {"eq20, degree 3 in r, 39 coefficients", eq20_r3, &samples},
+       {std::tuple{"eq20, 21 coefficients (target < 50 ms)", eq20, &samples},
+        {"eq20, degree 3 in r, 39 coefficients", eq20_r3, &samples},
         {"eq19, 7 coefficients, phi = 0 rows", eq19, &zero_roll}}) {
-    const double ceres = bench::medianSeconds(repeats, [&] { bench::keep(fitSteeringFunction(*data, options)); });
-    const double qr = bench::medianSeconds(repeats, [&] { bench::keep(leastSquaresByQr(*data, options)); });
-    std::printf("%-44s %12.3f %11.2fx\n", name, ceres * 1e3, ceres / qr);
-    std::printf("%-44s %12.3f\n", "  baseline: Eigen column-pivoting QR", qr * 1e3);
+    const double ceres =
+        bench::medianSeconds(repeats, [&] { bench::keep(fitSteeringFunction(*data, options)); });
+    const double qr =
+        bench::medianSeconds(repeats, [&] { bench::keep(leastSquaresByQr(*data, options)); });
+    fmt::print("{:<44} {:>12.3f} {:>11.2f}x\n", name, ceres * 1e3, ceres / qr);
+    fmt::print("{:<44} {:>12.3f}\n", "  baseline: Eigen column-pivoting QR", qr * 1e3);
   }
 
-  std::printf("\n%-44s %12s\n", "evaluation (value + gradient)", "median [ns]");
+  fmt::print("\n{:<44} {:>12}\n", "evaluation (value + gradient)", "median [ns]");
   std::mt19937 rng(1);
-  std::uniform_real_distribution<double> uz(-0.08, 0.08), ur(-0.0745, 0.0745), uphi(-6 * deg, 6 * deg);
+  std::uniform_real_distribution<double> uz(-0.08, 0.08), ur(-0.0745, 0.0745),
+      uphi(-6 * deg, 6 * deg);
   constexpr int kPoints = 4096;
   std::vector<std::array<double, 3>> points(kPoints);
   for (auto& p : points) p = {uz(rng), ur(rng), uphi(rng)};
   FitOptions eq19_corrected = eq19;
   for (const auto& [name, options, data] :
-       {std::tuple{"eq20, 21 coefficients (target <= 50 ns)", eq20, &samples}, {"eq20, degree 3 in r", eq20_r3, &samples},
+       {std::tuple{"eq20, 21 coefficients (target <= 50 ns)", eq20, &samples},
+        {"eq20, degree 3 in r", eq20_r3, &samples},
         {"eq19 with C_r(V) correction", eq19_corrected, &zero_roll}}) {
     SteeringFunction f = fitSteeringFunction(*data, options).function;
     if (f.form() == Form::Eq19) f.correction().c = {0.1, 0.01, 1e-4, 1e-6};
@@ -73,9 +84,11 @@ int run(int argc, char** argv) {
         }
       bench::keep(sum);
     });
-    std::printf("%-44s %12.1f\n", name, seconds / (kSweeps * kPoints) * 1e9);
+    fmt::print("{:<44} {:>12.1f}\n", name, seconds / (kSweeps * kPoints) * 1e9);
   }
   return 0;
 }
 
-int main(int argc, char** argv) { return bench::runBenchmark(argc, argv, run); }
+int main(int argc, char** argv) {
+  return bench::runBenchmark(argc, argv, run);
+}

@@ -8,6 +8,8 @@
 // Cholesky) and classical RK4 at 1 ms. Simbody: realize(Acceleration) after a state change,
 // and its Runge–Kutta–Merson integrator held at a fixed 1 ms step (it has no classical RK4).
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -35,48 +37,67 @@ int run(int argc, char** argv) {
   peer.setState(ours);
 
   constexpr int kCalls = 2000;
-  const double ours_rhs = bench::medianSeconds(repeats, [&] {
-    for (int k = 0; k < kCalls; ++k) {
-      u[0] = 0.3 + 1e-6 * k;
-      bench::keep(ours.accelerations(q, u, 0.0));
-    }
-  }) / kCalls;
-  const double peer_rhs = bench::medianSeconds(repeats, [&] {
-    for (int k = 0; k < kCalls; ++k) {
-      peer.lca.setOneU(peer.state, 0, 0.3 + 1e-6 * k);  // invalidates the velocity stage onwards
-      peer.system.realize(peer.state, SimTK::Stage::Acceleration);
-      bench::keep(peer.lca.getOneUDot(peer.state, 0));
-    }
-  }) / kCalls;
+  const double ours_rhs = bench::medianSeconds(repeats,
+                                               [&] {
+                                                 for (int k = 0; k < kCalls; ++k) {
+                                                   u[0] = 0.3 + 1e-6 * k;
+                                                   bench::keep(ours.accelerations(q, u, 0.0));
+                                                 }
+                                               }) /
+                          kCalls;
+  const double peer_rhs =
+      bench::medianSeconds(repeats,
+                           [&] {
+                             for (int k = 0; k < kCalls; ++k) {
+                               peer.lca.setOneU(
+                                   peer.state, 0,
+                                   0.3 + 1e-6 * k);  // invalidates the velocity stage onwards
+                               peer.system.realize(peer.state, SimTK::Stage::Acceleration);
+                               bench::keep(peer.lca.getOneUDot(peer.state, 0));
+                             }
+                           }) /
+      kCalls;
 
   constexpr int kSteps = 1000;  // 1 s at 1 ms
   IntegratorStatistics stats;
   StepWorkspace workspace;
-  const double ours_step = bench::medianSeconds(repeats, [&] {
-    IntegrationState s{0.0, q, u};
-    for (int k = 0; k < kSteps; ++k) step(ours, s, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
-    bench::keep(s.q);
-  }) / kSteps;
-  const double peer_step = bench::medianSeconds(repeats, [&] {
-    SimTK::RungeKuttaMersonIntegrator integrator(peer.system);
-    integrator.setFixedStepSize(1e-3);
-    integrator.setConstraintTolerance(1e-10);
-    SimTK::TimeStepper stepper(peer.system, integrator);
-    peer.setState(ours);
-    stepper.initialize(peer.state);
-    stepper.stepTo(1.0);
-    bench::keep(integrator.getState().getTime());
-  }) / kSteps;
+  const double ours_step =
+      bench::medianSeconds(repeats,
+                           [&] {
+                             IntegrationState s{0.0, q, u};
+                             for (int k = 0; k < kSteps; ++k)
+                               step(ours, s, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
+                             bench::keep(s.q);
+                           }) /
+      kSteps;
+  const double peer_step =
+      bench::medianSeconds(repeats,
+                           [&] {
+                             SimTK::RungeKuttaMersonIntegrator integrator(peer.system);
+                             integrator.setFixedStepSize(1e-3);
+                             integrator.setConstraintTolerance(1e-10);
+                             SimTK::TimeStepper stepper(peer.system, integrator);
+                             peer.setState(ours);
+                             stepper.initialize(peer.state);
+                             stepper.stepTo(1.0);
+                             bench::keep(integrator.getState().getTime());
+                           }) /
+      kSteps;
 
-  std::printf("bench_mbs: double-wishbone corner (5 coordinates, 4 constraint equations, 1 DOF), one thread\n");
-  std::printf("machine : %s\n", bench::machineDescription().c_str());
-  std::printf("%d repeats, medians\n\n", repeats);
-  std::printf("%-46s %12s %12s %10s\n", "", "ours [us]", "Simbody [us]", "ratio");
-  std::printf("%-46s %12.3f %12.3f %9.2fx\n", "right-hand side (accelerations)", ours_rhs * 1e6, peer_rhs * 1e6, peer_rhs / ours_rhs);
-  std::printf("%-46s %12.3f %12.3f %9.2fx\n", "step at 1 ms (ours RK4, Simbody RK-Merson)", ours_step * 1e6, peer_step * 1e6,
-              peer_step / ours_step);
-  std::printf("\nratio = Simbody time / our time (above 1: ours is faster)\n");
+  fmt::print(
+      "bench_mbs: double-wishbone corner (5 coordinates, 4 constraint equations, 1 DOF), one "
+      "thread\n");
+  fmt::print("machine : {}\n", bench::machineDescription().c_str());
+  fmt::print("{} repeats, medians\n\n", repeats);
+  fmt::print("{:<46} {:>12} {:>12} {:>10}\n", "", "ours [us]", "Simbody [us]", "ratio");
+  fmt::print("{:<46} {:>12.3f} {:>12.3f} {:>9.2f}x\n", "right-hand side (accelerations)",
+             ours_rhs * 1e6, peer_rhs * 1e6, peer_rhs / ours_rhs);
+  fmt::print("{:<46} {:>12.3f} {:>12.3f} {:>9.2f}x\n", "step at 1 ms (ours RK4, Simbody RK-Merson)",
+             ours_step * 1e6, peer_step * 1e6, peer_step / ours_step);
+  fmt::print("\nratio = Simbody time / our time (above 1: ours is faster)\n");
   return 0;
 }
 
-int main(int argc, char** argv) { return bench::runBenchmark(argc, argv, run); }
+int main(int argc, char** argv) {
+  return bench::runBenchmark(argc, argv, run);
+}

@@ -1,11 +1,13 @@
 #pragma once
 // Shared by the benchmark programs: the machine description and median timing.
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
-#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -31,7 +33,9 @@ double medianSeconds(int repeats, Work&& work) {
 /// ±6° of roll (11).
 inline SweepGrid demoGrid(const VehicleSpec& spec) {
   const double deg = std::acos(-1.0) / 180.0;  // (bench_mbs is C++17, without <numbers>)
-  return {{-spec.steering.rack_travel, spec.steering.rack_travel, 41}, {-0.080, 0.080, 21}, {-6 * deg, 6 * deg, 11}};
+  return {{-spec.steering.rack_travel, spec.steering.rack_travel, 41},
+          {-0.080, 0.080, 21},
+          {-6 * deg, 6 * deg, 11}};
 }
 
 /// main() of a benchmark: runs it and reports an error instead of aborting.
@@ -40,7 +44,7 @@ int runBenchmark(int argc, char** argv, Run run) {
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", argv[0], e.what());
+    fmt::print(stderr, "{}: error: {}\n", argv[0], e.what());
     return 1;
   }
 }

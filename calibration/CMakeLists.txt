@@ -1,4 +1,4 @@
-# Calibration of Model 4 against Model 1 (DESIGN §6): response errors, C_r(V), NLopt tuning.
+# Calibration of Model 4 against Model 1 (docs/calibration.md): response errors, C_r(V), NLopt tuning.
 find_package(NLopt REQUIRED)
 add_library(steercal_calibration
   src/comparison.cpp

@@ -11,5 +11,5 @@ add_library(steercal_common
 )
 target_include_directories(steercal_common PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(steercal_common
-  PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json Threads::Threads fmt::fmt
   PRIVATE steercal_warnings OpenSSL::Crypto)

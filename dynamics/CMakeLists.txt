@@ -10,7 +10,7 @@ target_link_libraries(steercal_dynamics PUBLIC steercal_common Eigen3::Eigen PRI
 # Driven joints differentiate their functions with ceres::Jet (header-only use).
 target_link_libraries(steercal_dynamics PUBLIC Ceres::ceres)
 
-# The vehicle models of DESIGN §3 on the core: the model registry and the subsystem
+# The vehicle models of docs/vehicle-models.md on the core: the model registry and the subsystem
 # builders (src/vehicle/subsystems), forces, static setup, maneuvers.
 add_library(steercal_vehicle
   src/vehicle/vehicle_model.cpp
@@ -37,7 +37,7 @@ add_library(steercal_vehicle
 target_include_directories(steercal_vehicle PUBLIC include)
 target_link_libraries(steercal_vehicle PUBLIC steercal_dynamics steercal_kinematics steercal_fit PRIVATE steercal_warnings yaml-cpp)
 
-# The Simbody peer of Model 1 (DESIGN §8). Debian's Simbody needs its consumers compiled
+# The Simbody peer of Model 1 (docs/validation.md). Debian's Simbody needs its consumers compiled
 # without NDEBUG, and Simbody 3.7's headers predate C++20's rewritten comparison operators
 # (ambiguous ==), so this target is C++17. Its public header does not include Simbody.
 find_package(Simbody 3.7 CONFIG REQUIRED)

@@ -4,8 +4,8 @@
 # Every Debian package the build, the tests, the demo and the report use.
 STEERCAL_PACKAGES=(
   g++ cmake make ccache pkg-config
-  libeigen3-dev libceres-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libssl-dev
-  libgtest-dev libsimbody-dev libnlopt-cxx-dev gnuplot-nox
+  libeigen3-dev libceres-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libssl-dev
+  libgtest-dev libsimbody-dev libnlopt-cxx-dev gnuplot-nox clang-format-14
 )
 
 steercal_install_dependencies() {

@@ -7,6 +7,8 @@ STEERCAL_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$STEERCAL_ROOT/scripts/common.sh"
 
 steercal_install_dependencies
+# The tree must be formatted as .clang-format says, with the clang-format Debian ships.
+bash "$STEERCAL_ROOT/scripts/format.sh" --check
 if [ "${STEERCAL_SANITIZE:-0}" = 1 ]; then
   build_dir="$STEERCAL_ROOT/build-sanitize"
   steercal_configure "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DSTEERCAL_SANITIZE=ON -DSTEERCAL_WERROR=ON

@@ -1,5 +1,7 @@
 #include "report/fit_report.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,7 +10,6 @@
 
 #include "report/gnuplot.hpp"
 #include "steercal/common/atomic_file.hpp"
-#include "steercal/common/format.hpp"
 
 namespace steercal::report {
 namespace {
@@ -61,18 +62,24 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
 
   // Exact points and fitted curves, one data block per (φ, z).
   {
-    const auto exact_path = directory / (stem + "_exact.dat"), fitted_path = directory / (stem + "_fitted.dat");
+    const auto exact_path = directory / (stem + "_exact.dat"),
+               fitted_path = directory / (stem + "_fitted.dat");
     std::ofstream exact(exact_path), fitted(fitted_path);
     for (int iphi : rolls) {
       for (int iz : heights) {
         for (int ir = 0; ir < g.rack.count; ++ir) {
           const SweepPoint& p = sweep.at(file.side, ir, iz, iphi);
           exact << gnuplotNumber(p.rack * 1e3) << ' '
-                << gnuplotNumber(p.status == PoseStatus::Ok ? fit::sampleValue(p, file.target, file.frame) * kDeg : NAN) << '\n';
+                << gnuplotNumber(p.status == PoseStatus::Ok
+                                     ? fit::sampleValue(p, file.target, file.frame) * kDeg
+                                     : NAN)
+                << '\n';
         }
         for (int k = 0; k <= 100; ++k) {
           const double r = f.r_range.min + (f.r_range.max - f.r_range.min) * k / 100.0;
-          fitted << gnuplotNumber(r * 1e3) << ' ' << gnuplotNumber(f.value(g.height.value(iz), r, g.roll.value(iphi)) * kDeg) << '\n';
+          fitted << gnuplotNumber(r * 1e3) << ' '
+                 << gnuplotNumber(f.value(g.height.value(iz), r, g.roll.value(iphi)) * kDeg)
+                 << '\n';
         }
         exact << "\n\n";
         fitted << "\n\n";
@@ -89,38 +96,51 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
       for (int iz = 0; iz < g.height.count; ++iz) {
         const SweepPoint& p = sweep.at(file.side, ir, iz, iphi0);
         const double residual = p.status == PoseStatus::Ok
-                                    ? (f.value(p.height, p.rack, p.roll) - fit::sampleValue(p, file.target, file.frame)) * kDeg
+                                    ? (f.value(p.height, p.rack, p.roll) -
+                                       fit::sampleValue(p, file.target, file.frame)) *
+                                          kDeg
                                     : NAN;
-        map << gnuplotNumber(p.rack * 1e3) << ' ' << gnuplotNumber(p.height * 1e3) << ' ' << gnuplotNumber(residual) << '\n';
+        map << gnuplotNumber(p.rack * 1e3) << ' ' << gnuplotNumber(p.height * 1e3) << ' '
+            << gnuplotNumber(residual) << '\n';
       }
       map << '\n';
     }
     closeChecked(map, map_path);
   }
-  const std::string title = formatted("%s %s, %s wheel, %s frame", fit::formName(f.form()), fit::targetName(file.target),
-                                   std::string(sideName(file.side)).c_str(), fit::frameName(file.frame));
+  const std::string title = fmt::format(
+      "{} {}, {} wheel, {} frame", fit::formName(f.form()), fit::targetName(file.target),
+      std::string(sideName(file.side)).c_str(), fit::frameName(file.frame));
   {
     const auto gp_path = directory / (stem + ".gp");
     std::ofstream gp(gp_path);
-    gp << "set terminal pngcairo size " << 420 * rolls.size() + 120 << ",520 font 'sans,10' noenhanced\n"
-       << "set datafile missing '?'\nset output '" << stem << "_curves.png'\nset multiplot layout 1," << rolls.size()
-       << " title '" << title << ": exact (points) and fitted (lines)'\nset grid\nset key top right font ',8'\n"
+    gp << "set terminal pngcairo size " << 420 * rolls.size() + 120
+       << ",520 font 'sans,10' noenhanced\n"
+       << "set datafile missing '?'\nset output '" << stem
+       << "_curves.png'\nset multiplot layout 1," << rolls.size() << " title '" << title
+       << ": exact (points) and fitted (lines)'\nset grid\nset key top right font ',8'\n"
        << "set xlabel 'rack r [mm]'\nset ylabel '" << quantity << " [deg]'\n";
     int block = 0;
     for (int iphi : rolls) {
-      gp << "set title 'phi = " << formatted("%.1f", g.roll.value(iphi) * kDeg) << " deg'\nplot ";
+      gp << "set title 'phi = " << fmt::format("{:.1f}", g.roll.value(iphi) * kDeg)
+         << " deg'\nplot ";
       for (std::size_t k = 0; k < heights.size(); ++k, ++block) {
-        gp << (k ? ", " : "") << "'" << stem << "_exact.dat' index " << block << " with points pt 7 ps 0.5 lc " << k + 1
-           << " notitle, '" << stem << "_fitted.dat' index " << block << " with lines lw 2 lc " << k + 1 << " title 'z = "
-           << formatted("%.0f", g.height.value(heights[k]) * 1e3) << " mm'";
+        gp << (k ? ", " : "") << "'" << stem << "_exact.dat' index " << block
+           << " with points pt 7 ps 0.5 lc " << k + 1 << " notitle, '" << stem
+           << "_fitted.dat' index " << block << " with lines lw 2 lc " << k + 1
+           << " title 'z = " << fmt::format("{:.0f}", g.height.value(heights[k]) * 1e3) << " mm'";
       }
       gp << "\n";
     }
-    gp << "unset multiplot\nset terminal pngcairo size 800,600 font 'sans,10' noenhanced\nset output '" << stem
-       << "_residual.png'\nset title '" << title << ": fitted - exact [deg] at phi = "
-       << formatted("%.1f", g.roll.value(iphi0) * kDeg) << " deg'\nset xlabel 'rack r [mm]'\nset ylabel 'wheel height z [mm]'\n"
-       << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset autoscale xfix\nset autoscale yfix\n"
-       << "stats '" << stem << "_residual.dat' using 3 nooutput\nlimit = (abs(STATS_min) > abs(STATS_max) ? abs(STATS_min) : abs(STATS_max))\n"
+    gp << "unset multiplot\nset terminal pngcairo size 800,600 font 'sans,10' noenhanced\nset "
+          "output '"
+       << stem << "_residual.png'\nset title '" << title
+       << ": fitted - exact [deg] at phi = " << fmt::format("{:.1f}", g.roll.value(iphi0) * kDeg)
+       << " deg'\nset xlabel 'rack r [mm]'\nset ylabel 'wheel height z [mm]'\n"
+       << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset autoscale xfix\nset autoscale "
+          "yfix\n"
+       << "stats '" << stem
+       << "_residual.dat' using 3 nooutput\nlimit = (abs(STATS_min) > abs(STATS_max) ? "
+          "abs(STATS_min) : abs(STATS_max))\n"
        // pm3d leaves the cells of unassemblable poses ('?') blank; `with image` cannot.
        << "set cbrange [-limit:limit]\nset view map\nset pm3d map corners2color c1\nsplot '" << stem
        << "_residual.dat' using 1:2:3 with pm3d notitle\n";
@@ -131,19 +151,26 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
   const fit::FitStatistics& s = file.statistics;
   std::ostringstream md;
   md << "# " << title << "\n\n";
-  md << "- coefficient file: `" << coefficient_path.string() << "`\n- sweep: `" << file.provenance.sweep_file
-     << "`; vehicle `" << file.provenance.vehicle_file << "` (SHA-256 `" << file.provenance.vehicle_sha256 << "`)\n";
-  md << "- loss: " << fit::lossName(file.loss) << "; validity z " << formatted("%.1f…%.1f mm", f.z_range.min * 1e3, f.z_range.max * 1e3)
-     << ", r " << formatted("%.1f…%.1f mm", f.r_range.min * 1e3, f.r_range.max * 1e3);
-  if (f.phi_range) md << ", φ " << formatted("%.2f…%.2f deg", f.phi_range->min * kDeg, f.phi_range->max * kDeg);
-  md << "\n\n## Residuals (fitted − exact, over the fitted samples)\n\n| samples | RMS [deg] | max [deg] | at z [mm] | at r [mm] | at φ [deg] | R² |\n"
+  md << "- coefficient file: `" << coefficient_path.string() << "`\n- sweep: `"
+     << file.provenance.sweep_file << "`; vehicle `" << file.provenance.vehicle_file
+     << "` (SHA-256 `" << file.provenance.vehicle_sha256 << "`)\n";
+  md << "- loss: " << fit::lossName(file.loss) << "; validity z "
+     << fmt::format("{:.1f}…{:.1f} mm", f.z_range.min * 1e3, f.z_range.max * 1e3) << ", r "
+     << fmt::format("{:.1f}…{:.1f} mm", f.r_range.min * 1e3, f.r_range.max * 1e3);
+  if (f.phi_range)
+    md << ", φ "
+       << fmt::format("{:.2f}…{:.2f} deg", f.phi_range->min * kDeg, f.phi_range->max * kDeg);
+  md << "\n\n## Residuals (fitted − exact, over the fitted samples)\n\n| samples | RMS [deg] | max "
+        "[deg] | at z [mm] | at r [mm] | at φ [deg] | R² |\n"
         "|---:|---:|---:|---:|---:|---:|---:|\n";
-  md << formatted("| %zu | %.5f | %.5f | %.1f | %.1f | %.2f | %.9f |\n\n", s.samples, s.rms * kDeg, s.max_abs * kDeg, s.max_z * 1e3,
-               s.max_r * 1e3, s.max_phi * kDeg, s.r_squared);
-  md << "## Coefficients (SI: z and r in m, φ in rad, result in rad)\n\n| name | term | value |\n|---|---|---:|\n";
+  md << fmt::format("| {} | {:.5f} | {:.5f} | {:.1f} | {:.1f} | {:.2f} | {:.9f} |\n\n", s.samples,
+                    s.rms * kDeg, s.max_abs * kDeg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * kDeg,
+                    s.r_squared);
+  md << "## Coefficients (SI: z and r in m, φ in rad, result in rad)\n\n| name | term | value "
+        "|\n|---|---|---:|\n";
   for (std::size_t k = 0; k < f.monomials().size(); ++k)
     md << "| " << f.monomials()[k].name << " | " << monomialText(f.monomials()[k]) << " | "
-       << formatted("%.10g", f.coefficients()[k]) << " |\n";
+       << fmt::format("{:.10g}", f.coefficients()[k]) << " |\n";
   md << "\n![curves](" << stem << "_curves.png)\n\n![residual map](" << stem << "_residual.png)\n";
   const std::filesystem::path page = directory / (stem + ".md");
   writeFileAtomically(page, md.str());

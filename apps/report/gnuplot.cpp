@@ -1,6 +1,7 @@
 #include "report/gnuplot.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,7 +21,8 @@ void runGnuplot(const std::filesystem::path& script) {
   const std::string log_name = name + ".log";
   // fork and exec rather than a shell, so that no path needs quoting.
   const pid_t child = ::fork();
-  if (child < 0) throw std::runtime_error(std::string("cannot start gnuplot: ") + std::strerror(errno));
+  if (child < 0)
+    throw std::runtime_error(std::string("cannot start gnuplot: ") + std::strerror(errno));
   if (child == 0) {
     if (::chdir(directory.c_str()) != 0) ::_exit(126);
     const int log = ::open(log_name.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -40,8 +42,9 @@ void runGnuplot(const std::filesystem::path& script) {
   in.close();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-      throw std::runtime_error("gnuplot is not installed (Debian package gnuplot-nox); it is needed to render the "
-                               "report's plots");
+      throw std::runtime_error(
+          "gnuplot is not installed (Debian package gnuplot-nox); it is needed to render the "
+          "report's plots");
     throw std::runtime_error("gnuplot failed on '" + script.string() + "':\n" + messages.str());
   }
   std::error_code ignored;
@@ -55,9 +58,7 @@ void closeChecked(std::ofstream& out, const std::filesystem::path& path) {
 
 std::string gnuplotNumber(double value) {
   if (!std::isfinite(value)) return "?";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
+  return fmt::format("{:.9g}", value);
 }
 
 }  // namespace steercal::report

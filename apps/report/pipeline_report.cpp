@@ -1,5 +1,7 @@
 #include "report/pipeline_report.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <fstream>
 #include <limits>
@@ -11,7 +13,6 @@
 #include "steercal/calibration/comparison_file.hpp"
 #include "steercal/calibration/crv_file.hpp"
 #include "steercal/calibration/tuning_file.hpp"
-#include "steercal/common/format.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/output_files.hpp"
 
@@ -44,11 +45,20 @@ std::string escaped(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -58,27 +68,33 @@ std::string escaped(const std::string& text) {
 std::string inlineSvg(const fs::path& path) {
   const std::string svg = readText(path);
   const auto start = svg.find("<svg");
-  if (start == std::string::npos) throw std::runtime_error("report.html: " + path.string() + " holds no <svg> element");
+  if (start == std::string::npos)
+    throw std::runtime_error("report.html: " + path.string() + " holds no <svg> element");
   return svg.substr(start);
 }
 
 std::string commandOf(const std::vector<PipelineStageRecord>& stages, const std::string& name) {
   for (const auto& s : stages)
-    if (s.name == name) return "<p class=\"cmd\">Produced by <code>" + escaped(s.command) + "</code></p>\n";
+    if (s.name == name)
+      return "<p class=\"cmd\">Produced by <code>" + escaped(s.command) + "</code></p>\n";
   return "";
 }
 
-std::string percent(double fraction) { return formatted("%.2f %%", 100.0 * fraction); }
+std::string percent(double fraction) {
+  return fmt::format("{:.2f} %", 100.0 * fraction);
+}
 
 /// The comparison.json of a validation stage as a table: RMS over peak and steady gain error.
 std::string comparisonTable(const fs::path& file, const std::string& label) {
   const auto doc = readRecord<calibration::ComparisonFile>(file);
-  std::string html = "<table><tr><th>model</th><th>channel</th><th>RMS / Model 1 peak</th><th>max error</th><th>steady gain error</th></tr>\n";
+  std::string html =
+      "<table><tr><th>model</th><th>channel</th><th>RMS / Model 1 peak</th><th>max "
+      "error</th><th>steady gain error</th></tr>\n";
   for (const auto& [model, channels] : doc.models)
     for (const auto& [channel, e] : channels) {
       const std::string gain =
           e.steady_reference != 0.0
-              ? formatted("%+.1f %%", 100.0 * (e.steady_model / e.steady_reference - 1.0))
+              ? fmt::format("{:+.1f} %", 100.0 * (e.steady_model / e.steady_reference - 1.0))
               : "n/a";
       const std::string over = e.rms_over_peak ? percent(*e.rms_over_peak) : "n/a";
       html +=
@@ -86,7 +102,7 @@ std::string comparisonTable(const fs::path& file, const std::string& label) {
           escaped(model == "linear" ? "linear"
                                     : "Model " + model + (model == "4" ? " (" + label + ")" : "")) +
           "</td><td>" + escaped(channel) + "</td><td>" + over + "</td><td>" +
-          formatted("%.4g", e.max_abs) + "</td><td>" + gain + "</td></tr>\n";
+          fmt::format("{:.4g}", e.max_abs) + "</td><td>" + gain + "</td></tr>\n";
     }
   return html + "</table>\n";
 }
@@ -111,7 +127,7 @@ std::string tuningRows(const std::string& set, const calibration::TuningSetRecor
     for (const char* channel : calibration::kTunedChannels)
       html += "<td>" + percent(before.rms_over_peak.at(channel)) + " → " +
               percent(after.rms_over_peak.at(channel)) + "</td>";
-    html += formatted("<td>%.2g → %.2g</td></tr>\n", before.oscillation, after.oscillation);
+    html += fmt::format("<td>{:.2g} → {:.2g}</td></tr>\n", before.oscillation, after.oscillation);
   }
   return html;
 }
@@ -121,18 +137,31 @@ std::string tuningRows(const std::string& set, const calibration::TuningSetRecor
 std::string pipelineReportHtml(const PipelineReportInputs& in) {
   const fs::path& d = in.dir;
   std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>steercal pipeline: " + escaped(in.vehicle_name) +
-      "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.4}table{border-collapse:collapse;"
-      "margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}td:first-child,td:nth-child(2)"
-      "{text-align:left}.cmd{font-size:90%;color:#444}code{background:#f4f4f4}svg{max-width:100%;height:auto}</style></head><body>\n";
-  html += "<h1>steercal pipeline: " + escaped(in.vehicle_name) + "</h1>\n<p>Vehicle file <code>" + escaped(in.vehicle_file.string()) +
-          "</code> (SHA-256 <code>" + in.vehicle_sha256 + "</code>), steercal " + kToolVersion +
-          formatted(". This run took %.1f s wall (stages that were up to date list the time they took when they ran).</p>\n", in.wall_seconds);
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>steercal "
+      "pipeline: " +
+      escaped(in.vehicle_name) +
+      "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em "
+      "auto;line-height:1.4}table{border-collapse:collapse;"
+      "margin:1em 0}td,th{border:1px solid #bbb;padding:3px "
+      "8px;text-align:right}th{background:#eee}td:first-child,td:nth-child(2)"
+      "{text-align:left}.cmd{font-size:90%;color:#444}code{background:#f4f4f4}svg{max-width:100%;"
+      "height:auto}</style></head><body>\n";
+  html += "<h1>steercal pipeline: " + escaped(in.vehicle_name) + "</h1>\n<p>Vehicle file <code>" +
+          escaped(in.vehicle_file.string()) + "</code> (SHA-256 <code>" + in.vehicle_sha256 +
+          "</code>), steercal " + kToolVersion +
+          fmt::format(
+              ". This run took {:.1f} s wall (stages that were up to date list the time they took "
+              "when they ran).</p>\n",
+              in.wall_seconds);
 
-  html += "<h2>Stages</h2>\n<table><tr><th>stage</th><th>what</th><th>status</th><th>seconds</th><th>command</th></tr>\n";
+  html +=
+      "<h2>Stages</h2>\n<table><tr><th>stage</th><th>what</th><th>status</th><th>seconds</"
+      "th><th>command</th></tr>\n";
   for (const auto& s : in.stages)
-    html += "<tr><td>" + escaped(s.name) + "</td><td>" + escaped(s.purpose) + "</td><td>" + s.status + "</td><td>" +
-            formatted("%.2f", s.seconds) + "</td><td style=\"text-align:left\"><code>" + escaped(s.command) + "</code></td></tr>\n";
+    html += "<tr><td>" + escaped(s.name) + "</td><td>" + escaped(s.purpose) + "</td><td>" +
+            s.status + "</td><td>" + fmt::format("{:.2f}", s.seconds) +
+            "</td><td style=\"text-align:left\"><code>" + escaped(s.command) +
+            "</code></td></tr>\n";
   html += "</table>\n";
 
   const cli::PipelineFiles files = cli::pipelineFiles(d);
@@ -152,64 +181,72 @@ std::string pipelineReportHtml(const PipelineReportInputs& in) {
   const double before = objectiveOf(tuning.training.untuned),
                after = objectiveOf(tuning.training.tuned);
   html += "<h2>Tuning</h2>\n<p>" + escaped(tuning.algorithm) +
-          formatted(", %d evaluations, %.1f s: ", tuning.evaluations, tuning.seconds) +
+          fmt::format(", {} evaluations, {:.1f} s: ", tuning.evaluations, tuning.seconds) +
           escaped(tuning.termination) +
-          formatted(". Objective %.5f → %.5f (%.0f %% of the untuned).</p>\n", before, after,
-                    100.0 * after / before);
+          fmt::format(". Objective {:.5f} → {:.5f} ({:.0f} % of the untuned).</p>\n", before, after,
+                      100.0 * after / before);
   html += "<table><tr><th>parameter</th><th>before</th><th>after</th></tr>\n";
   for (const auto& [name, p] : tuning.parameters)
     html += "<tr><td>" + escaped(name) +
-            formatted("</td><td>%.4g</td><td>%.4g</td></tr>\n", p.before, p.after);
-  html += "</table>\n<table><tr><th>set</th><th>maneuver</th><th>ay</th><th>yaw rate</th><th>roll rate</th><th>roll</th><th>oscillation</th></tr>\n";
+            fmt::format("</td><td>{:.4g}</td><td>{:.4g}</td></tr>\n", p.before, p.after);
+  html +=
+      "</table>\n<table><tr><th>set</th><th>maneuver</th><th>ay</th><th>yaw rate</th><th>roll "
+      "rate</th><th>roll</th><th>oscillation</th></tr>\n";
   html += tuningRows("training", tuning.training);
   if (tuning.holdout) html += tuningRows("held out", *tuning.holdout);
   html += "</table>\n" + commandOf(in.stages, "tune");
 
   const auto crv = readRecord<calibration::CrvFile>(files.crv_json);
   const auto& c = crv.c;
-  html += "<h2>C_r(V) of eq. 19</h2>\n<p>" + escaped(crv.tendency) +
-          formatted(
-              " C_r(V) = %.6g %+.6g·V %+.6g·V² %+.6g·V³ rad/m, V in m/s; residual RMS %.3g "
-              "rad/m.</p>\n",
-              c[0], c[1], c[2], c[3], crv.cubic_rms_residual);
-  html += "<table><tr><th>speed km/h</th><th>best C_r</th><th>cubic</th><th>yaw error without → with</th><th>ay error without → with</th></tr>\n";
+  html +=
+      "<h2>C_r(V) of eq. 19</h2>\n<p>" + escaped(crv.tendency) +
+      fmt::format(
+          " C_r(V) = {:.6g} {:+.6g}·V {:+.6g}·V² {:+.6g}·V³ rad/m, V in m/s; residual RMS {:.3g} "
+          "rad/m.</p>\n",
+          c[0], c[1], c[2], c[3], crv.cubic_rms_residual);
+  html +=
+      "<table><tr><th>speed km/h</th><th>best C_r</th><th>cubic</th><th>yaw error without → "
+      "with</th><th>ay error without → with</th></tr>\n";
   for (const calibration::CrvPointRecord& p : crv.points)
-    html +=
-        formatted("<tr><td>%g</td><td>%.4g</td><td>%.4g</td><td>", p.speed_kph, p.cr, p.cubic_cr) +
-        percent(p.yaw_error_uncorrected) + " → " + percent(p.yaw_error_corrected) + "</td><td>" +
-        percent(p.ay_error_uncorrected) + " → " + percent(p.ay_error_corrected) + "</td></tr>\n";
+    html += fmt::format("<tr><td>{:g}</td><td>{:.4g}</td><td>{:.4g}</td><td>", p.speed_kph, p.cr,
+                        p.cubic_cr) +
+            percent(p.yaw_error_uncorrected) + " → " + percent(p.yaw_error_corrected) +
+            "</td><td>" + percent(p.ay_error_uncorrected) + " → " + percent(p.ay_error_corrected) +
+            "</td></tr>\n";
   html += "</table>\n" + commandOf(in.stages, "crv");
   html += "<h3>Model 4 with eq. 19 and C_r(V) against Model 1</h3>\n" +
           comparisonTable(eq19_crv.comparison_json, "eq19 + C_r(V)") +
           commandOf(in.stages, "validate-eq19_crv");
 
   // Only a table this run's stages vouch for (a bench.json left from another run is not).
-  const bool benched = std::any_of(in.stages.begin(), in.stages.end(), [](const PipelineStageRecord& s) { return s.name == "bench"; });
+  const bool benched = std::any_of(in.stages.begin(), in.stages.end(),
+                                   [](const PipelineStageRecord& s) { return s.name == "bench"; });
   if (benched) {
     const auto bench = readRecord<cli::BenchFile>(files.bench_json);
     html += "<h2>Fig. 4: compute time per simulated second</h2>\n<p>" + escaped(bench.machine) +
-            formatted(", medians of %d repeats.</p>\n", bench.repeats) +
+            fmt::format(", medians of {} repeats.</p>\n", bench.repeats) +
             "<table><tr><th>model</th><th>RK4 20 ms</th><th>Euler 7 ms</th><th>RK4 1 "
             "ms</th><th>one right-hand side</th></tr>\n";
     for (const cli::BenchModelRecord& m : bench.models) {
       const cli::BenchSchemesRecord& s = m.seconds_per_simulated_second;
-      html +=
-          "<tr><td>" + escaped(m.model) +
-          formatted("</td><td>%.3f ms</td><td>%.3f ms</td><td>%.3f ms</td><td>", 1e3 * s.rk4_20ms,
-                    1e3 * s.euler_7ms, 1e3 * s.rk4_1ms) +
-          (m.rhs_microseconds > 0.0 ? formatted("%.2f µs", m.rhs_microseconds) : std::string("—")) +
-          "</td></tr>\n";
+      html += "<tr><td>" + escaped(m.model) +
+              fmt::format("</td><td>{:.3f} ms</td><td>{:.3f} ms</td><td>{:.3f} ms</td><td>",
+                          1e3 * s.rk4_20ms, 1e3 * s.euler_7ms, 1e3 * s.rk4_1ms) +
+              (m.rhs_microseconds > 0.0 ? fmt::format("{:.2f} µs", m.rhs_microseconds)
+                                        : std::string("—")) +
+              "</td></tr>\n";
     }
     if (bench.simbody_model1)
-      html += formatted(
-          "<tr><td>Simbody, Model 1</td><td>%.3f ms</td><td>—</td><td>—</td><td>%.2f "
+      html += fmt::format(
+          "<tr><td>Simbody, Model 1</td><td>{:.3f} ms</td><td>—</td><td>—</td><td>{:.2f} "
           "µs</td></tr>\n",
           1e3 * bench.simbody_model1->seconds_per_simulated_second,
           bench.simbody_model1->rhs_microseconds);
     html += "</table>\n" + commandOf(in.stages, "bench");
   }
   html += "<p>Every other output of the stages is under <code>" + escaped(d.string()) +
-          "</code>: the sweep and its report, the coefficient files (each records its fit and calibration), the run CSVs, "
+          "</code>: the sweep and its report, the coefficient files (each records its fit and "
+          "calibration), the run CSVs, "
           "and the Markdown and JSON of each table above.</p>\n</body></html>\n";
   return html;
 }

@@ -1,5 +1,7 @@
 #include "report/sweep_report.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,7 +13,6 @@
 #include "report/gnuplot.hpp"
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/version.hpp"
-#include "steercal/common/format.hpp"
 
 namespace steercal::report {
 namespace {
@@ -26,9 +27,9 @@ int indexOfZero(const SweepAxis& axis) {
   return -1;
 }
 
-std::string cell(const SweepPoint& p, double value, double scale, const char* pattern = "%.3f") {
+std::string cell(const SweepPoint& p, double value, double scale, int decimals = 3) {
   if (p.status != PoseStatus::Ok) return "–";
-  std::string text = formatted(pattern, value * scale);
+  std::string text = fmt::format("{:.{}f}", value * scale, decimals);
   // A value that rounds to zero is shown as 0, without the sign of its rounding error.
   if (text.find_first_not_of("-0.") == std::string::npos && text[0] == '-') text.erase(0, 1);
   return text;
@@ -36,7 +37,12 @@ std::string cell(const SweepPoint& p, double value, double scale, const char* pa
 
 void writeDesignTable(std::ostream& md, const SweepPoint& left, const SweepPoint& right) {
   md << "| quantity | unit | left | right |\n|---|---|---:|---:|\n";
-  struct Row { const char* name; const char* unit; double scale; double CornerCharacteristics<double>::*field; };
+  struct Row {
+    const char* name;
+    const char* unit;
+    double scale;
+    double CornerCharacteristics<double>::*field;
+  };
   const Row rows[] = {
       {"steer angle δ (chassis)", "deg", kDeg, &CornerCharacteristics<double>::delta_chassis},
       {"camber γ (chassis)", "deg", kDeg, &CornerCharacteristics<double>::gamma_chassis},
@@ -47,12 +53,13 @@ void writeDesignTable(std::ostream& md, const SweepPoint& left, const SweepPoint
       {"mechanical trail", "mm", 1e3, &CornerCharacteristics<double>::trail},
   };
   for (const Row& row : rows)
-    md << "| " << row.name << " | " << row.unit << " | " << cell(left, left.values.*row.field, row.scale)
-       << " | " << cell(right, right.values.*row.field, row.scale) << " |\n";
-  md << "| ∂δ/∂r | deg/mm | " << cell(left, left.ddelta_dr, kDeg * 1e-3, "%.4f") << " | "
-     << cell(right, right.ddelta_dr, kDeg * 1e-3, "%.4f") << " |\n";
-  md << "| ∂δ/∂z | deg/mm | " << cell(left, left.ddelta_dz, kDeg * 1e-3, "%.4f") << " | "
-     << cell(right, right.ddelta_dz, kDeg * 1e-3, "%.4f") << " |\n\n";
+    md << "| " << row.name << " | " << row.unit << " | "
+       << cell(left, left.values.*row.field, row.scale) << " | "
+       << cell(right, right.values.*row.field, row.scale) << " |\n";
+  md << "| ∂δ/∂r | deg/mm | " << cell(left, left.ddelta_dr, kDeg * 1e-3, 4) << " | "
+     << cell(right, right.ddelta_dr, kDeg * 1e-3, 4) << " |\n";
+  md << "| ∂δ/∂z | deg/mm | " << cell(left, left.ddelta_dz, kDeg * 1e-3, 4) << " | "
+     << cell(right, right.ddelta_dz, kDeg * 1e-3, 4) << " |\n\n";
 }
 
 /// The ideal (Ackermann) outer-wheel angle for an inner-wheel angle: cot δo − cot δi = t/L.
@@ -66,25 +73,28 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
   if (centre.status != PoseStatus::Ok) return;
   const double gain = centre.ddelta_dr;  // rad/m
   md << "## Steering\n\n";
-  md << formatted("- Steer gain at centre: %.4f deg per mm of rack (left wheel). ", gain * kDeg * 1e-3);
+  md << fmt::format("- Steer gain at centre: {:.4f} deg per mm of rack (left wheel). ",
+                    gain * kDeg * 1e-3);
   md << (gain < 0 ? "**Positive r (rack to the left) steers the car to the right**; negative r "
                     "steers it to the left.\n"
                   : "**Positive r (rack to the left) steers the car to the left.**\n");
   const double c = spec.steering.rack_pinion_gain;
-  md << formatted("- Overall steering ratio at centre: %.2f : 1 (pinion angle per road-wheel angle, "
-               "with the rack-pinion gain c = %.4f m/rad).\n",
-               1.0 / (std::abs(gain) * c), c);
+  md << fmt::format(
+      "- Overall steering ratio at centre: {:.2f} : 1 (pinion angle per road-wheel angle, "
+      "with the rack-pinion gain c = {:.4f} m/rad).\n",
+      1.0 / (std::abs(gain) * c), c);
   const int last = s.grid.rack.count - 1;
   const SweepPoint& left_at_min = s.at(Side::Left, 0, iz0, iphi0);
   const SweepPoint& right_at_min = s.at(Side::Right, 0, iz0, iphi0);
   const SweepPoint& left_at_max = s.at(Side::Left, last, iz0, iphi0);
   const SweepPoint& right_at_max = s.at(Side::Right, last, iz0, iphi0);
-  md << formatted("- At r = %.1f mm: δ_left = %s deg, δ_right = %s deg. At r = %.1f mm: δ_left = %s "
-               "deg, δ_right = %s deg.\n",
-               s.grid.rack.min * 1e3, cell(left_at_min, left_at_min.values.delta_chassis, kDeg).c_str(),
-               cell(right_at_min, right_at_min.values.delta_chassis, kDeg).c_str(), s.grid.rack.max * 1e3,
-               cell(left_at_max, left_at_max.values.delta_chassis, kDeg).c_str(),
-               cell(right_at_max, right_at_max.values.delta_chassis, kDeg).c_str());
+  md << fmt::format(
+      "- At r = {:.1f} mm: δ_left = {} deg, δ_right = {} deg. At r = {:.1f} mm: δ_left = {} "
+      "deg, δ_right = {} deg.\n",
+      s.grid.rack.min * 1e3, cell(left_at_min, left_at_min.values.delta_chassis, kDeg).c_str(),
+      cell(right_at_min, right_at_min.values.delta_chassis, kDeg).c_str(), s.grid.rack.max * 1e3,
+      cell(left_at_max, left_at_max.values.delta_chassis, kDeg).c_str(),
+      cell(right_at_max, right_at_max.values.delta_chassis, kDeg).c_str());
   // Ackermann at the lock that turns the car left: the left wheel is the inner one. Only
   // when the grid reaches the lock, and only for a real turn.
   const bool left_turn_at_min = gain < 0;
@@ -92,50 +102,58 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
   const double lock_rack = left_turn_at_min ? s.grid.rack.min : s.grid.rack.max;
   const SweepPoint& inner = left_turn_at_min ? left_at_min : left_at_max;
   const SweepPoint& outer = left_turn_at_min ? right_at_min : right_at_max;
-  const bool at_lock = std::abs(std::abs(lock_rack) - lock) <= 1e-9 && (lock_rack < 0) == left_turn_at_min;
+  const bool at_lock =
+      std::abs(std::abs(lock_rack) - lock) <= 1e-9 && (lock_rack < 0) == left_turn_at_min;
   if (at_lock && inner.status == PoseStatus::Ok && outer.status == PoseStatus::Ok &&
       std::abs(inner.values.delta_chassis) > 1e-3) {
     const double track = spec.front.corner(Side::Left)[FrontPoint::SPINDLE].y() -
                          spec.front.corner(Side::Right)[FrontPoint::SPINDLE].y();
     const double wheelbase = -spec.rear.corner(Side::Left)[RearPoint::SPINDLE].x();
-    const double di = std::abs(inner.values.delta_chassis), dout = std::abs(outer.values.delta_chassis);
+    const double di = std::abs(inner.values.delta_chassis),
+                 dout = std::abs(outer.values.delta_chassis);
     const double ideal = ackermannOuter(di, track, wheelbase);
     if (std::abs(di - ideal) >= 1e-6)
-      md << formatted("- Ackermann at full lock (left turn): inner %.2f deg, outer %.2f deg; the ideal "
-                 "outer angle for track %.3f m and wheelbase %.3f m is %.2f deg, so this is %.0f %% "
-                 "Ackermann.\n",
-                 di * kDeg, dout * kDeg, track, wheelbase, ideal * kDeg, 100.0 * (di - dout) / (di - ideal));
+      md << fmt::format(
+          "- Ackermann at full lock (left turn): inner {:.2f} deg, outer {:.2f} deg; the ideal "
+          "outer angle for track {:.3f} m and wheelbase {:.3f} m is {:.2f} deg, so this is {:.0f} "
+          "% "
+          "Ackermann.\n",
+          di * kDeg, dout * kDeg, track, wheelbase, ideal * kDeg,
+          100.0 * (di - dout) / (di - ideal));
   }
   md << "\n";
 }
 
 void writeTravel(std::ostream& md, const SweepResult& s, int iz0, int ir0, int iphi0) {
   md << "## Wheel travel (rack centred)\n\n";
-  md << "z is the vertical travel of the LCA ball joint LCA_U (DESIGN §2); the wheel-centre travel "
+  md << "z is the vertical travel of the LCA ball joint LCA_U (docs/conventions.md); the "
+        "wheel-centre travel "
         "is given beside it.\n\n";
   md << "| quantity | unit | left | right |\n|---|---|---:|---:|\n";
   const SweepPoint& l = s.at(Side::Left, ir0, iz0, iphi0);
   const SweepPoint& r = s.at(Side::Right, ir0, iz0, iphi0);
   const double per = kBumpReference * kDeg;
-  md << "| bump steer, toe change per 25 mm of z (toe-in +) | deg | "
-     << cell(l, -l.ddelta_dz, per) << " | " << cell(r, r.ddelta_dz, per) << " |\n";
+  md << "| bump steer, toe change per 25 mm of z (toe-in +) | deg | " << cell(l, -l.ddelta_dz, per)
+     << " | " << cell(r, r.ddelta_dz, per) << " |\n";
   md << "| camber change per 25 mm of z | deg | " << cell(l, l.dgamma_dz, per) << " | "
      << cell(r, r.dgamma_dz, per) << " |\n";
   const int last = s.grid.height.count - 1;
   for (int iz : {0, last}) {
     const SweepPoint& lz = s.at(Side::Left, ir0, iz, iphi0);
     const SweepPoint& rz = s.at(Side::Right, ir0, iz, iphi0);
-    const std::string at = formatted("at z = %.0f mm", s.grid.height.value(iz) * 1e3);
-    md << "| wheel-centre travel " << at << " | mm | " << cell(lz, lz.values.wheel_centre_travel, 1e3, "%.1f")
-       << " | " << cell(rz, rz.values.wheel_centre_travel, 1e3, "%.1f") << " |\n";
+    const std::string at = fmt::format("at z = {:.0f} mm", s.grid.height.value(iz) * 1e3);
+    md << "| wheel-centre travel " << at << " | mm | "
+       << cell(lz, lz.values.wheel_centre_travel, 1e3, 1) << " | "
+       << cell(rz, rz.values.wheel_centre_travel, 1e3, 1) << " |\n";
     md << "| toe " << at << " | deg | " << cell(lz, lz.values.toe, kDeg) << " | "
        << cell(rz, rz.values.toe, kDeg) << " |\n";
     md << "| camber " << at << " | deg | " << cell(lz, lz.values.gamma_chassis, kDeg) << " | "
        << cell(rz, rz.values.gamma_chassis, kDeg) << " |\n";
     md << "| caster " << at << " | deg | " << cell(lz, lz.values.caster, kDeg) << " | "
        << cell(rz, rz.values.caster, kDeg) << " |\n";
-    md << "| kingpin inclination " << at << " | deg | " << cell(lz, lz.values.kingpin_inclination, kDeg)
-       << " | " << cell(rz, rz.values.kingpin_inclination, kDeg) << " |\n";
+    md << "| kingpin inclination " << at << " | deg | "
+       << cell(lz, lz.values.kingpin_inclination, kDeg) << " | "
+       << cell(rz, rz.values.kingpin_inclination, kDeg) << " |\n";
   }
   md << "\n";
 }
@@ -143,15 +161,17 @@ void writeTravel(std::ostream& md, const SweepResult& s, int iz0, int ir0, int i
 void writeRoll(std::ostream& md, const SweepResult& s, int iz0, int ir0) {
   if (s.grid.roll.count < 2) return;
   md << "## Road frame\n\nRoad-frame angles are the chassis-frame ones seen from the road with the "
-        "chassis rolled by φ (DESIGN §2). At design z and r:\n\n";
-  md << "| φ [deg] | δ_road left [deg] | δ_road right [deg] | γ_road left [deg] | γ_road right [deg] |\n"
+        "chassis rolled by φ (docs/conventions.md). At design z and r:\n\n";
+  md << "| φ [deg] | δ_road left [deg] | δ_road right [deg] | γ_road left [deg] | γ_road right "
+        "[deg] |\n"
         "|---:|---:|---:|---:|---:|\n";
   for (int iphi : {0, s.grid.roll.count - 1}) {
     const SweepPoint& l = s.at(Side::Left, ir0, iz0, iphi);
     const SweepPoint& r = s.at(Side::Right, ir0, iz0, iphi);
-    md << formatted("| %.2f | ", s.grid.roll.value(iphi) * kDeg) << cell(l, l.values.delta_road, kDeg, "%.4f")
-       << " | " << cell(r, r.values.delta_road, kDeg, "%.4f") << " | " << cell(l, l.values.gamma_road, kDeg)
-       << " | " << cell(r, r.values.gamma_road, kDeg) << " |\n";
+    md << fmt::format("| {:.2f} | ", s.grid.roll.value(iphi) * kDeg)
+       << cell(l, l.values.delta_road, kDeg, 4) << " | " << cell(r, r.values.delta_road, kDeg, 4)
+       << " | " << cell(l, l.values.gamma_road, kDeg) << " | " << cell(r, r.values.gamma_road, kDeg)
+       << " |\n";
   }
   md << "\n";
 }
@@ -164,7 +184,8 @@ void writeStatusSummary(std::ostream& md, const SweepResult& s) {
   }
   md << "## Assembly\n\n| status | rows | first reason |\n|---|---:|---|\n";
   for (const auto& [word, entry] : by_status)
-    md << "| " << word << " | " << entry.first << " | " << (entry.second.empty() ? "" : entry.second) << " |\n";
+    md << "| " << word << " | " << entry.first << " | "
+       << (entry.second.empty() ? "" : entry.second) << " |\n";
   md << "\n";
 }
 
@@ -190,7 +211,8 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
         for (int ir = 0; ir < s.grid.rack.count; ++ir) {
           const SweepPoint& p = s.at(side, ir, iz, iphi0);
           dat << gnuplotNumber(p.rack * 1e3) << ' '
-              << gnuplotNumber(p.status == PoseStatus::Ok ? p.values.delta_chassis * kDeg : NAN) << '\n';
+              << gnuplotNumber(p.status == PoseStatus::Ok ? p.values.delta_chassis * kDeg : NAN)
+              << '\n';
         }
         dat << "\n\n";
       }
@@ -200,37 +222,47 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
   {
     const auto path = dir / "travel.dat";
     std::ofstream dat(path);
-    dat << "# z_mm toe_left toe_right camber_left camber_right wc_travel_left_mm wc_travel_right_mm\n";
+    dat << "# z_mm toe_left toe_right camber_left camber_right wc_travel_left_mm "
+           "wc_travel_right_mm\n";
     for (int iz = 0; iz < s.grid.height.count; ++iz) {
       const SweepPoint& l = s.at(Side::Left, ir0, iz, iphi0);
       const SweepPoint& r = s.at(Side::Right, ir0, iz, iphi0);
-      auto v = [](const SweepPoint& p, double value) { return gnuplotNumber(p.status == PoseStatus::Ok ? value : NAN); };
-      dat << gnuplotNumber(l.height * 1e3) << ' ' << v(l, l.values.toe * kDeg) << ' ' << v(r, r.values.toe * kDeg)
-          << ' ' << v(l, l.values.gamma_chassis * kDeg) << ' ' << v(r, r.values.gamma_chassis * kDeg) << ' '
-          << v(l, l.values.wheel_centre_travel * 1e3) << ' ' << v(r, r.values.wheel_centre_travel * 1e3) << '\n';
+      auto v = [](const SweepPoint& p, double value) {
+        return gnuplotNumber(p.status == PoseStatus::Ok ? value : NAN);
+      };
+      dat << gnuplotNumber(l.height * 1e3) << ' ' << v(l, l.values.toe * kDeg) << ' '
+          << v(r, r.values.toe * kDeg) << ' ' << v(l, l.values.gamma_chassis * kDeg) << ' '
+          << v(r, r.values.gamma_chassis * kDeg) << ' ' << v(l, l.values.wheel_centre_travel * 1e3)
+          << ' ' << v(r, r.values.wheel_centre_travel * 1e3) << '\n';
     }
     closeChecked(dat, path);
   }
   std::ofstream gp(dir / "plots.gp");
   gp << "set terminal pngcairo size 900,600 font 'sans,11' noenhanced\nset datafile missing '?'\n"
         "set grid\nset key outside right\n";
-  gp << "set output 'steer_vs_rack.png'\nset title 'Steer angle vs rack displacement (chassis frame, "
-        "phi = 0)'\nset xlabel 'rack r [mm] (+ = rack to the left)'\nset ylabel 'steer angle delta [deg] "
+  gp << "set output 'steer_vs_rack.png'\nset title 'Steer angle vs rack displacement (chassis "
+        "frame, "
+        "phi = 0)'\nset xlabel 'rack r [mm] (+ = rack to the left)'\nset ylabel 'steer angle delta "
+        "[deg] "
         "(+ = left)'\nplot ";
   int block = 0;
   for (Side side : kBothSides) {
     for (std::size_t k = 0; k < heights.size(); ++k, ++block) {
-      gp << (block ? ", \\\n     " : "") << "'steer_vs_rack.dat' index " << block << " with lines lw 2 lc "
-         << k + 1 << " dt " << (side == Side::Left ? 1 : 2) << " title '" << sideName(side) << ", z = "
-         << formatted("%.0f", s.grid.height.value(heights[k]) * 1e3) << " mm'";
+      gp << (block ? ", \\\n     " : "") << "'steer_vs_rack.dat' index " << block
+         << " with lines lw 2 lc " << k + 1 << " dt " << (side == Side::Left ? 1 : 2) << " title '"
+         << sideName(side)
+         << ", z = " << fmt::format("{:.0f}", s.grid.height.value(heights[k]) * 1e3) << " mm'";
     }
   }
   gp << "\nset output 'bump_steer.png'\nset title 'Bump steer (rack centred)'\nset xlabel "
         "'LCA_U travel z [mm] (+ = bump)'\nset ylabel 'toe [deg] (+ = toe-in)'\n"
-        "plot 'travel.dat' using 1:2 with linespoints lw 2 title 'left', '' using 1:3 with linespoints "
+        "plot 'travel.dat' using 1:2 with linespoints lw 2 title 'left', '' using 1:3 with "
+        "linespoints "
         "lw 2 dt 2 title 'right'\n";
-  gp << "set output 'camber_vs_z.png'\nset title 'Camber vs wheel height (rack centred)'\nset ylabel "
-        "'camber [deg] (+ = top outward)'\nplot 'travel.dat' using 1:4 with linespoints lw 2 title 'left', '' "
+  gp << "set output 'camber_vs_z.png'\nset title 'Camber vs wheel height (rack centred)'\nset "
+        "ylabel "
+        "'camber [deg] (+ = top outward)'\nplot 'travel.dat' using 1:4 with linespoints lw 2 title "
+        "'left', '' "
         "using 1:5 with linespoints lw 2 dt 2 title 'right'\n";
   closeChecked(gp, dir / "plots.gp");
   runGnuplot(dir / "plots.gp");
@@ -242,16 +274,21 @@ std::filesystem::path writeSweepReport(const VehicleSpec& spec, const SweepResul
                                        const SweepProvenance& provenance,
                                        const std::filesystem::path& directory) {
   std::filesystem::create_directories(directory);
-  const int iz0 = indexOfZero(s.grid.height), ir0 = indexOfZero(s.grid.rack), iphi0 = indexOfZero(s.grid.roll);
+  const int iz0 = indexOfZero(s.grid.height), ir0 = indexOfZero(s.grid.rack),
+            iphi0 = indexOfZero(s.grid.roll);
   std::ostringstream md;
   md << "# Front-suspension kinematics: " << spec.name << "\n\n";
-  md << "- vehicle file: `" << provenance.vehicle_file << "` (SHA-256 `" << provenance.vehicle_sha256 << "`)\n";
+  md << "- vehicle file: `" << provenance.vehicle_file << "` (SHA-256 `"
+     << provenance.vehicle_sha256 << "`)\n";
   md << "- sweep table: `" << provenance.sweep_csv << "`\n";
-  md << formatted("- grid: r %.1f…%.1f mm (%d), z %.1f…%.1f mm (%d), φ %.2f…%.2f deg (%d); %zu rows, %zu ok\n",
-               s.grid.rack.min * 1e3, s.grid.rack.max * 1e3, s.grid.rack.count, s.grid.height.min * 1e3,
-               s.grid.height.max * 1e3, s.grid.height.count, s.grid.roll.min * kDeg, s.grid.roll.max * kDeg,
-               s.grid.roll.count, s.points.size(), s.okCount());
-  md << "- steercal " << kToolVersion << "; conventions of DESIGN §2 (ISO 8855; δ + left; γ + top "
+  md << fmt::format(
+      "- grid: r {:.1f}…{:.1f} mm ({}), z {:.1f}…{:.1f} mm ({}), φ {:.2f}…{:.2f} deg ({}); {} "
+      "rows, {} ok\n",
+      s.grid.rack.min * 1e3, s.grid.rack.max * 1e3, s.grid.rack.count, s.grid.height.min * 1e3,
+      s.grid.height.max * 1e3, s.grid.height.count, s.grid.roll.min * kDeg, s.grid.roll.max * kDeg,
+      s.grid.roll.count, s.points.size(), s.okCount());
+  md << "- steercal " << kToolVersion
+     << "; conventions of docs/conventions.md (ISO 8855; δ + left; γ + top "
         "outward; toe-in +)\n\n";
   if (iz0 < 0 || ir0 < 0 || iphi0 < 0) {
     md << "The grid does not contain the design position (r = 0, z = 0, φ = 0), so the design "

@@ -3,6 +3,8 @@
 // Euler at 7 ms and RK4 at 1 ms, and the time of one right-hand side; medians over repeats,
 // with the machine named.
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,7 +17,6 @@
 #include "steercal/bench_file.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
-#include "steercal/common/format.hpp"
 #include "steercal/common/timing.hpp"
 #include "steercal/dynamics/peer/simbody_model1.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
@@ -66,13 +67,20 @@ std::string modelListHelp() {
 
 void addBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArguments>();
-  auto* command = app.add_subcommand("bench", "Fig. 4: compute time per simulated second and per right-hand side, every model");
+  auto* command = app.add_subcommand(
+      "bench", "Fig. 4: compute time per simulated second and per right-hand side, every model");
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
-  command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML); its first second is timed")->required();
-  command->add_option("--coeffs", args->coeffs, "Model 4's coefficient-file prefix (without it, Model 4 is skipped)");
-  command->add_option("--repeats", args->repeats, "Repeats per figure; medians are reported")->check(CLI::Range(1, 1000));
+  command
+      ->add_option("--maneuver", args->maneuver, "Maneuver file (YAML); its first second is timed")
+      ->required();
+  command->add_option("--coeffs", args->coeffs,
+                      "Model 4's coefficient-file prefix (without it, Model 4 is skipped)");
+  command->add_option("--repeats", args->repeats, "Repeats per figure; medians are reported")
+      ->check(CLI::Range(1, 1000));
   command->add_option("--out", args->out, "Directory for bench.json and bench.md");
-  command->add_option("--models", args->models, "Only these multibody models (" + modelListHelp() + ")")
+  command
+      ->add_option("--models", args->models,
+                   "Only these multibody models (" + modelListHelp() + ")")
       ->delimiter(',')
       ->check(CLI::IsMember(modelChoices(false)));
   command->add_flag("!--no-peer", args->peer, "Skip the linear model and the Simbody peer");
@@ -147,53 +155,65 @@ void addBenchCommand(CLI::App& app) {
     double simbody_rhs_us = 0.0, simbody_second = 0.0;
     std::string simbody_note = "--no-peer";
     if (args->peer) try {
-      dynamics::Maneuver first = maneuver;
-      first.duration = 1.0;
-      dynamics::SimbodyModel1 peer(spec, first);
-      simbody_rhs_us = 1e6 * peer.secondsPerEvaluation(200 * args->repeats);
-      simbody_second = medianOf(args->repeats, [&] {
-        dynamics::SimbodyModel1 fresh(spec, first);
-        const auto start = std::chrono::steady_clock::now();
-        fresh.simulate(1e-3, 0.02);
-        return seconds(start);
-      });
-    } catch (const std::invalid_argument& e) {
-      simbody_note = e.what();
-    }
+        dynamics::Maneuver first = maneuver;
+        first.duration = 1.0;
+        dynamics::SimbodyModel1 peer(spec, first);
+        simbody_rhs_us = 1e6 * peer.secondsPerEvaluation(200 * args->repeats);
+        simbody_second = medianOf(args->repeats, [&] {
+          dynamics::SimbodyModel1 fresh(spec, first);
+          const auto start = std::chrono::steady_clock::now();
+          fresh.simulate(1e-3, 0.02);
+          return seconds(start);
+        });
+      } catch (const std::invalid_argument& e) {
+        simbody_note = e.what();
+      }
 
     const std::string host = machineDescription();
-    std::string md = "# steercal bench (paper Fig. 4)\n\nMachine: " + host + ". Medians of " + std::to_string(args->repeats) +
-                     " repeats; the first second of `" + maneuver.source + "`.\n\n" +
-                     "| model | RK4 20 ms | Euler 7 ms | RK4 1 ms | one right-hand side | real-time factor at RK4 20 ms |\n"
+    std::string md = "# steercal bench (paper Fig. 4)\n\nMachine: " + host + ". Medians of " +
+                     std::to_string(args->repeats) + " repeats; the first second of `" +
+                     maneuver.source + "`.\n\n" +
+                     "| model | RK4 20 ms | Euler 7 ms | RK4 1 ms | one right-hand side | "
+                     "real-time factor at RK4 20 ms |\n"
                      "|---|---|---|---|---|---|\n";
     BenchFile file{host, args->repeats, maneuver.source, {}, std::nullopt};
     auto addRow = [&](const ModelTiming& t) {
       md += "| " + t.model;
-      for (double s : t.seconds_per_simulated_second) md += formatted(" | %.3f ms", 1e3 * s);
-      md += t.rhs_us > 0.0 ? formatted(" | %.2f µs", t.rhs_us) : std::string(" | —");
-      md += formatted(" | %.0f× |\n", 1.0 / t.seconds_per_simulated_second[0]);
+      for (double s : t.seconds_per_simulated_second) md += fmt::format(" | {:.3f} ms", 1e3 * s);
+      md += t.rhs_us > 0.0 ? fmt::format(" | {:.2f} µs", t.rhs_us) : std::string(" | —");
+      md += fmt::format(" | {:.0f}× |\n", 1.0 / t.seconds_per_simulated_second[0]);
       const std::vector<double>& per_scheme = t.seconds_per_simulated_second;  // kSchemes order
       file.models.push_back({t.model, t.rhs_us, {per_scheme[0], per_scheme[1], per_scheme[2]}});
     };
     for (const ModelTiming& t : timings) addRow(t);
     if (args->peer) addRow(linear);
-    const bool model1 = timings.front().model == dynamics::vehicleModelName(dynamics::VehicleModelKind::Model1);
+    const bool model1 =
+        timings.front().model == dynamics::vehicleModelName(dynamics::VehicleModelKind::Model1);
     if (simbody_rhs_us > 0.0 && model1) {
-      md += formatted("| Simbody, Model 1 (RK–Merson, accuracy 1e-3) | %.3f ms | — | — | %.2f µs | %.0f× |\n", 1e3 * simbody_second,
-                      simbody_rhs_us, 1.0 / simbody_second);
-      md += formatted("\nSimbody against our Model 1: %.1f× the time per right-hand side, %.1f× the time per simulated second "
-                      "(ours at RK4 20 ms).\n",
-                      simbody_rhs_us / timings[0].rhs_us, simbody_second / timings[0].seconds_per_simulated_second[0]);
+      md += fmt::format(
+          "| Simbody, Model 1 (RK–Merson, accuracy 1e-3) | {:.3f} ms | — | — | {:.2f} µs | {:.0f}× "
+          "|\n",
+          1e3 * simbody_second, simbody_rhs_us, 1.0 / simbody_second);
+      md += fmt::format(
+          "\nSimbody against our Model 1: {:.1f}× the time per right-hand side, {:.1f}× the time "
+          "per simulated second "
+          "(ours at RK4 20 ms).\n",
+          simbody_rhs_us / timings[0].rhs_us,
+          simbody_second / timings[0].seconds_per_simulated_second[0]);
       file.simbody_model1 = BenchPeerRecord{simbody_rhs_us, simbody_second};
     } else {
-      md += "\nSimbody not run: " + (model1 ? simbody_note : std::string("Model 1 not benched")) + "\n";
+      md += "\nSimbody not run: " + (model1 ? simbody_note : std::string("Model 1 not benched")) +
+            "\n";
     }
     if (model1) {
-      md += formatted("\nRatios to Model 1 at RK4 20 ms:");
+      md += fmt::format("\nRatios to Model 1 at RK4 20 ms:");
       for (const ModelTiming& t : timings)
-        md += formatted(" Model %s %.2f;", t.model.c_str(), t.seconds_per_simulated_second[0] / timings[0].seconds_per_simulated_second[0]);
-      md += formatted("\nEuler 7 ms against RK4 20 ms, Model 1: %.2f.\n",
-                      timings[0].seconds_per_simulated_second[1] / timings[0].seconds_per_simulated_second[0]);
+        md += fmt::format(
+            " Model {} {:.2f};", t.model.c_str(),
+            t.seconds_per_simulated_second[0] / timings[0].seconds_per_simulated_second[0]);
+      md += fmt::format(
+          "\nEuler 7 ms against RK4 20 ms, Model 1: {:.2f}.\n",
+          timings[0].seconds_per_simulated_second[1] / timings[0].seconds_per_simulated_second[0]);
     }
     std::fputs(md.c_str(), stdout);
     if (!args->out.empty()) {

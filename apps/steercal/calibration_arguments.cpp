@@ -4,11 +4,13 @@
 
 namespace steercal::cli {
 
-calibration::CoefficientSet readCoefficientSetOfForm(const std::string& prefix, fit::Form form, const std::string& why) {
+calibration::CoefficientSet readCoefficientSetOfForm(const std::string& prefix, fit::Form form,
+                                                     const std::string& why) {
   calibration::CoefficientSet set = calibration::readCoefficientSet(prefix);
   for (const auto& file : set.files)
     if (file.function.form() != form)
-      throw CommandError("--coeffs " + prefix + " holds " + fit::formName(file.function.form()) + " files; " + why);
+      throw CommandError("--coeffs " + prefix + " holds " + fit::formName(file.function.form()) +
+                         " files; " + why);
   return set;
 }
 

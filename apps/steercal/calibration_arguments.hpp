@@ -11,7 +11,8 @@ namespace steercal::cli {
 
 /// The set of --coeffs PREFIX, every file in `form`; otherwise a CommandError that says `why`
 /// the command needs that form.
-calibration::CoefficientSet readCoefficientSetOfForm(const std::string& prefix, fit::Form form, const std::string& why);
+calibration::CoefficientSet readCoefficientSetOfForm(const std::string& prefix, fit::Form form,
+                                                     const std::string& why);
 
 /// --report if given, else the directory of --out (the current one for a bare prefix).
 std::filesystem::path reportDirectory(const std::string& report, const std::filesystem::path& out);

@@ -41,16 +41,18 @@ std::string runSubcommand(const std::vector<std::string>& args) {
 }
 
 int runCommandLine(int argc, const char* const* argv) {
-  CLI::App app{"steercal: front-suspension kinematics, steering functions and vehicle models "
-               "for driving simulators. Values are SI unless they carry a unit (mm, deg)."};
+  CLI::App app{
+      "steercal: front-suspension kinematics, steering functions and vehicle models "
+      "for driving simulators. Values are SI unless they carry a unit (mm, deg)."};
   addCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::exception& e) {
-    const std::string name = app.get_subcommands().empty() ? "steercal"
-                                                           : "steercal " + app.get_subcommands().front()->get_name();
+    const std::string name = app.get_subcommands().empty()
+                                 ? "steercal"
+                                 : "steercal " + app.get_subcommands().front()->get_name();
     std::cerr << name << ": error: " << e.what() << '\n';
     return 1;
   }

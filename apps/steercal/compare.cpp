@@ -1,6 +1,8 @@
 // steercal compare: several models through one maneuver against a reference model: RMS and
 // peak error per channel (Markdown and JSON) and the paper's Fig. 2 and Fig. 3 plots.
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,7 +19,6 @@
 #include "steercal/calibration/comparison_file.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
-#include "steercal/common/format.hpp"
 #include "steercal/common/worker_pool.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/output_files.hpp"
@@ -47,12 +48,15 @@ void plotFigure(const std::filesystem::path& dir, const std::string& stem, const
   std::ofstream gp(script);
   // Rendered under a temporary name and renamed once gnuplot succeeds: never a half-drawn
   // figure under the final name.
-  gp << "set terminal svg size 900,900 font 'sans,11' noenhanced\nset output '" << stem << ".svg.part'\n"
-     << "set datafile separator ','\nset key top right\nset grid\nset multiplot layout 3,1 title '" << title << "'\n";
+  gp << "set terminal svg size 900,900 font 'sans,11' noenhanced\nset output '" << stem
+     << ".svg.part'\n"
+     << "set datafile separator ','\nset key top right\nset grid\nset multiplot layout 3,1 title '"
+     << title << "'\n";
   for (const Panel& panel : kPanels) {
     gp << "set ylabel '" << panel.label << "'\nset xlabel 'time [s]'\nplot ";
     for (std::size_t k = 0; k < models.size(); ++k)
-      gp << (k ? ", " : "") << "'run_" << models[k] << ".csv' using 't_s':'" << panel.channel << "' with lines lw 1.5 title '"
+      gp << (k ? ", " : "") << "'run_" << models[k] << ".csv' using 't_s':'" << panel.channel
+         << "' with lines lw 1.5 title '"
          << (models[k] == "linear" ? std::string("linear") : "Model " + models[k]) << "'";
     gp << "\n";
   }
@@ -62,30 +66,45 @@ void plotFigure(const std::filesystem::path& dir, const std::string& stem, const
   std::filesystem::rename(dir / (stem + ".svg.part"), dir / (stem + ".svg"));
 }
 
-std::string modelLabel(const std::string& model) { return model == "linear" ? "linear" : "Model " + model; }
+std::string modelLabel(const std::string& model) {
+  return model == "linear" ? "linear" : "Model " + model;
+}
 
 }  // namespace
 
 void addCompareCommand(CLI::App& app) {
   auto args = std::make_shared<CompareArguments>();
-  auto* command = app.add_subcommand("compare", "Run several models through a maneuver and compare them with a reference (Fig. 2, Fig. 3)");
+  auto* command = app.add_subcommand(
+      "compare",
+      "Run several models through a maneuver and compare them with a reference (Fig. 2, Fig. 3)");
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
   command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML)")->required();
-  command->add_option("--models", args->models, "Comma-separated: " + joinedNames(modelChoices(true), ", ", ", "))->delimiter(',')
+  command
+      ->add_option("--models", args->models,
+                   "Comma-separated: " + joinedNames(modelChoices(true), ", ", ", "))
+      ->delimiter(',')
       ->check(CLI::IsMember(modelChoices(true)));
   command->add_option("--reference", args->reference, "The model the others are measured against")
       ->check(CLI::IsMember(modelChoices(true)));
-  command->add_option("--out", args->out, "Output directory: run_<model>.csv, comparison.md/.json, fig2.svg, fig3.svg")->required();
+  command
+      ->add_option("--out", args->out,
+                   "Output directory: run_<model>.csv, comparison.md/.json, fig2.svg, fig3.svg")
+      ->required();
   addModelOptions(*command, args->model);
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
     std::vector<std::string> models = args->models;
     for (const std::string& model : models)
-      if (const auto* entry = dynamics::findVehicleModel(model); entry && entry->needs_coefficients && args->model.coeffs.empty())
-        throw CommandError("Model " + model + " is among --models but --coeffs PREFIX is not given (its steering and camber "
-                           "functions PREFIX_{delta,gamma}_{left,right}.json); give it, or leave " + model + " out of --models");
-    if (std::find(models.begin(), models.end(), args->reference) == models.end()) models.insert(models.begin(), args->reference);
+      if (const auto* entry = dynamics::findVehicleModel(model);
+          entry && entry->needs_coefficients && args->model.coeffs.empty())
+        throw CommandError(
+            "Model " + model +
+            " is among --models but --coeffs PREFIX is not given (its steering and camber "
+            "functions PREFIX_{delta,gamma}_{left,right}.json); give it, or leave " +
+            model + " out of --models");
+    if (std::find(models.begin(), models.end(), args->reference) == models.end())
+      models.insert(models.begin(), args->reference);
     ModelArguments options = args->model;
     if (options.output_dt == 0.0) options.output_dt = 0.01;  // a common grid for the error measures
     // The models are independent: run them in parallel, each once, in the order of their names.
@@ -98,7 +117,8 @@ void addCompareCommand(CLI::App& app) {
 
     const std::filesystem::path dir = args->out;
     std::filesystem::create_directories(dir);
-    for (const auto& [model, result] : runs) dynamics::writeSimulationCsv(result, dir / ("run_" + model + ".csv"));
+    for (const auto& [model, result] : runs)
+      dynamics::writeSimulationCsv(result, dir / ("run_" + model + ".csv"));
     const calibration::Comparison comparison = calibration::compareRuns(runs, args->reference);
     writeFileAtomically(dir / kComparisonMarkdown,
                         calibration::comparisonMarkdown(comparison, maneuver.name));
@@ -126,8 +146,10 @@ void addCompareCommand(CLI::App& app) {
               ": " + maneuver.name,
           fig3);
     for (const auto& [model, result] : runs)
-      for (const std::string& warning : result.warnings) std::fprintf(stderr, "steercal compare: warning (%s): %s\n", modelLabel(model).c_str(), warning.c_str());
-    std::printf("wrote %s\n", dir.string().c_str());
+      for (const std::string& warning : result.warnings)
+        fmt::print(stderr, "steercal compare: warning ({}): {}\n", modelLabel(model).c_str(),
+                   warning.c_str());
+    fmt::print("wrote {}\n", dir.string().c_str());
   });
 }
 

@@ -1,5 +1,7 @@
 // steercal corner: the characteristics of both front wheels at one pose.
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -59,25 +61,29 @@ constexpr DisplayRow kDisplay[kSweepValueCount] = {
 void printTable(const CornerArguments& args, const VehicleSpec& spec, const SweepResult& result) {
   const SweepPoint& left = result.at(Side::Left, 0, 0, 0);
   const SweepPoint& right = result.at(Side::Right, 0, 0, 0);
-  std::printf("vehicle  %s (%s)\n", args.vehicle.c_str(), spec.name.c_str());
-  std::printf("pose     r = %.3f mm, z = %.3f mm, phi = %.3f deg\n\n", left.rack * 1e3,
-              left.height * 1e3, left.roll * kDeg);
-  std::printf("%-30s %-7s %12s %12s\n", "", "unit", "left", "right");
-  std::printf("%-30s %-7s %12s %12s\n", "status", "", std::string(statusWord(left.status)).c_str(),
-              std::string(statusWord(right.status)).c_str());
+  fmt::print("vehicle  {} ({})\n", args.vehicle.c_str(), spec.name.c_str());
+  fmt::print("pose     r = {:.3f} mm, z = {:.3f} mm, phi = {:.3f} deg\n\n", left.rack * 1e3,
+             left.height * 1e3, left.roll * kDeg);
+  fmt::print("{:<30} {:<7} {:>12} {:>12}\n", "", "unit", "left", "right");
+  fmt::print("{:<30} {:<7} {:>12} {:>12}\n", "status", "",
+             std::string(statusWord(left.status)).c_str(),
+             std::string(statusWord(right.status)).c_str());
   const auto lv = sweepPointValues(left), rv = sweepPointValues(right);
   for (std::size_t i = 0; i < kSweepValueCount; ++i) {
-    std::printf("%-30s %-7s", kDisplay[i].label, kDisplay[i].unit);
+    fmt::print("{:<30} {:<7}", kDisplay[i].label, kDisplay[i].unit);
     for (const auto* p : {&left, &right}) {
       const double v = (p == &left ? lv : rv)[i];
       // + 0.0 after rounding to the shown digits: no "-0.0000" for a rounding error.
-      if (p->status == PoseStatus::Ok) std::printf(" %12.4f", std::round(v * kDisplay[i].scale * 1e4) / 1e4 + 0.0);
-      else std::printf(" %12s", "-");
+      if (p->status == PoseStatus::Ok)
+        fmt::print(" {:>12.4f}", std::round(v * kDisplay[i].scale * 1e4) / 1e4 + 0.0);
+      else
+        fmt::print(" {:>12}", "-");
     }
-    std::printf("\n");
+    fmt::print("\n");
   }
   for (const auto* p : {&left, &right})
-    if (!p->reason.empty()) std::printf("\n%s wheel: %s\n", std::string(sideName(p->side)).c_str(), p->reason.c_str());
+    if (!p->reason.empty())
+      fmt::print("\n{} wheel: {}\n", std::string(sideName(p->side)).c_str(), p->reason.c_str());
 }
 
 void printJson(const CornerArguments& args, const std::string& sha, const SweepResult& result) {
@@ -90,7 +96,8 @@ void printJson(const CornerArguments& args, const std::string& sha, const SweepR
     nlohmann::json wheel = {{"status", statusWord(p.status)}};
     if (p.status == PoseStatus::Ok) {
       const auto values = sweepPointValues(p);
-      for (std::size_t i = 0; i < kSweepValueCount; ++i) wheel[std::string(sweepValueColumns()[i])] = values[i];
+      for (std::size_t i = 0; i < kSweepValueCount; ++i)
+        wheel[std::string(sweepValueColumns()[i])] = values[i];
     } else {
       wheel["reason"] = p.reason;
     }
@@ -105,9 +112,14 @@ void addCornerCommand(CLI::App& app) {
   auto* command = app.add_subcommand("corner", "Characteristics of both front wheels at one pose");
   auto args = std::make_shared<CornerArguments>();
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
-  command->add_option("--rack", args->rack, "Rack displacement r, +left (m, or with mm)")->required();
-  command->add_option("--height", args->height, "Wheel height z: LCA_U vertical travel, +bump (m, or with mm)")->required();
-  command->add_option("--roll", args->roll, "Chassis roll phi for road-frame angles (rad, or with deg)");
+  command->add_option("--rack", args->rack, "Rack displacement r, +left (m, or with mm)")
+      ->required();
+  command
+      ->add_option("--height", args->height,
+                   "Wheel height z: LCA_U vertical travel, +bump (m, or with mm)")
+      ->required();
+  command->add_option("--roll", args->roll,
+                      "Chassis roll phi for road-frame angles (rad, or with deg)");
   command->add_flag("--json", args->json, "Print SI values as JSON");
   command->callback([args] {
     const double rack = parseQuantity("--rack", args->rack, Dimension::Length);
@@ -116,8 +128,10 @@ void addCornerCommand(CLI::App& app) {
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const SweepGrid grid{{rack, rack, 1}, {height, height, 1}, {roll, roll, 1}};
     const SweepResult result = runSweep(vehicle.spec, grid);
-    if (args->json) printJson(*args, vehicle.sha256, result);
-    else printTable(*args, vehicle.spec, result);
+    if (args->json)
+      printJson(*args, vehicle.sha256, result);
+    else
+      printTable(*args, vehicle.spec, result);
     if (result.okCount() != result.points.size())
       throw CommandError("the pose cannot be assembled on every wheel (see the reasons above)");
   });

@@ -1,15 +1,17 @@
 // steercal fit: steering- and camber-angle functions from a sweep table, to coefficient
 // files, with a report of how good each fit is.
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <tuple>
 #include <numbers>
 #include <optional>
+#include <tuple>
 
 #include "report/fit_report.hpp"
 #include "steercal/commands.hpp"
@@ -38,36 +40,41 @@ struct FitArguments {
   std::string r0 = "1mm";
 };
 
-std::optional<fit::Range> parseSubRange(const char* option, const std::string& text, Dimension dimension) {
+std::optional<fit::Range> parseSubRange(const char* option, const std::string& text,
+                                        Dimension dimension) {
   if (text.empty()) return std::nullopt;
   const auto colon = text.find(':');
   if (colon == std::string::npos || text.find(':', colon + 1) != std::string::npos)
     throw QuantityError(std::string(option) + " '" + text + "': expected MIN:MAX");
   const fit::Range range{parseQuantity(option, text.substr(0, colon), dimension),
                          parseQuantity(option, text.substr(colon + 1), dimension)};
-  if (!(range.min < range.max)) throw QuantityError(std::string(option) + " '" + text + "': MIN must be less than MAX");
+  if (!(range.min < range.max))
+    throw QuantityError(std::string(option) + " '" + text + "': MIN must be less than MAX");
   return range;
 }
 
 /// The sweep's sidecar (sweep.csv → sweep.json) gives the vehicle file and its digest; it
 /// must belong to this very table (its recorded table digest and grid).
-SweepSidecar readSidecar(const std::filesystem::path& csv, const std::string& table_sha256, const SweepGrid& grid) {
+SweepSidecar readSidecar(const std::filesystem::path& csv, const std::string& table_sha256,
+                         const SweepGrid& grid) {
   std::filesystem::path path = csv;
   path.replace_extension(".json");
   if (!std::filesystem::exists(path))
-    throw CommandError("--sweep '" + csv.string() + "': its sidecar " + path.string() +
-                       " is missing; the coefficient file must record the vehicle file's SHA-256 (write both with "
-                       "steercal sweep)");
+    throw CommandError(
+        "--sweep '" + csv.string() + "': its sidecar " + path.string() +
+        " is missing; the coefficient file must record the vehicle file's SHA-256 (write both with "
+        "steercal sweep)");
   const SweepSidecar sidecar = parseSweepSidecar(readFileBytes(path), path.string());
   if (sidecar.table_sha256 != table_sha256)
-    throw CommandError("sidecar " + path.string() + ": field 'table_sha256': got " + sidecar.table_sha256 +
-                       "; expected " + table_sha256 + ", the digest of " + csv.string() +
-                       " (the sidecar belongs to another table)");
+    throw CommandError("sidecar " + path.string() + ": field 'table_sha256': got " +
+                       sidecar.table_sha256 + "; expected " + table_sha256 + ", the digest of " +
+                       csv.string() + " (the sidecar belongs to another table)");
   for (const auto& [key, recorded, axis] : {std::tuple{"r_m", &sidecar.grid.rack, &grid.rack},
                                             {"z_m", &sidecar.grid.height, &grid.height},
                                             {"phi_rad", &sidecar.grid.roll, &grid.roll}}) {
     if (recorded->count != axis->count || recorded->min != axis->min || recorded->max != axis->max)
-      throw CommandError("sidecar " + path.string() + ": field 'grid." + key + "' does not match the table's grid");
+      throw CommandError("sidecar " + path.string() + ": field 'grid." + key +
+                         "' does not match the table's grid");
   }
   return sidecar;
 }
@@ -75,47 +82,57 @@ SweepSidecar readSidecar(const std::filesystem::path& csv, const std::string& ta
 std::filesystem::path outputFor(const std::filesystem::path& out, Side side, bool both) {
   if (!both) return out;
   std::filesystem::path path = out;
-  path.replace_filename(out.stem().string() + "_" + std::string(sideName(side)) + out.extension().string());
+  path.replace_filename(out.stem().string() + "_" + std::string(sideName(side)) +
+                        out.extension().string());
   return path;
 }
 
-/// DESIGN §6: say whether δ_R(z, r, φ) = −δ_L(z, −r, −φ) (γ: γ_R = γ_L(z, −r, −φ)) holds
+/// docs/fit.md: say whether δ_R(z, r, φ) = −δ_L(z, −r, −φ) (γ: γ_R = γ_L(z, −r, −φ)) holds
 /// between the two fits, measured over the right wheel's samples.
-void reportMirrorIdentity(const fit::SteeringFunction& left, const fit::SteeringFunction& right, fit::Target target,
-                          const std::vector<fit::FitSample>& right_samples) {
+void reportMirrorIdentity(const fit::SteeringFunction& left, const fit::SteeringFunction& right,
+                          fit::Target target, const std::vector<fit::FitSample>& right_samples) {
   const fit::SteeringFunction mirrored = fit::mirroredAcrossCentreline(left, target);
   // The identity compares like with like only when the two fits cover mirror-image domains.
   auto same = [](const fit::Range& a, const fit::Range& b) {
     return std::abs(a.min - b.min) <= 1e-12 && std::abs(a.max - b.max) <= 1e-12;
   };
-  const bool mirrored_domains = same(mirrored.z_range, right.z_range) && same(mirrored.r_range, right.r_range) &&
+  const bool mirrored_domains = same(mirrored.z_range, right.z_range) &&
+                                same(mirrored.r_range, right.r_range) &&
                                 (!right.phi_range || same(*mirrored.phi_range, *right.phi_range));
   double worst = 0.0;
   std::size_t compared = 0;
   for (const fit::FitSample& s : right_samples) {
     if (!mirrored_domains) break;
     ++compared;
-    worst = std::max(worst, std::abs(right.value(s.z, s.r, s.phi) - mirrored.value(s.z, s.r, s.phi)));
+    worst =
+        std::max(worst, std::abs(right.value(s.z, s.r, s.phi) - mirrored.value(s.z, s.r, s.phi)));
   }
   const char* identity = target == fit::Target::Delta ? "delta_R(z,r,phi) = -delta_L(z,-r,-phi)"
                                                       : "gamma_R(z,r,phi) = gamma_L(z,-r,-phi)";
-  char line[300];
+  std::string line;
   if (compared == 0)
-    std::snprintf(line, sizeof line, "mirror identity %s: cannot be checked, the two fits cover domains that are not "
-                  "mirror images (a one-sided r range, or the literal correction's r >= 0)", identity);
+    line = fmt::format(
+        "mirror identity {}: cannot be checked, the two fits cover domains that are not "
+        "mirror images (a one-sided r range, or the literal correction's r >= 0)",
+        identity);
   else
-    std::snprintf(line, sizeof line, "mirror identity %s: %s (largest difference %.3g deg over %zu samples)", identity,
-                  worst < 1e-9 ? "holds" : "does not hold: the geometry is not symmetric", worst * 180.0 / std::numbers::pi,
-                  compared);
+    line = fmt::format("mirror identity {}: {} (largest difference {:.3g} deg over {} samples)",
+                       identity,
+                       worst < 1e-9 ? "holds" : "does not hold: the geometry is not symmetric",
+                       worst * 180.0 / std::numbers::pi, compared);
   std::cout << line << '\n';
 }
 
 }  // namespace
 
 void addFitCommand(CLI::App& app) {
-  auto* command = app.add_subcommand("fit", "Fit steering or camber functions (eq. 19, eq. 20, polynomial) to a sweep");
+  auto* command = app.add_subcommand(
+      "fit", "Fit steering or camber functions (eq. 19, eq. 20, polynomial) to a sweep");
   auto args = std::make_shared<FitArguments>();
-  command->add_option("--sweep", args->sweep, "Sweep table written by `steercal sweep` (its .json sidecar beside it)")->required();
+  command
+      ->add_option("--sweep", args->sweep,
+                   "Sweep table written by `steercal sweep` (its .json sidecar beside it)")
+      ->required();
   command->add_option("--form", args->form, "eq19, eq20 or poly")
       ->required()
       ->transform(CLI::CheckedTransformer(enumNameMap(fit::kFormNames)));
@@ -126,28 +143,42 @@ void addFitCommand(CLI::App& app) {
   command->add_option("--side", args->side, "left, right or both")->check(CLI::IsMember(sides));
   command->add_option("--frame", args->frame, "road (default) or chassis")
       ->transform(CLI::CheckedTransformer(enumNameMap(fit::kFrameNames)));
-  command->add_option("--degree-z", args->degrees.z, "poly: degree in z")->check(CLI::Range(0, fit::kMaxDegree));
-  command->add_option("--degree-r", args->degrees.r, "eq20 and poly: degree in r (eq20 default 1, the paper's)")
+  command->add_option("--degree-z", args->degrees.z, "poly: degree in z")
       ->check(CLI::Range(0, fit::kMaxDegree));
-  command->add_option("--degree-phi", args->degrees.phi, "poly: degree in phi")->check(CLI::Range(0, fit::kMaxDegree));
+  command
+      ->add_option("--degree-r", args->degrees.r,
+                   "eq20 and poly: degree in r (eq20 default 1, the paper's)")
+      ->check(CLI::Range(0, fit::kMaxDegree));
+  command->add_option("--degree-phi", args->degrees.phi, "poly: degree in phi")
+      ->check(CLI::Range(0, fit::kMaxDegree));
   command->add_option("--loss", args->loss, "Robust loss: none, huber, cauchy or soft_l1")
       ->transform(CLI::CheckedTransformer(enumNameMap(fit::kLossNames)));
-  command->add_option("--loss-scale", args->loss_scale, "Residual at which the loss starts to down-weight (rad, or deg)");
+  command->add_option("--loss-scale", args->loss_scale,
+                      "Residual at which the loss starts to down-weight (rad, or deg)");
   command->add_option("--z-range", args->z_range, "Fit only z in MIN:MAX (m, or mm)");
   command->add_option("--r-range", args->r_range, "Fit only r in MIN:MAX (m, or mm)");
   command->add_option("--phi-range", args->phi_range, "Fit only phi in MIN:MAX (rad, or deg)");
-  command->add_option("--edge-weight", args->edge_weight, "Weight of the samples on the edge of the rack or height range")
+  command
+      ->add_option("--edge-weight", args->edge_weight,
+                   "Weight of the samples on the edge of the rack or height range")
       ->check(CLI::PositiveNumber);
-  command->add_flag("--literal-correction", args->literal, "eq19: the paper's literal correction r(1 - e^(-r/r0)), r >= 0 only");
+  command->add_flag("--literal-correction", args->literal,
+                    "eq19: the paper's literal correction r(1 - e^(-r/r0)), r >= 0 only");
   command->add_option("--r0", args->r0, "eq19: scale r0 of the correction term (m, or mm)");
-  command->add_option("--out", args->out, "Coefficient file FILE.json; with --side both, FILE_left.json and FILE_right.json")->required();
-  command->add_option("--report", args->report, "Report directory (default: fit-report beside --out)");
+  command
+      ->add_option(
+          "--out", args->out,
+          "Coefficient file FILE.json; with --side both, FILE_left.json and FILE_right.json")
+      ->required();
+  command->add_option("--report", args->report,
+                      "Report directory (default: fit-report beside --out)");
   command->callback([args] {
     fit::FitOptions options;
     options.form = args->form;
     options.degrees = args->degrees;
     if (args->form == fit::Form::Eq19 && args->degrees.r != 1)
-      throw CommandError("--degree-r: eq19 is linear in r by definition; use eq20 or poly for other degrees");
+      throw CommandError(
+          "--degree-r: eq19 is linear in r by definition; use eq20 or poly for other degrees");
     options.loss = args->loss;
     options.loss_scale = parseQuantity("--loss-scale", args->loss_scale, Dimension::Angle);
     options.z_range = parseSubRange("--z-range", args->z_range, Dimension::Length);
@@ -156,7 +187,8 @@ void addFitCommand(CLI::App& app) {
     options.literal_correction = args->literal;
     options.r0 = parseQuantity("--r0", args->r0, Dimension::Length);
     options.edge_weight = args->edge_weight;
-    if (!(options.r0 > 0.0)) throw CommandError("--r0 '" + args->r0 + "': expected a positive length");
+    if (!(options.r0 > 0.0))
+      throw CommandError("--r0 '" + args->r0 + "': expected a positive length");
 
     const std::string table = readFileBytes(args->sweep);
     const SweepResult sweep = parseSweepCsv(table, args->sweep);
@@ -164,18 +196,22 @@ void addFitCommand(CLI::App& app) {
     const bool zero_roll_only = args->form == fit::Form::Eq19;
     const std::vector<double> rolls = sweep.grid.roll.values();
     if (zero_roll_only && std::find(rolls.begin(), rolls.end(), 0.0) == rolls.end())
-      throw CommandError("eq19 is fitted at phi = 0, but the sweep '" + args->sweep + "' has no phi = 0 rows");
+      throw CommandError("eq19 is fitted at phi = 0, but the sweep '" + args->sweep +
+                         "' has no phi = 0 rows");
 
     const bool both = args->side == "both";
     const std::filesystem::path out = args->out;
     const std::filesystem::path report_dir =
-        args->report.empty() ? (out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path()) / "fit-report"
-                             : std::filesystem::path(args->report);
+        args->report.empty()
+            ? (out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path()) /
+                  "fit-report"
+            : std::filesystem::path(args->report);
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
     std::optional<fit::SteeringFunction> left_function;
     for (Side side : kBothSides) {
       if (!both && args->side != sideName(side)) continue;
-      const auto samples = fit::samplesFromSweep(sweep, side, args->target, args->frame, zero_roll_only);
+      const auto samples =
+          fit::samplesFromSweep(sweep, side, args->target, args->frame, zero_roll_only);
       const fit::FitResult result = fit::fitSteeringFunction(samples, options);
       fit::CoefficientFile file;
       file.function = result.function;
@@ -188,18 +224,20 @@ void addFitCommand(CLI::App& app) {
       file.statistics = result.statistics;
       file.solver_iterations = result.solver.iterations;
       file.solver_termination = result.solver.message;
-      file.provenance = {args->sweep, sidecar.vehicle_file, sidecar.vehicle_sha256, kToolVersion, sweep.grid};
+      file.provenance = {args->sweep, sidecar.vehicle_file, sidecar.vehicle_sha256, kToolVersion,
+                         sweep.grid};
       const std::filesystem::path path = outputFor(out, side, both);
       fit::writeCoefficientFile(file, path);
       const auto page = report::writeFitReport(file, sweep, path, report_dir);
       const fit::FitStatistics& s = result.statistics;
       const double deg = 180.0 / std::numbers::pi;
-      char line[400];
-      std::snprintf(line, sizeof line, "%s %s %s %s: %zu coefficients, %zu samples, RMS %.5f deg, max %.5f deg at z = %.1f mm, r = %.1f mm, "
-                  "phi = %.2f deg, R^2 = %.8f",
-                  fit::formName(options.form), fit::targetName(args->target), std::string(sideName(side)).c_str(),
-                  fit::frameName(args->frame), result.function.coefficients().size(), s.samples, s.rms * deg,
-                  s.max_abs * deg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * deg, s.r_squared);
+      const std::string line = fmt::format(
+          "{} {} {} {}: {} coefficients, {} samples, RMS {:.5f} deg, max {:.5f} deg at z = {:.1f} "
+          "mm, r = {:.1f} mm, "
+          "phi = {:.2f} deg, R^2 = {:.8f}",
+          fit::formName(options.form), fit::targetName(args->target), sideName(side),
+          fit::frameName(args->frame), result.function.coefficients().size(), s.samples,
+          s.rms * deg, s.max_abs * deg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * deg, s.r_squared);
       std::cout << line << " -> " << path.string() << " (report " << page.string() << ")\n";
       if (side == Side::Left) {
         left_function = result.function;

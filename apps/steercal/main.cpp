@@ -1,3 +1,5 @@
 #include "steercal/commands.hpp"
 
-int main(int argc, char** argv) { return steercal::cli::runCommandLine(argc, argv); }
+int main(int argc, char** argv) {
+  return steercal::cli::runCommandLine(argc, argv);
+}

@@ -1,11 +1,13 @@
-// steercal pipeline: the project's main job (DESIGN §1, issue 6). From a vehicle file to a
-// tuned real-time model: check, sweep, the eq. 19 and eq. 20 fits, C_r(V), tuning,
-// validation runs, the Fig. 4 timing table and report.html. Every stage is one steercal
+// steercal pipeline: the project's main job (docs/architecture.md#the-pipeline, issue 6). From a
+// vehicle file to a tuned real-time model: check, sweep, the eq. 19 and eq. 20 fits, C_r(V),
+// tuning, validation runs, the Fig. 4 timing table and report.html. Every stage is one steercal
 // subcommand, run in this process, so the report can name the command behind each number.
 // A stage whose command, input files and program are unchanged since it last completed, and
 // whose outputs are the ones it wrote, is skipped (keyed on SHA-256 of the files' contents
 // and of the steercal executable, in DIR/pipeline.json); its outputs are written
 // atomically, and the state after each stage, so an interrupted run resumes where it stopped.
+
+#include <fmt/format.h>
 
 #include <chrono>
 #include <cstdio>
@@ -18,12 +20,11 @@
 #include "report/pipeline_report.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
-#include "steercal/common/format.hpp"
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
-#include "steercal/pipeline_state.hpp"
 #include "steercal/output_files.hpp"
+#include "steercal/pipeline_state.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -35,7 +36,8 @@ struct PipelineArguments {
   std::string maneuver = std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml";
   std::vector<std::string> train{std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml",
                                  std::string(kDataDirectory) + "/maneuvers/ramp-steer-100kph.yaml"};
-  std::vector<std::string> holdout{std::string(kDataDirectory) + "/maneuvers/sine-steer-80kph.yaml"};
+  std::vector<std::string> holdout{std::string(kDataDirectory) +
+                                   "/maneuvers/sine-steer-80kph.yaml"};
   std::string height = "-80mm:80mm:21", roll = "-6deg:6deg:11";
   int evaluations = 120, bench_repeats = 3;
   bool force = false, no_bench = false;
@@ -51,7 +53,8 @@ struct Stage {
 
 std::string commandLine(const std::vector<std::string>& args) {
   std::string line = "steercal";
-  for (const std::string& a : args) line += " " + (a.find(' ') == std::string::npos ? a : "'" + a + "'");
+  for (const std::string& a : args)
+    line += " " + (a.find(' ') == std::string::npos ? a : "'" + a + "'");
   return line;
 }
 
@@ -70,7 +73,8 @@ const std::string& programKey() {
 
 std::string stageKey(const Stage& stage) {
   std::string material = commandLine(stage.args) + "\n" + programKey() + "\n";
-  for (const fs::path& input : stage.inputs) material += input.string() + " " + sha256OfFile(input) + "\n";
+  for (const fs::path& input : stage.inputs)
+    material += input.string() + " " + sha256OfFile(input) + "\n";
   return sha256OfBytes(material);
 }
 
@@ -86,15 +90,24 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
   const fs::path maneuver = fs::absolute(a.maneuver);
   std::vector<fs::path> train_files, holdout_files;
   std::vector<std::string> train, holdout;
-  for (const auto& t : a.train) train_files.push_back(fs::absolute(t)), train.push_back(fs::absolute(t).string());
-  for (const auto& h : a.holdout) holdout_files.push_back(fs::absolute(h)), holdout.push_back(fs::absolute(h).string());
+  for (const auto& t : a.train)
+    train_files.push_back(fs::absolute(t)), train.push_back(fs::absolute(t).string());
+  for (const auto& h : a.holdout)
+    holdout_files.push_back(fs::absolute(h)), holdout.push_back(fs::absolute(h).string());
   auto plus = [](std::vector<fs::path> x, const std::vector<fs::path>& y) {
     x.insert(x.end(), y.begin(), y.end());
     return x;
   };
   std::vector<Stage> stages;
-  stages.push_back({"check", "the vehicle file parses, validates and assembles at design", {"check", "--vehicle", v}, {vehicle}, {}, true});
-  const std::string rack = formatted("--rack=%.6gmm:%.6gmm:41", -1e3 * spec.steering.rack_travel, 1e3 * spec.steering.rack_travel);
+  stages.push_back({"check",
+                    "the vehicle file parses, validates and assembles at design",
+                    {"check", "--vehicle", v},
+                    {vehicle},
+                    {},
+                    true});
+  const std::string rack =
+      fmt::format("--rack={:.6g}mm:{:.6g}mm:41", -1e3 * spec.steering.rack_travel,
+                  1e3 * spec.steering.rack_travel);
   stages.push_back({"sweep",
                     "the kinematic sweep over the whole rack travel",
                     {"sweep", "--vehicle", v, rack, "--height=" + a.height, "--roll=" + a.roll,
@@ -142,7 +155,8 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
                          plus(train_files, holdout_files)),
                     plus({f.tuning_json, f.tuning_md, f.tuning_log},
                          coefficientFiles(f.coefficientPrefix("eq20_tuned")))});
-  for (const auto& [name, prefix, models] : {std::tuple{"untuned", "eq20", "1,2,3,4,linear"}, {"tuned", "eq20_tuned", "1,4"},
+  for (const auto& [name, prefix, models] : {std::tuple{"untuned", "eq20", "1,2,3,4,linear"},
+                                             {"tuned", "eq20_tuned", "1,4"},
                                              {"eq19_crv", "eq19_crv", "1,4"}}) {
     const ValidationFiles out = f.validation(name);
     std::vector<fs::path> outputs{out.comparison_json, out.fig3_svg};
@@ -172,7 +186,8 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
 bool outputsUnchanged(const Stage& stage, const PipelineStageState& recorded) {
   for (const fs::path& output : stage.outputs) {
     const auto at = recorded.outputs.find(output.string());
-    if (at == recorded.outputs.end() || !fs::exists(output) || at->second != sha256OfFile(output)) return false;
+    if (at == recorded.outputs.end() || !fs::exists(output) || at->second != sha256OfFile(output))
+      return false;
   }
   return true;
 }
@@ -183,8 +198,10 @@ PipelineState readState(const fs::path& path) {
   try {
     return parsePipelineState(readFileBytes(path), path.string());
   } catch (const std::runtime_error& e) {
-    std::fprintf(stderr, "steercal pipeline: warning: %s is not a pipeline state file this steercal reads (schema %s); every stage runs\n%s\n",
-                 path.string().c_str(), kPipelineSchema, e.what());
+    fmt::print(stderr,
+               "steercal pipeline: warning: {} is not a pipeline state file this steercal reads "
+               "(schema {}); every stage runs\n{}\n",
+               path.string().c_str(), kPipelineSchema, e.what());
   }
   return {};
 }
@@ -193,16 +210,24 @@ PipelineState readState(const fs::path& path) {
 
 void addPipelineCommand(CLI::App& app) {
   auto args = std::make_shared<PipelineArguments>();
-  auto* command = app.add_subcommand("pipeline", "From a vehicle file to a tuned Model 4 and report.html: every stage, resumable");
+  auto* command = app.add_subcommand(
+      "pipeline", "From a vehicle file to a tuned Model 4 and report.html: every stage, resumable");
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
   command->add_option("--out", args->out, "Output directory")->required();
-  command->add_option("--maneuver", args->maneuver, "The reference maneuver: C_r(V), validation and bench");
-  command->add_option("--train", args->train, "Training maneuvers of the tuning, comma-separated")->delimiter(',');
-  command->add_option("--holdout", args->holdout, "Held-out maneuvers, reported but not tuned on")->delimiter(',');
+  command->add_option("--maneuver", args->maneuver,
+                      "The reference maneuver: C_r(V), validation and bench");
+  command->add_option("--train", args->train, "Training maneuvers of the tuning, comma-separated")
+      ->delimiter(',');
+  command->add_option("--holdout", args->holdout, "Held-out maneuvers, reported but not tuned on")
+      ->delimiter(',');
   command->add_option("--height", args->height, "The sweep's wheel-height range MIN:MAX:N");
   command->add_option("--roll", args->roll, "The sweep's roll range MIN:MAX:N");
-  command->add_option("--evaluations", args->evaluations, "The tuning's budget of objective evaluations")->check(CLI::Range(17, 100000));
-  command->add_option("--bench-repeats", args->bench_repeats, "Repeats of the timing table")->check(CLI::Range(1, 1000));
+  command
+      ->add_option("--evaluations", args->evaluations,
+                   "The tuning's budget of objective evaluations")
+      ->check(CLI::Range(17, 100000));
+  command->add_option("--bench-repeats", args->bench_repeats, "Repeats of the timing table")
+      ->check(CLI::Range(1, 1000));
   command->add_flag("--no-bench", args->no_bench, "Leave out the timing table");
   command->add_flag("--force", args->force, "Run every stage, even those that are up to date");
   command->callback([args] {
@@ -222,19 +247,22 @@ void addPipelineCommand(CLI::App& app) {
       check_error = e.what();
     }
     if (!check_error.empty())
-      throw CommandError("stage 'check' failed: " + check_error + "\n  command: " + commandLine({"check", "--vehicle", vehicle.string()}) +
-                         "\n  nothing after it ran; fix the vehicle file and run the pipeline again");
+      throw CommandError(
+          "stage 'check' failed: " + check_error +
+          "\n  command: " + commandLine({"check", "--vehicle", vehicle.string()}) +
+          "\n  nothing after it ran; fix the vehicle file and run the pipeline again");
     std::vector<report::PipelineStageRecord> records;
     auto saveState = [&] { writeFileAtomically(state_path, pipelineStateText(state)); };
     for (const Stage& stage : pipelineStages(*args, vehicle, spec, files)) {
-      report::PipelineStageRecord record{stage.name, stage.purpose, commandLine(stage.args), "ran", 0.0};
+      report::PipelineStageRecord record{stage.name, stage.purpose, commandLine(stage.args), "ran",
+                                         0.0};
       const std::string key = stageKey(stage);
       const auto recorded = state.stages.find(stage.name);
       if (!stage.always && recorded != state.stages.end() && recorded->second.key == key &&
           outputsUnchanged(stage, recorded->second)) {
         record.status = "up to date";
         record.seconds = recorded->second.seconds;
-        std::printf("== %s: up to date, skipped\n", stage.name.c_str());
+        fmt::print("== {}: up to date, skipped\n", stage.name.c_str());
         std::fflush(stdout);
         records.push_back(record);
         continue;
@@ -245,29 +273,38 @@ void addPipelineCommand(CLI::App& app) {
         state.stages.erase(recorded);
         saveState();
       }
-      std::printf("== %s: %s\n   %s\n", stage.name.c_str(), stage.purpose.c_str(), record.command.c_str());
+      fmt::print("== {}: {}\n   {}\n", stage.name.c_str(), stage.purpose.c_str(),
+                 record.command.c_str());
       std::fflush(stdout);
       const auto stage_start = std::chrono::steady_clock::now();
       const std::string error = runSubcommand(stage.args);
-      record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+      record.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
       if (!error.empty())
-        throw CommandError("stage '" + stage.name + "' failed: " + error + "\n  command: " + record.command +
-                           "\n  the stages before it are kept; run the pipeline again to resume from this one");
+        throw CommandError(
+            "stage '" + stage.name + "' failed: " + error + "\n  command: " + record.command +
+            "\n  the stages before it are kept; run the pipeline again to resume from this one");
       std::map<std::string, std::string> outputs;
       for (const fs::path& output : stage.outputs) {
         if (!fs::exists(output))
-          throw CommandError("stage '" + stage.name + "' finished but did not write " + output.string() + "\n  command: " + record.command);
+          throw CommandError("stage '" + stage.name + "' finished but did not write " +
+                             output.string() + "\n  command: " + record.command);
         outputs[output.string()] = sha256OfFile(output);
       }
       state.stages[stage.name] = {key, record.command, record.seconds, outputs};
       saveState();
       records.push_back(record);
     }
-    report::PipelineReportInputs inputs{dir, vehicle, sha256OfFile(vehicle), spec.name, records,
-                                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+    report::PipelineReportInputs inputs{
+        dir,
+        vehicle,
+        sha256OfFile(vehicle),
+        spec.name,
+        records,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
     writeFileAtomically(files.report_html, report::pipelineReportHtml(inputs));
-    std::printf("pipeline done in %.1f s: %s\n", inputs.wall_seconds,
-                files.report_html.string().c_str());
+    fmt::print("pipeline done in {:.1f} s: {}\n", inputs.wall_seconds,
+               files.report_html.string().c_str());
   });
 }
 

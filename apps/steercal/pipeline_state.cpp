@@ -5,14 +5,19 @@
 namespace steercal::cli {
 
 void to_json(nlohmann::json& json, const PipelineStageState& stage) {
-  json = {{"key", stage.key}, {"command", stage.command}, {"seconds", stage.seconds}, {"outputs", stage.outputs}};
+  json = {{"key", stage.key},
+          {"command", stage.command},
+          {"seconds", stage.seconds},
+          {"outputs", stage.outputs}};
 }
 
 void to_json(nlohmann::json& json, const PipelineState& state) {
   json = {{"schema", kPipelineSchema}, {"stages", state.stages}};
 }
 
-std::string pipelineStateText(const PipelineState& state) { return nlohmann::json(state).dump(2) + "\n"; }
+std::string pipelineStateText(const PipelineState& state) {
+  return nlohmann::json(state).dump(2) + "\n";
+}
 
 PipelineState parsePipelineState(const std::string& text, const std::string& source) {
   InputProblems problems(source);
@@ -32,7 +37,8 @@ PipelineState parsePipelineState(const std::string& text, const std::string& sou
       const auto seconds = stage.number("seconds");
       const auto outputs = stage.namedTexts("outputs");
       stage.rejectUnknownKeys();
-      if (key && command && seconds && outputs) state.stages[name] = {*key, *command, *seconds, *outputs};
+      if (key && command && seconds && outputs)
+        state.stages[name] = {*key, *command, *seconds, *outputs};
     }
   }
   doc.rejectUnknownKeys();

@@ -21,8 +21,9 @@ constexpr Unit kUnits[] = {{"mm", Dimension::Length, 1000.0},
                            {"rad", Dimension::Angle, 1.0}};
 
 std::string expected(Dimension dimension) {
-  return dimension == Dimension::Length ? "a length: a number in metres, or with a unit mm or m"
-                                        : "an angle: a number in radians, or with a unit deg or rad";
+  return dimension == Dimension::Length
+             ? "a length: a number in metres, or with a unit mm or m"
+             : "an angle: a number in radians, or with a unit deg or rad";
 }
 
 [[noreturn]] void fail(std::string_view option, std::string_view text, const std::string& why) {
@@ -44,9 +45,12 @@ double parseQuantity(std::string_view option, std::string_view text, Dimension d
     const Unit* unit = nullptr;
     for (const Unit& u : kUnits)
       if (u.suffix == suffix) unit = &u;
-    if (unit == nullptr) fail(option, text, "unknown unit '" + std::string(suffix) + "'; expected " + expected(dimension));
+    if (unit == nullptr)
+      fail(option, text,
+           "unknown unit '" + std::string(suffix) + "'; expected " + expected(dimension));
     if (unit->dimension != dimension)
-      fail(option, text, "unit '" + std::string(suffix) + "' is the wrong kind; expected " + expected(dimension));
+      fail(option, text,
+           "unit '" + std::string(suffix) + "' is the wrong kind; expected " + expected(dimension));
     per_si = unit->per_si;
   }
   if (!std::isfinite(value)) fail(option, text, "expected a finite number");
@@ -56,7 +60,8 @@ double parseQuantity(std::string_view option, std::string_view text, Dimension d
 SweepAxis parseRange(std::string_view option, std::string_view text, Dimension dimension) {
   std::vector<std::string_view> parts;
   std::size_t start = 0;
-  for (std::size_t colon; (colon = text.find(':', start)) != std::string_view::npos; start = colon + 1)
+  for (std::size_t colon; (colon = text.find(':', start)) != std::string_view::npos;
+       start = colon + 1)
     parts.push_back(text.substr(start, colon - start));
   parts.push_back(text.substr(start));
   SweepAxis axis;
@@ -67,9 +72,11 @@ SweepAxis parseRange(std::string_view option, std::string_view text, Dimension d
   if (parts.size() != 3) fail(option, text, "expected MIN:MAX:N or a single value");
   axis.min = parseQuantity(option, parts[0], dimension);
   axis.max = parseQuantity(option, parts[1], dimension);
-  const auto [end, error] = std::from_chars(parts[2].data(), parts[2].data() + parts[2].size(), axis.count);
+  const auto [end, error] =
+      std::from_chars(parts[2].data(), parts[2].data() + parts[2].size(), axis.count);
   if (error != std::errc() || end != parts[2].data() + parts[2].size() || axis.count < 2)
-    fail(option, text, "N must be a whole number of at least 2, got '" + std::string(parts[2]) + "'");
+    fail(option, text,
+         "N must be a whole number of at least 2, got '" + std::string(parts[2]) + "'");
   if (!(axis.min < axis.max)) fail(option, text, "MIN must be less than MAX");
   return axis;
 }

@@ -1,5 +1,7 @@
 // steercal simulate: one model through one maneuver, to a CSV of the paper's channels.
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -7,7 +9,6 @@
 #include <string>
 
 #include "steercal/commands.hpp"
-#include "steercal/common/format.hpp"
 #include "steercal/dynamics/vehicle/channels.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/simulation.hpp"
@@ -27,10 +28,13 @@ struct SimulateArguments {
 
 void addSimulateCommand(CLI::App& app) {
   auto args = std::make_shared<SimulateArguments>();
-  auto* command = app.add_subcommand("simulate", "Run one vehicle model through a maneuver (DESIGN §3, §7)");
+  auto* command = app.add_subcommand("simulate", "Run one vehicle model through a maneuver");
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
-  command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML, docs/maneuver-file.md)")->required();
-  command->add_option("--model", args->model.model, modelChoiceText(true))->required()->check(CLI::IsMember(modelChoices(true)));
+  command->add_option("--maneuver", args->maneuver, "Maneuver file (YAML, docs/maneuver-file.md)")
+      ->required();
+  command->add_option("--model", args->model.model, modelChoiceText(true))
+      ->required()
+      ->check(CLI::IsMember(modelChoices(true)));
   command->add_option("--out", args->out, "Output CSV (written atomically)")->required();
   addModelOptions(*command, args->model);
   // Runs while parsing, before the required options are checked: it needs none of them.
@@ -45,19 +49,27 @@ void addSimulateCommand(CLI::App& app) {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
     const auto start = std::chrono::steady_clock::now();
-    const dynamics::SimulationResult result = runModel(spec, maneuver, args->model.model, args->model);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (const std::string& warning : result.warnings) std::cerr << "steercal simulate: warning: " << warning << '\n';
+    const dynamics::SimulationResult result =
+        runModel(spec, maneuver, args->model.model, args->model);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const std::string& warning : result.warnings)
+      std::cerr << "steercal simulate: warning: " << warning << '\n';
     const std::filesystem::path out = args->out;
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
     dynamics::writeSimulationCsv(result, out);
     const auto& last = result.rows.back();
-    std::printf("model %s, %s, %s at dt = %g s: %ld steps, %ld right-hand sides, %ld Newton iterations, %.3f s wall\n",
-                args->model.model.c_str(), maneuver.name.c_str(), args->model.integrator.c_str(), args->model.dt,
-                result.statistics.steps, result.statistics.rhs_calls, result.statistics.newton_iterations, wall);
-    std::printf("at t = %.3g s: ay %.3f m/s², yaw rate %.4f rad/s, roll %.4f rad, speed %.3f m/s\n", last[0], last[1],
-                last[2], last[4], last[6]);
-    std::printf("wrote %s (%zu rows)\n", out.string().c_str(), result.rows.size());
+    fmt::print(
+        "model {}, {}, {} at dt = {:g} s: {} steps, {} right-hand sides, {} Newton iterations, "
+        "{:.3f} s wall\n",
+        args->model.model.c_str(), maneuver.name.c_str(), args->model.integrator.c_str(),
+        args->model.dt, result.statistics.steps, result.statistics.rhs_calls,
+        result.statistics.newton_iterations, wall);
+    fmt::print(
+        "at t = {:.3g} s: ay {:.3f} m/s², yaw rate {:.4f} rad/s, roll {:.4f} rad, speed {:.3f} "
+        "m/s\n",
+        last[0], last[1], last[2], last[4], last[6]);
+    fmt::print("wrote {} ({} rows)\n", out.string().c_str(), result.rows.size());
   });
 }
 

@@ -12,25 +12,36 @@ std::vector<std::string> modelChoices(bool with_linear) {
   return names;
 }
 
-std::string joinedNames(const std::vector<std::string>& names, const std::string& separator, const std::string& last) {
+std::string joinedNames(const std::vector<std::string>& names, const std::string& separator,
+                        const std::string& last) {
   std::string text;
-  for (std::size_t k = 0; k < names.size(); ++k) text += (k == 0 ? "" : k + 1 == names.size() ? last : separator) + names[k];
+  for (std::size_t k = 0; k < names.size(); ++k)
+    text += (k == 0 ? "" : k + 1 == names.size() ? last : separator) + names[k];
   return text;
 }
 
-std::string modelChoiceText(bool with_linear) { return joinedNames(modelChoices(with_linear), ", ", " or "); }
+std::string modelChoiceText(bool with_linear) {
+  return joinedNames(modelChoices(with_linear), ", ", " or ");
+}
 
 void addModelOptions(CLI::App& command, ModelArguments& args) {
   command.add_option("--coeffs", args.coeffs,
-                     "Model 4: coefficient-file prefix P of P_{delta,gamma}_{left,right}.json (as `steercal fit --side both` writes)");
+                     "Model 4: coefficient-file prefix P of P_{delta,gamma}_{left,right}.json (as "
+                     "`steercal fit --side both` writes)");
   command.add_option("--integrator", args.integrator, "euler, semi-euler, rk4 or adaptive")
       ->check(CLI::IsMember(enumNameList(dynamics::kIntegratorNames)));
-  command.add_option("--dt", args.dt, "Fixed step, s (the adaptive method's first step)")->check(CLI::PositiveNumber);
-  command.add_option("--output-dt", args.output_dt, "Output interval, s (default: every step; 0.01 s adaptive)")
+  command.add_option("--dt", args.dt, "Fixed step, s (the adaptive method's first step)")
+      ->check(CLI::PositiveNumber);
+  command
+      .add_option("--output-dt", args.output_dt,
+                  "Output interval, s (default: every step; 0.01 s adaptive)")
       ->check(CLI::NonNegativeNumber);
-  command.add_option("--on-range", args.on_range, "Model 4 leaving its coefficient files' validity range: warn or stop")
+  command
+      .add_option("--on-range", args.on_range,
+                  "Model 4 leaving its coefficient files' validity range: warn or stop")
       ->check(CLI::IsMember(enumNameList(dynamics::kRangePolicyNames)));
-  command.add_option("--longitudinal", args.longitudinal, "Tyre longitudinal mode: rolling or slip")
+  command
+      .add_option("--longitudinal", args.longitudinal, "Tyre longitudinal mode: rolling or slip")
       ->check(CLI::IsMember(enumNameList(dynamics::kLongitudinalModeNames)));
 }
 
@@ -45,8 +56,8 @@ dynamics::SimulationOptions simulationOptions(const ModelArguments& args) {
   return o;
 }
 
-dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver, const std::string& model,
-                                    const ModelArguments& args) {
+dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver,
+                                    const std::string& model, const ModelArguments& args) {
   const dynamics::SimulationOptions options = simulationOptions(args);
   if (model == "linear") return dynamics::simulateLinear(spec, maneuver, options);
   const dynamics::VehicleModelEntry* entry = dynamics::findVehicleModel(model);
@@ -54,7 +65,8 @@ dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Man
   std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
   if (entry->needs_coefficients) {
     if (args.coeffs.empty())
-      throw CommandError("--model " + model + " needs --coeffs PREFIX: the steering and camber functions "
+      throw CommandError("--model " + model +
+                         " needs --coeffs PREFIX: the steering and camber functions "
                          "PREFIX_{delta,gamma}_{left,right}.json");
     steering = dynamics::loadSteeringFiles(args.coeffs);
   }

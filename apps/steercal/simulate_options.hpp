@@ -11,7 +11,7 @@ namespace steercal::cli {
 
 struct ModelArguments {
   std::string model = "1";
-  std::string coeffs;                // Model 4: PREFIX of PREFIX_{delta,gamma}_{left,right}.json
+  std::string coeffs;  // Model 4: PREFIX of PREFIX_{delta,gamma}_{left,right}.json
   std::string integrator = "rk4";
   double dt = 1e-3;
   double output_dt = 0.0;
@@ -23,7 +23,8 @@ struct ModelArguments {
 /// when asked, "linear".
 std::vector<std::string> modelChoices(bool with_linear);
 /// Names joined for a help text: `separator` between them, `last` before the last one.
-std::string joinedNames(const std::vector<std::string>& names, const std::string& separator, const std::string& last);
+std::string joinedNames(const std::vector<std::string>& names, const std::string& separator,
+                        const std::string& last);
 /// The choices for a help text or a message: "1, 2, 3, 4 or linear".
 std::string modelChoiceText(bool with_linear);
 
@@ -32,7 +33,7 @@ dynamics::SimulationOptions simulationOptions(const ModelArguments& args);
 
 /// Runs a registered model or "linear"; a model that needs coefficient files reads
 /// args.coeffs (a CommandError if missing).
-dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver, const std::string& model,
-                                    const ModelArguments& args);
+dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver,
+                                    const std::string& model, const ModelArguments& args);
 
 }  // namespace steercal::cli

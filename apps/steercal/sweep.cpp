@@ -1,6 +1,9 @@
 // steercal sweep: the Model 1 front corner over a rack × height × roll grid, both wheels,
 // to a CSV table with a JSON sidecar, and optionally the characteristics report.
 
+#include "steercal/kinematics/sweep.hpp"
+
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -12,7 +15,6 @@
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
-#include "steercal/kinematics/sweep.hpp"
 #include "steercal/kinematics/sweep_sidecar.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/quantity.hpp"
@@ -33,8 +35,9 @@ std::filesystem::path sidecarPath(const std::filesystem::path& csv) {
   return sidecar;
 }
 
-SweepSidecar sidecarOf(const SweepArguments& args, const std::string& sha, const std::string& table_sha,
-                       const VehicleSpec& spec, const SweepResult& result, const CornerSolverOptions& options) {
+SweepSidecar sidecarOf(const SweepArguments& args, const std::string& sha,
+                       const std::string& table_sha, const VehicleSpec& spec,
+                       const SweepResult& result, const CornerSolverOptions& options) {
   SweepSidecar s;
   s.tool_version = kToolVersion;
   s.vehicle_file = args.vehicle;
@@ -68,8 +71,8 @@ class ProgressBar {
     if (percent == last_ && done != total) return;
     last_ = percent;
     const int filled = percent / 4;
-    std::fprintf(stderr, "\rsweep [%.*s%*s] %3d%% %zu/%zu poses", filled, "#########################",
-                 25 - filled, "", percent, done, total);
+    fmt::print(stderr, "\rsweep [{:#<{}}{:<{}}] {:>3}% {}/{} poses", "", filled, "", 25 - filled,
+               percent, done, total);
     if (done == total) std::fputc('\n', stderr);
   }
 
@@ -81,14 +84,20 @@ class ProgressBar {
 }  // namespace
 
 void addSweepCommand(CLI::App& app) {
-  auto* command = app.add_subcommand("sweep", "Solve the front corners over a grid and write a CSV table");
+  auto* command =
+      app.add_subcommand("sweep", "Solve the front corners over a grid and write a CSV table");
   auto args = std::make_shared<SweepArguments>();
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
   command->add_option("--rack", args->rack, "Rack range MIN:MAX:N (m, or with mm)")->required();
-  command->add_option("--height", args->height, "Wheel-height range MIN:MAX:N (m, or with mm)")->required();
+  command->add_option("--height", args->height, "Wheel-height range MIN:MAX:N (m, or with mm)")
+      ->required();
   command->add_option("--roll", args->roll, "Roll range MIN:MAX:N (rad, or with deg)");
-  command->add_option("--out", args->out, "Output table FILE.csv; the sidecar FILE.json goes beside it")->required();
-  command->add_option("--report", args->report, "Also write the characteristics report and plots to this directory");
+  command
+      ->add_option("--out", args->out,
+                   "Output table FILE.csv; the sidecar FILE.json goes beside it")
+      ->required();
+  command->add_option("--report", args->report,
+                      "Also write the characteristics report and plots to this directory");
   command->add_flag("--ignore-travel-limits", args->ignore_limits,
                     "Solve beyond the rack travel and LCA rotation range (geometry permitting)");
   command->add_flag("--quiet", args->quiet, "No progress bar");
@@ -98,7 +107,8 @@ void addSweepCommand(CLI::App& app) {
                          parseRange("--roll", args->roll, Dimension::Angle)};
     const std::filesystem::path out = args->out;
     if (out.extension() == ".json")
-      throw CommandError("--out '" + args->out + "': the table is CSV; its JSON sidecar is written beside it");
+      throw CommandError("--out '" + args->out +
+                         "': the table is CSV; its JSON sidecar is written beside it");
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const VehicleSpec& spec = vehicle.spec;
     const std::string& sha = vehicle.sha256;
@@ -114,15 +124,17 @@ void addSweepCommand(CLI::App& app) {
     const std::string text = csv.str();
     AtomicOutputFile table(out), sidecar(sidecarPath(out));
     table.stream() << text;
-    sidecar.stream() << sweepSidecarText(sidecarOf(*args, sha, sha256OfBytes(text), spec, result, options));
+    sidecar.stream() << sweepSidecarText(
+        sidecarOf(*args, sha, sha256OfBytes(text), spec, result, options));
     table.sync();
     sidecar.sync();
     table.commit();
     sidecar.commit();
-    std::cout << "wrote " << out.string() << " (" << result.points.size() << " rows, " << result.okCount()
-              << " ok) and " << sidecarPath(out).string() << '\n';
+    std::cout << "wrote " << out.string() << " (" << result.points.size() << " rows, "
+              << result.okCount() << " ok) and " << sidecarPath(out).string() << '\n';
     if (!args->report.empty()) {
-      const auto page = report::writeSweepReport(spec, result, {args->vehicle, sha, out.string()}, args->report);
+      const auto page =
+          report::writeSweepReport(spec, result, {args->vehicle, sha, out.string()}, args->report);
       std::cout << "wrote " << page.string() << " and its figures\n";
     }
     if (result.okCount() != result.points.size())

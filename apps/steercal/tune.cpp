@@ -1,7 +1,8 @@
 // steercal tune: Model 4's eq. 20 roll terms tuned against Model 1 with NLopt (paper §5,
-// DESIGN §6). Writes the tuned coefficient files with their provenance, and a table of the
-// per-channel errors before and after, on the training set and on held-out maneuvers.
+// docs/calibration.md). Writes the tuned coefficient files with their provenance, and a table of
+// the per-channel errors before and after, on the training set and on held-out maneuvers.
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -15,7 +16,6 @@
 #include "steercal/calibration_arguments.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
-#include "steercal/common/format.hpp"
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
@@ -37,7 +37,8 @@ struct TuneArguments {
 
 /// The training maneuvers: each file as is, or at each of the given speeds with the steering
 /// scaled for about the same lateral acceleration.
-std::vector<dynamics::Maneuver> maneuvers(const std::vector<std::string>& files, const std::vector<double>& speeds_kph) {
+std::vector<dynamics::Maneuver> maneuvers(const std::vector<std::string>& files,
+                                          const std::vector<double>& speeds_kph) {
   std::vector<dynamics::Maneuver> out;
   for (const std::string& file : files) {
     const dynamics::Maneuver m = dynamics::loadManeuverFile(file);
@@ -46,26 +47,32 @@ std::vector<dynamics::Maneuver> maneuvers(const std::vector<std::string>& files,
       continue;
     }
     const double own_kph = m.initial_speed * 3.6;
-    for (double kph : speeds_kph) out.push_back(calibration::maneuverAtSpeed(m, kph, std::pow(own_kph / kph, 2)));
+    for (double kph : speeds_kph)
+      out.push_back(calibration::maneuverAtSpeed(m, kph, std::pow(own_kph / kph, 2)));
   }
   return out;
 }
 
-std::string errorRows(const std::string& set, const std::vector<dynamics::Maneuver>& maneuvers, const calibration::Evaluation& before,
-                      const calibration::Evaluation& after) {
+std::string errorRows(const std::string& set, const std::vector<dynamics::Maneuver>& maneuvers,
+                      const calibration::Evaluation& before, const calibration::Evaluation& after) {
   std::string md;
   for (std::size_t k = 0; k < maneuvers.size(); ++k) {
     const auto& b = before.cases[k];
     const auto& a = after.cases[k];
-    md += formatted("| %s | %s |", set.c_str(), maneuvers[k].name.c_str());
-    if (!before.failures[k].empty() || !after.failures[k].empty()) {  // no numbers for a run that stopped
-      md += " run failed: " + (before.failures[k].empty() ? "tuned: " + after.failures[k] : "untuned: " + before.failures[k]) +
+    md += fmt::format("| {} | {} |", set.c_str(), maneuvers[k].name.c_str());
+    if (!before.failures[k].empty() ||
+        !after.failures[k].empty()) {  // no numbers for a run that stopped
+      md += " run failed: " +
+            (before.failures[k].empty() ? "tuned: " + after.failures[k]
+                                        : "untuned: " + before.failures[k]) +
             " | | | | | |\n";
       continue;
     }
     for (std::size_t c = 0; c < calibration::kTunedChannels.size(); ++c)
-      md += formatted(" %.2f %% → %.2f %% |", 100 * b.rms_over_peak[c], 100 * a.rms_over_peak[c]);
-    md += formatted(" %.4f → %.4f | %.2g → %.2g |\n", b.weighted, a.weighted, b.oscillation, a.oscillation);
+      md +=
+          fmt::format(" {:.2f} % → {:.2f} % |", 100 * b.rms_over_peak[c], 100 * a.rms_over_peak[c]);
+    md += fmt::format(" {:.4f} → {:.4f} | {:.2g} → {:.2g} |\n", b.weighted, a.weighted,
+                      b.oscillation, a.oscillation);
   }
   return md;
 }
@@ -74,28 +81,46 @@ std::string errorRows(const std::string& set, const std::vector<dynamics::Maneuv
 
 void addTuneCommand(CLI::App& app) {
   auto args = std::make_shared<TuneArguments>();
-  auto* command = app.add_subcommand("tune", "Tune Model 4's eq. 20 roll terms against Model 1 with NLopt (DESIGN §6)");
+  auto* command =
+      app.add_subcommand("tune", "Tune Model 4's eq. 20 roll terms against Model 1 with NLopt");
   command->add_option("--vehicle", args->vehicle, "Vehicle file (YAML)")->required();
-  command->add_option("--coeffs", args->coeffs, "The eq. 20 coefficient-file prefix P of P_{delta,gamma}_{left,right}.json")->required();
+  command
+      ->add_option("--coeffs", args->coeffs,
+                   "The eq. 20 coefficient-file prefix P of P_{delta,gamma}_{left,right}.json")
+      ->required();
   command->add_option("--out", args->out, "Prefix of the tuned files")->required();
-  command->add_option("--report", args->report, "Directory for tuning.md, tuning.json and tuning.log (default: beside --out)");
-  command->add_option("--train", args->train, "Training maneuvers (YAML), comma-separated")->delimiter(',');
-  command->add_option("--holdout", args->holdout, "Held-out maneuvers, reported but not tuned on")->delimiter(',');
-  command->add_option("--speeds", args->speeds_kph,
-                      "Run each training maneuver at these speeds, km/h, steering scaled by (V_file/V)² (default: as written)")
+  command->add_option(
+      "--report", args->report,
+      "Directory for tuning.md, tuning.json and tuning.log (default: beside --out)");
+  command->add_option("--train", args->train, "Training maneuvers (YAML), comma-separated")
+      ->delimiter(',');
+  command->add_option("--holdout", args->holdout, "Held-out maneuvers, reported but not tuned on")
+      ->delimiter(',');
+  command
+      ->add_option("--speeds", args->speeds_kph,
+                   "Run each training maneuver at these speeds, km/h, steering scaled by "
+                   "(V_file/V)² (default: as written)")
       ->delimiter(',');
   command->add_option("--algorithm", args->algorithm, "bobyqa (local), direct-l or crs2 (global)")
       ->check(CLI::IsMember(enumNameList(calibration::kTuningAlgorithmNames)));
-  command->add_option("--evaluations", args->evaluations, "Budget of objective evaluations")->check(CLI::Range(17, 100000));
+  command->add_option("--evaluations", args->evaluations, "Budget of objective evaluations")
+      ->check(CLI::Range(17, 100000));
   command->add_option("--seed", args->seed, "Seed of CRS2's random numbers");
   command->add_option("--dt", args->dt, "RK4 step of the runs, s")->check(CLI::PositiveNumber);
-  command->add_option("--oscillation-weight", args->oscillation_weight, "Weight of the roll-oscillation penalty")->check(CLI::NonNegativeNumber);
-  command->add_option("--cutoff", args->cutoff_hz, "The penalty's high-pass cut-off, Hz")->check(CLI::PositiveNumber);
+  command
+      ->add_option("--oscillation-weight", args->oscillation_weight,
+                   "Weight of the roll-oscillation penalty")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--cutoff", args->cutoff_hz, "The penalty's high-pass cut-off, Hz")
+      ->check(CLI::PositiveNumber);
   command->callback([args] {
     const VehicleSpec spec = loadVehicleFile(args->vehicle);
-    calibration::CoefficientSet set = readCoefficientSetOfForm(args->coeffs, fit::Form::Eq20, "tuning scales the roll terms of eq20");
+    calibration::CoefficientSet set = readCoefficientSetOfForm(
+        args->coeffs, fit::Form::Eq20, "tuning scales the roll terms of eq20");
     for (double kph : args->speeds_kph)
-      if (!(std::isfinite(kph) && kph > 0.0)) throw CommandError(formatted("--speeds: %g km/h: expected a finite speed above zero", kph));
+      if (!(std::isfinite(kph) && kph > 0.0))
+        throw CommandError(
+            fmt::format("--speeds: {:g} km/h: expected a finite speed above zero", kph));
     const std::vector<dynamics::Maneuver> training = maneuvers(args->train, args->speeds_kph);
     const std::vector<dynamics::Maneuver> holdout = maneuvers(args->holdout, {});
     calibration::TuningOptions options;
@@ -112,21 +137,27 @@ void addTuneCommand(CLI::App& app) {
     // One progress line, rewritten in place on a terminal; every tenth evaluation otherwise.
     const bool terminal = isatty(fileno(stderr)) != 0;
     options.progress = [&log, terminal](int evaluations, double best, double seconds) {
-      const std::string line = formatted("evaluation %d: best objective %.6f, %.1f s", evaluations, best, seconds);
+      const std::string line =
+          fmt::format("evaluation {}: best objective {:.6f}, {:.1f} s", evaluations, best, seconds);
       log += line + "\n";
       if (terminal)
-        std::fprintf(stderr, "\r%s", line.c_str());
+        fmt::print(stderr, "\r{}", line.c_str());
       else if (evaluations % 10 == 0)
-        std::fprintf(stderr, "%s\n", line.c_str());
+        fmt::print(stderr, "{}\n", line.c_str());
     };
-    const calibration::ReferenceRuns references = calibration::referenceRuns(spec, training, options.simulation);
-    const calibration::TuningResult result = calibration::tuneModel4(spec, set.functions(), references, options);
+    const calibration::ReferenceRuns references =
+        calibration::referenceRuns(spec, training, options.simulation);
+    const calibration::TuningResult result =
+        calibration::tuneModel4(spec, set.functions(), references, options);
     if (terminal) std::fputc('\n', stderr);
     calibration::Evaluation holdout_before, holdout_after;
-    const calibration::ReferenceRuns holdout_references = calibration::referenceRuns(spec, holdout, options.simulation);
+    const calibration::ReferenceRuns holdout_references =
+        calibration::referenceRuns(spec, holdout, options.simulation);
     if (!holdout.empty()) {
-      holdout_before = calibration::evaluateModel4(spec, set.functions(), holdout_references, options);
-      holdout_after = calibration::evaluateModel4(spec, result.functions, holdout_references, options);
+      holdout_before =
+          calibration::evaluateModel4(spec, set.functions(), holdout_references, options);
+      holdout_after =
+          calibration::evaluateModel4(spec, result.functions, holdout_references, options);
     }
 
     auto joined = [](const auto& items) {
@@ -135,27 +166,39 @@ void addTuneCommand(CLI::App& app) {
       return text;
     };
     std::string speeds;
-    for (double kph : args->speeds_kph) speeds += (speeds.empty() ? "" : ",") + formatted("%g", kph);
+    for (double kph : args->speeds_kph)
+      speeds += (speeds.empty() ? "" : ",") + fmt::format("{:g}", kph);
     const std::string invocation =
-        "steercal tune --vehicle " + args->vehicle + " --coeffs " + args->coeffs + " --train " + joined(args->train) +
-        (args->holdout.empty() ? std::string() : " --holdout " + joined(args->holdout)) + (speeds.empty() ? "" : " --speeds " + speeds) +
-        " --algorithm " + args->algorithm + formatted(" --evaluations %d --seed %u --dt %g --oscillation-weight %g --cutoff %g",
-                                                       args->evaluations, args->seed, args->dt, args->oscillation_weight, args->cutoff_hz) +
+        "steercal tune --vehicle " + args->vehicle + " --coeffs " + args->coeffs + " --train " +
+        joined(args->train) +
+        (args->holdout.empty() ? std::string() : " --holdout " + joined(args->holdout)) +
+        (speeds.empty() ? "" : " --speeds " + speeds) + " --algorithm " + args->algorithm +
+        fmt::format(" --evaluations {} --seed {} --dt {:g} --oscillation-weight {:g} --cutoff {:g}",
+                    args->evaluations, args->seed, args->dt, args->oscillation_weight,
+                    args->cutoff_hz) +
         " --out " + args->out;
     fit::CalibrationRecord record;
     record.step = "tune";
-    record.description = std::string("scale factors on the roll-dependent eq20 terms (p_j1, p_j2, q_j1, q_j2 of delta and gamma), ") +
-                         tuningAlgorithmName(options.algorithm) + formatted(", seed %u, RK4 at %g s, ", args->seed, args->dt) +
-                         std::to_string(result.evaluations) + " evaluations: " + result.termination + "; by `" + invocation + "`";
+    record.description = std::string(
+                             "scale factors on the roll-dependent eq20 terms (p_j1, p_j2, q_j1, "
+                             "q_j2 of delta and gamma), ") +
+                         tuningAlgorithmName(options.algorithm) +
+                         fmt::format(", seed {}, RK4 at {:g} s, ", args->seed, args->dt) +
+                         std::to_string(result.evaluations) +
+                         " evaluations: " + result.termination + "; by `" + invocation + "`";
     record.vehicle_file = args->vehicle;
     record.vehicle_sha256 = sha256OfFile(args->vehicle);
     for (const auto& m : training) record.training.push_back(m.name + " (" + m.source + ")");
-    record.objective = formatted("mean over the training maneuvers of the mean RMS error / Model 1's peak of ay, yaw rate, roll "
-                                 "rate and roll, plus %g x the roll-rate energy above %g Hz in excess of Model 1's, over Model 1's",
-                                 options.oscillation_weight, options.oscillation_cutoff_hz);
+    record.objective = fmt::format(
+        "mean over the training maneuvers of the mean RMS error / Model 1's peak of ay, yaw rate, "
+        "roll "
+        "rate and roll, plus {:g} x the roll-rate energy above {:g} Hz in excess of Model 1's, "
+        "over Model 1's",
+        options.oscillation_weight, options.oscillation_cutoff_hz);
     record.objective_before = result.untuned.objective;
     record.objective_after = result.tuned.objective;
-    for (std::size_t k = 0; k < result.parameter_names.size(); ++k) record.parameters.emplace_back(result.parameter_names[k], result.after[k]);
+    for (std::size_t k = 0; k < result.parameter_names.size(); ++k)
+      record.parameters.emplace_back(result.parameter_names[k], result.after[k]);
     const calibration::SteeringSet tuned = result.functions;
     for (std::size_t s = 0; s < 2; ++s) {
       set.files[2 * s].function = tuned[s]->delta;
@@ -167,16 +210,22 @@ void addTuneCommand(CLI::App& app) {
     calibration::writeCoefficientSet(set, out);
 
     std::string md = "# Model 4 tuning\n\n" +
-                     formatted("%s, %d evaluations (%d failed runs), %.1f s: %s.\n\nObjective: %s.\n\nObjective %.5f → %.5f "
-                               "(%.0f %% of the untuned).\n\n",
-                               tuningAlgorithmName(options.algorithm), result.evaluations, result.failed_evaluations, result.seconds,
-                               result.termination.c_str(), record.objective.c_str(), result.untuned.objective,
-                               result.tuned.objective, 100.0 * result.tuned.objective / result.untuned.objective) +
+                     fmt::format(
+                         "{}, {} evaluations ({} failed runs), {:.1f} s: {}.\n\nObjective: "
+                         "{}.\n\nObjective {:.5f} → {:.5f} "
+                         "({:.0f} % of the untuned).\n\n",
+                         tuningAlgorithmName(options.algorithm), result.evaluations,
+                         result.failed_evaluations, result.seconds, result.termination.c_str(),
+                         record.objective.c_str(), result.untuned.objective, result.tuned.objective,
+                         100.0 * result.tuned.objective / result.untuned.objective) +
                      "| parameter | before | after |\n|---|---|---|\n";
     for (std::size_t k = 0; k < result.parameter_names.size(); ++k)
-      md += formatted("| %s | %.4g | %.4g |\n", result.parameter_names[k].c_str(), result.before[k], result.after[k]);
-    md += "\nRMS error over Model 1's peak, untuned → tuned:\n\n| set | maneuver | ay | yaw rate | roll rate | roll | weighted | "
-          "oscillation |\n|---|---|---|---|---|---|---|---|\n";
+      md += fmt::format("| {} | {:.4g} | {:.4g} |\n", result.parameter_names[k].c_str(),
+                        result.before[k], result.after[k]);
+    md +=
+        "\nRMS error over Model 1's peak, untuned → tuned:\n\n| set | maneuver | ay | yaw rate | "
+        "roll rate | roll | weighted | "
+        "oscillation |\n|---|---|---|---|---|---|---|---|\n";
     md += errorRows("training", training, result.untuned, result.tuned);
     if (!holdout.empty()) md += errorRows("held out", holdout, holdout_before, holdout_after);
     md += "\nProduced by `" + invocation + "`.\n";
@@ -186,8 +235,8 @@ void addTuneCommand(CLI::App& app) {
     writeFileAtomically(dir / kTuningJson, json.dump(2) + "\n");
     writeFileAtomically(dir / kTuningLog, log);
     std::fputs(md.c_str(), stdout);
-    std::printf("wrote %s_{delta,gamma}_{left,right}.json and %s\n", args->out.c_str(),
-                (dir / kTuningMarkdown).string().c_str());
+    fmt::print("wrote {}_{{delta,gamma}}_{{left,right}}.json and {}\n", args->out.c_str(),
+               (dir / kTuningMarkdown).string().c_str());
   });
 }
 

@@ -1,9 +1,9 @@
 #include "steercal/calibration/comparison.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include "steercal/common/format.hpp"
 
 namespace steercal::calibration {
 
@@ -16,7 +16,8 @@ double sampleAt(const std::vector<double>& t, const std::vector<double>& v, doub
   return (1.0 - w) * v[i - 1] + w * v[i];
 }
 
-Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& runs, const std::string& reference) {
+Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& runs,
+                       const std::string& reference) {
   Comparison c;
   c.reference = reference;
   const dynamics::SimulationResult& ref = runs.at(reference);
@@ -52,18 +53,26 @@ Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& 
 
 std::string comparisonMarkdown(const Comparison& comparison, const std::string& title) {
   std::string md = "# " + title + ": errors against " +
-                   (comparison.reference == "linear" ? std::string("the linear model") : "Model " + comparison.reference) +
-                   "\n\nRMS and largest error over the run, also as % of the reference's peak; steady state is the mean over "
-                   "the last 20 % of the run.\n\n| model | channel | RMS | RMS / peak | max error | steady: model | steady: "
+                   (comparison.reference == "linear" ? std::string("the linear model")
+                                                     : "Model " + comparison.reference) +
+                   "\n\nRMS and largest error over the run, also as % of the reference's peak; "
+                   "steady state is the mean over "
+                   "the last 20 % of the run.\n\n| model | channel | RMS | RMS / peak | max error "
+                   "| steady: model | steady: "
                    "reference | steady gain error |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [model, channels] : comparison.models)
     for (const ChannelComparison& e : channels) {
       // A reference that does not have the channel (the linear model's roll) gives no ratio.
-      const std::string over_peak = e.reference_peak > 0.0 ? formatted("%.2f %%", 100.0 * e.rms / e.reference_peak) : "n/a";
+      const std::string over_peak = e.reference_peak > 0.0
+                                        ? fmt::format("{:.2f} %", 100.0 * e.rms / e.reference_peak)
+                                        : "n/a";
       const std::string gain =
-          e.steady_reference != 0.0 ? formatted("%+.1f %%", 100.0 * (e.steady_model / e.steady_reference - 1.0)) : "n/a";
-      md += formatted("| %s | %s | %.4g | %s | %.4g | %.4g | %.4g | %s |\n", model.c_str(), e.channel.c_str(), e.rms,
-                      over_peak.c_str(), e.max_abs, e.steady_model, e.steady_reference, gain.c_str());
+          e.steady_reference != 0.0
+              ? fmt::format("{:+.1f} %", 100.0 * (e.steady_model / e.steady_reference - 1.0))
+              : "n/a";
+      md += fmt::format("| {} | {} | {:.4g} | {} | {:.4g} | {:.4g} | {:.4g} | {} |\n",
+                        model.c_str(), e.channel.c_str(), e.rms, over_peak.c_str(), e.max_abs,
+                        e.steady_model, e.steady_reference, gain.c_str());
     }
   return md;
 }

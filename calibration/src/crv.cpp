@@ -1,6 +1,7 @@
 #include "steercal/calibration/crv.hpp"
 
 #include <ceres/ceres.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include "steercal/calibration/comparison.hpp"
 #include "steercal/calibration/response_error.hpp"
 #include "steercal/calibration/tuning.hpp"
-#include "steercal/common/format.hpp"
 #include "steercal/common/worker_pool.hpp"
 
 namespace steercal::calibration {
@@ -40,8 +40,9 @@ struct ConstantCrResiduals {
   bool operator()(double const* const* parameters, double* residuals) const {
     ++*runs;
     try {
-      const dynamics::SimulationResult run = dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, maneuver, options,
-                                                                withCorrection(eq19, {parameters[0][0], 0.0, 0.0, 0.0}));
+      const dynamics::SimulationResult run =
+          dynamics::simulate(spec, dynamics::VehicleModelKind::Model4, maneuver, options,
+                             withCorrection(eq19, {parameters[0][0], 0.0, 0.0, 0.0}));
       const std::size_t n = reference.rows.size();
       rmsOverPeak(run, reference, "yaw_rate_radps", residuals);
       rmsOverPeak(run, reference, "ay_mps2", residuals + n);
@@ -61,11 +62,14 @@ struct CubicResidual {
   }
 };
 
-double cubicAt(const std::array<double, 4>& c, double v) { return c[0] + v * (c[1] + v * (c[2] + v * c[3])); }
+double cubicAt(const std::array<double, 4>& c, double v) {
+  return c[0] + v * (c[1] + v * (c[2] + v * c[3]));
+}
 
 }  // namespace
 
-dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double speed_kph, double input_scale) {
+dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double speed_kph,
+                                   double input_scale) {
   dynamics::Maneuver m = maneuver;
   m.initial_speed = speed_kph * kKph;
   dynamics::SteeringProfile& s = m.steering;
@@ -73,27 +77,35 @@ dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double sp
   s.amplitude *= input_scale;
   for (double& v : s.table_values) v *= input_scale;
   if (!s.table_values.empty()) s.table = NaturalCubicSpline(s.table_times, s.table_values);
-  m.name = formatted("%s at %g km/h", maneuver.name.c_str(), speed_kph) +
-           (input_scale != 1.0 ? formatted(", steering x%.3g", input_scale) : std::string());
+  m.name = fmt::format("{} at {:g} km/h", maneuver.name.c_str(), speed_kph) +
+           (input_scale != 1.0 ? fmt::format(", steering x{:.3g}", input_scale) : std::string());
   return m;
 }
 
-CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamics::Maneuver& maneuver, const CrvOptions& options) {
+CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19,
+                 const dynamics::Maneuver& maneuver, const CrvOptions& options) {
   std::vector<double> distinct;
   for (double kph : options.speeds_kph) {
     if (!(std::isfinite(kph) && kph > 0.0))
-      throw std::invalid_argument(formatted("C_r(V): speed %g km/h: expected a finite speed above zero", kph));
+      throw std::invalid_argument(
+          fmt::format("C_r(V): speed {:g} km/h: expected a finite speed above zero", kph));
     if (std::find(distinct.begin(), distinct.end(), kph) == distinct.end()) distinct.push_back(kph);
   }
   if (distinct.size() < 4)
-    throw std::invalid_argument("C_r(V) is a cubic: it needs four or more distinct speeds, got " + std::to_string(distinct.size()));
-  if (options.hold_lateral_acceleration && maneuver.steering.shape != dynamics::SteeringShape::RampStep)
-    throw std::invalid_argument("C_r(V) holds a steady lateral acceleration, so it needs a ramp-step maneuver; " + maneuver.source +
-                                " is not one (or run its input unchanged, without holding the lateral acceleration)");
+    throw std::invalid_argument("C_r(V) is a cubic: it needs four or more distinct speeds, got " +
+                                std::to_string(distinct.size()));
+  if (options.hold_lateral_acceleration &&
+      maneuver.steering.shape != dynamics::SteeringShape::RampStep)
+    throw std::invalid_argument(
+        "C_r(V) holds a steady lateral acceleration, so it needs a ramp-step maneuver; " +
+        maneuver.source +
+        " is not one (or run its input unchanged, without holding the lateral acceleration)");
   checkWholeSteps({maneuver}, options.simulation.dt);
   for (const auto& wheel : eq19)
     if (wheel->delta.form() != fit::Form::Eq19)
-      throw std::invalid_argument(std::string("C_r(V) belongs to eq. 19; the steer-angle files are ") + fit::formName(wheel->delta.form()));
+      throw std::invalid_argument(
+          std::string("C_r(V) belongs to eq. 19; the steer-angle files are ") +
+          fit::formName(wheel->delta.form()));
   CrvResult result;
   const SteeringSet uncorrected = withCorrection(eq19, {0.0, 0.0, 0.0, 0.0});
   const double reference_kph = maneuver.initial_speed / kKph;
@@ -102,9 +114,13 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
       !options.hold_lateral_acceleration ? 0.0
       : options.lateral_acceleration > 0.0
           ? options.lateral_acceleration
-          : std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1, maneuver, options.simulation), "ay_mps2"));
+          : std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1,
+                                                   maneuver, options.simulation),
+                                "ay_mps2"));
   if (options.hold_lateral_acceleration && !(target_ay > 0.1))
-    throw std::invalid_argument(formatted("C_r(V): a steady lateral acceleration of %.3g m/s² is too small to fit against", target_ay));
+    throw std::invalid_argument(fmt::format(
+        "C_r(V): a steady lateral acceleration of {:.3g} m/s² is too small to fit against",
+        target_ay));
   // Each speed is independent: fit them in parallel, one task per speed, on the cores.
   // Each speed's Model 1 run and held maneuver, kept for the check with the cubic below.
   const std::size_t speed_count = options.speeds_kph.size();
@@ -138,20 +154,20 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
         }
         if (!failure.empty()) {
           if (attempt >= 5)
-            throw std::runtime_error(
-                formatted(
-                    "C_r at %g km/h: Model 1 fails on the maneuver even with its steering x%.3g: ",
-                    kph, p.input_scale) +
-                failure);
+            throw std::runtime_error(fmt::format("C_r at {:g} km/h: Model 1 fails on the maneuver "
+                                                 "even with its steering x{:.3g}: ",
+                                                 kph, p.input_scale) +
+                                     failure);
           p.input_scale *= 0.5;
         } else {
           const double ay = std::abs(steadyMean(reference, "ay_mps2"));
           if (std::abs(ay / target_ay - 1.0) < 0.03) break;
           if (attempt >= 5)
-            throw std::runtime_error(formatted(
-                "C_r at %g km/h: Model 1 reaches a steady %.3g m/s² (steering x%.3g), not the %.3g "
-                "m/s² asked for; ask for less lateral acceleration",
-                kph, ay, p.input_scale, target_ay));
+            throw std::runtime_error(
+                fmt::format("C_r at {:g} km/h: Model 1 reaches a steady {:.3g} m/s² (steering "
+                            "x{:.3g}), not the {:.3g} "
+                            "m/s² asked for; ask for less lateral acceleration",
+                            kph, ay, p.input_scale, target_ay));
           p.input_scale *= target_ay / ay;
         }
         m = atSpeed(p.input_scale);
@@ -166,8 +182,9 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
                                  copied(uncorrected));
     } catch (const dynamics::SimulationError& e) {
       throw std::runtime_error(
-          formatted("C_r at %g km/h: Model 4 without C_r fails on the maneuver (steering x%.3g): ",
-                    kph, p.input_scale) +
+          fmt::format(
+              "C_r at {:g} km/h: Model 4 without C_r fails on the maneuver (steering x{:.3g}): ",
+              kph, p.input_scale) +
           e.what());
     }
     p.yaw_error_uncorrected = rmsOverPeak(plain, reference, "yaw_rate_radps");
@@ -191,7 +208,7 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
     if (!summary.IsSolutionUsable())
-      throw std::runtime_error(formatted("C_r at %g km/h: the fit failed: ", kph) +
+      throw std::runtime_error(fmt::format("C_r at {:g} km/h: the fit failed: ", kph) +
                                summary.message);
     p.cr = cr;
     references[k] = std::move(reference);
@@ -201,8 +218,9 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
 
   ceres::Problem cubic;
   for (const CrvPoint& p : result.points)
-    cubic.AddResidualBlock(new ceres::AutoDiffCostFunction<CubicResidual, 1, 4>(new CubicResidual{p.speed_mps, p.cr}), nullptr,
-                           result.c.data());
+    cubic.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<CubicResidual, 1, 4>(new CubicResidual{p.speed_mps, p.cr}),
+        nullptr, result.c.data());
   ceres::Solver::Options solver;
   solver.logging_type = ceres::SILENT;
   solver.function_tolerance = 1e-16;
@@ -231,15 +249,19 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamic
 
   const CrvPoint* nearest = &result.points.front();
   for (const CrvPoint& p : result.points)
-    if (std::abs(p.speed_kph - reference_kph) < std::abs(nearest->speed_kph - reference_kph)) nearest = &p;
+    if (std::abs(p.speed_kph - reference_kph) < std::abs(nearest->speed_kph - reference_kph))
+      nearest = &p;
   const double gain = nearest->steady_yaw_gain_error_uncorrected;
   // −C_r·g(r) changes the steer gain ∂δ/∂r by −C_r: it takes steer angle away when C_r has
   // the gain's sign (the paper's, with +r steering left, is positive).
   const double steer_gain = uncorrected[0]->delta.evaluate(0.0, 0.0, 0.0).d_dr;
-  result.tendency = formatted("Without C_r, Model 4 with eq. 19 %s at %g km/h: its steady yaw-rate gain is %+.1f %% of Model 1's. "
-                              "C_r there is %.3g rad/m, which %s steer angle (the design steer gain dδ/dr is %.3g rad/m).",
-                              gain > 0.0 ? "oversteers" : "understeers", nearest->speed_kph, 100.0 * gain, nearest->cr,
-                              nearest->cr * steer_gain > 0.0 ? "takes away" : "adds", steer_gain);
+  result.tendency = fmt::format(
+      "Without C_r, Model 4 with eq. 19 {} at {:g} km/h: its steady yaw-rate gain is {:+.1f} % of "
+      "Model 1's. "
+      "C_r there is {:.3g} rad/m, which {} steer angle (the design steer gain dδ/dr is {:.3g} "
+      "rad/m).",
+      gain > 0.0 ? "oversteers" : "understeers", nearest->speed_kph, 100.0 * gain, nearest->cr,
+      nearest->cr * steer_gain > 0.0 ? "takes away" : "adds", steer_gain);
   return result;
 }
 

@@ -5,9 +5,11 @@
 namespace steercal::calibration {
 namespace {
 
-fit::SteeringFunction edited(const fit::SteeringFunction& f, fit::Target target, const CoefficientEdit& edit, const fit::Correction& correction) {
+fit::SteeringFunction edited(const fit::SteeringFunction& f, fit::Target target,
+                             const CoefficientEdit& edit, const fit::Correction& correction) {
   std::vector<double> coefficients = f.coefficients();
-  for (std::size_t k = 0; k < coefficients.size(); ++k) coefficients[k] = edit(target, f.monomials()[k], coefficients[k]);
+  for (std::size_t k = 0; k < coefficients.size(); ++k)
+    coefficients[k] = edit(target, f.monomials()[k], coefficients[k]);
   fit::SteeringFunction out(f.form(), f.degrees(), std::move(coefficients), correction);
   out.z_range = f.z_range;
   out.r_range = f.r_range;
@@ -71,7 +73,8 @@ SteeringSet withCorrection(const SteeringSet& set, const std::array<double, 4>& 
 
 SteeringSet copied(const SteeringSet& set) {
   SteeringSet out;
-  for (std::size_t s = 0; s < 2; ++s) out[s] = std::make_shared<dynamics::WheelSteeringFunctions>(*set[s]);
+  for (std::size_t s = 0; s < 2; ++s)
+    out[s] = std::make_shared<dynamics::WheelSteeringFunctions>(*set[s]);
   return out;
 }
 

@@ -9,8 +9,8 @@ namespace steercal {
 namespace {
 
 [[noreturn]] void cannotRead(const std::filesystem::path& path, int error) {
-  throw FileReadError(path.string() + ": cannot read the file: " +
-                      std::generic_category().message(error));
+  throw FileReadError(path.string() +
+                      ": cannot read the file: " + std::generic_category().message(error));
 }
 
 }  // namespace

@@ -71,7 +71,8 @@ std::vector<std::string> InputProblems::lines() const {
   return lines;
 }
 
-std::optional<std::string> closestKey(std::string_view typed, const std::vector<std::string>& known) {
+std::optional<std::string> closestKey(std::string_view typed,
+                                      const std::vector<std::string>& known) {
   const std::string t = lowercase(typed);
   std::optional<std::string> best;
   std::size_t best_distance = std::numeric_limits<std::size_t>::max();

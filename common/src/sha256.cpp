@@ -1,5 +1,6 @@
 #include "steercal/common/sha256.hpp"
 
+#include <fmt/format.h>
 #include <openssl/evp.h>
 
 #include <array>
@@ -19,13 +20,13 @@ std::string sha256OfBytes(std::string_view bytes) {
   std::string hex;
   hex.reserve(2 * length);
   for (unsigned int i = 0; i < length; ++i) {
-    std::array<char, 3> byte{};
-    std::snprintf(byte.data(), byte.size(), "%02x", digest[i]);
-    hex += byte.data();
+    fmt::format_to(std::back_inserter(hex), "{:02x}", digest[i]);
   }
   return hex;
 }
 
-std::string sha256OfFile(const std::filesystem::path& path) { return sha256OfBytes(readFileBytes(path)); }
+std::string sha256OfFile(const std::filesystem::path& path) {
+  return sha256OfBytes(readFileBytes(path));
+}
 
 }  // namespace steercal

@@ -46,7 +46,9 @@ std::string numberRule(std::string_view unit) {
 }
 
 /// A plain (unquoted) scalar: a quoted one is a string in YAML, whatever its text.
-bool plainScalar(const YAML::Node& v) { return v.IsScalar() && v.Tag() != "!"; }
+bool plainScalar(const YAML::Node& v) {
+  return v.IsScalar() && v.Tag() != "!";
+}
 
 bool withinScope(std::string_view field, std::string_view scope) {
   if (scope.empty() || field == scope) return true;
@@ -104,9 +106,8 @@ void YamlReader::report(const YAML::Mark& mark, std::string_view field, std::str
 }
 
 void YamlReader::check(const std::string& field, std::string_view got, std::string_view rule) {
-  const bool echoes_failure = std::any_of(failed_.begin(), failed_.end(), [&](const auto& scope) {
-    return withinScope(field, scope);
-  });
+  const bool echoes_failure = std::any_of(
+      failed_.begin(), failed_.end(), [&](const auto& scope) { return withinScope(field, scope); });
   if (!echoes_failure) report(markOf(field), field, got, rule);
 }
 
@@ -150,9 +151,10 @@ YamlMap::YamlMap(YamlReader& reader, const YAML::Node& node, std::string path, Y
 
 void YamlMap::number(std::string_view key, std::string_view unit, double& out, Need need,
                      double scale) {
-  read(key, need, numberRule(unit), [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
-    if (auto x = toNumber(v, f, unit)) out = *x * scale;
-  });
+  read(key, need, numberRule(unit),
+       [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+         if (auto x = toNumber(v, f, unit)) out = *x * scale;
+       });
 }
 
 void YamlMap::number(std::string_view key, std::string_view unit, std::optional<double>& out) {
@@ -165,18 +167,19 @@ void YamlMap::number(std::string_view key, std::string_view unit, std::optional<
 void YamlMap::numbers(std::string_view key, std::string_view unit, std::vector<double>& out,
                       std::size_t min_count, double scale) {
   const std::string rule = "a list of at least " + std::to_string(min_count) + " numbers";
-  read(key, Need::Required, rule, [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
-    if (!v.IsSequence() || v.size() < min_count) {
-      reader_.fail(v.Mark(), f, describeYaml(v), rule);
-      return;
-    }
-    std::vector<double> values;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const auto x = toNumber(v[i], f + "[" + std::to_string(i) + "]", unit);
-      if (x) values.push_back(*x * scale);
-    }
-    if (values.size() == v.size()) out = std::move(values);
-  });
+  read(key, Need::Required, rule,
+       [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+         if (!v.IsSequence() || v.size() < min_count) {
+           reader_.fail(v.Mark(), f, describeYaml(v), rule);
+           return;
+         }
+         std::vector<double> values;
+         for (std::size_t i = 0; i < v.size(); ++i) {
+           const auto x = toNumber(v[i], f + "[" + std::to_string(i) + "]", unit);
+           if (x) values.push_back(*x * scale);
+         }
+         if (values.size() == v.size()) out = std::move(values);
+       });
 }
 
 void YamlMap::boolean(std::string_view key, bool& out, Need need) {
@@ -206,15 +209,16 @@ std::optional<std::string> YamlMap::choice(std::string_view key,
   std::vector<std::string> names(options.begin(), options.end());
   const std::string rule = orList(names);
   std::optional<std::string> chosen;
-  read(key, Need::Required, rule, [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
-    const bool valid =
-        v.IsScalar() && std::find(names.begin(), names.end(), v.Scalar()) != names.end();
-    if (valid) {
-      chosen = v.Scalar();
-    } else {
-      reader_.fail(v.Mark(), f, describeYaml(v), rule);
-    }
-  });
+  read(key, Need::Required, rule,
+       [&](const YAML::Node&, const YAML::Node& v, const std::string& f) {
+         const bool valid =
+             v.IsScalar() && std::find(names.begin(), names.end(), v.Scalar()) != names.end();
+         if (valid) {
+           chosen = v.Scalar();
+         } else {
+           reader_.fail(v.Mark(), f, describeYaml(v), rule);
+         }
+       });
   return chosen;
 }
 

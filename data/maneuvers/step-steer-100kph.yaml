@@ -1,4 +1,4 @@
-# The reference maneuver of DESIGN §7 (paper Fig. 2-3): 100 km/h, coasting (no speed
+# The reference maneuver of docs/reference-car.md (paper Fig. 2-3): 100 km/h, coasting (no speed
 # hold), straight for 0.5 s, then the rack ramps to -6 mm over 0.2 s and holds until 5 s.
 # With the reference geometry +r steers right, so this is a left turn.
 schema: steercal.maneuver/1

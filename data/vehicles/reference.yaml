@@ -1,10 +1,10 @@
-# The steercal reference vehicle: a mid-size passenger car (DESIGN §7).
+# The steercal reference vehicle: a mid-size passenger car (docs/reference-car.md).
 # Format: docs/vehicle-file.md. Chassis frame ISO 8855 (x forward, y left, z up), origin at
 # the midpoint of the front wheel centres at design ride height. Left side only; the right
 # side mirrors it (y -> -y).
 #
-# One deliberate change from DESIGN §7: lca_rotation_range_deg is 12, not 10 (reason at the
-# key). TIEROD_C 10 mm below Rill's point is DESIGN's own change (reason at the key).
+# One deliberate change (docs/reference-car.md): lca_rotation_range_deg is 12, not 10 (reason at the
+# key). TIEROD_C 10 mm below Rill's point is the reference car's own change (reason at the key; docs/reference-car.md).
 
 schema: steercal.vehicle/1
 name: steercal reference mid-size car
@@ -13,7 +13,7 @@ hardpoint_unit: m
 front:
   suspension: double_wishbone
   # Passenger-car double wishbone of G. Rill, Road Vehicle Dynamics, as tabulated in
-  # DESIGN §7.
+  # docs/reference-car.md.
   hardpoints:
     SPINDLE:  [ 0.000, 0.768,  0.000]
     LCA_F:    [ 0.148, 0.320, -0.094]
@@ -22,7 +22,7 @@ front:
     UCA_F:    [ 0.122, 0.435,  0.230]
     UCA_B:    [-0.105, 0.435,  0.196]
     UCA_U:    [-0.025, 0.680,  0.162]
-    # 10 mm lower than Rill's -0.038 (DESIGN §7): bump toe-out of about 0.24 deg per 25 mm
+    # 10 mm lower than Rill's -0.038 (docs/reference-car.md): bump toe-out of about 0.24 deg per 25 mm
     # of LCA_U travel, i.e. the roll understeer of a typical production car. Rill's point
     # gives slight bump toe-in (roll oversteer).
     TIEROD_C: [-0.150, 0.380, -0.048]
@@ -30,16 +30,16 @@ front:
     SPRING_C: [-0.030, 0.560,  0.400]
     SPRING_A: [-0.003, 0.633, -0.131]
   # tie_rod_length is left out: it follows from TIEROD_C and TIEROD_U (0.3128 m).
-  alignment: {toe_deg: 0.0, camber_deg: 0.8}   # DESIGN §7
-  # DESIGN §7 says 10. The sweeps move LCA_U by +-80 mm, which with these hardpoints takes
+  alignment: {toe_deg: 0.0, camber_deg: 0.8}   # docs/reference-car.md
+  # The car's first value was 10 (docs/reference-car.md). The sweeps move LCA_U by +-80 mm, which with these hardpoints takes
   # -11.2 deg (rebound) to +10.9 deg (bump) of LCA rotation, so +-10 deg would not cover
   # the design sweep. +-12 deg is still a realistic passenger-car range.
   lca_rotation_range_deg: 12
-  spring: {stiffness: 46000}          # N/m along SPRING_C-SPRING_A (DESIGN §7)
-  damper: {damping: 4000}             # N·s/m, coaxial with the spring (DESIGN §7)
-  anti_roll_bar: {stiffness: 1800}    # N·m/rad on the LCA angle difference (DESIGN §7)
+  spring: {stiffness: 46000}          # N/m along SPRING_C-SPRING_A (docs/reference-car.md)
+  damper: {damping: 4000}             # N·s/m, coaxial with the spring (docs/reference-car.md)
+  anti_roll_bar: {stiffness: 1800}    # N·m/rad on the LCA angle difference (docs/reference-car.md)
 
-steering:                             # DESIGN §7
+steering:                             # docs/reference-car.md
   rack_travel: 0.0745                 # m each way
   rack_pinion_gain: 0.008             # m of rack per rad of pinion
   rack_mass: 3.0                      # kg
@@ -47,7 +47,7 @@ steering:                             # DESIGN §7
 
 rear:
   suspension: four_link_rigid_axle
-  # DESIGN §7: axle centre at x = -2.70, z = 0; zero toe and camber.
+  # docs/reference-car.md: axle centre at x = -2.70, z = 0; zero toe and camber.
   hardpoints:
     SPINDLE:      [-2.70, 0.75,  0.00]
     LOWER_LINK_C: [-2.20, 0.55, -0.10]
@@ -59,10 +59,10 @@ rear:
     SHOCK_C:      [-2.60, 0.55,  0.35]
     SHOCK_A:      [-2.72, 0.58, -0.05]
   alignment: {toe_deg: 0.0, camber_deg: 0.0}
-  spring: {stiffness: 32000}          # N/m (DESIGN §7)
-  damper: {damping: 3200}             # N·s/m (DESIGN §7)
+  spring: {stiffness: 32000}          # N/m (docs/reference-car.md)
+  damper: {damping: 3200}             # N·s/m (docs/reference-car.md)
 
-# DESIGN §7. Masses in kg; CG in the chassis frame; inertia in kg·m² about the CG in
+# docs/reference-car.md. Masses in kg; CG in the chassis frame; inertia in kg·m² about the CG in
 # chassis axes. lca, uca and knuckle are the left ones (the right ones are mirrored).
 bodies:
   chassis:   {mass: 1280, cg: [-1.20, 0.00,  0.25], inertia: {ixx: 480,  iyy: 1950, izz: 2150}}
@@ -73,7 +73,7 @@ bodies:
   front_wheel: {mass: 19, spin_inertia: 1.0, transverse_inertia: 0.6}
   rear_wheel:  {mass: 18, spin_inertia: 0.9, transverse_inertia: 0.55}
 
-# DESIGN §7; front and rear identical.
+# docs/reference-car.md; front and rear identical.
 tyres:
   front:
     unloaded_radius: 0.300        # m
@@ -85,7 +85,7 @@ tyres:
     camber_stiffness: 3000        # N/rad
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
-    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; not in DESIGN §7)
+    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)
   rear:
     unloaded_radius: 0.300        # m
     vertical_stiffness: 240000    # N/m
@@ -96,4 +96,4 @@ tyres:
     camber_stiffness: 3000        # N/rad
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
-    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; not in DESIGN §7)
+    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)

@@ -21,13 +21,13 @@ front:
     TIEROD_U: [ -137,   690,   -88]
     SPRING_C: [  -30,   560,   400]
     SPRING_A: [   -3,   633,  -131]
-  alignment: {toe_deg: 0.0, camber_deg: 0.8}   # DESIGN §7
+  alignment: {toe_deg: 0.0, camber_deg: 0.8}   # docs/reference-car.md
   lca_rotation_range_deg: 12         # see reference.yaml
-  spring: {stiffness: 46000}          # N/m along SPRING_C-SPRING_A (DESIGN §7)
-  damper: {damping: 4000}             # N·s/m, coaxial with the spring (DESIGN §7)
-  anti_roll_bar: {stiffness: 1800}    # N·m/rad on the LCA angle difference (DESIGN §7)
+  spring: {stiffness: 46000}          # N/m along SPRING_C-SPRING_A (docs/reference-car.md)
+  damper: {damping: 4000}             # N·s/m, coaxial with the spring (docs/reference-car.md)
+  anti_roll_bar: {stiffness: 1800}    # N·m/rad on the LCA angle difference (docs/reference-car.md)
 
-steering:                             # DESIGN §7
+steering:                             # docs/reference-car.md
   rack_travel: 0.0745                 # m each way
   rack_pinion_gain: 0.008             # m of rack per rad of pinion
   rack_mass: 3.0                      # kg
@@ -46,8 +46,8 @@ rear:
     SHOCK_C:      [-2600,   550,   350]
     SHOCK_A:      [-2720,   580,   -50]
   alignment: {toe_deg: 0.0, camber_deg: 0.0}
-  spring: {stiffness: 32000}          # N/m (DESIGN §7)
-  damper: {damping: 3200}             # N·s/m (DESIGN §7)
+  spring: {stiffness: 32000}          # N/m (docs/reference-car.md)
+  damper: {damping: 3200}             # N·s/m (docs/reference-car.md)
 
 bodies:
   chassis:   {mass: 1280, cg: [-1200,     0,   250], inertia: {ixx: 480,  iyy: 1950, izz: 2150}}
@@ -69,7 +69,7 @@ tyres:
     camber_stiffness: 3000        # N/rad
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
-    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; not in DESIGN §7)
+    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)
   rear:
     unloaded_radius: 0.300        # m
     vertical_stiffness: 240000    # N/m
@@ -80,4 +80,4 @@ tyres:
     camber_stiffness: 3000        # N/rad
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
-    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; not in DESIGN §7)
+    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)

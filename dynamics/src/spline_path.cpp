@@ -7,10 +7,12 @@ namespace steercal::dynamics {
 
 SplinePath::SplinePath(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 2)
-    throw std::invalid_argument("a path needs at least two points, got " + std::to_string(points.size()));
+    throw std::invalid_argument("a path needs at least two points, got " +
+                                std::to_string(points.size()));
   origin_ = points.front();
   const Eigen::Vector3d chord = points.back() - points.front();
-  if (!(chord.norm() > 0.0)) throw std::invalid_argument("a path's first and last points must differ");
+  if (!(chord.norm() > 0.0))
+    throw std::invalid_argument("a path's first and last points must differ");
   axis_ = chord.normalized();
   normal1_ = axis_.unitOrthogonal();
   normal2_ = axis_.cross(normal1_);
@@ -22,9 +24,10 @@ SplinePath::SplinePath(const std::vector<Eigen::Vector3d>& points) {
     offsets[0][i] = normal1_.dot(e);
     offsets[1][i] = normal2_.dot(e);
     if (i > 0 && !(knots[i] > knots[i - 1]))
-      throw std::invalid_argument("path point " + std::to_string(i) + " is not beyond point " + std::to_string(i - 1) +
-                                  " along the chord (abscissa " + std::to_string(knots[i]) + " m after " +
-                                  std::to_string(knots[i - 1]) + " m): the path must be a graph over its chord");
+      throw std::invalid_argument(
+          "path point " + std::to_string(i) + " is not beyond point " + std::to_string(i - 1) +
+          " along the chord (abscissa " + std::to_string(knots[i]) + " m after " +
+          std::to_string(knots[i - 1]) + " m): the path must be a graph over its chord");
   }
   for (int k = 0; k < 2; ++k) offsets_[k] = NaturalCubicSpline(knots, offsets[k]);
 }

@@ -12,15 +12,23 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-Json rangeJson(const Range& r) { return Json::array({r.min, r.max}); }
-Json axisJson(const SweepAxis& a) { return {{"min", a.min}, {"max", a.max}, {"count", a.count}}; }
+Json rangeJson(const Range& r) {
+  return Json::array({r.min, r.max});
+}
+Json axisJson(const SweepAxis& a) {
+  return {{"min", a.min}, {"max", a.max}, {"count", a.count}};
+}
 
 const char* variableNote(char variable) {
   switch (variable) {
-    case 'z': return "m: vertical travel of the LCA ball joint LCA_U from design, chassis frame, + bump";
-    case 'r': return "m: rack displacement from centre, + to the left";
-    case 'p': return "rad: chassis roll angle phi";
-    default: return "m/s: vehicle speed V (eq19 correction term)";
+    case 'z':
+      return "m: vertical travel of the LCA ball joint LCA_U from design, chassis frame, + bump";
+    case 'r':
+      return "m: rack displacement from centre, + to the left";
+    case 'p':
+      return "rad: chassis roll angle phi";
+    default:
+      return "m/s: vehicle speed V (eq19 correction term)";
   }
 }
 
@@ -31,53 +39,76 @@ std::string coefficientFileText(const CoefficientFile& file) {
   Json coefficients = Json::array();
   for (std::size_t k = 0; k < f.monomials().size(); ++k) {
     const Monomial& m = f.monomials()[k];
-    coefficients.push_back({{"name", m.name}, {"z", m.z}, {"r", m.r}, {"phi", m.phi}, {"value", f.coefficients()[k]}});
+    coefficients.push_back(
+        {{"name", m.name}, {"z", m.z}, {"r", m.r}, {"phi", m.phi}, {"value", f.coefficients()[k]}});
   }
-  Json function = {{"form", formName(f.form())},
-                   {"target", targetName(file.target)},
-                   {"side", std::string(sideName(file.side))},
-                   {"frame", frameName(file.frame)},
-                   {"degrees", {{"z", f.degrees().z}, {"r", f.degrees().r}, {"phi", f.degrees().phi}}},
-                   {"output", std::string("rad: ") + (file.target == Target::Delta ? "steer angle delta, + left" : "camber gamma, + top of the wheel away from the car") +
-                                  ", in the " + frameName(file.frame) + " frame"},
-                   {"variables", {{"z", variableNote('z')}, {"r", variableNote('r')}, {"phi", variableNote('p')}, {"V", variableNote('V')}}},
-                   {"coefficients", coefficients}};
+  Json function = {
+      {"form", formName(f.form())},
+      {"target", targetName(file.target)},
+      {"side", std::string(sideName(file.side))},
+      {"frame", frameName(file.frame)},
+      {"degrees", {{"z", f.degrees().z}, {"r", f.degrees().r}, {"phi", f.degrees().phi}}},
+      {"output",
+       std::string("rad: ") +
+           (file.target == Target::Delta ? "steer angle delta, + left"
+                                         : "camber gamma, + top of the wheel away from the car") +
+           ", in the " + frameName(file.frame) + " frame"},
+      {"variables",
+       {{"z", variableNote('z')},
+        {"r", variableNote('r')},
+        {"phi", variableNote('p')},
+        {"V", variableNote('V')}}},
+      {"coefficients", coefficients}};
   if (f.form() == Form::Eq19) {
     const Correction& c = f.correction();
-    function["correction"] = {{"form", c.literal ? "literal" : "odd"},
-                              {"definition", c.literal ? "-C_r(V) * r * (1 - exp(-r/r0)), r >= 0 only"
-                                                       : "-C_r(V) * sign(r) * |r| * (1 - exp(-|r|/r0))"},
-                              {"r0_m", c.r0},
-                              {"c", Json::array({c.c[0], c.c[1], c.c[2], c.c[3]})}};
+    function["correction"] = {
+        {"form", c.literal ? "literal" : "odd"},
+        {"definition", c.literal ? "-C_r(V) * r * (1 - exp(-r/r0)), r >= 0 only"
+                                 : "-C_r(V) * sign(r) * |r| * (1 - exp(-|r|/r0))"},
+        {"r0_m", c.r0},
+        {"c", Json::array({c.c[0], c.c[1], c.c[2], c.c[3]})}};
   }
   Json doc = {{"schema", kCoefficientSchema},
               {"tool", {{"name", "steercal"}, {"version", file.provenance.tool_version}}},
               {"function", function},
-              {"validity", {{"z_m", rangeJson(f.z_range)}, {"r_m", rangeJson(f.r_range)},
-                            {"phi_rad", f.phi_range ? rangeJson(*f.phi_range) : Json(nullptr)}}}};
+              {"validity",
+               {{"z_m", rangeJson(f.z_range)},
+                {"r_m", rangeJson(f.r_range)},
+                {"phi_rad", f.phi_range ? rangeJson(*f.phi_range) : Json(nullptr)}}}};
   const FitStatistics& s = file.statistics;
-  doc["fit"] = {{"loss", lossName(file.loss)},
-                {"loss_scale_rad", file.loss_scale},
-                {"scaling", {{"z_m", file.scaling.z}, {"r_m", file.scaling.r}, {"phi_rad", file.scaling.phi}}},
-                {"samples", s.samples},
-                {"rms_rad", s.rms},
-                {"max_abs_rad", s.max_abs},
-                {"max_at", {{"z_m", s.max_z}, {"r_m", s.max_r}, {"phi_rad", s.max_phi}}},
-                {"r_squared", s.r_squared},
-                {"solver", {{"iterations", file.solver_iterations}, {"termination", file.solver_termination}}}};
+  doc["fit"] = {
+      {"loss", lossName(file.loss)},
+      {"loss_scale_rad", file.loss_scale},
+      {"scaling",
+       {{"z_m", file.scaling.z}, {"r_m", file.scaling.r}, {"phi_rad", file.scaling.phi}}},
+      {"samples", s.samples},
+      {"rms_rad", s.rms},
+      {"max_abs_rad", s.max_abs},
+      {"max_at", {{"z_m", s.max_z}, {"r_m", s.max_r}, {"phi_rad", s.max_phi}}},
+      {"r_squared", s.r_squared},
+      {"solver",
+       {{"iterations", file.solver_iterations}, {"termination", file.solver_termination}}}};
   const CoefficientProvenance& p = file.provenance;
   doc["source"] = {{"sweep", p.sweep_file},
                    {"vehicle_file", p.vehicle_file},
                    {"vehicle_sha256", p.vehicle_sha256},
-                   {"grid", {{"r_m", axisJson(p.grid.rack)}, {"z_m", axisJson(p.grid.height)}, {"phi_rad", axisJson(p.grid.roll)}}}};
+                   {"grid",
+                    {{"r_m", axisJson(p.grid.rack)},
+                     {"z_m", axisJson(p.grid.height)},
+                     {"phi_rad", axisJson(p.grid.roll)}}}};
   if (!file.calibration.empty()) {
     Json steps = Json::array();
     for (const CalibrationRecord& c : file.calibration) {
       Json parameters = Json::object();
       for (const auto& [name, value] : c.parameters) parameters[name] = value;
-      steps.push_back({{"step", c.step}, {"description", c.description}, {"vehicle_file", c.vehicle_file},
-                       {"vehicle_sha256", c.vehicle_sha256}, {"training", c.training}, {"objective", c.objective},
-                       {"objective_before", c.objective_before}, {"objective_after", c.objective_after},
+      steps.push_back({{"step", c.step},
+                       {"description", c.description},
+                       {"vehicle_file", c.vehicle_file},
+                       {"vehicle_sha256", c.vehicle_sha256},
+                       {"training", c.training},
+                       {"objective", c.objective},
+                       {"objective_before", c.objective_before},
+                       {"objective_after", c.objective_after},
                        {"parameters", parameters}});
     }
     doc["calibration"] = steps;
@@ -105,7 +136,8 @@ std::optional<Range> readRange(JsonObject& parent, std::string_view key) {
   if (!v) return std::nullopt;
   const Range r{(*v)[0], (*v)[1]};
   if (r.min <= 0.0 && 0.0 <= r.max) return r;
-  parent.fail(key, "[min, max] with min <= 0 <= max: a range that contains zero (the design position)");
+  parent.fail(key,
+              "[min, max] with min <= 0 <= max: a range that contains zero (the design position)");
   return std::nullopt;
 }
 
@@ -154,18 +186,21 @@ std::optional<std::vector<double>> readCoefficients(JsonObject& fn, Form form,
     seen[k] = true;
     const Monomial& m = expected[k];
     if (z && r && phi && (*z != m.z || *r != m.r || *phi != m.phi)) {
-      c.failHere("z/r/phi", "z^" + std::to_string(*z) + " r^" + std::to_string(*r) + " phi^" +
-                                std::to_string(*phi),
-                 *name + " with exponents z^" + std::to_string(m.z) + " r^" +
-                     std::to_string(m.r) + " phi^" + std::to_string(m.phi));
+      c.failHere(
+          "z/r/phi",
+          "z^" + std::to_string(*z) + " r^" + std::to_string(*r) + " phi^" + std::to_string(*phi),
+          *name + " with exponents z^" + std::to_string(m.z) + " r^" + std::to_string(m.r) +
+              " phi^" + std::to_string(m.phi));
       ok = false;
     }
     if (value) values[k] = *value;
   }
-  if (fn.value("coefficients") == nullptr || !fn.value("coefficients")->is_array()) return std::nullopt;
+  if (fn.value("coefficients") == nullptr || !fn.value("coefficients")->is_array())
+    return std::nullopt;
   for (std::size_t k = 0; k < expected.size(); ++k) {
     if (seen[k]) continue;
-    fn.failHere("coefficients", "nothing", "coefficient '" + expected[k].name + "' (it is missing)");
+    fn.failHere("coefficients", "nothing",
+                "coefficient '" + expected[k].name + "' (it is missing)");
     ok = false;
   }
   if (!ok) return std::nullopt;
@@ -212,7 +247,8 @@ std::optional<SteeringFunction> readFunction(JsonObject& fn, CoefficientFile& fi
     return std::nullopt;
   }
   const FormDegrees degrees{*z, *r, *phi};
-  const SteeringFunction shape(*form, degrees, std::vector<double>(formMonomials(*form, degrees).size()));
+  const SteeringFunction shape(*form, degrees,
+                               std::vector<double>(formMonomials(*form, degrees).size()));
   if (shape.degrees().z != degrees.z || shape.degrees().r != degrees.r ||
       shape.degrees().phi != degrees.phi) {
     fn.fail("degrees", std::string("the degrees of ") + formName(*form) + ": z " +
@@ -252,7 +288,8 @@ void readFit(JsonObject& doc, CoefficientFile& file) {
   set(file.loss, fit.choice("loss", kLossNames));
   set(file.loss_scale, fit.number("loss_scale_rad"));
   JsonObject scaling = fit.object("scaling");
-  for (auto [key, out] : {std::pair{"z_m", &file.scaling.z}, {"r_m", &file.scaling.r},
+  for (auto [key, out] : {std::pair{"z_m", &file.scaling.z},
+                          {"r_m", &file.scaling.r},
                           {"phi_rad", &file.scaling.phi}}) {
     const auto x = scaling.number(key);
     if (x && !(*x > 0.0)) scaling.fail(key, "a positive scale");
@@ -285,8 +322,8 @@ void readSource(JsonObject& doc, CoefficientProvenance& p) {
   set(p.vehicle_file, src.text("vehicle_file"));
   readSha256(src, "vehicle_sha256", p.vehicle_sha256);
   JsonObject grid = src.object("grid");
-  for (auto [key, axis] : {std::pair{"r_m", &p.grid.rack}, {"z_m", &p.grid.height},
-                           {"phi_rad", &p.grid.roll}}) {
+  for (auto [key, axis] :
+       {std::pair{"r_m", &p.grid.rack}, {"z_m", &p.grid.height}, {"phi_rad", &p.grid.roll}}) {
     JsonObject a = grid.object(key);
     set(axis->min, a.number("min"));
     set(axis->max, a.number("max"));
@@ -325,7 +362,8 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
   JsonObject doc(reader, &*root, "");
   CoefficientFile file;
   if (const auto schema = doc.text("schema"); schema && *schema != kCoefficientSchema)
-    doc.fail("schema", std::string("'") + kCoefficientSchema + "' (a schema version this steercal reads)");
+    doc.fail("schema",
+             std::string("'") + kCoefficientSchema + "' (a schema version this steercal reads)");
   JsonObject tool = doc.object("tool");
   tool.text("name");
   set(file.provenance.tool_version, tool.text("version"));

@@ -50,7 +50,8 @@ struct Design {
       for (std::size_t k = 0; k < columns; ++k) {
         const Monomial& m = monomials[k];
         rows[i * columns + k] = x.weight * std::pow(x.z / scaling.z, m.z) *
-                                std::pow(x.r / scaling.r, m.r) * std::pow(x.phi / scaling.phi, m.phi);
+                                std::pow(x.r / scaling.r, m.r) *
+                                std::pow(x.phi / scaling.phi, m.phi);
       }
     }
   }
@@ -58,20 +59,23 @@ struct Design {
   /// dependent (smallest eigenvalue of AᵀA negligible against the largest).
   void requireDetermined() const {
     const std::size_t n = columns, m = rows.size() / std::max<std::size_t>(columns, 1);
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> a(
-        rows.data(), static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n));
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+        a(rows.data(), static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n));
     std::string zero;
     for (std::size_t k = 0; k < n; ++k)
-      if (a.col(static_cast<Eigen::Index>(k)).cwiseAbs().maxCoeff() == 0.0) zero += " " + monomials[k].name;
+      if (a.col(static_cast<Eigen::Index>(k)).cwiseAbs().maxCoeff() == 0.0)
+        zero += " " + monomials[k].name;
     if (!zero.empty())
       throw std::invalid_argument("the samples do not determine the coefficients" + zero +
                                   " (their variables do not vary over the fitted samples)");
     const Eigen::MatrixXd normal = a.transpose() * a;
-    const Eigen::VectorXd eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(normal).eigenvalues();
+    const Eigen::VectorXd eigenvalues =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(normal).eigenvalues();
     if (!(eigenvalues.minCoeff() > 1e-13 * eigenvalues.maxCoeff()))
-      throw std::invalid_argument("the samples do not determine all coefficients: the design matrix is rank "
-                                  "deficient or too ill-conditioned (too few distinct values of some variable for "
-                                  "its degree, or degrees too high for this basis); lower the degrees");
+      throw std::invalid_argument(
+          "the samples do not determine all coefficients: the design matrix is rank "
+          "deficient or too ill-conditioned (too few distinct values of some variable for "
+          "its degree, or degrees too high for this basis); lower the degrees");
   }
   std::vector<double> unscale(const std::vector<double>& scaled) const {
     std::vector<double> si(columns);
@@ -88,7 +92,8 @@ class SampleResidual final : public ceres::CostFunction {
     set_num_residuals(1);
     mutable_parameter_block_sizes()->push_back(columns);
   }
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const double* c = parameters[0];
     double sum = 0.0;
     for (int k = 0; k < columns_; ++k) sum += c[k] * row_[k];
@@ -106,10 +111,14 @@ class SampleResidual final : public ceres::CostFunction {
 
 ceres::LossFunction* makeLoss(Loss loss, double scale) {
   switch (loss) {
-    case Loss::None: return nullptr;
-    case Loss::Huber: return new ceres::HuberLoss(scale);
-    case Loss::Cauchy: return new ceres::CauchyLoss(scale);
-    case Loss::SoftL1: return new ceres::SoftLOneLoss(scale);
+    case Loss::None:
+      return nullptr;
+    case Loss::Huber:
+      return new ceres::HuberLoss(scale);
+    case Loss::Cauchy:
+      return new ceres::CauchyLoss(scale);
+    case Loss::SoftL1:
+      return new ceres::SoftLOneLoss(scale);
   }
   return nullptr;
 }
@@ -153,23 +162,28 @@ void requireValidOptions(const FitOptions& options) {
   if (options.literal_correction && options.form != Form::Eq19)
     throw std::invalid_argument("the literal correction form belongs to eq19 only");
   if (options.loss != Loss::None && !(options.loss_scale > 0.0))
-    throw std::invalid_argument("the loss scale must be a positive angle, got " + std::to_string(options.loss_scale) + " rad");
+    throw std::invalid_argument("the loss scale must be a positive angle, got " +
+                                std::to_string(options.loss_scale) + " rad");
   if (!(options.edge_weight > 0.0) || !std::isfinite(options.edge_weight))
-    throw std::invalid_argument("the edge weight must be positive, got " + std::to_string(options.edge_weight));
+    throw std::invalid_argument("the edge weight must be positive, got " +
+                                std::to_string(options.edge_weight));
   if (!(options.r0 > 0.0)) throw std::invalid_argument("r0 must be a positive length");
 }
 
 /// A coefficient file's ranges must contain the design position (z = r = φ = 0).
 void requireZeroInside(const Range& range, const char* variable) {
   if (!(range.min <= 0.0 && 0.0 <= range.max))
-    throw std::invalid_argument(std::string("the fitted samples' ") + variable + " range [" + std::to_string(range.min) +
-                                ", " + std::to_string(range.max) +
-                                "] does not contain 0, the design position; widen the sub-range to include it");
+    throw std::invalid_argument(
+        std::string("the fitted samples' ") + variable + " range [" + std::to_string(range.min) +
+        ", " + std::to_string(range.max) +
+        "] does not contain 0, the design position; widen the sub-range to include it");
 }
 
 }  // namespace
 
-const char* lossName(Loss loss) { return enumName(kLossNames, loss).data(); }
+const char* lossName(Loss loss) {
+  return enumName(kLossNames, loss).data();
+}
 
 double sampleValue(const SweepPoint& point, Target target, Frame frame) {
   const CornerCharacteristics<double>& c = point.values;
@@ -177,8 +191,8 @@ double sampleValue(const SweepPoint& point, Target target, Frame frame) {
   return frame == Frame::Road ? c.gamma_road : c.gamma_chassis;
 }
 
-std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target, Frame frame,
-                                        bool zero_roll_only) {
+std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target,
+                                        Frame frame, bool zero_roll_only) {
   const SweepGrid& g = sweep.grid;
   std::vector<FitSample> samples;
   samples.reserve(g.poseCount());
@@ -194,7 +208,8 @@ std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Tar
   return samples;
 }
 
-std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples, const FitOptions& options) {
+std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples,
+                                     const FitOptions& options) {
   std::vector<FitSample> kept;
   kept.reserve(samples.size());
   for (const FitSample& s : samples) {
@@ -208,23 +223,26 @@ std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples, cons
   return kept;
 }
 
-FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const FitOptions& options) {
+FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples,
+                              const FitOptions& options) {
   requireValidOptions(options);
   const std::vector<FitSample> samples = selectSamples(all_samples, options);
   const Design design(samples, options);
   requireEnoughSamples(samples, design.columns);
   requireZeroInside(extent(samples, &FitSample::z), "z");
   requireZeroInside(extent(samples, &FitSample::r), "r");
-  if (std::any_of(design.monomials.begin(), design.monomials.end(), [](const Monomial& m) { return m.phi > 0; }))
+  if (std::any_of(design.monomials.begin(), design.monomials.end(),
+                  [](const Monomial& m) { return m.phi > 0; }))
     requireZeroInside(extent(samples, &FitSample::phi), "phi");
   design.requireDetermined();
 
   std::vector<double> scaled(design.columns, 0.0);
   ceres::Problem problem;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    problem.AddResidualBlock(new SampleResidual(&design.rows[i * design.columns], static_cast<int>(design.columns),
-                                                samples[i].weight * samples[i].value),
-                             makeLoss(options.loss, options.loss_scale), scaled.data());
+    problem.AddResidualBlock(
+        new SampleResidual(&design.rows[i * design.columns], static_cast<int>(design.columns),
+                           samples[i].weight * samples[i].value),
+        makeLoss(options.loss, options.loss_scale), scaled.data());
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
@@ -248,7 +266,8 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const F
   result.solver.converged = summary.termination_type == ceres::CONVERGENCE;
   result.solver.message = summary.message;
   if (!result.solver.converged)
-    throw std::runtime_error("Ceres did not converge after " + std::to_string(result.solver.iterations) +
+    throw std::runtime_error("Ceres did not converge after " +
+                             std::to_string(result.solver.iterations) +
                              " iterations: " + summary.message);
   for (double c : scaled)
     if (!std::isfinite(c)) throw std::runtime_error("the fit produced a non-finite coefficient");
@@ -256,7 +275,8 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const F
   Correction correction;
   correction.r0 = options.r0;
   correction.literal = options.literal_correction;
-  result.function = SteeringFunction(options.form, options.degrees, design.unscale(scaled), correction);
+  result.function =
+      SteeringFunction(options.form, options.degrees, design.unscale(scaled), correction);
   result.function.z_range = extent(samples, &FitSample::z);
   result.function.r_range = extent(samples, &FitSample::r);
   if (result.function.dependsOnRoll()) result.function.phi_range = extent(samples, &FitSample::phi);
@@ -267,7 +287,8 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples, const F
   return result;
 }
 
-FitStatistics statisticsOf(const SteeringFunction& function, const std::vector<FitSample>& samples) {
+FitStatistics statisticsOf(const SteeringFunction& function,
+                           const std::vector<FitSample>& samples) {
   FitStatistics s;
   s.samples = samples.size();
   if (samples.empty()) return s;
@@ -291,7 +312,8 @@ FitStatistics statisticsOf(const SteeringFunction& function, const std::vector<F
   return s;
 }
 
-std::vector<double> leastSquaresByQr(const std::vector<FitSample>& all_samples, const FitOptions& options) {
+std::vector<double> leastSquaresByQr(const std::vector<FitSample>& all_samples,
+                                     const FitOptions& options) {
   const std::vector<FitSample> samples = selectSamples(all_samples, options);
   const Design design(samples, options);
   requireEnoughSamples(samples, design.columns);

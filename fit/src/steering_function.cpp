@@ -7,7 +7,9 @@
 namespace steercal::fit {
 namespace {
 
-std::string digits(int a, int b) { return std::to_string(a) + std::to_string(b); }
+std::string digits(int a, int b) {
+  return std::to_string(a) + std::to_string(b);
+}
 
 void requireDegree(const char* what, int degree, int min) {
   if (degree < min || degree > kMaxDegree)
@@ -17,15 +19,21 @@ void requireDegree(const char* what, int degree, int min) {
 }
 
 Monomial monomial(int z, int r, int phi, std::string name) {
-  return {static_cast<std::uint8_t>(z), static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(phi),
-          std::move(name)};
+  return {static_cast<std::uint8_t>(z), static_cast<std::uint8_t>(r),
+          static_cast<std::uint8_t>(phi), std::move(name)};
 }
 
 }  // namespace
 
-const char* formName(Form form) { return enumName(kFormNames, form).data(); }
-const char* targetName(Target target) { return enumName(kTargetNames, target).data(); }
-const char* frameName(Frame frame) { return enumName(kFrameNames, frame).data(); }
+const char* formName(Form form) {
+  return enumName(kFormNames, form).data();
+}
+const char* targetName(Target target) {
+  return enumName(kTargetNames, target).data();
+}
+const char* frameName(Frame frame) {
+  return enumName(kFrameNames, frame).data();
+}
 
 std::vector<Monomial> formMonomials(Form form, const FormDegrees& d) {
   std::vector<Monomial> terms;
@@ -52,8 +60,9 @@ std::vector<Monomial> formMonomials(Form form, const FormDegrees& d) {
       for (int i = 0; i <= d.z; ++i)
         for (int j = 0; j <= d.r; ++j)
           for (int k = 0; k <= d.phi; ++k)
-            terms.push_back(monomial(i, j, k, "c_z" + std::to_string(i) + "r" + std::to_string(j) +
-                                                  "phi" + std::to_string(k)));
+            terms.push_back(monomial(
+                i, j, k,
+                "c_z" + std::to_string(i) + "r" + std::to_string(j) + "phi" + std::to_string(k)));
       break;
   }
   return terms;
@@ -63,13 +72,16 @@ SteeringFunction::SteeringFunction(Form form, FormDegrees degrees, std::vector<d
                                    Correction correction)
     : form_(form),
       // Only eq20's degree in r and poly's degrees are free; the rest follow from the form.
-      degrees_(form == Form::Eq19 ? FormDegrees{3, 1, 0} : form == Form::Eq20 ? FormDegrees{3, degrees.r, 2} : degrees),
+      degrees_(form == Form::Eq19   ? FormDegrees{3, 1, 0}
+               : form == Form::Eq20 ? FormDegrees{3, degrees.r, 2}
+                                    : degrees),
       monomials_(formMonomials(form, degrees)),
       coefficients_(std::move(coefficients)),
       correction_(correction) {
   if (coefficients_.size() != monomials_.size())
-    throw std::invalid_argument(std::string(formName(form)) + " needs " + std::to_string(monomials_.size()) +
-                                " coefficients, got " + std::to_string(coefficients_.size()));
+    throw std::invalid_argument(std::string(formName(form)) + " needs " +
+                                std::to_string(monomials_.size()) + " coefficients, got " +
+                                std::to_string(coefficients_.size()));
   for (const Monomial& m : monomials_) {
     nz_ = std::max(nz_, m.z + 1);
     nr_ = std::max(nr_, m.r + 1);
@@ -86,8 +98,10 @@ SteeringFunction::SteeringFunction(Form form, FormDegrees degrees, std::vector<d
 }
 
 template <bool kHessian>
-void SteeringFunction::horner(double z, double r, double phi, double speed, ValueGradientHessian& out) const {
-  if (!z_range.contains(z) || !r_range.contains(r) || (phi_range && !phi_range->contains(phi))) ++out_of_range_;
+void SteeringFunction::horner(double z, double r, double phi, double speed,
+                              ValueGradientHessian& out) const {
+  if (!z_range.contains(z) || !r_range.contains(r) || (phi_range && !phi_range->contains(phi)))
+    ++out_of_range_;
   // Nested Horner over φ (innermost), z and r, carrying the partial derivatives: for
   // p = Σ a_k x^k, p'' ← p''·x + 2p', then p' ← p'·x + p, then p ← p·x + a_k (each update
   // reads the lower derivatives before theirs).
@@ -137,7 +151,8 @@ void SteeringFunction::horner(double z, double r, double phi, double speed, Valu
     out.d_dr -= cr * dg;
     if constexpr (kHessian) {
       const double magnitude_slope = correction_.literal || r >= 0.0 ? 1.0 : -1.0;
-      out.d_dr_dr -= cr * magnitude_slope * decay / correction_.r0 * (2.0 - magnitude / correction_.r0);
+      out.d_dr_dr -=
+          cr * magnitude_slope * decay / correction_.r0 * (2.0 - magnitude / correction_.r0);
     }
   }
 }
@@ -148,7 +163,8 @@ ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, doub
   return out;
 }
 
-ValueGradientHessian SteeringFunction::evaluateWithHessian(double z, double r, double phi, double speed) const {
+ValueGradientHessian SteeringFunction::evaluateWithHessian(double z, double r, double phi,
+                                                           double speed) const {
   ValueGradientHessian out;
   horner<true>(z, r, phi, speed, out);
   return out;

@@ -1,5 +1,6 @@
 #include "steercal/kinematics/corner_solver.hpp"
-#include "steercal/common/format.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -37,14 +38,22 @@ double hadamardRatio(const Eigen::PartialPivLU<Eigen::Matrix4d>& lu,
 
 std::string_view statusWord(PoseStatus status) {
   switch (status) {
-    case PoseStatus::Ok: return "ok";
-    case PoseStatus::ZBeyondArmRange: return "z_beyond_arm_range";
-    case PoseStatus::UpperArmOutOfReach: return "upper_arm_out_of_reach";
-    case PoseStatus::RackBeyondTravel: return "rack_beyond_travel";
-    case PoseStatus::RackBeyondTieRodReach: return "rack_beyond_tie_rod_reach";
-    case PoseStatus::NewtonNotConverged: return "newton_not_converged";
-    case PoseStatus::SingularJacobian: return "singular_jacobian";
-    case PoseStatus::BranchFlip: return "branch_flip";
+    case PoseStatus::Ok:
+      return "ok";
+    case PoseStatus::ZBeyondArmRange:
+      return "z_beyond_arm_range";
+    case PoseStatus::UpperArmOutOfReach:
+      return "upper_arm_out_of_reach";
+    case PoseStatus::RackBeyondTravel:
+      return "rack_beyond_travel";
+    case PoseStatus::RackBeyondTieRodReach:
+      return "rack_beyond_tie_rod_reach";
+    case PoseStatus::NewtonNotConverged:
+      return "newton_not_converged";
+    case PoseStatus::SingularJacobian:
+      return "singular_jacobian";
+    case PoseStatus::BranchFlip:
+      return "branch_flip";
   }
   return "unknown";
 }
@@ -52,10 +61,12 @@ std::string_view statusWord(PoseStatus status) {
 CornerSolver::CornerSolver(const CornerGeometry& geometry, CornerSolverOptions options)
     : geometry_(geometry), options_(options) {}
 
-void CornerSolver::resetToDesign() { warm_ = Solution{}; }
+void CornerSolver::resetToDesign() {
+  warm_ = Solution{};
+}
 
-PoseStatus CornerSolver::newton(double lca_angle, double rack, Eigen::Vector4d& x,
-                                int& iterations, double& residual_norm) const {
+PoseStatus CornerSolver::newton(double lca_angle, double rack, Eigen::Vector4d& x, int& iterations,
+                                double& residual_norm) const {
   Eigen::PartialPivLU<Eigen::Matrix4d> lu;
   int iteration = 0;
   for (;; ++iteration) {
@@ -95,22 +106,25 @@ CornerSolver::Outcome CornerSolver::solveReal(double rack, double height,
   if (!lcaAngleFromHeight(g, height, lca_angle)) {
     const double rho = g.lca_height_amplitude, offset = g.lca_height_offset;
     outcome.status = PoseStatus::ZBeyondArmRange;
-    outcome.reason = formatted("z = %.1f mm is beyond the reach of the LCA (LCA_U can move from %.1f to %.1f mm)",
-                            height * kMm, (-rho - offset) * kMm, (rho - offset) * kMm);
+    outcome.reason = fmt::format(
+        "z = {:.1f} mm is beyond the reach of the LCA (LCA_U can move from {:.1f} to {:.1f} mm)",
+        height * kMm, (-rho - offset) * kMm, (rho - offset) * kMm);
     return outcome;
   }
   // Limits get a relative allowance of 1e-12 so that a value typed as the limit itself,
   // rounded differently, is not rejected.
-  if (options_.enforce_travel_limits && std::abs(lca_angle) > g.lca_rotation_range * (1.0 + 1e-12)) {
+  if (options_.enforce_travel_limits &&
+      std::abs(lca_angle) > g.lca_rotation_range * (1.0 + 1e-12)) {
     outcome.status = PoseStatus::ZBeyondArmRange;
-    outcome.reason = formatted("z = %.1f mm needs an LCA rotation of %.2f deg, beyond the range of +-%.2f deg",
-                            height * kMm, lca_angle * kDeg, g.lca_rotation_range * kDeg);
+    outcome.reason = fmt::format(
+        "z = {:.1f} mm needs an LCA rotation of {:.2f} deg, beyond the range of +-{:.2f} deg",
+        height * kMm, lca_angle * kDeg, g.lca_rotation_range * kDeg);
     return outcome;
   }
   if (options_.enforce_travel_limits && std::abs(rack) > g.rack_travel * (1.0 + 1e-12)) {
     outcome.status = PoseStatus::RackBeyondTravel;
-    outcome.reason = formatted("r = %.2f mm is beyond the rack travel of +-%.2f mm", rack * kMm,
-                            g.rack_travel * kMm);
+    outcome.reason = fmt::format("r = {:.2f} mm is beyond the rack travel of +-{:.2f} mm",
+                                 rack * kMm, g.rack_travel * kMm);
     return outcome;
   }
 
@@ -163,9 +177,9 @@ CornerSolver::Outcome CornerSolver::diagnose(double lca_angle, double rack, doub
   const DistanceRange upper = circleDistanceRange(uca_centre, g.uca_axis, uca_radius, lca_ball);
   if (!upper.contains(ball_to_ball)) {
     outcome.status = PoseStatus::UpperArmOutOfReach;
-    outcome.reason = formatted(
-        "loop UCA_U (upper ball joint) at z = %.1f mm: the UCA can hold UCA_U between %.1f and "
-        "%.1f mm from LCA_U, the knuckle needs %.1f mm",
+    outcome.reason = fmt::format(
+        "loop UCA_U (upper ball joint) at z = {:.1f} mm: the UCA can hold UCA_U between {:.1f} and "
+        "{:.1f} mm from LCA_U, the knuckle needs {:.1f} mm",
         height * kMm, upper.min * kMm, upper.max * kMm, ball_to_ball * kMm);
     return outcome;
   }
@@ -183,7 +197,8 @@ CornerSolver::Outcome CornerSolver::diagnose(double lca_angle, double rack, doub
   const double root_plus = std::remainder(phase + spread, 2.0 * std::numbers::pi);
   const double root_minus = std::remainder(phase - spread, 2.0 * std::numbers::pi);
   const double uca_angle = std::abs(root_plus) < std::abs(root_minus) ? root_plus : root_minus;
-  const Vec3 uca_ball = uca_centre + uca_radius * (std::cos(uca_angle) * u1 + std::sin(uca_angle) * u2);
+  const Vec3 uca_ball =
+      uca_centre + uca_radius * (std::cos(uca_angle) * u1 + std::sin(uca_angle) * u2);
 
   // Tie-rod loop: with both ball joints fixed the knuckle can only turn about the kingpin
   // line, carrying TIEROD_U on a circle about it.
@@ -197,9 +212,10 @@ CornerSolver::Outcome CornerSolver::diagnose(double lca_angle, double rack, doub
       circleDistanceRange(lca_ball + axial * kingpin, kingpin, arm_radius, rack_point);
   if (!tierod.contains(g.tie_rod_length)) {
     outcome.status = PoseStatus::RackBeyondTieRodReach;
-    outcome.reason = formatted(
-        "loop TIEROD_C-TIEROD_U (tie rod) at r = %.2f mm, z = %.1f mm: the steering arm can "
-        "bring TIEROD_U between %.1f and %.1f mm from the rack end, the tie rod is %.1f mm long",
+    outcome.reason = fmt::format(
+        "loop TIEROD_C-TIEROD_U (tie rod) at r = {:.2f} mm, z = {:.1f} mm: the steering arm can "
+        "bring TIEROD_U between {:.1f} and {:.1f} mm from the rack end, the tie rod is {:.1f} mm "
+        "long",
         rack * kMm, height * kMm, tierod.min * kMm, tierod.max * kMm, g.tie_rod_length * kMm);
     return outcome;
   }
@@ -208,14 +224,15 @@ CornerSolver::Outcome CornerSolver::diagnose(double lca_angle, double rack, doub
   const char* what = last == PoseStatus::BranchFlip ? "converged only on another assembly branch"
                      : last == PoseStatus::SingularJacobian ? "met a singular loop Jacobian"
                                                             : "did not converge";
-  outcome.reason = formatted("Newton %s at r = %.2f mm, z = %.1f mm after up to %d continuation steps",
-                          what, rack * kMm, height * kMm, 1 << options_.max_continuation_halvings);
+  outcome.reason =
+      fmt::format("Newton {} at r = {:.2f} mm, z = {:.1f} mm after up to {} continuation steps",
+                  what, rack * kMm, height * kMm, 1 << options_.max_continuation_halvings);
   return outcome;
 }
 
 // The scalars the library and its users solve in (the header declares them extern).
 template CornerPose<double> CornerSolver::solve(const double&, const double&);
 template CornerPose<ceres::Jet<double, 2>> CornerSolver::solve(const ceres::Jet<double, 2>&,
-                                                              const ceres::Jet<double, 2>&);
+                                                               const ceres::Jet<double, 2>&);
 
 }  // namespace steercal

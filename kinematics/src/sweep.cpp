@@ -2,10 +2,10 @@
 
 #include <ceres/jet.h>
 
-#include <array>
 #include <algorithm>
-#include <charconv>
+#include <array>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -113,13 +113,14 @@ SweepResult runSweep(const VehicleSpec& spec, const SweepGrid& grid,
                      const CornerSolverOptions& options, const SweepProgress& progress) {
   for (const SweepAxis* axis : {&grid.rack, &grid.height, &grid.roll}) {
     if (axis->count < 1 || (axis->count == 1 && axis->max != axis->min))
-      throw std::invalid_argument("sweep axis needs at least one value, and one value needs min = max");
+      throw std::invalid_argument(
+          "sweep axis needs at least one value, and one value needs min = max");
   }
   SweepResult result;
   result.grid = grid;
   result.points.resize(2 * grid.poseCount());
-  const std::size_t total = 2 * static_cast<std::size_t>(grid.rack.count) *
-                            static_cast<std::size_t>(grid.height.count);
+  const std::size_t total =
+      2 * static_cast<std::size_t>(grid.rack.count) * static_cast<std::size_t>(grid.height.count);
   std::size_t done = 0;
   for (Side side : kBothSides) {
     const CornerGeometry geometry = makeCornerGeometry(spec, side);
@@ -152,13 +153,27 @@ SweepResult runSweep(const VehicleSpec& spec, const SweepGrid& grid,
 }
 
 const std::array<std::string_view, kSweepValueCount>& sweepValueColumns() {
-  static constexpr std::array<std::string_view, kSweepValueCount> columns = {
-      "delta_chassis_rad", "gamma_chassis_rad", "delta_road_rad", "gamma_road_rad",
-      "toe_rad",           "caster_rad",        "kpi_rad",        "scrub_radius_m",
-      "trail_m",           "wc_x_m",            "wc_y_m",         "wc_z_m",
-      "wc_travel_m",       "ddelta_dr",         "ddelta_dz",      "dgamma_dr",
-      "dgamma_dz",         "ddelta_road_dr",    "ddelta_road_dz", "dgamma_road_dr",
-      "dgamma_road_dz"};
+  static constexpr std::array<std::string_view, kSweepValueCount> columns = {"delta_chassis_rad",
+                                                                             "gamma_chassis_rad",
+                                                                             "delta_road_rad",
+                                                                             "gamma_road_rad",
+                                                                             "toe_rad",
+                                                                             "caster_rad",
+                                                                             "kpi_rad",
+                                                                             "scrub_radius_m",
+                                                                             "trail_m",
+                                                                             "wc_x_m",
+                                                                             "wc_y_m",
+                                                                             "wc_z_m",
+                                                                             "wc_travel_m",
+                                                                             "ddelta_dr",
+                                                                             "ddelta_dz",
+                                                                             "dgamma_dr",
+                                                                             "dgamma_dz",
+                                                                             "ddelta_road_dr",
+                                                                             "ddelta_road_dz",
+                                                                             "dgamma_road_dr",
+                                                                             "dgamma_road_dz"};
   return columns;
 }
 
@@ -168,11 +183,26 @@ namespace {
 template <typename Point>
 auto valueFields(Point& p) {
   auto& c = p.values;
-  return std::array{&c.delta_chassis,       &c.gamma_chassis,    &c.delta_road,       &c.gamma_road,
-                    &c.toe,                 &c.caster,           &c.kingpin_inclination, &c.scrub_radius,
-                    &c.trail,               &c.wheel_centre.x(), &c.wheel_centre.y(), &c.wheel_centre.z(),
-                    &c.wheel_centre_travel, &p.ddelta_dr,        &p.ddelta_dz,        &p.dgamma_dr,
-                    &p.dgamma_dz,           &p.ddelta_road_dr,   &p.ddelta_road_dz,   &p.dgamma_road_dr,
+  return std::array{&c.delta_chassis,
+                    &c.gamma_chassis,
+                    &c.delta_road,
+                    &c.gamma_road,
+                    &c.toe,
+                    &c.caster,
+                    &c.kingpin_inclination,
+                    &c.scrub_radius,
+                    &c.trail,
+                    &c.wheel_centre.x(),
+                    &c.wheel_centre.y(),
+                    &c.wheel_centre.z(),
+                    &c.wheel_centre_travel,
+                    &p.ddelta_dr,
+                    &p.ddelta_dz,
+                    &p.dgamma_dr,
+                    &p.dgamma_dz,
+                    &p.ddelta_road_dr,
+                    &p.ddelta_road_dz,
+                    &p.dgamma_road_dr,
                     &p.dgamma_road_dz};
 }
 
@@ -249,8 +279,8 @@ class CsvReader {
   explicit CsvReader(std::string file) : file_(std::move(file)) {}
   [[noreturn]] void fail(std::size_t line, const std::string& column, const std::string& value,
                          const std::string& expected) const {
-    throw SweepFileError("sweep table " + file_ + ":" + std::to_string(line) + ": column '" + column + "': got '" +
-                         value + "'; expected " + expected);
+    throw SweepFileError("sweep table " + file_ + ":" + std::to_string(line) + ": column '" +
+                         column + "': got '" + value + "'; expected " + expected);
   }
   double number(std::size_t line, const std::string& column, const std::string& text) const {
     double value = 0.0;
@@ -282,21 +312,25 @@ bool axisFrom(std::vector<double> values, SweepAxis& axis) {
   values.erase(std::unique(values.begin(), values.end()), values.end());
   axis = {values.front(), values.back(), static_cast<int>(values.size())};
   for (int i = 0; i < axis.count; ++i)
-    if (std::abs(axis.value(i) - values[static_cast<std::size_t>(i)]) > 1e-12 * (1.0 + std::abs(values.back() - values.front())))
+    if (std::abs(axis.value(i) - values[static_cast<std::size_t>(i)]) >
+        1e-12 * (1.0 + std::abs(values.back() - values.front())))
       return false;
   return true;
 }
 
 int indexOn(const SweepAxis& axis, double value) {
   if (axis.count == 1) return 0;
-  return static_cast<int>(std::lround((value - axis.min) / (axis.max - axis.min) * (axis.count - 1)));
+  return static_cast<int>(
+      std::lround((value - axis.min) / (axis.max - axis.min) * (axis.count - 1)));
 }
 
 }  // namespace
 
 SweepResult readSweepCsv(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);
-  if (!file) throw SweepFileError("sweep table " + path.string() + ": cannot be opened: " + std::strerror(errno));
+  if (!file)
+    throw SweepFileError("sweep table " + path.string() +
+                         ": cannot be opened: " + std::strerror(errno));
   std::ostringstream text;
   text << file.rdbuf();
   return parseSweepCsv(text.str(), path.string());
@@ -306,7 +340,8 @@ SweepResult parseSweepCsv(const std::string& text, const std::string& source) {
   const CsvReader csv(source);
   std::istringstream in(text);
   std::string line;
-  if (!std::getline(in, line)) csv.fail(1, "(header)", "", "the header row of a steercal sweep table");
+  if (!std::getline(in, line))
+    csv.fail(1, "(header)", "", "the header row of a steercal sweep table");
   const std::vector<std::string> header = splitCsvLine(line);
   const std::vector<std::string> expected = sweepCsvColumns();
   if (header != expected) {
@@ -324,11 +359,15 @@ SweepResult parseSweepCsv(const std::string& text, const std::string& source) {
     if (line.empty()) continue;
     const std::vector<std::string> cells = splitCsvLine(line);
     if (cells.size() != header.size())
-      csv.fail(number, "(row)", line, std::to_string(header.size()) + " cells, got " + std::to_string(cells.size()));
+      csv.fail(number, "(row)", line,
+               std::to_string(header.size()) + " cells, got " + std::to_string(cells.size()));
     SweepPoint p;
-    if (cells[0] == "left") p.side = Side::Left;
-    else if (cells[0] == "right") p.side = Side::Right;
-    else csv.fail(number, header[0], cells[0], "'left' or 'right'");
+    if (cells[0] == "left")
+      p.side = Side::Left;
+    else if (cells[0] == "right")
+      p.side = Side::Right;
+    else
+      csv.fail(number, header[0], cells[0], "'left' or 'right'");
     p.rack = csv.number(number, header[1], cells[1]);
     p.height = csv.number(number, header[2], cells[2]);
     p.roll = csv.number(number, header[3], cells[3]);
@@ -339,7 +378,8 @@ SweepResult parseSweepCsv(const std::string& text, const std::string& source) {
     for (std::size_t k = 0; k < kSweepValueCount; ++k) {
       const std::string& cell = cells[5 + k];
       if (p.status != PoseStatus::Ok) {
-        if (!cell.empty()) csv.fail(number, header[5 + k], cell, "an empty cell on a row whose status is not ok");
+        if (!cell.empty())
+          csv.fail(number, header[5 + k], cell, "an empty cell on a row whose status is not ok");
       } else {
         values[k] = csv.number(number, header[5 + k], cell);
       }
@@ -355,7 +395,8 @@ SweepResult parseSweepCsv(const std::string& text, const std::string& source) {
   if (rows.empty()) csv.fail(2, "(rows)", "", "at least one row");
 
   SweepResult result;
-  if (!axisFrom(racks, result.grid.rack) || !axisFrom(heights, result.grid.height) || !axisFrom(rolls, result.grid.roll))
+  if (!axisFrom(racks, result.grid.rack) || !axisFrom(heights, result.grid.height) ||
+      !axisFrom(rolls, result.grid.roll))
     csv.fail(2, "r_m/z_m/phi_rad", "", "values on an evenly spaced grid");
   const std::size_t full = 2 * result.grid.poseCount();
   if (rows.size() != full)

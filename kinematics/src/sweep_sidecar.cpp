@@ -1,7 +1,6 @@
 #include "steercal/kinematics/sweep_sidecar.hpp"
 
 #include <nlohmann/json.hpp>
-
 #include <optional>
 #include <utility>
 
@@ -31,7 +30,8 @@ void readRows(JsonObject& doc, SweepSidecar& s) {
   JsonObject rows = doc.object("rows");
   if (const auto total = rows.number("total")) s.rows_total = static_cast<std::size_t>(*total);
   if (const auto counts = rows.namedNumbers("by_status"))
-    for (const auto& [status, count] : *counts) s.rows_by_status[status] = static_cast<std::size_t>(count);
+    for (const auto& [status, count] : *counts)
+      s.rows_by_status[status] = static_cast<std::size_t>(count);
   rows.rejectUnknownKeys();
 }
 
@@ -41,7 +41,8 @@ std::string sweepSidecarText(const SweepSidecar& s) {
   nlohmann::json doc;
   doc["schema"] = kSweepSidecarSchema;
   doc["tool"] = {{"name", "steercal"}, {"version", s.tool_version}};
-  doc["vehicle"] = {{"file", s.vehicle_file}, {"sha256", s.vehicle_sha256}, {"name", s.vehicle_name}};
+  doc["vehicle"] = {
+      {"file", s.vehicle_file}, {"sha256", s.vehicle_sha256}, {"name", s.vehicle_name}};
   doc["table"] = s.table;
   doc["table_sha256"] = s.table_sha256;
   doc["grid"] = {{"r_m", axisJson(s.grid.rack)},

@@ -2,9 +2,8 @@
 // dotted paths, so the loader can point each problem at its line.
 
 #include "steercal/kinematics/validate.hpp"
-#include "spec_fields.hpp"
 
-#include "steercal/kinematics/corner_solver.hpp"
+#include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -16,6 +15,9 @@
 #include <optional>
 #include <string_view>
 #include <utility>
+
+#include "spec_fields.hpp"
+#include "steercal/kinematics/corner_solver.hpp"
 
 namespace steercal {
 
@@ -37,15 +39,11 @@ std::string cat(const Parts&... parts) {
 }
 
 std::string fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value + 0.0);  // + 0.0: no "-0"
-  return buffer;
+  return fmt::format("{:.{}f}", value + 0.0, decimals);  // + 0.0: no "-0"
 }
 
 std::string general(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
+  return fmt::format("{:g}", value);
 }
 
 std::string withUnit(const std::string& number, std::string_view unit) {
@@ -327,7 +325,8 @@ void checkTyre(Checks& checks, const std::string& path, const TyreSpec& tyre) {
 }
 
 /// The corner must assemble at design, away from the loops' dead points, and its wheel
-/// height must map one-to-one onto the LCA angle over the LCA's rotation range (DESIGN §2).
+/// height must map one-to-one onto the LCA angle over the LCA's rotation range
+/// (docs/conventions.md).
 std::vector<ValidationProblem> checkFrontAssembly(const VehicleSpec& spec, Side side) {
   std::vector<ValidationProblem> problems;
   const std::string field = sideKey("front.hardpoints", side);
@@ -344,13 +343,15 @@ std::vector<ValidationProblem> checkFrontAssembly(const VehicleSpec& spec, Side 
   const Vec3 kingpin = (g.uca_ball - g.lca_ball).normalized();
   const Vec3 upper_lever = g.uca_axis.cross(g.uca_ball - g.uca_pivot);
   const Vec3 tierod_lever = kingpin.cross(g.tierod_outer - g.lca_ball);
-  const double upper_sine = std::abs(g.design_upper_branch) /
-                            ((g.uca_ball - g.lca_ball).norm() * upper_lever.norm());
-  const double tierod_sine = std::abs(g.design_tierod_branch) / (g.tie_rod_length * tierod_lever.norm());
+  const double upper_sine =
+      std::abs(g.design_upper_branch) / ((g.uca_ball - g.lca_ball).norm() * upper_lever.norm());
+  const double tierod_sine =
+      std::abs(g.design_tierod_branch) / (g.tie_rod_length * tierod_lever.norm());
   constexpr double kMinSine = 0.02;  // about 1 deg from a dead point
   if (!(upper_sine > kMinSine)) {
-    problems.push_back({field + ".UCA_U", fixed(upper_sine, 4),
-                        "the UCA not at a dead point against the knuckle at design (sine above 0.02)"});
+    problems.push_back(
+        {field + ".UCA_U", fixed(upper_sine, 4),
+         "the UCA not at a dead point against the knuckle at design (sine above 0.02)"});
   }
   if (!(tierod_sine > kMinSine)) {
     problems.push_back({field + ".TIEROD_U", fixed(tierod_sine, 4),

@@ -6,15 +6,15 @@
 // dropped, because they would only echo the parse problem.
 
 #include "steercal/kinematics/vehicle_file.hpp"
-#include "spec_fields.hpp"
-#include "steercal/common/file_bytes.hpp"
-#include "steercal/common/sha256.hpp"
-#include "steercal/common/yaml_input.hpp"
 
 #include <numbers>
 #include <optional>
 #include <string>
 
+#include "spec_fields.hpp"
+#include "steercal/common/file_bytes.hpp"
+#include "steercal/common/sha256.hpp"
+#include "steercal/common/yaml_input.hpp"
 #include "steercal/kinematics/validate.hpp"
 
 namespace steercal {
@@ -351,7 +351,9 @@ VehicleSpec parseVehicleText(std::string_view yaml_text, const std::string& sour
   return spec;
 }
 
-VehicleSpec loadVehicleFile(const std::filesystem::path& path) { return loadVehicleFileWithDigest(path).spec; }
+VehicleSpec loadVehicleFile(const std::filesystem::path& path) {
+  return loadVehicleFileWithDigest(path).spec;
+}
 
 LoadedVehicle loadVehicleFileWithDigest(const std::filesystem::path& path) {
   std::string bytes;

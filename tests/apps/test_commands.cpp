@@ -21,7 +21,8 @@ using testing::CommandRun;
 using testing::run;
 
 std::filesystem::path scratchDir() {
-  auto dir = std::filesystem::temp_directory_path() / ("steercal_cmd_" + std::to_string(::getpid()));
+  auto dir =
+      std::filesystem::temp_directory_path() / ("steercal_cmd_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -41,7 +42,8 @@ TEST(Commands, CheckRejectsABrokenFileWithANonZeroCode) {
 }
 
 TEST(Commands, CornerJsonGivesSiValuesForBothWheels) {
-  const CommandRun r = run({"corner", "--vehicle", kReference, "--rack", "0", "--height", "0", "--roll", "2deg", "--json"});
+  const CommandRun r = run({"corner", "--vehicle", kReference, "--rack", "0", "--height", "0",
+                            "--roll", "2deg", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["wheels"]["left"]["status"], "ok");
@@ -51,11 +53,13 @@ TEST(Commands, CornerJsonGivesSiValuesForBothWheels) {
 }
 
 TEST(Commands, CornerBeyondTravelFailsWithTheReason) {
-  const CommandRun r = run({"corner", "--vehicle", kReference, "--rack", "90mm", "--height", "0", "--json"});
+  const CommandRun r =
+      run({"corner", "--vehicle", kReference, "--rack", "90mm", "--height", "0", "--json"});
   EXPECT_EQ(r.code, 1);
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["wheels"]["left"]["status"], "rack_beyond_travel");
-  EXPECT_NE(doc["wheels"]["left"]["reason"].get<std::string>().find("rack travel"), std::string::npos);
+  EXPECT_NE(doc["wheels"]["left"]["reason"].get<std::string>().find("rack travel"),
+            std::string::npos);
 }
 
 TEST(Commands, BadUnitIsAUsageError) {
@@ -69,17 +73,21 @@ TEST(Commands, BadUnitIsAUsageError) {
 // the registry lacks is refused.
 TEST(Commands, ModelChoicesComeFromTheRegistry) {
   std::string names;
-  for (const std::string& name : dynamics::vehicleModelNames()) names += (names.empty() ? "" : ",") + name;
+  for (const std::string& name : dynamics::vehicleModelNames())
+    names += (names.empty() ? "" : ",") + name;
   ASSERT_FALSE(names.empty());
-  for (const auto& [command, choices] : {std::pair<std::string, std::string>{"simulate", "{" + names + ",linear}"},
-                                         {"compare", "{" + names + ",linear}"}, {"bench", "{" + names + "}"}}) {
+  for (const auto& [command, choices] :
+       {std::pair<std::string, std::string>{"simulate", "{" + names + ",linear}"},
+        {"compare", "{" + names + ",linear}"},
+        {"bench", "{" + names + "}"}}) {
     const CommandRun r = run({command, "--help"});
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("TEXT:" + choices), std::string::npos) << command << ":\n" << r.out;
   }
   const std::string unknown = "model-" + names;  // no model is named so
   ASSERT_EQ(dynamics::findVehicleModel(unknown), nullptr);
-  const CommandRun r = run({"simulate", "--vehicle", kReference, "--maneuver", "m.yaml", "--model", unknown, "--out", "x.csv"});
+  const CommandRun r = run({"simulate", "--vehicle", kReference, "--maneuver", "m.yaml", "--model",
+                            unknown, "--out", "x.csv"});
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find(unknown), std::string::npos) << r.err;
 }
@@ -87,8 +95,9 @@ TEST(Commands, ModelChoicesComeFromTheRegistry) {
 TEST(Commands, SweepWritesTableAndSidecarWithProvenance) {
   const auto dir = scratchDir();
   const auto csv = dir / "sweep.csv";
-  const CommandRun r = run({"sweep", "--vehicle", kReference, "--rack", "-20mm:20mm:3", "--height", "-10mm:10mm:3",
-                     "--roll", "-6deg:6deg:5", "--out", csv.string(), "--quiet"});
+  const CommandRun r =
+      run({"sweep", "--vehicle", kReference, "--rack", "-20mm:20mm:3", "--height", "-10mm:10mm:3",
+           "--roll", "-6deg:6deg:5", "--out", csv.string(), "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(csv);
   std::string line;
@@ -102,15 +111,17 @@ TEST(Commands, SweepWritesTableAndSidecarWithProvenance) {
   EXPECT_EQ(meta["grid"]["phi_rad"]["count"], 5);
   EXPECT_FALSE(meta["tool"]["version"].get<std::string>().empty());
   for (const auto& entry : std::filesystem::directory_iterator(dir))
-    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << "leftover " << entry.path();
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos)
+        << "leftover " << entry.path();
 }
 
 /// A small sweep with its sidecar, written once per test program.
 std::filesystem::path smallSweep() {
   static const std::filesystem::path csv = [] {
     const auto path = scratchDir() / "fit_sweep.csv";
-    const CommandRun r = run({"sweep", "--vehicle", kReference, "--rack=-74.5mm:74.5mm:11", "--height=-80mm:80mm:9",
-                              "--roll=-6deg:6deg:5", "--out", path.string(), "--quiet"});
+    const CommandRun r =
+        run({"sweep", "--vehicle", kReference, "--rack=-74.5mm:74.5mm:11", "--height=-80mm:80mm:9",
+             "--roll=-6deg:6deg:5", "--out", path.string(), "--quiet"});
     EXPECT_EQ(r.code, 0) << r.err;
     return path;
   }();
@@ -119,8 +130,8 @@ std::filesystem::path smallSweep() {
 
 TEST(Commands, FitWritesBothSidesAndTheirReports) {
   const auto dir = scratchDir() / "fit_both";
-  const CommandRun r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq20", "--target", "delta", "--side", "both",
-                            "--out", (dir / "eq20.json").string()});
+  const CommandRun r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq20", "--target",
+                            "delta", "--side", "both", "--out", (dir / "eq20.json").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* side : {"left", "right"}) {
     const auto file = dir / (std::string("eq20_") + side + ".json");
@@ -130,8 +141,10 @@ TEST(Commands, FitWritesBothSidesAndTheirReports) {
     EXPECT_EQ(doc["function"]["side"], side);
     EXPECT_EQ(doc["function"]["coefficients"].size(), 21u);
     EXPECT_EQ(doc["source"]["vehicle_sha256"].get<std::string>().size(), 64u);
-    EXPECT_TRUE(std::filesystem::exists(dir / "fit-report" / (std::string("eq20_") + side + ".md")));
-    EXPECT_TRUE(std::filesystem::exists(dir / "fit-report" / (std::string("eq20_") + side + "_curves.png")));
+    EXPECT_TRUE(
+        std::filesystem::exists(dir / "fit-report" / (std::string("eq20_") + side + ".md")));
+    EXPECT_TRUE(std::filesystem::exists(dir / "fit-report" /
+                                        (std::string("eq20_") + side + "_curves.png")));
   }
   EXPECT_NE(r.out.find("RMS"), std::string::npos);
 }
@@ -140,22 +153,30 @@ TEST(Commands, FitRefusesASweepWithoutItsSidecarAndBadOptions) {
   const auto dir = scratchDir() / "fit_bad";
   std::filesystem::create_directories(dir);
   const auto lonely = dir / "lonely.csv";
-  std::filesystem::copy_file(smallSweep(), lonely, std::filesystem::copy_options::overwrite_existing);
-  CommandRun r = run({"fit", "--sweep", lonely.string(), "--form", "eq20", "--out", (dir / "x.json").string()});
+  std::filesystem::copy_file(smallSweep(), lonely,
+                             std::filesystem::copy_options::overwrite_existing);
+  CommandRun r = run(
+      {"fit", "--sweep", lonely.string(), "--form", "eq20", "--out", (dir / "x.json").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("sidecar"), std::string::npos) << r.err;
   // A sidecar that belongs to another table.
   const auto other = dir / "other.csv";
-  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-10mm:10mm:3", "--height=0", "--out", other.string(),
-                 "--quiet"}).code, 0);
-  std::filesystem::copy_file(dir / "other.json", dir / "lonely.json", std::filesystem::copy_options::overwrite_existing);
-  r = run({"fit", "--sweep", lonely.string(), "--form", "eq20", "--out", (dir / "x.json").string()});
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-10mm:10mm:3", "--height=0", "--out",
+                 other.string(), "--quiet"})
+                .code,
+            0);
+  std::filesystem::copy_file(dir / "other.json", dir / "lonely.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  r = run(
+      {"fit", "--sweep", lonely.string(), "--form", "eq20", "--out", (dir / "x.json").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("belongs to another table"), std::string::npos) << r.err;
-  r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq19", "--degree-r", "3", "--out", (dir / "x.json").string()});
+  r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq19", "--degree-r", "3", "--out",
+           (dir / "x.json").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("eq19 is linear in r"), std::string::npos) << r.err;
-  r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq21", "--out", (dir / "x.json").string()});
+  r = run({"fit", "--sweep", smallSweep().string(), "--form", "eq21", "--out",
+           (dir / "x.json").string()});
   EXPECT_NE(r.code, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
 }
@@ -165,8 +186,10 @@ TEST(Commands, FitRefusesASweepWithoutItsSidecarAndBadOptions) {
 /// The reference step steer, shortened to `duration` seconds, as a file.
 std::filesystem::path shortManeuver(const std::string& name, double duration) {
   const auto path = scratchDir() / name;
-  std::ofstream(path) << "schema: steercal.maneuver/1\nname: short step\ninitial_speed_kph: 100\nduration: " << duration
-                      << "\nsteering: {input: rack, shape: ramp_step, start: 0.2, end: 0.4, value: -0.006}\n";
+  std::ofstream(path)
+      << "schema: steercal.maneuver/1\nname: short step\ninitial_speed_kph: 100\nduration: "
+      << duration
+      << "\nsteering: {input: rack, shape: ramp_step, start: 0.2, end: 0.4, value: -0.006}\n";
   return path;
 }
 
@@ -179,26 +202,30 @@ std::string firstLine(const std::filesystem::path& path) {
 
 TEST(Commands, SimulateWritesThePapersChannels) {
   const auto out = scratchDir() / "sim" / "run2.csv";
-  const CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "2", "--maneuver", shortManeuver("m1.yaml", 1.0).string(),
-                            "--integrator", "rk4", "--dt", "0.005", "--out", out.string()});
+  const CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "2", "--maneuver",
+                            shortManeuver("m1.yaml", 1.0).string(), "--integrator", "rk4", "--dt",
+                            "0.005", "--out", out.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string header = firstLine(out);
-  for (const char* column : {"t_s", "ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad", "speed_mps",
-                             "rack_m", "delta_fl_rad", "delta_fr_rad", "fy_fl_n", "fz_rr_n", "travel_fl_m"})
+  for (const char* column :
+       {"t_s", "ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad",
+        "speed_mps", "rack_m", "delta_fl_rad", "delta_fr_rad", "fy_fl_n", "fz_rr_n", "travel_fl_m"})
     EXPECT_NE(header.find(column), std::string::npos) << column;
   std::ifstream in(out);
-  const auto rows = std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n');
+  const auto rows =
+      std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n');
   EXPECT_EQ(rows, 1 + 201);  // header, t = 0 and 200 steps
 }
 
 TEST(Commands, SimulateModel4NeedsItsCoefficientFilesAndWritesNothingWithout) {
   const auto out = scratchDir() / "sim4" / "run4.csv";
-  CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver", shortManeuver("m2.yaml", 1.0).string(),
-                      "--out", out.string()});
+  CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver",
+                      shortManeuver("m2.yaml", 1.0).string(), "--out", out.string()});
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("--coeffs"), std::string::npos) << r.err;
-  r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver", shortManeuver("m2.yaml", 1.0).string(), "--coeffs",
-           (scratchDir() / "nowhere").string(), "--out", out.string()});
+  r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver",
+           shortManeuver("m2.yaml", 1.0).string(), "--coeffs", (scratchDir() / "nowhere").string(),
+           "--out", out.string()});
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("nowhere_delta_left.json"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
@@ -209,36 +236,45 @@ TEST(Commands, SimulateModel4NeedsItsCoefficientFilesAndWritesNothingWithout) {
 TEST(Commands, SimulateStopsWhenModel4LeavesItsValidityRange) {
   const auto dir = scratchDir() / "narrow";
   const auto sweep = dir / "narrow.csv";
-  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-20mm:20mm:9", "--height=-10mm:10mm:5", "--roll=-6deg:6deg:5",
-                 "--out", sweep.string(), "--quiet"}).code, 0);
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-20mm:20mm:9", "--height=-10mm:10mm:5",
+                 "--roll=-6deg:6deg:5", "--out", sweep.string(), "--quiet"})
+                .code,
+            0);
   for (const char* target : {"delta", "gamma"})
-    ASSERT_EQ(run({"fit", "--sweep", sweep.string(), "--form", "eq20", "--target", target, "--side", "both", "--out",
-                   (dir / (std::string("c_") + target + ".json")).string()}).code, 0);
+    ASSERT_EQ(run({"fit", "--sweep", sweep.string(), "--form", "eq20", "--target", target, "--side",
+                   "both", "--out", (dir / (std::string("c_") + target + ".json")).string()})
+                  .code,
+              0);
   const auto out = dir / "run.csv";
-  const CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver", shortManeuver("m3.yaml", 2.0).string(),
-                            "--coeffs", (dir / "c").string(), "--on-range", "stop", "--dt", "0.005", "--out", out.string()});
+  const CommandRun r =
+      run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver",
+           shortManeuver("m3.yaml", 2.0).string(), "--coeffs", (dir / "c").string(), "--on-range",
+           "stop", "--dt", "0.005", "--out", out.string()});
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("validity range"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   // With warn (the default) it runs, and says so.
   const CommandRun warned = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver",
-                                 shortManeuver("m3.yaml", 2.0).string(), "--coeffs", (dir / "c").string(), "--dt", "0.005",
-                                 "--out", out.string()});
+                                 shortManeuver("m3.yaml", 2.0).string(), "--coeffs",
+                                 (dir / "c").string(), "--dt", "0.005", "--out", out.string()});
   EXPECT_EQ(warned.code, 0) << warned.err;
   EXPECT_NE(warned.err.find("warning"), std::string::npos);
 }
 
 TEST(Commands, CompareWritesErrorTablesAndFigures) {
   const auto dir = scratchDir() / "compare";
-  const CommandRun r = run({"compare", "--vehicle", kReference, "--maneuver", shortManeuver("m4.yaml", 1.0).string(), "--models",
-                            "1,2,linear", "--reference", "1", "--dt", "0.005", "--out", dir.string()});
+  const CommandRun r =
+      run({"compare", "--vehicle", kReference, "--maneuver", shortManeuver("m4.yaml", 1.0).string(),
+           "--models", "1,2,linear", "--reference", "1", "--dt", "0.005", "--out", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(dir / "comparison.json");
   const auto doc = nlohmann::json::parse(in);
   EXPECT_EQ(doc["reference"], "1");
   // The linear model is far worse than Model 2 against Model 1.
-  EXPECT_GT(doc["models"]["linear"]["ay_mps2"]["rms"].get<double>(), 10 * doc["models"]["2"]["ay_mps2"]["rms"].get<double>());
-  for (const char* file : {"comparison.md", "fig2.svg", "fig3.svg", "run_1.csv", "run_2.csv", "run_linear.csv"})
+  EXPECT_GT(doc["models"]["linear"]["ay_mps2"]["rms"].get<double>(),
+            10 * doc["models"]["2"]["ay_mps2"]["rms"].get<double>());
+  for (const char* file :
+       {"comparison.md", "fig2.svg", "fig3.svg", "run_1.csv", "run_2.csv", "run_linear.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
 }
 
@@ -247,24 +283,30 @@ TEST(Commands, CompareWritesErrorTablesAndFigures) {
 TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
   const auto dir = scratchDir() / "calibrate";
   const auto sweep = dir / "sweep.csv";
-  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-30mm:30mm:9", "--height=-60mm:60mm:7", "--roll=-6deg:6deg:5", "--out",
-                 sweep.string(), "--quiet"}).code, 0);
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-30mm:30mm:9", "--height=-60mm:60mm:7",
+                 "--roll=-6deg:6deg:5", "--out", sweep.string(), "--quiet"})
+                .code,
+            0);
   for (const char* form : {"eq19", "eq20"})
     for (const char* target : {"delta", "gamma"})
-      ASSERT_EQ(run({"fit", "--sweep", sweep.string(), "--form", form, "--target", target, "--side", "both", "--out",
-                     (dir / (std::string(form) + "_" + target + ".json")).string()}).code, 0);
+      ASSERT_EQ(
+          run({"fit", "--sweep", sweep.string(), "--form", form, "--target", target, "--side",
+               "both", "--out", (dir / (std::string(form) + "_" + target + ".json")).string()})
+              .code,
+          0);
   const std::string maneuver = shortManeuver("m5.yaml", 1.5).string();
-  CommandRun r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "eq19").string(), "--train", maneuver, "--out",
-                      (dir / "bad").string()});
+  CommandRun r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "eq19").string(),
+                      "--train", maneuver, "--out", (dir / "bad").string()});
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("eq20"), std::string::npos) << r.err;
-  r = run({"crv", "--vehicle", kReference, "--coeffs", (dir / "eq20").string(), "--maneuver", maneuver, "--out", (dir / "bad").string()});
+  r = run({"crv", "--vehicle", kReference, "--coeffs", (dir / "eq20").string(), "--maneuver",
+           maneuver, "--out", (dir / "bad").string()});
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("eq19"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad_delta_left.json"));
 
-  r = run({"crv", "--vehicle", kReference, "--coeffs", (dir / "eq19").string(), "--maneuver", maneuver, "--speeds", "80,100,120,140",
-           "--out", (dir / "eq19_crv").string()});
+  r = run({"crv", "--vehicle", kReference, "--coeffs", (dir / "eq19").string(), "--maneuver",
+           maneuver, "--speeds", "80,100,120,140", "--out", (dir / "eq19_crv").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream crv_file(dir / "eq19_crv_delta_right.json");
   const auto crv = nlohmann::json::parse(crv_file);
@@ -272,8 +314,8 @@ TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
   EXPECT_EQ(crv["calibration"][0]["step"], "crv");
   EXPECT_TRUE(std::filesystem::exists(dir / "crv.md"));
 
-  r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "eq20").string(), "--train", maneuver, "--evaluations", "17", "--out",
-           (dir / "eq20_tuned").string()});
+  r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "eq20").string(), "--train",
+           maneuver, "--evaluations", "17", "--out", (dir / "eq20_tuned").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream tuned_file(dir / "eq20_tuned_gamma_left.json");
   const auto tuned = nlohmann::json::parse(tuned_file);
@@ -281,18 +323,22 @@ TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
   EXPECT_EQ(record["step"], "tune");
   EXPECT_LE(record["objective_after"].get<double>(), record["objective_before"].get<double>());
   EXPECT_EQ(record["parameters"].size(), 8u);
-  for (const char* file : {"tuning.md", "tuning.json", "tuning.log"}) EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+  for (const char* file : {"tuning.md", "tuning.json", "tuning.log"})
+    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
 
   // A set whose files were fitted to different cars is refused, naming the odd file.
-  for (const char* name : {"_delta_left.json", "_gamma_left.json", "_delta_right.json", "_gamma_right.json"})
-    std::filesystem::copy_file(dir / (std::string("eq20") + name), dir / (std::string("mixed") + name));
+  for (const char* name :
+       {"_delta_left.json", "_gamma_left.json", "_delta_right.json", "_gamma_right.json"})
+    std::filesystem::copy_file(dir / (std::string("eq20") + name),
+                               dir / (std::string("mixed") + name));
   const auto odd = dir / "mixed_gamma_right.json";
   std::ifstream odd_in(odd);
   auto doc = nlohmann::json::parse(odd_in);
   odd_in.close();
   doc["source"]["vehicle_sha256"] = std::string(64, 'c');
   std::ofstream(odd) << doc.dump(2);
-  r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "mixed").string(), "--train", maneuver, "--out", (dir / "bad").string()});
+  r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "mixed").string(), "--train",
+           maneuver, "--out", (dir / "bad").string()});
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("mixes fits of different cars"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("mixed_gamma_right.json"), std::string::npos) << r.err;

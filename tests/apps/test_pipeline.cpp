@@ -27,7 +27,8 @@ using testing::CommandRun;
 using testing::run;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("steercal_pipeline_" + std::to_string(::getpid())) / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("steercal_pipeline_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -45,8 +46,9 @@ std::string text(const fs::path& path) {
   return s.str();
 }
 
-const std::vector<std::string> kAllStages{"check",   "sweep", "fit-eq19-delta", "fit-eq19-gamma", "fit-eq20-delta", "fit-eq20-gamma", "crv",
-                                          "tune",    "validate-untuned", "validate-tuned", "validate-eq19_crv"};
+const std::vector<std::string> kAllStages{
+    "check", "sweep", "fit-eq19-delta",   "fit-eq19-gamma", "fit-eq20-delta",   "fit-eq20-gamma",
+    "crv",   "tune",  "validate-untuned", "validate-tuned", "validate-eq19_crv"};
 
 void expectComplete(const fs::path& dir) {
   const nlohmann::json s = stages(dir);
@@ -55,20 +57,24 @@ void expectComplete(const fs::path& dir) {
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   // Fig. 2, and Fig. 3 before and after tuning, inlined; no external references.
   std::size_t svgs = 0;
-  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+    ++svgs;
   EXPECT_EQ(svgs, 3u);
   EXPECT_EQ(html.find("src=\""), std::string::npos);
-  for (const char* section : {"Fig. 2", "Fig. 3 before tuning", "Fig. 3 after tuning", "Tuning", "C_r(V)", "steercal tune --vehicle"})
+  for (const char* section : {"Fig. 2", "Fig. 3 before tuning", "Fig. 3 after tuning", "Tuning",
+                              "C_r(V)", "steercal tune --vehicle"})
     EXPECT_NE(html.find(section), std::string::npos) << section;
   for (const char* prefix : {"eq19", "eq20", "eq19_crv", "eq20_tuned"})
     for (const char* file : {"_delta_left.json", "_gamma_right.json"})
-      EXPECT_TRUE(fs::exists(dir / "coefficients" / (std::string(prefix) + file))) << prefix << file;
+      EXPECT_TRUE(fs::exists(dir / "coefficients" / (std::string(prefix) + file)))
+          << prefix << file;
 }
 
 TEST(PipelineState, RoundTripsAndReportsEveryProblemAtOnce) {
   PipelineState state;
   state.stages["check"] = {std::string(64, 'a'), "steercal check --vehicle car.yaml", 0.25, {}};
-  state.stages["sweep"] = {std::string(64, 'b'), "steercal sweep", 1.5, {{"/o/sweep.csv", std::string(64, 'c')}}};
+  state.stages["sweep"] = {
+      std::string(64, 'b'), "steercal sweep", 1.5, {{"/o/sweep.csv", std::string(64, 'c')}}};
   const std::string text = pipelineStateText(state);
   EXPECT_EQ(pipelineStateText(parsePipelineState(text, "pipeline.json")), text);
   EXPECT_EQ(nlohmann::json::parse(text)["stages"]["sweep"]["seconds"], 1.5);
@@ -82,9 +88,12 @@ TEST(PipelineState, RoundTripsAndReportsEveryProblemAtOnce) {
   } catch (const PipelineStateError& e) {
     ASSERT_EQ(e.problems().size(), 3u) << e.what();
     const std::string what = e.what();
-    EXPECT_NE(what.find("stages.check.seconds: got \"0.25\"; expected a finite number"), std::string::npos) << what;
+    EXPECT_NE(what.find("stages.check.seconds: got \"0.25\"; expected a finite number"),
+              std::string::npos)
+        << what;
     EXPECT_NE(what.find("stages.sweep.key: got nothing (key missing)"), std::string::npos) << what;
-    EXPECT_NE(what.find("stages.sweep.kye: got an unknown key; expected one of the keys of stages.sweep: key, command"),
+    EXPECT_NE(what.find("stages.sweep.kye: got an unknown key; expected one of the keys of "
+                        "stages.sweep: key, command"),
               std::string::npos)
         << what;
   }
@@ -92,15 +101,17 @@ TEST(PipelineState, RoundTripsAndReportsEveryProblemAtOnce) {
 
 TEST(Pipeline, RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate) {
   const fs::path dir = scratch("reference");
-  const std::vector<std::string> args{"pipeline", "--vehicle", kVehicles + "reference.yaml", "--out", dir.string(), "--evaluations", "20",
-                                      "--no-bench"};
+  const std::vector<std::string> args{"pipeline", "--vehicle",  kVehicles + "reference.yaml",
+                                      "--out",    dir.string(), "--evaluations",
+                                      "20",       "--no-bench"};
   const CommandRun first = run(args);
   ASSERT_EQ(first.code, 0) << first.err;
   expectComplete(dir);
   const auto tuned_time = fs::last_write_time(dir / "coefficients" / "eq20_tuned_delta_left.json");
   const CommandRun second = run(args);
   ASSERT_EQ(second.code, 0) << second.err;
-  EXPECT_EQ(fs::last_write_time(dir / "coefficients" / "eq20_tuned_delta_left.json"), tuned_time);  // not redone
+  EXPECT_EQ(fs::last_write_time(dir / "coefficients" / "eq20_tuned_delta_left.json"),
+            tuned_time);  // not redone
   EXPECT_NE(text(dir / "report.html").find("up to date"), std::string::npos);
   // An output that is not what its stage wrote (say, one file of a set replaced by an
   // interrupted rerun with other inputs) reruns that stage, even with its key unchanged.
@@ -117,18 +128,22 @@ TEST(Pipeline, RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate) {
   changed[6] = "21";
   ASSERT_EQ(run(changed).code, 0);
   EXPECT_EQ(fs::last_write_time(dir / "coefficients" / "eq20_delta_left.json"), fit_time);
-  EXPECT_NE(stages(dir)["tune"]["command"].get<std::string>().find("--evaluations 21"), std::string::npos);
+  EXPECT_NE(stages(dir)["tune"]["command"].get<std::string>().find("--evaluations 21"),
+            std::string::npos);
 }
 
 TEST(Pipeline, RunsOnASecondDifferentlyShapedCar) {
   const fs::path dir = scratch("compact");
-  const CommandRun r = run({"pipeline", "--vehicle", kVehicles + "compact.yaml", "--out", dir.string(), "--evaluations", "20", "--no-bench"});
+  const CommandRun r = run({"pipeline", "--vehicle", kVehicles + "compact.yaml", "--out",
+                            dir.string(), "--evaluations", "20", "--no-bench"});
   ASSERT_EQ(r.code, 0) << r.err;
   expectComplete(dir);
   // Its rack is ahead of the axle, so its steer gain has the other sign from the reference car's.
   std::ifstream crv_file(dir / "calibration" / "crv.json");
   const auto crv = nlohmann::json::parse(crv_file);
-  EXPECT_NE(crv["tendency"].get<std::string>().find("design steer gain dδ/dr is 8."), std::string::npos) << crv["tendency"];
+  EXPECT_NE(crv["tendency"].get<std::string>().find("design steer gain dδ/dr is 8."),
+            std::string::npos)
+      << crv["tendency"];
 }
 
 TEST(Pipeline, FailsCleanlyWithTheStageAndTheReasonWhenTheTieRodCannotReach) {
@@ -140,7 +155,8 @@ TEST(Pipeline, FailsCleanlyWithTheStageAndTheReasonWhenTheTieRodCannotReach) {
   vehicle.replace(at, vehicle.find('\n', at) - at, "  tie_rod_length: 0.25");
   const fs::path file = dir / "short_tie_rod.yaml";
   std::ofstream(file) << vehicle;
-  const CommandRun r = run({"pipeline", "--vehicle", file.string(), "--out", (dir / "out").string(), "--no-bench"});
+  const CommandRun r =
+      run({"pipeline", "--vehicle", file.string(), "--out", (dir / "out").string(), "--no-bench"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("stage 'check' failed"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the tie rod cannot reach"), std::string::npos) << r.err;
@@ -154,12 +170,15 @@ TEST(Pipeline, FailsCleanlyWithTheStageAndTheReasonWhenTheTieRodCannotReach) {
 TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
   const fs::path dir = scratch("interrupted");
   const std::string state = (dir / "pipeline.json").string();
-  const std::string command = std::string("bash -c '") + STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle " + kVehicles +
-                              "reference.yaml --out " + dir.string() + " --evaluations 20 --no-bench > " + (dir / "first.log").string() +
-                              " 2>&1 & pid=$!; for i in $(seq 3000); do grep -q \"\\\"sweep\\\"\" " + state +
-                              " 2>/dev/null && break; sleep 0.02; done; kill -TERM $pid; wait $pid'";
+  const std::string command =
+      std::string("bash -c '") + STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle " +
+      kVehicles + "reference.yaml --out " + dir.string() + " --evaluations 20 --no-bench > " +
+      (dir / "first.log").string() +
+      " 2>&1 & pid=$!; for i in $(seq 3000); do grep -q \"\\\"sweep\\\"\" " + state +
+      " 2>/dev/null && break; sleep 0.02; done; kill -TERM $pid; wait $pid'";
   const int status = std::system(command.c_str());
-  ASSERT_NE(status, 0) << "the first run finished before it was stopped, so nothing was interrupted";
+  ASSERT_NE(status, 0)
+      << "the first run finished before it was stopped, so nothing was interrupted";
   ASSERT_TRUE(fs::exists(dir / "pipeline.json")) << text(dir / "first.log");
   const nlohmann::json finished = stages(dir);
   ASSERT_GE(finished.size(), 2u) << "too little finished to test resuming: " << finished.dump();
@@ -167,8 +186,10 @@ TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
   std::map<std::string, std::string> keys;
   for (const auto& [name, stage] : finished.items()) keys[name] = stage["key"];
   // The same program again (a stage's key includes the executable's own digest).
-  const std::string rerun = std::string(STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle ") + kVehicles + "reference.yaml --out " +
-                            dir.string() + " --evaluations 20 --no-bench > " + (dir / "second.log").string() + " 2>&1";
+  const std::string rerun = std::string(STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle ") +
+                            kVehicles + "reference.yaml --out " + dir.string() +
+                            " --evaluations 20 --no-bench > " + (dir / "second.log").string() +
+                            " 2>&1";
   ASSERT_EQ(std::system(rerun.c_str()), 0) << text(dir / "second.log");
   expectComplete(dir);
   const std::string html = text(dir / "report.html");
@@ -179,7 +200,8 @@ TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
     if (name == "check") continue;
     const auto row = html.find("<tr><td>" + name + "</td>");
     ASSERT_NE(row, std::string::npos) << name;
-    EXPECT_NE(html.substr(row, html.find("</tr>", row) - row).find("up to date"), std::string::npos) << name;
+    EXPECT_NE(html.substr(row, html.find("</tr>", row) - row).find("up to date"), std::string::npos)
+        << name;
   }
 }
 

@@ -20,7 +20,9 @@ TEST(Quantity, UnitsConvertToSi) {
 TEST(Quantity, MillimetresConvertLikeTheVehicleReader) {
   for (double mm : {59.5, 74.5, 80.0, 0.1, 123.4}) {
     const std::string text = std::to_string(mm) + "mm";
-    EXPECT_EQ(parseQuantity("--rack", text, Dimension::Length), std::stod(std::to_string(mm)) / 1000.0) << text;
+    EXPECT_EQ(parseQuantity("--rack", text, Dimension::Length),
+              std::stod(std::to_string(mm)) / 1000.0)
+        << text;
   }
 }
 
@@ -34,8 +36,10 @@ TEST(Quantity, BadInputNamesTheOptionTheTextAndWhatWasExpected) {
     return std::string("no error");
   };
   EXPECT_EQ(message("10deg", Dimension::Length),
-            "--rack '10deg': unit 'deg' is the wrong kind; expected a length: a number in metres, or with a unit mm or m");
-  EXPECT_NE(message("ten", Dimension::Length).find("--rack 'ten': expected a length"), std::string::npos);
+            "--rack '10deg': unit 'deg' is the wrong kind; expected a length: a number in metres, "
+            "or with a unit mm or m");
+  EXPECT_NE(message("ten", Dimension::Length).find("--rack 'ten': expected a length"),
+            std::string::npos);
   EXPECT_NE(message("10 mm", Dimension::Length).find("unknown unit ' mm'"), std::string::npos);
   EXPECT_NE(message("inf", Dimension::Length).find("finite"), std::string::npos);
   EXPECT_NE(message("nan", Dimension::Length).find("finite"), std::string::npos);

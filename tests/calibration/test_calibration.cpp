@@ -1,6 +1,7 @@
-// Calibration of Model 4 against Model 1 (DESIGN §6, issue 6): the oscillation measure in
+// Calibration of Model 4 against Model 1 (docs/calibration.md, issue 6): the oscillation measure in
 // closed form, the coefficient edits, C_r(V), and NLopt tuning on the reference car.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,17 +31,20 @@ TEST(OscillationMeasure, ButterworthHighPassInClosedForm) {
     for (std::size_t i = 0; i < t.size(); ++i) x[i] = std::sin(2 * std::numbers::pi * f * t[i]);
     const double gain = 1.0 / std::pow(1.0 + std::pow(fc / f, 4), 2);
     // The digital filter's pre-warped response at f (bilinear transform).
-    const double warped = std::tan(std::numbers::pi * f * dt) / std::tan(std::numbers::pi * fc * dt);
+    const double warped =
+        std::tan(std::numbers::pi * f * dt) / std::tan(std::numbers::pi * fc * dt);
     const double digital = 1.0 / std::pow(1.0 + std::pow(1.0 / warped, 4), 2);
     const double energy = highFrequencyEnergy(t, x, fc), full = signalEnergy(t, x);
     EXPECT_NEAR(full, 10.0, 1e-3);
     EXPECT_NEAR(energy / full, digital, 0.01) << "f = " << f << " Hz";
     EXPECT_NEAR(digital, gain, 0.01);
   }
-  EXPECT_THROW(highFrequencyEnergy(t, std::vector<double>(t.size()), 600.0), std::invalid_argument);  // above Nyquist
+  EXPECT_THROW(highFrequencyEnergy(t, std::vector<double>(t.size()), 600.0),
+               std::invalid_argument);  // above Nyquist
   std::vector<double> uneven = t;
   uneven[5] += 3e-4;
-  EXPECT_THROW(highFrequencyEnergy(uneven, std::vector<double>(t.size()), 4.0), std::invalid_argument);
+  EXPECT_THROW(highFrequencyEnergy(uneven, std::vector<double>(t.size()), 4.0),
+               std::invalid_argument);
 }
 
 TEST(SteeringSetEdits, ScalingTheRollTermsLeavesTheRestAndTheMirror) {
@@ -50,8 +54,10 @@ TEST(SteeringSetEdits, ScalingTheRollTermsLeavesTheRestAndTheMirror) {
   for (std::size_t s = 0; s < 2; ++s) {
     const double mirror = s == 0 ? 1.0 : -1.0;
     // At zero roll the functions are unchanged; with roll they are not.
-    EXPECT_EQ(scaled[s]->delta.value(0.02, mirror * 0.01, 0.0), eq20[s]->delta.value(0.02, mirror * 0.01, 0.0));
-    EXPECT_NE(scaled[s]->delta.value(0.02, mirror * 0.01, 0.05), eq20[s]->delta.value(0.02, mirror * 0.01, 0.05));
+    EXPECT_EQ(scaled[s]->delta.value(0.02, mirror * 0.01, 0.0),
+              eq20[s]->delta.value(0.02, mirror * 0.01, 0.0));
+    EXPECT_NE(scaled[s]->delta.value(0.02, mirror * 0.01, 0.05),
+              eq20[s]->delta.value(0.02, mirror * 0.01, 0.05));
   }
   // The right wheel stays the mirror image of the left: δ_R(z, r, φ) = −δ_L(z, −r, −φ).
   for (auto [z, r, phi] : {std::tuple{0.02, 0.01, 0.05}, {-0.03, -0.02, 0.03}})
@@ -59,7 +65,9 @@ TEST(SteeringSetEdits, ScalingTheRollTermsLeavesTheRestAndTheMirror) {
         << "the fitted pair mirrors to this accuracy before scaling: "
         << eq20[1]->delta.value(z, r, phi) + eq20[0]->delta.value(z, -r, -phi);
   EXPECT_THROW(scaledRollTerms(eq20, {1.0, 1.0}), std::invalid_argument);
-  EXPECT_THROW(scaledRollTerms(testing::fittedSet(spec, testing::demoGrid(), fit::Form::Eq19), std::vector<double>(8, 1.0)), std::invalid_argument);
+  EXPECT_THROW(scaledRollTerms(testing::fittedSet(spec, testing::demoGrid(), fit::Form::Eq19),
+                               std::vector<double>(8, 1.0)),
+               std::invalid_argument);
 }
 
 TEST(Crv, FittedCorrectionReducesModel4sYawRateErrorAt100Kph) {
@@ -69,16 +77,20 @@ TEST(Crv, FittedCorrectionReducesModel4sYawRateErrorAt100Kph) {
   options.speeds_kph = {70, 85, 100, 115, 130};
   const CrvResult result = fitCrv(spec, eq19, testing::referenceManeuver(), options);
   ASSERT_EQ(result.points.size(), 5u);
-  std::printf("%s\nC_r(V) = %.5g %+.5g V %+.5g V² %+.5g V³; cubic residual RMS %.3g rad/m\n", result.tendency.c_str(), result.c[0],
-              result.c[1], result.c[2], result.c[3], result.cubic_rms_residual);
+  fmt::print(
+      "{}\nC_r(V) = {:.5g} {:+.5g} V {:+.5g} V² {:+.5g} V³; cubic residual RMS {:.3g} rad/m\n",
+      result.tendency.c_str(), result.c[0], result.c[1], result.c[2], result.c[3],
+      result.cubic_rms_residual);
   // The cubic through the points, to 2 % of C_r's range over the speeds (C_r crosses zero
   // near 115 km/h on this car, so a bound relative to each point would be meaningless).
   double largest = 0.0;
   for (const CrvPoint& p : result.points) largest = std::max(largest, std::abs(p.cr));
   for (const CrvPoint& p : result.points) {
-    std::printf("%5.0f km/h: C_r %.4f rad/m (cubic %.4f); yaw error %.2f %% -> %.2f %%, ay %.2f %% -> %.2f %%\n", p.speed_kph, p.cr,
-                p.cubic_cr, 100 * p.yaw_error_uncorrected, 100 * p.yaw_error_corrected, 100 * p.ay_error_uncorrected,
-                100 * p.ay_error_corrected);
+    fmt::print(
+        "{:>5.0f} km/h: C_r {:.4f} rad/m (cubic {:.4f}); yaw error {:.2f} % -> {:.2f} %, ay {:.2f} "
+        "% -> {:.2f} %\n",
+        p.speed_kph, p.cr, p.cubic_cr, 100 * p.yaw_error_uncorrected, 100 * p.yaw_error_corrected,
+        100 * p.ay_error_uncorrected, 100 * p.ay_error_corrected);
     EXPECT_LT(std::abs(p.cubic_cr - p.cr), 0.02 * largest) << p.speed_kph << " km/h";
   }
   const CrvPoint& at100 = result.points[2];
@@ -92,9 +104,12 @@ TEST(Crv, RejectsTooFewSpeedsAndOtherForms) {
   const VehicleSpec spec = testing::referenceCar();
   CrvOptions options;
   options.speeds_kph = {80, 100, 120};
-  EXPECT_THROW(fitCrv(spec, testing::fittedSet(spec, testing::demoGrid(), fit::Form::Eq19), testing::referenceManeuver(), options), std::invalid_argument);
+  EXPECT_THROW(fitCrv(spec, testing::fittedSet(spec, testing::demoGrid(), fit::Form::Eq19),
+                      testing::referenceManeuver(), options),
+               std::invalid_argument);
   options.speeds_kph = {60, 80, 100, 120};
-  EXPECT_THROW(fitCrv(spec, testing::fittedEq20(spec), testing::referenceManeuver(), options), std::invalid_argument);
+  EXPECT_THROW(fitCrv(spec, testing::fittedEq20(spec), testing::referenceManeuver(), options),
+               std::invalid_argument);
 }
 
 class TuningOnTheReferenceCar : public ::testing::Test {
@@ -105,10 +120,11 @@ class TuningOnTheReferenceCar : public ::testing::Test {
     eq20_ = new SteeringSet(testing::fittedSet(*spec_, testing::demoGrid(), fit::Form::Eq20));
     options_ = new TuningOptions;
     options_->max_evaluations = 60;
-    training_ = new ReferenceRuns(referenceRuns(*spec_,
-                                                {dynamics::loadManeuverFile(testing::kManeuvers + "step-steer-100kph.yaml"),
-                                                 dynamics::loadManeuverFile(testing::kManeuvers + "ramp-steer-100kph.yaml")},
-                                                options_->simulation));
+    training_ = new ReferenceRuns(
+        referenceRuns(*spec_,
+                      {dynamics::loadManeuverFile(testing::kManeuvers + "step-steer-100kph.yaml"),
+                       dynamics::loadManeuverFile(testing::kManeuvers + "ramp-steer-100kph.yaml")},
+                      options_->simulation));
     result_ = new TuningResult(tuneModel4(*spec_, *eq20_, *training_, *options_));
   }
   static void TearDownTestSuite() {
@@ -132,9 +148,10 @@ TuningResult* TuningOnTheReferenceCar::result_ = nullptr;
 
 TEST_F(TuningOnTheReferenceCar, HalvesTheTrainingObjective) {
   const TuningResult& r = *result_;
-  std::printf("objective %.5f -> %.5f in %d evaluations (%s)\n", r.untuned.objective, r.tuned.objective, r.evaluations,
-              r.termination.c_str());
-  for (std::size_t k = 0; k < r.after.size(); ++k) std::printf("  %s = %.4f\n", r.parameter_names[k].c_str(), r.after[k]);
+  fmt::print("objective {:.5f} -> {:.5f} in {} evaluations ({})\n", r.untuned.objective,
+             r.tuned.objective, r.evaluations, r.termination.c_str());
+  for (std::size_t k = 0; k < r.after.size(); ++k)
+    fmt::print("  {} = {:.4f}\n", r.parameter_names[k].c_str(), r.after[k]);
   EXPECT_LE(r.tuned.objective, 0.5 * r.untuned.objective);
   EXPECT_EQ(r.failed_evaluations, 0);
   for (double x : r.after) {
@@ -144,19 +161,22 @@ TEST_F(TuningOnTheReferenceCar, HalvesTheTrainingObjective) {
 }
 
 TEST_F(TuningOnTheReferenceCar, HeldOutSineSteerDoesNotGetWorse) {
-  const ReferenceRuns holdout =
-      referenceRuns(*spec_, {dynamics::loadManeuverFile(testing::kManeuvers + "sine-steer-80kph.yaml")}, options_->simulation);
+  const ReferenceRuns holdout = referenceRuns(
+      *spec_, {dynamics::loadManeuverFile(testing::kManeuvers + "sine-steer-80kph.yaml")},
+      options_->simulation);
   const Evaluation before = evaluateModel4(*spec_, *eq20_, holdout, *options_);
   const Evaluation after = evaluateModel4(*spec_, result_->functions, holdout, *options_);
-  std::printf("held-out sine steer: weighted error %.4f -> %.4f\n", before.cases[0].weighted, after.cases[0].weighted);
+  fmt::print("held-out sine steer: weighted error {:.4f} -> {:.4f}\n", before.cases[0].weighted,
+             after.cases[0].weighted);
   EXPECT_LE(after.cases[0].weighted, before.cases[0].weighted);
 }
 
 TEST_F(TuningOnTheReferenceCar, AddsNoOscillationByThePenaltysOwnMeasure) {
   for (std::size_t k = 0; k < result_->tuned.cases.size(); ++k) {
-    std::printf("%s: oscillation %.3g -> %.3g\n", training_->maneuvers[k].name.c_str(), result_->untuned.cases[k].oscillation,
-                result_->tuned.cases[k].oscillation);
-    EXPECT_LE(result_->tuned.cases[k].oscillation, std::max(result_->untuned.cases[k].oscillation, 1e-3));
+    fmt::print("{}: oscillation {:.3g} -> {:.3g}\n", training_->maneuvers[k].name.c_str(),
+               result_->untuned.cases[k].oscillation, result_->tuned.cases[k].oscillation);
+    EXPECT_LE(result_->tuned.cases[k].oscillation,
+              std::max(result_->untuned.cases[k].oscillation, 1e-3));
   }
 }
 

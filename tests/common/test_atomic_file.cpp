@@ -12,7 +12,8 @@ namespace steercal {
 namespace {
 
 std::filesystem::path scratch(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("steercal_test_" + std::to_string(::getpid()));
+  auto dir =
+      std::filesystem::temp_directory_path() / ("steercal_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
 }
@@ -64,7 +65,8 @@ TEST(AtomicFile, UnwritableDirectoryIsReportedWithThePath) {
 TEST(Sha256, KnownDigest) {
   const auto target = scratch("abc.txt");
   writeFileAtomically(target, "abc");
-  EXPECT_EQ(sha256OfFile(target), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256OfFile(target),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
 }  // namespace

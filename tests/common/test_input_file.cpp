@@ -56,7 +56,8 @@ std::vector<std::string> yamlProblems(const std::string& text, Read& read) {
 
 TEST(InputFile, YamlReadsEveryKindOfField) {
   Read read;
-  EXPECT_TRUE(yamlProblems("speed_kph: 100\nlist: [1, 3]\nflag: true\ncolour: green\n", read).empty());
+  EXPECT_TRUE(
+      yamlProblems("speed_kph: 100\nlist: [1, 3]\nflag: true\ncolour: green\n", read).empty());
   EXPECT_EQ(read.speed, 100.0);
   EXPECT_EQ(read.list, (std::vector<double>{0.5, 1.5}));
   EXPECT_TRUE(read.flag);
@@ -81,9 +82,11 @@ TEST(InputFile, YamlReportsEveryProblemInFileOrder) {
 
 TEST(InputFile, YamlRefusesASecondDocumentAndReportsSyntax) {
   Read read;
-  auto problems = yamlProblems("speed_kph: 1\nlist: [1, 2]\ncolour: red\n---\nspeed_kph: 2\n", read);
+  auto problems =
+      yamlProblems("speed_kph: 1\nlist: [1, 2]\ncolour: red\n---\nspeed_kph: 2\n", read);
   ASSERT_EQ(problems.size(), 1u);
-  EXPECT_EQ(problems[0], "t.yaml:5:1: document 2: got a second YAML document; expected one document per file");
+  EXPECT_EQ(problems[0],
+            "t.yaml:5:1: document 2: got a second YAML document; expected one document per file");
   problems = yamlProblems("speed_kph: [1\n", read);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("YAML syntax"), std::string::npos) << problems[0];
@@ -119,7 +122,8 @@ TEST(InputFile, JsonRecordsKeyPositionsDuplicatesAndUnknownKeys) {
       "t.json:3:15: list[1]: got \"x\"; expected a finite number",
       "t.json:4:3: colour: got \"blue\"; expected one of 'red', 'green'",
       "t.json:5:3: nested.count: got nothing (key missing); expected a whole number from 0 to 10",
-      "t.json:5:28: nested.cont: got an unknown key; expected a key of nested; did you mean count?"};
+      "t.json:5:28: nested.cont: got an unknown key; expected a key of nested; did you mean "
+      "count?"};
   EXPECT_EQ(second.lines(), expected);
 }
 
@@ -133,14 +137,16 @@ TEST(InputFile, EnumTablesServeNamesValuesAndRules) {
 }
 
 TEST(InputFile, ReadFileBytesIsBoundedAndNamesThePath) {
-  const auto path = std::filesystem::temp_directory_path() / ("steercal_bytes_" + std::to_string(::getpid()));
+  const auto path =
+      std::filesystem::temp_directory_path() / ("steercal_bytes_" + std::to_string(::getpid()));
   std::ofstream(path) << "0123456789";
   EXPECT_EQ(readFileBytes(path), "0123456789");
   try {
     readFileBytes(path, 9);
     ADD_FAILURE() << "read a file above the limit";
   } catch (const FileReadError& e) {
-    EXPECT_NE(std::string(e.what()).find(path.string() + ": 10 bytes, more than the 9"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(path.string() + ": 10 bytes, more than the 9"),
+              std::string::npos)
         << e.what();
   }
   std::filesystem::remove(path);
@@ -148,7 +154,8 @@ TEST(InputFile, ReadFileBytesIsBoundedAndNamesThePath) {
     readFileBytes(path);
     ADD_FAILURE() << "read a missing file";
   } catch (const FileReadError& e) {
-    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(readFileBytes(std::filesystem::temp_directory_path()), FileReadError);
 }

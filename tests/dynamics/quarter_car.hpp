@@ -24,7 +24,8 @@ inline double totalEnergy(const Embedding<double>& s) {
 }
 
 /// Integrates with RK4 and returns the largest energy error and constraint residual.
-inline std::pair<double, double> rk4Run(Embedding<double>& system, IntegrationState state, double dt, double duration) {
+inline std::pair<double, double> rk4Run(Embedding<double>& system, IntegrationState state,
+                                        double dt, double duration) {
   IntegratorStatistics stats;
   StepWorkspace workspace;
   system.accelerations(state.q, state.qd, state.t);
@@ -41,7 +42,8 @@ inline std::pair<double, double> rk4Run(Embedding<double>& system, IntegrationSt
   return {worst_energy, worst_residual};
 }
 
-inline Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, int parent, Vec3 origin, Vec3 axis) {
+inline Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, int parent,
+                         Vec3 origin, Vec3 axis) {
   Body b;
   b.name = name;
   b.mass = mass;
@@ -59,8 +61,9 @@ inline Body revoluteBody(const char* name, double mass, Vec3 com, Mat3 inertia, 
 /// (a point-on-line or point-on-path constraint, whose other fields the caller sets).
 inline Model sliderCrank(Constraint slider) {
   Model model;
-  const int crank = model.addBody(revoluteBody("crank", 0.8, {0.05, 0, 0}, Vec3(2e-4, 8e-4, 8e-4).asDiagonal(), kGround,
-                                               Vec3::Zero(), Vec3::UnitZ()));
+  const int crank =
+      model.addBody(revoluteBody("crank", 0.8, {0.05, 0, 0}, Vec3(2e-4, 8e-4, 8e-4).asDiagonal(),
+                                 kGround, Vec3::Zero(), Vec3::UnitZ()));
   Body rod;
   rod.name = "rod";
   rod.mass = 0.5;
@@ -88,8 +91,10 @@ struct WobblyDrive {
 /// A pendulum carrying a second body on a driven joint that follows it by WobblyDrive.
 inline Model wobblyPendulum() {
   Model model;
-  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
+  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround,
+                             Vec3::Zero(), Vec3::UnitY()));
+  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0,
+                        {0, 0, -0.5}, Vec3::UnitY());
   b.joint.type = JointType::Driven;
   b.joint.driven = makeDrivenMotion<1>(WobblyDrive{});
   b.joint.driven_inputs = {0};
@@ -108,19 +113,23 @@ struct QuarterCar {
   explicit QuarterCar(const VehicleSpec& spec) {
     const FrontCornerSpec& c = spec.front.corner(Side::Left);
     const MassSpec& m = spec.masses;
-    const Vec3 lca_b = c[FrontPoint::LCA_B], uca_b = c[FrontPoint::UCA_B], lca_u = c[FrontPoint::LCA_U];
-    lca = model.addBody(revoluteBody("lca", m.lca[0].mass, m.lca[0].cg - lca_b, m.lca[0].inertia, kGround, lca_b,
-                                     c[FrontPoint::LCA_F] - lca_b));
-    uca = model.addBody(revoluteBody("uca", m.uca[0].mass, m.uca[0].cg - uca_b, m.uca[0].inertia, kGround, uca_b,
-                                     c[FrontPoint::UCA_F] - uca_b));
+    const Vec3 lca_b = c[FrontPoint::LCA_B], uca_b = c[FrontPoint::UCA_B],
+               lca_u = c[FrontPoint::LCA_U];
+    lca = model.addBody(revoluteBody("lca", m.lca[0].mass, m.lca[0].cg - lca_b, m.lca[0].inertia,
+                                     kGround, lca_b, c[FrontPoint::LCA_F] - lca_b));
+    uca = model.addBody(revoluteBody("uca", m.uca[0].mass, m.uca[0].cg - uca_b, m.uca[0].inertia,
+                                     kGround, uca_b, c[FrontPoint::UCA_F] - uca_b));
     Body k;
     k.name = "knuckle";
     // The wheel rides on the knuckle here (no spin coordinate in this test mechanism).
     k.mass = m.knuckle[0].mass + m.front_wheel.mass;
     const Vec3 wheel = c[FrontPoint::SPINDLE];
     k.com = (m.knuckle[0].mass * m.knuckle[0].cg + m.front_wheel.mass * wheel) / k.mass - lca_u;
-    k.inertia = m.knuckle[0].inertia + Vec3(m.front_wheel.transverse_inertia, m.front_wheel.spin_inertia,
-                                            m.front_wheel.transverse_inertia).asDiagonal().toDenseMatrix();
+    k.inertia =
+        m.knuckle[0].inertia + Vec3(m.front_wheel.transverse_inertia, m.front_wheel.spin_inertia,
+                                    m.front_wheel.transverse_inertia)
+                                   .asDiagonal()
+                                   .toDenseMatrix();
     k.joint.type = JointType::Spherical;
     k.joint.parent = lca;
     k.joint.origin = lca_u - lca_b;
@@ -144,7 +153,8 @@ struct QuarterCar {
   /// The coil spring (no damper: the tests check energy).
   template <typename T>
   std::shared_ptr<const ForceElement<T>> spring() const {
-    return std::make_shared<PointToPointSpringDamper<T>>(spring_top, spring_bottom, spring_rate, 0.0, spring_length);
+    return std::make_shared<PointToPointSpringDamper<T>>(spring_top, spring_bottom, spring_rate,
+                                                         0.0, spring_length);
   }
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // The reference car's double-wishbone corner (quarter_car.hpp) built in Simbody, the peer
-// code of DESIGN §8, with the same bodies, joints, closing constraints, spring and gravity.
-// Shared by the peer test and bench_mbs. Consumers must be compiled without NDEBUG.
+// code of docs/validation.md, with the same bodies, joints, closing constraints, spring and
+// gravity. Shared by the peer test and bench_mbs. Consumers must be compiled without NDEBUG.
 
 #include <Simbody.h>
 
@@ -10,7 +10,9 @@
 
 namespace steercal::dynamics {
 
-inline SimTK::Vec3 toSimTK(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline SimTK::Vec3 toSimTK(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 inline SimTK::Rotation rotationOf(const Mat3& r) {
   SimTK::Mat33 m;
   for (int i = 0; i < 3; ++i)
@@ -43,20 +45,24 @@ struct SimbodyCorner {
       const Vec3 axis = (c[front] - c[back]).normalized();
       const SimTK::Rotation along(SimTK::UnitVec3(toSimTK(axis)), SimTK::ZAxis);
       return SimTK::MobilizedBody::Pin(matter.Ground(), SimTK::Transform(along, toSimTK(c[back])),
-                                       SimTK::Body::Rigid(massOf(body)), SimTK::Transform(along, SimTK::Vec3(0)));
+                                       SimTK::Body::Rigid(massOf(body)),
+                                       SimTK::Transform(along, SimTK::Vec3(0)));
     };
     lca = pin(bodies[static_cast<std::size_t>(car.lca)], FrontPoint::LCA_F, FrontPoint::LCA_B);
     uca = pin(bodies[static_cast<std::size_t>(car.uca)], FrontPoint::UCA_F, FrontPoint::UCA_B);
-    knuckle = SimTK::MobilizedBody::Ball(lca, SimTK::Transform(toSimTK(c[FrontPoint::LCA_U] - c[FrontPoint::LCA_B])),
-                                         SimTK::Body::Rigid(massOf(bodies[static_cast<std::size_t>(car.knuckle)])),
-                                         SimTK::Transform());
+    knuckle = SimTK::MobilizedBody::Ball(
+        lca, SimTK::Transform(toSimTK(c[FrontPoint::LCA_U] - c[FrontPoint::LCA_B])),
+        SimTK::Body::Rigid(massOf(bodies[static_cast<std::size_t>(car.knuckle)])),
+        SimTK::Transform());
     const Vec3 lca_u = c[FrontPoint::LCA_U];
     SimTK::Constraint::Ball(knuckle, toSimTK(c[FrontPoint::UCA_U] - lca_u), uca,
                             toSimTK(c[FrontPoint::UCA_U] - c[FrontPoint::UCA_B]));
     SimTK::Constraint::Rod(knuckle, toSimTK(c[FrontPoint::TIEROD_U] - lca_u), matter.Ground(),
-                           toSimTK(c[FrontPoint::TIEROD_C]), (c[FrontPoint::TIEROD_U] - c[FrontPoint::TIEROD_C]).norm());
+                           toSimTK(c[FrontPoint::TIEROD_C]),
+                           (c[FrontPoint::TIEROD_U] - c[FrontPoint::TIEROD_C]).norm());
     SimTK::Force::TwoPointLinearSpring(forces, matter.Ground(), toSimTK(car.spring_top.point), lca,
-                                       toSimTK(car.spring_bottom.point), car.spring_rate, car.spring_length);
+                                       toSimTK(car.spring_bottom.point), car.spring_rate,
+                                       car.spring_length);
     system.realizeTopology();
     state = system.getDefaultState();
   }

@@ -5,6 +5,7 @@
 // derivative through the right-hand side with Jets.
 
 #include <ceres/jet.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,12 +27,11 @@ namespace {
 
 constexpr double kG = 9.80665;
 
-
-
 TEST(Mbs, SimplePendulumMatchesTheClosedForm) {
   const double m = 2.0, l = 0.7, iyy = 0.03;
   Model model;
-  model.addBody(revoluteBody("bob", m, {0, 0, -l}, Vec3(0.01, iyy, 0.02).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("bob", m, {0, 0, -l}, Vec3(0.01, iyy, 0.02).asDiagonal(), kGround,
+                             Vec3::Zero(), Vec3::UnitY()));
   Embedding<double> system(model, {0});
   for (double theta : {0.0, 0.4, -1.2, 2.5}) {
     const Eigen::VectorXd qdd = system.accelerations(vec({theta}), vec({1.7}), 0.0);
@@ -43,8 +43,10 @@ TEST(Mbs, SimplePendulumMatchesTheClosedForm) {
 TEST(Mbs, DoublePendulumMassMatrixAndForcesMatchLagrange) {
   const double m1 = 1.5, m2 = 0.8, l1 = 0.6, l2 = 0.45;
   Model model;
-  const int upper = model.addBody(revoluteBody("upper", m1, {0, 0, -l1}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  model.addBody(revoluteBody("lower", m2, {0, 0, -l2}, Mat3::Zero(), upper, {0, 0, -l1}, Vec3::UnitY()));
+  const int upper = model.addBody(
+      revoluteBody("upper", m1, {0, 0, -l1}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(
+      revoluteBody("lower", m2, {0, 0, -l2}, Mat3::Zero(), upper, {0, 0, -l1}, Vec3::UnitY()));
   Embedding<double> system(model, {0, 1});
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-2.0, 2.0);
@@ -53,11 +55,13 @@ TEST(Mbs, DoublePendulumMassMatrixAndForcesMatchLagrange) {
     system.accelerations(vec({t1, t2}), vec({w1, w2}), 0.0);
     const double h = m2 * l1 * l2;
     Eigen::Matrix2d mass;
-    mass << (m1 + m2) * l1 * l1 + m2 * l2 * l2 + 2 * h * std::cos(t2), m2 * l2 * l2 + h * std::cos(t2),
-        m2 * l2 * l2 + h * std::cos(t2), m2 * l2 * l2;
-    const Eigen::Vector2d coriolis(-h * std::sin(t2) * (2 * w1 * w2 + w2 * w2), h * std::sin(t2) * w1 * w1);
-    const Eigen::Vector2d gravity((m1 + m2) * kG * l1 * std::sin(t1) + m2 * kG * l2 * std::sin(t1 + t2),
-                                  m2 * kG * l2 * std::sin(t1 + t2));
+    mass << (m1 + m2) * l1 * l1 + m2 * l2 * l2 + 2 * h * std::cos(t2),
+        m2 * l2 * l2 + h * std::cos(t2), m2 * l2 * l2 + h * std::cos(t2), m2 * l2 * l2;
+    const Eigen::Vector2d coriolis(-h * std::sin(t2) * (2 * w1 * w2 + w2 * w2),
+                                   h * std::sin(t2) * w1 * w1);
+    const Eigen::Vector2d gravity(
+        (m1 + m2) * kG * l1 * std::sin(t1) + m2 * kG * l2 * std::sin(t1 + t2),
+        m2 * kG * l2 * std::sin(t1 + t2));
     EXPECT_LT((system.massMatrix() - mass).norm(), 1e-12);
     EXPECT_LT((system.kaneRightHandSide() + coriolis + gravity).norm(), 1e-12);
   }
@@ -67,8 +71,10 @@ TEST(Mbs, DoublePendulumMassMatrixAndForcesMatchLagrange) {
 // and the rest is solved without it.
 TEST(Mbs, DecoupledCoordinatesAreSolvedAsOneByOneEquations) {
   Model model;
-  const int upper = model.addBody(revoluteBody("upper", 1.5, {0, 0, -0.6}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  model.addBody(revoluteBody("lower", 0.8, {0, 0, -0.45}, Vec3(0.01, 0.02, 0.01).asDiagonal(), upper, {0, 0, -0.6}, Vec3::UnitY()));
+  const int upper = model.addBody(
+      revoluteBody("upper", 1.5, {0, 0, -0.6}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("lower", 0.8, {0, 0, -0.45}, Vec3(0.01, 0.02, 0.01).asDiagonal(),
+                             upper, {0, 0, -0.6}, Vec3::UnitY()));
   Embedding<double> coupled(model, {0, 1}), split(model, {0, 1});
   split.setDecoupled({1});
   const Eigen::VectorXd q = vec({0.4, -0.7}), qd = vec({1.2, 2.0});
@@ -78,7 +84,8 @@ TEST(Mbs, DecoupledCoordinatesAreSolvedAsOneByOneEquations) {
   const Eigen::VectorXd qdd = split.accelerations(q, qd, 0.0);
   EXPECT_NEAR(qdd[1], r[1] / a(1, 1), 1e-12);
   EXPECT_NEAR(qdd[0], r[0] / a(0, 0), 1e-12);
-  EXPECT_GT(std::abs(qdd[0] - coupled.accelerations(q, qd, 0.0)[0]), 1e-3) << "the coupling was real";
+  EXPECT_GT(std::abs(qdd[0] - coupled.accelerations(q, qd, 0.0)[0]), 1e-3)
+      << "the coupling was real";
   EXPECT_THROW(split.setDecoupled({5}), std::invalid_argument);
   Constraint bad;
   bad.type = ConstraintType::Driving;
@@ -89,8 +96,10 @@ TEST(Mbs, DecoupledCoordinatesAreSolvedAsOneByOneEquations) {
 /// Two pendulums geared q0 = 1e-9·q1: q0 is a poor independent coordinate (B_d = −1e-9).
 Model nearlyFrozenGear() {
   Model model;
-  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  model.addBody(revoluteBody("b", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3(1, 0, 0), Vec3::UnitY()));
+  model.addBody(
+      revoluteBody("a", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(
+      revoluteBody("b", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3(1, 0, 0), Vec3::UnitY()));
   Constraint gear;
   gear.type = ConstraintType::Gear;
   gear.coordinate = 0;
@@ -128,13 +137,15 @@ TEST(Mbs, FreeBodyObeysEulersEquations) {
   body.joint.type = JointType::Free;
   model.addBody(body);
   Embedding<double> system(model, {0, 1, 2, 3, 4, 5});
-  const Eigen::VectorXd q = vec({0.2, -0.1, 0.4, 0.3, -0.5, 1.1}), qd = vec({0.5, 0.1, -0.3, 2.0, -1.5, 0.7});
+  const Eigen::VectorXd q = vec({0.2, -0.1, 0.4, 0.3, -0.5, 1.1}),
+                        qd = vec({0.5, 0.1, -0.3, 2.0, -1.5, 0.7});
   const Eigen::VectorXd qdd = system.accelerations(q, qd, 0.0);
   const BodyMotion<double>& b = system.bodies()[0];
   const Vec3 rho = b.rotation * body.com;
   const Vec3 alpha = b.W * qdd + b.alpha_bias;
   // a_com = a_origin + α × ρ + ω × (ω × ρ), with a_origin = V q̈ + a_bias.
-  const Vec3 accel_com = b.V * qdd + b.accel_bias + alpha.cross(rho) + b.omega.cross(b.omega.cross(rho));
+  const Vec3 accel_com =
+      b.V * qdd + b.accel_bias + alpha.cross(rho) + b.omega.cross(b.omega.cross(rho));
   EXPECT_LT((accel_com - model.gravity).norm(), 1e-11);
   const Mat3 inertia = b.rotation * body.inertia * b.rotation.transpose();
   EXPECT_LT((inertia * alpha + b.omega.cross(inertia * b.omega)).norm(), 1e-11);
@@ -144,10 +155,12 @@ TEST(Mbs, FreeBodyObeysEulersEquations) {
 struct FourBar {
   Model model;
   FourBar() {
-    const int crank = model.addBody(revoluteBody("crank", 0.5, {0.05, 0, 0}, Vec3(1e-4, 4e-4, 4e-4).asDiagonal(),
-                                                 kGround, Vec3::Zero(), Vec3::UnitY()));
-    const int coupler = model.addBody(revoluteBody("coupler", 1.2, {0.15, 0, 0}, Vec3(2e-4, 9e-3, 9e-3).asDiagonal(),
-                                                   crank, {0.1, 0, 0}, Vec3::UnitY()));
+    const int crank =
+        model.addBody(revoluteBody("crank", 0.5, {0.05, 0, 0}, Vec3(1e-4, 4e-4, 4e-4).asDiagonal(),
+                                   kGround, Vec3::Zero(), Vec3::UnitY()));
+    const int coupler = model.addBody(revoluteBody("coupler", 1.2, {0.15, 0, 0},
+                                                   Vec3(2e-4, 9e-3, 9e-3).asDiagonal(), crank,
+                                                   {0.1, 0, 0}, Vec3::UnitY()));
     Constraint rocker;
     rocker.type = ConstraintType::Distance;
     rocker.a = {coupler, {0.3, 0, 0}};
@@ -156,7 +169,6 @@ struct FourBar {
     model.addConstraint(rocker);
   }
 };
-
 
 TEST(Mbs, FourBarConservesEnergyWithFourthOrderConvergence) {
   FourBar bar;
@@ -168,7 +180,8 @@ TEST(Mbs, FourBarConservesEnergyWithFourthOrderConvergence) {
   const auto [fine, residual_fine] = rk4Run(system, state, 1e-3, 0.5);
   EXPECT_LT(residual, 1e-10);
   EXPECT_LT(residual_fine, 1e-10);
-  std::printf("four-bar RK4 energy error: %.3g J at dt = 2 ms, %.3g J at 1 ms (ratio %.1f)\n", coarse, fine, coarse / fine);
+  fmt::print("four-bar RK4 energy error: {:.3g} J at dt = 2 ms, {:.3g} J at 1 ms (ratio {:.1f})\n",
+             coarse, fine, coarse / fine);
   EXPECT_LT(fine, 1e-6);
   EXPECT_GT(coarse / fine, 10.0) << "RK4's energy error should fall about 16x when dt halves";
   EXPECT_LT(coarse / fine, 40.0);
@@ -190,8 +203,11 @@ TEST(Mbs, QuarterCarCountsAndAgreesWithTheKinematicSolver) {
     system.setCoordinates(q);
     system.solvePositions(0.0);
     const int n = car.model.coordinateCount();
-    const Vec3 wheel = pointMotion(system.bodies(), BodyPoint{car.knuckle, g.wheel_centre - g.lca_ball}, n).position;
-    const Vec3 ball = pointMotion(system.bodies(), BodyPoint{car.knuckle, g.uca_ball - g.lca_ball}, n).position;
+    const Vec3 wheel =
+        pointMotion(system.bodies(), BodyPoint{car.knuckle, g.wheel_centre - g.lca_ball}, n)
+            .position;
+    const Vec3 ball =
+        pointMotion(system.bodies(), BodyPoint{car.knuckle, g.uca_ball - g.lca_ball}, n).position;
     EXPECT_LT((wheel - pose.wheel_centre).norm(), 1e-11) << height;
     EXPECT_LT((ball - pose.uca_ball).norm(), 1e-11);
     EXPECT_NEAR(system.coordinates()[1], pose.coordinates.loop[0], 1e-10) << "UCA angle";
@@ -221,7 +237,9 @@ TEST(Mbs, QuarterCarConservesEnergyAndKeepsItsConstraints) {
   };
   const auto [coarse, r1] = run(1e-3);
   const auto [fine, r2] = run(5e-4);
-  std::printf("quarter car RK4 energy error: %.3g J at dt = 1 ms, %.3g J at 0.5 ms (ratio %.1f)\n", coarse, fine, coarse / fine);
+  fmt::print(
+      "quarter car RK4 energy error: {:.3g} J at dt = 1 ms, {:.3g} J at 0.5 ms (ratio {:.1f})\n",
+      coarse, fine, coarse / fine);
   EXPECT_LT(r1, 1e-10);
   EXPECT_LT(r2, 1e-10);
   EXPECT_GT(coarse / fine, 10.0);
@@ -270,14 +288,16 @@ TEST(Mbs, InitialConditionHoldsDuringAssemblyOnly) {
   Embedding<double> system(car.model, {0});
   system.setCoordinates(q);
   system.solvePositions(0.0);
-  EXPECT_LE(system.statistics().last_position_residual, 1e-12) << "the assembled pose satisfies the joints";
+  EXPECT_LE(system.statistics().last_position_residual, 1e-12)
+      << "the assembled pose satisfies the joints";
   const int n = car.model.coordinateCount();
   EXPECT_NEAR(pointMotion(system.bodies(), height.b, n).position.z(), height.value, 1e-12);
   // Released: the corner falls under gravity (no spring here), so the wheel centre moves.
   IntegrationState state{0.0, q.head(1), Eigen::VectorXd::Zero(1)};
   IntegratorStatistics stats;
   StepWorkspace workspace;
-  for (int k = 0; k < 50; ++k) step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
+  for (int k = 0; k < 50; ++k)
+    step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
   EXPECT_LT(pointMotion(system.bodies(), height.b, n).position.z(), height.value - 1e-4);
 }
 
@@ -318,8 +338,8 @@ TEST(Mbs, PointOnLineSliderCrankKeepsItsConstraintsAndConservesEnergy) {
   };
   const auto [coarse, r1] = run(4e-3);
   const auto [fine, r2] = run(2e-3);
-  std::printf("slider-crank RK4 energy error: %.3g J at 4 ms, %.3g J at 2 ms; repartitions %ld\n", coarse, fine,
-              system.statistics().repartitions);
+  fmt::print("slider-crank RK4 energy error: {:.3g} J at 4 ms, {:.3g} J at 2 ms; repartitions {}\n",
+             coarse, fine, system.statistics().repartitions);
   EXPECT_LT(std::max(r1, r2), 1e-10);
   EXPECT_GT(coarse / fine, 10.0);
   EXPECT_LT(fine, 1e-4);
@@ -351,15 +371,18 @@ struct DoubleDrive {
 TEST(Mbs, DrivenJointEqualsARevoluteWithAGear) {
   Model geared, driven;
   for (Model* m : {&geared, &driven})
-    m->addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  geared.addBody(revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY()));
+    m->addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround,
+                            Vec3::Zero(), Vec3::UnitY()));
+  geared.addBody(revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0,
+                              {0, 0, -0.5}, Vec3::UnitY()));
   Constraint gear;
   gear.type = ConstraintType::Gear;
   gear.coordinate = 1;
   gear.other = 0;
   gear.ratio = 2.0;
   geared.addConstraint(gear);
-  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0, {0, 0, -0.5}, Vec3::UnitY());
+  Body b = revoluteBody("b", 0.7, {0, 0, -0.3}, Vec3(0.01, 0.03, 0.01).asDiagonal(), 0,
+                        {0, 0, -0.5}, Vec3::UnitY());
   b.joint.type = JointType::Driven;
   b.joint.driven = makeDrivenMotion<1>(DoubleDrive{});
   b.joint.driven_inputs = {0};
@@ -368,7 +391,8 @@ TEST(Mbs, DrivenJointEqualsARevoluteWithAGear) {
   Embedding<double> with_gear(geared, {0}), with_drive(driven, {0});
   for (auto [q, u] : {std::pair{0.3, 1.0}, {-1.1, -2.5}}) {
     with_gear.setCoordinates(vec({q, 2 * q}));
-    EXPECT_NEAR(with_drive.accelerations(vec({q}), vec({u}), 0.0)[0], with_gear.accelerations(vec({q}), vec({u}), 0.0)[0], 1e-12);
+    EXPECT_NEAR(with_drive.accelerations(vec({q}), vec({u}), 0.0)[0],
+                with_gear.accelerations(vec({q}), vec({u}), 0.0)[0], 1e-12);
   }
 }
 
@@ -392,13 +416,14 @@ TEST(Mbs, NonlinearDrivenJointConservesEnergy) {
     return worst;
   };
   const double coarse = run(1e-2), fine = run(5e-3);
-  std::printf("driven joint RK4 energy error: %.3g J at 10 ms, %.3g J at 5 ms (ratio %.1f)\n", coarse, fine, coarse / fine);
+  fmt::print("driven joint RK4 energy error: {:.3g} J at 10 ms, {:.3g} J at 5 ms (ratio {:.1f})\n",
+             coarse, fine, coarse / fine);
   EXPECT_GT(coarse / fine, 10.0);
   EXPECT_LT(fine, 1e-4);
 }
 
-// Model 2 (DESIGN §3): the UCA replaced by a revolute–spherical composite joint — UCA_U on
-// its circle about the UCA axis — closes the corner to the same pose as the full UCA body.
+// Model 2 (docs/vehicle-models.md): the UCA replaced by a revolute–spherical composite joint —
+// UCA_U on its circle about the UCA axis — closes the corner to the same pose as the full UCA body.
 TEST(Mbs, RevoluteSphericalCompositeReplacesTheUpperArm) {
   const VehicleSpec& spec = steercal::testing::referenceCar();
   const FrontCornerSpec& c = spec.front.corner(Side::Left);
@@ -430,7 +455,8 @@ TEST(Mbs, RevoluteSphericalCompositeReplacesTheUpperArm) {
   EXPECT_EQ(reduced.coordinateCount(), 4);
   EXPECT_EQ(reduced.constraintEquationCount(), 3);
   Embedding<double> with_arm(full.model, {0}), with_circle(reduced, {0});
-  const BodyPoint wheel_full{full.knuckle, c[FrontPoint::SPINDLE] - lca_u}, wheel_reduced{knuckle_index, wheel_full.point};
+  const BodyPoint wheel_full{full.knuckle, c[FrontPoint::SPINDLE] - lca_u},
+      wheel_reduced{knuckle_index, wheel_full.point};
   for (double angle : {-0.12, -0.03, 0.05, 0.11}) {
     with_arm.accelerations(vec({angle}), vec({0.5}), 0.0);
     with_circle.accelerations(vec({angle}), vec({0.5}), 0.0);
@@ -451,9 +477,10 @@ TEST(Mbs, RevoluteSphericalCompositeReplacesTheUpperArm) {
 // of freedom, and the embedding reproduces f, f' exactly.
 TEST(Mbs, DrivingConstraintPrescribesTheMotion) {
   Model model;
-  model.addBody(revoluteBody("arm", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  model.addBody(revoluteBody("forearm", 0.5, {0, 0, -0.3}, Vec3(0.01, 0.01, 0.01).asDiagonal(), 0, {0, 0, -0.5},
-                             Vec3::UnitY()));
+  model.addBody(
+      revoluteBody("arm", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("forearm", 0.5, {0, 0, -0.3}, Vec3(0.01, 0.01, 0.01).asDiagonal(), 0,
+                             {0, 0, -0.5}, Vec3::UnitY()));
   Constraint drive;
   drive.type = ConstraintType::Driving;
   drive.coordinate = 0;
@@ -477,8 +504,9 @@ TEST(Mbs, DrivingConstraintPrescribesTheMotion) {
 TEST(Mbs, PrismaticBeadOnASpinningRod) {
   Model model;
   model.gravity = Vec3(0, 0, -9.81);  // along the spin axis: no effect on the bead's r
-  const int rod = model.addBody(revoluteBody("rod", 2.0, {0.3, 0, 0}, Vec3(0.001, 0.06, 0.06).asDiagonal(), kGround,
-                                             Vec3::Zero(), Vec3::UnitZ()));
+  const int rod =
+      model.addBody(revoluteBody("rod", 2.0, {0.3, 0, 0}, Vec3(0.001, 0.06, 0.06).asDiagonal(),
+                                 kGround, Vec3::Zero(), Vec3::UnitZ()));
   Body bead;
   bead.name = "bead";
   bead.mass = 0.2;
@@ -518,8 +546,10 @@ TEST(Mbs, JetDerivativeThroughTheRightHandSideMatchesFiniteDifferences) {
   const double h = 1e-6;
   auto f = [&](double a, double r) { return plain.accelerations(vec({a}), vec({r}), 0.0)[0]; };
   EXPECT_NEAR(qdd.a, f(angle, rate), 1e-9);
-  EXPECT_NEAR(qdd.v[0], (f(angle + h, rate) - f(angle - h, rate)) / (2 * h), 1e-4 * (1 + std::abs(qdd.v[0])));
-  EXPECT_NEAR(qdd.v[1], (f(angle, rate + h) - f(angle, rate - h)) / (2 * h), 1e-5 * (1 + std::abs(qdd.v[1])));
+  EXPECT_NEAR(qdd.v[0], (f(angle + h, rate) - f(angle - h, rate)) / (2 * h),
+              1e-4 * (1 + std::abs(qdd.v[0])));
+  EXPECT_NEAR(qdd.v[1], (f(angle, rate + h) - f(angle, rate - h)) / (2 * h),
+              1e-5 * (1 + std::abs(qdd.v[1])));
 }
 
 // Started from a pose that already closes the loop, Newton takes no value step; the
@@ -541,7 +571,8 @@ TEST(Mbs, JetDerivativeFromAnAssembledPose) {
   const Jet qdd = jets.accelerations(q, qd, 0.0)[0];
   const double h = 1e-6;
   auto f = [&](double a) { return plain.accelerations(vec({a}), vec({2.0}), 0.0)[0]; };
-  EXPECT_NEAR(qdd.v[0], (f(assembled[0] + h) - f(assembled[0] - h)) / (2 * h), 1e-5 * (1 + std::abs(qdd.v[0])));
+  EXPECT_NEAR(qdd.v[0], (f(assembled[0] + h) - f(assembled[0] - h)) / (2 * h),
+              1e-5 * (1 + std::abs(qdd.v[0])));
 }
 
 // Decoupled coordinates stay what they were given as; a repartition that would make one
@@ -553,14 +584,17 @@ TEST(Mbs, RepartitionRefusesToMakeADecoupledCoordinateDependent) {
   IntegrationState state{0.0, vec({2e-10}), vec({0.0})};
   IntegratorStatistics stats;
   StepWorkspace workspace;
-  EXPECT_THROW(step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace), std::runtime_error);
+  EXPECT_THROW(step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace),
+               std::runtime_error);
 }
 
 // Without constraints, accelerations come back in the order of the independent set.
 TEST(Mbs, AccelerationsFollowTheOrderOfTheIndependentSet) {
   Model model;
-  const int upper = model.addBody(revoluteBody("upper", 1.5, {0, 0, -0.6}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  model.addBody(revoluteBody("lower", 0.8, {0, 0, -0.45}, Vec3(0.01, 0.02, 0.01).asDiagonal(), upper, {0, 0, -0.6}, Vec3::UnitY()));
+  const int upper = model.addBody(
+      revoluteBody("upper", 1.5, {0, 0, -0.6}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("lower", 0.8, {0, 0, -0.45}, Vec3(0.01, 0.02, 0.01).asDiagonal(),
+                             upper, {0, 0, -0.6}, Vec3::UnitY()));
   Embedding<double> forward(model, {0, 1}), reversed(model, {1, 0});
   const Eigen::VectorXd a = forward.accelerations(vec({0.4, -0.7}), vec({1.2, 2.0}), 0.0);
   const Eigen::VectorXd b = reversed.accelerations(vec({-0.7, 0.4}), vec({2.0, 1.2}), 0.0);
@@ -570,13 +604,15 @@ TEST(Mbs, AccelerationsFollowTheOrderOfTheIndependentSet) {
 
 TEST(Mbs, AdaptiveIntegratorMatchesRk4OnThePendulum) {
   Model model;
-  model.addBody(revoluteBody("bob", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(
+      revoluteBody("bob", 1.0, {0, 0, -0.5}, Mat3::Zero(), kGround, Vec3::Zero(), Vec3::UnitY()));
   Embedding<double> system(model, {0});
   IntegrationState adaptive{0.0, vec({1.0}), vec({0.0})}, fixed = adaptive;
   IntegratorStatistics stats_adaptive, stats_fixed;
   StepWorkspace workspace;
   integrateAdaptive(system, adaptive, 1.0, {}, stats_adaptive);
-  for (int k = 0; k < 1000; ++k) step(system, fixed, 1e-3, FixedStepMethod::RungeKutta4, stats_fixed, workspace);
+  for (int k = 0; k < 1000; ++k)
+    step(system, fixed, 1e-3, FixedStepMethod::RungeKutta4, stats_fixed, workspace);
   EXPECT_NEAR(adaptive.t, 1.0, 1e-12);
   EXPECT_NEAR(adaptive.q[0], fixed.q[0], 1e-9);
   EXPECT_NEAR(adaptive.qd[0], fixed.qd[0], 1e-8);

@@ -30,8 +30,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace steercal::dynamics {
 namespace {
@@ -44,7 +48,8 @@ TEST(MbsAllocation, RightHandSideOfTheQuarterCarAllocatesNothing) {
   u << 0.7;
   system.accelerations(q, u, 0.0, qdd);  // sizes the workspace
   Eigen::internal::set_is_malloc_allowed(false);
-  EXPECT_THROW(Eigen::VectorXd(64).setZero(), EigenAllocation) << "the allocation check itself must be live";
+  EXPECT_THROW(Eigen::VectorXd(64).setZero(), EigenAllocation)
+      << "the allocation check itself must be live";
   const long before = g_news.load();
   try {
     for (int k = 0; k < 20; ++k) {
@@ -73,7 +78,8 @@ TEST(MbsAllocation, Rk4StepsAllocateNothing) {
   Eigen::internal::set_is_malloc_allowed(false);
   const long before = g_news.load();
   try {
-    for (int k = 0; k < 20; ++k) step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
+    for (int k = 0; k < 20; ++k)
+      step(system, state, 1e-3, FixedStepMethod::RungeKutta4, stats, workspace);
   } catch (const EigenAllocation& e) {
     Eigen::internal::set_is_malloc_allowed(true);
     FAIL() << "Eigen allocated inside an RK4 step: " << e.what();

@@ -2,6 +2,7 @@
 // elements, dual numbers through a driven joint, and B_d's condition number.
 
 #include <ceres/jet.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -77,8 +78,8 @@ struct BeadOnWire {
   std::shared_ptr<const SplinePath> path = std::make_shared<SplinePath>(wirePoints());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   BeadOnWire() {
-    model.addBody(revoluteBody("frame", 2.0, {0.6, 0, 0}, Vec3(0.02, 0.3, 0.3).asDiagonal(), kGround, Vec3::Zero(),
-                               Vec3::UnitZ()));
+    model.addBody(revoluteBody("frame", 2.0, {0.6, 0, 0}, Vec3(0.02, 0.3, 0.3).asDiagonal(),
+                               kGround, Vec3::Zero(), Vec3::UnitZ()));
     Body bead;
     bead.name = "bead";
     bead.mass = 0.3;
@@ -129,12 +130,14 @@ TEST(PointOnPath, BeadOnATurningWireConservesEnergyAndStaysOnIt) {
   Embedding<double> system(bead.model, {0, 1, 4, 5, 6});
   auto run = [&](double dt) {
     system.setCoordinates(bead.q);
-    const IntegrationState start{0.0, vec({bead.q[0], bead.q[1], bead.q[4], bead.q[5], bead.q[6]}), vec({1.5, 0.4, 2.0, -1.0, 3.0})};
+    const IntegrationState start{0.0, vec({bead.q[0], bead.q[1], bead.q[4], bead.q[5], bead.q[6]}),
+                                 vec({1.5, 0.4, 2.0, -1.0, 3.0})};
     return rk4Run(system, start, dt, 0.5);
   };
   const auto [coarse, r1] = run(2e-3);
   const auto [fine, r2] = run(1e-3);
-  std::printf("bead on wire RK4 energy error: %.3g J at 2 ms, %.3g J at 1 ms (ratio %.1f)\n", coarse, fine, coarse / fine);
+  fmt::print("bead on wire RK4 energy error: {:.3g} J at 2 ms, {:.3g} J at 1 ms (ratio {:.1f})\n",
+             coarse, fine, coarse / fine);
   EXPECT_LT(std::max(r1, r2), 1e-10);
   // A cubic spline is only C²: its third derivative jumps at the knots, so the
   // accelerations have a kink there and RK4 converges at second order (ratio ≈ 4), not
@@ -150,7 +153,8 @@ TEST(PointOnPath, StraightPathEqualsPointOnLine) {
     slider.a = {kGround, Vec3(-0.2, 0.01, 0)};
     if (as_path) {
       slider.type = ConstraintType::PointOnPath;
-      slider.path = std::make_shared<SplinePath>(std::vector<Vec3>{{-0.2, 0.01, 0}, {0.9, 0.01, 0}});
+      slider.path =
+          std::make_shared<SplinePath>(std::vector<Vec3>{{-0.2, 0.01, 0}, {0.9, 0.01, 0}});
     } else {
       slider.type = ConstraintType::PointOnLine;
       slider.axis = Vec3::UnitX();
@@ -172,11 +176,12 @@ TEST(PointOnPath, StraightPathEqualsPointOnLine) {
 // (including the element's) is conserved; with it on, energy only falls.
 TEST(ForceElements, CoordinateSpringDamperStoresAndDissipatesEnergy) {
   Model model;
-  model.addBody(revoluteBody("bob", 2.0, {0, 0, -0.7}, Vec3(0.01, 0.03, 0.02).asDiagonal(), kGround, Vec3::Zero(),
-                             Vec3::UnitY()));
+  model.addBody(revoluteBody("bob", 2.0, {0, 0, -0.7}, Vec3(0.01, 0.03, 0.02).asDiagonal(), kGround,
+                             Vec3::Zero(), Vec3::UnitY()));
   for (double damping : {0.0, 0.8}) {
     Embedding<double> system(model, {0});
-    system.addForceElement(std::make_shared<CoordinateSpringDamper<double>>(0, -1, 40.0, damping, 0.1));
+    system.addForceElement(
+        std::make_shared<CoordinateSpringDamper<double>>(0, -1, 40.0, damping, 0.1));
     IntegrationState s{0.0, vec({0.9}), vec({0.0})};
     IntegratorStatistics stats;
     StepWorkspace workspace;
@@ -207,8 +212,8 @@ TEST(ForceElements, PointToPointDamperOpposesTheStretchRate) {
   const QuarterCar car(steercal::testing::referenceCar());
   auto acceleration = [&](double damping) {
     Embedding<double> system(car.model, {0});
-    system.addForceElement(std::make_shared<PointToPointSpringDamper<double>>(car.spring_top, car.spring_bottom,
-                                                                              car.spring_rate, damping, car.spring_length));
+    system.addForceElement(std::make_shared<PointToPointSpringDamper<double>>(
+        car.spring_top, car.spring_bottom, car.spring_rate, damping, car.spring_length));
     return system.accelerations(vec({0.02}), vec({-1.0}), 0.0)[0];
   };
   // The LCA angle about its axis LCA_B → LCA_F: decreasing it moves the outer end down for the
@@ -231,16 +236,18 @@ TEST(DrivenJoint, JetDerivativeThroughTheRightHandSide) {
   auto f = [&](double a, double r) { return plain.accelerations(vec({a}), vec({r}), 0.0)[0]; };
   const double h = 1e-5;
   EXPECT_NEAR(qdd.a, f(angle, rate), 1e-12);
-  EXPECT_NEAR(qdd.v[0], (f(angle + h, rate) - f(angle - h, rate)) / (2 * h), 1e-6 * (1 + std::abs(qdd.v[0])));
-  EXPECT_NEAR(qdd.v[1], (f(angle, rate + h) - f(angle, rate - h)) / (2 * h), 1e-6 * (1 + std::abs(qdd.v[1])));
+  EXPECT_NEAR(qdd.v[0], (f(angle + h, rate) - f(angle - h, rate)) / (2 * h),
+              1e-6 * (1 + std::abs(qdd.v[0])));
+  EXPECT_NEAR(qdd.v[1], (f(angle, rate + h) - f(angle, rate - h)) / (2 * h),
+              1e-6 * (1 + std::abs(qdd.v[1])));
 }
 
 // A revolute carried by a driven frame is the same as a massless driven body with a revolute
 // child: the same accelerations, from one body fewer.
 TEST(DrivenJoint, DrivenFrameUnderARevoluteEqualsTwoBodies) {
   auto base = [](Model& model) {
-    return model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(), kGround,
-                                      Vec3::Zero(), Vec3::UnitY()));
+    return model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.02, 0.01).asDiagonal(),
+                                      kGround, Vec3::Zero(), Vec3::UnitY()));
   };
   const Mat3 inertia = Vec3(0.02, 0.05, 0.03).asDiagonal();
   const Vec3 com(0.05, 0.1, -0.2), spin_axis = Vec3(0.2, 0.1, 1.0).normalized();
@@ -267,7 +274,8 @@ TEST(DrivenJoint, DrivenFrameUnderARevoluteEqualsTwoBodies) {
   ASSERT_EQ(composed.coordinateCount(), 2);
   ASSERT_EQ(chained.coordinateCount(), 2);
   Embedding<double> one(composed, {0, 1}), two(chained, {0, 1});
-  for (const auto& [q, u] : {std::pair{vec({0.3, -1.0}), vec({1.5, 4.0})}, {vec({-0.8, 2.0}), vec({-0.7, -3.0})}}) {
+  for (const auto& [q, u] :
+       {std::pair{vec({0.3, -1.0}), vec({1.5, 4.0})}, {vec({-0.8, 2.0}), vec({-0.7, -3.0})}}) {
     const Eigen::VectorXd a = one.accelerations(q, u, 0.0), b = two.accelerations(q, u, 0.0);
     EXPECT_NEAR((a - b).norm(), 0.0, 1e-9 * (1.0 + b.norm()));
   }
@@ -277,8 +285,10 @@ TEST(DrivenJoint, DrivenFrameUnderARevoluteEqualsTwoBodies) {
 // With q0 independent, B_d = [−ρ] and the measure is ρ; with q1 independent it is 1.
 TEST(Embedding, ReciprocalConditionMatchesTheClosedForm) {
   Model model;
-  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.01, 0.01).asDiagonal(), kGround, Vec3::Zero(), Vec3::UnitY()));
-  model.addBody(revoluteBody("b", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.01, 0.01).asDiagonal(), kGround, Vec3(1, 0, 0), Vec3::UnitY()));
+  model.addBody(revoluteBody("a", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.01, 0.01).asDiagonal(), kGround,
+                             Vec3::Zero(), Vec3::UnitY()));
+  model.addBody(revoluteBody("b", 1.0, {0, 0, -0.5}, Vec3(0.01, 0.01, 0.01).asDiagonal(), kGround,
+                             Vec3(1, 0, 0), Vec3::UnitY()));
   Constraint gear;
   gear.type = ConstraintType::Gear;
   gear.coordinate = 0;

@@ -1,15 +1,16 @@
-// Peer check (DESIGN §8, issue 4): the reference car's double-wishbone corner built in
+// Peer check (docs/validation.md, issue 4): the reference car's double-wishbone corner built in
 // Simbody with the same bodies, joints, closing constraints and spring, against our
 // embedded Kane formulation. Generalized accelerations at random states, and trajectories
 // over 1 s.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "quarter_car.hpp"
-#include "simbody_corner.hpp"
 #include "reference_car.hpp"
+#include "simbody_corner.hpp"
 #include "steercal/dynamics/mbs/integrators.hpp"
 
 namespace steercal::dynamics {
@@ -35,10 +36,11 @@ TEST(SimbodyPeer, GeneralizedAccelerationsAgreeAtRandomStates) {
     EXPECT_LT(peer.matter.getQErr(peer.state).normInf(), 1e-10);
     EXPECT_LT(peer.matter.getUErr(peer.state).normInf(), 1e-9);
     const double peer_qdd = peer.lca.getOneUDot(peer.state, 0);
-    EXPECT_NEAR(ours_qdd, peer_qdd, 1e-8 * (1.0 + std::abs(peer_qdd))) << "q = " << q0 << ", u = " << u0;
+    EXPECT_NEAR(ours_qdd, peer_qdd, 1e-8 * (1.0 + std::abs(peer_qdd)))
+        << "q = " << q0 << ", u = " << u0;
     worst = std::max(worst, std::abs(ours_qdd - peer_qdd) / (1.0 + std::abs(peer_qdd)));
   }
-  std::printf("largest relative difference in the LCA's angular acceleration: %.2g\n", worst);
+  fmt::print("largest relative difference in the LCA's angular acceleration: {:.2g}\n", worst);
 }
 
 TEST(SimbodyPeer, TrajectoriesOverOneSecondAgree) {
@@ -69,8 +71,8 @@ TEST(SimbodyPeer, TrajectoriesOverOneSecondAgree) {
   const SimTK::State& end = integrator.getState();
   EXPECT_NEAR(state.q[0], peer.lca.getOneQ(end, 0), 1e-6);
   EXPECT_NEAR(state.qd[0], peer.lca.getOneU(end, 0), 1e-5);
-  std::printf("LCA angle at 1 s: ours %.12f, Simbody %.12f rad (%ld of our steps)\n", state.q[0],
-              peer.lca.getOneQ(end, 0), stats.steps);
+  fmt::print("LCA angle at 1 s: ours {:.12f}, Simbody {:.12f} rad ({} of our steps)\n", state.q[0],
+             peer.lca.getOneQ(end, 0), stats.steps);
 }
 
 }  // namespace

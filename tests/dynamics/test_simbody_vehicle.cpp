@@ -1,4 +1,4 @@
-// Fig. 2 of the paper (DESIGN §8): our Model 1 against an independent general-purpose
+// Fig. 2 of the paper (docs/validation.md): our Model 1 against an independent general-purpose
 // multibody code on the reference maneuver. The paper used DADS; the peer here is Simbody,
 // with the same tyre law (dynamics/peer/simbody_model1.hpp). Under 1% RMS error, relative
 // to the channel's peak, on lateral acceleration, yaw rate and roll rate.
@@ -23,8 +23,10 @@ using steercal::testing::referenceManeuver;
 TEST(SimbodyVehicle, InitialStateIsOurs) {
   const SimbodyModel1 peer(referenceCar(), referenceManeuver());
   const SimbodyModel1::FitReport& fit = peer.initialFit();
-  std::printf("initial fit: body origins %.2g m, rotations %.2g, Simbody constraint errors %.2g (q), %.2g (u)\n",
-              fit.position, fit.rotation, fit.constraint_position, fit.constraint_velocity);
+  std::printf(
+      "initial fit: body origins %.2g m, rotations %.2g, Simbody constraint errors %.2g (q), %.2g "
+      "(u)\n",
+      fit.position, fit.rotation, fit.constraint_position, fit.constraint_velocity);
   EXPECT_LT(fit.position, 1e-12);
   EXPECT_LT(fit.rotation, 1e-12);
   EXPECT_LT(fit.constraint_position, 1e-11);
@@ -44,31 +46,37 @@ TEST(SimbodyVehicle, Model1AgreesOnTheReferenceManeuver) {
   SimbodyModel1 model(spec, maneuver);
   const SimulationResult peer = model.simulate(1e-7, 0.01);
   const auto t2 = std::chrono::steady_clock::now();
-  std::printf("ours (RK4, 1 ms): %.2f s; Simbody (RK Merson, accuracy 1e-7): %.2f s, %ld steps, %ld rejected\n",
-              std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
-              peer.statistics.steps, peer.statistics.rejected_steps);
+  std::printf(
+      "ours (RK4, 1 ms): %.2f s; Simbody (RK Merson, accuracy 1e-7): %.2f s, %ld steps, %ld "
+      "rejected\n",
+      std::chrono::duration<double>(t1 - t0).count(),
+      std::chrono::duration<double>(t2 - t1).count(), peer.statistics.steps,
+      peer.statistics.rejected_steps);
 
   ASSERT_EQ(ours.columns, peer.columns);
   ASSERT_EQ(ours.rows.size(), peer.rows.size());
   const std::vector<double> t_ours = ours.column("t_s"), t_peer = peer.column("t_s");
-  for (std::size_t i = 0; i < t_ours.size(); ++i) ASSERT_NEAR(t_ours[i], t_peer[i], 1e-9) << "sample " << i;
+  for (std::size_t i = 0; i < t_ours.size(); ++i)
+    ASSERT_NEAR(t_ours[i], t_peer[i], 1e-9) << "sample " << i;
 
   std::printf("%-18s %12s %12s %10s\n", "channel", "RMS error", "peak", "RMS/peak");
   for (const std::string& channel : ours.columns) {
     if (channel == "t_s") continue;
     const auto e = channelError(ours.column(channel), peer.column(channel));
-    std::printf("%-18s %12.4g %12.4g %11.2e\n", channel.c_str(), e.rms, e.peak, e.peak > 0.0 ? e.relative() : 0.0);
+    std::printf("%-18s %12.4g %12.4g %11.2e\n", channel.c_str(), e.rms, e.peak,
+                e.peak > 0.0 ? e.relative() : 0.0);
   }
   for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps"}) {
     const auto e = channelError(ours.column(channel), peer.column(channel));
-    EXPECT_LT(e.relative(), 0.01) << channel << ": RMS error " << e.rms << " against a peak of " << e.peak;
+    EXPECT_LT(e.relative(), 0.01) << channel << ": RMS error " << e.rms << " against a peak of "
+                                  << e.peak;
   }
-  // The maneuver must actually exercise the car (DESIGN §7: about 6 m/s² steady).
+  // The maneuver must actually exercise the car (docs/reference-car.md: about 6 m/s² steady).
   const auto ay = peer.column("ay_mps2");
   EXPECT_GT(*std::max_element(ay.begin(), ay.end()), 4.0);
 }
 
-// Beyond the 1% of DESIGN §8: with both codes integrated tightly, every channel agrees to
+// Beyond the 1% of docs/validation.md: with both codes integrated tightly, every channel agrees to
 // integration accuracy, so any modelling difference shows (the RK4 run above is limited by
 // its own step error, about 2e-5 on roll rate).
 TEST(SimbodyVehicle, EveryChannelAgreesWhenBothIntegrateTightly) {
@@ -88,13 +96,15 @@ TEST(SimbodyVehicle, EveryChannelAgreesWhenBothIntegrateTightly) {
   for (const std::string& channel : ours.columns) {
     const auto e = channelError(ours.column(channel), peer.column(channel));
     if (!(e.peak > 0.0)) continue;
-    EXPECT_LT(e.relative(), 1e-6) << channel << ": RMS error " << e.rms << " against a peak of " << e.peak;
+    EXPECT_LT(e.relative(), 1e-6) << channel << ": RMS error " << e.rms << " against a peak of "
+                                  << e.peak;
     if (e.relative() > worst) {
       worst = e.relative();
       worst_channel = channel;
     }
   }
-  std::printf("largest RMS/peak over all channels, both adaptive: %.2g (%s)\n", worst, worst_channel.c_str());
+  std::printf("largest RMS/peak over all channels, both adaptive: %.2g (%s)\n", worst,
+              worst_channel.c_str());
 }
 
 TEST(SimbodyVehicle, EvaluationTimes) {
@@ -104,9 +114,11 @@ TEST(SimbodyVehicle, EvaluationTimes) {
   const double simbody = peer.secondsPerEvaluation(300);
 
   // Ours: one right-hand side at the same initial state as simulate().
-  const VehicleModel vehicle = buildVehicleModel(spec, VehicleModelKind::Model1, [&maneuver, &spec](double t, double& r, double& rd, double& rdd) {
-    rackMotion(maneuver, spec.steering.rack_pinion_gain, t, r, rd, rdd);
-  });
+  const VehicleModel vehicle =
+      buildVehicleModel(spec, VehicleModelKind::Model1,
+                        [&maneuver, &spec](double t, double& r, double& rd, double& rdd) {
+                          rackMotion(maneuver, spec.steering.rack_pinion_gain, t, r, rd, rdd);
+                        });
   const StaticEquilibrium equilibrium = solveStaticEquilibrium(spec, vehicle);
   const VehicleForces forces = makeVehicleForces(spec, vehicle, equilibrium.preloads);
   Embedding<double> system(vehicle.model, vehicle.independent);
@@ -120,11 +132,13 @@ TEST(SimbodyVehicle, EvaluationTimes) {
   for (int k = 0; k < 300; ++k) {
     const auto start = std::chrono::steady_clock::now();
     system.accelerations(qi, qdi, 0.0, qdd);
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::nth_element(seconds.begin(), seconds.begin() + 150, seconds.end());
-  std::printf("one full dynamics evaluation of Model 1 (median of 300): Simbody %.1f us, ours %.1f us\n", 1e6 * simbody,
-              1e6 * seconds[150]);
+  std::printf(
+      "one full dynamics evaluation of Model 1 (median of 300): Simbody %.1f us, ours %.1f us\n",
+      1e6 * simbody, 1e6 * seconds[150]);
   EXPECT_GT(simbody, 0.0);
 }
 

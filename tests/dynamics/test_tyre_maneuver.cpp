@@ -1,4 +1,4 @@
-// The tyre law of DESIGN §5 in closed-form cases, and maneuver files: shapes, units and
+// The tyre law of docs/forces.md in closed-form cases, and maneuver files: shapes, units and
 // error messages.
 
 #include <gtest/gtest.h>
@@ -13,15 +13,18 @@
 namespace steercal::dynamics {
 namespace {
 
-const TyreSpec& tyre() { return steercal::testing::referenceCar().tyres.front; }
+const TyreSpec& tyre() {
+  return steercal::testing::referenceCar().tyres.front;
+}
 
 /// A wheel upright at the given deflection, rolling along x at 20 m/s with a lateral
 /// velocity `vy` (so tan α = vy/√(20² + v_α²), v_α = 0.5 m/s the low-speed floor).
-TyreForces<double> rolling(double deflection, double vy, LongitudinalMode mode = LongitudinalMode::Rolling,
+TyreForces<double> rolling(double deflection, double vy,
+                           LongitudinalMode mode = LongitudinalMode::Rolling,
                            double spin_factor = 1.0) {
   const double radius = tyre().unloaded_radius - deflection;
-  return tyreForces<double>(tyre(), mode, Vec3(0, 0, radius), Vec3::UnitY(), Vec3(20.0, vy, 0.0), Vec3::Zero(),
-                            spin_factor * 20.0 / radius);
+  return tyreForces<double>(tyre(), mode, Vec3(0, 0, radius), Vec3::UnitY(), Vec3(20.0, vy, 0.0),
+                            Vec3::Zero(), spin_factor * 20.0 / radius);
 }
 
 TEST(Tyre, VerticalSpringAndNoForceInTheAir) {
@@ -41,7 +44,8 @@ TEST(Tyre, FialaCubicMatchesItsClosedForm) {
   const double vx = std::sqrt(20.0 * 20.0 + 0.25);
   for (double vy : {0.05, 0.4, 1.0}) {
     const double a = vy / vx;
-    const double expected = -c * a + c * c / (3 * mu * fz) * a * a - c * c * c / (27 * mu * mu * fz * fz) * a * a * a;
+    const double expected =
+        -c * a + c * c / (3 * mu * fz) * a * a - c * c * c / (27 * mu * mu * fz * fz) * a * a * a;
     const TyreForces<double> f = rolling(deflection, vy);
     EXPECT_NEAR(f.fy, expected, 1e-6 * fz) << "vy " << vy;
     // Odd in the slip angle.
@@ -53,29 +57,34 @@ TEST(Tyre, FialaCubicMatchesItsClosedForm) {
   // The aligning moment: −t_p(α)·Fy, with t_p falling linearly to zero at α_sl.
   const TyreForces<double> f = rolling(deflection, 0.4);
   const double sliding = std::atan(3 * mu * fz / c);
-  EXPECT_NEAR(f.mz, -tyre().pneumatic_trail * (1 - std::atan(0.4 / vx) / sliding) * f.fy_slip, 1e-9);
+  EXPECT_NEAR(f.mz, -tyre().pneumatic_trail * (1 - std::atan(0.4 / vx) / sliding) * f.fy_slip,
+              1e-9);
   EXPECT_EQ(rolling(deflection, 10.0).mz, 0.0);
 }
 
 // At standstill the slip angle stays finite: a small sideways creep gives a small force.
 TEST(Tyre, NoSkidAtStandstill) {
   const double fz = tyre().nominal_load, deflection = fz / tyre().vertical_stiffness;
-  const TyreForces<double> f = tyreForces<double>(tyre(), LongitudinalMode::Rolling, Vec3(0, 0, tyre().unloaded_radius - deflection),
-                                                  Vec3::UnitY(), Vec3(0.0, 1e-6, 0.0), Vec3::Zero(), 0.0);
+  const TyreForces<double> f = tyreForces<double>(
+      tyre(), LongitudinalMode::Rolling, Vec3(0, 0, tyre().unloaded_radius - deflection),
+      Vec3::UnitY(), Vec3(0.0, 1e-6, 0.0), Vec3::Zero(), 0.0);
   EXPECT_NEAR(f.fy, -tyre().cornering_stiffness * 1e-6 / 0.5, 1e-6 * fz);
 }
 
 TEST(Tyre, LoadSensitivityAndCamberThrust) {
   const double fz = 2 * tyre().nominal_load, deflection = fz / tyre().vertical_stiffness;
-  const double expected = tyre().cornering_stiffness * std::sin(2 * std::atan(1.0)) / std::sin(2 * std::atan(0.5));
-  EXPECT_NEAR(rolling(deflection, 1e-4).fy / (1e-4 / std::sqrt(400.25)), -expected, 1e-4 * expected);  // the cubic bends at 2e-5
+  const double expected =
+      tyre().cornering_stiffness * std::sin(2 * std::atan(1.0)) / std::sin(2 * std::atan(0.5));
+  EXPECT_NEAR(rolling(deflection, 1e-4).fy / (1e-4 / std::sqrt(400.25)), -expected,
+              1e-4 * expected);  // the cubic bends at 2e-5
   // A wheel leaning left (top towards +y: the spin axis tilted down on its +y end) is pushed
   // left, with C_γ·ε scaled by Fz/Fz,nom.
   const double lean = 0.02;
   const Vec3 s(0.0, std::cos(lean), -std::sin(lean));
   const double centre_height = tyre().unloaded_radius * std::cos(lean) - 0.01;
   const TyreForces<double> f =
-      tyreForces<double>(tyre(), LongitudinalMode::Rolling, Vec3(0, 0, centre_height), s, Vec3(20, 0, 0), Vec3::Zero(), 0.0);
+      tyreForces<double>(tyre(), LongitudinalMode::Rolling, Vec3(0, 0, centre_height), s,
+                         Vec3(20, 0, 0), Vec3::Zero(), 0.0);
   EXPECT_NEAR(f.camber, lean, 1e-12);
   EXPECT_NEAR(f.deflection, 0.01, 1e-12);
   EXPECT_NEAR(f.fy, tyre().camber_stiffness * lean * f.fz / tyre().nominal_load, 1e-9);
@@ -88,10 +97,12 @@ TEST(Tyre, RollingResistanceAndSlipMode) {
   // Slip mode: a wheel spinning 1 % fast pushes forward with C_κ·κ; free rolling gives none.
   EXPECT_NEAR(rolling(deflection, 0.0, LongitudinalMode::Slip).fx, 0.0, 1e-9);
   const TyreForces<double> driven = rolling(deflection, 0.0, LongitudinalMode::Slip, 1.01);
-  EXPECT_NEAR(driven.fx, tyre().longitudinal_stiffness * driven.fz / tyre().nominal_load * 0.01, 1e-6 * driven.fz);
+  EXPECT_NEAR(driven.fx, tyre().longitudinal_stiffness * driven.fz / tyre().nominal_load * 0.01,
+              1e-6 * driven.fz);
   // The friction ellipse holds the resultant to μ·Fz.
   const TyreForces<double> locked = rolling(deflection, 3.0, LongitudinalMode::Slip, 0.0);
-  EXPECT_NEAR(std::hypot(locked.fx, locked.fy), tyre().friction_coefficient * locked.fz, 1e-9 * locked.fz);
+  EXPECT_NEAR(std::hypot(locked.fx, locked.fy), tyre().friction_coefficient * locked.fz,
+              1e-9 * locked.fz);
 }
 
 TEST(Maneuver, ReferenceFileAndRampShape) {
@@ -112,7 +123,8 @@ TEST(Maneuver, ReferenceFileAndRampShape) {
 
 TEST(Maneuver, SineTableAndSteeringWheelInput) {
   const Maneuver sine = parseManeuverText(
-      "schema: steercal.maneuver/1\ninitial_speed: 20\nduration: 5\nsteering: {input: steering_wheel, shape: sine, start: 1, "
+      "schema: steercal.maneuver/1\ninitial_speed: 20\nduration: 5\nsteering: {input: "
+      "steering_wheel, shape: sine, start: 1, "
       "amplitude_deg: 90, frequency: 0.5, cycles: 1}\n",
       "sine.yaml");
   double r, rdot, rddot;
@@ -122,7 +134,8 @@ TEST(Maneuver, SineTableAndSteeringWheelInput) {
   rackMotion(sine, 0.008, 3.5, r, rdot, rddot);  // after its one cycle
   EXPECT_EQ(r, 0.0);
   const Maneuver table = parseManeuverText(
-      "schema: steercal.maneuver/1\ninitial_speed_kph: 50\nduration: 5\nsteering: {input: rack, shape: table, times: [0, 1, 2, 3], "
+      "schema: steercal.maneuver/1\ninitial_speed_kph: 50\nduration: 5\nsteering: {input: rack, "
+      "shape: table, times: [0, 1, 2, 3], "
       "values: [0, 0.002, 0.001, 0]}\n",
       "table.yaml");
   for (auto [t, v] : {std::pair{1.0, 0.002}, std::pair{2.0, 0.001}, std::pair{4.0, 0.0}}) {
@@ -141,15 +154,18 @@ TEST(Maneuver, ErrorsNameTheFileTheFieldTheValueAndTheRule) {
     return std::string("(accepted)");
   };
   const std::string head = "schema: steercal.maneuver/1\ninitial_speed_kph: 100\nduration: 5\n";
-  std::string e = error(head + "steering: {input: rack, shape: ramp_step, start: 0.7, end: 0.5, value: 0.01}\n");
+  std::string e = error(
+      head + "steering: {input: rack, shape: ramp_step, start: 0.7, end: 0.5, value: 0.01}\n");
   EXPECT_NE(e.find("bad.yaml:4"), std::string::npos) << e;
   EXPECT_NE(e.find("steering.end"), std::string::npos) << e;
   EXPECT_NE(e.find("a time after start"), std::string::npos) << e;
   e = error(head + "steering: {input: rack, shape: ramp_step, start: 0.5, end: 0.7, valu: 0.01}\n");
   EXPECT_NE(e.find("steering.valu"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
-  e = error("schema: steercal.maneuver/1\ninitial_speed_kph: -5\nduration: 5\nsteering: {input: rack, shape: sine, start: 0, "
-            "amplitude: 0.001, frequency: 1}\n");
+  e = error(
+      "schema: steercal.maneuver/1\ninitial_speed_kph: -5\nduration: 5\nsteering: {input: rack, "
+      "shape: sine, start: 0, "
+      "amplitude: 0.001, frequency: 1}\n");
   EXPECT_NE(e.find("initial_speed_kph"), std::string::npos) << e;
   EXPECT_NE(e.find("-5"), std::string::npos) << e;
   e = error(head + "steering: {input: wheel, shape: sine}\n");
@@ -196,14 +212,17 @@ TEST(Maneuver, ReportsEveryProblemAtOnceInFileOrder) {
 TEST(Maneuver, RefusesASecondDocument) {
   const auto problems = maneuverProblems(
       "schema: steercal.maneuver/1\ninitial_speed: 20\nduration: 5\n"
-      "steering: {input: rack, shape: ramp_step, start: 0, end: 1, value: 0.01}\n---\nduration: 6\n");
+      "steering: {input: rack, shape: ramp_step, start: 0, end: 1, value: 0.01}\n---\nduration: "
+      "6\n");
   ASSERT_EQ(problems.size(), 1u);
-  EXPECT_NE(problems[0].find("bad.yaml:6:1: document 2: got a second YAML document"), std::string::npos)
+  EXPECT_NE(problems[0].find("bad.yaml:6:1: document 2: got a second YAML document"),
+            std::string::npos)
       << problems[0];
 }
 
 TEST(Maneuver, ReadsTheShippedFilesAsBefore) {
-  const Maneuver step = loadManeuverFile(std::string(STEERCAL_SOURCE_DIR) + "/data/maneuvers/step-steer-100kph.yaml");
+  const Maneuver step =
+      loadManeuverFile(std::string(STEERCAL_SOURCE_DIR) + "/data/maneuvers/step-steer-100kph.yaml");
   EXPECT_EQ(step.initial_speed, 100.0 / 3.6);
   EXPECT_GT(step.duration, 0.0);
   EXPECT_THROW(loadManeuverFile("/nonexistent/m.yaml"), ManeuverFileError);

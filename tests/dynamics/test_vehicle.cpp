@@ -1,7 +1,8 @@
-// The vehicle models of DESIGN §3 on the reference car: Table 1's counts, mass
+// The vehicle models of docs/vehicle-models.md on the reference car: Table 1's counts, mass
 // redistribution, static setup, the reference maneuver's measured responses, agreement
-// between models, symmetry, energy and step-size stability (DESIGN §8).
+// between models, symmetry, energy and step-size stability (docs/validation.md).
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -23,7 +24,9 @@ using steercal::testing::meanOver;
 using steercal::testing::referenceCar;
 using steercal::testing::referenceManeuver;
 
-void noSteer(double, double& r, double& rdot, double& rddot) { r = rdot = rddot = 0.0; }
+void noSteer(double, double& r, double& rdot, double& rddot) {
+  r = rdot = rddot = 0.0;
+}
 
 const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& eq20() {
   static const auto functions = steercal::testing::fittedEq20(referenceCar());
@@ -36,13 +39,15 @@ TEST(VehicleModels, Table1Counts) {
     std::size_t bodies;
     int coordinates, loops;
   };
-  for (const Row& row : {Row{VehicleModelKind::Model1, 14, 28, 13}, Row{VehicleModelKind::Model2, 12, 26, 11},
-                         Row{VehicleModelKind::Model3, 12, 26, 11}, Row{VehicleModelKind::Model4, 9, 19, 4}}) {
+  for (const Row& row :
+       {Row{VehicleModelKind::Model1, 14, 28, 13}, Row{VehicleModelKind::Model2, 12, 26, 11},
+        Row{VehicleModelKind::Model3, 12, 26, 11}, Row{VehicleModelKind::Model4, 9, 19, 4}}) {
     const VehicleModel v = buildVehicleModel(referenceCar(), row.kind, noSteer, eq20());
     EXPECT_EQ(v.model.bodies().size(), row.bodies) << "Model " << vehicleModelName(row.kind);
     EXPECT_EQ(v.model.coordinateCount(), row.coordinates) << "Model " << vehicleModelName(row.kind);
     EXPECT_EQ(v.loop_equations, row.loops) << "Model " << vehicleModelName(row.kind);
-    EXPECT_EQ(v.model.coordinateCount() - v.loop_equations, 15) << "Model " << vehicleModelName(row.kind);
+    EXPECT_EQ(v.model.coordinateCount() - v.loop_equations, 15)
+        << "Model " << vehicleModelName(row.kind);
     // The rack's driving constraint comes on top: 14 independent coordinates in motion.
     EXPECT_EQ(v.model.constraintEquationCount(), row.loops + 1);
     EXPECT_EQ(static_cast<int>(v.independent.size()), v.model.degreesOfFreedom());
@@ -51,7 +56,8 @@ TEST(VehicleModels, Table1Counts) {
     EXPECT_EQ(v.decoupled.size(), split ? 4u : 0u);
     // The registry holds the same row, which the builder checks every model against.
     const TableOneCounts& counts = vehicleModel(row.kind).counts;
-    EXPECT_EQ(counts.bodies, static_cast<int>(row.bodies)) << "Model " << vehicleModelName(row.kind);
+    EXPECT_EQ(counts.bodies, static_cast<int>(row.bodies))
+        << "Model " << vehicleModelName(row.kind);
     EXPECT_EQ(counts.coordinates, row.coordinates) << "Model " << vehicleModelName(row.kind);
     EXPECT_EQ(counts.loop_equations, row.loops) << "Model " << vehicleModelName(row.kind);
     EXPECT_EQ(counts.degrees_of_freedom, 15) << "Model " << vehicleModelName(row.kind);
@@ -71,7 +77,8 @@ std::pair<double, Vec3> massAndMoment(const VehicleModel& v) {
 }
 
 TEST(VehicleModels, ReducedModelsPreserveMassAndFirstMoments) {
-  const auto [mass1, moment1] = massAndMoment(buildVehicleModel(referenceCar(), VehicleModelKind::Model1, noSteer));
+  const auto [mass1, moment1] =
+      massAndMoment(buildVehicleModel(referenceCar(), VehicleModelKind::Model1, noSteer));
   for (VehicleModelKind kind : {VehicleModelKind::Model2, VehicleModelKind::Model3}) {
     const auto [mass, moment] = massAndMoment(buildVehicleModel(referenceCar(), kind, noSteer));
     EXPECT_NEAR(mass, mass1, 1e-9) << "Model " << vehicleModelName(kind);
@@ -79,7 +86,8 @@ TEST(VehicleModels, ReducedModelsPreserveMassAndFirstMoments) {
   }
   // Model 4 keeps the mass; its first moment moves only by the front wheels' design toe and
   // camber, which turn nothing with mass off its spin axis, so it is preserved too.
-  const auto [mass4, moment4] = massAndMoment(buildVehicleModel(referenceCar(), VehicleModelKind::Model4, noSteer, eq20()));
+  const auto [mass4, moment4] =
+      massAndMoment(buildVehicleModel(referenceCar(), VehicleModelKind::Model4, noSteer, eq20()));
   EXPECT_NEAR(mass4, mass1, 1e-9);
   EXPECT_NEAR((moment4 - moment1).norm(), 0.0, 1e-9);
 }
@@ -99,8 +107,10 @@ TEST(StaticSetup, HoldsTheCarAtDesignRideHeight) {
   EXPECT_EQ(rest.q[v.coordinate(VehicleCoordinate::LcaLeft)], 0.0);
   // The wheel centre is R0·cos γ above the disc's lowest point (design camber γ).
   const double camber = spec.front.corner(Side::Left).alignment.camber;
-  EXPECT_NEAR(rest.q[v.coordinate(VehicleCoordinate::ChassisZ)], spec.tyres.front.unloaded_radius * std::cos(camber) - rest.tyre_deflection[0], 1e-9);
-  EXPECT_NEAR(rest.tyre_deflection[0], rest.wheel_load[0] / spec.tyres.front.vertical_stiffness, 1e-9);
+  EXPECT_NEAR(rest.q[v.coordinate(VehicleCoordinate::ChassisZ)],
+              spec.tyres.front.unloaded_radius * std::cos(camber) - rest.tyre_deflection[0], 1e-9);
+  EXPECT_NEAR(rest.tyre_deflection[0], rest.wheel_load[0] / spec.tyres.front.vertical_stiffness,
+              1e-9);
   // At rest, every independent coordinate's acceleration is zero, up to the longitudinal
   // component of the front camber thrust on the pitched chassis (about 1e-3 N, which a real
   // tyre's static friction would hold; the slip-angle tyre model has none at standstill).
@@ -108,30 +118,39 @@ TEST(StaticSetup, HoldsTheCarAtDesignRideHeight) {
   Embedding<double> system(v.model, v.independent);
   for (const auto& element : forces.elements) system.addForceElement(element);
   system.setCoordinates(rest.q);
-  const Eigen::VectorXd qdd =
-      system.accelerations(rest.q(v.independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(v.independent.size())), 0.0);
-  for (Eigen::Index i = 0; i < qdd.size(); ++i) EXPECT_LT(std::abs(qdd[i]), 1e-6) << "coordinate " << v.independent[static_cast<std::size_t>(i)];
+  const Eigen::VectorXd qdd = system.accelerations(
+      rest.q(v.independent), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(v.independent.size())),
+      0.0);
+  for (Eigen::Index i = 0; i < qdd.size(); ++i)
+    EXPECT_LT(std::abs(qdd[i]), 1e-6)
+        << "coordinate " << v.independent[static_cast<std::size_t>(i)];
 }
 
 TEST(ReferenceManeuver, SteadyLateralAccelerationIsInTheNonlinearRange) {
   SimulationOptions options;
   options.dt = 2e-3;
   options.output_interval = 0.01;
-  const SimulationResult r = simulate(referenceCar(), VehicleModelKind::Model1, referenceManeuver(), options);
+  const SimulationResult r =
+      simulate(referenceCar(), VehicleModelKind::Model1, referenceManeuver(), options);
   const double ay = meanOver(r, "ay_mps2", 4.0, 5.0);
-  std::printf("Model 1 steady ay %.3f m/s², yaw rate %.4f rad/s, roll %.4f rad, speed at 5 s %.2f m/s\n", ay,
-              meanOver(r, "yaw_rate_radps", 4.0, 5.0), meanOver(r, "roll_rad", 4.0, 5.0), r.column("speed_mps").back());
+  fmt::print(
+      "Model 1 steady ay {:.3f} m/s², yaw rate {:.4f} rad/s, roll {:.4f} rad, speed at 5 s {:.2f} "
+      "m/s\n",
+      ay, meanOver(r, "yaw_rate_radps", 4.0, 5.0), meanOver(r, "roll_rad", 4.0, 5.0),
+      r.column("speed_mps").back());
   EXPECT_GT(ay, 4.5);
   EXPECT_LT(ay, 7.0);
   // A left turn: yaw rate and roll (right side down) positive.
   EXPECT_GT(meanOver(r, "yaw_rate_radps", 4.0, 5.0), 0.0);
   EXPECT_GT(meanOver(r, "roll_rad", 4.0, 5.0), 0.0);
-  // Coasting: about 25 m/s by 5 s (DESIGN §7).
+  // Coasting: about 25 m/s by 5 s (docs/reference-car.md).
   EXPECT_NEAR(r.column("speed_mps").back(), 25.0, 1.0);
 }
 
 /// Runs on the reference maneuver, cached across tests: (model, integrator, dt).
-const SimulationResult& run(const std::string& model, IntegratorKind integrator = IntegratorKind::RungeKutta4, double dt = 2e-3) {
+const SimulationResult& run(const std::string& model,
+                            IntegratorKind integrator = IntegratorKind::RungeKutta4,
+                            double dt = 2e-3) {
   static std::map<std::string, SimulationResult> cache;
   const std::string key = model + "/" + integratorName(integrator) + "/" + std::to_string(dt);
   auto found = cache.find(key);
@@ -142,8 +161,9 @@ const SimulationResult& run(const std::string& model, IntegratorKind integrator 
   options.output_interval = 0.02;  // a common grid: every 20 ms
   const Maneuver m = referenceManeuver();
   SimulationResult r = model == "linear" ? simulateLinear(referenceCar(), m, options)
-                       : model == "4"    ? simulate(referenceCar(), VehicleModelKind::Model4, m, options, eq20())
-                                         : simulate(referenceCar(), findVehicleModel(model)->kind, m, options);
+                       : model == "4"
+                           ? simulate(referenceCar(), VehicleModelKind::Model4, m, options, eq20())
+                           : simulate(referenceCar(), findVehicleModel(model)->kind, m, options);
   return cache.emplace(key, std::move(r)).first->second;
 }
 
@@ -153,44 +173,49 @@ double relativeError(const SimulationResult& a, const SimulationResult& b, const
   return channelError(a.column(channel), b.column(channel)).relative();
 }
 
-// DESIGN §8, Fig. 3: Models 2 and 3 agree closely with Model 1 (DESIGN: about 2% RMS).
-// Measured on this car: Model 2 within 0.01% (the UCA is light, and its mass is
-// redistributed exactly at design), Model 3 within 0.11% (the dropped spin couplings).
+// docs/validation.md, Fig. 3: Models 2 and 3 agree closely with Model 1 (the criterion: about 2%
+// RMS). Measured on this car: Model 2 within 0.01% (the UCA is light, and its mass is redistributed
+// exactly at design), Model 3 within 0.11% (the dropped spin couplings).
 TEST(ModelAgreement, Models2And3FollowModel1) {
   for (auto [model, bound] : {std::pair{"2", 0.001}, std::pair{"3", 0.005}})
     for (const char* channel : kChannels) {
       const double e = relativeError(run(model), run("1"), channel);
-      std::printf("Model %s vs 1, %s: RMS error %.3f%% of peak\n", model, channel, 100 * e);
+      fmt::print("Model {} vs 1, {}: RMS error {:.3f}% of peak\n", model, channel, 100 * e);
       EXPECT_LT(e, bound) << "Model " << model << ", " << channel;
     }
 }
 
-// DESIGN §8, Fig. 2: at 6 m/s² the linear model is far off; its error is at least 3× Model 2's.
+// docs/validation.md, Fig. 2: at 6 m/s² the linear model is far off; its error is at least 3× Model
+// 2's.
 TEST(ModelAgreement, LinearModelIsClearlyWorseThanModel2) {
   for (const char* channel : {"ay_mps2", "yaw_rate_radps"}) {
-    const double linear = relativeError(run("linear"), run("1"), channel), model2 = relativeError(run("2"), run("1"), channel);
-    std::printf("%s RMS error vs Model 1: linear %.2f%%, Model 2 %.3f%% of peak (ratio %.0f)\n", channel, 100 * linear,
-                100 * model2, linear / model2);
+    const double linear = relativeError(run("linear"), run("1"), channel),
+                 model2 = relativeError(run("2"), run("1"), channel);
+    fmt::print("{} RMS error vs Model 1: linear {:.2f}%, Model 2 {:.3f}% of peak (ratio {:.0f})\n",
+               channel, 100 * linear, 100 * model2, linear / model2);
     EXPECT_GT(linear, 3.0 * model2) << channel;
   }
 }
 
-// DESIGN §8, Fig. 3: untuned Model 4 (eq. 20) against Model 1, in numbers. With this
+// docs/validation.md, Fig. 3: untuned Model 4 (eq. 20) against Model 1, in numbers. With this
 // geometry it understeers: a lower steady yaw-rate and lateral-acceleration gain.
 TEST(ModelAgreement, UntunedModel4AgainstModel1) {
   const SimulationResult &m1 = run("1"), &m4 = run("4");
   const double ay1 = meanOver(m1, "ay_mps2", 4, 5), ay4 = meanOver(m4, "ay_mps2", 4, 5);
   const double r1 = meanOver(m1, "yaw_rate_radps", 4, 5), r4 = meanOver(m4, "yaw_rate_radps", 4, 5);
   const double roll1 = meanOver(m1, "roll_rad", 4, 5), roll4 = meanOver(m4, "roll_rad", 4, 5);
-  std::printf("untuned Model 4 (eq. 20) vs Model 1, steady state: ay gain %+.1f%%, yaw-rate gain %+.1f%%, roll %+.1f%%\n",
-              100 * (ay4 / ay1 - 1), 100 * (r4 / r1 - 1), 100 * (roll4 / roll1 - 1));
+  fmt::print(
+      "untuned Model 4 (eq. 20) vs Model 1, steady state: ay gain {:+.1f}%, yaw-rate gain "
+      "{:+.1f}%, roll {:+.1f}%\n",
+      100 * (ay4 / ay1 - 1), 100 * (r4 / r1 - 1), 100 * (roll4 / roll1 - 1));
   for (const char* channel : kChannels)
-    std::printf("  %s RMS error %.1f%% of peak\n", channel, 100 * relativeError(m4, m1, channel));
-  EXPECT_LT(r4, r1);   // understeer, as measured; the sign is the geometry's (DESIGN §3)
+    fmt::print("  {} RMS error {:.1f}% of peak\n", channel, 100 * relativeError(m4, m1, channel));
+  EXPECT_LT(r4,
+            r1);  // understeer, as measured; the sign is the geometry's (docs/vehicle-models.md)
   EXPECT_LT(ay4, ay1);
 }
 
-// DESIGN §8, paper §6: explicit Euler at 7 ms and RK4 at 20 ms are stable for every model
+// docs/validation.md, paper §6: explicit Euler at 7 ms and RK4 at 20 ms are stable for every model
 // and agree with an adaptive reference: measured within 0.8% (Euler, roll rate worst) and
 // 0.05% (RK4) of each channel's peak, asserted at 2% and 0.2%.
 TEST(StepSize, PapersStepsAreStableAndAccurate) {
@@ -203,7 +228,8 @@ TEST(StepSize, PapersStepsAreStableAndAccurate) {
         // The fixed-step grids (7 ms) do not hit every 20 ms output time: compare at the
         // common times only.
         std::vector<double> a, b;
-        const std::vector<double> ta = r.column("t_s"), tb = reference.column("t_s"), va = r.column(channel), vb = reference.column(channel);
+        const std::vector<double> ta = r.column("t_s"), tb = reference.column("t_s"),
+                                  va = r.column(channel), vb = reference.column(channel);
         for (std::size_t i = 0, j = 0; i < ta.size(); ++i) {
           while (j < tb.size() && tb[j] < ta[i] - 1e-9) ++j;
           if (j < tb.size() && std::abs(tb[j] - ta[i]) < 1e-9) {
@@ -212,9 +238,12 @@ TEST(StepSize, PapersStepsAreStableAndAccurate) {
           }
         }
         const double e = channelError(a, b).relative();
-        std::printf("Model %s, %s at %g ms, %s: %.2f%% of peak against the adaptive reference (%zu samples)\n", model,
-                    integratorName(integrator), dt * 1e3, channel, 100 * e, a.size());
-        EXPECT_LT(e, bound) << "Model " << model << " " << integratorName(integrator) << " " << channel;
+        fmt::print(
+            "Model {}, {} at {:g} ms, {}: {:.2f}% of peak against the adaptive reference ({} "
+            "samples)\n",
+            model, integratorName(integrator), dt * 1e3, channel, 100 * e, a.size());
+        EXPECT_LT(e, bound) << "Model " << model << " " << integratorName(integrator) << " "
+                            << channel;
       }
     }
   }
@@ -231,7 +260,7 @@ TEST(SpeedHold, HoldsTheInitialSpeedThroughASineSteer) {
   const SimulationResult r = simulate(referenceCar(), VehicleModelKind::Model2, sine, options);
   double worst = 0.0;
   for (double v : r.column("speed_mps")) worst = std::max(worst, std::abs(v - sine.initial_speed));
-  std::printf("speed hold: largest speed error %.3f m/s over %g s\n", worst, sine.duration);
+  fmt::print("speed hold: largest speed error {:.3f} m/s over {:g} s\n", worst, sine.duration);
   EXPECT_LT(worst, 0.2);  // measured 0.12 m/s, 0.6 % of 22.2 m/s
   Maneuver coasting = sine;
   coasting.speed_hold = false;
@@ -271,7 +300,8 @@ TEST(Symmetry, LeftAndRightStepSteersMirror) {
   options.output_interval = 0.02;
   const SimulationResult a = simulate(referenceCar(), VehicleModelKind::Model1, left, options);
   const SimulationResult b = simulate(referenceCar(), VehicleModelKind::Model1, right, options);
-  for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad"}) {
+  for (const char* channel :
+       {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad"}) {
     const std::vector<double> va = a.column(channel), vb = b.column(channel);
     double worst = 0.0, peak = 0.0;
     for (std::size_t i = 0; i < va.size(); ++i) {
@@ -284,7 +314,7 @@ TEST(Symmetry, LeftAndRightStepSteersMirror) {
   for (std::size_t i = 0; i < fl.size(); ++i) EXPECT_NEAR(fl[i], -fr[i], 1e-9);
 }
 
-// DESIGN §4: the embedded equations are assembled body by body, on the columns that the
+// docs/dynamics.md: the embedded equations are assembled body by body, on the columns that the
 // structural pattern of E = B_d⁻¹B_i allows. They must equal the textbook reduction of the
 // full equations, [A] = B_diᵀ·a·B_di and {R} = B_diᵀ(f − b q̇ − a γ_d), for every model, at a
 // moving, steered state, with the vehicle's own independent set and with one re-chosen by
@@ -293,7 +323,8 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
   const VehicleSpec& spec = referenceCar();
   SimulationOptions options;
   options.dt = 2e-3;
-  for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model2, VehicleModelKind::Model3, VehicleModelKind::Model4}) {
+  for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model2,
+                                VehicleModelKind::Model3, VehicleModelKind::Model4}) {
     VehicleRun run(spec, kind, referenceManeuver(), options, eq20());
     while (run.state().t < 0.6 - 1e-12) run.advance(1.0);
     const VehicleModel& v = run.vehicle();
@@ -303,7 +334,8 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
     std::vector<int> rechosen;
     {
       const Eigen::FullPivLU<Eigen::MatrixXd> lu(run.system().constraintValues().B);
-      for (Eigen::Index k = lu.rank(); k < lu.permutationQ().indices().size(); ++k) rechosen.push_back(lu.permutationQ().indices()[k]);
+      for (Eigen::Index k = lu.rank(); k < lu.permutationQ().indices().size(); ++k)
+        rechosen.push_back(lu.permutationQ().indices()[k]);
       std::sort(rechosen.begin(), rechosen.end());
     }
     for (const std::vector<int>& independent : {v.independent, rechosen}) {
@@ -311,13 +343,15 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
       for (const auto& element : forces.elements) system.addForceElement(element);
       system.setDecoupled(v.decoupled);
       system.setCoordinates(q);
-      const Eigen::VectorXd qdd = system.accelerations(q(independent), qd(independent), t, run.inputs());
+      const Eigen::VectorXd qdd =
+          system.accelerations(q(independent), qd(independent), t, run.inputs());
       // The reference: the full a and f, B_di and γ_d from B and γ at the solved state.
       const int n = v.model.coordinateCount();
       const auto ni = static_cast<Eigen::Index>(independent.size());
       std::vector<int> dependent;
       for (int c = 0; c < n; ++c)
-        if (std::find(independent.begin(), independent.end(), c) == independent.end()) dependent.push_back(c);
+        if (std::find(independent.begin(), independent.end(), c) == independent.end())
+          dependent.push_back(c);
       const ConstraintValues<double>& c = system.constraintValues();
       const Eigen::PartialPivLU<Eigen::MatrixXd> bd(Eigen::MatrixXd(c.B(Eigen::all, dependent)));
       const Eigen::MatrixXd e = bd.solve(Eigen::MatrixXd(c.B(Eigen::all, independent)));
@@ -331,18 +365,24 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
       }
       const Eigen::MatrixXd a = system.massMatrix();
       Eigen::MatrixXd reduced_mass = b_di.transpose() * a * b_di;
-      const Eigen::VectorXd reduced_rhs = b_di.transpose() * (system.kaneRightHandSide() - a * gamma_d);
+      const Eigen::VectorXd reduced_rhs =
+          b_di.transpose() * (system.kaneRightHandSide() - a * gamma_d);
       for (int spin : v.decoupled) {
-        const auto d = static_cast<Eigen::Index>(std::find(independent.begin(), independent.end(), spin) - independent.begin());
+        const auto d = static_cast<Eigen::Index>(
+            std::find(independent.begin(), independent.end(), spin) - independent.begin());
         const double diagonal = reduced_mass(d, d);
         reduced_mass.row(d).setZero();
         reduced_mass.col(d).setZero();
         reduced_mass(d, d) = diagonal;
       }
-      const std::string label = std::string("Model ") + vehicleModelName(kind) + (independent == v.independent ? ", own set" : ", re-chosen set");
-      EXPECT_LT((system.reducedMassMatrix() - reduced_mass).norm(), 1e-12 * reduced_mass.norm()) << label;
-      EXPECT_LT((system.reducedRightHandSide() - reduced_rhs).norm(), 1e-11 * reduced_rhs.norm()) << label;
-      EXPECT_LT((qdd - reduced_mass.llt().solve(reduced_rhs)).norm(), 1e-9 * (1.0 + qdd.norm())) << label;
+      const std::string label = std::string("Model ") + vehicleModelName(kind) +
+                                (independent == v.independent ? ", own set" : ", re-chosen set");
+      EXPECT_LT((system.reducedMassMatrix() - reduced_mass).norm(), 1e-12 * reduced_mass.norm())
+          << label;
+      EXPECT_LT((system.reducedRightHandSide() - reduced_rhs).norm(), 1e-11 * reduced_rhs.norm())
+          << label;
+      EXPECT_LT((qdd - reduced_mass.llt().solve(reduced_rhs)).norm(), 1e-9 * (1.0 + qdd.norm()))
+          << label;
       // The pattern's structural zeros of E (including those of the constraints' invariance
       // under the chassis pose) are numerical zeros of the full E = B_d⁻¹B_i.
       const EmbeddingPattern pattern = embeddingPattern(v.model, independent, dependent);
@@ -350,11 +390,13 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
       for (std::size_t r = 0; r < dependent.size(); ++r)
         for (Eigen::Index k = 0; k < ni; ++k) {
           const std::vector<int>& row = pattern.e_columns[r];
-          if (!std::binary_search(row.begin(), row.end(), static_cast<int>(k))) outside = std::max(outside, std::abs(e(static_cast<Eigen::Index>(r), k)));
+          if (!std::binary_search(row.begin(), row.end(), static_cast<int>(k)))
+            outside = std::max(outside, std::abs(e(static_cast<Eigen::Index>(r), k)));
         }
       EXPECT_LT(outside, 1e-12 * (1.0 + e.lpNorm<Eigen::Infinity>())) << label;
     }
-    EXPECT_NE(rechosen, v.independent) << "the re-chosen set should differ, to exercise another pattern";
+    EXPECT_NE(rechosen, v.independent)
+        << "the re-chosen set should differ, to exercise another pattern";
   }
 }
 
@@ -369,43 +411,46 @@ TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
     t->cornering_stiffness = t->camber_stiffness = 0.0;
   }
   for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model4}) {
-  // Model 4's steered wheels are driven joints: conservation checks their bias terms too.
-  const VehicleModel v = buildVehicleModel(spec, kind, noSteer, eq20());
-  const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
-  const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
-  Embedding<double> system(v.model, v.independent);
-  for (const auto& element : forces.elements) system.addForceElement(element);
-  const std::array<double, kVehicleInputCount> at_rest{};  // C_r(V) at V = 0
-  const IntegratorInputs inputs{at_rest, {}};
-  auto energy = [&] {
-    return kineticEnergy(v.model, system.bodies()) + gravitationalEnergy(v.model, system.bodies()) + system.potentialEnergy(0.0);
-  };
-  auto drift = [&](double dt) {
-    system.setCoordinates(rest.q);
-    IntegrationState s{0.0, rest.q(v.independent), Eigen::VectorXd::Zero(14)};
-    s.qd[v.independentIndex(VehicleCoordinate::ChassisX)] = 20.0;       // rolling forward
-    s.qd[v.independentIndex(VehicleCoordinate::ChassisZ)] = 0.15;       // bouncing
-    s.qd[v.independentIndex(VehicleCoordinate::ChassisRoll)] = 0.3;     // rolling
-    s.qd[v.independentIndex(VehicleCoordinate::ChassisPitch)] = -0.1;   // pitching
-    for (WheelPosition p : kWheelPositions) s.qd[v.independentIndex(wheelSpin(p))] = 20.0 / 0.284;
-    IntegratorStatistics stats;
-    StepWorkspace workspace;
-    system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
-    const double e0 = energy();
-    double worst = 0.0;
-    for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
-      step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace, inputs);
+    // Model 4's steered wheels are driven joints: conservation checks their bias terms too.
+    const VehicleModel v = buildVehicleModel(spec, kind, noSteer, eq20());
+    const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
+    const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
+    Embedding<double> system(v.model, v.independent);
+    for (const auto& element : forces.elements) system.addForceElement(element);
+    const std::array<double, kVehicleInputCount> at_rest{};  // C_r(V) at V = 0
+    const IntegratorInputs inputs{at_rest, {}};
+    auto energy = [&] {
+      return kineticEnergy(v.model, system.bodies()) +
+             gravitationalEnergy(v.model, system.bodies()) + system.potentialEnergy(0.0);
+    };
+    auto drift = [&](double dt) {
+      system.setCoordinates(rest.q);
+      IntegrationState s{0.0, rest.q(v.independent), Eigen::VectorXd::Zero(14)};
+      s.qd[v.independentIndex(VehicleCoordinate::ChassisX)] = 20.0;      // rolling forward
+      s.qd[v.independentIndex(VehicleCoordinate::ChassisZ)] = 0.15;      // bouncing
+      s.qd[v.independentIndex(VehicleCoordinate::ChassisRoll)] = 0.3;    // rolling
+      s.qd[v.independentIndex(VehicleCoordinate::ChassisPitch)] = -0.1;  // pitching
+      for (WheelPosition p : kWheelPositions) s.qd[v.independentIndex(wheelSpin(p))] = 20.0 / 0.284;
+      IntegratorStatistics stats;
+      StepWorkspace workspace;
       system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
-      worst = std::max(worst, std::abs(energy() - e0));
-    }
-    return std::pair{worst, e0};
-  };
-  const auto [coarse, e0] = drift(2e-3);
-  const auto [fine, e1] = drift(1e-3);
-  std::printf("Model %s free roll, RK4: energy error %.3g J at 2 ms, %.3g J at 1 ms (ratio %.1f), of %.4g J\n",
-              vehicleModelName(kind), coarse, fine, coarse / fine, e0);
-  EXPECT_GT(coarse / fine, 10.0) << "Model " << vehicleModelName(kind);
-  EXPECT_LT(fine, 1e-6 * std::abs(e0)) << "Model " << vehicleModelName(kind);
+      const double e0 = energy();
+      double worst = 0.0;
+      for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
+        step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace, inputs);
+        system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
+        worst = std::max(worst, std::abs(energy() - e0));
+      }
+      return std::pair{worst, e0};
+    };
+    const auto [coarse, e0] = drift(2e-3);
+    const auto [fine, e1] = drift(1e-3);
+    fmt::print(
+        "Model {} free roll, RK4: energy error {:.3g} J at 2 ms, {:.3g} J at 1 ms (ratio {:.1f}), "
+        "of {:.4g} J\n",
+        vehicleModelName(kind), coarse, fine, coarse / fine, e0);
+    EXPECT_GT(coarse / fine, 10.0) << "Model " << vehicleModelName(kind);
+    EXPECT_LT(fine, 1e-6 * std::abs(e0)) << "Model " << vehicleModelName(kind);
   }
 }
 
@@ -417,10 +462,11 @@ TEST(Threads, TwoRunsOnOneSharedModelGiveTheBitsOfOneRun) {
   SimulationOptions options;
   options.dt = 2e-3;
   Maneuver m = referenceManeuver();
-  m.duration = 1.0;      // through the steering ramp at 0.5 s
-  m.speed_hold = true;   // an auxiliary state, z, in each run
+  m.duration = 1.0;     // through the steering ramp at 0.5 s
+  m.speed_hold = true;  // an auxiliary state, z, in each run
   for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model4}) {
-    const std::shared_ptr<const VehicleModel> vehicle = buildVehicleForManeuver(referenceCar(), kind, m, eq20());
+    const std::shared_ptr<const VehicleModel> vehicle =
+        buildVehicleForManeuver(referenceCar(), kind, m, eq20());
     const SimulationResult alone = simulate(vehicle, referenceCar(), m, options);
     std::array<SimulationResult, 2> side;
     std::array<std::string, 2> errors;
@@ -435,11 +481,13 @@ TEST(Threads, TwoRunsOnOneSharedModelGiveTheBitsOfOneRun) {
     first.join();
     second.join();
     for (std::size_t k = 0; k < 2; ++k) {
-      const std::string label = std::string("Model ") + vehicleModelName(kind) + ", thread " + std::to_string(k);
+      const std::string label =
+          std::string("Model ") + vehicleModelName(kind) + ", thread " + std::to_string(k);
       ASSERT_EQ(errors[k], "") << label;
       ASSERT_EQ(side[k].rows.size(), alone.rows.size()) << label;
       ASSERT_GT(alone.rows.size(), 400u);
-      for (std::size_t r = 0; r < alone.rows.size(); ++r) ASSERT_EQ(side[k].rows[r], alone.rows[r]) << label << ", row " << r;
+      for (std::size_t r = 0; r < alone.rows.size(); ++r)
+        ASSERT_EQ(side[k].rows[r], alone.rows[r]) << label << ", row " << r;
     }
   }
 }

@@ -15,7 +15,9 @@ namespace steercal::testing {
 
 inline const std::string kManeuvers = STEERCAL_SOURCE_DIR "/data/maneuvers/";
 
-inline dynamics::Maneuver referenceManeuver() { return dynamics::loadManeuverFile(kManeuvers + "step-steer-100kph.yaml"); }
+inline dynamics::Maneuver referenceManeuver() {
+  return dynamics::loadManeuverFile(kManeuvers + "step-steer-100kph.yaml");
+}
 
 /// RMS of a − b over the samples, and the peak |b|.
 struct ChannelError {
@@ -34,7 +36,8 @@ inline ChannelError channelError(const std::vector<double>& a, const std::vector
 }
 
 /// Mean of a channel over [t0, t1].
-inline double meanOver(const dynamics::SimulationResult& r, const std::string& channel, double t0, double t1) {
+inline double meanOver(const dynamics::SimulationResult& r, const std::string& channel, double t0,
+                       double t1) {
   const std::vector<double> t = r.column("t_s"), v = r.column(channel);
   double sum = 0.0;
   int count = 0;
@@ -47,8 +50,8 @@ inline double meanOver(const dynamics::SimulationResult& r, const std::string& c
 }
 
 /// Model 4's functions (road frame) fitted to a sweep of the car on `grid`.
-inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedSet(const VehicleSpec& spec, const SweepGrid& grid,
-                                                                                       fit::Form form, int degree_r = 1) {
+inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedSet(
+    const VehicleSpec& spec, const SweepGrid& grid, fit::Form form, int degree_r = 1) {
   const SweepResult sweep = runSweep(spec, grid);
   std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> out;
   for (Side side : kBothSides) {
@@ -58,8 +61,10 @@ inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fi
       fit::FitOptions options;
       options.form = form;
       options.degrees.r = degree_r;
-      const auto samples = fit::samplesFromSweep(sweep, side, target, fit::Frame::Road, form == fit::Form::Eq19);
-      (target == fit::Target::Delta ? f->delta : f->gamma) = fit::fitSteeringFunction(samples, options).function;
+      const auto samples =
+          fit::samplesFromSweep(sweep, side, target, fit::Frame::Road, form == fit::Form::Eq19);
+      (target == fit::Target::Delta ? f->delta : f->gamma) =
+          fit::fitSteeringFunction(samples, options).function;
     }
     out[sideIndex(side)] = f;
   }
@@ -67,11 +72,17 @@ inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fi
 }
 
 /// Eq. 20 on a coarse sweep (±30 mm of rack, ±60 mm of wheel travel, ±0.08 rad of roll).
-inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedEq20(const VehicleSpec& spec, int degree_r = 1) {
-  return fittedSet(spec, {{-0.03, 0.03, 13}, {-0.06, 0.06, 9}, {-0.08, 0.08, 5}}, fit::Form::Eq20, degree_r);
+inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedEq20(
+    const VehicleSpec& spec, int degree_r = 1) {
+  return fittedSet(spec, {{-0.03, 0.03, 13}, {-0.06, 0.06, 9}, {-0.08, 0.08, 5}}, fit::Form::Eq20,
+                   degree_r);
 }
 
 /// The demo's sweep (scripts/demo.sh): full rack travel, ±80 mm, ±6° of roll.
-inline SweepGrid demoGrid() { return {{-0.0745, 0.0745, 41}, {-0.08, 0.08, 21}, {-6 * 0.017453292519943295, 6 * 0.017453292519943295, 11}}; }
+inline SweepGrid demoGrid() {
+  return {{-0.0745, 0.0745, 41},
+          {-0.08, 0.08, 21},
+          {-6 * 0.017453292519943295, 6 * 0.017453292519943295, 11}};
+}
 
 }  // namespace steercal::testing

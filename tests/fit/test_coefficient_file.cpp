@@ -15,13 +15,14 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 CoefficientFile fittedFile(Form form, FormDegrees degrees = {}) {
-  static const SweepResult sweep =
-      runSweep(testing::referenceCar(), {{-0.0745, 0.0745, 11}, {-0.08, 0.08, 9}, {-6 * kDeg, 6 * kDeg, 5}});
+  static const SweepResult sweep = runSweep(
+      testing::referenceCar(), {{-0.0745, 0.0745, 11}, {-0.08, 0.08, 9}, {-6 * kDeg, 6 * kDeg, 5}});
   FitOptions options;
   options.form = form;
   options.degrees = degrees;
   const FitResult fit = fitSteeringFunction(
-      samplesFromSweep(sweep, Side::Right, Target::Gamma, Frame::Road, form == Form::Eq19), options);
+      samplesFromSweep(sweep, Side::Right, Target::Gamma, Frame::Road, form == Form::Eq19),
+      options);
   CoefficientFile file;
   file.function = fit.function;
   if (form == Form::Eq19) file.function.correction().c = {0.1, -0.002, 3e-5, -1e-7};
@@ -29,12 +30,15 @@ CoefficientFile fittedFile(Form form, FormDegrees degrees = {}) {
   file.side = Side::Right;
   file.statistics = fit.statistics;
   file.scaling = fit.scaling;
-  file.provenance = {"out/sweep.csv", "data/vehicles/reference.yaml", std::string(64, 'a'), "0.1.0", sweep.grid};
+  file.provenance = {"out/sweep.csv", "data/vehicles/reference.yaml", std::string(64, 'a'), "0.1.0",
+                     sweep.grid};
   return file;
 }
 
 TEST(CoefficientFile, RoundTripsBitForBit) {
-  for (auto [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}}, {Form::Eq20, FormDegrees{}}, {Form::Eq20, FormDegrees{3, 3, 2}},
+  for (auto [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}},
+                               {Form::Eq20, FormDegrees{}},
+                               {Form::Eq20, FormDegrees{3, 3, 2}},
                                {Form::Poly, FormDegrees{2, 2, 1}}}) {
     const CoefficientFile file = fittedFile(form, degrees);
     const std::string text = coefficientFileText(file);
@@ -43,15 +47,22 @@ TEST(CoefficientFile, RoundTripsBitForBit) {
     EXPECT_EQ(back.function.coefficients(), file.function.coefficients());
     EXPECT_EQ(back.function.correction().c, file.function.correction().c);
     EXPECT_EQ(back.statistics.rms, file.statistics.rms);
-    EXPECT_EQ(back.function.value(0.01, 0.02, 0.03, 20.0), file.function.value(0.01, 0.02, 0.03, 20.0));
+    EXPECT_EQ(back.function.value(0.01, 0.02, 0.03, 20.0),
+              file.function.value(0.01, 0.02, 0.03, 20.0));
   }
 }
 
 TEST(CoefficientFile, CalibrationRecordsRoundTripAndAreChecked) {
   CoefficientFile file = fittedFile(Form::Eq20);
-  file.calibration.push_back({"tune", "scale factors on the roll terms", "data/vehicles/reference.yaml", std::string(64, 'b'),
+  file.calibration.push_back({"tune",
+                              "scale factors on the roll terms",
+                              "data/vehicles/reference.yaml",
+                              std::string(64, 'b'),
                               {"data/maneuvers/step-steer-100kph.yaml at 100 km/h"},
-                              "weighted RMS", 0.25, 0.125, {{"delta_p_1", 1.5}, {"gamma_q_2", 0.75}}});
+                              "weighted RMS",
+                              0.25,
+                              0.125,
+                              {{"delta_p_1", 1.5}, {"gamma_q_2", 0.75}}});
   const std::string text = coefficientFileText(file);
   const CoefficientFile back = parseCoefficientFile(text, "mem.json");
   ASSERT_EQ(back.calibration.size(), 1u);
@@ -65,12 +76,14 @@ TEST(CoefficientFile, CalibrationRecordsRoundTripAndAreChecked) {
     parseCoefficientFile(bad, "bad.json");
     ADD_FAILURE() << "accepted a non-numeric objective";
   } catch (const CoefficientFileError& e) {
-    EXPECT_NE(std::string(e.what()).find("calibration[0].objective_after"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("calibration[0].objective_after"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(CoefficientFile, WritesAtomicallyAndReadsBack) {
-  const auto path = std::filesystem::temp_directory_path() / ("steercal_coeff_" + std::to_string(::getpid()) + ".json");
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("steercal_coeff_" + std::to_string(::getpid()) + ".json");
   const CoefficientFile file = fittedFile(Form::Eq20);
   writeCoefficientFile(file, path);
   EXPECT_EQ(coefficientFileText(readCoefficientFile(path)), coefficientFileText(file));
@@ -92,7 +105,8 @@ void expectRejected(const std::string& text, std::initializer_list<std::string> 
   } catch (const CoefficientFileError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("bad.json"), std::string::npos) << message;
-    for (const std::string& part : parts) EXPECT_NE(message.find(part), std::string::npos) << message << "\n  lacks: " << part;
+    for (const std::string& part : parts)
+      EXPECT_NE(message.find(part), std::string::npos) << message << "\n  lacks: " << part;
   }
 }
 
@@ -126,8 +140,10 @@ TEST(CoefficientFile, RejectsAValidityRangeWithoutZero) {
 }
 
 TEST(CoefficientFile, RejectsWrongExponentsUnknownFormsAndBrokenJson) {
-  expectRejected(edited("\"form\": \"eq20\"", "\"form\": \"eq21\""), {"function.form", "\"eq21\"", "'eq19', 'eq20', 'poly'"});
-  expectRejected(edited("\"name\": \"p00\"", "\"name\": \"x00\""), {"function.coefficients[0].name", "a coefficient of eq20"});
+  expectRejected(edited("\"form\": \"eq20\"", "\"form\": \"eq21\""),
+                 {"function.form", "\"eq21\"", "'eq19', 'eq20', 'poly'"});
+  expectRejected(edited("\"name\": \"p00\"", "\"name\": \"x00\""),
+                 {"function.coefficients[0].name", "a coefficient of eq20"});
   expectRejected(edited("{", "["), {"not valid JSON"});
   expectRejected(edited("\"side\": \"right\"", "\"side\": 3"), {"function.side", "got 3"});
 }
@@ -137,8 +153,10 @@ TEST(CoefficientFile, RejectsOverflowingNumbersInconsistentDegreesAndBadProvenan
   const auto at = text.find("\"value\": ") + 9;
   text.replace(at, text.find_first_of(",\n}", at) - at, "1e999");
   expectRejected(text, {"bad.json"});
-  expectRejected(edited("\"z\": 3,\n      \"r\": 1", "\"z\": 7,\n      \"r\": 1"), {"function.degrees", "the degrees of eq20"});
-  expectRejected(edited(std::string(64, 'a'), "abc"), {"source.vehicle_sha256", "64 lower-case hex digits"});
+  expectRejected(edited("\"z\": 3,\n      \"r\": 1", "\"z\": 7,\n      \"r\": 1"),
+                 {"function.degrees", "the degrees of eq20"});
+  expectRejected(edited(std::string(64, 'a'), "abc"),
+                 {"source.vehicle_sha256", "64 lower-case hex digits"});
 }
 
 TEST(CoefficientFile, RefusesAnUnknownKeyNamingItAndTheNearKey) {
@@ -146,9 +164,10 @@ TEST(CoefficientFile, RefusesAnUnknownKeyNamingItAndTheNearKey) {
   expectRejected(text, {"fit.loss_scael_rad: got an unknown key; expected a key of fit; "
                         "did you mean loss_scale_rad?",
                         "fit.loss_scale_rad: got nothing (key missing)"});
-  expectRejected(edited("\"tool\": {", "\"colour\": \"red\",\n  \"tool\": {"),
-                 {"bad.json:3:3: colour: got an unknown key; expected one of the keys of the top level: "
-                  "schema, tool, function"});
+  expectRejected(
+      edited("\"tool\": {", "\"colour\": \"red\",\n  \"tool\": {"),
+      {"bad.json:3:3: colour: got an unknown key; expected one of the keys of the top level: "
+       "schema, tool, function"});
 }
 
 TEST(CoefficientFile, RefusesADuplicateKeyWithItsLine) {
@@ -167,14 +186,19 @@ TEST(CoefficientFile, ReportsEveryProblemAtOnceInFileOrder) {
     ADD_FAILURE() << "accepted";
   } catch (const CoefficientFileError& e) {
     ASSERT_EQ(e.problems().size(), 4u) << e.what();
-    EXPECT_NE(e.problems()[0].find("function.side: got \"centre\"; expected one of 'left', 'right'"),
-              std::string::npos) << e.what();
+    EXPECT_NE(
+        e.problems()[0].find("function.side: got \"centre\"; expected one of 'left', 'right'"),
+        std::string::npos)
+        << e.what();
     // A quoted number is a string.
     EXPECT_NE(e.problems()[1].find("fit.r_squared: got \"0.5\"; expected a finite number"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
     EXPECT_NE(e.problems()[2].find("fit.x: got an unknown key"), std::string::npos) << e.what();
-    EXPECT_NE(e.problems()[3].find("source.vehicle_sha256: got \"abc\"; expected 64 lower-case hex"),
-              std::string::npos) << e.what();
+    EXPECT_NE(
+        e.problems()[3].find("source.vehicle_sha256: got \"abc\"; expected 64 lower-case hex"),
+        std::string::npos)
+        << e.what();
     EXPECT_EQ(std::string(e.what()).substr(0, 39), "coefficient file bad.json: 4 problem(s)");
   }
 }

@@ -1,6 +1,7 @@
 // The Ceres fit: recovery of known coefficients, agreement with a direct QR solve, robust
 // losses and sub-ranges, and the reference car's sweep (residual bounds, mirror identity).
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,7 +30,8 @@ std::vector<double> knownCoefficients(Form form, const FormDegrees& degrees, uns
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> c;
   for (const Monomial& m : formMonomials(form, degrees))
-    c.push_back(0.1 * u(rng) / (std::pow(0.08, m.z) * std::pow(0.0745, m.r) * std::pow(6 * kDeg, m.phi)));
+    c.push_back(0.1 * u(rng) /
+                (std::pow(0.08, m.z) * std::pow(0.0745, m.r) * std::pow(6 * kDeg, m.phi)));
   return c;
 }
 
@@ -40,14 +42,17 @@ std::vector<FitSample> samplesOf(const SteeringFunction& truth, double noise, un
   for (int ir = 0; ir < kDemoGrid.rack.count; ++ir)
     for (int iz = 0; iz < kDemoGrid.height.count; ++iz)
       for (int iphi = 0; iphi < kDemoGrid.roll.count; ++iphi) {
-        const double z = kDemoGrid.height.value(iz), r = kDemoGrid.rack.value(ir), phi = kDemoGrid.roll.value(iphi);
-        samples.push_back({z, r, phi, truth.value(z, r, phi) + (noise > 0 ? gauss(rng) : 0.0), 1.0});
+        const double z = kDemoGrid.height.value(iz), r = kDemoGrid.rack.value(ir),
+                     phi = kDemoGrid.roll.value(iphi);
+        samples.push_back(
+            {z, r, phi, truth.value(z, r, phi) + (noise > 0 ? gauss(rng) : 0.0), 1.0});
       }
   return samples;
 }
 
 /// Largest coefficient difference, each measured by its effect at the edge of the grid.
-double worstEdgeEffect(const std::vector<Monomial>& terms, const std::vector<double>& a, const std::vector<double>& b) {
+double worstEdgeEffect(const std::vector<Monomial>& terms, const std::vector<double>& a,
+                       const std::vector<double>& b) {
   double worst = 0.0;
   for (std::size_t k = 0; k < terms.size(); ++k) {
     const Monomial& m = terms[k];
@@ -61,7 +66,8 @@ struct Case {
   Form form;
   FormDegrees degrees;
 };
-const Case kCases[] = {{Form::Eq19, {}}, {Form::Eq20, {}}, {Form::Eq20, {3, 3, 2}}, {Form::Poly, {4, 3, 2}}};
+const Case kCases[] = {
+    {Form::Eq19, {}}, {Form::Eq20, {}}, {Form::Eq20, {3, 3, 2}}, {Form::Poly, {4, 3, 2}}};
 
 TEST(Fit, RecoversKnownCoefficientsWithoutNoise) {
   for (const Case& c : kCases) {
@@ -71,7 +77,8 @@ TEST(Fit, RecoversKnownCoefficientsWithoutNoise) {
     options.degrees = c.degrees;
     const FitResult fit = fitSteeringFunction(samplesOf(truth, 0.0, 0), options);
     // 1e-10 rad of effect at the grid's edge, for coefficients of 0.1 rad of effect there.
-    EXPECT_LT(worstEdgeEffect(truth.monomials(), fit.function.coefficients(), truth.coefficients()), 1e-10)
+    EXPECT_LT(worstEdgeEffect(truth.monomials(), fit.function.coefficients(), truth.coefficients()),
+              1e-10)
         << formName(c.form);
     EXPECT_LT(fit.statistics.rms, 1e-12);
     EXPECT_TRUE(fit.solver.converged);
@@ -103,10 +110,12 @@ TEST(Fit, CeresAgreesWithQrOnTheReferenceSweep) {
       options.form = c.form;
       options.degrees = c.degrees;
       options.edge_weight = 3.0;
-      auto samples = samplesFromSweep(referenceSweep(), Side::Left, target, Frame::Road, c.form == Form::Eq19);
+      auto samples =
+          samplesFromSweep(referenceSweep(), Side::Left, target, Frame::Road, c.form == Form::Eq19);
       const FitResult ceres = fitSteeringFunction(samples, options);
       const std::vector<double> qr = leastSquaresByQr(samples, options);
-      EXPECT_LT(worstEdgeEffect(ceres.function.monomials(), ceres.function.coefficients(), qr), 1e-9)
+      EXPECT_LT(worstEdgeEffect(ceres.function.monomials(), ceres.function.coefficients(), qr),
+                1e-9)
           << formName(c.form) << " " << targetName(target);
     }
   }
@@ -129,7 +138,8 @@ TEST(Fit, RobustLossResistsOutliers) {
 }
 
 TEST(Fit, SubRangeAndLiteralCorrectionSetTheValidity) {
-  const auto samples = samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road, true);
+  const auto samples =
+      samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road, true);
   FitOptions options;
   options.form = Form::Eq19;
   options.literal_correction = true;
@@ -166,14 +176,16 @@ TEST(Fit, RefusesBadOptionsAndRangesWithoutTheDesignPosition) {
 
 // The edge weight goes to the ends of each line of the samples actually fitted.
 TEST(Fit, EdgeWeightFollowsTheSelectedSamples) {
-  const auto samples = samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road, true);
+  const auto samples =
+      samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road, true);
   FitOptions options;
   options.form = Form::Eq19;
   options.r_range = Range{-0.0301, 0.0301};
   options.edge_weight = 0.25;
   int edges = 0;
   for (const FitSample& s : selectSamples(samples, options)) {
-    const bool rack_end = std::abs(std::abs(s.r) - 0.0298) < 1e-9;  // ±29.8 mm: the last grid values inside
+    const bool rack_end =
+        std::abs(std::abs(s.r) - 0.0298) < 1e-9;  // ±29.8 mm: the last grid values inside
     const bool height_end = std::abs(std::abs(s.z) - 0.08) < 1e-12;
     EXPECT_EQ(s.weight, rack_end || height_end ? 0.25 : 1.0) << s.z << " " << s.r;
     edges += s.weight != 1.0;
@@ -183,7 +195,8 @@ TEST(Fit, EdgeWeightFollowsTheSelectedSamples) {
 
 TEST(Fit, RefusesDataThatCannotDetermineTheCoefficients) {
   // One roll value cannot determine eq20's roll terms.
-  const auto samples = samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road, true);
+  const auto samples =
+      samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road, true);
   try {
     fitSteeringFunction(samples, FitOptions{});
     FAIL() << "expected an error";
@@ -201,8 +214,8 @@ TEST(ReferenceCarFit, Eq20ResidualsOverTheDemoGrid) {
   const auto delta = samplesFromSweep(referenceSweep(), Side::Left, Target::Delta, Frame::Road);
   const FitResult d1 = fitSteeringFunction(delta, linear);
   const FitResult d3 = fitSteeringFunction(delta, cubic);
-  std::printf("eq20 delta RMS: degree 1 in r %.4f deg, degree 3 %.4f deg\n", d1.statistics.rms / kDeg,
-              d3.statistics.rms / kDeg);
+  fmt::print("eq20 delta RMS: degree 1 in r {:.4f} deg, degree 3 {:.4f} deg\n",
+             d1.statistics.rms / kDeg, d3.statistics.rms / kDeg);
   EXPECT_LT(d1.statistics.rms, 1.70 * kDeg);  // measured 1.648°
   EXPECT_LT(d3.statistics.rms, 0.36 * kDeg);  // measured 0.350°
   EXPECT_LT(d3.statistics.rms, d1.statistics.rms);
@@ -212,7 +225,8 @@ TEST(ReferenceCarFit, Eq20ResidualsOverTheDemoGrid) {
   EXPECT_LT(fitSteeringFunction(delta, small).statistics.rms, 0.012 * kDeg);  // measured 0.0113°
   const auto gamma = samplesFromSweep(referenceSweep(), Side::Left, Target::Gamma, Frame::Road);
   EXPECT_LT(fitSteeringFunction(gamma, linear).statistics.rms, 0.83 * kDeg);  // measured 0.828°
-  EXPECT_LT(fitSteeringFunction(gamma, cubic).statistics.rms, fitSteeringFunction(gamma, linear).statistics.rms);
+  EXPECT_LT(fitSteeringFunction(gamma, cubic).statistics.rms,
+            fitSteeringFunction(gamma, linear).statistics.rms);
 }
 
 // δ_R(z, r, φ) = −δ_L(z, −r, −φ) and γ_R(z, r, φ) = γ_L(z, −r, −φ) for the symmetric car, so
@@ -224,13 +238,14 @@ TEST(ReferenceCarFit, LeftAndRightFitsObeyTheMirrorIdentity) {
       options.form = c.form;
       options.degrees = c.degrees;
       const bool eq19 = c.form == Form::Eq19;
-      const FitResult left =
-          fitSteeringFunction(samplesFromSweep(referenceSweep(), Side::Left, target, Frame::Road, eq19), options);
-      const FitResult right =
-          fitSteeringFunction(samplesFromSweep(referenceSweep(), Side::Right, target, Frame::Road, eq19), options);
+      const FitResult left = fitSteeringFunction(
+          samplesFromSweep(referenceSweep(), Side::Left, target, Frame::Road, eq19), options);
+      const FitResult right = fitSteeringFunction(
+          samplesFromSweep(referenceSweep(), Side::Right, target, Frame::Road, eq19), options);
       const SteeringFunction mirror = mirroredAcrossCentreline(left.function, target);
       const std::vector<double>& mirrored = mirror.coefficients();
-      EXPECT_LT(worstEdgeEffect(left.function.monomials(), right.function.coefficients(), mirrored), 1e-12)
+      EXPECT_LT(worstEdgeEffect(left.function.monomials(), right.function.coefficients(), mirrored),
+                1e-12)
           << formName(c.form) << " " << targetName(target);
       EXPECT_NEAR(left.statistics.rms, right.statistics.rms, 1e-15);
     }

@@ -42,43 +42,61 @@ TEST(SteeringFunction, FormsHaveThePapersTerms) {
 }
 
 TEST(SteeringFunction, GradientMatchesCentralDifferences) {
-  for (const auto& [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}}, {Form::Eq20, FormDegrees{}},
-                                      {Form::Eq20, FormDegrees{3, 3, 2}}, {Form::Poly, FormDegrees{4, 3, 2}}}) {
+  for (const auto& [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}},
+                                      {Form::Eq20, FormDegrees{}},
+                                      {Form::Eq20, FormDegrees{3, 3, 2}},
+                                      {Form::Poly, FormDegrees{4, 3, 2}}}) {
     Correction correction;
     if (form == Form::Eq19) correction.c = {0.5, 0.01, -1e-4, 2e-6};
-    const SteeringFunction f(form, degrees, randomCoefficients(formMonomials(form, degrees).size(), 7), correction);
+    const SteeringFunction f(
+        form, degrees, randomCoefficients(formMonomials(form, degrees).size(), 7), correction);
     const double h = 1e-6;
-    for (auto [z, r, phi] : {std::tuple{0.03, -0.02, 0.05}, {-0.07, 0.06, -0.1}, {0.0, 0.0005, 0.0}}) {
+    for (auto [z, r, phi] :
+         {std::tuple{0.03, -0.02, 0.05}, {-0.07, 0.06, -0.1}, {0.0, 0.0005, 0.0}}) {
       const ValueAndGradient g = f.evaluate(z, r, phi, 20.0);
       EXPECT_NEAR(g.value, f.value(z, r, phi, 20.0), 0.0);
-      EXPECT_NEAR(g.d_dz, (f.value(z + h, r, phi, 20.0) - f.value(z - h, r, phi, 20.0)) / (2 * h), 1e-7);
-      EXPECT_NEAR(g.d_dr, (f.value(z, r + h / 10, phi, 20.0) - f.value(z, r - h / 10, phi, 20.0)) / (h / 5), 1e-6);
-      EXPECT_NEAR(g.d_dphi, (f.value(z, r, phi + h, 20.0) - f.value(z, r, phi - h, 20.0)) / (2 * h), 1e-7);
+      EXPECT_NEAR(g.d_dz, (f.value(z + h, r, phi, 20.0) - f.value(z - h, r, phi, 20.0)) / (2 * h),
+                  1e-7);
+      EXPECT_NEAR(g.d_dr,
+                  (f.value(z, r + h / 10, phi, 20.0) - f.value(z, r - h / 10, phi, 20.0)) / (h / 5),
+                  1e-6);
+      EXPECT_NEAR(g.d_dphi, (f.value(z, r, phi + h, 20.0) - f.value(z, r, phi - h, 20.0)) / (2 * h),
+                  1e-7);
     }
   }
 }
 
 TEST(SteeringFunction, HessianMatchesCentralDifferencesOfTheGradient) {
-  for (const auto& [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}}, {Form::Eq20, FormDegrees{}},
-                                      {Form::Eq20, FormDegrees{3, 3, 2}}, {Form::Poly, FormDegrees{4, 3, 2}}}) {
+  for (const auto& [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}},
+                                      {Form::Eq20, FormDegrees{}},
+                                      {Form::Eq20, FormDegrees{3, 3, 2}},
+                                      {Form::Poly, FormDegrees{4, 3, 2}}}) {
     for (bool literal : {false, true}) {
       Correction correction;
       if (form == Form::Eq19) correction.c = {0.5, 0.01, -1e-4, 2e-6};
       correction.literal = literal;
-      const SteeringFunction f(form, degrees, randomCoefficients(formMonomials(form, degrees).size(), 11), correction);
+      const SteeringFunction f(
+          form, degrees, randomCoefficients(formMonomials(form, degrees).size(), 11), correction);
       // Rack steps well inside the correction's r0 = 1 mm scale, and no point at r = 0
       // (the odd correction's second derivative jumps there).
       const double h = 1e-6, hr = 1e-8;
-      for (auto [z, r, phi] : {std::tuple{0.03, -0.002, 0.05}, {-0.07, 0.0006, -0.1}, {0.01, 0.004, 0.02}}) {
+      for (auto [z, r, phi] :
+           {std::tuple{0.03, -0.002, 0.05}, {-0.07, 0.0006, -0.1}, {0.01, 0.004, 0.02}}) {
         const ValueGradientHessian H = f.evaluateWithHessian(z, r, phi, 20.0);
         const ValueAndGradient g = f.evaluate(z, r, phi, 20.0);
         EXPECT_EQ(H.value, g.value);
         EXPECT_EQ(H.d_dz, g.d_dz);
         EXPECT_EQ(H.d_dr, g.d_dr);
         EXPECT_EQ(H.d_dphi, g.d_dphi);
-        auto dz = [&](double step) { return (f.evaluate(z + step, r, phi, 20.0).d_dz - f.evaluate(z - step, r, phi, 20.0).d_dz) / (2 * step); };
-        const ValueAndGradient r_plus = f.evaluate(z, r + hr, phi, 20.0), r_minus = f.evaluate(z, r - hr, phi, 20.0);
-        const ValueAndGradient p_plus = f.evaluate(z, r, phi + h, 20.0), p_minus = f.evaluate(z, r, phi - h, 20.0);
+        auto dz = [&](double step) {
+          return (f.evaluate(z + step, r, phi, 20.0).d_dz -
+                  f.evaluate(z - step, r, phi, 20.0).d_dz) /
+                 (2 * step);
+        };
+        const ValueAndGradient r_plus = f.evaluate(z, r + hr, phi, 20.0),
+                               r_minus = f.evaluate(z, r - hr, phi, 20.0);
+        const ValueAndGradient p_plus = f.evaluate(z, r, phi + h, 20.0),
+                               p_minus = f.evaluate(z, r, phi - h, 20.0);
         const double scale = 1.0 + std::abs(H.d_dr_dr) * 1e-6;
         EXPECT_NEAR(H.d_dz_dz, dz(h), 1e-5);
         EXPECT_NEAR(H.d_dz_dr, (r_plus.d_dz - r_minus.d_dz) / (2 * hr), 1e-5);
@@ -87,7 +105,9 @@ TEST(SteeringFunction, HessianMatchesCentralDifferencesOfTheGradient) {
         EXPECT_NEAR(H.d_dz_dphi, (p_plus.d_dz - p_minus.d_dz) / (2 * h), 1e-5);
         EXPECT_NEAR(H.d_dphi_dphi, (p_plus.d_dphi - p_minus.d_dphi) / (2 * h), 1e-5);
         EXPECT_NEAR(H.alongTwice(1.0, 2.0, -1.0),
-                    H.d_dz_dz + 4 * H.d_dr_dr + H.d_dphi_dphi + 2 * (2 * H.d_dz_dr - H.d_dz_dphi - 2 * H.d_dr_dphi), 1e-9 * scale);
+                    H.d_dz_dz + 4 * H.d_dr_dr + H.d_dphi_dphi +
+                        2 * (2 * H.d_dz_dr - H.d_dz_dphi - 2 * H.d_dr_dphi),
+                    1e-9 * scale);
       }
       if (form != Form::Eq19) break;
     }
@@ -107,7 +127,7 @@ TEST(SteeringFunction, Eq19IsTheFormulaOfThePaper) {
   EXPECT_NEAR(f.value(z, r, 0.3, v), f.value(z, r, 0.0, v), 0.0) << "eq19 ignores roll";
 }
 
-// DESIGN §6: the odd form sign(r)|r|(1 − e^{−|r|/r0}) keeps δ's correction antisymmetric;
+// docs/fit.md: the odd form sign(r)|r|(1 − e^{−|r|/r0}) keeps δ's correction antisymmetric;
 // the literal form agrees with it for r ≥ 0 and grows without bound for r < 0.
 TEST(SteeringFunction, CorrectionTermIsOddAndTheLiteralFormAgreesForPositiveRack) {
   Correction odd;

@@ -7,7 +7,9 @@
 
 namespace steercal::testing {
 
-inline std::string referenceVehiclePath() { return STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml"; }
+inline std::string referenceVehiclePath() {
+  return STEERCAL_SOURCE_DIR "/data/vehicles/reference.yaml";
+}
 
 inline const VehicleSpec& referenceCar() {
   static const VehicleSpec spec = loadVehicleFile(referenceVehiclePath());

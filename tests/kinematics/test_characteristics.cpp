@@ -44,7 +44,7 @@ TEST(Characteristics, CasterAndKingpinInclinationAtDesignMatchTheHardpoints) {
     EXPECT_NEAR(ch.caster, std::atan(rearward / k.z()), 1e-13);
     EXPECT_NEAR(ch.kingpin_inclination, std::atan(inboard / k.z()), 1e-13);
   }
-  // Numbers for the reference car, by hand from DESIGN §7: k = (−0.038, −0.057, 0.307).
+  // Numbers for the reference car, by hand from docs/reference-car.md: k = (−0.038, −0.057, 0.307).
   const auto left = at(makeCornerGeometry(spec, Side::Left), 0.0, 0.0, 0.0);
   EXPECT_NEAR(left.caster, std::atan(0.038 / 0.307), 1e-12);
   EXPECT_NEAR(left.kingpin_inclination, std::atan(0.057 / 0.307), 1e-12);
@@ -57,7 +57,8 @@ TEST(Characteristics, ScrubRadiusAndTrailAtDesignByHand) {
   const VehicleSpec& spec = referenceCar();
   const FrontCornerSpec& c = spec.front.corner(Side::Left);
   const double radius = spec.tyres.front.unloaded_radius, camber = c.alignment.camber;
-  const Vec3 contact = c[FrontPoint::SPINDLE] + Vec3(0.0, -radius * std::sin(camber), -radius * std::cos(camber));
+  const Vec3 contact =
+      c[FrontPoint::SPINDLE] + Vec3(0.0, -radius * std::sin(camber), -radius * std::cos(camber));
   const Vec3 lower = c[FrontPoint::LCA_U], k = c[FrontPoint::UCA_U] - lower;
   const Vec3 ground = lower + k * ((contact.z() - lower.z()) / k.z());
   const auto ch = at(makeCornerGeometry(spec, Side::Left), 0.0, 0.0, 0.0);
@@ -108,7 +109,8 @@ TEST(Characteristics, RoadFrameMirrorIdentity) {
   }
 }
 
-// DESIGN §7: the lowered TIEROD_C gives bump toe-out of about 0.24° per 25 mm of LCA_U travel.
+// docs/reference-car.md: the lowered TIEROD_C gives bump toe-out of about 0.24° per 25 mm of LCA_U
+// travel.
 TEST(Characteristics, BumpToeOutOfTheReferenceCar) {
   for (Side side : kBothSides) {
     const CornerGeometry g = makeCornerGeometry(referenceCar(), side);

@@ -56,22 +56,32 @@ TEST_F(CornerSolverTest, SolvedPosesSatisfyEveryConstraint) {
       for (double height = -0.08; height <= 0.0801; height += 0.02) {
         const CornerPose<double> p = solver.solve(rack, height);
         ASSERT_TRUE(p.ok()) << p.reason;
-        const LoopVector<double> phi = loopResidual(solver.geometry(), p.coordinates.lca_angle, rack, p.coordinates.loop);
+        const LoopVector<double> phi =
+            loopResidual(solver.geometry(), p.coordinates.lca_angle, rack, p.coordinates.loop);
         EXPECT_LT(phi.lpNorm<Eigen::Infinity>(), 1e-12);
         // LCA and UCA revolutes: ball joints keep their distances to both chassis pivots.
-        EXPECT_NEAR((p.lca_ball - c[FrontPoint::LCA_F]).norm(), dist(FrontPoint::LCA_U, FrontPoint::LCA_F), 1e-12);
-        EXPECT_NEAR((p.lca_ball - c[FrontPoint::LCA_B]).norm(), dist(FrontPoint::LCA_U, FrontPoint::LCA_B), 1e-12);
-        EXPECT_NEAR((p.uca_ball - c[FrontPoint::UCA_F]).norm(), dist(FrontPoint::UCA_U, FrontPoint::UCA_F), 1e-12);
-        EXPECT_NEAR((p.uca_ball - c[FrontPoint::UCA_B]).norm(), dist(FrontPoint::UCA_U, FrontPoint::UCA_B), 1e-12);
+        EXPECT_NEAR((p.lca_ball - c[FrontPoint::LCA_F]).norm(),
+                    dist(FrontPoint::LCA_U, FrontPoint::LCA_F), 1e-12);
+        EXPECT_NEAR((p.lca_ball - c[FrontPoint::LCA_B]).norm(),
+                    dist(FrontPoint::LCA_U, FrontPoint::LCA_B), 1e-12);
+        EXPECT_NEAR((p.uca_ball - c[FrontPoint::UCA_F]).norm(),
+                    dist(FrontPoint::UCA_U, FrontPoint::UCA_F), 1e-12);
+        EXPECT_NEAR((p.uca_ball - c[FrontPoint::UCA_B]).norm(),
+                    dist(FrontPoint::UCA_U, FrontPoint::UCA_B), 1e-12);
         // Tie rod of fixed length from the displaced rack point.
         EXPECT_NEAR((p.tierod_outer - (c[FrontPoint::TIEROD_C] + Vec3(0, rack, 0))).norm(),
                     dist(FrontPoint::TIEROD_U, FrontPoint::TIEROD_C), 1e-12);
         // The knuckle is rigid.
-        EXPECT_NEAR((p.uca_ball - p.lca_ball).norm(), dist(FrontPoint::UCA_U, FrontPoint::LCA_U), 1e-12);
-        EXPECT_NEAR((p.tierod_outer - p.lca_ball).norm(), dist(FrontPoint::TIEROD_U, FrontPoint::LCA_U), 1e-12);
-        EXPECT_NEAR((p.tierod_outer - p.uca_ball).norm(), dist(FrontPoint::TIEROD_U, FrontPoint::UCA_U), 1e-12);
-        EXPECT_NEAR((p.wheel_centre - p.lca_ball).norm(), dist(FrontPoint::SPINDLE, FrontPoint::LCA_U), 1e-12);
-        EXPECT_NEAR((p.wheel_centre - p.uca_ball).norm(), dist(FrontPoint::SPINDLE, FrontPoint::UCA_U), 1e-12);
+        EXPECT_NEAR((p.uca_ball - p.lca_ball).norm(), dist(FrontPoint::UCA_U, FrontPoint::LCA_U),
+                    1e-12);
+        EXPECT_NEAR((p.tierod_outer - p.lca_ball).norm(),
+                    dist(FrontPoint::TIEROD_U, FrontPoint::LCA_U), 1e-12);
+        EXPECT_NEAR((p.tierod_outer - p.uca_ball).norm(),
+                    dist(FrontPoint::TIEROD_U, FrontPoint::UCA_U), 1e-12);
+        EXPECT_NEAR((p.wheel_centre - p.lca_ball).norm(),
+                    dist(FrontPoint::SPINDLE, FrontPoint::LCA_U), 1e-12);
+        EXPECT_NEAR((p.wheel_centre - p.uca_ball).norm(),
+                    dist(FrontPoint::SPINDLE, FrontPoint::UCA_U), 1e-12);
         // z is the vertical travel of LCA_U.
         EXPECT_NEAR(p.lca_ball.z() - c[FrontPoint::LCA_U].z(), height, 1e-14);
         EXPECT_NEAR(p.spin_axis.norm(), 1.0, 1e-14);
@@ -89,7 +99,8 @@ TEST_F(CornerSolverTest, AnalyticJacobianMatchesAutomaticDifferentiation) {
   const LoopVector<Jet4> phi = loopResidual(left, Jet4(lca_angle), Jet4(rack), xj);
   const Eigen::Matrix4d analytic = loopJacobian(left, lca_angle, rack, x);
   for (int row = 0; row < 4; ++row)
-    for (int col = 0; col < 4; ++col) EXPECT_NEAR(analytic(row, col), phi[row].v[col], 1e-14) << row << "," << col;
+    for (int col = 0; col < 4; ++col)
+      EXPECT_NEAR(analytic(row, col), phi[row].v[col], 1e-14) << row << "," << col;
 }
 
 TEST_F(CornerSolverTest, ExactDerivativesMatchCentralDifferences) {
@@ -180,7 +191,8 @@ TEST_F(CornerSolverTest, HeightBeyondTheArm) {
   CornerSolver solver(left);
   const CornerPose<double> unreachable = solver.solve(0.0, 0.6);
   EXPECT_EQ(unreachable.status, PoseStatus::ZBeyondArmRange);
-  EXPECT_NE(unreachable.reason.find("beyond the reach of the LCA"), std::string::npos) << unreachable.reason;
+  EXPECT_NE(unreachable.reason.find("beyond the reach of the LCA"), std::string::npos)
+      << unreachable.reason;
   const double range = spec.front.lca_rotation_range;
   // Just past the rotation range, in bump.
   const double a = left.lca_height_amplitude, phase = left.lca_height_phase;
@@ -235,7 +247,8 @@ TEST_F(CornerSolverTest, BranchIndicatorsSeparateTheTwoAssemblies) {
 
   const Vec3 kingpin = (left.uca_ball - left.lca_ball).normalized();
   auto tierodGap = [&](double turn) {
-    const Vec3 outer = left.lca_ball + axisAngleRotation(kingpin, turn) * (left.tierod_outer - left.lca_ball);
+    const Vec3 outer =
+        left.lca_ball + axisAngleRotation(kingpin, turn) * (left.tierod_outer - left.lca_ball);
     return (outer - left.tierod_inner).norm() - left.tie_rod_length;
   };
   const double other_turn = otherRoot(tierodGap, 0.0);
@@ -248,9 +261,10 @@ TEST_F(CornerSolverTest, BranchIndicatorsSeparateTheTwoAssemblies) {
 TEST_F(CornerSolverTest, SteeringDirectionAndLockAngles) {
   CornerSolver solver(left);
   const auto centre = characteristics(left, solver.solve(Jet2(0.0, 0), Jet2(0.0, 1)), 0.0);
-  // DESIGN §7: with this geometry +r steers right.
+  // docs/reference-car.md: with this geometry +r steers right.
   EXPECT_LT(centre.delta_chassis.v[0], 0.0);
-  const double full_left_turn = characteristics(left, solver.solve(-0.0745, 0.0), 0.0).delta_chassis;
+  const double full_left_turn =
+      characteristics(left, solver.solve(-0.0745, 0.0), 0.0).delta_chassis;
   EXPECT_GT(full_left_turn, 30 * kDeg);
   EXPECT_LT(full_left_turn, 50 * kDeg);
 }

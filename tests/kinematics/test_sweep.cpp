@@ -1,7 +1,6 @@
 // Sweeps: grid order, warm-started results equal to cold solves, and the CSV table.
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <charconv>
@@ -27,9 +26,13 @@ std::vector<std::string> splitCsv(const std::string& line) {
   std::string cell;
   bool quoted = false;
   for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) { cells.push_back(cell); cell.clear(); }
-    else cell += c;
+    if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted) {
+      cells.push_back(cell);
+      cell.clear();
+    } else
+      cell += c;
   }
   cells.push_back(cell);
   return cells;
@@ -78,8 +81,10 @@ TEST(Sweep, CsvHasTheDocumentedHeaderAndRoundTripsNumbers) {
   writeSweepCsv(result, out);
   const std::string text = out.str();
   const std::string required =
-      "side,r_m,z_m,phi_rad,status,delta_chassis_rad,gamma_chassis_rad,delta_road_rad,gamma_road_rad,"
-      "toe_rad,caster_rad,kpi_rad,scrub_radius_m,trail_m,wc_x_m,wc_y_m,wc_z_m,wc_travel_m,ddelta_dr,ddelta_dz";
+      "side,r_m,z_m,phi_rad,status,delta_chassis_rad,gamma_chassis_rad,delta_road_rad,gamma_road_"
+      "rad,"
+      "toe_rad,caster_rad,kpi_rad,scrub_radius_m,trail_m,wc_x_m,wc_y_m,wc_z_m,wc_travel_m,ddelta_"
+      "dr,ddelta_dz";
   EXPECT_EQ(text.rfind(required, 0), 0u) << text.substr(0, text.find('\n'));
   const auto table = csvTable(result);
   ASSERT_EQ(table.size(), result.points.size() + 1);
@@ -105,7 +110,8 @@ TEST(Sweep, PosesThatCannotAssembleHaveAStatusAReasonAndNoValues) {
     if (cells[4] == "ok") continue;
     ++failures;
     EXPECT_EQ(cells[4], "rack_beyond_travel");
-    for (std::size_t i = 5; i + 1 < cells.size(); ++i) EXPECT_TRUE(cells[i].empty()) << table[0][i] << " = " << cells[i];
+    for (std::size_t i = 5; i + 1 < cells.size(); ++i)
+      EXPECT_TRUE(cells[i].empty()) << table[0][i] << " = " << cells[i];
     EXPECT_NE(cells.back().find("rack travel"), std::string::npos);
   }
   EXPECT_EQ(failures, 2);  // r = 90 mm on both sides
@@ -123,15 +129,19 @@ namespace steercal {
 namespace {
 
 std::filesystem::path scratchFile(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("steercal_sweep_" + std::to_string(::getpid()));
+  auto dir =
+      std::filesystem::temp_directory_path() / ("steercal_sweep_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
 }
 
-void writeText(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 TEST(SweepAxis, SymmetricAxesAreExactlyAntisymmetricWithAnExactZero) {
-  for (const SweepAxis axis : {SweepAxis{-0.0745, 0.0745, 41}, SweepAxis{-6 * kDeg, 6 * kDeg, 11}, SweepAxis{-0.08, 0.08, 21}}) {
+  for (const SweepAxis axis : {SweepAxis{-0.0745, 0.0745, 41}, SweepAxis{-6 * kDeg, 6 * kDeg, 11},
+                               SweepAxis{-0.08, 0.08, 21}}) {
     for (int i = 0; i < axis.count; ++i) EXPECT_EQ(axis.value(i), -axis.value(axis.count - 1 - i));
     EXPECT_EQ(axis.value(axis.count / 2), 0.0);
     EXPECT_EQ(axis.value(0), axis.min);
@@ -164,7 +174,8 @@ TEST(SweepCsv, ReadsBackWhatWasWrittenBitForBit) {
 }
 
 std::string sweepText() {
-  const SweepResult result = runSweep(referenceCar(), {{-0.01, 0.01, 2}, {0.0, 0.0, 1}, {0.0, 0.0, 1}});
+  const SweepResult result =
+      runSweep(referenceCar(), {{-0.01, 0.01, 2}, {0.0, 0.0, 1}, {0.0, 0.0, 1}});
   std::ostringstream out;
   writeSweepCsv(result, out);
   return out.str();
@@ -179,7 +190,8 @@ void expectReadError(const std::string& text, std::initializer_list<std::string>
   } catch (const SweepFileError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find(path.string()), std::string::npos) << message;
-    for (const auto& part : parts) EXPECT_NE(message.find(part), std::string::npos) << message << "\n lacks " << part;
+    for (const auto& part : parts)
+      EXPECT_NE(message.find(part), std::string::npos) << message << "\n lacks " << part;
   }
 }
 
@@ -192,7 +204,8 @@ TEST(SweepCsv, MalformedTablesAreRejectedWithLineColumnAndValue) {
   bad_status.replace(bad_status.find(",ok,"), 4, ",fine,");
   expectReadError(bad_status, {":2:", "column 'status'", "got 'fine'"});
   expectReadError("side,r\n", {":1:", "(header)", "the columns side,r_m"});
-  expectReadError(good.substr(0, good.rfind('\n', good.size() - 2) + 1), {"rows", "both sides at every grid point"});
+  expectReadError(good.substr(0, good.rfind('\n', good.size() - 2) + 1),
+                  {"rows", "both sides at every grid point"});
   expectReadError("", {":1:", "the header row"});
 }
 
@@ -239,8 +252,10 @@ TEST(SweepSidecar, ReportsEveryProblemAtOnce) {
   } catch (const SweepSidecarError& e) {
     ASSERT_EQ(e.problems().size(), 4u) << e.what();
     const std::string what = e.what();
-    EXPECT_NE(what.find("grid.r_m.count: got \"41\"; expected a whole number"), std::string::npos) << what;
-    EXPECT_NE(what.find("solver.travel_limits_enforced: got 1; expected true or false"), std::string::npos)
+    EXPECT_NE(what.find("grid.r_m.count: got \"41\"; expected a whole number"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("solver.travel_limits_enforced: got 1; expected true or false"),
+              std::string::npos)
         << what;
     EXPECT_NE(what.find("table_sha265: got an unknown key; expected a key of the top level; "
                         "did you mean table_sha256?"),

@@ -368,16 +368,20 @@ TEST(VehicleFileErrors, TieRodAtADeadPointAtDesign) {
   const std::string text =
       edited("TIEROD_C: [-0.150, 0.380, -0.048]", "TIEROD_C: [ 0.1517, 0.7561, -0.0400]");
   const auto problems = problemsOf(text);
-  EXPECT_TRUE(hasProblem(problems, {"front.hardpoints.TIEROD_U", "not aligned with the steering arm"}))
+  EXPECT_TRUE(
+      hasProblem(problems, {"front.hardpoints.TIEROD_U", "not aligned with the steering arm"}))
       << joined(problems);
 }
 
 // LCA_U almost straight above the LCA axis: it would pass its highest point within the
 // rotation range, so the wheel height no longer fixes the LCA angle.
 TEST(VehicleFileErrors, WheelHeightMustMapOneToOneOntoTheLcaAngle) {
-  const std::string text = edited("  lca_rotation_range_deg: 12\n", "  lca_rotation_range_deg: 45\n");
-  const auto problems = problemsOf(edited(text, "LCA_U:    [ 0.013, 0.737, -0.145]", "LCA_U:    [ 0.013, 0.400, 0.250]"));
-  EXPECT_TRUE(hasProblem(problems, {"front.hardpoints.LCA_U", "monotonically"})) << joined(problems);
+  const std::string text =
+      edited("  lca_rotation_range_deg: 12\n", "  lca_rotation_range_deg: 45\n");
+  const auto problems = problemsOf(
+      edited(text, "LCA_U:    [ 0.013, 0.737, -0.145]", "LCA_U:    [ 0.013, 0.400, 0.250]"));
+  EXPECT_TRUE(hasProblem(problems, {"front.hardpoints.LCA_U", "monotonically"}))
+      << joined(problems);
 }
 
 TEST(VehicleFileErrors, RightSideOnlyProblemNamesTheRightKey) {
@@ -459,14 +463,15 @@ TEST(VehicleFileErrors, EveryProblemIsReported) {
 TEST(VehicleFileErrors, SecondDocumentIsRefused) {
   const std::string text = referenceText() + "---\nschema: steercal.vehicle/1\n";
   const auto second = 2 + std::count(referenceText().begin(), referenceText().end(), '\n');
-  expectSingleProblem(text, {kSource + ":" + std::to_string(second) + ":1: document 2: got a second "
+  expectSingleProblem(text, {kSource + ":" + std::to_string(second) +
+                             ":1: document 2: got a second "
                              "YAML document; expected one document per file"});
 }
 
 TEST(VehicleFileErrors, QuotedNumberIsAString) {
   expectSingleProblem(edited("mass: 14,", "mass: \"14\","),
-                      {at(edited("mass: 14,", "mass: \"14\","), "mass: \"14\""), "bodies.knuckle.mass",
-                       "got \"14\"; expected a number in kg"});
+                      {at(edited("mass: 14,", "mass: \"14\","), "mass: \"14\""),
+                       "bodies.knuckle.mass", "got \"14\"; expected a number in kg"});
 }
 
 TEST(VehicleFileErrors, MissingFileNamesThePath) {

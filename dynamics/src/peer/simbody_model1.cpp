@@ -1,10 +1,11 @@
-// Model 1 in Simbody (DESIGN §3, §8): see simbody_model1.hpp for what is shared with our
-// Model 1 and what is built independently. Compiled without NDEBUG and as C++17 (Debian's
-// Simbody 3.7).
+// Model 1 in Simbody (docs/vehicle-models.md, docs/validation.md): see simbody_model1.hpp for what
+// is shared with our Model 1 and what is built independently. Compiled without NDEBUG and as C++17
+// (Debian's Simbody 3.7).
 
 #include "steercal/dynamics/peer/simbody_model1.hpp"
 
 #include <Simbody.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
@@ -14,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "steercal/common/format.hpp"
 #include "steercal/dynamics/mbs/embedding.hpp"
 #include "steercal/dynamics/vehicle/channels.hpp"
 #include "steercal/dynamics/vehicle/vehicle_forces.hpp"
@@ -23,8 +23,12 @@ namespace steercal::dynamics {
 
 namespace {
 
-SimTK::Vec3 toSimTK(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 fromSimTK(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
+SimTK::Vec3 toSimTK(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+Vec3 fromSimTK(const SimTK::Vec3& v) {
+  return {v[0], v[1], v[2]};
+}
 SimTK::Rotation rotationOf(const Mat3& r) {
   SimTK::Mat33 m;
   for (int i = 0; i < 3; ++i)
@@ -43,19 +47,23 @@ SimTK::Rotation along(const Vec3& direction, SimTK::CoordinateAxis axis) {
   return SimTK::Rotation(SimTK::UnitVec3(toSimTK(direction.normalized())), axis);
 }
 
-/// The spin axis at design from the alignment (DESIGN §2): unit, pointing left on both
+/// The spin axis at design from the alignment (docs/conventions.md): unit, pointing left on both
 /// sides, with δ = atan2(−s_x, s_y) = −side·toe and γ = atan2(−side·s_z, √(s_x²+s_y²)).
 Vec3 designSpinAxis(const Alignment& alignment, Side side) {
   const double delta = -sideSign(side) * alignment.toe, gamma = alignment.camber;
-  return {-std::sin(delta) * std::cos(gamma), std::cos(delta) * std::cos(gamma), -sideSign(side) * std::sin(gamma)};
+  return {-std::sin(delta) * std::cos(gamma), std::cos(delta) * std::cos(gamma),
+          -sideSign(side) * std::sin(gamma)};
 }
 
 /// The rack's prescribed displacement r(t) of the maneuver (position level).
 class RackMotionImplementation final : public SimTK::Motion::Custom::Implementation {
  public:
-  RackMotionImplementation(Maneuver maneuver, double gain) : maneuver_(std::move(maneuver)), gain_(gain) {}
+  RackMotionImplementation(Maneuver maneuver, double gain)
+      : maneuver_(std::move(maneuver)), gain_(gain) {}
   Implementation* clone() const override { return new RackMotionImplementation(*this); }
-  SimTK::Motion::Level getLevel(const SimTK::State&) const override { return SimTK::Motion::Position; }
+  SimTK::Motion::Level getLevel(const SimTK::State&) const override {
+    return SimTK::Motion::Position;
+  }
   void calcPrescribedPosition(const SimTK::State& s, int nq, SimTK::Real* q) const override {
     double r, rd, rdd;
     rackMotion(maneuver_, gain_, s.getTime(), r, rd, rdd);
@@ -66,7 +74,8 @@ class RackMotionImplementation final : public SimTK::Motion::Custom::Implementat
     rackMotion(maneuver_, gain_, s.getTime(), r, rd, rdd);
     for (int i = 0; i < nq; ++i) qdot[i] = rd;
   }
-  void calcPrescribedPositionDotDot(const SimTK::State& s, int nq, SimTK::Real* qdotdot) const override {
+  void calcPrescribedPositionDotDot(const SimTK::State& s, int nq,
+                                    SimTK::Real* qdotdot) const override {
     double r, rd, rdd;
     rackMotion(maneuver_, gain_, s.getTime(), r, rd, rdd);
     for (int i = 0; i < nq; ++i) qdotdot[i] = rdd;
@@ -83,8 +92,8 @@ class AntiRollBarImplementation final : public SimTK::Force::Custom::Implementat
  public:
   AntiRollBarImplementation(SimTK::MobilizedBody left, SimTK::MobilizedBody right, double stiffness)
       : left_(left), right_(right), stiffness_(stiffness) {}
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
-                 SimTK::Vector& mobility_forces) const override {
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
     const double torque = -stiffness_ * twist(s);
     left_.applyOneMobilityForce(s, 0, torque, mobility_forces);
     right_.applyOneMobilityForce(s, 0, torque, mobility_forces);
@@ -120,9 +129,10 @@ TyreForces<double> tyreState(const TyreWheel& w, LongitudinalMode mode, const Si
 /// The four tyres through our tyre law (tyre.hpp), applied at the wheel centres.
 class TyreImplementation final : public SimTK::Force::Custom::Implementation {
  public:
-  TyreImplementation(std::array<TyreWheel, 4> wheels, LongitudinalMode mode) : wheels_(std::move(wheels)), mode_(mode) {}
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::Vector_<SimTK::Vec3>&,
-                 SimTK::Vector&) const override {
+  TyreImplementation(std::array<TyreWheel, 4> wheels, LongitudinalMode mode)
+      : wheels_(std::move(wheels)), mode_(mode) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
     for (const TyreWheel& w : wheels_) {
       const TyreForces<double> f = tyreState(w, mode_, s);
       if (!(f.fz > 0.0)) continue;
@@ -151,7 +161,9 @@ std::vector<double> rackKinks(const Maneuver& maneuver) {
   const SteeringProfile& p = maneuver.steering;
   std::vector<double> times;
   switch (p.shape) {
-    case SteeringShape::RampStep: times = {p.start, p.end}; break;
+    case SteeringShape::RampStep:
+      times = {p.start, p.end};
+      break;
     case SteeringShape::Sine:
       times = {p.start};
       if (p.cycles > 0.0) times.push_back(p.start + p.cycles / p.frequency);
@@ -190,8 +202,8 @@ struct SimbodyModel1::Impl {
   SimTK::MobilizedBody::Slider rack;
   std::array<SimTK::MobilizedBody::Pin, 2> lca, uca;
   std::array<SimTK::MobilizedBody::Ball, 2> knuckle;
-  std::array<TyreWheel, 4> wheels;  // by WheelPosition
-  SimTK::Vec3 chassis_com;          // chassis body frame
+  std::array<TyreWheel, 4> wheels;          // by WheelPosition
+  SimTK::Vec3 chassis_com;                  // chassis body frame
   std::array<SimTK::Vec3, 2> lca_u_on_lca;  // LCA_U in the LCA body frames
   std::array<Vec3, 2> lca_u_design;         // chassis frame
   std::array<Vec3, 2> rear_centre_design;   // chassis frame
@@ -208,12 +220,14 @@ struct SimbodyModel1::Impl {
   std::vector<BodyLink> links;
 
   Impl(const VehicleSpec& vehicle, const Maneuver& m) : spec(vehicle), maneuver(m) {
-    if (maneuver.speed_hold) throw std::invalid_argument("the Simbody peer of Model 1 does not model speed hold");
+    if (maneuver.speed_hold)
+      throw std::invalid_argument("the Simbody peer of Model 1 does not model speed hold");
     const double gain = spec.steering.rack_pinion_gain;
     const Maneuver copy = maneuver;
-    ours = buildVehicleModel(spec, VehicleModelKind::Model1, [copy, gain](double t, double& r, double& rd, double& rdd) {
-      rackMotion(copy, gain, t, r, rd, rdd);
-    });
+    ours = buildVehicleModel(spec, VehicleModelKind::Model1,
+                             [copy, gain](double t, double& r, double& rd, double& rdd) {
+                               rackMotion(copy, gain, t, r, rd, rdd);
+                             });
     equilibrium = solveStaticEquilibrium(spec, ours, mode);
     build();
     fitInitialState();
@@ -224,7 +238,9 @@ struct SimbodyModel1::Impl {
     for (std::size_t k = 0; k < bodies.size(); ++k)
       if (bodies[k].name == name) {
         if (!bodies[k].joint.rotation.isIdentity(0.0))
-          throw std::logic_error("our body '" + name + "' has a turned joint frame; the peer assumes chassis axes at design");
+          throw std::logic_error(
+              "our body '" + name +
+              "' has a turned joint frame; the peer assumes chassis axes at design");
         return static_cast<int>(k);
       }
     throw std::logic_error("our Model 1 has no body named '" + name + "'");
@@ -233,7 +249,8 @@ struct SimbodyModel1::Impl {
   /// Our body's mass properties, as a Simbody body whose frame is at `origin` (chassis
   /// frame, at design), with a part (mass, centre of mass at design, central inertia; the
   /// mass may be negative, to take a part away) added about the body origin.
-  SimTK::Body::Rigid rigid(const std::string& name, const Vec3& origin, const RigidBodySpec& added = {}) {
+  SimTK::Body::Rigid rigid(const std::string& name, const Vec3& origin,
+                           const RigidBodySpec& added = {}) {
     const int k = ourBody(name);
     const Body& b = ours.model.bodies()[static_cast<std::size_t>(k)];
     auto aboutOrigin = [&](double mass, const Vec3& cg, const Mat3& central) {
@@ -244,7 +261,8 @@ struct SimbodyModel1::Impl {
     const double mass = b.mass + added.mass;
     if (!(mass > 0.0)) throw std::logic_error("body '" + name + "' has no mass; Simbody needs one");
     const Vec3 com = (b.mass * cg + added.mass * added.cg) / mass - origin;
-    const Mat3 i = aboutOrigin(b.mass, cg, b.inertia) + aboutOrigin(added.mass, added.cg, added.inertia);
+    const Mat3 i =
+        aboutOrigin(b.mass, cg, b.inertia) + aboutOrigin(added.mass, added.cg, added.inertia);
     const SimTK::Inertia inertia(i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2));
     return SimTK::Body::Rigid(SimTK::MassProperties(mass, toSimTK(com), inertia));
   }
@@ -265,35 +283,44 @@ struct SimbodyModel1::Impl {
     // this leaves the system's kinetic and potential energy, hence its motion, unchanged.
     const Body& our_pinion = ours.model.bodies()[static_cast<std::size_t>(ourBody("pinion"))];
     if (our_pinion.mass != 0.0) throw std::logic_error("the peer expects a massless pinion");
-    const RigidBodySpec moved{1.0, Vec3::Zero(), 0.5 * our_pinion.inertia.trace() * (Mat3::Identity() - x * x.transpose())};
+    const RigidBodySpec moved{
+        1.0, Vec3::Zero(),
+        0.5 * our_pinion.inertia.trace() * (Mat3::Identity() - x * x.transpose())};
     const RigidBodySpec removed{-moved.mass, moved.cg, -moved.inertia};
 
-    chassis = SimTK::MobilizedBody::Free(ground, SimTK::Transform(), rigid("chassis", Vec3::Zero(), removed),
-                                         SimTK::Transform());
+    chassis = SimTK::MobilizedBody::Free(
+        ground, SimTK::Transform(), rigid("chassis", Vec3::Zero(), removed), SimTK::Transform());
     link(chassis, "chassis", Vec3::Zero());
     const int our_chassis = ourBody("chassis");
-    chassis_com = toSimTK(ours.designPosition({our_chassis, ours.model.bodies()[static_cast<std::size_t>(our_chassis)].com}));
-    pinion = SimTK::MobilizedBody::Pin(chassis, SimTK::Transform(along(x, SimTK::ZAxis), SimTK::Vec3(0)),
-                                       rigid("pinion", Vec3::Zero(), moved),
-                                       SimTK::Transform(along(x, SimTK::ZAxis), SimTK::Vec3(0)));
+    chassis_com = toSimTK(ours.designPosition(
+        {our_chassis, ours.model.bodies()[static_cast<std::size_t>(our_chassis)].com}));
+    pinion =
+        SimTK::MobilizedBody::Pin(chassis, SimTK::Transform(along(x, SimTK::ZAxis), SimTK::Vec3(0)),
+                                  rigid("pinion", Vec3::Zero(), moved),
+                                  SimTK::Transform(along(x, SimTK::ZAxis), SimTK::Vec3(0)));
     link(pinion, "pinion", Vec3::Zero());
-    rack = SimTK::MobilizedBody::Slider(chassis, SimTK::Transform(along(y, SimTK::XAxis), SimTK::Vec3(0)), rigid("rack", Vec3::Zero()),
-                                        SimTK::Transform(along(y, SimTK::XAxis), SimTK::Vec3(0)));
+    rack = SimTK::MobilizedBody::Slider(
+        chassis, SimTK::Transform(along(y, SimTK::XAxis), SimTK::Vec3(0)),
+        rigid("rack", Vec3::Zero()), SimTK::Transform(along(y, SimTK::XAxis), SimTK::Vec3(0)));
     link(rack, "rack", Vec3::Zero());
-    SimTK::Motion::Custom(rack, new RackMotionImplementation(maneuver, spec.steering.rack_pinion_gain));
+    SimTK::Motion::Custom(rack,
+                          new RackMotionImplementation(maneuver, spec.steering.rack_pinion_gain));
 
     for (Side side : kBothSides) {
       const std::size_t s = sideIndex(side);
       const FrontCornerSpec& c = spec.front.corner(side);
       const std::string name(sideName(side));
-      const Vec3 lca_b = c[FrontPoint::LCA_B], lca_u = c[FrontPoint::LCA_U], uca_b = c[FrontPoint::UCA_B];
+      const Vec3 lca_b = c[FrontPoint::LCA_B], lca_u = c[FrontPoint::LCA_U],
+                 uca_b = c[FrontPoint::UCA_B];
       const Vec3 spindle = c[FrontPoint::SPINDLE];
       const SimTK::Rotation lca_axis = along(c[FrontPoint::LCA_F] - lca_b, SimTK::ZAxis);
       const SimTK::Rotation uca_axis = along(c[FrontPoint::UCA_F] - uca_b, SimTK::ZAxis);
-      lca[s] = SimTK::MobilizedBody::Pin(chassis, SimTK::Transform(lca_axis, toSimTK(lca_b)), rigid("lca_" + name, lca_b),
+      lca[s] = SimTK::MobilizedBody::Pin(chassis, SimTK::Transform(lca_axis, toSimTK(lca_b)),
+                                         rigid("lca_" + name, lca_b),
                                          SimTK::Transform(lca_axis, SimTK::Vec3(0)));
       link(lca[s], "lca_" + name, lca_b);
-      uca[s] = SimTK::MobilizedBody::Pin(chassis, SimTK::Transform(uca_axis, toSimTK(uca_b)), rigid("uca_" + name, uca_b),
+      uca[s] = SimTK::MobilizedBody::Pin(chassis, SimTK::Transform(uca_axis, toSimTK(uca_b)),
+                                         rigid("uca_" + name, uca_b),
                                          SimTK::Transform(uca_axis, SimTK::Vec3(0)));
       link(uca[s], "uca_" + name, uca_b);
       knuckle[s] = SimTK::MobilizedBody::Ball(lca[s], SimTK::Transform(toSimTK(lca_u - lca_b)),
@@ -302,31 +329,36 @@ struct SimbodyModel1::Impl {
       const Vec3 spin_axis = designSpinAxis(c.alignment, side);
       const SimTK::Rotation spin_frame = along(spin_axis, SimTK::ZAxis);
       const std::string wheel_name = "wheel_f" + name.substr(0, 1);
-      SimTK::MobilizedBody::Pin wheel(knuckle[s], SimTK::Transform(spin_frame, toSimTK(spindle - lca_u)),
-                                      rigid(wheel_name, spindle), SimTK::Transform(spin_frame, SimTK::Vec3(0)));
+      SimTK::MobilizedBody::Pin wheel(
+          knuckle[s], SimTK::Transform(spin_frame, toSimTK(spindle - lca_u)),
+          rigid(wheel_name, spindle), SimTK::Transform(spin_frame, SimTK::Vec3(0)));
       link(wheel, wheel_name, spindle);
       wheels[s] = {wheel, toSimTK(spin_axis), spec.tyres.front};
       lca_u_on_lca[s] = toSimTK(lca_u - lca_b);
       lca_u_design[s] = lca_u;
 
       // Loop closures: the upper ball joint, the tie rod from the rack to the steering arm.
-      SimTK::Constraint::Ball(knuckle[s], toSimTK(c[FrontPoint::UCA_U] - lca_u), uca[s], toSimTK(c[FrontPoint::UCA_U] - uca_b));
-      SimTK::Constraint::Rod(knuckle[s], toSimTK(c[FrontPoint::TIEROD_U] - lca_u), rack, toSimTK(c[FrontPoint::TIEROD_C]),
+      SimTK::Constraint::Ball(knuckle[s], toSimTK(c[FrontPoint::UCA_U] - lca_u), uca[s],
+                              toSimTK(c[FrontPoint::UCA_U] - uca_b));
+      SimTK::Constraint::Rod(knuckle[s], toSimTK(c[FrontPoint::TIEROD_U] - lca_u), rack,
+                             toSimTK(c[FrontPoint::TIEROD_C]),
                              (c[FrontPoint::TIEROD_U] - c[FrontPoint::TIEROD_C]).norm());
 
       // The coil-over: a preloaded spring (tension k·(L − L_design) + P, i.e. a linear
       // spring of rest length L_design − P/k) and a damper on the same line.
       const Vec3 top = c[FrontPoint::SPRING_C], bottom = c[FrontPoint::SPRING_A];
       const double k = spec.front.spring.stiffness, length = (top - bottom).norm();
-      SimTK::Force::TwoPointLinearSpring(forces, chassis, toSimTK(top), lca[s], toSimTK(bottom - lca_b), k,
+      SimTK::Force::TwoPointLinearSpring(forces, chassis, toSimTK(top), lca[s],
+                                         toSimTK(bottom - lca_b), k,
                                          length - equilibrium.preloads.front[s] / k);
-      SimTK::Force::TwoPointLinearDamper(forces, chassis, toSimTK(top), lca[s], toSimTK(bottom - lca_b), spec.front.damper.damping);
+      SimTK::Force::TwoPointLinearDamper(forces, chassis, toSimTK(top), lca[s],
+                                         toSimTK(bottom - lca_b), spec.front.damper.damping);
     }
 
-    const Vec3 axle_centre =
-        0.5 * (spec.rear.corner(Side::Left)[RearPoint::SPINDLE] + spec.rear.corner(Side::Right)[RearPoint::SPINDLE]);
-    axle = SimTK::MobilizedBody::Free(chassis, SimTK::Transform(toSimTK(axle_centre)), rigid("rear_axle", axle_centre),
-                                      SimTK::Transform());
+    const Vec3 axle_centre = 0.5 * (spec.rear.corner(Side::Left)[RearPoint::SPINDLE] +
+                                    spec.rear.corner(Side::Right)[RearPoint::SPINDLE]);
+    axle = SimTK::MobilizedBody::Free(chassis, SimTK::Transform(toSimTK(axle_centre)),
+                                      rigid("rear_axle", axle_centre), SimTK::Transform());
     link(axle, "rear_axle", axle_centre);
     for (Side side : kBothSides) {
       const std::size_t s = sideIndex(side);
@@ -334,23 +366,27 @@ struct SimbodyModel1::Impl {
       const Vec3 centre = c[RearPoint::SPINDLE], spin_axis = designSpinAxis(c.alignment, side);
       const SimTK::Rotation spin_frame = along(spin_axis, SimTK::ZAxis);
       const std::string wheel_name = "wheel_r" + std::string(sideName(side).substr(0, 1));
-      SimTK::MobilizedBody::Pin wheel(axle, SimTK::Transform(spin_frame, toSimTK(centre - axle_centre)), rigid(wheel_name, centre),
-                                      SimTK::Transform(spin_frame, SimTK::Vec3(0)));
+      SimTK::MobilizedBody::Pin wheel(
+          axle, SimTK::Transform(spin_frame, toSimTK(centre - axle_centre)),
+          rigid(wheel_name, centre), SimTK::Transform(spin_frame, SimTK::Vec3(0)));
       link(wheel, wheel_name, centre);
       wheels[2 + s] = {wheel, toSimTK(spin_axis), spec.tyres.rear};
       rear_centre_design[s] = centre;
 
-      for (auto [chassis_end, axle_end] : {std::pair{RearPoint::LOWER_LINK_C, RearPoint::LOWER_LINK_A},
-                                           std::pair{RearPoint::UPPER_LINK_C, RearPoint::UPPER_LINK_A}})
-        SimTK::Constraint::Rod(axle, toSimTK(c[axle_end] - axle_centre), chassis, toSimTK(c[chassis_end]),
-                               (c[axle_end] - c[chassis_end]).norm());
+      for (auto [chassis_end, axle_end] :
+           {std::pair{RearPoint::LOWER_LINK_C, RearPoint::LOWER_LINK_A},
+            std::pair{RearPoint::UPPER_LINK_C, RearPoint::UPPER_LINK_A}})
+        SimTK::Constraint::Rod(axle, toSimTK(c[axle_end] - axle_centre), chassis,
+                               toSimTK(c[chassis_end]), (c[axle_end] - c[chassis_end]).norm());
 
       const double k = spec.rear.spring.stiffness;
       const Vec3 top = c[RearPoint::SPRING_C], bottom = c[RearPoint::SPRING_A];
-      SimTK::Force::TwoPointLinearSpring(forces, chassis, toSimTK(top), axle, toSimTK(bottom - axle_centre), k,
+      SimTK::Force::TwoPointLinearSpring(forces, chassis, toSimTK(top), axle,
+                                         toSimTK(bottom - axle_centre), k,
                                          (top - bottom).norm() - equilibrium.preloads.rear[s] / k);
       SimTK::Force::TwoPointLinearDamper(forces, chassis, toSimTK(c[RearPoint::SHOCK_C]), axle,
-                                         toSimTK(c[RearPoint::SHOCK_A] - axle_centre), spec.rear.damper.damping);
+                                         toSimTK(c[RearPoint::SHOCK_A] - axle_centre),
+                                         spec.rear.damper.damping);
     }
 
     // The rack–pinion gear r = c·θ_pinion: f(r, θ) = r − c·θ = 0.
@@ -358,11 +394,14 @@ struct SimbodyModel1::Impl {
     coefficients[0] = 1.0;
     coefficients[1] = -spec.steering.rack_pinion_gain;
     coefficients[2] = 0.0;
-    SimTK::Constraint::CoordinateCoupler(matter, new SimTK::Function::Linear(coefficients),
-                                         std::vector<SimTK::MobilizedBodyIndex>{rack.getMobilizedBodyIndex(), pinion.getMobilizedBodyIndex()},
-                                         std::vector<SimTK::MobilizerQIndex>{SimTK::MobilizerQIndex(0), SimTK::MobilizerQIndex(0)});
+    SimTK::Constraint::CoordinateCoupler(
+        matter, new SimTK::Function::Linear(coefficients),
+        std::vector<SimTK::MobilizedBodyIndex>{rack.getMobilizedBodyIndex(),
+                                               pinion.getMobilizedBodyIndex()},
+        std::vector<SimTK::MobilizerQIndex>{SimTK::MobilizerQIndex(0), SimTK::MobilizerQIndex(0)});
 
-    SimTK::Force::Custom(forces, new AntiRollBarImplementation(lca[0], lca[1], spec.front.anti_roll_bar.stiffness));
+    SimTK::Force::Custom(
+        forces, new AntiRollBarImplementation(lca[0], lca[1], spec.front.anti_roll_bar.stiffness));
     SimTK::Force::Custom(forces, new TyreImplementation(wheels, mode));
     SimTK::Force::UniformGravity(forces, matter, toSimTK(ours.model.gravity));
     system.realizeTopology();
@@ -371,7 +410,8 @@ struct SimbodyModel1::Impl {
   /// Fits every mobilizer to our assembled initial state: the equilibrium pose rolling at the
   /// maneuver's speed, as simulate() starts it.
   void fitInitialState() {
-    const VehicleForces our_forces = makeVehicleForces(spec, ours, equilibrium.preloads, {mode, std::nullopt});
+    const VehicleForces our_forces =
+        makeVehicleForces(spec, ours, equilibrium.preloads, {mode, std::nullopt});
     Embedding<double> system_ours(ours.model, ours.independent);
     for (const auto& element : our_forces.elements) system_ours.addForceElement(element);
     system_ours.setCoordinates(equilibrium.q);
@@ -390,7 +430,8 @@ struct SimbodyModel1::Impl {
     target[0] = {SimTK::Transform(), SimTK::Vec3(0), SimTK::Vec3(0)};
     for (const BodyLink& l : links) {
       const BodyMotion<double>& b = motion[static_cast<std::size_t>(l.ours)];
-      const Vec3 offset = b.rotation * (l.design_origin - ours.designPosition({l.ours, Vec3::Zero()}));
+      const Vec3 offset =
+          b.rotation * (l.design_origin - ours.designPosition({l.ours, Vec3::Zero()}));
       Kinematic& t = target[static_cast<std::size_t>(l.mobod.getMobilizedBodyIndex())];
       t.x = SimTK::Transform(rotationOf(b.rotation), toSimTK(b.origin + offset));
       t.v = toSimTK(b.velocity + b.omega.cross(offset));
@@ -399,7 +440,8 @@ struct SimbodyModel1::Impl {
 
     initial = system.getDefaultState();
     for (const BodyLink& l : links) {
-      const Kinematic& p = target[static_cast<std::size_t>(l.mobod.getParentMobilizedBody().getMobilizedBodyIndex())];
+      const Kinematic& p = target[static_cast<std::size_t>(
+          l.mobod.getParentMobilizedBody().getMobilizedBodyIndex())];
       const Kinematic& b = target[static_cast<std::size_t>(l.mobod.getMobilizedBodyIndex())];
       const SimTK::Transform x_gf = p.x * l.mobod.getDefaultInboardFrame();
       const SimTK::Transform x_gm = b.x * l.mobod.getDefaultOutboardFrame();
@@ -407,7 +449,8 @@ struct SimbodyModel1::Impl {
     }
     system.realize(initial, SimTK::Stage::Position);
     for (const BodyLink& l : links) {
-      const Kinematic& p = target[static_cast<std::size_t>(l.mobod.getParentMobilizedBody().getMobilizedBodyIndex())];
+      const Kinematic& p = target[static_cast<std::size_t>(
+          l.mobod.getParentMobilizedBody().getMobilizedBodyIndex())];
       const Kinematic& b = target[static_cast<std::size_t>(l.mobod.getMobilizedBodyIndex())];
       const SimTK::Transform x_gf = p.x * l.mobod.getDefaultInboardFrame();
       const SimTK::Transform x_gm = b.x * l.mobod.getDefaultOutboardFrame();
@@ -427,12 +470,16 @@ struct SimbodyModel1::Impl {
       fit.position = std::max(fit.position, fromSimTK(x.p() - b.x.p()).lpNorm<Eigen::Infinity>());
       fit.rotation = std::max(fit.rotation, maxAbs(x.R().asMat33() - b.x.R().asMat33()));
     }
-    fit.constraint_position = matter.getQErr(initial).size() ? matter.getQErr(initial).normInf() : 0.0;
-    fit.constraint_velocity = matter.getUErr(initial).size() ? matter.getUErr(initial).normInf() : 0.0;
-    if (!(fit.position < 1e-9 && fit.rotation < 1e-9 && fit.constraint_position < 1e-9 && fit.constraint_velocity < 1e-8))
-      throw std::runtime_error(formatted("the Simbody model does not reproduce our initial state: body origins %.3g m, "
-                                         "rotations %.3g, constraint errors %.3g (position), %.3g (velocity)",
-                                         fit.position, fit.rotation, fit.constraint_position, fit.constraint_velocity));
+    fit.constraint_position =
+        matter.getQErr(initial).size() ? matter.getQErr(initial).normInf() : 0.0;
+    fit.constraint_velocity =
+        matter.getUErr(initial).size() ? matter.getUErr(initial).normInf() : 0.0;
+    if (!(fit.position < 1e-9 && fit.rotation < 1e-9 && fit.constraint_position < 1e-9 &&
+          fit.constraint_velocity < 1e-8))
+      throw std::runtime_error(fmt::format(
+          "the Simbody model does not reproduce our initial state: body origins {:.3g} m, "
+          "rotations {:.3g}, constraint errors {:.3g} (position), {:.3g} (velocity)",
+          fit.position, fit.rotation, fit.constraint_position, fit.constraint_velocity));
     system.project(initial, 1e-13);
     system.realize(initial, SimTK::Stage::Acceleration);
   }
@@ -451,10 +498,13 @@ struct SimbodyModel1::Impl {
       return;
     }
     std::vector<int> unknown;
-    for (const SimTK::MobilizedBody* b : {static_cast<const SimTK::MobilizedBody*>(&pinion), static_cast<const SimTK::MobilizedBody*>(&uca[0]),
-                                          static_cast<const SimTK::MobilizedBody*>(&uca[1]), static_cast<const SimTK::MobilizedBody*>(&knuckle[0]),
+    for (const SimTK::MobilizedBody* b : {static_cast<const SimTK::MobilizedBody*>(&pinion),
+                                          static_cast<const SimTK::MobilizedBody*>(&uca[0]),
+                                          static_cast<const SimTK::MobilizedBody*>(&uca[1]),
+                                          static_cast<const SimTK::MobilizedBody*>(&knuckle[0]),
                                           static_cast<const SimTK::MobilizedBody*>(&knuckle[1])})
-      for (int i = 0; i < b->getNumU(s); ++i) unknown.push_back(static_cast<int>(b->getFirstUIndex(s)) + i);
+      for (int i = 0; i < b->getNumU(s); ++i)
+        unknown.push_back(static_cast<int>(b->getFirstUIndex(s)) + i);
     // The velocity errors are linear in u: their Jacobian column by column.
     const SimTK::Vector error = matter.getUErr(s);
     Eigen::MatrixXd jacobian(error.size(), static_cast<Eigen::Index>(unknown.size()));
@@ -465,14 +515,18 @@ struct SimbodyModel1::Impl {
       s.updU()[unknown[j]] = saved + 1.0;
       system.realize(s, SimTK::Stage::Velocity);
       const SimTK::Vector& e = matter.getUErr(s);
-      for (int r = 0; r < error.size(); ++r) jacobian(r, static_cast<Eigen::Index>(j)) = e[r] - error[r];
+      for (int r = 0; r < error.size(); ++r)
+        jacobian(r, static_cast<Eigen::Index>(j)) = e[r] - error[r];
       s.updU()[unknown[j]] = saved;
     }
     const Eigen::VectorXd du = jacobian.colPivHouseholderQr().solve(rhs);
-    for (std::size_t j = 0; j < unknown.size(); ++j) s.updU()[unknown[j]] += du[static_cast<Eigen::Index>(j)];
+    for (std::size_t j = 0; j < unknown.size(); ++j)
+      s.updU()[unknown[j]] += du[static_cast<Eigen::Index>(j)];
     system.realize(s, SimTK::Stage::Velocity);
     const double left = matter.getUErr(s).normInf();
-    if (!(left < 1e-10)) throw std::runtime_error(formatted("the rack's velocity jump left a velocity constraint error of %.3g", left));
+    if (!(left < 1e-10))
+      throw std::runtime_error(
+          fmt::format("the rack's velocity jump left a velocity constraint error of {:.3g}", left));
   }
 
   std::vector<double> channels(const SimTK::State& s) const {
@@ -482,7 +536,8 @@ struct SimbodyModel1::Impl {
     const SimTK::Vec3 velocity = ~r * chassis.findStationVelocityInGround(s, chassis_com);
     const SimTK::Vec3 omega = ~r * chassis.getBodyAngularVelocity(s);
     // R = Rz(ψ)·Ry(θ)·Rx(φ): R₂₀ = −sin θ, R₂₁ = cos θ sin φ, R₂₂ = cos θ cos φ.
-    const double roll = std::atan2(rm(2, 1), rm(2, 2)), pitch = -std::asin(std::clamp(rm(2, 0), -1.0, 1.0));
+    const double roll = std::atan2(rm(2, 1), rm(2, 2)),
+                 pitch = -std::asin(std::clamp(rm(2, 0), -1.0, 1.0));
     auto steer = [&](std::size_t wheel) {
       const TyreWheel& w = wheels[wheel];
       const SimTK::Vec3 axis = ~r * (w.body.getBodyRotation(s) * w.axis);
@@ -525,11 +580,15 @@ SimbodyModel1::SimbodyModel1(const VehicleSpec& spec, const Maneuver& maneuver)
 
 SimbodyModel1::~SimbodyModel1() = default;
 
-const SimbodyModel1::FitReport& SimbodyModel1::initialFit() const { return impl_->fit; }
+const SimbodyModel1::FitReport& SimbodyModel1::initialFit() const {
+  return impl_->fit;
+}
 
 SimulationResult SimbodyModel1::simulate(double accuracy, double output_interval, RackKink kink) {
   if (!(accuracy > 0.0) || !(output_interval > 0.0))
-    throw std::invalid_argument(formatted("accuracy and output interval must be positive, got %g and %g", accuracy, output_interval));
+    throw std::invalid_argument(
+        fmt::format("accuracy and output interval must be positive, got {:g} and {:g}", accuracy,
+                    output_interval));
   Impl& m = *impl_;
   SimulationResult result;
   result.columns = simulationChannels();
@@ -566,7 +625,8 @@ SimulationResult SimbodyModel1::simulate(double accuracy, double output_interval
     stepper.stepTo(at_kink ? segment_end - kKinkStep : segment_end);
     state = integrator.getState();
     result.statistics.steps += integrator.getNumStepsTaken();
-    result.statistics.rejected_steps += integrator.getNumStepsAttempted() - integrator.getNumStepsTaken();
+    result.statistics.rejected_steps +=
+        integrator.getNumStepsAttempted() - integrator.getNumStepsTaken();
     result.statistics.rhs_calls += integrator.getNumRealizations();
     if (!at_kink) {
       record(state);
@@ -596,7 +656,8 @@ double SimbodyModel1::secondsPerEvaluation(int repeats) {
     s.invalidateAllCacheAtOrAbove(SimTK::Stage::Position);
     const auto start = std::chrono::steady_clock::now();
     m.system.realize(s, SimTK::Stage::Acceleration);
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::nth_element(seconds.begin(), seconds.begin() + repeats / 2, seconds.end());
   return seconds[static_cast<std::size_t>(repeats / 2)];

@@ -10,8 +10,9 @@ namespace steercal::dynamics {
 
 LinearModelParameters linearModelParameters(const VehicleSpec& spec) {
   LinearModelParameters p;
-  const VehicleModel full = buildVehicleModel(spec, VehicleModelKind::Model1,
-                                              [](double, double& r, double& rdot, double& rddot) { r = rdot = rddot = 0.0; });
+  const VehicleModel full = buildVehicleModel(
+      spec, VehicleModelKind::Model1,
+      [](double, double& r, double& rdot, double& rddot) { r = rdot = rddot = 0.0; });
   std::vector<RigidBodySpec> parts;
   for (std::size_t k = 0; k < full.model.bodies().size(); ++k) {
     const Body& b = full.model.bodies()[k];
@@ -26,22 +27,30 @@ LinearModelParameters linearModelParameters(const VehicleSpec& spec) {
   const StaticEquilibrium rest = solveStaticEquilibrium(spec, full);
   p.wheel_load = rest.wheel_load;
   auto corneringStiffness = [](const TyreSpec& t, double fz) {
-    return t.cornering_stiffness * std::sin(2.0 * std::atan(fz / (2.0 * t.nominal_load))) / std::sin(2.0 * std::atan(0.5));
+    return t.cornering_stiffness * std::sin(2.0 * std::atan(fz / (2.0 * t.nominal_load))) /
+           std::sin(2.0 * std::atan(0.5));
   };
-  p.front_cornering = corneringStiffness(spec.tyres.front, p.wheel_load[0]) + corneringStiffness(spec.tyres.front, p.wheel_load[1]);
-  p.rear_cornering = corneringStiffness(spec.tyres.rear, p.wheel_load[2]) + corneringStiffness(spec.tyres.rear, p.wheel_load[3]);
+  p.front_cornering = corneringStiffness(spec.tyres.front, p.wheel_load[0]) +
+                      corneringStiffness(spec.tyres.front, p.wheel_load[1]);
+  p.rear_cornering = corneringStiffness(spec.tyres.rear, p.wheel_load[2]) +
+                     corneringStiffness(spec.tyres.rear, p.wheel_load[3]);
   SweepGrid design;
   design.rack = {0.0, 0.0, 1};
   design.height = {0.0, 0.0, 1};
   design.roll = {0.0, 0.0, 1};
   const SweepResult sweep = runSweep(spec, design);
-  p.steer_gain = 0.5 * (sweep.at(Side::Left, 0, 0, 0).ddelta_dr + sweep.at(Side::Right, 0, 0, 0).ddelta_dr);
-  p.rolling_resistance = 0.5 * (spec.tyres.front.rolling_resistance + spec.tyres.rear.rolling_resistance);
+  p.steer_gain =
+      0.5 * (sweep.at(Side::Left, 0, 0, 0).ddelta_dr + sweep.at(Side::Right, 0, 0, 0).ddelta_dr);
+  p.rolling_resistance =
+      0.5 * (spec.tyres.front.rolling_resistance + spec.tyres.rear.rolling_resistance);
   return p;
 }
 
-SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver, const SimulationOptions& options) {
-  if (!(options.dt > 0.0)) throw std::invalid_argument("the step must be positive, got " + std::to_string(options.dt) + " s");
+SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver,
+                                const SimulationOptions& options) {
+  if (!(options.dt > 0.0))
+    throw std::invalid_argument("the step must be positive, got " + std::to_string(options.dt) +
+                                " s");
   const LinearModelParameters p = linearModelParameters(spec);
   const double dt = options.integrator == IntegratorKind::Adaptive ? 1e-3 : options.dt;
   const double interval = options.output_interval > 0.0 ? options.output_interval : dt;
@@ -66,7 +75,8 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
     out.rear_force = -p.rear_cornering * alpha_rear;
     out.ay = (out.front_force + out.rear_force) / p.mass;
     out.d.v = out.ay - s.speed * s.r;
-    out.d.r = (p.front_distance * out.front_force - p.rear_distance * out.rear_force) / p.yaw_inertia;
+    out.d.r =
+        (p.front_distance * out.front_force - p.rear_distance * out.rear_force) / p.yaw_inertia;
     out.d.speed = maneuver.speed_hold ? 0.0 : -p.rolling_resistance * g;
     out.d.heading = s.r;
     return out;
@@ -98,17 +108,19 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
   };
   while (t < maneuver.duration - 1e-12) {
     const double h = std::min(dt, maneuver.duration - t);
-    const State k1 = rates(s, t).d, k2 = rates(add(s, k1, h / 2), t + h / 2).d, k3 = rates(add(s, k2, h / 2), t + h / 2).d,
-                k4 = rates(add(s, k3, h), t + h).d;
-    s = State{s.v + h / 6 * (k1.v + 2 * k2.v + 2 * k3.v + k4.v), s.r + h / 6 * (k1.r + 2 * k2.r + 2 * k3.r + k4.r),
+    const State k1 = rates(s, t).d, k2 = rates(add(s, k1, h / 2), t + h / 2).d,
+                k3 = rates(add(s, k2, h / 2), t + h / 2).d, k4 = rates(add(s, k3, h), t + h).d;
+    s = State{s.v + h / 6 * (k1.v + 2 * k2.v + 2 * k3.v + k4.v),
+              s.r + h / 6 * (k1.r + 2 * k2.r + 2 * k3.r + k4.r),
               s.speed + h / 6 * (k1.speed + 2 * k2.speed + 2 * k3.speed + k4.speed),
               s.heading + h / 6 * (k1.heading + 2 * k2.heading + 2 * k3.heading + k4.heading)};
     t += h;
     result.statistics.steps += 1;
     result.statistics.rhs_calls += 4;
     if (!std::isfinite(s.v) || !std::isfinite(s.r) || !(s.speed > 0.0))
-      throw SimulationError("the linear model diverged at t = " + std::to_string(t) + " s: v = " + std::to_string(s.v) +
-                            " m/s, r = " + std::to_string(s.r) + " rad/s, V = " + std::to_string(s.speed) + " m/s");
+      throw SimulationError("the linear model diverged at t = " + std::to_string(t) +
+                            " s: v = " + std::to_string(s.v) + " m/s, r = " + std::to_string(s.r) +
+                            " rad/s, V = " + std::to_string(s.speed) + " m/s");
     if (t >= next_output - 1e-9 * interval || t >= maneuver.duration - 1e-12) {
       record(s, t);
       next_output += interval;

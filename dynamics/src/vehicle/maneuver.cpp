@@ -45,7 +45,8 @@ void SteeringProfile::evaluate(double t, double& v, double& rate, double& accele
   }
 }
 
-void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot, double& rddot) {
+void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
+                double& rddot) {
   maneuver.steering.evaluate(t, r, rdot, rddot);
   if (maneuver.steering.input == SteeringInput::SteeringWheel) {
     r *= gain;

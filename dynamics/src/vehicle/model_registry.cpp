@@ -8,16 +8,31 @@ namespace steercal::dynamics {
 
 const std::vector<VehicleModelEntry>& vehicleModels() {
   static const std::vector<VehicleModelEntry> models = {
-      {VehicleModelKind::Model1, "1",
+      {VehicleModelKind::Model1,
+       "1",
        "the full multibody model: UCA and LCA bodies, ball joints, tie rods, rack and pinion",
-       false, {&kDoubleWishbone, true, false}, {14, 28, 13, 15}},
-      {VehicleModelKind::Model2, "2", "Model 1 with the UCA as a revolute-spherical composite, its mass split",
-       false, {&kRevoluteSphericalComposite, true, false}, {12, 26, 11, 15}},
-      {VehicleModelKind::Model3, "3", "Model 2 with the wheel spins decoupled (wheel mass on the carriers)",
-       false, {&kRevoluteSphericalComposite, true, true}, {12, 26, 11, 15}},
-      {VehicleModelKind::Model4, "4",
-       "the real-time model: front wheels on the LCAs, steered by fitted functions (needs --coeffs)",
-       true, {&kSwingArm, false, true}, {9, 19, 4, 15}},
+       false,
+       {&kDoubleWishbone, true, false},
+       {14, 28, 13, 15}},
+      {VehicleModelKind::Model2,
+       "2",
+       "Model 1 with the UCA as a revolute-spherical composite, its mass split",
+       false,
+       {&kRevoluteSphericalComposite, true, false},
+       {12, 26, 11, 15}},
+      {VehicleModelKind::Model3,
+       "3",
+       "Model 2 with the wheel spins decoupled (wheel mass on the carriers)",
+       false,
+       {&kRevoluteSphericalComposite, true, true},
+       {12, 26, 11, 15}},
+      {VehicleModelKind::Model4,
+       "4",
+       "the real-time model: front wheels on the LCAs, steered by fitted functions (needs "
+       "--coeffs)",
+       true,
+       {&kSwingArm, false, true},
+       {9, 19, 4, 15}},
   };
   return models;
 }
@@ -40,6 +55,8 @@ std::vector<std::string> vehicleModelNames() {
   return names;
 }
 
-const char* vehicleModelName(VehicleModelKind kind) { return vehicleModel(kind).name; }
+const char* vehicleModelName(VehicleModelKind kind) {
+  return vehicleModel(kind).name;
+}
 
 }  // namespace steercal::dynamics

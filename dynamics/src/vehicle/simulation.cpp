@@ -1,16 +1,19 @@
 #include "steercal/dynamics/vehicle/simulation.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "steercal/common/atomic_file.hpp"
-#include "steercal/common/format.hpp"
 
 namespace steercal::dynamics {
 
-const char* integratorName(IntegratorKind kind) { return enumName(kIntegratorNames, kind).data(); }
+const char* integratorName(IntegratorKind kind) {
+  return enumName(kIntegratorNames, kind).data();
+}
 
 std::vector<double> SimulationResult::column(const std::string& name) const {
   for (std::size_t c = 0; c < columns.size(); ++c)
@@ -24,14 +27,16 @@ std::vector<double> SimulationResult::column(const std::string& name) const {
 }
 
 /// One output row at the system's last evaluation.
-std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
-                             const Eigen::VectorXd& qdd_independent, double t) {
+std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces,
+                                    const Embedding<double>& system,
+                                    const Eigen::VectorXd& qdd_independent, double t) {
   const auto& bodies = system.bodies();
   const Eigen::VectorXd& q = system.coordinates();
   Eigen::VectorXd qdd;
   system.fullAccelerations(qdd_independent, qdd);
   const int n = vehicle.model.coordinateCount();
-  const BodyPoint cg{vehicle.chassis, vehicle.model.bodies()[static_cast<std::size_t>(vehicle.chassis)].com};
+  const BodyPoint cg{vehicle.chassis,
+                     vehicle.model.bodies()[static_cast<std::size_t>(vehicle.chassis)].com};
   const PointMotion<double> c = pointMotion(bodies, cg, n);
   const Mat3& r = bodies[static_cast<std::size_t>(vehicle.chassis)].rotation;
   const Vec3 acceleration = r.transpose() * (c.V * qdd + c.accel_bias);
@@ -39,7 +44,8 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
   const Vec3 omega = r.transpose() * bodies[static_cast<std::size_t>(vehicle.chassis)].omega;
   auto steer = [&](std::size_t wheel) {
     const WheelIndices& w = vehicle.wheels[wheel];
-    const Vec3 s = r.transpose() * bodies[static_cast<std::size_t>(w.body)].rotation * w.spin_axis_in_body;
+    const Vec3 s =
+        r.transpose() * bodies[static_cast<std::size_t>(w.body)].rotation * w.spin_axis_in_body;
     return std::atan2(-s.x(), s.y());
   };
   ChannelSample sample;
@@ -55,7 +61,8 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
   sample.delta_fr_rad = steer(1);
   sample.ax_mps2 = acceleration.x();
   sample.pitch_rad = q[vehicle.coordinate(VehicleCoordinate::ChassisPitch)];
-  const ForceInput<double> in{vehicle.model, bodies, q, system.speeds(), t, {}};  // tyres read no inputs
+  const ForceInput<double> in{vehicle.model,   bodies, q,
+                              system.speeds(), t,      {}};  // tyres read no inputs
   for (std::size_t k = 0; k < forces.tyres.size(); ++k) {
     const TyreForces<double> f = forces.tyres[k]->evaluate(in);
     sample.fx_n[k] = f.fx;
@@ -79,7 +86,8 @@ namespace {
 std::string stateText(const IntegrationState& s, const std::vector<int>& independent) {
   std::string text;
   for (Eigen::Index i = 0; i < s.q.size(); ++i)
-    text += formatted("%sq[%d] = %.6g, qd = %.6g", i ? "; " : "", independent[static_cast<std::size_t>(i)], s.q[i], s.qd[i]);
+    text += fmt::format("{}q[{}] = {:.6g}, qd = {:.6g}", i ? "; " : "",
+                        independent[static_cast<std::size_t>(i)], s.q[i], s.qd[i]);
   return text;
 }
 
@@ -88,7 +96,9 @@ std::string stateText(const IntegrationState& s, const std::vector<int>& indepen
 namespace {
 
 RackMotion rackOf(const Maneuver& maneuver, double gain) {
-  return [&maneuver, gain](double t, double& r, double& rdot, double& rddot) { rackMotion(maneuver, gain, t, r, rdot, rddot); };
+  return [&maneuver, gain](double t, double& r, double& rdot, double& rddot) {
+    rackMotion(maneuver, gain, t, r, rdot, rddot);
+  };
 }
 
 }  // namespace
@@ -111,8 +121,8 @@ VehicleRun::VehicleRun(const VehicleSpec& spec, VehicleModelKind kind, const Man
   setUp(spec);
 }
 
-VehicleRun::VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec, const Maneuver& maneuver,
-                       const SimulationOptions& options)
+VehicleRun::VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
+                       const Maneuver& maneuver, const SimulationOptions& options)
     : maneuver_(maneuver),
       options_(options),
       vehicle_(std::move(vehicle)),
@@ -124,7 +134,8 @@ VehicleRun::VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const Vehicl
 void VehicleRun::setUp(const VehicleSpec& spec) {
   const VehicleModel& vehicle = *vehicle_;
   const Maneuver& maneuver = maneuver_;
-  if (!(options_.dt > 0.0)) throw std::invalid_argument(formatted("the step must be positive, got %g s", options_.dt));
+  if (!(options_.dt > 0.0))
+    throw std::invalid_argument(fmt::format("the step must be positive, got {:g} s", options_.dt));
   ForceOptions force_options{options_.longitudinal, std::nullopt};
   double total_mass = 0.0;
   for (const Body& b : vehicle.model.bodies()) total_mass += b.mass;
@@ -132,7 +143,8 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
     const SpeedHold hold{maneuver.initial_speed, 1.0 * total_mass, 0.2 * total_mass};
     force_options.speed_hold = hold;
     state_.z = Eigen::VectorXd::Zero(kSpeedHoldStateCount);
-    integrator_inputs_.z_rate = [hold](const IntegrationState&, ValueView u, Eigen::VectorXd& z_rate) {
+    integrator_inputs_.z_rate = [hold](const IntegrationState&, ValueView u,
+                                       Eigen::VectorXd& z_rate) {
       z_rate[kSpeedHoldIntegral] = hold.integralRate(u[kSteeringSpeed]);
     };
   }
@@ -144,9 +156,10 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   // At rest at design ride height, then rolling at the initial speed.
   state_.q = equilibrium_.q(vehicle.independent);
   state_.qd = rollingSpeeds(spec, vehicle, equilibrium_, maneuver.initial_speed);
-  method_ = options_.integrator == IntegratorKind::ExplicitEuler       ? FixedStepMethod::ExplicitEuler
-            : options_.integrator == IntegratorKind::SemiImplicitEuler ? FixedStepMethod::SemiImplicitEuler
-                                                                        : FixedStepMethod::RungeKutta4;
+  method_ = options_.integrator == IntegratorKind::ExplicitEuler ? FixedStepMethod::ExplicitEuler
+            : options_.integrator == IntegratorKind::SemiImplicitEuler
+                ? FixedStepMethod::SemiImplicitEuler
+                : FixedStepMethod::RungeKutta4;
   // The first evaluation sees V = 0, as the static setup; outputs from then on see the
   // initial speed, and each step the speed of the evaluation before it.
   system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());
@@ -163,14 +176,15 @@ void VehicleRun::advance(double until) {
   const double t0 = state_.t;
   try {
     if (options_.integrator == IntegratorKind::Adaptive) {
-      integrateAdaptive(system_, state_, until, options_.adaptive, statistics_, {}, integrator_inputs_);
+      integrateAdaptive(system_, state_, until, options_.adaptive, statistics_, {},
+                        integrator_inputs_);
     } else {
       // Time as k·dt, not a running sum, so that samples land exactly on the maneuver's
       // corners (a ramp's start) whatever the rounding.
       const bool full = until - t0 >= options_.dt;
       const double t_end = full ? static_cast<double>(steps_ + 1) * options_.dt : until;
-      step(system_, state_, std::min(options_.dt, until - t0), method_, statistics_, workspace_, integrator_inputs_,
-           t_end);
+      step(system_, state_, std::min(options_.dt, until - t0), method_, statistics_, workspace_,
+           integrator_inputs_, t_end);
       if (full) ++steps_;
     }
   } catch (const std::runtime_error& e) {
@@ -178,18 +192,22 @@ void VehicleRun::advance(double until) {
   }
   for (Eigen::Index i = 0; i < state_.q.size(); ++i)
     if (!std::isfinite(state_.q[i]) || !std::isfinite(state_.qd[i]))
-      throw SimulationError(formatted("Model %s diverged at t = %.6g s; state: %s", vehicleModelName(vehicle_->kind), state_.t,
-                                      stateText(state_, system_.independent()).c_str()));
+      throw SimulationError(fmt::format("Model {} diverged at t = {:.6g} s; state: {}",
+                                        vehicleModelName(vehicle_->kind), state_.t,
+                                        stateText(state_, system_.independent()).c_str()));
   const Eigen::VectorXd& q = system_.coordinates();
   if (std::abs(q[vehicle_->coordinate(VehicleCoordinate::ChassisRoll)]) > 1.0 ||
       std::abs(q[vehicle_->coordinate(VehicleCoordinate::ChassisPitch)]) > 1.0)
-    throw SimulationError(formatted("Model %s diverged at t = %.6g s: the chassis rolled or pitched beyond 1 rad; state: %s",
-                                    vehicleModelName(vehicle_->kind), state_.t, stateText(state_, system_.independent()).c_str()));
+    throw SimulationError(fmt::format(
+        "Model {} diverged at t = {:.6g} s: the chassis rolled or pitched beyond 1 rad; state: {}",
+        vehicleModelName(vehicle_->kind), state_.t,
+        stateText(state_, system_.independent()).c_str()));
 }
 
 SimulationError VehicleRun::stopped(const std::runtime_error& e) const {
-  return SimulationError(formatted("Model %s stopped at t = %.6g s: %s; state: %s", vehicleModelName(vehicle_->kind), state_.t, e.what(),
-                                   stateText(state_, system_.independent()).c_str()));
+  return SimulationError(fmt::format("Model {} stopped at t = {:.6g} s: {}; state: {}",
+                                     vehicleModelName(vehicle_->kind), state_.t, e.what(),
+                                     stateText(state_, system_.independent()).c_str()));
 }
 
 std::vector<double> VehicleRun::channels() {
@@ -213,9 +231,11 @@ std::optional<std::string> VehicleRun::rangeViolation() const {
       const bool inside = function->z_range.contains(z) && function->r_range.contains(r) &&
                           (!function->phi_range || function->phi_range->contains(phi));
       if (!inside)
-        return formatted("t = %.4g s: the %s front wheel left its coefficient files' validity range at z = %.4g m, "
-                         "r = %.4g m, roll = %.4g rad",
-                         state_.t, std::string(sideName(side)).c_str(), z, r, phi);
+        return fmt::format(
+            "t = {:.4g} s: the {} front wheel left its coefficient files' validity range at z = "
+            "{:.4g} m, "
+            "r = {:.4g} m, roll = {:.4g} rad",
+            state_.t, std::string(sideName(side)).c_str(), z, r, phi);
     }
   }
   return std::nullopt;
@@ -224,20 +244,23 @@ std::optional<std::string> VehicleRun::rangeViolation() const {
 namespace {
 
 /// The run through its maneuver, with the output rows every interval.
-SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver, const SimulationOptions& options) {
+SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
+                             const SimulationOptions& options) {
   const VehicleModelKind kind = run.vehicle().kind;
   SimulationResult result;
   result.columns = simulationChannels();
   result.equilibrium = run.equilibrium();
   const bool adaptive = options.integrator == IntegratorKind::Adaptive;
-  const double interval = options.output_interval > 0.0 ? options.output_interval : (adaptive ? 0.01 : options.dt);
+  const double interval =
+      options.output_interval > 0.0 ? options.output_interval : (adaptive ? 0.01 : options.dt);
   auto record = [&]() {
     std::vector<double> row = run.channels();
     for (std::size_t c = 0; c < row.size(); ++c)
       if (!std::isfinite(row[c]))
-        throw SimulationError(formatted("Model %s: channel %s is not finite at t = %.6g s; state: %s", vehicleModelName(kind),
-                                        result.columns[c].c_str(), run.state().t,
-                                        stateText(run.state(), run.system().independent()).c_str()));
+        throw SimulationError(
+            fmt::format("Model {}: channel {} is not finite at t = {:.6g} s; state: {}",
+                        vehicleModelName(kind), result.columns[c].c_str(), run.state().t,
+                        stateText(run.state(), run.system().independent()).c_str()));
     result.rows.push_back(std::move(row));
   };
   record();
@@ -260,9 +283,10 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver, const Si
 
 }  // namespace
 
-SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
-                          const SimulationOptions& options,
-                          const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
+SimulationResult simulate(
+    const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
+    const SimulationOptions& options,
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
   VehicleRun run(spec, kind, maneuver, options, steering);
   return simulateRun(run, maneuver, options);
 }
@@ -275,10 +299,12 @@ SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const Veh
 
 std::string simulationCsv(const SimulationResult& result) {
   std::string text;
-  for (std::size_t c = 0; c < result.columns.size(); ++c) text += (c ? "," : "") + result.columns[c];
+  for (std::size_t c = 0; c < result.columns.size(); ++c)
+    text += (c ? "," : "") + result.columns[c];
   text += "\n";
   for (const auto& row : result.rows) {
-    for (std::size_t c = 0; c < row.size(); ++c) text += formatted(c ? ",%.10g" : "%.10g", row[c]);
+    for (std::size_t c = 0; c < row.size(); ++c)
+      text += fmt::format(c ? fmt::runtime(",{:.10g}") : fmt::runtime("{:.10g}"), row[c]);
     text += "\n";
   }
   return text;

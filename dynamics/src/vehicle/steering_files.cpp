@@ -1,8 +1,8 @@
 #include "steercal/dynamics/vehicle/steering_files.hpp"
 
-#include "steercal/fit/coefficient_file.hpp"
-
 #include <optional>
+
+#include "steercal/fit/coefficient_file.hpp"
 
 namespace steercal::dynamics {
 
@@ -18,7 +18,8 @@ std::array<std::filesystem::path, 4> steeringFileNames(const std::filesystem::pa
   return names;
 }
 
-std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(const std::filesystem::path& prefix) {
+std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(
+    const std::filesystem::path& prefix) {
   const auto names = steeringFileNames(prefix);
   std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> out;
   std::optional<fit::Frame> frame;
@@ -26,14 +27,17 @@ std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(c
   for (Side side : kBothSides) {
     auto functions = std::make_shared<WheelSteeringFunctions>();
     for (fit::Target target : {fit::Target::Delta, fit::Target::Gamma}) {
-      const std::filesystem::path& path = names[2 * sideIndex(side) + (target == fit::Target::Delta ? 0 : 1)];
+      const std::filesystem::path& path =
+          names[2 * sideIndex(side) + (target == fit::Target::Delta ? 0 : 1)];
       const fit::CoefficientFile file = fit::readCoefficientFile(path);
       if (file.target != target || file.side != side)
-        throw fit::CoefficientFileError(path.string() + ": holds " + fit::targetName(file.target) + " of the " +
-                                        std::string(sideName(file.side)) + " wheel, expected " + fit::targetName(target) +
-                                        " of the " + std::string(sideName(side)) + " wheel");
+        throw fit::CoefficientFileError(path.string() + ": holds " + fit::targetName(file.target) +
+                                        " of the " + std::string(sideName(file.side)) +
+                                        " wheel, expected " + fit::targetName(target) + " of the " +
+                                        std::string(sideName(side)) + " wheel");
       if (frame && *frame != file.frame)
-        throw fit::CoefficientFileError(path.string() + ": frame " + fit::frameName(file.frame) + ", but the set's other files are in the " +
+        throw fit::CoefficientFileError(path.string() + ": frame " + fit::frameName(file.frame) +
+                                        ", but the set's other files are in the " +
                                         fit::frameName(*frame) + " frame");
       frame = file.frame;
       // One set, one fit: a set whose files come from different cars or grids (say, half
@@ -47,9 +51,10 @@ std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(c
                  file.provenance.grid.rack.max != first->provenance.grid.rack.max ||
                  file.provenance.grid.height.max != first->provenance.grid.height.max ||
                  file.provenance.grid.roll.max != first->provenance.grid.roll.max) {
-        throw fit::CoefficientFileError(path.string() + ": fitted to vehicle " + file.provenance.vehicle_sha256 + " on its own grid, but " +
-                                        names[0].string() + " to vehicle " + first->provenance.vehicle_sha256 +
-                                        ": the set mixes fits of different cars or sweeps");
+        throw fit::CoefficientFileError(
+            path.string() + ": fitted to vehicle " + file.provenance.vehicle_sha256 +
+            " on its own grid, but " + names[0].string() + " to vehicle " +
+            first->provenance.vehicle_sha256 + ": the set mixes fits of different cars or sweeps");
       }
       (target == fit::Target::Delta ? functions->delta : functions->gamma) = file.function;
     }

@@ -9,7 +9,8 @@ namespace steercal::dynamics {
 
 double forwardSpeed(const VehicleModel& vehicle, const std::vector<BodyMotion<double>>& bodies) {
   const BodyMotion<double>& c = bodies[static_cast<std::size_t>(vehicle.chassis)];
-  const Vec3 rho = c.rotation * vehicle.model.bodies()[static_cast<std::size_t>(vehicle.chassis)].com;
+  const Vec3 rho =
+      c.rotation * vehicle.model.bodies()[static_cast<std::size_t>(vehicle.chassis)].com;
   return c.rotation.col(0).dot(c.velocity + c.omega.cross(rho));
 }
 
@@ -17,17 +18,20 @@ namespace {
 
 class SpeedHoldDrive final : public ForceElement<double> {
  public:
-  SpeedHoldDrive(const VehicleModel& vehicle, const SpeedHold& hold) : vehicle_(vehicle), hold_(hold) {}
+  SpeedHoldDrive(const VehicleModel& vehicle, const SpeedHold& hold)
+      : vehicle_(vehicle), hold_(hold) {}
   void apply(const ForceInput<double>& in, ForceOutput<double>& out) const override {
     if (in.inputs.z.size() < static_cast<std::size_t>(kSpeedHoldStateCount))
       throw std::invalid_argument("the speed hold needs its integral in the auxiliary states");
-    const double force = hold_.force(forwardSpeed(vehicle_, in.bodies), in.inputs.z[kSpeedHoldIntegral]);
+    const double force =
+        hold_.force(forwardSpeed(vehicle_, in.bodies), in.inputs.z[kSpeedHoldIntegral]);
     for (int k = 0; k < 2; ++k) {
       const WheelIndices& w = vehicle_.wheels[static_cast<std::size_t>(k)];
       const BodyMotion<double>& b = in.bodies[static_cast<std::size_t>(w.body)];
       const Vec3 s = b.rotation * w.spin_axis_in_body;
       const Vec3 heading = s.cross(Vec3::UnitZ()).normalized();
-      addPointForce(in.model, in.bodies, BodyPoint{w.body, Vec3::Zero()}, Vector3<double>(0.5 * force * heading), out.loads);
+      addPointForce(in.model, in.bodies, BodyPoint{w.body, Vec3::Zero()},
+                    Vector3<double>(0.5 * force * heading), out.loads);
     }
   }
 
@@ -38,12 +42,13 @@ class SpeedHoldDrive final : public ForceElement<double> {
 
 }  // namespace
 
-VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle, const SpringPreloads& preloads,
-                                const ForceOptions& options) {
+VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle,
+                                const SpringPreloads& preloads, const ForceOptions& options) {
   VehicleForces forces;
   addSuspensionForces(spec, vehicle, preloads, forces.elements);
   addTyres(spec, vehicle, options.longitudinal, forces);
-  if (options.speed_hold) forces.elements.push_back(std::make_shared<SpeedHoldDrive>(vehicle, *options.speed_hold));
+  if (options.speed_hold)
+    forces.elements.push_back(std::make_shared<SpeedHoldDrive>(vehicle, *options.speed_hold));
   return forces;
 }
 

@@ -13,10 +13,14 @@ namespace steercal::dynamics {
 
 const char* wheelPositionName(WheelPosition position) {
   switch (position) {
-    case WheelPosition::FrontLeft: return "fl";
-    case WheelPosition::FrontRight: return "fr";
-    case WheelPosition::RearLeft: return "rl";
-    case WheelPosition::RearRight: return "rr";
+    case WheelPosition::FrontLeft:
+      return "fl";
+    case WheelPosition::FrontRight:
+      return "fr";
+    case WheelPosition::RearLeft:
+      return "rl";
+    case WheelPosition::RearRight:
+      return "rr";
   }
   return "?";
 }
@@ -28,7 +32,8 @@ double VehicleModel::wheelHeight(Side side, double lca_angle) const {
 
 Vec3 VehicleModel::designPosition(const BodyPoint& point) const {
   Vec3 position = point.point;
-  for (int body = point.body; body != kGround; body = model.bodies()[static_cast<std::size_t>(body)].joint.parent)
+  for (int body = point.body; body != kGround;
+       body = model.bodies()[static_cast<std::size_t>(body)].joint.parent)
     position += model.bodies()[static_cast<std::size_t>(body)].joint.origin;
   return position;
 }
@@ -57,10 +62,12 @@ namespace {
 /// The independent coordinates, in the order the state vector holds them: the chassis's
 /// six, the two LCA angles, the axle's bounce and roll, the four spins.
 constexpr VehicleCoordinate kIndependent[] = {
-    VehicleCoordinate::ChassisX,      VehicleCoordinate::ChassisY,       VehicleCoordinate::ChassisZ,
-    VehicleCoordinate::ChassisRoll,   VehicleCoordinate::ChassisPitch,   VehicleCoordinate::ChassisYaw,
-    VehicleCoordinate::LcaLeft,       VehicleCoordinate::LcaRight,       VehicleCoordinate::RearAxleZ,
-    VehicleCoordinate::RearAxleRoll,  VehicleCoordinate::SpinFrontLeft,  VehicleCoordinate::SpinFrontRight,
+    VehicleCoordinate::ChassisX,      VehicleCoordinate::ChassisY,
+    VehicleCoordinate::ChassisZ,      VehicleCoordinate::ChassisRoll,
+    VehicleCoordinate::ChassisPitch,  VehicleCoordinate::ChassisYaw,
+    VehicleCoordinate::LcaLeft,       VehicleCoordinate::LcaRight,
+    VehicleCoordinate::RearAxleZ,     VehicleCoordinate::RearAxleRoll,
+    VehicleCoordinate::SpinFrontLeft, VehicleCoordinate::SpinFrontRight,
     VehicleCoordinate::SpinRearLeft,  VehicleCoordinate::SpinRearRight};
 
 void chooseIndependent(VehicleModel& v, bool decoupled_spins) {
@@ -72,12 +79,15 @@ void chooseIndependent(VehicleModel& v, bool decoupled_spins) {
 /// The built model against its Table 1 row in the registry.
 void checkCounts(const VehicleModel& v, const VehicleModelEntry& entry) {
   const TableOneCounts& want = entry.counts;
-  const int bodies = static_cast<int>(v.model.bodies().size()), coordinates = v.model.coordinateCount();
-  if (bodies != want.bodies || coordinates != want.coordinates || v.loop_equations != want.loop_equations ||
+  const int bodies = static_cast<int>(v.model.bodies().size()),
+            coordinates = v.model.coordinateCount();
+  if (bodies != want.bodies || coordinates != want.coordinates ||
+      v.loop_equations != want.loop_equations ||
       coordinates - v.loop_equations != want.degrees_of_freedom)
-    throw std::logic_error(std::string("Model ") + entry.name + " was built with " + std::to_string(bodies) +
-                           " bodies, " + std::to_string(coordinates) + " coordinates and " +
-                           std::to_string(v.loop_equations) + " loop equations, not its Table 1 counts");
+    throw std::logic_error(std::string("Model ") + entry.name + " was built with " +
+                           std::to_string(bodies) + " bodies, " + std::to_string(coordinates) +
+                           " coordinates and " + std::to_string(v.loop_equations) +
+                           " loop equations, not its Table 1 counts");
 }
 
 }  // namespace
@@ -89,8 +99,9 @@ Eigen::Index VehicleModel::independentIndex(VehicleCoordinate name) const {
   throw std::logic_error("coordinate is not independent");
 }
 
-VehicleModel buildVehicleModel(const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
-                               const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
+VehicleModel buildVehicleModel(
+    const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
   const VehicleModelEntry& entry = vehicleModel(kind);
   if (entry.needs_coefficients && (!steering[0] || !steering[1]))
     throw std::invalid_argument(std::string("Model ") + entry.name +

@@ -1,5 +1,5 @@
 #pragma once
-// Error measures of model runs against a reference run (paper Fig. 2–3, DESIGN §8): per
+// Error measures of model runs against a reference run (paper Fig. 2–3, docs/validation.md): per
 // channel, the RMS and the largest absolute difference, each also as a fraction of the
 // reference's peak, with the other run interpolated linearly onto the reference's times.
 
@@ -11,7 +11,8 @@
 
 namespace steercal::calibration {
 
-inline constexpr const char* kComparedChannels[] = {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad"};
+inline constexpr const char* kComparedChannels[] = {"ay_mps2", "yaw_rate_radps", "roll_rate_radps",
+                                                    "roll_rad", "sideslip_rad"};
 
 struct ChannelComparison {
   std::string channel;
@@ -21,13 +22,15 @@ struct ChannelComparison {
 
 struct Comparison {
   std::string reference;
-  std::map<std::string, std::vector<ChannelComparison>> models;  // by model, in kComparedChannels order
+  std::map<std::string, std::vector<ChannelComparison>>
+      models;  // by model, in kComparedChannels order
 };
 
 /// v(t) by linear interpolation in a run's samples (t increasing), held at the ends.
 double sampleAt(const std::vector<double>& t, const std::vector<double>& v, double at);
 
-Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& runs, const std::string& reference);
+Comparison compareRuns(const std::map<std::string, dynamics::SimulationResult>& runs,
+                       const std::string& reference);
 std::string comparisonMarkdown(const Comparison& comparison, const std::string& title);
 
 }  // namespace steercal::calibration

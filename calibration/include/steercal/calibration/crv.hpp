@@ -1,5 +1,5 @@
 #pragma once
-// C_r(V), the speed-dependent steer correction of eq. 19 (paper §4–5, DESIGN §6): at each
+// C_r(V), the speed-dependent steer correction of eq. 19 (paper §4–5, docs/calibration.md): at each
 // speed of a list, the constant C_r that makes Model 4 with eq. 19 match Model 1 best on the
 // same rack input (least squares on yaw rate and lateral acceleration), then the cubic
 // C_r(V) = c0 + c1·V + c2·V² + c3·V³ (V in m/s) through those points, both with Ceres.
@@ -44,16 +44,18 @@ struct CrvPoint {
 
 struct CrvResult {
   std::vector<CrvPoint> points;
-  std::array<double, 4> c{};  // c0..c3 of C_r(V), V in m/s
+  std::array<double, 4> c{};                                  // c0..c3 of C_r(V), V in m/s
   double cubic_rms_residual = 0.0, cubic_max_residual = 0.0;  // rad/m, cubic against the points
   std::string tendency;  // what the uncorrected Model 4 does at the reference speed, in words
 };
 
 /// The maneuver at another initial speed, with its steering input scaled (name and source
 /// say so).
-dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double speed_kph, double input_scale);
+dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double speed_kph,
+                                   double input_scale);
 
 /// Fits C_r(V) for Model 4 with the eq. 19 set `eq19` (its current correction is ignored).
-CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19, const dynamics::Maneuver& maneuver, const CrvOptions& options);
+CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19,
+                 const dynamics::Maneuver& maneuver, const CrvOptions& options);
 
 }  // namespace steercal::calibration

@@ -17,7 +17,8 @@ namespace steercal::calibration {
 using SteeringSet = std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2>;
 
 struct CoefficientSet {
-  std::array<fit::CoefficientFile, 4> files;  // left δ, left γ, right δ, right γ (steeringFileNames order)
+  std::array<fit::CoefficientFile, 4>
+      files;  // left δ, left γ, right δ, right γ (steeringFileNames order)
   SteeringSet functions() const;
 };
 

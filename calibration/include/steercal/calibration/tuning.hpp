@@ -1,7 +1,7 @@
 #pragma once
-// Tuning Model 4 against Model 1 with NLopt (paper §5, DESIGN §6). The free parameters are
-// scale factors on the roll-dependent terms of eq. 20, one per group and target, on both
-// wheels alike:
+// Tuning Model 4 against Model 1 with NLopt (paper §5, docs/calibration.md). The free parameters
+// are scale factors on the roll-dependent terms of eq. 20, one per group and target, on both wheels
+// alike:
 //   p1: the p_j1 (terms in z^j·φ),    p2: the p_j2 (z^j·φ²),
 //   q1: the q_j1 (terms in z^j·r·φ),  q2: the q_j2 (z^j·r·φ²),
 // for δ and for γ: eight in all, each within [scale_min, scale_max], starting at 1.
@@ -23,7 +23,9 @@ namespace steercal::calibration {
 
 enum class TuningAlgorithm { Bobyqa, DirectL, Crs2 };
 inline constexpr EnumNames<TuningAlgorithm, 3> kTuningAlgorithmNames{
-    {{"bobyqa", TuningAlgorithm::Bobyqa}, {"direct-l", TuningAlgorithm::DirectL}, {"crs2", TuningAlgorithm::Crs2}}};
+    {{"bobyqa", TuningAlgorithm::Bobyqa},
+     {"direct-l", TuningAlgorithm::DirectL},
+     {"crs2", TuningAlgorithm::Crs2}}};
 const char* tuningAlgorithmName(TuningAlgorithm algorithm);  // bobyqa, direct-l, crs2
 
 struct TuningOptions {
@@ -53,7 +55,8 @@ struct ReferenceRuns {
   std::vector<dynamics::Maneuver> maneuvers;
   std::vector<dynamics::SimulationResult> model1;
 };
-ReferenceRuns referenceRuns(const VehicleSpec& spec, const std::vector<dynamics::Maneuver>& maneuvers,
+ReferenceRuns referenceRuns(const VehicleSpec& spec,
+                            const std::vector<dynamics::Maneuver>& maneuvers,
                             const dynamics::SimulationOptions& options);
 
 struct Evaluation {
@@ -65,7 +68,8 @@ struct Evaluation {
   std::string failure;                // all the failures, one per line
 };
 /// J for a set, all maneuvers in parallel.
-Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set, const ReferenceRuns& references, const TuningOptions& options);
+Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set,
+                          const ReferenceRuns& references, const TuningOptions& options);
 
 struct TuningResult {
   std::vector<std::string> parameter_names;
@@ -77,6 +81,7 @@ struct TuningResult {
   SteeringSet functions;    // the tuned set
 };
 
-TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20, const ReferenceRuns& training, const TuningOptions& options);
+TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
+                        const ReferenceRuns& training, const TuningOptions& options);
 
 }  // namespace steercal::calibration

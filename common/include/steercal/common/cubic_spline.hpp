@@ -35,8 +35,10 @@ class NaturalCubicSpline {
     const double width = knots_[i + 1] - knots_[i];
     const std::vector<double>& m = curvatures_;
     const T a = (T(knots_[i + 1]) - x) / width, b = (x - T(knots_[i])) / width;
-    y = a * values_[i] + b * values_[i + 1] + ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) * (width * width / 6.0);
-    dy = T((values_[i + 1] - values_[i]) / width) - (T(3.0) * a * a - T(1.0)) * (width * m[i] / 6.0) +
+    y = a * values_[i] + b * values_[i + 1] +
+        ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) * (width * width / 6.0);
+    dy = T((values_[i + 1] - values_[i]) / width) -
+         (T(3.0) * a * a - T(1.0)) * (width * m[i] / 6.0) +
          (T(3.0) * b * b - T(1.0)) * (width * m[i + 1] / 6.0);
     ddy = a * m[i] + b * m[i + 1];
   }

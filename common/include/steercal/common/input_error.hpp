@@ -65,7 +65,8 @@ class InputProblems {
 
 /// The known key a mistyped one most likely meant: a small edit distance (case-insensitive),
 /// or the key with its unit suffix forgotten (`toe` for `toe_deg`).
-std::optional<std::string> closestKey(std::string_view typed, const std::vector<std::string>& known);
+std::optional<std::string> closestKey(std::string_view typed,
+                                      const std::vector<std::string>& known);
 
 /// The rule an unknown key breaks, in `where` ("the top level", "steering", ...): the near
 /// key ("did you mean stiffness?") or else the list of keys.

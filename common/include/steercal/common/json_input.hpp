@@ -60,8 +60,8 @@ class JsonObject {
       rule += (rule.empty() ? "one of '" : ", '") + std::string(entry.name) + "'";
     const InputJson* v = find(key, rule);
     if (v == nullptr) return std::nullopt;
-    const auto chosen = v->is_string() ? enumValue(table, v->get_ref<const std::string&>())
-                                       : std::nullopt;
+    const auto chosen =
+        v->is_string() ? enumValue(table, v->get_ref<const std::string&>()) : std::nullopt;
     if (!chosen) fail(key, rule);
     return chosen;
   }

@@ -20,7 +20,9 @@ template <typename T>
 using Matrix3 = Eigen::Matrix<T, 3, 3>;
 
 /// The real part of a scalar: itself for double, the value part of a Jet.
-inline double scalarValue(double x) { return x; }
+inline double scalarValue(double x) {
+  return x;
+}
 template <typename T, int N>
 double scalarValue(const ceres::Jet<T, N>& x) {
   return scalarValue(x.a);
@@ -48,7 +50,7 @@ Matrix3<T> axisAngleRotation(const Eigen::Vector3d& axis, const T& angle) {
   return r;
 }
 
-/// Rx(φ), the roll rotation of DESIGN §2.
+/// Rx(φ), the roll rotation of docs/conventions.md.
 template <typename T>
 Matrix3<T> rotationX(const T& angle) {
   using std::cos;

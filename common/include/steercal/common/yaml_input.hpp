@@ -77,8 +77,8 @@ class YamlMap {
   YamlMap(YamlReader& reader, const YAML::Node& node, std::string path, YAML::Mark mark);
 
   /// A finite number, times `scale` (a unit conversion: degrees to radians, km/h to m/s).
-  void number(std::string_view key, std::string_view unit, double& out,
-              Need need = Need::Required, double scale = 1.0);
+  void number(std::string_view key, std::string_view unit, double& out, Need need = Need::Required,
+              double scale = 1.0);
   /// Optional value, set only when present (so it can override an inherited one).
   void number(std::string_view key, std::string_view unit, std::optional<double>& out);
   /// A list of at least `min_count` finite numbers, each times `scale`.
@@ -94,10 +94,11 @@ class YamlMap {
   std::optional<Enum> choice(std::string_view key, const EnumNames<Enum, N>& table) {
     std::optional<Enum> chosen;
     const std::string rule = enumChoices(table);
-    read(key, Need::Required, rule, [&](const YAML::Node&, const YAML::Node& v, const std::string& field) {
-      chosen = v.IsScalar() && v.Tag() != "!" ? enumValue(table, v.Scalar()) : std::nullopt;
-      if (!chosen) reader_.fail(v.Mark(), field, describeYaml(v), rule);
-    });
+    read(key, Need::Required, rule,
+         [&](const YAML::Node&, const YAML::Node& v, const std::string& field) {
+           chosen = v.IsScalar() && v.Tag() != "!" ? enumValue(table, v.Scalar()) : std::nullopt;
+           if (!chosen) reader_.fail(v.Mark(), field, describeYaml(v), rule);
+         });
     return chosen;
   }
 
@@ -105,17 +106,18 @@ class YamlMap {
   template <typename ReadFn>
   bool map(std::string_view key, ReadFn&& read_map, Need need = Need::Required) {
     bool present = false;
-    read(key, need, "a map", [&](const YAML::Node& k, const YAML::Node& v, const std::string& field) {
-      if (!v.IsMap()) {
-        reader_.fail(v.Mark(), field, describeYaml(v), "a map");
-        return;
-      }
-      // Problems about the map as a whole point at its key, where it is introduced.
-      YamlMap child(reader_, v, field, k.Mark());
-      read_map(child);
-      child.rejectUnknownKeys();
-      present = true;
-    });
+    read(key, need, "a map",
+         [&](const YAML::Node& k, const YAML::Node& v, const std::string& field) {
+           if (!v.IsMap()) {
+             reader_.fail(v.Mark(), field, describeYaml(v), "a map");
+             return;
+           }
+           // Problems about the map as a whole point at its key, where it is introduced.
+           YamlMap child(reader_, v, field, k.Mark());
+           read_map(child);
+           child.rejectUnknownKeys();
+           present = true;
+         });
     return present;
   }
 

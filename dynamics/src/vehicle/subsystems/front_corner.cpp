@@ -13,8 +13,9 @@ int addLca(VehicleBuild& build, Side side, const std::vector<RigidBodySpec>& par
   v.lca_height_phase[s] = g.lca_height_phase;
   v.lca_height_offset[s] = g.lca_height_offset;
   const Vec3 lca_b = c[FrontPoint::LCA_B];
-  v.lca[s] = build.addBody(makeBody("lca_" + std::string(sideName(side)), combineBodies(parts), lca_b,
-                                    JointType::Revolute, v.chassis, lca_b, c[FrontPoint::LCA_F] - lca_b));
+  v.lca[s] =
+      build.addBody(makeBody("lca_" + std::string(sideName(side)), combineBodies(parts), lca_b,
+                             JointType::Revolute, v.chassis, lca_b, c[FrontPoint::LCA_F] - lca_b));
   build.name(v.lca[s], std::array{lcaAngle(side)});
   v.attachments.front_spring_top[s] = {v.chassis, c[FrontPoint::SPRING_C]};
   v.attachments.front_spring_bottom[s] = {v.lca[s], c[FrontPoint::SPRING_A] - lca_b};
@@ -25,14 +26,16 @@ void addKnuckleAndWheel(VehicleBuild& build, Side side, std::vector<RigidBodySpe
   const std::size_t s = sideIndex(side);
   const FrontCornerSpec& c = build.spec.front.corner(side);
   const Vec3 wheel_axis = makeCornerGeometry(build.spec, side).design_spin_axis;
-  const Vec3 lca_b = c[FrontPoint::LCA_B], lca_u = c[FrontPoint::LCA_U], spindle = c[FrontPoint::SPINDLE];
+  const Vec3 lca_b = c[FrontPoint::LCA_B], lca_u = c[FrontPoint::LCA_U],
+             spindle = c[FrontPoint::SPINDLE];
   const WheelInertiaSpec& wheel = build.spec.masses.front_wheel;
   const bool decoupled = build.recipe.decoupled_spins;
   if (decoupled) knuckle_parts.push_back(wheelCarrierShare(wheel, spindle, wheel_axis));
-  build.knuckle[s] = build.addBody(makeBody("knuckle_" + std::string(sideName(side)), combineBodies(knuckle_parts),
-                                            lca_u, JointType::Spherical, build.vehicle.lca[s], lca_u - lca_b));
-  addWheel(build, frontWheel(side), wheelOwnInertia(wheel, decoupled), spindle, build.knuckle[s], spindle - lca_u,
-           wheel_axis);
+  build.knuckle[s] =
+      build.addBody(makeBody("knuckle_" + std::string(sideName(side)), combineBodies(knuckle_parts),
+                             lca_u, JointType::Spherical, build.vehicle.lca[s], lca_u - lca_b));
+  addWheel(build, frontWheel(side), wheelOwnInertia(wheel, decoupled), spindle, build.knuckle[s],
+           spindle - lca_u, wheel_axis);
 }
 
 void addTieRod(VehicleBuild& build, Side side) {

@@ -19,7 +19,8 @@ struct FrontCornerVariant {
   void (*loop_closures)(VehicleBuild& build, Side side);
 };
 
-/// Model 1: the UCA a body on its revolute, a ball joint to the knuckle (front_double_wishbone.cpp).
+/// Model 1: the UCA a body on its revolute, a ball joint to the knuckle
+/// (front_double_wishbone.cpp).
 extern const FrontCornerVariant kDoubleWishbone;
 /// Models 2 and 3: the UCA as a revolute–spherical composite (front_rs_composite.cpp).
 extern const FrontCornerVariant kRevoluteSphericalComposite;

@@ -11,10 +11,12 @@ void bodies(VehicleBuild& build, Side side) {
   const FrontCornerSpec& c = build.spec.front.corner(side);
   const MassSpec& masses = build.spec.masses;
   addLca(build, side, {masses.lca[s]});
-  build.uca[s] = build.addBody(makeBody("uca_" + std::string(sideName(side)), masses.uca[s], c[FrontPoint::UCA_B],
-                                        JointType::Revolute, build.vehicle.chassis, c[FrontPoint::UCA_B],
-                                        c[FrontPoint::UCA_F] - c[FrontPoint::UCA_B]));
-  build.name(build.uca[s], std::array{side == Side::Left ? VehicleCoordinate::UcaLeft : VehicleCoordinate::UcaRight});
+  build.uca[s] =
+      build.addBody(makeBody("uca_" + std::string(sideName(side)), masses.uca[s],
+                             c[FrontPoint::UCA_B], JointType::Revolute, build.vehicle.chassis,
+                             c[FrontPoint::UCA_B], c[FrontPoint::UCA_F] - c[FrontPoint::UCA_B]));
+  build.name(build.uca[s], std::array{side == Side::Left ? VehicleCoordinate::UcaLeft
+                                                         : VehicleCoordinate::UcaRight});
   addKnuckleAndWheel(build, side, {masses.knuckle[s]});
 }
 
@@ -31,6 +33,7 @@ void loopClosures(VehicleBuild& build, Side side) {
 
 }  // namespace
 
-extern const FrontCornerVariant kDoubleWishbone{"double wishbone", noChassisParts, bodies, loopClosures};
+extern const FrontCornerVariant kDoubleWishbone{"double wishbone", noChassisParts, bodies,
+                                                loopClosures};
 
 }  // namespace steercal::dynamics

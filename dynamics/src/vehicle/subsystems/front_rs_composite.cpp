@@ -35,7 +35,7 @@ void loopClosures(VehicleBuild& build, Side side) {
 
 }  // namespace
 
-extern const FrontCornerVariant kRevoluteSphericalComposite{"revolute-spherical composite", chassisParts, bodies,
-                                                            loopClosures};
+extern const FrontCornerVariant kRevoluteSphericalComposite{"revolute-spherical composite",
+                                                            chassisParts, bodies, loopClosures};
 
 }  // namespace steercal::dynamics

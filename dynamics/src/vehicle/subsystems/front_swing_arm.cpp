@@ -13,11 +13,11 @@
 namespace steercal::dynamics {
 namespace {
 
-/// Model 4's front wheel orientation relative to the LCA from the fitted functions (DESIGN
-/// §3): the wheel frame in the chassis is Rz(δ)·Rx(−side·γ), which puts the spin axis at the
-/// angles δ and γ of DESIGN §2, preceded by Rx(−φ) when the functions are in the road frame;
-/// relative to the LCA it is A(−θ) times that. Inputs: the LCA angle θ (z(θ) in closed form),
-/// the rack r, the chassis roll φ.
+/// Model 4's front wheel orientation relative to the LCA from the fitted functions
+/// (docs/vehicle-models.md): the wheel frame in the chassis is Rz(δ)·Rx(−side·γ), which puts the
+/// spin axis at the angles δ and γ of docs/conventions.md, preceded by Rx(−φ) when the functions
+/// are in the road frame; relative to the LCA it is A(−θ) times that. Inputs: the LCA angle θ (z(θ)
+/// in closed form), the rack r, the chassis roll φ.
 ///
 /// With u1 = a (the LCA axis), u2 = A(−θ)·e_x, u3 = A(−θ)Rx(−φ)·e_z and u4 the next frame's
 /// e_x, the angular velocity is ω = −θ̇·u1 − φ̇·u2 + δ̇·u3 − side·γ̇·u4 (u2 only in the road
@@ -30,21 +30,29 @@ class SteeredWheelMotion final : public DrivenMotion {
 
   SteeredWheelMotion(std::shared_ptr<const WheelSteeringFunctions> functions, Vec3 lca_axis,
                      double side, double amplitude, double phase, double offset)
-      : functions_(std::move(functions)), axis_(lca_axis), side_(side), amplitude_(amplitude),
-        phase_(phase), offset_(offset) {}
+      : functions_(std::move(functions)),
+        axis_(lca_axis),
+        side_(side),
+        amplitude_(amplitude),
+        phase_(phase),
+        offset_(offset) {}
   int inputCount() const override { return kInputCount; }
 
   void evaluate(const double* q, const double* qd, ValueView u,
                 DrivenJointMotion& out) const override {
     if (u.size() < static_cast<std::size_t>(kVehicleInputCount))
-      throw std::invalid_argument("Model 4's steering functions need the speed input (VehicleInput)");
+      throw std::invalid_argument(
+          "Model 4's steering functions need the speed input (VehicleInput)");
     const bool road = functions_->frame == fit::Frame::Road;
     const double theta = q[kLcaAngle], rack = q[kRack], phi = road ? q[kRoll] : 0.0;
     const double z = amplitude_ * std::cos(theta - phase_) - offset_;
-    const double dz = -amplitude_ * std::sin(theta - phase_), ddz = -amplitude_ * std::cos(theta - phase_);
+    const double dz = -amplitude_ * std::sin(theta - phase_),
+                 ddz = -amplitude_ * std::cos(theta - phase_);
     const double speed = u[kSteeringSpeed];
-    const fit::ValueGradientHessian d = functions_->delta.evaluateWithHessian(z, rack, q[kRoll], speed);
-    const fit::ValueGradientHessian g = functions_->gamma.evaluateWithHessian(z, rack, q[kRoll], speed);
+    const fit::ValueGradientHessian d =
+        functions_->delta.evaluateWithHessian(z, rack, q[kRoll], speed);
+    const fit::ValueGradientHessian g =
+        functions_->gamma.evaluateWithHessian(z, rack, q[kRoll], speed);
     const Mat3 r1 = axisAngleRotation(axis_, -theta);
     const Mat3 r12 = road ? Mat3(r1 * rotationX(-phi)) : r1;
     const Mat3 r123 = r12 * rotationZ(d.value);
@@ -56,17 +64,18 @@ class SteeredWheelMotion final : public DrivenMotion {
     const double grad_gamma[kInputCount] = {g.d_dz * dz, g.d_dr, g.d_dphi};
     out.J_omega.resize(3, kInputCount);
     out.J_v.setZero(3, kInputCount);
-    out.J_omega.col(kLcaAngle) = -u1 + grad_delta[kLcaAngle] * u3 - side_ * grad_gamma[kLcaAngle] * u4;
+    out.J_omega.col(kLcaAngle) =
+        -u1 + grad_delta[kLcaAngle] * u3 - side_ * grad_gamma[kLcaAngle] * u4;
     out.J_omega.col(kRack) = grad_delta[kRack] * u3 - side_ * grad_gamma[kRack] * u4;
     out.J_omega.col(kRoll) = grad_delta[kRoll] * u3 - side_ * grad_gamma[kRoll] * u4;
     if (road) out.J_omega.col(kRoll) -= u2;
     // Bias: the rates, the frames' rotation, and δ̈, γ̈ at q̈ = 0.
     const double theta_dot = qd[kLcaAngle], rack_dot = qd[kRack], roll_dot = qd[kRoll];
     const double phi_dot = road ? roll_dot : 0.0;
-    const double delta_dot =
-        grad_delta[kLcaAngle] * theta_dot + grad_delta[kRack] * rack_dot + grad_delta[kRoll] * roll_dot;
-    const double gamma_dot =
-        grad_gamma[kLcaAngle] * theta_dot + grad_gamma[kRack] * rack_dot + grad_gamma[kRoll] * roll_dot;
+    const double delta_dot = grad_delta[kLcaAngle] * theta_dot + grad_delta[kRack] * rack_dot +
+                             grad_delta[kRoll] * roll_dot;
+    const double gamma_dot = grad_gamma[kLcaAngle] * theta_dot + grad_gamma[kRack] * rack_dot +
+                             grad_gamma[kRoll] * roll_dot;
     const Vec3 w1 = -theta_dot * u1, w2 = w1 - phi_dot * u2, w3 = w2 + delta_dot * u3;
     const double dz_dt = dz * theta_dot;
     // d²f/dt² at q̈ = 0: the Hessian along (ż, ṙ, φ̇), plus the z(θ) curvature term f_z·z''·θ̇².
@@ -96,23 +105,26 @@ void bodies(VehicleBuild& build, Side side) {
   const CornerGeometry g = makeCornerGeometry(build.spec, side);
   // The knuckle and the ball joint's UCA share ride on the LCA: they swing with the arm but
   // do not steer (the wheel's centre of mass must stay on its spin axis).
-  const int lca = addLca(build, side, {masses.lca[s], masses.knuckle[s], splitUca(build.spec, side).knuckle_part});
+  const int lca = addLca(
+      build, side, {masses.lca[s], masses.knuckle[s], splitUca(build.spec, side).knuckle_part});
   VehicleModel& v = build.vehicle;
   auto motion = std::make_shared<SteeredWheelMotion>(build.steering[s], g.lca_axis, sideSign(side),
-                                                     g.lca_height_amplitude, g.lca_height_phase, g.lca_height_offset);
+                                                     g.lca_height_amplitude, g.lca_height_phase,
+                                                     g.lca_height_offset);
   std::vector<int> inputs(SteeredWheelMotion::kInputCount);
   inputs[SteeredWheelMotion::kLcaAngle] = v.coordinate(lcaAngle(side));
   inputs[SteeredWheelMotion::kRack] = v.coordinate(VehicleCoordinate::Rack);
   inputs[SteeredWheelMotion::kRoll] = v.coordinate(VehicleCoordinate::ChassisRoll);
   const Vec3 spindle = c[FrontPoint::SPINDLE];
-  addWheel(build, frontWheel(side), masses.front_wheel, spindle, lca, spindle - c[FrontPoint::LCA_B], Vec3::UnitY(),
-           std::move(motion), std::move(inputs));
+  addWheel(build, frontWheel(side), masses.front_wheel, spindle, lca,
+           spindle - c[FrontPoint::LCA_B], Vec3::UnitY(), std::move(motion), std::move(inputs));
 }
 
 void noLoopClosures(VehicleBuild&, Side) {}
 
 }  // namespace
 
-extern const FrontCornerVariant kSwingArm{"swing arm with fitted functions", chassisParts, bodies, noLoopClosures};
+extern const FrontCornerVariant kSwingArm{"swing arm with fitted functions", chassisParts, bodies,
+                                          noLoopClosures};
 
 }  // namespace steercal::dynamics

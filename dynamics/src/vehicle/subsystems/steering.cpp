@@ -8,8 +8,8 @@ void addSteering(VehicleBuild& build) {
   if (build.recipe.pinion) {
     // The pinion and column turn about a longitudinal axis; only their polar inertia counts.
     const Vec3 axis = Vec3::UnitX();
-    Body p = makeBody("pinion", {0.0, Vec3::Zero(), Mat3::Zero()}, Vec3::Zero(), JointType::Revolute, v.chassis,
-                      Vec3::Zero(), axis);
+    Body p = makeBody("pinion", {0.0, Vec3::Zero(), Mat3::Zero()}, Vec3::Zero(),
+                      JointType::Revolute, v.chassis, Vec3::Zero(), axis);
     p.inertia = steering.pinion_polar_inertia * axis * axis.transpose();
     build.pinion = build.addBody(p);
     build.name(build.pinion, std::array{VehicleCoordinate::Pinion});

@@ -41,12 +41,13 @@ class BumpStop final : public ForceElement<double> {
 
 }  // namespace
 
-void addSuspensionForces(const VehicleSpec& spec, const VehicleModel& vehicle, const SpringPreloads& preloads,
-                         ForceElements<double>& elements) {
+void addSuspensionForces(const VehicleSpec& spec, const VehicleModel& vehicle,
+                         const SpringPreloads& preloads, ForceElements<double>& elements) {
   const SuspensionAttachments& at = vehicle.attachments;
   for (std::size_t s = 0; s < 2; ++s) {
     elements.push_back(std::make_shared<PointToPointSpringDamper<double>>(
-        at.front_spring_top[s], at.front_spring_bottom[s], spec.front.spring.stiffness, spec.front.damper.damping,
+        at.front_spring_top[s], at.front_spring_bottom[s], spec.front.spring.stiffness,
+        spec.front.damper.damping,
         length(vehicle, at.front_spring_top[s], at.front_spring_bottom[s]), preloads.front[s]));
     elements.push_back(std::make_shared<PointToPointSpringDamper<double>>(
         at.rear_spring_top[s], at.rear_spring_bottom[s], spec.rear.spring.stiffness, 0.0,
@@ -59,19 +60,21 @@ void addSuspensionForces(const VehicleSpec& spec, const VehicleModel& vehicle, c
   // the spring length at the rear.
   for (std::size_t k = 0; k < 2; ++k) {
     if (spec.front.bump_stop)
-      elements.push_back(std::make_shared<BumpStop>(at.front_spring_top[k], at.front_spring_bottom[k],
-                                                    length(vehicle, at.front_spring_top[k], at.front_spring_bottom[k]),
-                                                    *spec.front.bump_stop));
+      elements.push_back(std::make_shared<BumpStop>(
+          at.front_spring_top[k], at.front_spring_bottom[k],
+          length(vehicle, at.front_spring_top[k], at.front_spring_bottom[k]),
+          *spec.front.bump_stop));
     if (spec.rear.bump_stop)
-      elements.push_back(std::make_shared<BumpStop>(at.rear_spring_top[k], at.rear_spring_bottom[k],
-                                                    length(vehicle, at.rear_spring_top[k], at.rear_spring_bottom[k]),
-                                                    *spec.rear.bump_stop));
+      elements.push_back(std::make_shared<BumpStop>(
+          at.rear_spring_top[k], at.rear_spring_bottom[k],
+          length(vehicle, at.rear_spring_top[k], at.rear_spring_bottom[k]), *spec.rear.bump_stop));
   }
   // The bar twists with the difference of the two sides' bump travel; bump is a positive
   // left and a negative right LCA angle, so Δ = θ_L + θ_R.
   elements.push_back(std::make_shared<CoordinateSpringDamper<double>>(
-      vehicle.coordinate(VehicleCoordinate::LcaLeft), vehicle.coordinate(VehicleCoordinate::LcaRight),
-      spec.front.anti_roll_bar.stiffness, 0.0, 0.0, -1.0));
+      vehicle.coordinate(VehicleCoordinate::LcaLeft),
+      vehicle.coordinate(VehicleCoordinate::LcaRight), spec.front.anti_roll_bar.stiffness, 0.0, 0.0,
+      -1.0));
 }
 
 }  // namespace steercal::dynamics

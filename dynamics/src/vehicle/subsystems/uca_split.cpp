@@ -13,8 +13,11 @@ UcaSplit splitUca(const VehicleSpec& spec, Side side) {
   UcaSplit split;
   split.knuckle_part = pointMass(share * uca.mass, c[FrontPoint::UCA_U]);
   const double rest = (1.0 - share) * uca.mass;
-  split.chassis_part = {rest, rest > 0.0 ? Vec3((uca.mass * uca.cg - split.knuckle_part.mass * c[FrontPoint::UCA_U]) / rest) : uca.cg,
-                        uca.inertia};
+  split.chassis_part = {
+      rest,
+      rest > 0.0 ? Vec3((uca.mass * uca.cg - split.knuckle_part.mass * c[FrontPoint::UCA_U]) / rest)
+                 : uca.cg,
+      uca.inertia};
   return split;
 }
 

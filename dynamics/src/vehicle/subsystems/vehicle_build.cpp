@@ -2,10 +2,12 @@
 
 namespace steercal::dynamics {
 
-RigidBodySpec pointMass(double mass, const Vec3& at) { return {mass, at, Mat3::Zero()}; }
+RigidBodySpec pointMass(double mass, const Vec3& at) {
+  return {mass, at, Mat3::Zero()};
+}
 
-Body makeBody(std::string name, const RigidBodySpec& mass, const Vec3& frame_origin, JointType type, int parent,
-              const Vec3& joint_origin, const Vec3& axis) {
+Body makeBody(std::string name, const RigidBodySpec& mass, const Vec3& frame_origin, JointType type,
+              int parent, const Vec3& joint_origin, const Vec3& axis) {
   Body b;
   b.name = std::move(name);
   b.mass = mass.mass;
@@ -18,7 +20,8 @@ Body makeBody(std::string name, const RigidBodySpec& mass, const Vec3& frame_ori
   return b;
 }
 
-RigidBodySpec wheelCarrierShare(const WheelInertiaSpec& wheel, const Vec3& centre, const Vec3& spin_axis) {
+RigidBodySpec wheelCarrierShare(const WheelInertiaSpec& wheel, const Vec3& centre,
+                                const Vec3& spin_axis) {
   return {wheel.mass, centre, wheelInertia({0.0, 0.0, wheel.transverse_inertia}, spin_axis)};
 }
 
@@ -26,13 +29,15 @@ WheelInertiaSpec wheelOwnInertia(const WheelInertiaSpec& wheel, bool decoupled_s
   return decoupled_spins ? WheelInertiaSpec{0.0, wheel.spin_inertia, 0.0} : wheel;
 }
 
-void addWheel(VehicleBuild& build, WheelPosition position, const WheelInertiaSpec& own, const Vec3& centre,
-              int parent, const Vec3& joint_origin, const Vec3& axis, std::shared_ptr<const DrivenMotion> driven,
-              std::vector<int> driven_inputs) {
+void addWheel(VehicleBuild& build, WheelPosition position, const WheelInertiaSpec& own,
+              const Vec3& centre, int parent, const Vec3& joint_origin, const Vec3& axis,
+              std::shared_ptr<const DrivenMotion> driven, std::vector<int> driven_inputs) {
   const bool front = position == WheelPosition::FrontLeft || position == WheelPosition::FrontRight;
-  const Side side = position == WheelPosition::FrontLeft || position == WheelPosition::RearLeft ? Side::Left : Side::Right;
-  Body w = makeBody(std::string("wheel_") + wheelPositionName(position), {}, centre, JointType::Revolute, parent,
-                    joint_origin, axis);
+  const Side side = position == WheelPosition::FrontLeft || position == WheelPosition::RearLeft
+                        ? Side::Left
+                        : Side::Right;
+  Body w = makeBody(std::string("wheel_") + wheelPositionName(position), {}, centre,
+                    JointType::Revolute, parent, joint_origin, axis);
   w.mass = own.mass;
   w.inertia = wheelInertia(own, axis);
   w.joint.driven = std::move(driven);

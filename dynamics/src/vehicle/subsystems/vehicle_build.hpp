@@ -40,18 +40,20 @@ RigidBodySpec pointMass(double mass, const Vec3& at);
 
 /// A body whose frame is at `frame_origin` (chassis frame, chassis axes at design), with
 /// `mass` about its CG, on a joint at `joint_origin` in its parent's frame.
-Body makeBody(std::string name, const RigidBodySpec& mass, const Vec3& frame_origin, JointType type, int parent,
-              const Vec3& joint_origin, const Vec3& axis = Vec3::UnitZ());
+Body makeBody(std::string name, const RigidBodySpec& mass, const Vec3& frame_origin, JointType type,
+              int parent, const Vec3& joint_origin, const Vec3& axis = Vec3::UnitZ());
 
 /// With decoupled spins, the wheel's mass and transverse inertia ride on its carrier (this
 /// part, for the carrier's parts) and the wheel body keeps only its spin inertia.
-RigidBodySpec wheelCarrierShare(const WheelInertiaSpec& wheel, const Vec3& centre, const Vec3& spin_axis);
+RigidBodySpec wheelCarrierShare(const WheelInertiaSpec& wheel, const Vec3& centre,
+                                const Vec3& spin_axis);
 WheelInertiaSpec wheelOwnInertia(const WheelInertiaSpec& wheel, bool decoupled_spins);
 
 /// A wheel spinning about `axis` at `centre` on `parent`, in a joint frame that `driven`
 /// turns when given; registers it at `position` with its spin coordinate.
-void addWheel(VehicleBuild& build, WheelPosition position, const WheelInertiaSpec& own, const Vec3& centre,
-              int parent, const Vec3& joint_origin, const Vec3& axis,
-              std::shared_ptr<const DrivenMotion> driven = nullptr, std::vector<int> driven_inputs = {});
+void addWheel(VehicleBuild& build, WheelPosition position, const WheelInertiaSpec& own,
+              const Vec3& centre, int parent, const Vec3& joint_origin, const Vec3& axis,
+              std::shared_ptr<const DrivenMotion> driven = nullptr,
+              std::vector<int> driven_inputs = {});
 
 }  // namespace steercal::dynamics

@@ -29,11 +29,11 @@ struct CoefficientProvenance {
 /// One calibration step applied after the fit (`steercal crv`, `steercal tune`): what it
 /// changed, against what, and the objective before and after.
 struct CalibrationRecord {
-  std::string step;                    // "crv" or "tune"
-  std::string description;             // what the step changed
+  std::string step;                          // "crv" or "tune"
+  std::string description;                   // what the step changed
   std::string vehicle_file, vehicle_sha256;  // the car it simulated (not necessarily the fit's)
-  std::vector<std::string> training;   // the maneuvers it ran, with their speeds
-  std::string objective;               // the objective's definition
+  std::vector<std::string> training;         // the maneuvers it ran, with their speeds
+  std::string objective;                     // the objective's definition
   double objective_before = 0.0, objective_after = 0.0;
   std::vector<std::pair<std::string, double>> parameters;  // the values it chose
 };

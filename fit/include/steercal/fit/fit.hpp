@@ -1,5 +1,5 @@
 #pragma once
-// Least-squares fits of steering functions to sweep samples, with Ceres (DESIGN §6).
+// Least-squares fits of steering functions to sweep samples, with Ceres (docs/fit.md).
 //
 // The forms are linear in their coefficients, but they are fitted as Ceres fits any
 // nonlinear model — one residual block per sample with its exact Jacobian — so that robust
@@ -45,8 +45,8 @@ struct FitOptions {
 
 struct FitStatistics {
   std::size_t samples = 0;
-  double rms = 0.0;      // rad
-  double max_abs = 0.0;  // rad
+  double rms = 0.0;                                // rad
+  double max_abs = 0.0;                            // rad
   double max_z = 0.0, max_r = 0.0, max_phi = 0.0;  // where max_abs occurs
   double r_squared = 0.0;
 };
@@ -75,12 +75,13 @@ double sampleValue(const SweepPoint& point, Target target, Frame frame);
 
 /// The ok rows of one side of a sweep as samples of δ or γ in the chosen frame, weight 1.
 /// With `zero_roll_only`, only the φ = 0 rows (eq. 19 ignores roll).
-std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target, Frame frame,
-                                        bool zero_roll_only = false);
+std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target,
+                                        Frame frame, bool zero_roll_only = false);
 
 /// Samples kept by the options' sub-range (and r ≥ 0 for the literal correction), with the
 /// edge weight applied.
-std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples, const FitOptions& options);
+std::vector<FitSample> selectSamples(const std::vector<FitSample>& samples,
+                                     const FitOptions& options);
 
 /// The Ceres fit. Validity ranges are the extent of the fitted samples, which must contain
 /// the design position (0). Throws std::invalid_argument for bad options, for fewer
@@ -93,6 +94,7 @@ FitStatistics statisticsOf(const SteeringFunction& function, const std::vector<F
 
 /// The reference solution: weighted linear least squares by column-pivoting Householder QR
 /// (Eigen), on the same scaled design matrix. Returns SI coefficients.
-std::vector<double> leastSquaresByQr(const std::vector<FitSample>& samples, const FitOptions& options);
+std::vector<double> leastSquaresByQr(const std::vector<FitSample>& samples,
+                                     const FitOptions& options);
 
 }  // namespace steercal::fit

@@ -1,5 +1,5 @@
 #pragma once
-// Steering- and camber-angle functions of the real-time model (paper §4, DESIGN §6).
+// Steering- and camber-angle functions of the real-time model (paper §4, docs/fit.md).
 //
 // Every form is a polynomial in the wheel height z [m], the rack displacement r [m] and the
 // roll φ [rad], written as a list of monomials c·z^i·r^j·φ^k with the paper's coefficient
@@ -7,7 +7,7 @@
 //
 //   eq. 19:  δ = a0 + a1 z + a2 z² + a3 z³ + (b0 + b1 z + b2 z²)·r − C_r(V)·g(r)
 //            C_r(V) = c0 + c1 V + c2 V² + c3 V³,
-//            g(r) = sign(r)·|r|·(1 − e^{−|r|/r0})   (odd; DESIGN §6), or the paper's literal
+//            g(r) = sign(r)·|r|·(1 − e^{−|r|/r0})   (odd; docs/fit.md), or the paper's literal
 //            g(r) = r·(1 − e^{−r/r0}), valid for r ≥ 0 only.
 //   eq. 20:  δ = Σ_j a_j(φ) z^j (j ≤ 3) + Σ_j b_j(φ) z^j r (j ≤ 2),
 //            a_j(φ) = p_j0 + p_j1 φ + p_j2 φ², b_j(φ) = q_j0 + q_j1 φ + q_j2 φ²  (21 coefficients).
@@ -37,7 +37,8 @@ inline constexpr EnumNames<Form, 3> kFormNames{
     {{"eq19", Form::Eq19}, {"eq20", Form::Eq20}, {"poly", Form::Poly}}};
 inline constexpr EnumNames<Target, 2> kTargetNames{
     {{"delta", Target::Delta}, {"gamma", Target::Gamma}}};
-inline constexpr EnumNames<Frame, 2> kFrameNames{{{"road", Frame::Road}, {"chassis", Frame::Chassis}}};
+inline constexpr EnumNames<Frame, 2> kFrameNames{
+    {{"road", Frame::Road}, {"chassis", Frame::Chassis}}};
 
 const char* formName(Form form);
 const char* targetName(Target target);
@@ -58,7 +59,7 @@ struct FormDegrees {
 };
 std::vector<Monomial> formMonomials(Form form, const FormDegrees& degrees);
 
-/// C_r(V)·g(r), the correction term of eq. 19 (DESIGN §6). Zero until tuning fits c.
+/// C_r(V)·g(r), the correction term of eq. 19 (docs/calibration.md). Zero until tuning fits c.
 struct Correction {
   std::array<double, 4> c{};  // c0..c3 of C_r(V), rad/m
   double r0 = 1e-3;           // m
@@ -81,7 +82,8 @@ struct ValueAndGradient {
 
 /// The value, the gradient and the (symmetric) Hessian in (z, r, φ).
 struct ValueGradientHessian : ValueAndGradient {
-  double d_dz_dz = 0.0, d_dz_dr = 0.0, d_dz_dphi = 0.0, d_dr_dr = 0.0, d_dr_dphi = 0.0, d_dphi_dphi = 0.0;
+  double d_dz_dz = 0.0, d_dz_dr = 0.0, d_dz_dphi = 0.0, d_dr_dr = 0.0, d_dr_dphi = 0.0,
+         d_dphi_dphi = 0.0;
   /// vᵀ·H·v along v = (ż, ṙ, φ̇): the second time derivative at zero accelerations.
   double alongTwice(double dz, double dr, double dphi) const {
     return d_dz_dz * dz * dz + d_dr_dr * dr * dr + d_dphi_dphi * dphi * dphi +
@@ -111,7 +113,8 @@ class SteeringFunction {
   /// Value and partial derivatives at (z, r, φ) and speed V [m/s].
   ValueAndGradient evaluate(double z, double r, double phi, double speed = 0.0) const;
   /// With the second partial derivatives too (Model 4's bias accelerations).
-  ValueGradientHessian evaluateWithHessian(double z, double r, double phi, double speed = 0.0) const;
+  ValueGradientHessian evaluateWithHessian(double z, double r, double phi,
+                                           double speed = 0.0) const;
   double value(double z, double r, double phi, double speed = 0.0) const {
     return evaluate(z, r, phi, speed).value;
   }
@@ -137,7 +140,7 @@ class SteeringFunction {
   mutable std::size_t out_of_range_ = 0;
 };
 
-/// The function of the other wheel of a car symmetric in y (DESIGN §6):
+/// The function of the other wheel of a car symmetric in y (docs/fit.md):
 /// δ_R(z, r, φ) = −δ_L(z, −r, −φ) and γ_R(z, r, φ) = γ_L(z, −r, −φ). Validity ranges of r and φ
 /// are mirrored too. Eq. 19's correction term is odd in r, so it carries over for δ.
 SteeringFunction mirroredAcrossCentreline(const SteeringFunction& function, Target target);

@@ -1,5 +1,6 @@
 #pragma once
-// Suspension characteristics of a solved corner pose (DESIGN §2, §6).
+// Suspension characteristics of a solved corner pose (docs/conventions.md,
+// docs/kinematics.md#sweeps).
 //
 //   δ = atan2(−s_x, s_y), γ = atan2(−side·s_z, √(s_x² + s_y²)) for the spin axis s (pointing
 //   left on both sides); road-frame angles apply the same formulas to Rx(φ)·s.
@@ -14,11 +15,12 @@
 //   Both are measured along the wheel's heading frame (x = s × n normalised, y = n × x).
 
 #include <ceres/jet.h>
+
 #include <cmath>
 
+#include "steercal/common/rotation.hpp"
 #include "steercal/kinematics/corner_geometry.hpp"
 #include "steercal/kinematics/corner_solver.hpp"
-#include "steercal/common/rotation.hpp"
 
 namespace steercal {
 
@@ -32,7 +34,7 @@ struct CornerCharacteristics {
   T wheel_centre_travel{};  // vertical, chassis frame, from design; positive in bump
 };
 
-/// Steer angle δ and camber γ of a spin axis (DESIGN §2).
+/// Steer angle δ and camber γ of a spin axis (docs/conventions.md).
 template <typename T>
 void steerAndCamber(const Vector3<T>& s, double side_sign, T& delta, T& gamma) {
   using std::atan2;

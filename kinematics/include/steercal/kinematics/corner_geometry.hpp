@@ -1,8 +1,8 @@
 #pragma once
 // The constant model of one double-wishbone front corner (Model 1), built once from the
-// vehicle spec. Everything here is in the chassis frame at design position (DESIGN §2).
+// vehicle spec. Everything here is in the chassis frame at design position (docs/conventions.md).
 //
-// Coordinates of the corner (the Model 1 tree, DESIGN §3):
+// Coordinates of the corner (the Model 1 tree, docs/vehicle-models.md):
 //   lca_angle   θ_L  LCA revolute about LCA_B→LCA_F (right-hand rule), 0 at design;
 //   uca_angle   θ_U  UCA revolute about UCA_B→UCA_F, 0 at design;
 //   knuckle     (α, β, ψ)  spherical joint at LCA_U, relative to the LCA:

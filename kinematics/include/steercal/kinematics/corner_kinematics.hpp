@@ -2,7 +2,7 @@
 // The closed-loop kinematics of one Model 1 front corner, templated on the scalar type.
 // Coordinates and frames are defined in corner_geometry.hpp.
 //
-// Loop-closure equations (DESIGN §3, Model 1 constraints, one corner):
+// Loop-closure equations (docs/vehicle-models.md, Model 1 constraints, one corner):
 //   upper ball joint, 3 eqs:  P_L + R_K·(UCA_U − LCA_U) − [UCA_B + R_U(θ_U)·(UCA_U − UCA_B)] = 0
 //   tie rod, 1 eq:            (|T_U − T_C(r)|² − L²) / (2L) = 0   (≈ length error in metres)
 // with P_L the LCA ball joint, R_K the knuckle rotation, T_U = P_L + R_K·(TIEROD_U − LCA_U)
@@ -11,8 +11,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "steercal/kinematics/corner_geometry.hpp"
 #include "steercal/common/rotation.hpp"
+#include "steercal/kinematics/corner_geometry.hpp"
 
 namespace steercal {
 

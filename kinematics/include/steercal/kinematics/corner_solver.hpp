@@ -1,5 +1,5 @@
 #pragma once
-// Exact closed-loop solver of one Model 1 front corner (DESIGN §3, §6).
+// Exact closed-loop solver of one Model 1 front corner (docs/kinematics.md).
 //
 // Newton on the four loop-closure equations of corner_kinematics.hpp, warm-started from the
 // last solved pose. It follows one assembly branch continuously from the design position:
@@ -14,8 +14,9 @@
 // A pose that cannot be assembled gets a status and a reason, and no values (its
 // coordinates are NaN).
 
-#include <Eigen/LU>
 #include <ceres/jet.h>
+
+#include <Eigen/LU>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -47,11 +48,11 @@ double hadamardRatio(const Eigen::PartialPivLU<Eigen::Matrix4d>& lu, const Eigen
 
 struct CornerSolverOptions {
   int max_newton_iterations = 20;
-  double residual_tolerance = 1e-14;          // m, max-norm of the loop residual
-  double max_newton_step = 0.5;               // rad; a larger step means leaving the basin
-  double min_hadamard_ratio = 1e-8;           // |det J| / Π‖J columns‖; 0 when singular
-  int max_continuation_halvings = 6;          // up to 64 continuation steps
-  bool enforce_travel_limits = true;          // rack travel and LCA rotation range
+  double residual_tolerance = 1e-14;  // m, max-norm of the loop residual
+  double max_newton_step = 0.5;       // rad; a larger step means leaving the basin
+  double min_hadamard_ratio = 1e-8;   // |det J| / Π‖J columns‖; 0 when singular
+  int max_continuation_halvings = 6;  // up to 64 continuation steps
+  bool enforce_travel_limits = true;  // rack travel and LCA rotation range
 };
 
 template <typename T>
@@ -164,7 +165,7 @@ CornerPose<T> CornerSolver::solve(const T& rack, const T& height) {
 
 // The scalars the library and its users solve in, compiled once in corner_solver.cpp.
 extern template CornerPose<double> CornerSolver::solve(const double&, const double&);
-extern template CornerPose<ceres::Jet<double, 2>> CornerSolver::solve(
-    const ceres::Jet<double, 2>&, const ceres::Jet<double, 2>&);
+extern template CornerPose<ceres::Jet<double, 2>> CornerSolver::solve(const ceres::Jet<double, 2>&,
+                                                                      const ceres::Jet<double, 2>&);
 
 }  // namespace steercal

@@ -1,6 +1,7 @@
 #pragma once
-// Grid sweeps of the Model 1 front corner over rack r × wheel height z × roll φ (DESIGN §6),
-// for both wheels, with exact ∂/∂r and ∂/∂z from Jets, and the CSV table format.
+// Grid sweeps of the Model 1 front corner over rack r × wheel height z × roll φ
+// (docs/kinematics.md#sweeps), for both wheels, with exact ∂/∂r and ∂/∂z from Jets, and the CSV
+// table format.
 //
 // The corner's kinematics do not depend on φ (it only rotates the road frame), so each
 // (side, r, z) is solved once and evaluated at every φ. Poses are visited in a serpentine

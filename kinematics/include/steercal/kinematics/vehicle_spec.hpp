@@ -1,12 +1,12 @@
 #pragma once
 // The whole vehicle as read from a vehicle file, in SI units.
 //
-// Frame conventions (DESIGN §2): ISO 8855 chassis frame, x forward, y left, z up, origin at
-// the midpoint of the two front wheel centres at design ride height. Every point below is
-// in that frame. Both sides are stored already resolved: the right side is the mirror (in y)
-// of the left unless the file gave it explicitly, so asymmetric cars are representable.
-// Angles are radians; camber is positive with the top of the wheel leaning away from the
-// car on both sides, toe-in is positive.
+// Frame conventions (docs/conventions.md): ISO 8855 chassis frame, x forward, y left, z up, origin
+// at the midpoint of the two front wheel centres at design ride height. Every point below is in
+// that frame. Both sides are stored already resolved: the right side is the mirror (in y) of the
+// left unless the file gave it explicitly, so asymmetric cars are representable. Angles are
+// radians; camber is positive with the top of the wheel leaning away from the car on both sides,
+// toe-in is positive.
 
 #include <Eigen/Core>
 #include <array>
@@ -23,9 +23,13 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
 enum class Side { Left, Right };
-constexpr double sideSign(Side side) { return side == Side::Left ? 1.0 : -1.0; }
+constexpr double sideSign(Side side) {
+  return side == Side::Left ? 1.0 : -1.0;
+}
 inline constexpr EnumNames<Side, 2> kSideNames{{{"left", Side::Left}, {"right", Side::Right}}};
-constexpr std::string_view sideName(Side side) { return enumName(kSideNames, side); }
+constexpr std::string_view sideName(Side side) {
+  return enumName(kSideNames, side);
+}
 constexpr std::array<Side, 2> kBothSides = {Side::Left, Side::Right};
 
 /// Hardpoints of a double-wishbone front corner, named as in Chrono::Vehicle.
@@ -50,7 +54,7 @@ inline constexpr std::array<std::string_view, static_cast<std::size_t>(FrontPoin
 
 /// Hardpoints of one side of the four-link rigid rear axle.
 enum class RearPoint : std::size_t {
-  SPINDLE,       // rear wheel centre
+  SPINDLE,  // rear wheel centre
   LOWER_LINK_C,
   LOWER_LINK_A,
   UPPER_LINK_C,
@@ -128,22 +132,22 @@ struct BumpStopSpec {
 };
 
 struct TyreSpec {
-  double unloaded_radius = 0.0;              // m
-  double vertical_stiffness = 0.0;           // N/m
-  double vertical_damping = 0.0;             // N·s/m
-  double nominal_load = 0.0;                 // N, F_z,nom of the load sensitivity law
-  double cornering_stiffness = 0.0;          // N/rad at the nominal load
-  double friction_coefficient = 0.0;         // μ
-  double camber_stiffness = 0.0;             // N/rad
-  double pneumatic_trail = 0.0;              // m at zero slip
-  double rolling_resistance = 0.0;           // f_r, dimensionless
-  double longitudinal_stiffness = 0.0;       // N per unit slip ratio at the nominal load (slip mode)
+  double unloaded_radius = 0.0;         // m
+  double vertical_stiffness = 0.0;      // N/m
+  double vertical_damping = 0.0;        // N·s/m
+  double nominal_load = 0.0;            // N, F_z,nom of the load sensitivity law
+  double cornering_stiffness = 0.0;     // N/rad at the nominal load
+  double friction_coefficient = 0.0;    // μ
+  double camber_stiffness = 0.0;        // N/rad
+  double pneumatic_trail = 0.0;         // m at zero slip
+  double rolling_resistance = 0.0;      // f_r, dimensionless
+  double longitudinal_stiffness = 0.0;  // N per unit slip ratio at the nominal load (slip mode)
 };
 
 struct SteeringSpec {
-  double rack_travel = 0.0;       // m each way from centre
-  double rack_pinion_gain = 0.0;  // m of rack per rad of pinion (r = c·θ_pinion)
-  double rack_mass = 0.0;         // kg; the rack translates along y only
+  double rack_travel = 0.0;           // m each way from centre
+  double rack_pinion_gain = 0.0;      // m of rack per rad of pinion (r = c·θ_pinion)
+  double rack_mass = 0.0;             // kg; the rack translates along y only
   double pinion_polar_inertia = 0.0;  // kg·m² of pinion and column about their axis
 };
 
@@ -190,10 +194,14 @@ struct VehicleSpec {
   TyresSpec tyres;
 };
 
-inline std::size_t sideIndex(Side side) { return side == Side::Left ? 0 : 1; }
+inline std::size_t sideIndex(Side side) {
+  return side == Side::Left ? 0 : 1;
+}
 
 /// Mirror a chassis-frame point or vector in the x–z plane (y → −y).
-inline Vec3 mirrorY(const Vec3& v) { return {v.x(), -v.y(), v.z()}; }
+inline Vec3 mirrorY(const Vec3& v) {
+  return {v.x(), -v.y(), v.z()};
+}
 
 /// Mirror an inertia tensor in the x–z plane: the products involving y change sign.
 inline Mat3 mirrorY(const Mat3& inertia) {

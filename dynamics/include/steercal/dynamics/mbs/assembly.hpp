@@ -1,7 +1,7 @@
 #pragma once
 // Assembly: from a guess, find coordinates that satisfy every constraint, the
 // initial-condition constraints included (paper §2: "constraint by initial conditions on a
-// point"; DESIGN §5: static setup). Newton with minimum-norm steps, since the system is
+// point"; docs/forces.md: static setup). Newton with minimum-norm steps, since the system is
 // underdetermined: the coordinates move as little as the constraints allow.
 
 #include <Eigen/QR>
@@ -19,18 +19,21 @@ struct AssemblyOptions {
 
 /// Solves Φ(q) = 0 with the initial conditions held; returns the Newton iterations used.
 /// Throws std::runtime_error naming the residual when it cannot.
-inline int assemble(const Model& model, Eigen::VectorXd& q, double t, const AssemblyOptions& options = {}) {
+inline int assemble(const Model& model, Eigen::VectorXd& q, double t,
+                    const AssemblyOptions& options = {}) {
   std::vector<BodyMotion<double>> bodies(model.bodies().size());
   ConstraintValues<double> constraints;
   const Eigen::VectorXd qd = Eigen::VectorXd::Zero(model.coordinateCount());
   for (int iteration = 0;; ++iteration) {
     updateBodyMotion(model, q, qd, bodies);
     evaluateConstraints(model, bodies, q, t, constraints, true);
-    const double residual = constraints.phi.size() ? constraints.phi.lpNorm<Eigen::Infinity>() : 0.0;
+    const double residual =
+        constraints.phi.size() ? constraints.phi.lpNorm<Eigen::Infinity>() : 0.0;
     if (residual <= options.tolerance) return iteration;
     if (iteration == options.max_iterations || !std::isfinite(residual))
-      throw std::runtime_error("the mechanism cannot be assembled: |Phi| = " + std::to_string(residual) + " after " +
-                               std::to_string(iteration) + " iterations");
+      throw std::runtime_error(
+          "the mechanism cannot be assembled: |Phi| = " + std::to_string(residual) + " after " +
+          std::to_string(iteration) + " iterations");
     q -= constraints.B.completeOrthogonalDecomposition().solve(constraints.phi);
   }
 }

@@ -22,8 +22,8 @@ struct ConstraintValues {
 /// from its origin: u·V_c − (u × ρ)·W_c on the body's support columns only, without
 /// forming the point's 3 × n partial velocities.
 template <typename T, typename Row>
-void addPointJacobianRow(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, const Vector3<T>& offset,
-                         const Vector3<T>& u, double sign, Row&& row) {
+void addPointJacobianRow(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point,
+                         const Vector3<T>& offset, const Vector3<T>& u, double sign, Row&& row) {
   if (point.body == kGround) return;
   const BodyMotion<T>& b = bodies[static_cast<std::size_t>(point.body)];
   const Vector3<T> su = T(sign) * u, su_rho = su.cross(offset);
@@ -33,11 +33,12 @@ void addPointJacobianRow(const std::vector<BodyMotion<T>>& bodies, const BodyPoi
 /// Adds sign·∂p/∂q (3 rows) for a point of `point`'s body at `offset` from its origin:
 /// V_c − ρ × W_c on the body's support columns only.
 template <typename T, typename Rows>
-void addPointJacobian(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, const Vector3<T>& offset, double sign,
-                      Rows&& rows) {
+void addPointJacobian(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point,
+                      const Vector3<T>& offset, double sign, Rows&& rows) {
   if (point.body == kGround) return;
   const BodyMotion<T>& b = bodies[static_cast<std::size_t>(point.body)];
-  for (int c : *b.support) rows.col(c) += T(sign) * (b.V.col(c) - offset.cross(Vector3<T>(b.W.col(c))));
+  for (int c : *b.support)
+    rows.col(c) += T(sign) * (b.V.col(c) - offset.cross(Vector3<T>(b.W.col(c))));
 }
 
 /// n(R_a)·(p_b − p_a), with n fixed in body a (or the ground): its value and time
@@ -51,12 +52,14 @@ struct AxialTerms {
 };
 
 template <typename T, typename Row>
-AxialTerms<T> axialTerms(const std::vector<BodyMotion<T>>& bodies, int body_a, const Vec3& normal_in_a,
-                         ConstraintValues<T>& out, Row&& jacobian_row, bool jacobian = true) {
+AxialTerms<T> axialTerms(const std::vector<BodyMotion<T>>& bodies, int body_a,
+                         const Vec3& normal_in_a, ConstraintValues<T>& out, Row&& jacobian_row,
+                         bool jacobian = true) {
   const PointMotion<T>& centre = out.a;
   const PointMotion<T>& b = out.b;
   const BodyMotion<T>* a = body_a == kGround ? nullptr : &bodies[static_cast<std::size_t>(body_a)];
-  const Vector3<T> u = a ? Vector3<T>(a->rotation * normal_in_a.template cast<T>()) : Vector3<T>(normal_in_a.template cast<T>());
+  const Vector3<T> u = a ? Vector3<T>(a->rotation * normal_in_a.template cast<T>())
+                         : Vector3<T>(normal_in_a.template cast<T>());
   const Vector3<T> omega = a ? a->omega : Vector3<T>::Zero();
   const Vector3<T> alpha = a ? a->alpha_bias : Vector3<T>::Zero();
   AxialTerms<T> t;
@@ -77,8 +80,9 @@ AxialTerms<T> axialTerms(const std::vector<BodyMotion<T>>& bodies, int body_a, c
 
 /// The equation n·e = offset at `row`: value, Jacobian row and acceleration right-hand side.
 template <typename T>
-AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a, const Vec3& normal_in_a,
-                            ConstraintValues<T>& out, int row, double offset, bool jacobian = true) {
+AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a,
+                            const Vec3& normal_in_a, ConstraintValues<T>& out, int row,
+                            double offset, bool jacobian = true) {
   const AxialTerms<T> t = axialTerms(bodies, body_a, normal_in_a, out, out.B.row(row), jacobian);
   out.phi[row] = t.s - T(offset);
   out.gamma[row] = -t.dds;
@@ -90,10 +94,12 @@ AxialTerms<T> axialEquation(const std::vector<BodyMotion<T>>& bodies, int body_a
 /// Without `jacobian`, B is left as it was (the caller's B at the same pose) and only Φ, g
 /// and γ are computed: the velocity-dependent terms after new speeds.
 template <typename T>
-void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& bodies, const VectorX<T>& q,
-                         double time, ConstraintValues<T>& out, bool include_assembly = false, bool jacobian = true) {
+void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& bodies,
+                         const VectorX<T>& q, double time, ConstraintValues<T>& out,
+                         bool include_assembly = false, bool jacobian = true) {
   const int n = model.coordinateCount();
-  const int m = model.constraintEquationCount() + (include_assembly ? model.assemblyEquationCount() : 0);
+  const int m =
+      model.constraintEquationCount() + (include_assembly ? model.assemblyEquationCount() : 0);
   out.phi.setZero(m);
   out.g.setZero(m);
   out.gamma.setZero(m);
@@ -136,14 +142,16 @@ void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& b
         // radius² = e·e − (u·e)².
         pointMotion(bodies, c.a, n, out.a, jacobian);
         pointMotion(bodies, c.b, n, out.b, jacobian);
-        const AxialTerms<T> t = axialEquation(bodies, c.a.body, c.axis, out, row, c.offset, jacobian);
+        const AxialTerms<T> t =
+            axialEquation(bodies, c.a.body, c.axis, out, row, c.offset, jacobian);
         const T radius = T(c.length);
         out.phi[row + 1] = (t.e.squaredNorm() - t.s * t.s - radius * radius) / (T(2.0) * radius);
         if (jacobian) {
           out.B.row(row + 1).noalias() = (t.e / radius).transpose() * out.relative;
           out.B.row(row + 1) -= (t.s / radius) * out.B.row(row);
         }
-        out.gamma[row + 1] = -(t.de.squaredNorm() + t.e.dot(t.dde) - t.ds * t.ds - t.s * t.dds) / radius;
+        out.gamma[row + 1] =
+            -(t.de.squaredNorm() + t.e.dot(t.dde) - t.ds * t.ds - t.s * t.dds) / radius;
         break;
       }
       case ConstraintType::PointOnLine: {
@@ -163,7 +171,8 @@ void evaluateConstraints(const Model& model, const std::vector<BodyMotion<T>>& b
         pointMotion(bodies, c.b, n, out.b, jacobian);
         const SplinePath& path = *c.path;
         out.along.resize(n);
-        const AxialTerms<T> along = axialTerms(bodies, c.a.body, path.axis(), out, out.along, jacobian);
+        const AxialTerms<T> along =
+            axialTerms(bodies, c.a.body, path.axis(), out, out.along, jacobian);
         for (int k = 0; k < 2; ++k) {
           T h, dh, ddh;
           path.offset(k, along.s, h, dh, ddh);

@@ -1,7 +1,7 @@
 #pragma once
 // Function-driven joints: the child's rotation and translation relative to its joint frame
-// are given, differentiable functions of other coordinates (DESIGN §3, Model 4: the front
-// wheel carrier's orientation from the fitted δ(z, r, φ) and γ(z, r, φ)). The joint has no
+// are given, differentiable functions of other coordinates (docs/vehicle-models.md, Model 4: the
+// front wheel carrier's orientation from the fitted δ(z, r, φ) and γ(z, r, φ)). The joint has no
 // coordinates of its own; its partial velocities are the function's derivatives.
 //
 // DrivenMotion is the interface the kinematics calls; AutoDiffDrivenMotion implements it for
@@ -23,7 +23,7 @@ namespace steercal::dynamics {
 struct DrivenJointMotion {
   Mat3 rotation = Mat3::Identity();
   Vec3 translation = Vec3::Zero();
-  Eigen::Matrix<double, 3, Eigen::Dynamic> J_omega, J_v;  // per input rate, joint frame
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J_omega, J_v;      // per input rate, joint frame
   Vec3 alpha_bias = Vec3::Zero(), accel_bias = Vec3::Zero();  // at zero input accelerations
 };
 
@@ -101,7 +101,9 @@ class AutoDiffDrivenMotion final : public DrivenMotion {
     }
   }
 
-  static Vec3 vee(const Mat3& s) { return 0.5 * Vec3(s(2, 1) - s(1, 2), s(0, 2) - s(2, 0), s(1, 0) - s(0, 1)); }
+  static Vec3 vee(const Mat3& s) {
+    return 0.5 * Vec3(s(2, 1) - s(1, 2), s(0, 2) - s(2, 0), s(1, 0) - s(0, 1));
+  }
   Functor f_;
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// Embedding (DESIGN §4, paper eq. 11–18): the equations of motion reduced to the
+// Embedding (docs/dynamics.md, paper eq. 11–18): the equations of motion reduced to the
 // independent coordinates q_i. With q = [q_i; q_d] and B = [B_i B_d]:
 //   q_d from Φ(q) = 0 by warm-started Newton (the paper's CALX and JACOBI),
 //   q̇_d = B_d⁻¹(g − B_i q̇_i)                                         (CALDX),
@@ -42,7 +42,7 @@ namespace steercal::dynamics {
 
 struct EmbeddingOptions {
   int max_newton_iterations = 20;
-  double position_tolerance = 1e-12;   // max-norm of Φ
+  double position_tolerance = 1e-12;  // max-norm of Φ
   // Re-partition between steps when 1/(‖B‖₁·‖B_d⁻¹‖₁) falls below this: B_d's condition
   // number measured against the whole Jacobian, so a B_d that is tiny next to B_i counts as
   // ill-conditioned even when it is well-conditioned on its own.
@@ -70,7 +70,7 @@ template <typename T>
 struct EmbeddingData {
   // The partition, and what follows from it.
   std::vector<int> independent, dependent;
-  std::vector<int> decoupled;                  // positions of the decoupled coordinates in `independent`
+  std::vector<int> decoupled;  // positions of the decoupled coordinates in `independent`
   std::vector<unsigned char> decoupled_flags;  // per position in `independent` (empty: none)
   std::vector<int> coupled;                    // the other positions
   EmbeddingPattern pattern;
@@ -84,8 +84,10 @@ struct EmbeddingData {
   Eigen::PartialPivLU<MatrixX<T>> lu;
   Eigen::LLT<MatrixX<T>> llt;
   KaneScratch<T> kane;
-  MatrixX<T> bd, bi_g, dep_solution, dep_of_ind, reduced_mass, coupled_mass, inverse, identity, bd_inverse;
-  VectorX<T> generalized, step_m, step_i, qd_dep, gamma_d, reduced_rhs, coupled_rhs, coupled_qdd, dep_time_rate;
+  MatrixX<T> bd, bi_g, dep_solution, dep_of_ind, reduced_mass, coupled_mass, inverse, identity,
+      bd_inverse;
+  VectorX<T> generalized, step_m, step_i, qd_dep, gamma_d, reduced_rhs, coupled_rhs, coupled_qdd,
+      dep_time_rate;
   // The Newton predictor's linearization (double only): valid after an evaluation, until
   // the partition changes.
   bool predictor_valid = false;
@@ -104,14 +106,15 @@ class Embedding {
     data_.loads.resize(model.bodies().size());
     if (static_cast<int>(independent.size()) != model.degreesOfFreedom())
       throw std::invalid_argument("the independent set has " + std::to_string(independent.size()) +
-                                  " coordinates; the model has " + std::to_string(model.degreesOfFreedom()) +
-                                  " degrees of freedom");
+                                  " coordinates; the model has " +
+                                  std::to_string(model.degreesOfFreedom()) + " degrees of freedom");
     // The bodies that enter Φ: those the constraints' points are on, and their ancestors.
     in_loop_.assign(model.bodies().size(), false);
     for (const Constraint& c : model.constraints())
       if (!c.assemblyOnly())
         for (int body : {c.a.body, c.b.body})
-          for (; body != kGround && !in_loop_[static_cast<std::size_t>(body)]; body = model.bodies()[static_cast<std::size_t>(body)].joint.parent)
+          for (; body != kGround && !in_loop_[static_cast<std::size_t>(body)];
+               body = model.bodies()[static_cast<std::size_t>(body)].joint.parent)
             in_loop_[static_cast<std::size_t>(body)] = true;
     setPartition(std::move(independent));
     data_.q = VectorX<T>::Zero(n);
@@ -119,7 +122,9 @@ class Embedding {
   }
 
   /// Applied forces (springs, dampers, tyres, drives), evaluated in the order added.
-  void addForceElement(std::shared_ptr<const ForceElement<T>> element) { elements_.push_back(std::move(element)); }
+  void addForceElement(std::shared_ptr<const ForceElement<T>> element) {
+    elements_.push_back(std::move(element));
+  }
   const ForceElements<T>& forceElements() const { return elements_; }
 
   /// The elements' stored energy at the motion of the last evaluation.
@@ -162,8 +167,8 @@ class Embedding {
   /// q̈_i for independent coordinates and speeds (q_i, q̇_i) at time t and the given inputs,
   /// into `qdd`. Once the workspace has its sizes (after the first call), this allocates
   /// nothing unless a force element does.
-  void accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t, VectorX<T>& qdd,
-                     const EvaluationInputs& inputs = {}) {
+  void accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t,
+                     VectorX<T>& qdd, const EvaluationInputs& inputs = {}) {
     ++data_.statistics.evaluations;
     const int n = model_.coordinateCount(), m = model_.constraintEquationCount();
     const int ni = static_cast<int>(data_.independent.size());
@@ -176,12 +181,14 @@ class Embedding {
       data_.step_i.resize(ni);
       if (m > 0 && data_.predictor_valid) {
         for (int k = 0; k < ni; ++k)
-          data_.step_i[k] = q_independent[k] - data_.q[data_.independent[static_cast<std::size_t>(k)]];
+          data_.step_i[k] =
+              q_independent[k] - data_.q[data_.independent[static_cast<std::size_t>(k)]];
         data_.step_m.noalias() = data_.dep_of_ind.lazyProduct(data_.step_i);
         const double dt = t - data_.last_time;
         for (std::size_t k = 0; k < data_.dependent.size(); ++k)
-          data_.q[data_.dependent[k]] += data_.dep_time_rate[static_cast<Eigen::Index>(k)] * dt - data_.step_m[static_cast<Eigen::Index>(k)] +
-                               0.5 * data_.gamma_d[data_.dependent[k]] * dt * dt;
+          data_.q[data_.dependent[k]] += data_.dep_time_rate[static_cast<Eigen::Index>(k)] * dt -
+                                         data_.step_m[static_cast<Eigen::Index>(k)] +
+                                         0.5 * data_.gamma_d[data_.dependent[k]] * dt * dt;
       }
     }
     for (std::size_t k = 0; k < data_.independent.size(); ++k) {
@@ -197,15 +204,19 @@ class Embedding {
       const std::vector<int>& active = data_.pattern.e_active_columns;
       const auto na = static_cast<Eigen::Index>(active.size());
       data_.bi_g.resize(m, na + 1);
-      for (Eigen::Index k = 0; k < na; ++k) data_.bi_g.col(k) = data_.constraints.B.col(data_.independent[static_cast<std::size_t>(active[static_cast<std::size_t>(k)])]);
+      for (Eigen::Index k = 0; k < na; ++k)
+        data_.bi_g.col(k) = data_.constraints.B.col(
+            data_.independent[static_cast<std::size_t>(active[static_cast<std::size_t>(k)])]);
       data_.bi_g.col(na) = data_.constraints.g;
       solveInto(data_.lu, data_.bi_g, data_.dep_solution);
       data_.dep_of_ind.setZero(m, ni);
-      for (Eigen::Index k = 0; k < na; ++k) data_.dep_of_ind.col(active[static_cast<std::size_t>(k)]) = data_.dep_solution.col(k);
+      for (Eigen::Index k = 0; k < na; ++k)
+        data_.dep_of_ind.col(active[static_cast<std::size_t>(k)]) = data_.dep_solution.col(k);
       data_.dep_time_rate = data_.dep_solution.col(na);
       data_.qd_dep = data_.dep_time_rate;
       data_.qd_dep.noalias() -= data_.dep_of_ind.lazyProduct(qd_independent);
-      for (std::size_t k = 0; k < data_.dependent.size(); ++k) data_.qd[data_.dependent[k]] = data_.qd_dep[static_cast<Eigen::Index>(k)];
+      for (std::size_t k = 0; k < data_.dependent.size(); ++k)
+        data_.qd[data_.dependent[k]] = data_.qd_dep[static_cast<Eigen::Index>(k)];
     }
     // With constraints, the loop bodies' poses are those of Newton's last pass and only
     // their velocities are new; the other bodies get their whole motion once, here.
@@ -233,11 +244,13 @@ class Embedding {
     ForceOutput<T> out{data_.loads, data_.generalized};
     for (const auto& element : elements_) element->apply(in, out);
     // [A] and {R} body by body on the embedded columns (B_di = [I; −E], γ_d = [0; γ_D]).
-    assembleEmbeddedKane(model_, data_.pattern, data_.independent, data_.dependent, data_.bodies, data_.loads, data_.generalized, data_.dep_of_ind, data_.qd_dep,
+    assembleEmbeddedKane(model_, data_.pattern, data_.independent, data_.dependent, data_.bodies,
+                         data_.loads, data_.generalized, data_.dep_of_ind, data_.qd_dep,
                          data_.decoupled_flags, data_.reduced_mass, data_.reduced_rhs, data_.kane);
     // γ_d in full order, for fullAccelerations().
     data_.gamma_d.setZero(n);
-    for (std::size_t r = 0; r < data_.dependent.size(); ++r) data_.gamma_d[data_.dependent[r]] = data_.qd_dep[static_cast<Eigen::Index>(r)];
+    for (std::size_t r = 0; r < data_.dependent.size(); ++r)
+      data_.gamma_d[data_.dependent[r]] = data_.qd_dep[static_cast<Eigen::Index>(r)];
     if constexpr (std::is_same_v<T, double>) {
       // For the next call's predictor, E and B_d⁻¹g (the constraints' own time rate) stay.
       data_.last_time = t;
@@ -246,8 +259,8 @@ class Embedding {
     solveReduced(qdd);
   }
 
-  VectorX<T> accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t,
-                           const EvaluationInputs& inputs = {}) {
+  VectorX<T> accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent,
+                           double t, const EvaluationInputs& inputs = {}) {
     VectorX<T> qdd;
     accelerations(q_independent, qd_independent, t, qdd, inputs);
     return qdd;
@@ -267,14 +280,17 @@ class Embedding {
   void fullAccelerations(const VectorX<T>& qdd_independent, VectorX<T>& out) const {
     if (model_.constraintEquationCount() == 0) {
       out.setZero(model_.coordinateCount());
-      for (std::size_t k = 0; k < data_.independent.size(); ++k) out[data_.independent[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
+      for (std::size_t k = 0; k < data_.independent.size(); ++k)
+        out[data_.independent[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
       return;
     }
     // q̈_I = q̈_i and q̈_D = γ_D − E·q̈_i.
     out = data_.gamma_d;
-    for (std::size_t k = 0; k < data_.independent.size(); ++k) out[data_.independent[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
+    for (std::size_t k = 0; k < data_.independent.size(); ++k)
+      out[data_.independent[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
     for (std::size_t r = 0; r < data_.dependent.size(); ++r)
-      out[data_.dependent[r]] -= data_.dep_of_ind.row(static_cast<Eigen::Index>(r)).dot(qdd_independent);
+      out[data_.dependent[r]] -=
+          data_.dep_of_ind.row(static_cast<Eigen::Index>(r)).dot(qdd_independent);
   }
   /// {R} of the last evaluation, in the independent set's order: the generalized forces on
   /// the independent coordinates (zero at a static equilibrium, with q̇ = 0).
@@ -298,7 +314,8 @@ class Embedding {
         if constexpr (!std::is_same_v<T, double>) {
           factorDependent(t);
           solveInto(data_.lu, data_.constraints.phi, data_.step_m);
-          for (std::size_t k = 0; k < data_.dependent.size(); ++k) data_.q[data_.dependent[k]] -= data_.step_m[static_cast<Eigen::Index>(k)];
+          for (std::size_t k = 0; k < data_.dependent.size(); ++k)
+            data_.q[data_.dependent[k]] -= data_.step_m[static_cast<Eigen::Index>(k)];
           updateBodyMotions(data_.newton_moving, u);
           evaluateConstraints(model_, data_.bodies, data_.q, t, data_.constraints);
         }
@@ -306,11 +323,12 @@ class Embedding {
       }
       if (iteration == options_.max_newton_iterations || !std::isfinite(residual))
         throw std::runtime_error("the constraints could not be solved at t = " + std::to_string(t) +
-                                 " s: |Phi| = " + std::to_string(residual) + " after " + std::to_string(iteration) +
-                                 " Newton iterations");
+                                 " s: |Phi| = " + std::to_string(residual) + " after " +
+                                 std::to_string(iteration) + " Newton iterations");
       factorDependent(t);
       solveInto(data_.lu, data_.constraints.phi, data_.step_m);
-      for (std::size_t k = 0; k < data_.dependent.size(); ++k) data_.q[data_.dependent[k]] -= data_.step_m[static_cast<Eigen::Index>(k)];
+      for (std::size_t k = 0; k < data_.dependent.size(); ++k)
+        data_.q[data_.dependent[k]] -= data_.step_m[static_cast<Eigen::Index>(k)];
       ++data_.statistics.newton_iterations;
     }
   }
@@ -331,12 +349,14 @@ class Embedding {
   std::pair<MatrixX<T>, VectorX<T>> fullKane() const {
     std::pair<MatrixX<T>, VectorX<T>> a_f;
     KaneScratch<T> scratch;
-    assembleKane(model_, data_.bodies, data_.loads, data_.generalized, a_f.first, a_f.second, scratch);
+    assembleKane(model_, data_.bodies, data_.loads, data_.generalized, a_f.first, a_f.second,
+                 scratch);
     return a_f;
   }
 
   /// out = b(rows, columns), copied without Eigen's index views.
-  static void gatherBlock(const MatrixX<T>& b, const std::vector<int>& rows, const std::vector<int>& columns, MatrixX<T>& out) {
+  static void gatherBlock(const MatrixX<T>& b, const std::vector<int>& rows,
+                          const std::vector<int>& columns, MatrixX<T>& out) {
     out.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(columns.size()));
     for (std::size_t j = 0; j < columns.size(); ++j)
       for (std::size_t i = 0; i < rows.size(); ++i)
@@ -347,7 +367,8 @@ class Embedding {
   /// index list, an allocation).
   static void gatherColumns(const MatrixX<T>& b, const std::vector<int>& columns, MatrixX<T>& out) {
     out.resize(b.rows(), static_cast<Eigen::Index>(columns.size()));
-    for (std::size_t k = 0; k < columns.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = b.col(columns[k]);
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      out.col(static_cast<Eigen::Index>(k)) = b.col(columns[k]);
   }
 
   /// [A] q̈_i = {R}. With decoupled coordinates (Model 3, paper §3), [A] has only their
@@ -363,21 +384,26 @@ class Embedding {
     data_.coupled_rhs.resize(nc);
     for (Eigen::Index j = 0; j < nc; ++j) {
       data_.coupled_rhs[j] = data_.reduced_rhs[data_.coupled[static_cast<std::size_t>(j)]];
-      for (Eigen::Index i = 0; i < nc; ++i) data_.coupled_mass(i, j) = data_.reduced_mass(data_.coupled[static_cast<std::size_t>(i)], data_.coupled[static_cast<std::size_t>(j)]);
+      for (Eigen::Index i = 0; i < nc; ++i)
+        data_.coupled_mass(i, j) = data_.reduced_mass(data_.coupled[static_cast<std::size_t>(i)],
+                                                      data_.coupled[static_cast<std::size_t>(j)]);
     }
     solveSpd(data_.coupled_mass, data_.coupled_rhs, data_.coupled_qdd);
     qdd.resize(data_.reduced_rhs.size());
-    for (Eigen::Index j = 0; j < nc; ++j) qdd[data_.coupled[static_cast<std::size_t>(j)]] = data_.coupled_qdd[j];
+    for (Eigen::Index j = 0; j < nc; ++j)
+      qdd[data_.coupled[static_cast<std::size_t>(j)]] = data_.coupled_qdd[j];
     for (int d : data_.decoupled) {
       if (!(scalarOf(data_.reduced_mass(d, d)) > 0.0))
-        throw std::runtime_error("the reduced mass matrix is not positive definite (a decoupled coordinate's diagonal)");
+        throw std::runtime_error(
+            "the reduced mass matrix is not positive definite (a decoupled coordinate's diagonal)");
       qdd[d] = data_.reduced_rhs[d] / data_.reduced_mass(d, d);
     }
   }
 
   void solveSpd(const MatrixX<T>& a, const VectorX<T>& b, VectorX<T>& x) {
     data_.llt.compute(a);
-    if (data_.llt.info() != Eigen::Success) throw std::runtime_error("the reduced mass matrix is not positive definite");
+    if (data_.llt.info() != Eigen::Success)
+      throw std::runtime_error("the reduced mass matrix is not positive definite");
     solveInto(data_.llt, b, x);
   }
 
@@ -403,7 +429,8 @@ class Embedding {
     for (int q : decoupled_coordinates_) {
       const auto at = std::find(data_.independent.begin(), data_.independent.end(), q);
       if (at == data_.independent.end())
-        throw std::invalid_argument("coordinate " + std::to_string(q) + " is not independent, so it cannot be decoupled");
+        throw std::invalid_argument("coordinate " + std::to_string(q) +
+                                    " is not independent, so it cannot be decoupled");
       data_.decoupled.push_back(static_cast<int>(at - data_.independent.begin()));
     }
     data_.decoupled_flags.assign(data_.independent.size(), 0);
@@ -418,7 +445,8 @@ class Embedding {
     std::vector<bool> is_independent(static_cast<std::size_t>(n), false);
     for (int i : independent) {
       if (i < 0 || i >= n || is_independent[static_cast<std::size_t>(i)])
-        throw std::invalid_argument("independent coordinate " + std::to_string(i) + " is out of range or repeated");
+        throw std::invalid_argument("independent coordinate " + std::to_string(i) +
+                                    " is out of range or repeated");
       is_independent[static_cast<std::size_t>(i)] = true;
     }
     data_.independent = std::move(independent);
@@ -431,7 +459,8 @@ class Embedding {
     data_.newton_moving.assign(model_.bodies().size(), false);
     for (std::size_t k = 0; k < model_.bodies().size(); ++k)
       for (int c : model_.bodies()[k].support)
-        if (in_loop_[k] && !is_independent[static_cast<std::size_t>(c)]) data_.newton_moving[k] = true;
+        if (in_loop_[k] && !is_independent[static_cast<std::size_t>(c)])
+          data_.newton_moving[k] = true;
   }
 
   /// A cheap, allocation-free conditioning measure of the factored B_d: its smallest LU
@@ -439,7 +468,8 @@ class Embedding {
   double pivotRatio() const {
     const auto& lu = data_.lu.matrixLU();
     double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
-    for (Eigen::Index i = 0; i < lu.rows(); ++i) smallest = std::min(smallest, std::abs(scalarOf(lu(i, i))));
+    for (Eigen::Index i = 0; i < lu.rows(); ++i)
+      smallest = std::min(smallest, std::abs(scalarOf(lu(i, i))));
     for (Eigen::Index j = 0; j < data_.constraints.B.cols(); ++j)
       for (Eigen::Index i = 0; i < data_.constraints.B.rows(); ++i)
         largest = std::max(largest, std::abs(scalarOf(data_.constraints.B(i, j))));
@@ -450,9 +480,10 @@ class Embedding {
     gatherColumns(data_.constraints.B, data_.dependent, data_.bd);
     data_.lu.compute(data_.bd);
     if (!(pivotRatio() >= options_.singular_pivot_ratio))
-      throw std::runtime_error("B_d is singular at t = " + std::to_string(t) +
-                               " s: the constraints are redundant, or the mechanism is at a dead point for this "
-                               "choice of independent coordinates");
+      throw std::runtime_error(
+          "B_d is singular at t = " + std::to_string(t) +
+          " s: the constraints are redundant, or the mechanism is at a dead point for this "
+          "choice of independent coordinates");
   }
 
   /// 1/(‖B‖₁·‖B_d⁻¹‖₁) of the factored B_d, on the real parts, exactly (B_d is small, and
@@ -460,7 +491,8 @@ class Embedding {
   double reciprocalCondition() {
     const Eigen::Index m = data_.lu.rows();
     data_.identity.setIdentity(m, m);
-    solveInto(data_.lu, data_.identity, data_.bd_inverse);  // not data_.inverse: solveInto uses it for Jets
+    solveInto(data_.lu, data_.identity,
+              data_.bd_inverse);  // not data_.inverse: solveInto uses it for Jets
     auto oneNorm = [](const MatrixX<T>& a) {
       double worst = 0.0;
       for (Eigen::Index j = 0; j < a.cols(); ++j) {
@@ -492,19 +524,23 @@ class Embedding {
     // B and the factored B_d are those of the last evaluation, at data_.q.
     data_.last_rcond = reciprocalCondition();
     if (data_.last_rcond >= options_.min_reciprocal_condition) return false;
-    const Eigen::MatrixXd values = data_.constraints.B.unaryExpr([](const T& x) { return scalarOf(x); });
+    const Eigen::MatrixXd values =
+        data_.constraints.B.unaryExpr([](const T& x) { return scalarOf(x); });
     const Eigen::FullPivLU<Eigen::MatrixXd> full(values);
     const auto& columns = full.permutationQ().indices();
     std::vector<int> independent;
-    for (Eigen::Index k = model_.constraintEquationCount(); k < columns.size(); ++k) independent.push_back(columns[k]);
+    for (Eigen::Index k = model_.constraintEquationCount(); k < columns.size(); ++k)
+      independent.push_back(columns[k]);
     std::sort(independent.begin(), independent.end());
     std::vector<int> current = data_.independent;
     std::sort(current.begin(), current.end());
     if (independent == current) return false;
     for (int q : decoupled_coordinates_)
       if (std::find(independent.begin(), independent.end(), q) == independent.end())
-        throw std::runtime_error("B_d is ill-conditioned at t = " + std::to_string(t) + " s, and the better partition "
-                                 "would make the decoupled coordinate " + std::to_string(q) + " dependent");
+        throw std::runtime_error("B_d is ill-conditioned at t = " + std::to_string(t) +
+                                 " s, and the better partition "
+                                 "would make the decoupled coordinate " +
+                                 std::to_string(q) + " dependent");
     setPartition(std::move(independent));
     locateDecoupled();
     ++data_.statistics.repartitions;

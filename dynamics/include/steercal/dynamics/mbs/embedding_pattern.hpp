@@ -1,6 +1,6 @@
 #pragma once
 // Which independent coordinates each body's motion depends on once the dependent ones are
-// embedded (DESIGN §4, paper eq. 11–18). With q̇ = B_di·q̇_i + g_d and B_di = [I; −E],
+// embedded (docs/dynamics.md, paper eq. 11–18). With q̇ = B_di·q̇_i + g_d and B_di = [I; −E],
 // E = B_d⁻¹B_i, a body's partial velocities in the independent speeds are
 //   Ṽ_k = V_k,I − V_k,D·E,
 // and they are nonzero only on the body's independent support and on E's rows for its
@@ -21,8 +21,9 @@ namespace steercal::dynamics {
 
 /// One body's columns after embedding.
 struct EmbeddedBodyColumns {
-  std::vector<int> columns;        // positions in the independent set where Ṽ, W̃ can be nonzero, sorted
-  std::vector<int> source;         // per column: the coordinate in q whose V, W column it starts from, or −1
+  std::vector<int> columns;  // positions in the independent set where Ṽ, W̃ can be nonzero, sorted
+  std::vector<int>
+      source;  // per column: the coordinate in q whose V, W column it starts from, or −1
   std::vector<int> dependent;      // the body's dependent support coordinates (indices in q)
   std::vector<int> dependent_row;  // their positions in the dependent set (rows of E)
   /// Whether every column of the parent's is, in this body, the parent's column carried
@@ -31,7 +32,8 @@ struct EmbeddedBodyColumns {
   /// composite for those columns (as in the composite-rigid-body algorithm), and the body
   /// itself only contributes the entries of its own columns.
   bool folds_into_parent = false;
-  std::vector<unsigned char> own;  // per column: 1 if not one of the parent's (all 1 if it does not fold)
+  std::vector<unsigned char>
+      own;  // per column: 1 if not one of the parent's (all 1 if it does not fold)
   /// Per column i, the dependent slots t (into `dependent`) whose row of E can be nonzero at
   /// that column: correction_slot[correction_offset[i] .. correction_offset[i + 1]).
   std::vector<int> correction_offset, correction_slot;
@@ -48,6 +50,7 @@ struct EmbeddingPattern {
 
 /// The pattern for a partition of the model's coordinates. A structurally singular B_d
 /// (no matching) gets full rows of E, which is always safe.
-EmbeddingPattern embeddingPattern(const Model& model, const std::vector<int>& independent, const std::vector<int>& dependent);
+EmbeddingPattern embeddingPattern(const Model& model, const std::vector<int>& independent,
+                                  const std::vector<int>& dependent);
 
 }  // namespace steercal::dynamics

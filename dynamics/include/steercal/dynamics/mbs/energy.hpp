@@ -19,7 +19,8 @@ inline double kineticEnergy(const Model& model, const std::vector<BodyMotion<dou
 }
 
 /// −Σ m g·c over the bodies (zero at the ground origin).
-inline double gravitationalEnergy(const Model& model, const std::vector<BodyMotion<double>>& bodies) {
+inline double gravitationalEnergy(const Model& model,
+                                  const std::vector<BodyMotion<double>>& bodies) {
   double energy = 0.0;
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const Vec3 c = bodies[k].origin + bodies[k].rotation * model.bodies()[k].com;

@@ -21,7 +21,8 @@ class ValueView {
   ValueView(const double* data, std::size_t size) : data_(data), size_(size) {}
   template <std::size_t N>
   ValueView(const std::array<double, N>& values) : data_(values.data()), size_(N) {}
-  ValueView(const Eigen::VectorXd& values) : data_(values.data()), size_(static_cast<std::size_t>(values.size())) {}
+  ValueView(const Eigen::VectorXd& values)
+      : data_(values.data()), size_(static_cast<std::size_t>(values.size())) {}
   std::size_t size() const { return size_; }
   double operator[](std::size_t i) const { return data_[i]; }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Force elements (DESIGN §5): springs, dampers, anti-roll bars, tyres and drives plug into
+// Force elements (docs/forces.md): springs, dampers, anti-roll bars, tyres and drives plug into
 // the equations of motion through this one interface. An element reads the system's motion
 // and adds loads: forces and torques on bodies (BodyLoad, at the centre of mass, ground
 // frame) and generalized forces on coordinates. Gravity is not an element; assembleKane adds
@@ -58,8 +58,8 @@ using ForceElements = std::vector<std::shared_ptr<const ForceElement<T>>>;
 /// Position and velocity, ground frame, of a point fixed in a body (or the ground), without
 /// the partial velocities that pointMotion computes.
 template <typename T>
-void pointPositionVelocity(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, Vector3<T>& position,
-                           Vector3<T>& velocity) {
+void pointPositionVelocity(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point,
+                           Vector3<T>& position, Vector3<T>& velocity) {
   if (point.body == kGround) {
     position = point.point.template cast<T>();
     velocity.setZero();
@@ -77,9 +77,14 @@ void pointPositionVelocity(const std::vector<BodyMotion<T>>& bodies, const BodyP
 template <typename T>
 class PointToPointSpringDamper final : public ForceElement<T> {
  public:
-  PointToPointSpringDamper(BodyPoint end_a, BodyPoint end_b, double stiffness, double damping, double free_length,
-                           double preload = 0.0)
-      : a_(end_a), b_(end_b), stiffness_(stiffness), damping_(damping), free_length_(free_length), preload_(preload) {}
+  PointToPointSpringDamper(BodyPoint end_a, BodyPoint end_b, double stiffness, double damping,
+                           double free_length, double preload = 0.0)
+      : a_(end_a),
+        b_(end_b),
+        stiffness_(stiffness),
+        damping_(damping),
+        free_length_(free_length),
+        preload_(preload) {}
 
   void apply(const ForceInput<T>& in, ForceOutput<T>& out) const override {
     Vector3<T> pa, va, pb, vb;
@@ -114,12 +119,18 @@ class PointToPointSpringDamper final : public ForceElement<T> {
 template <typename T>
 class CoordinateSpringDamper final : public ForceElement<T> {
  public:
-  CoordinateSpringDamper(int first, int second, double stiffness, double damping, double neutral = 0.0,
-                         double gain = 1.0)
-      : first_(first), second_(second), stiffness_(stiffness), damping_(damping), neutral_(neutral), gain_(gain) {}
+  CoordinateSpringDamper(int first, int second, double stiffness, double damping,
+                         double neutral = 0.0, double gain = 1.0)
+      : first_(first),
+        second_(second),
+        stiffness_(stiffness),
+        damping_(damping),
+        neutral_(neutral),
+        gain_(gain) {}
 
   void apply(const ForceInput<T>& in, ForceOutput<T>& out) const override {
-    const T difference = in.q[first_] - (second_ >= 0 ? T(gain_) * in.q[second_] : T(0.0)) - T(neutral_);
+    const T difference =
+        in.q[first_] - (second_ >= 0 ? T(gain_) * in.q[second_] : T(0.0)) - T(neutral_);
     const T rate = in.qd[first_] - (second_ >= 0 ? T(gain_) * in.qd[second_] : T(0.0));
     const T torque = -(T(stiffness_) * difference + T(damping_) * rate);
     out.generalized[first_] += torque;
@@ -127,8 +138,8 @@ class CoordinateSpringDamper final : public ForceElement<T> {
   }
 
   double potentialEnergy(const ForceInput<T>& in) const override {
-    const double difference =
-        scalarValue(in.q[first_]) - (second_ >= 0 ? gain_ * scalarValue(in.q[second_]) : 0.0) - neutral_;
+    const double difference = scalarValue(in.q[first_]) -
+                              (second_ >= 0 ? gain_ * scalarValue(in.q[second_]) : 0.0) - neutral_;
     return 0.5 * stiffness_ * difference * difference;
   }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Time integration of the embedded equations (DESIGN §4): fixed-step explicit Euler,
+// Time integration of the embedded equations (docs/dynamics.md): fixed-step explicit Euler,
 // semi-implicit (symplectic) Euler and classical RK4, as in paper §6, and an adaptive
 // Dormand–Prince 5(4) for reference solutions. The state is (t, q_i, q̇_i, z): z are
 // auxiliary states (a controller's integral) whose rates ż, like the exogenous inputs u,
@@ -21,7 +21,8 @@ namespace steercal::dynamics {
 
 struct IntegrationState {
   IntegrationState() = default;
-  IntegrationState(double time, Eigen::VectorXd coordinates, Eigen::VectorXd speeds, Eigen::VectorXd auxiliary = {})
+  IntegrationState(double time, Eigen::VectorXd coordinates, Eigen::VectorXd speeds,
+                   Eigen::VectorXd auxiliary = {})
       : t(time), q(std::move(coordinates)), qd(std::move(speeds)), z(std::move(auxiliary)) {}
   double t = 0.0;
   Eigen::VectorXd q, qd;  // independent coordinates and speeds
@@ -53,31 +54,35 @@ enum class FixedStepMethod { ExplicitEuler, SemiImplicitEuler, RungeKutta4 };
 namespace detail {
 
 /// q̈_i at a state into `qdd`; a non-finite result stops the run with the time and state.
-inline void evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double t,
-                     const EvaluationInputs& inputs, IntegratorStatistics& stats, Eigen::VectorXd& qdd) {
+inline void evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                     double t, const EvaluationInputs& inputs, IntegratorStatistics& stats,
+                     Eigen::VectorXd& qdd) {
   ++stats.rhs_calls;
   system.accelerations(q, qd, t, qdd, inputs);
   for (Eigen::Index i = 0; i < qdd.size(); ++i)
     if (!std::isfinite(qdd[i]))
-      throw std::runtime_error("the simulation diverged at t = " + std::to_string(t) + " s: q_i[" + std::to_string(i) +
-                               "] = " + std::to_string(q[i]) + ", qd_i = " + std::to_string(qd[i]));
+      throw std::runtime_error("the simulation diverged at t = " + std::to_string(t) + " s: q_i[" +
+                               std::to_string(i) + "] = " + std::to_string(q[i]) +
+                               ", qd_i = " + std::to_string(qd[i]));
 }
 
-inline Eigen::VectorXd evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                double t, const EvaluationInputs& inputs, IntegratorStatistics& stats) {
+inline Eigen::VectorXd evaluate(Embedding<double>& system, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& qd, double t, const EvaluationInputs& inputs,
+                                IntegratorStatistics& stats) {
   Eigen::VectorXd qdd;
   evaluate(system, q, qd, t, inputs, stats, qdd);
   return qdd;
 }
 
 /// ż at the start of a step, into `z_rate` (zero without a rate function).
-inline void auxiliaryRates(const IntegrationState& s, const IntegratorInputs& inputs, Eigen::VectorXd& z_rate) {
+inline void auxiliaryRates(const IntegrationState& s, const IntegratorInputs& inputs,
+                           Eigen::VectorXd& z_rate) {
   z_rate.setZero(s.z.size());
   if (inputs.z_rate) inputs.z_rate(s, inputs.u, z_rate);
 }
 
-inline void carryOverPartition(Embedding<double>& system, IntegrationState& state, const EvaluationInputs& inputs,
-                               IntegratorStatistics& stats) {
+inline void carryOverPartition(Embedding<double>& system, IntegrationState& state,
+                               const EvaluationInputs& inputs, IntegratorStatistics& stats) {
   if (!system.repartition(state.t, inputs)) return;
   ++stats.repartitions;
   state.q = system.coordinates()(system.independent());
@@ -100,7 +105,8 @@ inline void step(Embedding<double>& system, IntegrationState& s, double dt, Fixe
   detail::evaluate(system, s.q, s.qd, s.t, held, stats, w.a1);
   const long repartitions = stats.repartitions;
   detail::carryOverPartition(system, s, held, stats);
-  if (stats.repartitions != repartitions) detail::evaluate(system, s.q, s.qd, s.t, held, stats, w.a1);
+  if (stats.repartitions != repartitions)
+    detail::evaluate(system, s.q, s.qd, s.t, held, stats, w.a1);
   switch (method) {
     case FixedStepMethod::ExplicitEuler:
       s.q += dt * s.qd;
@@ -148,15 +154,18 @@ inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, do
                               const IntegratorInputs& inputs = {}) {
   // Butcher tableau of Dormand & Prince (1980).
   static constexpr double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
-  static constexpr double a[7][6] = {{},
-                                     {1.0 / 5},
-                                     {3.0 / 40, 9.0 / 40},
-                                     {44.0 / 45, -56.0 / 15, 32.0 / 9},
-                                     {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729},
-                                     {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
-                                     {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
-  static constexpr double b5[7] = {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84, 0};
-  static constexpr double b4[7] = {5179.0 / 57600, 0, 7571.0 / 16695, 393.0 / 640, -92097.0 / 339200, 187.0 / 2100, 1.0 / 40};
+  static constexpr double a[7][6] = {
+      {},
+      {1.0 / 5},
+      {3.0 / 40, 9.0 / 40},
+      {44.0 / 45, -56.0 / 15, 32.0 / 9},
+      {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729},
+      {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
+      {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
+  static constexpr double b5[7] = {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784,
+                                   11.0 / 84,  0};
+  static constexpr double b4[7] = {
+      5179.0 / 57600, 0, 7571.0 / 16695, 393.0 / 640, -92097.0 / 339200, 187.0 / 2100, 1.0 / 40};
   const long newton_before = system.statistics().newton_iterations;
   const Eigen::Index n = s.q.size();
   const double t0 = s.t;
@@ -169,8 +178,8 @@ inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, do
   while (s.t < t_end) {
     h = std::min(h, t_end - s.t);
     if (h < options.min_step)
-      throw std::runtime_error("the adaptive step fell below " + std::to_string(options.min_step) + " s at t = " +
-                               std::to_string(s.t) + " s");
+      throw std::runtime_error("the adaptive step fell below " + std::to_string(options.min_step) +
+                               " s at t = " + std::to_string(s.t) + " s");
     for (int i = 0; i < 7; ++i) {
       Eigen::VectorXd q = s.q, v = s.qd;
       for (int j = 0; j < i; ++j) {
@@ -180,7 +189,8 @@ inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, do
       kq[i] = v;
       kv[i] = detail::evaluate(system, q, v, s.t + c[i] * h, held, stats);
     }
-    Eigen::VectorXd q5 = s.q, v5 = s.qd, error_q = Eigen::VectorXd::Zero(n), error_v = Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd q5 = s.q, v5 = s.qd, error_q = Eigen::VectorXd::Zero(n),
+                    error_v = Eigen::VectorXd::Zero(n);
     for (int i = 0; i < 7; ++i) {
       q5 += h * b5[i] * kq[i];
       v5 += h * b5[i] * kv[i];
@@ -189,8 +199,10 @@ inline void integrateAdaptive(Embedding<double>& system, IntegrationState& s, do
     }
     double error = 0.0;
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double sq = options.absolute_tolerance + options.relative_tolerance * std::max(std::abs(s.q[i]), std::abs(q5[i]));
-      const double sv = options.absolute_tolerance + options.relative_tolerance * std::max(std::abs(s.qd[i]), std::abs(v5[i]));
+      const double sq = options.absolute_tolerance +
+                        options.relative_tolerance * std::max(std::abs(s.q[i]), std::abs(q5[i]));
+      const double sv = options.absolute_tolerance +
+                        options.relative_tolerance * std::max(std::abs(s.qd[i]), std::abs(v5[i]));
       error = std::max({error, std::abs(error_q[i]) / sq, std::abs(error_v[i]) / sv});
     }
     if (error <= 1.0) {

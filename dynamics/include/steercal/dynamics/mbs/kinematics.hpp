@@ -72,7 +72,7 @@ struct BodyMotion {
   Matrix3<T> rotation;                 // body frame → ground
   Vector3<T> origin, velocity, omega;  // of the body frame origin
   Vector3<T> accel_bias, alpha_bias;
-  Matrix3X<T> V, W;                    // 3 × n partial (angular) velocities of the origin
+  Matrix3X<T> V, W;                           // 3 × n partial (angular) velocities of the origin
   const std::vector<int>* support = nullptr;  // the columns of V and W that can be nonzero
   // Kept from the position pass for the velocity pass: the joint's relative motion, the
   // joint frame's rotation in the ground, and the lever from the parent's origin.
@@ -82,14 +82,13 @@ struct BodyMotion {
   DrivenJointData<T> driven;  // driven joints only
 };
 
-
-
 /// The rates of a Cardan joint whose axes are columns `column`..`column + 2` of H_ω (ax, ay,
 /// az, as cardanMotion sets them): ω_rel, and the bias of the relative angular
 /// acceleration. d/dt of the moving axes: ȧy = (az ψ̇) × ay, ȧx = (az ψ̇ + ay β̇) × ax.
 template <typename T>
 void cardanRates(const T* qd, int column, JointMotion<T>& m) {
-  const Vector3<T> ax = m.H_omega.col(column), ay = m.H_omega.col(column + 1), az = m.H_omega.col(column + 2);
+  const Vector3<T> ax = m.H_omega.col(column), ay = m.H_omega.col(column + 1),
+                   az = m.H_omega.col(column + 2);
   m.omega = ax * qd[0] + ay * qd[1] + az * qd[2];
   const Vector3<T> w_z = az * qd[2];
   m.alpha_bias = w_z.cross(ay) * qd[1] + (w_z + ay * qd[1]).cross(ax) * qd[0];
@@ -116,14 +115,21 @@ void jointRates(JointType type, const T* qd, JointMotion<T>& m) {
   m.alpha_bias.setZero();
   m.accel_bias.setZero();
   switch (type) {
-    case JointType::Revolute: m.omega = m.H_omega.col(0) * qd[0]; break;
-    case JointType::Prismatic: m.velocity = m.H_v.col(0) * qd[0]; break;
-    case JointType::Spherical: cardanRates(qd, 0, m); break;
+    case JointType::Revolute:
+      m.omega = m.H_omega.col(0) * qd[0];
+      break;
+    case JointType::Prismatic:
+      m.velocity = m.H_v.col(0) * qd[0];
+      break;
+    case JointType::Spherical:
+      cardanRates(qd, 0, m);
+      break;
     case JointType::Free:
       m.velocity << qd[0], qd[1], qd[2];
       cardanRates(qd + 3, 3, m);
       break;
-    case JointType::Driven: break;
+    case JointType::Driven:
+      break;
   }
 }
 
@@ -174,8 +180,7 @@ JointMotion<T> jointMotion(const Joint& joint, const T* q, const T* qd) {
 
 /// A driven joint's motion in double at input values and rates, with its Jacobian columns.
 inline void drivenJointMotionAt(const Joint& joint, const double* inputs, const double* rates,
-                                ValueView u, DrivenJointMotion& d,
-                                JointMotion<double>& m) {
+                                ValueView u, DrivenJointMotion& d, JointMotion<double>& m) {
   joint.driven->evaluate(inputs, rates, u, d);
   m.rotation = d.rotation;
   m.translation = d.translation;
@@ -192,12 +197,12 @@ inline void drivenJointMotionAt(const Joint& joint, const double* inputs, const 
 /// because exact ones would need second-order dual numbers, which Ceres' Jet cannot nest
 /// inside Eigen expressions.
 template <typename T>
-void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>& qd,
-                       ValueView u, DrivenJointData<T>& w, JointMotion<T>& m) {
+void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>& qd, ValueView u,
+                       DrivenJointData<T>& w, JointMotion<T>& m) {
   const auto count = static_cast<Eigen::Index>(joint.driven_inputs.size());
   DrivenJointMotion& d = w.motion;
   Eigen::VectorXd &inputs = w.inputs, &rates = w.rates;
-  Matrix3X<T> &J_omega = w.J_omega, &J_v = w.J_v;
+  Matrix3X<T>&J_omega = w.J_omega, &J_v = w.J_v;
   inputs.resize(count);
   rates.resize(count);
   for (Eigen::Index k = 0; k < count; ++k) {
@@ -248,7 +253,8 @@ void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>
       }
       auto setDerivative = [p](auto& jet_matrix, const auto& plus, const auto& minus) {
         for (Eigen::Index i = 0; i < plus.rows(); ++i)
-          for (Eigen::Index j = 0; j < plus.cols(); ++j) jet_matrix(i, j).v[p] = (plus(i, j) - minus(i, j)) / (2.0 * h);
+          for (Eigen::Index j = 0; j < plus.cols(); ++j)
+            jet_matrix(i, j).v[p] = (plus(i, j) - minus(i, j)) / (2.0 * h);
       };
       setDerivative(m.rotation, side[0].rotation, side[1].rotation);
       setDerivative(m.translation, side[0].translation, side[1].translation);
@@ -268,8 +274,8 @@ void drivenJointMotion(const Joint& joint, const VectorX<T>& q, const VectorX<T>
 /// translational columns given the lever of the own translation.
 template <typename T>
 void composeJointMotion(const JointMotion<T>& frame, const JointMotion<T>& own, int own_count,
-                        const Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega, Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v,
-                        JointMotion<T>& m) {
+                        const Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_omega,
+                        Eigen::Matrix<T, 3, Eigen::Dynamic>& driven_v, JointMotion<T>& m) {
   const Matrix3<T>& r = frame.rotation;
   const Vector3<T> lever = r * own.translation;
   const Vector3<T> omega_own = r * own.omega, v_own = r * own.velocity;
@@ -278,8 +284,9 @@ void composeJointMotion(const JointMotion<T>& frame, const JointMotion<T>& own, 
   m.omega = frame.omega + omega_own;
   m.velocity = frame.velocity + frame.omega.cross(lever) + v_own;
   m.alpha_bias = frame.alpha_bias + frame.omega.cross(omega_own) + r * own.alpha_bias;
-  m.accel_bias = frame.accel_bias + frame.alpha_bias.cross(lever) + frame.omega.cross(frame.omega.cross(lever)) +
-                 T(2.0) * frame.omega.cross(v_own) + r * own.accel_bias;
+  m.accel_bias = frame.accel_bias + frame.alpha_bias.cross(lever) +
+                 frame.omega.cross(frame.omega.cross(lever)) + T(2.0) * frame.omega.cross(v_own) +
+                 r * own.accel_bias;
   m.H_omega.leftCols(own_count).noalias() = r * own.H_omega.leftCols(own_count);
   m.H_v.leftCols(own_count).noalias() = r * own.H_v.leftCols(own_count);
   driven_v.noalias() -= skew(lever) * driven_omega;
@@ -288,8 +295,8 @@ void composeJointMotion(const JointMotion<T>& frame, const JointMotion<T>& own, 
 /// A driven joint's relative motion (with its own coordinates' motion composed on, if any)
 /// into `m`, and its inputs' Jacobian columns into w.J_omega and w.J_v.
 template <typename T>
-void drivenBodyMotion(const Body& body, const VectorX<T>& q, const VectorX<T>& qd,
-                      ValueView u, DrivenJointData<T>& w, JointMotion<T>& m) {
+void drivenBodyMotion(const Body& body, const VectorX<T>& q, const VectorX<T>& qd, ValueView u,
+                      DrivenJointData<T>& w, JointMotion<T>& m) {
   const Joint& joint = body.joint;
   const int c0 = body.first_coordinate, own_count = jointCoordinateCount(joint.type);
   if (own_count == 0) {
@@ -322,8 +329,8 @@ void propagateVelocities(const BodyMotion<T>* parent, BodyMotion<T>& out) {
   out.omega = p.omega + omega_rel;
   out.velocity = p.velocity + p.omega.cross(d) + v_rel;
   out.alpha_bias = p.alpha_bias + p.omega.cross(omega_rel) + rpj * m.alpha_bias;
-  out.accel_bias = p.accel_bias + p.alpha_bias.cross(d) + p.omega.cross(p.omega.cross(d)) + T(2.0) * p.omega.cross(v_rel) +
-                   rpj * m.accel_bias;
+  out.accel_bias = p.accel_bias + p.alpha_bias.cross(d) + p.omega.cross(p.omega.cross(d)) +
+                   T(2.0) * p.omega.cross(v_rel) + rpj * m.accel_bias;
 }
 
 /// Body k's motion at (q, q̇) and exogenous inputs u (read by driven joints only), from its
@@ -344,17 +351,19 @@ void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, co
   }
   const int c0 = body.first_coordinate, nc = jointCoordinateCount(joint.type);
   const bool driven = joint.driven != nullptr;
-  const Matrix3X<T> &driven_omega = out.driven.J_omega, &driven_v = out.driven.J_v;
+  const Matrix3X<T>&driven_omega = out.driven.J_omega, &driven_v = out.driven.J_v;
   if (driven)
     drivenBodyMotion(body, q, qd, u, out.driven, out.joint);
   else
     jointMotion(joint, q.data() + c0, qd.data() + c0, out.joint);
   const JointMotion<T>& m = out.joint;
-  const BodyMotion<T>* p = joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(joint.parent)];
+  const BodyMotion<T>* p =
+      joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(joint.parent)];
   const Matrix3<T> joint_rotation = joint.rotation.template cast<T>();
   out.joint_frame = p ? Matrix3<T>(p->rotation * joint_rotation) : joint_rotation;
   const Matrix3<T>& rpj = out.joint_frame;
-  out.lever = (p ? Vector3<T>(p->rotation * joint.origin.template cast<T>()) : Vector3<T>(joint.origin.template cast<T>())) +
+  out.lever = (p ? Vector3<T>(p->rotation * joint.origin.template cast<T>())
+                 : Vector3<T>(joint.origin.template cast<T>())) +
               rpj * m.translation;
   out.rotation = rpj * m.rotation;
   out.origin = p ? Vector3<T>(p->origin + out.lever) : out.lever;
@@ -387,15 +396,17 @@ void updateBodyMotion(const Model& model, std::size_t k, const VectorX<T>& q, co
 template <typename T>
 void updateBodyMotion(const Model& model, const VectorX<T>& q, const VectorX<T>& qd,
                       std::vector<BodyMotion<T>>& bodies, ValueView u = {}) {
-  for (std::size_t k = 0; k < model.bodies().size(); ++k) updateBodyMotion(model, k, q, qd, bodies, u);
+  for (std::size_t k = 0; k < model.bodies().size(); ++k)
+    updateBodyMotion(model, k, q, qd, bodies, u);
 }
 
 /// The velocity pass alone for body k: its velocities and bias accelerations at new speeds
 /// q̇, with the pose and partial velocities of its last updateBodyMotion at the same q, and
 /// its parent's velocities (which must be up to date).
 template <typename T>
-void updateBodyVelocities(const Model& model, std::size_t k, const VectorX<T>& q, const VectorX<T>& qd,
-                          std::vector<BodyMotion<T>>& bodies, ValueView u = {}) {
+void updateBodyVelocities(const Model& model, std::size_t k, const VectorX<T>& q,
+                          const VectorX<T>& qd, std::vector<BodyMotion<T>>& bodies,
+                          ValueView u = {}) {
   const Body& body = model.bodies()[k];
   BodyMotion<T>& out = bodies[k];
   if (body.joint.driven) {
@@ -403,21 +414,24 @@ void updateBodyVelocities(const Model& model, std::size_t k, const VectorX<T>& q
   } else {
     jointRates(body.joint.type, qd.data() + body.first_coordinate, out.joint);
   }
-  propagateVelocities(body.joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(body.joint.parent)], out);
+  propagateVelocities(
+      body.joint.parent == kGround ? nullptr : &bodies[static_cast<std::size_t>(body.joint.parent)],
+      out);
 }
 
 /// The velocity pass of every body.
 template <typename T>
 void updateBodyVelocities(const Model& model, const VectorX<T>& q, const VectorX<T>& qd,
                           std::vector<BodyMotion<T>>& bodies, ValueView u = {}) {
-  for (std::size_t k = 0; k < model.bodies().size(); ++k) updateBodyVelocities(model, k, q, qd, bodies, u);
+  for (std::size_t k = 0; k < model.bodies().size(); ++k)
+    updateBodyVelocities(model, k, q, qd, bodies, u);
 }
 
 /// The motion of a point fixed in a body (or in the ground), into `out`, which allocates
 /// only the first time. Without `partials`, V is left as it was.
 template <typename T>
-void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n, PointMotion<T>& out,
-                 bool partials = true) {
+void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n,
+                 PointMotion<T>& out, bool partials = true) {
   if (point.body == kGround) {
     out.position = point.point.template cast<T>();
     out.offset.setZero();
@@ -438,7 +452,8 @@ void pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& poin
 }
 
 template <typename T>
-PointMotion<T> pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point, int n) {
+PointMotion<T> pointMotion(const std::vector<BodyMotion<T>>& bodies, const BodyPoint& point,
+                           int n) {
   PointMotion<T> out;
   pointMotion(bodies, point, n, out);
   return out;

@@ -1,5 +1,5 @@
 #pragma once
-// The constant description of a multibody system in relative coordinates (DESIGN §4,
+// The constant description of a multibody system in relative coordinates (docs/dynamics.md,
 // paper §2): a tree of bodies, each attached to its parent (or the ground) by a joint whose
 // coordinates are the system's generalized coordinates q, closed by constraint equations
 // Φ(q, t) = 0. Built once; evaluation data lives in Workspace.
@@ -40,11 +40,15 @@ class SplinePath;    // spline_path.hpp
 
 inline int jointCoordinateCount(JointType type) {
   switch (type) {
-    case JointType::Free: return 6;
+    case JointType::Free:
+      return 6;
     case JointType::Revolute:
-    case JointType::Prismatic: return 1;
-    case JointType::Spherical: return 3;
-    case JointType::Driven: return 0;
+    case JointType::Prismatic:
+      return 1;
+    case JointType::Spherical:
+      return 3;
+    case JointType::Driven:
+      return 0;
   }
   return 0;
 }
@@ -54,9 +58,9 @@ inline constexpr int kGround = -1;
 struct Joint {
   JointType type = JointType::Revolute;
   int parent = kGround;
-  Vec3 origin = Vec3::Zero();      // in the parent body frame
+  Vec3 origin = Vec3::Zero();        // in the parent body frame
   Mat3 rotation = Mat3::Identity();  // joint frame relative to the parent body frame
-  Vec3 axis = Vec3::UnitZ();       // revolute and prismatic, joint frame, unit
+  Vec3 axis = Vec3::UnitZ();         // revolute and prismatic, joint frame, unit
   // Driven (or a driven frame under another joint type): the motion, and the indices in q of
   // the coordinates it is a function of.
   std::shared_ptr<const DrivenMotion> driven;
@@ -66,10 +70,10 @@ struct Joint {
 struct Body {
   std::string name;
   double mass = 0.0;
-  Vec3 com = Vec3::Zero();         // body frame
-  Mat3 inertia = Mat3::Zero();     // about the centre of mass, body frame
+  Vec3 com = Vec3::Zero();      // body frame
+  Mat3 inertia = Mat3::Zero();  // about the centre of mass, body frame
   Joint joint;
-  int first_coordinate = 0;        // index of the joint's first coordinate in q
+  int first_coordinate = 0;  // index of the joint's first coordinate in q
   /// The coordinates whose columns of V and W can be nonzero for this body: its joint's and
   /// its driven inputs', and its parent's (sorted; set by Model::addBody). The tree pass and
   /// Kane's assembly work on these columns only.
@@ -83,25 +87,25 @@ struct BodyPoint {
 };
 
 enum class ConstraintType {
-  Spherical,            // two points coincide: 3 equations
-  Distance,             // spherical–spherical composite: |p_a − p_b| = length, 1 equation
-  RevoluteSpherical,    // p_b stays on the circle of p_a's revolute about `axis`: 2 equations
-  Gear,                 // q[i] − ratio·q[j] = 0: 1 equation
-  Driving,              // q[i] − f(t) = 0: 1 equation
-  PointOnLine,          // p_b stays on the line through p_a along `axis` (body a): 2 equations
-  PointOnPath,          // p_b stays on `path`, a curve fixed in body a: 2 equations
-  PointCoordinate,      // axis·p_b = value (ground frame): 1 equation; assembly only
+  Spherical,          // two points coincide: 3 equations
+  Distance,           // spherical–spherical composite: |p_a − p_b| = length, 1 equation
+  RevoluteSpherical,  // p_b stays on the circle of p_a's revolute about `axis`: 2 equations
+  Gear,               // q[i] − ratio·q[j] = 0: 1 equation
+  Driving,            // q[i] − f(t) = 0: 1 equation
+  PointOnLine,        // p_b stays on the line through p_a along `axis` (body a): 2 equations
+  PointOnPath,        // p_b stays on `path`, a curve fixed in body a: 2 equations
+  PointCoordinate,    // axis·p_b = value (ground frame): 1 equation; assembly only
 };
 
 struct Constraint {
   ConstraintType type = ConstraintType::Spherical;
   BodyPoint a, b;
-  double length = 0.0;             // Distance: the length; RevoluteSpherical: the circle radius
-  double offset = 0.0;             // RevoluteSpherical: axial position of the circle along `axis`
-  Vec3 axis = Vec3::UnitZ();       // RevoluteSpherical: unit axis in body a's frame through a.point
-  int coordinate = 0, other = 0;   // Gear: q[coordinate] = ratio·q[other]; Driving: q[coordinate]
+  double length = 0.0;            // Distance: the length; RevoluteSpherical: the circle radius
+  double offset = 0.0;            // RevoluteSpherical: axial position of the circle along `axis`
+  Vec3 axis = Vec3::UnitZ();      // RevoluteSpherical: unit axis in body a's frame through a.point
+  int coordinate = 0, other = 0;  // Gear: q[coordinate] = ratio·q[other]; Driving: q[coordinate]
   double ratio = 1.0;
-  double value = 0.0;              // PointCoordinate: the held value of axis·p_b, m
+  double value = 0.0;  // PointCoordinate: the held value of axis·p_b, m
   /// PointOnPath: the curve, in body a's frame (a.point is set to its origin).
   std::shared_ptr<const SplinePath> path;
   /// Driving: position, velocity and acceleration of the prescribed motion at time t.

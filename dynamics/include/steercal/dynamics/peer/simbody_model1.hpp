@@ -1,6 +1,6 @@
 #pragma once
-// Model 1 (DESIGN §3) built a second time in Simbody 3.7, the independent peer code of
-// DESIGN §8 (the paper validated against DADS). It does not include Simbody's headers, so
+// Model 1 (docs/vehicle-models.md) built a second time in Simbody 3.7, the independent peer code of
+// docs/validation.md (the paper validated against DADS). It does not include Simbody's headers, so
 // any target can use it; the library itself is compiled without NDEBUG and as C++17, as
 // Debian's Simbody needs.
 //
@@ -50,7 +50,8 @@ class SimbodyModel1 {
   /// dependent ones, which HoldIndependentSpeeds reproduces; SimbodyProjection is
   /// Simbody's own least-squares projection of all speeds, to see how much it matters.
   enum class RackKink { HoldIndependentSpeeds, SimbodyProjection };
-  SimulationResult simulate(double accuracy, double output_interval, RackKink kink = RackKink::HoldIndependentSpeeds);
+  SimulationResult simulate(double accuracy, double output_interval,
+                            RackKink kink = RackKink::HoldIndependentSpeeds);
 
   /// Median seconds of one full forward-dynamics evaluation (realize to
   /// Stage::Acceleration after invalidating the positions) at the initial state, over

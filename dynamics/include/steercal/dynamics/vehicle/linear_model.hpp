@@ -1,5 +1,5 @@
 #pragma once
-// The linear reference model of paper Fig. 2 (DESIGN §3): a bicycle model with lateral
+// The linear reference model of paper Fig. 2 (docs/vehicle-models.md): a bicycle model with lateral
 // velocity v and yaw rate r at forward speed V,
 //   M·(v̇ + V·r) = F_f + F_r,   I_zz·ṙ = a·F_f − b·F_r,
 //   F_f = −C_f·((v + a·r)/V − δ),   F_r = −C_r·(v − b·r)/V,
@@ -14,11 +14,11 @@
 namespace steercal::dynamics {
 
 struct LinearModelParameters {
-  double mass = 0.0;          // kg, the whole car
-  double yaw_inertia = 0.0;   // kg·m² about the centre of mass
-  double front_distance = 0.0, rear_distance = 0.0;  // a, b: centre of mass to the axles, m
+  double mass = 0.0;                                   // kg, the whole car
+  double yaw_inertia = 0.0;                            // kg·m² about the centre of mass
+  double front_distance = 0.0, rear_distance = 0.0;    // a, b: centre of mass to the axles, m
   double front_cornering = 0.0, rear_cornering = 0.0;  // C_f, C_r per axle, N/rad
-  double steer_gain = 0.0;    // dδ/dr at design, rad/m
+  double steer_gain = 0.0;                             // dδ/dr at design, rad/m
   double rolling_resistance = 0.0;
   std::array<double, 4> wheel_load{};  // static, N
 };
@@ -27,6 +27,7 @@ LinearModelParameters linearModelParameters(const VehicleSpec& spec);
 
 /// Fixed-step RK4 at options.dt (the adaptive choice uses 1 ms steps); the output channels
 /// of simulate().
-SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver, const SimulationOptions& options);
+SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver,
+                                const SimulationOptions& options);
 
 }  // namespace steercal::dynamics

@@ -1,14 +1,14 @@
 #pragma once
 // Maneuver files (YAML, schema steercal.maneuver/1; docs/maneuver-file.md): the steering
-// input, the initial speed, speed hold and the duration (DESIGN §7, paper Fig. 2–3).
+// input, the initial speed, speed hold and the duration (docs/reference-car.md, paper Fig. 2–3).
 //
 // The steering input is always applied as the rack's driving constraint r = r(t) (paper
 // §2): a steering-wheel angle θ_sw(t) becomes r = c·θ_sw with the vehicle's rack–pinion
 // gain c. Rack displacement is positive to the left (+y).
 
 #include <filesystem>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "steercal/common/cubic_spline.hpp"
@@ -22,21 +22,22 @@ enum class SteeringShape { RampStep, Sine, Table };
 
 inline constexpr EnumNames<SteeringInput, 2> kSteeringInputNames{
     {{"rack", SteeringInput::Rack}, {"steering_wheel", SteeringInput::SteeringWheel}}};
-inline constexpr EnumNames<SteeringShape, 3> kSteeringShapeNames{{{"ramp_step", SteeringShape::RampStep},
-                                                                  {"sine", SteeringShape::Sine},
-                                                                  {"table", SteeringShape::Table}}};
+inline constexpr EnumNames<SteeringShape, 3> kSteeringShapeNames{
+    {{"ramp_step", SteeringShape::RampStep},
+     {"sine", SteeringShape::Sine},
+     {"table", SteeringShape::Table}}};
 
 struct SteeringProfile {
   SteeringInput input = SteeringInput::Rack;
   SteeringShape shape = SteeringShape::RampStep;
   // In the input's unit: m for the rack, rad for the steering wheel.
-  double start = 0.0;          // s: ramp start, or sine start
-  double end = 0.0;            // s: ramp end
-  double value = 0.0;          // ramp: the held value
-  double amplitude = 0.0;      // sine
-  double frequency = 0.0;      // sine, Hz
-  double cycles = 0.0;         // sine; 0 runs to the end of the maneuver
-  NaturalCubicSpline table;    // table: value over time, held constant beyond its ends
+  double start = 0.0;        // s: ramp start, or sine start
+  double end = 0.0;          // s: ramp end
+  double value = 0.0;        // ramp: the held value
+  double amplitude = 0.0;    // sine
+  double frequency = 0.0;    // sine, Hz
+  double cycles = 0.0;       // sine; 0 runs to the end of the maneuver
+  NaturalCubicSpline table;  // table: value over time, held constant beyond its ends
   std::vector<double> table_times, table_values;
 
   /// The input and its first two time derivatives at t.
@@ -45,10 +46,10 @@ struct SteeringProfile {
 
 struct Maneuver {
   std::string name;
-  std::string source;             // the file it came from
-  double initial_speed = 0.0;     // m/s
-  double duration = 0.0;          // s
-  bool speed_hold = false;        // PI drive holding the initial speed
+  std::string source;          // the file it came from
+  double initial_speed = 0.0;  // m/s
+  double duration = 0.0;       // s
+  bool speed_hold = false;     // PI drive holding the initial speed
   SteeringProfile steering;
 };
 
@@ -64,6 +65,7 @@ Maneuver loadManeuverFile(const std::filesystem::path& path);
 Maneuver parseManeuverText(const std::string& text, const std::string& source_name);
 
 /// The rack motion of a maneuver for a vehicle with rack–pinion gain `gain` (m/rad).
-void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot, double& rddot);
+void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
+                double& rddot);
 
 }  // namespace steercal::dynamics

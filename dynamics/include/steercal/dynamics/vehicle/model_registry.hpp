@@ -30,7 +30,7 @@ struct TableOneCounts {
 
 struct VehicleModelEntry {
   VehicleModelKind kind;
-  const char* name;         // as the CLI spells it
+  const char* name;  // as the CLI spells it
   const char* description;
   bool needs_coefficients;  // the steering and camber functions of both front wheels
   ModelRecipe recipe;

@@ -1,7 +1,7 @@
 #pragma once
-// A vehicle model run through a maneuver (DESIGN §3, §7): static setup, the initial speed
-// with the wheel spins matched to it, integration, and the output channels of paper
-// Fig. 2–3. Errors stop the run with the time and the state: Newton failing on the
+// A vehicle model run through a maneuver (docs/vehicle-models.md, docs/reference-car.md): static
+// setup, the initial speed with the wheel spins matched to it, integration, and the output channels
+// of paper Fig. 2–3. Errors stop the run with the time and the state: Newton failing on the
 // constraints, a diverging state, or (by option) Model 4 leaving its coefficient files'
 // validity ranges.
 //
@@ -36,8 +36,8 @@ inline constexpr EnumNames<RangePolicy, 2> kRangePolicyNames{
 
 struct SimulationOptions {
   IntegratorKind integrator = IntegratorKind::RungeKutta4;
-  double dt = 1e-3;               // s, fixed steps; the adaptive method's first step
-  double output_interval = 0.0;   // s; 0: every step (fixed), 0.01 s (adaptive)
+  double dt = 1e-3;              // s, fixed steps; the adaptive method's first step
+  double output_interval = 0.0;  // s; 0: every step (fixed), 0.01 s (adaptive)
   LongitudinalMode longitudinal = LongitudinalMode::Rolling;
   RangePolicy range_policy = RangePolicy::Warn;
   AdaptiveOptions adaptive{1e-8, 1e-10, 1e-3, 1e-12, 0.02};
@@ -58,7 +58,8 @@ class SimulationError : public std::runtime_error {
 };
 
 /// One output row of a model at the system's last evaluation (with its q̈_i).
-std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces, const Embedding<double>& system,
+std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces,
+                                    const Embedding<double>& system,
                                     const Eigen::VectorXd& qdd_independent, double t);
 
 /// A vehicle model built for a maneuver, to be shared (read only) by any number of runs,
@@ -74,11 +75,12 @@ std::shared_ptr<const VehicleModel> buildVehicleForManeuver(
 /// workspace. Not copyable: the embedding and the inputs' views refer to its members.
 class VehicleRun {
  public:
-  VehicleRun(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver, const SimulationOptions& options,
+  VehicleRun(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
+             const SimulationOptions& options,
              const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
   /// On a shared model built for the same maneuver (buildVehicleForManeuver).
-  VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec, const Maneuver& maneuver,
-             const SimulationOptions& options);
+  VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
+             const Maneuver& maneuver, const SimulationOptions& options);
   VehicleRun(const VehicleRun&) = delete;
   VehicleRun& operator=(const VehicleRun&) = delete;
 
@@ -123,9 +125,10 @@ class VehicleRun {
 
 /// Runs `kind` built from `spec` through `maneuver`. Model 4 needs both front wheels'
 /// steering functions.
-SimulationResult simulate(const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
-                          const SimulationOptions& options,
-                          const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+SimulationResult simulate(
+    const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
+    const SimulationOptions& options,
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
 /// The same on a shared model built for `maneuver` (buildVehicleForManeuver); runs on one
 /// model may go on side by side on several threads.
 SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,

@@ -1,5 +1,5 @@
 #pragma once
-// Static setup (DESIGN §5, as in Adams/Car): the spring preloads and the tyre deflections
+// Static setup (docs/forces.md, as in Adams/Car): the spring preloads and the tyre deflections
 // that hold the car at rest at design ride height under gravity. The suspension stays at its
 // design position (LCA angles and the axle's bounce and roll zero relative to the chassis);
 // the unknowns are the chassis height, roll and pitch and the four spring preloads, and the
@@ -13,11 +13,11 @@
 namespace steercal::dynamics {
 
 struct StaticEquilibrium {
-  Eigen::VectorXd q;                  // all coordinates, at rest
+  Eigen::VectorXd q;  // all coordinates, at rest
   SpringPreloads preloads;
   std::array<double, 4> wheel_load{}, tyre_deflection{};  // by WheelPosition, N and m
   int iterations = 0;
-  double residual = 0.0;              // largest generalized force left, N or N·m
+  double residual = 0.0;  // largest generalized force left, N or N·m
 };
 
 /// Throws std::runtime_error naming the residual when Newton does not converge.
@@ -26,7 +26,7 @@ StaticEquilibrium solveStaticEquilibrium(const VehicleSpec& spec, const VehicleM
 
 /// The independent speeds of the car at rest in `rest` set rolling straight at `speed`, m/s:
 /// the chassis's forward speed, and each wheel's spin at its loaded radius.
-Eigen::VectorXd rollingSpeeds(const VehicleSpec& spec, const VehicleModel& vehicle, const StaticEquilibrium& rest,
-                              double speed);
+Eigen::VectorXd rollingSpeeds(const VehicleSpec& spec, const VehicleModel& vehicle,
+                              const StaticEquilibrium& rest, double speed);
 
 }  // namespace steercal::dynamics

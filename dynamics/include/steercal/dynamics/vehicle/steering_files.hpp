@@ -13,7 +13,8 @@ namespace steercal::dynamics {
 
 /// Reads the four files and checks that each holds what its name says (target and side)
 /// and that all four share one frame. Throws fit::CoefficientFileError naming the file.
-std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(const std::filesystem::path& prefix);
+std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(
+    const std::filesystem::path& prefix);
 
 /// The four file names of a prefix, left δ, left γ, right δ, right γ.
 std::array<std::filesystem::path, 4> steeringFileNames(const std::filesystem::path& prefix);

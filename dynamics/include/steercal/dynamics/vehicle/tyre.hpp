@@ -15,8 +15,13 @@ namespace steercal::dynamics {
 template <typename T>
 class Tyre final : public ForceElement<T> {
  public:
-  Tyre(TyreLaw law, int wheel_body, int spin_coordinate, const Vec3& spin_axis_in_body, LongitudinalMode mode)
-      : law_(std::move(law)), body_(wheel_body), spin_coordinate_(spin_coordinate), axis_(spin_axis_in_body), mode_(mode) {}
+  Tyre(TyreLaw law, int wheel_body, int spin_coordinate, const Vec3& spin_axis_in_body,
+       LongitudinalMode mode)
+      : law_(std::move(law)),
+        body_(wheel_body),
+        spin_coordinate_(spin_coordinate),
+        axis_(spin_axis_in_body),
+        mode_(mode) {}
 
   TyreForces<T> evaluate(const ForceInput<T>& in) const {
     const BodyMotion<T>& wheel = in.bodies[static_cast<std::size_t>(body_)];
@@ -24,7 +29,9 @@ class Tyre final : public ForceElement<T> {
     const T spin_rate = in.qd[spin_coordinate_];
     const Vector3<T> carrier_omega = wheel.omega - spin_rate * s;
     return std::visit(
-        [&](const auto& law) { return law.forces(mode_, wheel.origin, s, wheel.velocity, carrier_omega, spin_rate); },
+        [&](const auto& law) {
+          return law.forces(mode_, wheel.origin, s, wheel.velocity, carrier_omega, spin_rate);
+        },
         law_);
   }
 
@@ -33,7 +40,9 @@ class Tyre final : public ForceElement<T> {
     if (!(f.fz > T(0.0))) return;
     const BodyMotion<T>& wheel = in.bodies[static_cast<std::size_t>(body_)];
     // Loads are taken about the wheel body's centre of mass.
-    const Vector3<T> com = wheel.origin + wheel.rotation * in.model.bodies()[static_cast<std::size_t>(body_)].com.template cast<T>();
+    const Vector3<T> com =
+        wheel.origin +
+        wheel.rotation * in.model.bodies()[static_cast<std::size_t>(body_)].com.template cast<T>();
     Vector3<T> force, torque;
     tyreWrench(f, mode_, com, force, torque);
     BodyLoad<T>& load = out.loads[static_cast<std::size_t>(body_)];

@@ -1,5 +1,5 @@
 #pragma once
-// The Fiala tyre law of DESIGN §5 (paper §5 and its reference 2), today's only tyre law
+// The Fiala tyre law of docs/forces.md (paper §5 and its reference 2), today's only tyre law
 // (tyre_laws.hpp).
 //
 // Frames as in tyre_forces.hpp. The contact point is the lowest point of the wheel disc
@@ -17,10 +17,10 @@
 //   rolling mode: Fx = −f_r·Fz·v_x/√(v_x² + v_ε²) along x at the wheel centre;
 //   slip mode: Fx = Cκ(Fz)·κ with κ = (ω·R_e − v_x)/max(|v_x|, v_min), and (Fx, Fy) held
 //       inside the friction ellipse of radius μFz, at the contact point.
-// Deviations from DESIGN §5, all for tyres in the air or at rest: camber thrust scales with
-// Fz/Fz,nom (C_γ is its value at nominal load) so a wheel in the air has none; sign(v_x) is
-// smoothed over v_ε = 0.1 m/s; and the slip angle's denominator has a floor v_α = 0.5 m/s,
-// because DESIGN's atan2(v_y, |v_x|) jumps to ±90° at standstill and flips the side force
+// Deviations from the plain law (docs/forces.md), all for tyres in the air or at rest: camber
+// thrust scales with Fz/Fz,nom (C_γ is its value at nominal load) so a wheel in the air has none;
+// sign(v_x) is smoothed over v_ε = 0.1 m/s; and the slip angle's denominator has a floor v_α = 0.5
+// m/s, because the plain atan2(v_y, |v_x|) jumps to ±90° at standstill and flips the side force
 // between ±μFz (a parked car would skid). At 100 km/h the floor changes α by 0.016 %, at
 // 40 km/h by 0.1 %.
 
@@ -35,16 +35,17 @@ namespace steercal::dynamics {
 /// axis s, centre velocity, the carrier's angular velocity (the wheel's, spin excluded) and
 /// the spin rate about s. Shared with the Simbody peer model, so both use the same law.
 template <typename T>
-TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vector3<T>& centre, const Vector3<T>& s,
-                         const Vector3<T>& centre_velocity, const Vector3<T>& carrier_omega, const T& spin_rate) {
+TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vector3<T>& centre,
+                         const Vector3<T>& s, const Vector3<T>& centre_velocity,
+                         const Vector3<T>& carrier_omega, const T& spin_rate) {
   using std::abs;
   using std::atan;
   using std::atan2;
   using std::sin;
   using std::sqrt;
   using std::tan;
-  constexpr double kRestSpeed = 0.1;     // m/s, smoothing of sign(v_x)
-  constexpr double kMinSlipSpeed = 1.0;  // m/s, floor of the slip ratio's denominator
+  constexpr double kRestSpeed = 0.1;       // m/s, smoothing of sign(v_x)
+  constexpr double kMinSlipSpeed = 1.0;    // m/s, floor of the slip ratio's denominator
   constexpr double kSlipAngleSpeed = 0.5;  // m/s, v_α
   const Vector3<T> n = Vector3<T>::UnitZ();
   TyreForces<T> f;
@@ -72,7 +73,8 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
     return f;
   }
   const T mu_fz = T(spec.friction_coefficient) * f.fz;
-  const T c_alpha = T(spec.cornering_stiffness) * sin(T(2.0) * atan(f.fz / T(2.0 * spec.nominal_load))) /
+  const T c_alpha = T(spec.cornering_stiffness) *
+                    sin(T(2.0) * atan(f.fz / T(2.0 * spec.nominal_load))) /
                     std::sin(2.0 * std::atan(0.5));
   f.slip_angle = atan2(vy, sqrt(f.vx * f.vx + T(kSlipAngleSpeed * kSlipAngleSpeed)));
   const T sliding_angle = atan(T(3.0) * mu_fz / c_alpha);
@@ -86,10 +88,12 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   }
   f.fy = f.fy_slip + T(spec.camber_stiffness) * f.camber * f.fz / T(spec.nominal_load);
   if (mode == LongitudinalMode::Rolling) {
-    f.fx = -T(spec.rolling_resistance) * f.fz * f.vx / sqrt(f.vx * f.vx + T(kRestSpeed * kRestSpeed));
+    f.fx =
+        -T(spec.rolling_resistance) * f.fz * f.vx / sqrt(f.vx * f.vx + T(kRestSpeed * kRestSpeed));
   } else {
     const T rolling_radius = T(spec.unloaded_radius) - f.deflection;
-    const T slip = (spin_rate * rolling_radius - f.vx) / (abs(f.vx) > T(kMinSlipSpeed) ? abs(f.vx) : T(kMinSlipSpeed));
+    const T slip = (spin_rate * rolling_radius - f.vx) /
+                   (abs(f.vx) > T(kMinSlipSpeed) ? abs(f.vx) : T(kMinSlipSpeed));
     const T c_kappa = T(spec.longitudinal_stiffness) * f.fz / T(spec.nominal_load);
     f.fx = c_kappa * slip;
     const T total = sqrt(f.fx * f.fx + f.fy * f.fy);
@@ -108,11 +112,14 @@ struct FialaTyreLaw {
 
   template <typename T>
   TyreForces<T> forces(LongitudinalMode mode, const Vector3<T>& centre, const Vector3<T>& s,
-                       const Vector3<T>& centre_velocity, const Vector3<T>& carrier_omega, const T& spin_rate) const {
+                       const Vector3<T>& centre_velocity, const Vector3<T>& carrier_omega,
+                       const T& spin_rate) const {
     return tyreForces(spec, mode, centre, s, centre_velocity, carrier_omega, spin_rate);
   }
   /// The radial spring's energy at a deflection Δ > 0, ½·k·Δ².
-  double radialEnergy(double deflection) const { return 0.5 * spec.vertical_stiffness * deflection * deflection; }
+  double radialEnergy(double deflection) const {
+    return 0.5 * spec.vertical_stiffness * deflection * deflection;
+  }
 };
 
 }  // namespace steercal::dynamics

@@ -18,9 +18,9 @@ inline constexpr EnumNames<LongitudinalMode, 2> kLongitudinalModeNames{
 /// Forces of one tyre, ground frame, and the quantities they came from.
 template <typename T>
 struct TyreForces {
-  Vector3<T> contact, centre;         // contact point on the road, wheel centre
-  Vector3<T> spin_axis;               // s, unit
-  Vector3<T> heading_x, heading_y;    // heading frame (z is the road normal)
+  Vector3<T> contact, centre;       // contact point on the road, wheel centre
+  Vector3<T> spin_axis;             // s, unit
+  Vector3<T> heading_x, heading_y;  // heading frame (z is the road normal)
   T deflection = T(0.0), fz = T(0.0), fx = T(0.0), fy = T(0.0), fy_slip = T(0.0), mz = T(0.0);
   T slip_angle = T(0.0), camber = T(0.0), vx = T(0.0);
 };
@@ -31,8 +31,8 @@ struct TyreForces {
 /// trail's lever on the side force, which has no moment about s, so a cambered wheel's
 /// spin gets none of it.
 template <typename T>
-void tyreWrench(const TyreForces<T>& f, LongitudinalMode mode, const Vector3<T>& point, Vector3<T>& force,
-                Vector3<T>& torque) {
+void tyreWrench(const TyreForces<T>& f, LongitudinalMode mode, const Vector3<T>& point,
+                Vector3<T>& force, Vector3<T>& torque) {
   const Vector3<T> n = Vector3<T>::UnitZ();
   Vector3<T> at_contact = f.fz * n + f.fy * f.heading_y;
   Vector3<T> at_centre = Vector3<T>::Zero();

@@ -17,7 +17,9 @@ namespace steercal::dynamics {
 using TyreLaw = std::variant<FialaTyreLaw>;
 
 /// The law a vehicle file's tyre section describes (its parameters are the Fiala law's).
-inline TyreLaw tyreLawFor(const TyreSpec& spec) { return FialaTyreLaw{spec}; }
+inline TyreLaw tyreLawFor(const TyreSpec& spec) {
+  return FialaTyreLaw{spec};
+}
 
 inline const char* tyreLawName(const TyreLaw& law) {
   return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::kName; }, law);

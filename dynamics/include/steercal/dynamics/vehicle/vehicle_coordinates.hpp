@@ -13,12 +13,28 @@
 namespace steercal::dynamics {
 
 enum class VehicleCoordinate {
-  ChassisX, ChassisY, ChassisZ, ChassisRoll, ChassisPitch, ChassisYaw,  // free joint to ground
-  Pinion, Rack,
-  LcaLeft, LcaRight,  // LCA angles, right-hand rule about LCA_B → LCA_F
-  UcaLeft, UcaRight,  // Model 1's UCA angles
-  RearAxleX, RearAxleY, RearAxleZ, RearAxleRoll, RearAxlePitch, RearAxleYaw,  // axle on chassis
-  SpinFrontLeft, SpinFrontRight, SpinRearLeft, SpinRearRight,  // by WheelPosition
+  ChassisX,
+  ChassisY,
+  ChassisZ,
+  ChassisRoll,
+  ChassisPitch,
+  ChassisYaw,  // free joint to ground
+  Pinion,
+  Rack,
+  LcaLeft,
+  LcaRight,  // LCA angles, right-hand rule about LCA_B → LCA_F
+  UcaLeft,
+  UcaRight,  // Model 1's UCA angles
+  RearAxleX,
+  RearAxleY,
+  RearAxleZ,
+  RearAxleRoll,
+  RearAxlePitch,
+  RearAxleYaw,  // axle on chassis
+  SpinFrontLeft,
+  SpinFrontRight,
+  SpinRearLeft,
+  SpinRearRight,  // by WheelPosition
   Count
 };
 

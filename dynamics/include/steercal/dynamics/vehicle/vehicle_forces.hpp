@@ -1,5 +1,5 @@
 #pragma once
-// The applied forces of a vehicle model (DESIGN §5), as force elements of the core: front
+// The applied forces of a vehicle model (docs/forces.md), as force elements of the core: front
 // coil-overs (spring and damper, chassis to LCA), rear springs and dampers (chassis to
 // axle), the front anti-roll bar on the two LCA angles, bump stops where the vehicle file
 // has them (one-sided springs on the spring lengths), four tyres, and an optional speed-hold
@@ -17,7 +17,7 @@
 namespace steercal::dynamics {
 
 /// Spring tensions at design position, N (negative: the springs push), by side. The static
-/// setup computes them (DESIGN §5: preloads are computed, not typed in).
+/// setup computes them (docs/forces.md: preloads are computed, not typed in).
 struct SpringPreloads {
   std::array<double, 2> front{}, rear{};
 };
@@ -28,9 +28,9 @@ struct SpringPreloads {
 /// advances by Δt·integralRate(V) per step, V held from the step's start: the discrete
 /// update of a sampled controller, as the output reproduces to the last digit.
 struct SpeedHold {
-  double target = 0.0;              // m/s
-  double proportional_gain = 0.0;   // N per m/s
-  double integral_gain = 0.0;       // N per m
+  double target = 0.0;             // m/s
+  double proportional_gain = 0.0;  // N per m/s
+  double integral_gain = 0.0;      // N per m
   double force(double speed, double integral) const {
     return proportional_gain * (target - speed) + integral_gain * integral;
   }
@@ -51,8 +51,8 @@ struct VehicleForces {
   ForceElements<double> elements;                            // all of them, tyres included
 };
 
-VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle, const SpringPreloads& preloads,
-                                const ForceOptions& options = {});
+VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle,
+                                const SpringPreloads& preloads, const ForceOptions& options = {});
 
 /// The chassis's centre-of-mass velocity along its own x axis, m/s.
 double forwardSpeed(const VehicleModel& vehicle, const std::vector<BodyMotion<double>>& bodies);

@@ -1,6 +1,6 @@
 #pragma once
-// The four multibody vehicle models of DESIGN §3 (paper §3, Table 1), built from a vehicle
-// file on the shared core (dynamics/mbs) by the subsystem builders of
+// The four multibody vehicle models of docs/vehicle-models.md (paper §3, Table 1), built from a
+// vehicle file on the shared core (dynamics/mbs) by the subsystem builders of
 // dynamics/src/vehicle/subsystems, following each model's recipe in model_registry.hpp.
 //
 // Frames: the ground frame is ISO 8855 (x forward, y left, z up) with the road at z = 0.
@@ -33,7 +33,7 @@
 
 namespace steercal::dynamics {
 
-/// The steering function pair of one front wheel for Model 4 (DESIGN §3, §6).
+/// The steering function pair of one front wheel for Model 4 (docs/vehicle-models.md, docs/fit.md).
 struct WheelSteeringFunctions {
   fit::SteeringFunction delta, gamma;
   fit::Frame frame = fit::Frame::Road;
@@ -43,8 +43,9 @@ struct WheelSteeringFunctions {
 using RackMotion = std::function<void(double t, double& r, double& rdot, double& rddot)>;
 
 enum class WheelPosition { FrontLeft, FrontRight, RearLeft, RearRight };
-inline constexpr std::array<WheelPosition, 4> kWheelPositions = {WheelPosition::FrontLeft, WheelPosition::FrontRight,
-                                                                 WheelPosition::RearLeft, WheelPosition::RearRight};
+inline constexpr std::array<WheelPosition, 4> kWheelPositions = {
+    WheelPosition::FrontLeft, WheelPosition::FrontRight, WheelPosition::RearLeft,
+    WheelPosition::RearRight};
 const char* wheelPositionName(WheelPosition position);  // "fl", "fr", "rl", "rr"
 /// The spin coordinate of one wheel.
 constexpr VehicleCoordinate wheelSpin(WheelPosition position) {
@@ -53,9 +54,9 @@ constexpr VehicleCoordinate wheelSpin(WheelPosition position) {
 }
 
 struct WheelIndices {
-  int body = 0;               // the spinning wheel
+  int body = 0;  // the spinning wheel
   int spin_coordinate = 0;
-  Vec3 spin_axis_in_body;     // unit, body frame
+  Vec3 spin_axis_in_body;  // unit, body frame
   bool front = true;
   Side side = Side::Left;
 };
@@ -74,14 +75,14 @@ enum VehicleInput { kSteeringSpeed = 0, kVehicleInputCount };
 
 struct VehicleModel {
   VehicleModelKind kind = VehicleModelKind::Model1;
-  Model model;                  // with the rack's driving constraint as its last constraint
-  int loop_equations = 0;       // Table 1's count: constraint equations without the driver
+  Model model;                    // with the rack's driving constraint as its last constraint
+  int loop_equations = 0;         // Table 1's count: constraint equations without the driver
   CoordinateHandles coordinates;  // where each named coordinate is in q
-  std::vector<int> independent;  // 14: chassis 6, LCA angles 2, axle z and roll, 4 spins
-  std::vector<int> decoupled;   // Models 3 and 4: the spin coordinates
+  std::vector<int> independent;   // 14: chassis 6, LCA angles 2, axle z and roll, 4 spins
+  std::vector<int> decoupled;     // Models 3 and 4: the spin coordinates
   int chassis = 0, rack = 0, rear_axle = 0;
-  std::array<int, 2> lca{};                            // by side
-  std::array<WheelIndices, 4> wheels{};                // by WheelPosition
+  std::array<int, 2> lca{};              // by side
+  std::array<WheelIndices, 4> wheels{};  // by WheelPosition
   SuspensionAttachments attachments;
   /// Model 4: the wheel's (z, r, φ) for the validity check.
   std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> steering;  // by side, Model 4
@@ -101,8 +102,9 @@ struct VehicleModel {
 /// Builds a model from its registry recipe and checks it against its Table 1 counts. A model
 /// that needs coefficient files (Model 4) needs both front wheels' functions (left, right);
 /// the others ignore them. Throws std::invalid_argument when they are missing.
-VehicleModel buildVehicleModel(const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
-                               const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+VehicleModel buildVehicleModel(
+    const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
 
 /// Mass, CG and inertia about the CG of rigidly joined parts, chassis frame.
 RigidBodySpec combineBodies(const std::vector<RigidBodySpec>& parts);
