@@ -22,11 +22,8 @@ std::string pipelineStateText(const PipelineState& state) {
 PipelineState parsePipelineState(const std::string& text, const std::string& source) {
   InputProblems problems(source);
   JsonReader reader(problems);
-  const auto root = reader.parse(text);
-  if (!root) problems.throwIfAny<PipelineStateError>();
-  JsonObject doc(reader, &*root, "");
-  if (const auto schema = doc.text("schema"); schema && *schema != kPipelineSchema)
-    doc.fail("schema", std::string("'") + kPipelineSchema + "'");
+  JsonObject doc = reader.document<PipelineStateError>(text, kPipelineSchema,
+                                                       std::string("'") + kPipelineSchema + "'");
   PipelineState state;
   JsonObject stages = doc.object("stages");
   if (const InputJson* all = doc.value("stages"); stages.present()) {

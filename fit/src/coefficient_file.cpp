@@ -357,13 +357,10 @@ void readCalibration(JsonObject& doc, std::vector<CalibrationRecord>& records) {
 CoefficientFile parseCoefficientFile(const std::string& text, const std::string& source) {
   InputProblems problems(source);
   JsonReader reader(problems);
-  const auto root = reader.parse(text);
-  if (!root) problems.throwIfAny<CoefficientFileError>();
-  JsonObject doc(reader, &*root, "");
+  JsonObject doc = reader.document<CoefficientFileError>(
+      text, kCoefficientSchema,
+      std::string("'") + kCoefficientSchema + "' (a schema version this steercal reads)");
   CoefficientFile file;
-  if (const auto schema = doc.text("schema"); schema && *schema != kCoefficientSchema)
-    doc.fail("schema",
-             std::string("'") + kCoefficientSchema + "' (a schema version this steercal reads)");
   JsonObject tool = doc.object("tool");
   tool.text("name");
   set(file.provenance.tool_version, tool.text("version"));

@@ -60,12 +60,9 @@ std::string sweepSidecarText(const SweepSidecar& s) {
 SweepSidecar parseSweepSidecar(const std::string& text, const std::string& source) {
   InputProblems problems(source);
   JsonReader reader(problems);
-  const auto root = reader.parse(text);
-  if (!root) problems.throwIfAny<SweepSidecarError>();
-  JsonObject doc(reader, &*root, "");
+  JsonObject doc = reader.document<SweepSidecarError>(text, kSweepSidecarSchema,
+                                                      std::string("'") + kSweepSidecarSchema + "'");
   SweepSidecar s;
-  if (const auto schema = doc.text("schema"); schema && *schema != kSweepSidecarSchema)
-    doc.fail("schema", std::string("'") + kSweepSidecarSchema + "'");
   JsonObject tool = doc.object("tool");
   tool.text("name");
   set(s.tool_version, tool.text("version"));

@@ -25,12 +25,19 @@ using InputJson = nlohmann::ordered_json;
 /// that is missing.
 std::string describeJson(const InputJson* value);
 
+class JsonObject;
+
 class JsonReader {
  public:
   explicit JsonReader(InputProblems& problems) : problems_(problems) {}
 
   /// The document; a syntax error is a problem, and then there is nothing to read.
   std::optional<InputJson> parse(std::string_view text);
+  /// The document's top-level object, which the reader keeps, with its "schema" checked
+  /// against `schema` (`rule` is the rule a wrong one breaks). A syntax error throws Error
+  /// at once, since there is nothing more to read. Defined below JsonObject.
+  template <typename Error>
+  JsonObject document(std::string_view text, std::string_view schema, const std::string& rule);
 
   /// Where the field was written: its key (or array element), else its nearest parent's.
   InputPosition positionOf(const std::string& field) const;
@@ -40,6 +47,7 @@ class JsonReader {
  private:
   InputProblems& problems_;
   std::map<std::string, InputPosition> positions_;
+  std::optional<InputJson> root_;
 };
 
 /// One JSON object at a dotted path. An absent object (its problem already reported) reads
@@ -98,5 +106,16 @@ class JsonObject {
   std::string path_;
   std::vector<std::string> known_;
 };
+
+template <typename Error>
+JsonObject JsonReader::document(std::string_view text, std::string_view schema,
+                                const std::string& rule) {
+  root_ = parse(text);
+  if (!root_) problems_.throwIfAny<Error>();
+  JsonObject doc(*this, &*root_, "");
+  if (const auto written = doc.text("schema"); written && *written != schema)
+    doc.fail("schema", rule);
+  return doc;
+}
 
 }  // namespace steercal
