@@ -3,6 +3,7 @@ add_library(steercal_dynamics
   src/model.cpp
   src/embedding_pattern.cpp
   src/embedding_double.cpp
+  src/integrators.cpp
   src/spline_path.cpp
 )
 target_include_directories(steercal_dynamics PUBLIC include)

@@ -1,5 +1,7 @@
 #include "embedding_jet.hpp"
 
+#include "steercal/dynamics/mbs/embedding_impl.hpp"
+
 namespace steercal::dynamics {
 template class Embedding<ceres::Jet<double, 1>>;
 template class Embedding<ceres::Jet<double, 2>>;
