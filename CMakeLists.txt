@@ -24,6 +24,16 @@ if(CCACHE_PROGRAM)
   endif()
 endif()
 
+# Unity builds: each target's sources are compiled in batches of 8 (one translation unit
+# per batch), so the third-party headers (Eigen, Ceres, CLI11, nlohmann/json, fmt) are
+# parsed once per batch rather than once per file; a cold build takes about half as long
+# (docs/performance.md, "Build time"). Files that must stay alone say so with
+# SKIP_UNITY_BUILD_INCLUSION. Turn it off to compile file by file (say, to check that each
+# file includes what it uses).
+option(STEERCAL_UNITY_BUILD "Compile each target's sources in batches" ON)
+set(CMAKE_UNITY_BUILD ${STEERCAL_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+
 option(STEERCAL_WERROR "Treat warnings as errors" OFF)
 option(STEERCAL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(STEERCAL_BUILD_TESTS "Build the test suite" ON)

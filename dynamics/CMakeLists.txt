@@ -6,6 +6,8 @@ add_library(steercal_dynamics
   src/integrators.cpp
   src/spline_path.cpp
 )
+# The double-precision embedding stays alone in its translation unit (see the file).
+set_source_files_properties(src/embedding_double.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(steercal_dynamics PUBLIC include)
 target_link_libraries(steercal_dynamics PUBLIC steercal_common Eigen3::Eigen PRIVATE steercal_warnings)
 # Driven joints differentiate their functions with ceres::Jet (header-only use).
@@ -47,4 +49,4 @@ target_include_directories(steercal_simbody_peer PUBLIC include)
 target_include_directories(steercal_simbody_peer SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(steercal_simbody_peer PUBLIC steercal_vehicle PRIVATE steercal_warnings ${Simbody_LIBRARIES})
 target_compile_options(steercal_simbody_peer PRIVATE -UNDEBUG)
-set_target_properties(steercal_simbody_peer PROPERTIES CXX_STANDARD 17)
+set_target_properties(steercal_simbody_peer PROPERTIES CXX_STANDARD 17 UNITY_BUILD OFF)

@@ -39,6 +39,9 @@ steercal_add_test(test_dynamics
   dynamics/test_tyre_maneuver.cpp
   dynamics/test_simbody_vehicle.cpp
   LIBS steercal_vehicle steercal_simbody_peer)
+# The dual-number instantiation is the build's largest translation unit; alone, it
+# compiles beside the tests rather than in series with them.
+set_source_files_properties(dynamics/embedding_jet.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The pipeline end to end; the interruption test runs the steercal program itself.
 steercal_add_test(test_apps

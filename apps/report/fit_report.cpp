@@ -10,11 +10,10 @@
 
 #include "report/gnuplot.hpp"
 #include "steercal/common/atomic_file.hpp"
+#include "steercal/common/units.hpp"
 
 namespace steercal::report {
 namespace {
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 int nearestZeroIndex(const SweepAxis& axis) {
   int zero = 0;
@@ -71,14 +70,16 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
           const SweepPoint& p = sweep.at(file.side, ir, iz, iphi);
           exact << gnuplotNumber(p.rack * 1e3) << ' '
                 << gnuplotNumber(p.status == PoseStatus::Ok
-                                     ? fit::sampleValue(p, file.target, file.frame) * kDeg
+                                     ? fit::sampleValue(p, file.target, file.frame) *
+                                           kDegreesPerRadian
                                      : NAN)
                 << '\n';
         }
         for (int k = 0; k <= 100; ++k) {
           const double r = f.r_range.min + (f.r_range.max - f.r_range.min) * k / 100.0;
           fitted << gnuplotNumber(r * 1e3) << ' '
-                 << gnuplotNumber(f.value(g.height.value(iz), r, g.roll.value(iphi)) * kDeg)
+                 << gnuplotNumber(f.value(g.height.value(iz), r, g.roll.value(iphi)) *
+                                  kDegreesPerRadian)
                  << '\n';
         }
         exact << "\n\n";
@@ -98,7 +99,7 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
         const double residual = p.status == PoseStatus::Ok
                                     ? (f.value(p.height, p.rack, p.roll) -
                                        fit::sampleValue(p, file.target, file.frame)) *
-                                          kDeg
+                                          kDegreesPerRadian
                                     : NAN;
         map << gnuplotNumber(p.rack * 1e3) << ' ' << gnuplotNumber(p.height * 1e3) << ' '
             << gnuplotNumber(residual) << '\n';
@@ -121,7 +122,7 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
        << "set xlabel 'rack r [mm]'\nset ylabel '" << quantity << " [deg]'\n";
     int block = 0;
     for (int iphi : rolls) {
-      gp << "set title 'phi = " << fmt::format("{:.1f}", g.roll.value(iphi) * kDeg)
+      gp << "set title 'phi = " << fmt::format("{:.1f}", g.roll.value(iphi) * kDegreesPerRadian)
          << " deg'\nplot ";
       for (std::size_t k = 0; k < heights.size(); ++k, ++block) {
         gp << (k ? ", " : "") << "'" << stem << "_exact.dat' index " << block
@@ -133,8 +134,8 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
     }
     gp << "unset multiplot\nset terminal pngcairo size 800,600 font 'sans,10' noenhanced\nset "
           "output '"
-       << stem << "_residual.png'\nset title '" << title
-       << ": fitted - exact [deg] at phi = " << fmt::format("{:.1f}", g.roll.value(iphi0) * kDeg)
+       << stem << "_residual.png'\nset title '" << title << ": fitted - exact [deg] at phi = "
+       << fmt::format("{:.1f}", g.roll.value(iphi0) * kDegreesPerRadian)
        << " deg'\nset xlabel 'rack r [mm]'\nset ylabel 'wheel height z [mm]'\n"
        << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset autoscale xfix\nset autoscale "
           "yfix\n"
@@ -159,13 +160,14 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
      << fmt::format("{:.1f}…{:.1f} mm", f.r_range.min * 1e3, f.r_range.max * 1e3);
   if (f.phi_range)
     md << ", φ "
-       << fmt::format("{:.2f}…{:.2f} deg", f.phi_range->min * kDeg, f.phi_range->max * kDeg);
+       << fmt::format("{:.2f}…{:.2f} deg", f.phi_range->min * kDegreesPerRadian,
+                      f.phi_range->max * kDegreesPerRadian);
   md << "\n\n## Residuals (fitted − exact, over the fitted samples)\n\n| samples | RMS [deg] | max "
         "[deg] | at z [mm] | at r [mm] | at φ [deg] | R² |\n"
         "|---:|---:|---:|---:|---:|---:|---:|\n";
   md << fmt::format("| {} | {:.5f} | {:.5f} | {:.1f} | {:.1f} | {:.2f} | {:.9f} |\n\n", s.samples,
-                    s.rms * kDeg, s.max_abs * kDeg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * kDeg,
-                    s.r_squared);
+                    s.rms * kDegreesPerRadian, s.max_abs * kDegreesPerRadian, s.max_z * 1e3,
+                    s.max_r * 1e3, s.max_phi * kDegreesPerRadian, s.r_squared);
   md << "## Coefficients (SI: z and r in m, φ in rad, result in rad)\n\n| name | term | value "
         "|\n|---|---|---:|\n";
   for (std::size_t k = 0; k < f.monomials().size(); ++k)

@@ -12,12 +12,12 @@
 
 #include "report/gnuplot.hpp"
 #include "steercal/common/atomic_file.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/common/version.hpp"
 
 namespace steercal::report {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr double kBumpReference = 0.025;  // m: gradients are quoted per 25 mm, as is usual
 
 /// Index of the grid value nearest to zero, or −1 when the axis does not contain zero.
@@ -44,11 +44,14 @@ void writeDesignTable(std::ostream& md, const SweepPoint& left, const SweepPoint
     double CornerCharacteristics<double>::*field;
   };
   const Row rows[] = {
-      {"steer angle δ (chassis)", "deg", kDeg, &CornerCharacteristics<double>::delta_chassis},
-      {"camber γ (chassis)", "deg", kDeg, &CornerCharacteristics<double>::gamma_chassis},
-      {"toe (toe-in +)", "deg", kDeg, &CornerCharacteristics<double>::toe},
-      {"caster", "deg", kDeg, &CornerCharacteristics<double>::caster},
-      {"kingpin inclination", "deg", kDeg, &CornerCharacteristics<double>::kingpin_inclination},
+      {"steer angle δ (chassis)", "deg", kDegreesPerRadian,
+       &CornerCharacteristics<double>::delta_chassis},
+      {"camber γ (chassis)", "deg", kDegreesPerRadian,
+       &CornerCharacteristics<double>::gamma_chassis},
+      {"toe (toe-in +)", "deg", kDegreesPerRadian, &CornerCharacteristics<double>::toe},
+      {"caster", "deg", kDegreesPerRadian, &CornerCharacteristics<double>::caster},
+      {"kingpin inclination", "deg", kDegreesPerRadian,
+       &CornerCharacteristics<double>::kingpin_inclination},
       {"scrub radius (outboard +)", "mm", 1e3, &CornerCharacteristics<double>::scrub_radius},
       {"mechanical trail", "mm", 1e3, &CornerCharacteristics<double>::trail},
   };
@@ -56,10 +59,10 @@ void writeDesignTable(std::ostream& md, const SweepPoint& left, const SweepPoint
     md << "| " << row.name << " | " << row.unit << " | "
        << cell(left, left.values.*row.field, row.scale) << " | "
        << cell(right, right.values.*row.field, row.scale) << " |\n";
-  md << "| ∂δ/∂r | deg/mm | " << cell(left, left.ddelta_dr, kDeg * 1e-3, 4) << " | "
-     << cell(right, right.ddelta_dr, kDeg * 1e-3, 4) << " |\n";
-  md << "| ∂δ/∂z | deg/mm | " << cell(left, left.ddelta_dz, kDeg * 1e-3, 4) << " | "
-     << cell(right, right.ddelta_dz, kDeg * 1e-3, 4) << " |\n\n";
+  md << "| ∂δ/∂r | deg/mm | " << cell(left, left.ddelta_dr, kDegreesPerRadian * 1e-3, 4) << " | "
+     << cell(right, right.ddelta_dr, kDegreesPerRadian * 1e-3, 4) << " |\n";
+  md << "| ∂δ/∂z | deg/mm | " << cell(left, left.ddelta_dz, kDegreesPerRadian * 1e-3, 4) << " | "
+     << cell(right, right.ddelta_dz, kDegreesPerRadian * 1e-3, 4) << " |\n\n";
 }
 
 /// The ideal (Ackermann) outer-wheel angle for an inner-wheel angle: cot δo − cot δi = t/L.
@@ -74,7 +77,7 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
   const double gain = centre.ddelta_dr;  // rad/m
   md << "## Steering\n\n";
   md << fmt::format("- Steer gain at centre: {:.4f} deg per mm of rack (left wheel). ",
-                    gain * kDeg * 1e-3);
+                    gain * kDegreesPerRadian * 1e-3);
   md << (gain < 0 ? "**Positive r (rack to the left) steers the car to the right**; negative r "
                     "steers it to the left.\n"
                   : "**Positive r (rack to the left) steers the car to the left.**\n");
@@ -91,10 +94,12 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
   md << fmt::format(
       "- At r = {:.1f} mm: δ_left = {} deg, δ_right = {} deg. At r = {:.1f} mm: δ_left = {} "
       "deg, δ_right = {} deg.\n",
-      s.grid.rack.min * 1e3, cell(left_at_min, left_at_min.values.delta_chassis, kDeg).c_str(),
-      cell(right_at_min, right_at_min.values.delta_chassis, kDeg).c_str(), s.grid.rack.max * 1e3,
-      cell(left_at_max, left_at_max.values.delta_chassis, kDeg).c_str(),
-      cell(right_at_max, right_at_max.values.delta_chassis, kDeg).c_str());
+      s.grid.rack.min * 1e3,
+      cell(left_at_min, left_at_min.values.delta_chassis, kDegreesPerRadian).c_str(),
+      cell(right_at_min, right_at_min.values.delta_chassis, kDegreesPerRadian).c_str(),
+      s.grid.rack.max * 1e3,
+      cell(left_at_max, left_at_max.values.delta_chassis, kDegreesPerRadian).c_str(),
+      cell(right_at_max, right_at_max.values.delta_chassis, kDegreesPerRadian).c_str());
   // Ackermann at the lock that turns the car left: the left wheel is the inner one. Only
   // when the grid reaches the lock, and only for a real turn.
   const bool left_turn_at_min = gain < 0;
@@ -118,8 +123,8 @@ void writeSteering(std::ostream& md, const VehicleSpec& spec, const SweepResult&
           "outer angle for track {:.3f} m and wheelbase {:.3f} m is {:.2f} deg, so this is {:.0f} "
           "% "
           "Ackermann.\n",
-          di * kDeg, dout * kDeg, track, wheelbase, ideal * kDeg,
-          100.0 * (di - dout) / (di - ideal));
+          di * kDegreesPerRadian, dout * kDegreesPerRadian, track, wheelbase,
+          ideal * kDegreesPerRadian, 100.0 * (di - dout) / (di - ideal));
   }
   md << "\n";
 }
@@ -132,7 +137,7 @@ void writeTravel(std::ostream& md, const SweepResult& s, int iz0, int ir0, int i
   md << "| quantity | unit | left | right |\n|---|---|---:|---:|\n";
   const SweepPoint& l = s.at(Side::Left, ir0, iz0, iphi0);
   const SweepPoint& r = s.at(Side::Right, ir0, iz0, iphi0);
-  const double per = kBumpReference * kDeg;
+  const double per = kBumpReference * kDegreesPerRadian;
   md << "| bump steer, toe change per 25 mm of z (toe-in +) | deg | " << cell(l, -l.ddelta_dz, per)
      << " | " << cell(r, r.ddelta_dz, per) << " |\n";
   md << "| camber change per 25 mm of z | deg | " << cell(l, l.dgamma_dz, per) << " | "
@@ -145,15 +150,15 @@ void writeTravel(std::ostream& md, const SweepResult& s, int iz0, int ir0, int i
     md << "| wheel-centre travel " << at << " | mm | "
        << cell(lz, lz.values.wheel_centre_travel, 1e3, 1) << " | "
        << cell(rz, rz.values.wheel_centre_travel, 1e3, 1) << " |\n";
-    md << "| toe " << at << " | deg | " << cell(lz, lz.values.toe, kDeg) << " | "
-       << cell(rz, rz.values.toe, kDeg) << " |\n";
-    md << "| camber " << at << " | deg | " << cell(lz, lz.values.gamma_chassis, kDeg) << " | "
-       << cell(rz, rz.values.gamma_chassis, kDeg) << " |\n";
-    md << "| caster " << at << " | deg | " << cell(lz, lz.values.caster, kDeg) << " | "
-       << cell(rz, rz.values.caster, kDeg) << " |\n";
+    md << "| toe " << at << " | deg | " << cell(lz, lz.values.toe, kDegreesPerRadian) << " | "
+       << cell(rz, rz.values.toe, kDegreesPerRadian) << " |\n";
+    md << "| camber " << at << " | deg | " << cell(lz, lz.values.gamma_chassis, kDegreesPerRadian)
+       << " | " << cell(rz, rz.values.gamma_chassis, kDegreesPerRadian) << " |\n";
+    md << "| caster " << at << " | deg | " << cell(lz, lz.values.caster, kDegreesPerRadian) << " | "
+       << cell(rz, rz.values.caster, kDegreesPerRadian) << " |\n";
     md << "| kingpin inclination " << at << " | deg | "
-       << cell(lz, lz.values.kingpin_inclination, kDeg) << " | "
-       << cell(rz, rz.values.kingpin_inclination, kDeg) << " |\n";
+       << cell(lz, lz.values.kingpin_inclination, kDegreesPerRadian) << " | "
+       << cell(rz, rz.values.kingpin_inclination, kDegreesPerRadian) << " |\n";
   }
   md << "\n";
 }
@@ -168,10 +173,11 @@ void writeRoll(std::ostream& md, const SweepResult& s, int iz0, int ir0) {
   for (int iphi : {0, s.grid.roll.count - 1}) {
     const SweepPoint& l = s.at(Side::Left, ir0, iz0, iphi);
     const SweepPoint& r = s.at(Side::Right, ir0, iz0, iphi);
-    md << fmt::format("| {:.2f} | ", s.grid.roll.value(iphi) * kDeg)
-       << cell(l, l.values.delta_road, kDeg, 4) << " | " << cell(r, r.values.delta_road, kDeg, 4)
-       << " | " << cell(l, l.values.gamma_road, kDeg) << " | " << cell(r, r.values.gamma_road, kDeg)
-       << " |\n";
+    md << fmt::format("| {:.2f} | ", s.grid.roll.value(iphi) * kDegreesPerRadian)
+       << cell(l, l.values.delta_road, kDegreesPerRadian, 4) << " | "
+       << cell(r, r.values.delta_road, kDegreesPerRadian, 4) << " | "
+       << cell(l, l.values.gamma_road, kDegreesPerRadian) << " | "
+       << cell(r, r.values.gamma_road, kDegreesPerRadian) << " |\n";
   }
   md << "\n";
 }
@@ -211,7 +217,8 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
         for (int ir = 0; ir < s.grid.rack.count; ++ir) {
           const SweepPoint& p = s.at(side, ir, iz, iphi0);
           dat << gnuplotNumber(p.rack * 1e3) << ' '
-              << gnuplotNumber(p.status == PoseStatus::Ok ? p.values.delta_chassis * kDeg : NAN)
+              << gnuplotNumber(
+                     p.status == PoseStatus::Ok ? p.values.delta_chassis * kDegreesPerRadian : NAN)
               << '\n';
         }
         dat << "\n\n";
@@ -230,10 +237,12 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
       auto v = [](const SweepPoint& p, double value) {
         return gnuplotNumber(p.status == PoseStatus::Ok ? value : NAN);
       };
-      dat << gnuplotNumber(l.height * 1e3) << ' ' << v(l, l.values.toe * kDeg) << ' '
-          << v(r, r.values.toe * kDeg) << ' ' << v(l, l.values.gamma_chassis * kDeg) << ' '
-          << v(r, r.values.gamma_chassis * kDeg) << ' ' << v(l, l.values.wheel_centre_travel * 1e3)
-          << ' ' << v(r, r.values.wheel_centre_travel * 1e3) << '\n';
+      dat << gnuplotNumber(l.height * 1e3) << ' ' << v(l, l.values.toe * kDegreesPerRadian) << ' '
+          << v(r, r.values.toe * kDegreesPerRadian) << ' '
+          << v(l, l.values.gamma_chassis * kDegreesPerRadian) << ' '
+          << v(r, r.values.gamma_chassis * kDegreesPerRadian) << ' '
+          << v(l, l.values.wheel_centre_travel * 1e3) << ' '
+          << v(r, r.values.wheel_centre_travel * 1e3) << '\n';
     }
     closeChecked(dat, path);
   }
@@ -285,8 +294,8 @@ std::filesystem::path writeSweepReport(const VehicleSpec& spec, const SweepResul
       "- grid: r {:.1f}…{:.1f} mm ({}), z {:.1f}…{:.1f} mm ({}), φ {:.2f}…{:.2f} deg ({}); {} "
       "rows, {} ok\n",
       s.grid.rack.min * 1e3, s.grid.rack.max * 1e3, s.grid.rack.count, s.grid.height.min * 1e3,
-      s.grid.height.max * 1e3, s.grid.height.count, s.grid.roll.min * kDeg, s.grid.roll.max * kDeg,
-      s.grid.roll.count, s.points.size(), s.okCount());
+      s.grid.height.max * 1e3, s.grid.height.count, s.grid.roll.min * kDegreesPerRadian,
+      s.grid.roll.max * kDegreesPerRadian, s.grid.roll.count, s.points.size(), s.okCount());
   md << "- steercal " << kToolVersion
      << "; conventions of docs/conventions.md (ISO 8855; δ + left; γ + top "
         "outward; toe-in +)\n\n";

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "steercal/commands.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/kinematics/sweep.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/quantity.hpp"
@@ -25,8 +26,6 @@ struct CornerArguments {
   bool json = false;
 };
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
-
 struct DisplayRow {
   const char* label;
   const char* unit;
@@ -35,27 +34,27 @@ struct DisplayRow {
 
 // Display rows follow the order of sweepValueColumns().
 constexpr DisplayRow kDisplay[kSweepValueCount] = {
-    {"steer angle delta, chassis", "deg", kDeg},
-    {"camber gamma, chassis", "deg", kDeg},
-    {"steer angle delta, road", "deg", kDeg},
-    {"camber gamma, road", "deg", kDeg},
-    {"toe (toe-in +)", "deg", kDeg},
-    {"caster", "deg", kDeg},
-    {"kingpin inclination", "deg", kDeg},
+    {"steer angle delta, chassis", "deg", kDegreesPerRadian},
+    {"camber gamma, chassis", "deg", kDegreesPerRadian},
+    {"steer angle delta, road", "deg", kDegreesPerRadian},
+    {"camber gamma, road", "deg", kDegreesPerRadian},
+    {"toe (toe-in +)", "deg", kDegreesPerRadian},
+    {"caster", "deg", kDegreesPerRadian},
+    {"kingpin inclination", "deg", kDegreesPerRadian},
     {"scrub radius", "mm", 1e3},
     {"mechanical trail", "mm", 1e3},
     {"wheel centre x", "mm", 1e3},
     {"wheel centre y", "mm", 1e3},
     {"wheel centre z", "mm", 1e3},
     {"wheel-centre travel", "mm", 1e3},
-    {"d delta / d r", "deg/mm", kDeg * 1e-3},
-    {"d delta / d z", "deg/mm", kDeg * 1e-3},
-    {"d gamma / d r", "deg/mm", kDeg * 1e-3},
-    {"d gamma / d z", "deg/mm", kDeg * 1e-3},
-    {"d delta_road / d r", "deg/mm", kDeg * 1e-3},
-    {"d delta_road / d z", "deg/mm", kDeg * 1e-3},
-    {"d gamma_road / d r", "deg/mm", kDeg * 1e-3},
-    {"d gamma_road / d z", "deg/mm", kDeg * 1e-3},
+    {"d delta / d r", "deg/mm", kDegreesPerRadian * 1e-3},
+    {"d delta / d z", "deg/mm", kDegreesPerRadian * 1e-3},
+    {"d gamma / d r", "deg/mm", kDegreesPerRadian * 1e-3},
+    {"d gamma / d z", "deg/mm", kDegreesPerRadian * 1e-3},
+    {"d delta_road / d r", "deg/mm", kDegreesPerRadian * 1e-3},
+    {"d delta_road / d z", "deg/mm", kDegreesPerRadian * 1e-3},
+    {"d gamma_road / d r", "deg/mm", kDegreesPerRadian * 1e-3},
+    {"d gamma_road / d z", "deg/mm", kDegreesPerRadian * 1e-3},
 };
 
 void printTable(const CornerArguments& args, const VehicleSpec& spec, const SweepResult& result) {
@@ -63,7 +62,7 @@ void printTable(const CornerArguments& args, const VehicleSpec& spec, const Swee
   const SweepPoint& right = result.at(Side::Right, 0, 0, 0);
   fmt::print("vehicle  {} ({})\n", args.vehicle.c_str(), spec.name.c_str());
   fmt::print("pose     r = {:.3f} mm, z = {:.3f} mm, phi = {:.3f} deg\n\n", left.rack * 1e3,
-             left.height * 1e3, left.roll * kDeg);
+             left.height * 1e3, left.roll * kDegreesPerRadian);
   fmt::print("{:<30} {:<7} {:>12} {:>12}\n", "", "unit", "left", "right");
   fmt::print("{:<30} {:<7} {:>12} {:>12}\n", "status", "",
              std::string(statusWord(left.status)).c_str(),

@@ -16,13 +16,6 @@ std::string joinLines(const std::vector<std::string>& lines) {
   return out;
 }
 
-std::string lowercase(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
-
 std::size_t editDistance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -44,6 +37,19 @@ std::string positionText(const std::string& source, InputPosition at) {
 }
 
 }  // namespace
+
+std::string lowercase(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+std::string shownValue(std::string text) {
+  constexpr std::size_t kMaxShownValue = 60;
+  if (text.size() > kMaxShownValue) text = text.substr(0, kMaxShownValue) + "...";
+  return text;
+}
 
 InputFileError::InputFileError(std::string_view kind, std::string file,
                                std::vector<std::string> problems)

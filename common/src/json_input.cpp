@@ -7,8 +7,6 @@
 namespace steercal {
 namespace {
 
-constexpr std::size_t kMaxShownValue = 60;
-
 /// Walks the text for nlohmann's lexer and leaves behind how far it has read, so the SAX
 /// handler knows where each token ends.
 class CountingIterator {
@@ -177,9 +175,7 @@ class PositionedBuilder final : public nlohmann::json_sax<InputJson> {
 
 std::string describeJson(const InputJson* value) {
   if (value == nullptr) return "nothing (key missing)";
-  std::string out = value->dump();
-  if (out.size() > kMaxShownValue) out = out.substr(0, kMaxShownValue) + "...";
-  return out;
+  return shownValue(value->dump());
 }
 
 // ---- JsonReader -----------------------------------------------------------------------

@@ -11,15 +11,6 @@
 namespace steercal {
 namespace {
 
-constexpr std::size_t kMaxShownValue = 60;
-
-std::string lowercase(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
-
 /// A YAML 1.2 core-schema number, including .inf and .nan (rejected later as non-finite).
 /// Out-of-range values come back as infinities for the same reason.
 std::optional<double> parseNumber(std::string_view text) {
@@ -80,8 +71,7 @@ std::string describeYaml(const YAML::Node& node) {
       out += "]";
       break;
   }
-  if (out.size() > kMaxShownValue) out = out.substr(0, kMaxShownValue) + "...";
-  return out;
+  return shownValue(std::move(out));
 }
 
 // ---- YamlReader -----------------------------------------------------------------------

@@ -7,11 +7,12 @@
 #include <cstdio>
 #include <numbers>
 
+#include "steercal/common/units.hpp"
+
 namespace steercal {
 namespace {
 
 constexpr double kMm = 1e3;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 /// Closest and farthest distance from `point` to the circle of radius `radius` about the
 /// line through `centre` along the unit `axis`.
@@ -118,7 +119,7 @@ CornerSolver::Outcome CornerSolver::solveReal(double rack, double height,
     outcome.status = PoseStatus::ZBeyondArmRange;
     outcome.reason = fmt::format(
         "z = {:.1f} mm needs an LCA rotation of {:.2f} deg, beyond the range of +-{:.2f} deg",
-        height * kMm, lca_angle * kDeg, g.lca_rotation_range * kDeg);
+        height * kMm, lca_angle * kDegreesPerRadian, g.lca_rotation_range * kDegreesPerRadian);
     return outcome;
   }
   if (options_.enforce_travel_limits && std::abs(rack) > g.rack_travel * (1.0 + 1e-12)) {

@@ -17,18 +17,18 @@
 #include <utility>
 
 #include "spec_fields.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/kinematics/corner_solver.hpp"
 
 namespace steercal {
 
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kMinSeparation = 1e-3;      // m; closer points are taken as one
 constexpr double kLengthTolerance = 1e-4;    // m; given lengths vs the hardpoints
 constexpr double kRelativeTolerance = 1e-9;  // rounding allowance on inertia inequalities
-constexpr double kMaxAlignment = 10.0 * kRadPerDeg;
-constexpr double kMaxLcaRotationRange = 45.0 * kRadPerDeg;
+constexpr double kMaxAlignment = 10.0 * kRadiansPerDegree;
+constexpr double kMaxLcaRotationRange = 45.0 * kRadiansPerDegree;
 
 /// Concatenates strings, string views and literals.
 template <typename... Parts>
@@ -54,7 +54,7 @@ std::string metres(double value) {
   return fixed(value, 4) + " m";
 }
 std::string degrees(double radians) {
-  return fixed(radians / kRadPerDeg, 2) + " deg";
+  return fixed(radians / kRadiansPerDegree, 2) + " deg";
 }
 std::string pointText(const Vec3& p) {
   return cat("(", fixed(p.x(), 4), ", ", fixed(p.y(), 4), ", ", fixed(p.z(), 4), ") m");

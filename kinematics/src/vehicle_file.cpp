@@ -14,6 +14,7 @@
 #include "spec_fields.hpp"
 #include "steercal/common/file_bytes.hpp"
 #include "steercal/common/sha256.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/common/yaml_input.hpp"
 #include "steercal/kinematics/validate.hpp"
 
@@ -22,7 +23,6 @@ namespace steercal {
 namespace {
 
 constexpr std::string_view kSchema = "steercal.vehicle/1";
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr std::string_view kDocument = "document";  // field name for the file as a whole
 
 /// The part of the file a parse failure at `field` makes unreliable for validation: the
@@ -66,7 +66,7 @@ class MapView {
   }
   /// Angles are written in degrees, always under a key ending in `_deg`.
   void angle(std::string_view key, double& out, Need need = Need::Required) {
-    map_.number(key, "deg", out, need, kRadPerDeg);
+    map_.number(key, "deg", out, need, kRadiansPerDegree);
   }
   void text(std::string_view key, std::string& out) { map_.text(key, out); }
   std::optional<std::string> choice(std::string_view key,

@@ -3,6 +3,5 @@
 #include "steercal/dynamics/mbs/embedding_impl.hpp"
 
 namespace steercal::dynamics {
-template class Embedding<ceres::Jet<double, 1>>;
 template class Embedding<ceres::Jet<double, 2>>;
 }  // namespace steercal::dynamics

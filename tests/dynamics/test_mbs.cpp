@@ -555,7 +555,7 @@ TEST(Mbs, JetDerivativeThroughTheRightHandSideMatchesFiniteDifferences) {
 // Started from a pose that already closes the loop, Newton takes no value step; the
 // derivative parts of q_d must still come out right.
 TEST(Mbs, JetDerivativeFromAnAssembledPose) {
-  using Jet = ceres::Jet<double, 1>;
+  using Jet = ceres::Jet<double, 2>;  // one derivative used: the dual type the tests share
   FourBar bar;
   Embedding<double> plain(bar.model, {0});
   plain.setCoordinates(vec({0.3, -0.9}));

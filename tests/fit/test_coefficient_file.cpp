@@ -7,16 +7,17 @@
 
 #include "reference_car.hpp"
 #include "steercal/common/atomic_file.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/fit/coefficient_file.hpp"
 
 namespace steercal::fit {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 CoefficientFile fittedFile(Form form, FormDegrees degrees = {}) {
-  static const SweepResult sweep = runSweep(
-      testing::referenceCar(), {{-0.0745, 0.0745, 11}, {-0.08, 0.08, 9}, {-6 * kDeg, 6 * kDeg, 5}});
+  static const SweepResult sweep =
+      runSweep(testing::referenceCar(), {{-0.0745, 0.0745, 11},
+                                         {-0.08, 0.08, 9},
+                                         {-6 * kRadiansPerDegree, 6 * kRadiansPerDegree, 5}});
   FitOptions options;
   options.form = form;
   options.degrees = degrees;

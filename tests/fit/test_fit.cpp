@@ -9,15 +9,15 @@
 #include <random>
 
 #include "reference_car.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/fit/fit.hpp"
 
 namespace steercal::fit {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 /// The demo grid: full rack travel, ±80 mm of LCA_U travel, ±6° of roll.
-const SweepGrid kDemoGrid{{-0.0745, 0.0745, 41}, {-0.08, 0.08, 21}, {-6 * kDeg, 6 * kDeg, 11}};
+const SweepGrid kDemoGrid{
+    {-0.0745, 0.0745, 41}, {-0.08, 0.08, 21}, {-6 * kRadiansPerDegree, 6 * kRadiansPerDegree, 11}};
 
 const SweepResult& referenceSweep() {
   static const SweepResult sweep = runSweep(testing::referenceCar(), kDemoGrid);
@@ -30,8 +30,9 @@ std::vector<double> knownCoefficients(Form form, const FormDegrees& degrees, uns
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> c;
   for (const Monomial& m : formMonomials(form, degrees))
-    c.push_back(0.1 * u(rng) /
-                (std::pow(0.08, m.z) * std::pow(0.0745, m.r) * std::pow(6 * kDeg, m.phi)));
+    c.push_back(
+        0.1 * u(rng) /
+        (std::pow(0.08, m.z) * std::pow(0.0745, m.r) * std::pow(6 * kRadiansPerDegree, m.phi)));
   return c;
 }
 
@@ -56,7 +57,8 @@ double worstEdgeEffect(const std::vector<Monomial>& terms, const std::vector<dou
   double worst = 0.0;
   for (std::size_t k = 0; k < terms.size(); ++k) {
     const Monomial& m = terms[k];
-    const double edge = std::pow(0.08, m.z) * std::pow(0.0745, m.r) * std::pow(6 * kDeg, m.phi);
+    const double edge =
+        std::pow(0.08, m.z) * std::pow(0.0745, m.r) * std::pow(6 * kRadiansPerDegree, m.phi);
     worst = std::max(worst, std::abs(a[k] - b[k]) * edge);
   }
   return worst;
@@ -215,16 +217,18 @@ TEST(ReferenceCarFit, Eq20ResidualsOverTheDemoGrid) {
   const FitResult d1 = fitSteeringFunction(delta, linear);
   const FitResult d3 = fitSteeringFunction(delta, cubic);
   fmt::print("eq20 delta RMS: degree 1 in r {:.4f} deg, degree 3 {:.4f} deg\n",
-             d1.statistics.rms / kDeg, d3.statistics.rms / kDeg);
-  EXPECT_LT(d1.statistics.rms, 1.70 * kDeg);  // measured 1.648°
-  EXPECT_LT(d3.statistics.rms, 0.36 * kDeg);  // measured 0.350°
+             d1.statistics.rms / kRadiansPerDegree, d3.statistics.rms / kRadiansPerDegree);
+  EXPECT_LT(d1.statistics.rms, 1.70 * kRadiansPerDegree);  // measured 1.648°
+  EXPECT_LT(d3.statistics.rms, 0.36 * kRadiansPerDegree);  // measured 0.350°
   EXPECT_LT(d3.statistics.rms, d1.statistics.rms);
   // Within the paper's "r suitably small" (±10 mm of rack), degree 1 is good.
   FitOptions small;
   small.r_range = Range{-0.010, 0.010};
-  EXPECT_LT(fitSteeringFunction(delta, small).statistics.rms, 0.012 * kDeg);  // measured 0.0113°
+  EXPECT_LT(fitSteeringFunction(delta, small).statistics.rms,
+            0.012 * kRadiansPerDegree);  // measured 0.0113°
   const auto gamma = samplesFromSweep(referenceSweep(), Side::Left, Target::Gamma, Frame::Road);
-  EXPECT_LT(fitSteeringFunction(gamma, linear).statistics.rms, 0.83 * kDeg);  // measured 0.828°
+  EXPECT_LT(fitSteeringFunction(gamma, linear).statistics.rms,
+            0.83 * kRadiansPerDegree);  // measured 0.828°
   EXPECT_LT(fitSteeringFunction(gamma, cubic).statistics.rms,
             fitSteeringFunction(gamma, linear).statistics.rms);
 }

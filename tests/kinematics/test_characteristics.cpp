@@ -6,13 +6,13 @@
 #include <numbers>
 
 #include "reference_car.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/kinematics/characteristics.hpp"
 
 namespace steercal {
 namespace {
 
 using testing::referenceCar;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 CornerCharacteristics<double> at(const CornerGeometry& g, double rack, double height, double roll) {
   CornerSolver solver(g);
@@ -27,7 +27,7 @@ TEST(Characteristics, DesignToeIsZeroAndCamberIsPointEightDegrees) {
     const auto c = at(g, 0.0, 0.0, 0.0);
     EXPECT_NEAR(c.toe, 0.0, 1e-14);
     EXPECT_NEAR(c.delta_chassis, 0.0, 1e-14);
-    EXPECT_NEAR(c.gamma_chassis, 0.8 * kDeg, 1e-14);
+    EXPECT_NEAR(c.gamma_chassis, 0.8 * kRadiansPerDegree, 1e-14);
     EXPECT_NEAR(c.wheel_centre_travel, 0.0, 1e-14);
   }
 }
@@ -86,11 +86,12 @@ TEST(Characteristics, RoadFrameEqualsChassisFrameWithoutRoll) {
 // With zero toe, rolling the chassis by φ (left side up) tilts both wheels toward the right:
 // the left wheel's camber falls by φ and the right wheel's rises by φ, exactly.
 TEST(Characteristics, RoadFrameCamberUnderRollClosedForm) {
-  for (double roll : {-6 * kDeg, -1 * kDeg, 2.5 * kDeg, 6 * kDeg}) {
+  for (double roll : {-6 * kRadiansPerDegree, -1 * kRadiansPerDegree, 2.5 * kRadiansPerDegree,
+                      6 * kRadiansPerDegree}) {
     const auto left = at(makeCornerGeometry(referenceCar(), Side::Left), 0.0, 0.0, roll);
     const auto right = at(makeCornerGeometry(referenceCar(), Side::Right), 0.0, 0.0, roll);
-    EXPECT_NEAR(left.gamma_road, 0.8 * kDeg - roll, 1e-13);
-    EXPECT_NEAR(right.gamma_road, 0.8 * kDeg + roll, 1e-13);
+    EXPECT_NEAR(left.gamma_road, 0.8 * kRadiansPerDegree - roll, 1e-13);
+    EXPECT_NEAR(right.gamma_road, 0.8 * kRadiansPerDegree + roll, 1e-13);
     EXPECT_NEAR(left.delta_road, 0.0, 1e-13);
   }
 }
@@ -99,7 +100,7 @@ TEST(Characteristics, RoadFrameCamberUnderRollClosedForm) {
 TEST(Characteristics, RoadFrameMirrorIdentity) {
   const CornerGeometry left = makeCornerGeometry(referenceCar(), Side::Left);
   const CornerGeometry right = makeCornerGeometry(referenceCar(), Side::Right);
-  for (double roll : {-5 * kDeg, 3 * kDeg}) {
+  for (double roll : {-5 * kRadiansPerDegree, 3 * kRadiansPerDegree}) {
     for (double rack : {-0.05, 0.02}) {
       const auto r = at(right, rack, 0.04, roll);
       const auto l = at(left, -rack, 0.04, -roll);
@@ -115,8 +116,8 @@ TEST(Characteristics, BumpToeOutOfTheReferenceCar) {
   for (Side side : kBothSides) {
     const CornerGeometry g = makeCornerGeometry(referenceCar(), side);
     const double toe_change = at(g, 0.0, 0.025, 0.0).toe - at(g, 0.0, 0.0, 0.0).toe;
-    EXPECT_LT(toe_change, -0.20 * kDeg);
-    EXPECT_GT(toe_change, -0.28 * kDeg);
+    EXPECT_LT(toe_change, -0.20 * kRadiansPerDegree);
+    EXPECT_GT(toe_change, -0.28 * kRadiansPerDegree);
   }
 }
 

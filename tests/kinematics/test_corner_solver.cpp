@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "reference_car.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/kinematics/characteristics.hpp"
 #include "steercal/kinematics/corner_solver.hpp"
 
@@ -16,7 +17,6 @@ namespace {
 
 using testing::referenceCar;
 using Jet2 = ceres::Jet<double, 2>;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 class CornerSolverTest : public ::testing::Test {
  protected:
@@ -265,8 +265,8 @@ TEST_F(CornerSolverTest, SteeringDirectionAndLockAngles) {
   EXPECT_LT(centre.delta_chassis.v[0], 0.0);
   const double full_left_turn =
       characteristics(left, solver.solve(-0.0745, 0.0), 0.0).delta_chassis;
-  EXPECT_GT(full_left_turn, 30 * kDeg);
-  EXPECT_LT(full_left_turn, 50 * kDeg);
+  EXPECT_GT(full_left_turn, 30 * kRadiansPerDegree);
+  EXPECT_LT(full_left_turn, 50 * kRadiansPerDegree);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "reference_car.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/kinematics/sweep.hpp"
 #include "steercal/kinematics/sweep_sidecar.hpp"
 
@@ -19,7 +20,6 @@ namespace steercal {
 namespace {
 
 using testing::referenceCar;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> cells;
@@ -49,7 +49,8 @@ std::vector<std::vector<std::string>> csvTable(const SweepResult& result) {
 }
 
 TEST(Sweep, WarmStartedGridEqualsColdSolvesAtEveryPoint) {
-  const SweepGrid grid{{-0.0745, 0.0745, 9}, {-0.08, 0.08, 5}, {-6 * kDeg, 6 * kDeg, 3}};
+  const SweepGrid grid{
+      {-0.0745, 0.0745, 9}, {-0.08, 0.08, 5}, {-6 * kRadiansPerDegree, 6 * kRadiansPerDegree, 3}};
   const SweepResult result = runSweep(referenceCar(), grid);
   ASSERT_EQ(result.points.size(), 2u * 9 * 5 * 3);
   for (Side side : kBothSides) {
@@ -140,8 +141,9 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
 }
 
 TEST(SweepAxis, SymmetricAxesAreExactlyAntisymmetricWithAnExactZero) {
-  for (const SweepAxis axis : {SweepAxis{-0.0745, 0.0745, 41}, SweepAxis{-6 * kDeg, 6 * kDeg, 11},
-                               SweepAxis{-0.08, 0.08, 21}}) {
+  for (const SweepAxis axis :
+       {SweepAxis{-0.0745, 0.0745, 41},
+        SweepAxis{-6 * kRadiansPerDegree, 6 * kRadiansPerDegree, 11}, SweepAxis{-0.08, 0.08, 21}}) {
     for (int i = 0; i < axis.count; ++i) EXPECT_EQ(axis.value(i), -axis.value(axis.count - 1 - i));
     EXPECT_EQ(axis.value(axis.count / 2), 0.0);
     EXPECT_EQ(axis.value(0), axis.min);
@@ -151,7 +153,8 @@ TEST(SweepAxis, SymmetricAxesAreExactlyAntisymmetricWithAnExactZero) {
 
 TEST(SweepCsv, ReadsBackWhatWasWrittenBitForBit) {
   // Includes rows that failed, whose reasons contain commas.
-  const SweepGrid grid{{-0.0745, 0.09, 5}, {-0.08, 0.08, 3}, {-6 * kDeg, 6 * kDeg, 3}};
+  const SweepGrid grid{
+      {-0.0745, 0.09, 5}, {-0.08, 0.08, 3}, {-6 * kRadiansPerDegree, 6 * kRadiansPerDegree, 3}};
   const SweepResult written = runSweep(referenceCar(), grid);
   ASSERT_LT(written.okCount(), written.points.size());
   const auto path = scratchFile("roundtrip.csv");

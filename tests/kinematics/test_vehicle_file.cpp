@@ -16,13 +16,13 @@
 #include <utility>
 #include <vector>
 
+#include "steercal/common/units.hpp"
 #include "steercal/kinematics/validate.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 
 namespace steercal {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 const std::string kVehicles = std::string(STEERCAL_SOURCE_DIR) + "/data/vehicles/";
 const std::string kSource = "ref.yaml";  // source name of the edited texts
 
@@ -195,10 +195,10 @@ TEST(VehicleFile, ReferenceLoadsInSI) {
   const FrontCornerSpec& left = spec.front.corner(Side::Left);
   expectVec(left[FrontPoint::LCA_U], {0.013, 0.737, -0.145});
   expectVec(left[FrontPoint::TIEROD_C], {-0.150, 0.380, -0.048});
-  EXPECT_DOUBLE_EQ(left.alignment.camber, 0.8 * kDeg);
+  EXPECT_DOUBLE_EQ(left.alignment.camber, 0.8 * kRadiansPerDegree);
   EXPECT_EQ(left.alignment.toe, 0.0);
   EXPECT_FALSE(left.tie_rod_length.has_value());
-  EXPECT_DOUBLE_EQ(spec.front.lca_rotation_range, 12.0 * kDeg);
+  EXPECT_DOUBLE_EQ(spec.front.lca_rotation_range, 12.0 * kRadiansPerDegree);
   EXPECT_EQ(spec.front.spring.stiffness, 46000.0);
   EXPECT_EQ(spec.front.anti_roll_bar.stiffness, 1800.0);
   EXPECT_FALSE(spec.front.bump_stop.has_value());
@@ -267,7 +267,7 @@ TEST(VehicleFile, ExplicitRightSideOverridesTheMirror) {
   expectVec(left[FrontPoint::LCA_U], {0.013, 0.737, -0.145});
   expectVec(right[FrontPoint::LCA_U], {0.015, -0.740, -0.143});
   expectVec(right[FrontPoint::UCA_U], mirrorY(left[FrontPoint::UCA_U]), 0.0);
-  EXPECT_DOUBLE_EQ(right.alignment.camber, 1.1 * kDeg);
+  EXPECT_DOUBLE_EQ(right.alignment.camber, 1.1 * kRadiansPerDegree);
   EXPECT_EQ(right.alignment.toe, left.alignment.toe);
   EXPECT_FALSE(left.tie_rod_length.has_value());
   ASSERT_TRUE(right.tie_rod_length.has_value());
@@ -277,7 +277,7 @@ TEST(VehicleFile, ExplicitRightSideOverridesTheMirror) {
 TEST(ValidateVehicle, RightSideOnlyProblemsOfABuiltSpec) {
   VehicleSpec spec = loadVehicleFile(kVehicles + "reference.yaml");
   spec.masses.lca[sideIndex(Side::Right)].mass = -1.0;
-  spec.front.corners[sideIndex(Side::Right)].alignment.toe = 11.0 * kDeg;
+  spec.front.corners[sideIndex(Side::Right)].alignment.toe = 11.0 * kRadiansPerDegree;
   const auto problems = validateVehicle(spec);
   ASSERT_EQ(problems.size(), 2u);
   EXPECT_EQ(problems[0].field, "front.alignment_right.toe_deg");

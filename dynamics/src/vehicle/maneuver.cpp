@@ -6,6 +6,7 @@
 #include <string>
 
 #include "steercal/common/file_bytes.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/common/yaml_input.hpp"
 
 namespace steercal::dynamics {
@@ -57,7 +58,6 @@ void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, doub
 
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr std::string_view kSchema = "steercal.maneuver/1";
 
 /// A number, or nothing after a problem (reported) or when an optional key is absent.
@@ -87,7 +87,7 @@ void positive(YamlMap& m, std::string_view key, std::string_view unit, double& o
 void readShape(YamlMap& m, SteeringProfile& s, std::string_view suffix) {
   const bool wheel = s.input == SteeringInput::SteeringWheel;
   const std::string unit = wheel ? "deg" : "m";
-  const double scale = wheel ? kRadPerDeg : 1.0;
+  const double scale = wheel ? kRadiansPerDegree : 1.0;
   const auto key = [&](std::string_view name) { return std::string(name) + std::string(suffix); };
   switch (s.shape) {
     case SteeringShape::RampStep: {

@@ -73,6 +73,12 @@ std::optional<std::string> closestKey(std::string_view typed,
 std::string unknownKeyRule(std::string_view typed, const std::vector<std::string>& known,
                            std::string_view where);
 
+/// `s` in ASCII lower case (keys and special values compare case-insensitively).
+std::string lowercase(std::string_view s);
+
+/// A value as an error message shows it: cut to 60 characters, with "..." when cut.
+std::string shownValue(std::string text);
+
 /// The rule for a key given twice.
 inline constexpr std::string_view kDuplicateKeyRule = "each key once";
 

@@ -6,7 +6,7 @@
 namespace steercal::dynamics {
 namespace {
 
-void bodies(VehicleBuild& build, Side side) {
+void doubleWishboneBodies(VehicleBuild& build, Side side) {
   const std::size_t s = sideIndex(side);
   const FrontCornerSpec& c = build.spec.front.corner(side);
   const MassSpec& masses = build.spec.masses;
@@ -20,7 +20,7 @@ void bodies(VehicleBuild& build, Side side) {
   addKnuckleAndWheel(build, side, {masses.knuckle[s]});
 }
 
-void loopClosures(VehicleBuild& build, Side side) {
+void doubleWishboneLoopClosures(VehicleBuild& build, Side side) {
   const std::size_t s = sideIndex(side);
   const FrontCornerSpec& c = build.spec.front.corner(side);
   Constraint ball_joint;
@@ -33,7 +33,7 @@ void loopClosures(VehicleBuild& build, Side side) {
 
 }  // namespace
 
-extern const FrontCornerVariant kDoubleWishbone{"double wishbone", noChassisParts, bodies,
-                                                loopClosures};
+extern const FrontCornerVariant kDoubleWishbone{"double wishbone", noChassisParts,
+                                                doubleWishboneBodies, doubleWishboneLoopClosures};
 
 }  // namespace steercal::dynamics

@@ -7,18 +7,18 @@
 namespace steercal::dynamics {
 namespace {
 
-void chassisParts(const VehicleSpec& spec, Side side, std::vector<RigidBodySpec>& parts) {
+void compositeChassisParts(const VehicleSpec& spec, Side side, std::vector<RigidBodySpec>& parts) {
   parts.push_back(splitUca(spec, side).chassis_part);
 }
 
-void bodies(VehicleBuild& build, Side side) {
+void compositeBodies(VehicleBuild& build, Side side) {
   const std::size_t s = sideIndex(side);
   const MassSpec& masses = build.spec.masses;
   addLca(build, side, {masses.lca[s]});
   addKnuckleAndWheel(build, side, {masses.knuckle[s], splitUca(build.spec, side).knuckle_part});
 }
 
-void loopClosures(VehicleBuild& build, Side side) {
+void compositeLoopClosures(VehicleBuild& build, Side side) {
   const FrontCornerSpec& c = build.spec.front.corner(side);
   const Vec3 pivot = c[FrontPoint::UCA_B], axis = (c[FrontPoint::UCA_F] - pivot).normalized();
   const Vec3 arm = c[FrontPoint::UCA_U] - pivot;
@@ -35,7 +35,7 @@ void loopClosures(VehicleBuild& build, Side side) {
 
 }  // namespace
 
-extern const FrontCornerVariant kRevoluteSphericalComposite{"revolute-spherical composite",
-                                                            chassisParts, bodies, loopClosures};
+extern const FrontCornerVariant kRevoluteSphericalComposite{
+    "revolute-spherical composite", compositeChassisParts, compositeBodies, compositeLoopClosures};
 
 }  // namespace steercal::dynamics

@@ -94,11 +94,11 @@ class SteeredWheelMotion final : public DrivenMotion {
   double side_, amplitude_, phase_, offset_;
 };
 
-void chassisParts(const VehicleSpec& spec, Side side, std::vector<RigidBodySpec>& parts) {
+void swingArmChassisParts(const VehicleSpec& spec, Side side, std::vector<RigidBodySpec>& parts) {
   parts.push_back(splitUca(spec, side).chassis_part);
 }
 
-void bodies(VehicleBuild& build, Side side) {
+void swingArmBodies(VehicleBuild& build, Side side) {
   const std::size_t s = sideIndex(side);
   const FrontCornerSpec& c = build.spec.front.corner(side);
   const MassSpec& masses = build.spec.masses;
@@ -124,7 +124,7 @@ void noLoopClosures(VehicleBuild&, Side) {}
 
 }  // namespace
 
-extern const FrontCornerVariant kSwingArm{"swing arm with fitted functions", chassisParts, bodies,
-                                          noLoopClosures};
+extern const FrontCornerVariant kSwingArm{"swing arm with fitted functions", swingArmChassisParts,
+                                          swingArmBodies, noLoopClosures};
 
 }  // namespace steercal::dynamics
