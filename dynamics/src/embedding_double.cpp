@@ -5,5 +5,6 @@
 #include "steercal/dynamics/mbs/embedding_impl.hpp"
 
 namespace steercal::dynamics {
+template class EmbeddingModel<double>;
 template class Embedding<double>;
 }  // namespace steercal::dynamics

@@ -9,5 +9,6 @@
 #include "steercal/dynamics/mbs/embedding.hpp"
 
 namespace steercal::dynamics {
+extern template class EmbeddingModel<ceres::Jet<double, 2>>;
 extern template class Embedding<ceres::Jet<double, 2>>;
 }  // namespace steercal::dynamics

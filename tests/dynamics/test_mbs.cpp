@@ -10,7 +10,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <cstring>
 #include <random>
+#include <thread>
 
 #include "embedding_jet.hpp"
 #include "quarter_car.hpp"
@@ -246,6 +248,42 @@ TEST(Mbs, QuarterCarConservesEnergyAndKeepsItsConstraints) {
   EXPECT_LT(fine, 1e-5);
   const Eigen::MatrixXd& a = system.massMatrix();
   EXPECT_LT((a - a.transpose()).norm(), 1e-12);
+}
+
+// The Model/Data split of the embedding: one EmbeddingModel, constant after set-up, serves
+// two Data on two threads at once, and each thread's trajectory is bit for bit what the
+// same trajectory gives alone on a fresh Data.
+TEST(Mbs, OneEmbeddingModelServesTwoDataOnTwoThreads) {
+  const QuarterCar car(steercal::testing::referenceCar());
+  EmbeddingModel<double> shared(car.model);
+  shared.addForceElement(car.spring<double>());
+  const EmbeddingModel<double>& model = shared;  // from here on, only read
+  auto trajectory = [&model](double start, EmbeddingData<double>& data) {
+    Eigen::VectorXd q = vec({start}), qd = vec({0.0}), qdd;
+    const double dt = 1e-3;
+    for (int k = 0; k < 2000; ++k) {  // semi-implicit Euler, 2 s
+      model.accelerations(data, q, qd, k * dt, qdd);
+      qd += dt * qdd;
+      q += dt * qd;
+    }
+    return std::pair{q, qd};
+  };
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> alone[2], together[2];
+  const double starts[2] = {0.05, -0.03};
+  for (int i = 0; i < 2; ++i) {
+    EmbeddingData<double> data = model.makeData({0});
+    alone[i] = trajectory(starts[i], data);
+  }
+  EmbeddingData<double> data[2] = {model.makeData({0}), model.makeData({0})};
+  std::thread second([&] { together[1] = trajectory(starts[1], data[1]); });
+  together[0] = trajectory(starts[0], data[0]);
+  second.join();
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(std::memcmp(alone[i].first.data(), together[i].first.data(), sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(alone[i].second.data(), together[i].second.data(), sizeof(double)), 0);
+    EXPECT_EQ(data[i].statistics.evaluations, 2000);
+  }
+  EXPECT_NE(together[0].first[0], together[1].first[0]);  // two different motions
 }
 
 // Embedding and the augmented (Lagrange-multiplier) system [a Bᵀ; B 0][q̈; λ] = [f; γ] must

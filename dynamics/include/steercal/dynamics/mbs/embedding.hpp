@@ -13,10 +13,12 @@
 // evaluation is an error, never a silent change of the state's meaning.
 //
 // Model, Data, State: the multibody Model is constant and may be shared between threads.
-// An Embedding holds what is constant after set-up (the Model's reference, the options,
-// the force elements, the decoupled coordinates) and one EmbeddingData, everything its
-// evaluations write; one Embedding per simulation. The State (t, q_i, q̇_i, z) is the
-// caller's (IntegrationState), and the inputs u and z come with each evaluation
+// An EmbeddingModel holds what is constant after set-up (the Model's reference, the
+// options, the force elements, the decoupled coordinates); its evaluations are const and
+// write only the EmbeddingData they are given (the partition, the workspace, the
+// predictor, the statistics), so one EmbeddingModel serves several Data. An Embedding is
+// the pair for one simulation, with the calls on its own Data as members. The State (t, q_i, q̇_i,
+// z) is the caller's (IntegrationState), and the inputs u and z come with each evaluation
 // (EvaluationInputs). The kernels (tree pass, Φ, B and γ, Kane's assembly) branch on the
 // structure only (joint and constraint types, patterns), never on values of the state;
 // Newton, the LU pivoting and repartition() are the driver code around them.
@@ -96,134 +98,179 @@ struct EmbeddingData {
   EmbeddingStatistics statistics;
 };
 
+/// The constant part of an embedding, its Model in the Pinocchio sense: the multibody Model,
+/// the options, the force elements and the decoupled coordinates, set up once and then
+/// only read. Every evaluation is a const member that writes only the EmbeddingData it is
+/// given, so one EmbeddingModel serves any number of Data, on any number of threads.
 template <typename T>
-class Embedding {
+class EmbeddingModel {
  public:
-  Embedding(const Model& model, std::vector<int> independent, EmbeddingOptions options = {});
+  explicit EmbeddingModel(const Model& model, EmbeddingOptions options = {});
 
-  /// Applied forces (springs, dampers, tyres, drives), evaluated in the order added.
+  /// Set-up: applied forces (springs, dampers, tyres, drives), evaluated in the order added.
   void addForceElement(std::shared_ptr<const ForceElement<T>> element) {
     elements_.push_back(std::move(element));
   }
+  /// Set-up: independent coordinates whose equations are solved separately (Model 3's wheel
+  /// spins, paper §3): their coupling terms in [A] are dropped, so each is a 1×1 equation.
+  /// A Data made before this call needs locateDecoupled().
+  void setDecoupled(std::vector<int> coordinates);
+
+  const Model& model() const { return model_; }
+  const EmbeddingOptions& options() const { return options_; }
   const ForceElements<T>& forceElements() const { return elements_; }
 
-  /// The elements' stored energy at the motion of the last evaluation.
-  double potentialEnergy(double t, const EvaluationInputs& inputs = {}) const;
+  /// A Data for this model with the given independent set, its motion at q = 0. Throws
+  /// std::invalid_argument if the set does not match the degrees of freedom, or leaves a
+  /// decoupled coordinate out.
+  EmbeddingData<T> makeData(std::vector<int> independent) const;
 
-  /// Marks independent coordinates whose equations are solved separately (Model 3's wheel
-  /// spins, paper §3): their coupling terms in [A] are dropped, so each is a 1×1 equation.
-  void setDecoupled(const std::vector<int>& coordinates);
-  const std::vector<int>& independent() const { return data_.independent; }
-  const std::vector<int>& dependent() const { return data_.dependent; }
-  const EmbeddingStatistics& statistics() const { return data_.statistics; }
-  const VectorX<T>& coordinates() const { return data_.q; }
-  const VectorX<T>& speeds() const { return data_.qd; }
-  const std::vector<BodyMotion<T>>& bodies() const { return data_.bodies; }
-  const EmbeddingData<T>& data() const { return data_; }
-  const Model& model() const { return model_; }
-
-  /// Sets the full coordinates (the warm start for q_d, and q_i itself).
-  void setCoordinates(const VectorX<T>& q) {
-    data_.q = q;
-    data_.predictor_valid = false;
-  }
-
-  /// Solves q_d with q_i held, from the current warm start, and updates every body's motion.
-  /// Throws std::runtime_error with the residual if Newton fails.
-  void solvePositions(double t, const EvaluationInputs& inputs = {});
+  /// Solves q_d with q_i held, from data.q as the warm start, and updates every body's
+  /// motion. Throws std::runtime_error with the residual if Newton fails.
+  void solvePositions(EmbeddingData<T>& data, double t, const EvaluationInputs& inputs = {}) const;
 
   /// q̈_i for independent coordinates and speeds (q_i, q̇_i) at time t and the given inputs,
-  /// into `qdd`. Once the workspace has its sizes (after the first call), this allocates
-  /// nothing unless a force element does.
-  void accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t,
-                     VectorX<T>& qdd, const EvaluationInputs& inputs = {});
+  /// into `qdd`. Once the Data's workspace has its sizes (after the first call), this
+  /// allocates nothing unless a force element does.
+  void accelerations(EmbeddingData<T>& data, const VectorX<T>& q_independent,
+                     const VectorX<T>& qd_independent, double t, VectorX<T>& qdd,
+                     const EvaluationInputs& inputs = {}) const;
 
-  VectorX<T> accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent,
-                           double t, const EvaluationInputs& inputs = {});
+  /// Between steps, at the coordinates of the Data's last evaluation: if B_d's reciprocal
+  /// condition is below the option's threshold, re-choose the independent set as the
+  /// non-pivot columns of a full-pivoting LU of B. Returns true when the set changed (the
+  /// caller re-reads its state).
+  bool repartition(EmbeddingData<T>& data, double t, const EvaluationInputs& inputs = {}) const;
 
-  /// Kane's a and f − b q̇ in all n coordinates at the last evaluation's motion and loads.
-  /// The embedded equations are assembled without them; these are for inspection and
-  /// checks, and allocate.
-  MatrixX<T> massMatrix() const { return fullKane().first; }
-  VectorX<T> kaneRightHandSide() const { return fullKane().second; }
-  /// [A] of the last evaluation, in the independent set's order, with the decoupled
-  /// coordinates' coupling terms dropped.
-  const MatrixX<T>& reducedMassMatrix() const { return data_.reduced_mass; }
-  const ConstraintValues<T>& constraintValues() const { return data_.constraints; }
-  /// All of q̈ from the independent accelerations of the last evaluation:
+  /// The elements' stored energy at the motion of the Data's last evaluation.
+  double potentialEnergy(const EmbeddingData<T>& data, double t,
+                         const EvaluationInputs& inputs = {}) const;
+  /// All of q̈ from the independent accelerations of the Data's last evaluation:
   /// q̈ = B_di·q̈_i + γ_d (paper eq. 14).
-  void fullAccelerations(const VectorX<T>& qdd_independent, VectorX<T>& out) const;
-  /// {R} of the last evaluation, in the independent set's order: the generalized forces on
-  /// the independent coordinates (zero at a static equilibrium, with q̇ = 0).
-  const VectorX<T>& reducedRightHandSide() const { return data_.reduced_rhs; }
+  void fullAccelerations(const EmbeddingData<T>& data, const VectorX<T>& qdd_independent,
+                         VectorX<T>& out) const;
+  /// Kane's a and f − b q̇ in all n coordinates at the Data's last motion and loads (the
+  /// embedded equations are assembled without them; for inspection and checks, allocating).
+  std::pair<MatrixX<T>, VectorX<T>> fullKane(const EmbeddingData<T>& data) const;
+
+  /// Positions of the decoupled coordinates in the Data's independent set; each must be in
+  /// it.
+  void locateDecoupled(EmbeddingData<T>& data) const;
 
  private:
   /// Newton for q_d on the bodies of the constraint loops only (the others do not enter Φ).
-  void solveLoopPositions(double t, ValueView u);
-
+  void solveLoopPositions(EmbeddingData<T>& data, double t, ValueView u) const;
   /// The motion of the bodies flagged in `which` (per body), in tree order.
-  void updateBodyMotions(const std::vector<bool>& which, ValueView u);
-
+  void updateBodyMotions(EmbeddingData<T>& data, const std::vector<bool>& which, ValueView u) const;
   static double maxAbs(const VectorX<T>& v);
   static double scalarOf(const T& x) { return scalarValue(x); }
-
-  std::pair<MatrixX<T>, VectorX<T>> fullKane() const;
-
   /// out = the given columns of b, copied without Eigen's index views (which copy the
   /// index list, an allocation).
   static void gatherColumns(const MatrixX<T>& b, const std::vector<int>& columns, MatrixX<T>& out);
-
   /// [A] q̈_i = {R}. With decoupled coordinates (Model 3, paper §3), [A] has only their
   /// diagonal (the assembly leaves the coupling out): each is a 1×1 equation, and the rest
   /// is one smaller system.
-  void solveReduced(VectorX<T>& qdd);
-
-  void solveSpd(const MatrixX<T>& a, const VectorX<T>& b, VectorX<T>& x);
-
+  void solveReduced(EmbeddingData<T>& data, VectorX<T>& qdd) const;
+  void solveSpd(EmbeddingData<T>& data, const MatrixX<T>& a, const VectorX<T>& b,
+                VectorX<T>& x) const;
   /// out = A⁻¹ rhs with a factored A. Eigen's triangular solvers skip right-hand-side
   /// entries that compare equal to zero, and a Jet compares by its value alone, so a Jet
   /// entry with a zero value but a nonzero derivative would be skipped. For dual numbers
   /// the solve therefore goes through the explicit inverse (the identity's zeros are true
   /// zeros); for double it is the plain allocation-free solve.
   template <typename Decomposition, typename Rhs, typename Out>
-  void solveInto(const Decomposition& d, const Rhs& rhs, Out& out);
-
-  /// Positions of the decoupled coordinates in the independent set; each must be in it.
-  void locateDecoupled();
-
-  void setPartition(std::vector<int> independent);
-
+  void solveInto(EmbeddingData<T>& data, const Decomposition& d, const Rhs& rhs, Out& out) const;
+  void setPartition(EmbeddingData<T>& data, std::vector<int> independent) const;
   /// A cheap, allocation-free conditioning measure of the factored B_d: its smallest LU
   /// pivot against the largest entry of B, on the real parts (any scalar type).
-  double pivotRatio() const;
-
-  void factorDependent(double t);
-
+  double pivotRatio(const EmbeddingData<T>& data) const;
+  void factorDependent(EmbeddingData<T>& data, double t) const;
   /// 1/(‖B‖₁·‖B_d⁻¹‖₁) of the factored B_d, on the real parts, exactly (B_d is small, and
   /// this runs once per step, not per evaluation). Allocation-free once sized.
-  double reciprocalCondition();
+  double reciprocalCondition(EmbeddingData<T>& data) const;
 
- public:
-  /// B_d's reciprocal condition (see EmbeddingOptions) at the last evaluation's pose.
-  double lastReciprocalCondition() const { return data_.last_rcond; }
-
-  /// Between steps, at the coordinates of the last evaluation: if B_d's reciprocal
-  /// condition is below the option's threshold, re-choose the independent set as the
-  /// non-pivot columns of a full-pivoting LU of B. Returns true when the set changed (the
-  /// caller re-reads its state).
-  bool repartition(double t, const EvaluationInputs& inputs = {});
-
- private:
-  // Constant after set-up: shared by every evaluation.
   const Model& model_;
   EmbeddingOptions options_;
   std::vector<int> decoupled_coordinates_;  // as given, indices in q
   std::vector<bool> in_loop_;               // per body: enters the constraint equations
   ForceElements<T> elements_;
+};
+
+/// One simulation's embedding: an EmbeddingModel and the one EmbeddingData it evaluates
+/// into, with the EmbeddingModel's calls on that Data as members. Several simulations of
+/// one model on one thread each share the Model (one Embedding per run); code that wants
+/// several Data on one EmbeddingModel uses the two directly.
+template <typename T>
+class Embedding {
+ public:
+  Embedding(const Model& model, std::vector<int> independent, EmbeddingOptions options = {})
+      : model_(model, options), data_(model_.makeData(std::move(independent))) {}
+
+  void addForceElement(std::shared_ptr<const ForceElement<T>> element) {
+    model_.addForceElement(std::move(element));
+  }
+  void setDecoupled(const std::vector<int>& coordinates) {
+    model_.setDecoupled(coordinates);
+    model_.locateDecoupled(data_);
+  }
+  /// Sets the full coordinates (the warm start for q_d, and q_i itself).
+  void setCoordinates(const VectorX<T>& q) {
+    data_.q = q;
+    data_.predictor_valid = false;
+  }
+
+  void solvePositions(double t, const EvaluationInputs& inputs = {}) {
+    model_.solvePositions(data_, t, inputs);
+  }
+  void accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent, double t,
+                     VectorX<T>& qdd, const EvaluationInputs& inputs = {}) {
+    model_.accelerations(data_, q_independent, qd_independent, t, qdd, inputs);
+  }
+  VectorX<T> accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent,
+                           double t, const EvaluationInputs& inputs = {}) {
+    VectorX<T> qdd;
+    accelerations(q_independent, qd_independent, t, qdd, inputs);
+    return qdd;
+  }
+  bool repartition(double t, const EvaluationInputs& inputs = {}) {
+    return model_.repartition(data_, t, inputs);
+  }
+  double potentialEnergy(double t, const EvaluationInputs& inputs = {}) const {
+    return model_.potentialEnergy(data_, t, inputs);
+  }
+  void fullAccelerations(const VectorX<T>& qdd_independent, VectorX<T>& out) const {
+    model_.fullAccelerations(data_, qdd_independent, out);
+  }
+  MatrixX<T> massMatrix() const { return model_.fullKane(data_).first; }
+  VectorX<T> kaneRightHandSide() const { return model_.fullKane(data_).second; }
+
+  const EmbeddingModel<T>& embeddingModel() const { return model_; }
+  const EmbeddingData<T>& data() const { return data_; }
+  const Model& model() const { return model_.model(); }
+  const ForceElements<T>& forceElements() const { return model_.forceElements(); }
+  const std::vector<int>& independent() const { return data_.independent; }
+  const std::vector<int>& dependent() const { return data_.dependent; }
+  const EmbeddingStatistics& statistics() const { return data_.statistics; }
+  const VectorX<T>& coordinates() const { return data_.q; }
+  const VectorX<T>& speeds() const { return data_.qd; }
+  const std::vector<BodyMotion<T>>& bodies() const { return data_.bodies; }
+  /// [A] of the last evaluation, in the independent set's order, with the decoupled
+  /// coordinates' coupling terms dropped.
+  const MatrixX<T>& reducedMassMatrix() const { return data_.reduced_mass; }
+  /// {R} of the last evaluation: the generalized forces on the independent coordinates
+  /// (zero at a static equilibrium, with q̇ = 0).
+  const VectorX<T>& reducedRightHandSide() const { return data_.reduced_rhs; }
+  const ConstraintValues<T>& constraintValues() const { return data_.constraints; }
+  /// B_d's reciprocal condition (see EmbeddingOptions) at the last repartition check.
+  double lastReciprocalCondition() const { return data_.last_rcond; }
+
+ private:
+  EmbeddingModel<T> model_;
   EmbeddingData<T> data_;
 };
 
 // Instantiated in src/embedding_double.cpp.
+extern template class EmbeddingModel<double>;
 extern template class Embedding<double>;
 
 }  // namespace steercal::dynamics

@@ -1,23 +1,16 @@
 #pragma once
-// The definitions of Embedding<T>'s members (embedding.hpp). Only the translation units that
-// instantiate an Embedding include this: src/embedding_double.cpp for double, and the
-// derivative tests' tests/dynamics/embedding_jet.cpp for ceres::Jet. Every other file sees
-// the declarations alone, so it neither parses nor instantiates the multibody kernels.
+// The definitions of EmbeddingModel<T>'s members (embedding.hpp). Only the translation
+// units that instantiate an embedding include this: src/embedding_double.cpp for double,
+// and the derivative tests' tests/dynamics/embedding_jet.cpp for ceres::Jet. Every other
+// file sees the declarations alone, so it neither parses nor instantiates the kernels.
 
 #include "steercal/dynamics/mbs/embedding.hpp"
 
 namespace steercal::dynamics {
 
 template <typename T>
-Embedding<T>::Embedding(const Model& model, std::vector<int> independent, EmbeddingOptions options)
+EmbeddingModel<T>::EmbeddingModel(const Model& model, EmbeddingOptions options)
     : model_(model), options_(options) {
-  const int n = model.coordinateCount();
-  data_.bodies.resize(model.bodies().size());
-  data_.loads.resize(model.bodies().size());
-  if (static_cast<int>(independent.size()) != model.degreesOfFreedom())
-    throw std::invalid_argument("the independent set has " + std::to_string(independent.size()) +
-                                " coordinates; the model has " +
-                                std::to_string(model.degreesOfFreedom()) + " degrees of freedom");
   // The bodies that enter Φ: those the constraints' points are on, and their ancestors.
   in_loop_.assign(model.bodies().size(), false);
   for (const Constraint& c : model.constraints())
@@ -26,172 +19,179 @@ Embedding<T>::Embedding(const Model& model, std::vector<int> independent, Embedd
         for (; body != kGround && !in_loop_[static_cast<std::size_t>(body)];
              body = model.bodies()[static_cast<std::size_t>(body)].joint.parent)
           in_loop_[static_cast<std::size_t>(body)] = true;
-  setPartition(std::move(independent));
-  data_.q = VectorX<T>::Zero(n);
-  data_.qd = VectorX<T>::Zero(n);
 }
 
 template <typename T>
-double Embedding<T>::potentialEnergy(double t, const EvaluationInputs& inputs) const {
-  const ForceInput<T> in{model_, data_.bodies, data_.q, data_.qd, t, inputs};
+EmbeddingData<T> EmbeddingModel<T>::makeData(std::vector<int> independent) const {
+  if (static_cast<int>(independent.size()) != model_.degreesOfFreedom())
+    throw std::invalid_argument("the independent set has " + std::to_string(independent.size()) +
+                                " coordinates; the model has " +
+                                std::to_string(model_.degreesOfFreedom()) + " degrees of freedom");
+  EmbeddingData<T> data;
+  data.bodies.resize(model_.bodies().size());
+  data.loads.resize(model_.bodies().size());
+  setPartition(data, std::move(independent));
+  locateDecoupled(data);
+  data.q = VectorX<T>::Zero(model_.coordinateCount());
+  data.qd = VectorX<T>::Zero(model_.coordinateCount());
+  return data;
+}
+
+template <typename T>
+double EmbeddingModel<T>::potentialEnergy(const EmbeddingData<T>& data, double t,
+                                          const EvaluationInputs& inputs) const {
+  const ForceInput<T> in{model_, data.bodies, data.q, data.qd, t, inputs};
   double energy = 0.0;
   for (const auto& element : elements_) energy += element->potentialEnergy(in);
   return energy;
 }
 
 template <typename T>
-void Embedding<T>::setDecoupled(const std::vector<int>& coordinates) {
-  decoupled_coordinates_ = coordinates;
-  locateDecoupled();
+void EmbeddingModel<T>::setDecoupled(std::vector<int> coordinates) {
+  decoupled_coordinates_ = std::move(coordinates);
 }
 
 template <typename T>
-void Embedding<T>::solvePositions(double t, const EvaluationInputs& inputs) {
-  solveLoopPositions(t, inputs.u);
-  for (std::size_t k = 0; k < data_.bodies.size(); ++k)
-    if (!in_loop_[k]) updateBodyMotion(model_, k, data_.q, data_.qd, data_.bodies, inputs.u);
+void EmbeddingModel<T>::solvePositions(EmbeddingData<T>& data, double t,
+                                       const EvaluationInputs& inputs) const {
+  solveLoopPositions(data, t, inputs.u);
+  for (std::size_t k = 0; k < data.bodies.size(); ++k)
+    if (!in_loop_[k]) updateBodyMotion(model_, k, data.q, data.qd, data.bodies, inputs.u);
 }
 
 template <typename T>
-void Embedding<T>::accelerations(const VectorX<T>& q_independent, const VectorX<T>& qd_independent,
-                                 double t, VectorX<T>& qdd, const EvaluationInputs& inputs) {
-  ++data_.statistics.evaluations;
+void EmbeddingModel<T>::accelerations(EmbeddingData<T>& data, const VectorX<T>& q_independent,
+                                      const VectorX<T>& qd_independent, double t, VectorX<T>& qdd,
+                                      const EvaluationInputs& inputs) const {
+  ++data.statistics.evaluations;
   const int n = model_.coordinateCount(), m = model_.constraintEquationCount();
-  const int ni = static_cast<int>(data_.independent.size());
+  const int ni = static_cast<int>(data.independent.size());
   if constexpr (std::is_same_v<T, double>) {
     // Predictor for Newton's warm start, from the last evaluation's linearization and
     // its constraint curvature: Δq_d = −B_d⁻¹B_i·Δq_i + B_d⁻¹g·Δt + ½γ_D·Δt², with
     // γ_D = B_d⁻¹γ. The last term is q̈_d's part that −E·Δq_i does not carry, exact to
     // second order for a step along q̇ (each RK4 stage's, and Euler's). Newton then
     // usually needs no step.
-    data_.step_i.resize(ni);
-    if (m > 0 && data_.predictor_valid) {
+    data.step_i.resize(ni);
+    if (m > 0 && data.predictor_valid) {
       for (int k = 0; k < ni; ++k)
-        data_.step_i[k] =
-            q_independent[k] - data_.q[data_.independent[static_cast<std::size_t>(k)]];
-      data_.step_m.noalias() = data_.dep_of_ind.lazyProduct(data_.step_i);
-      const double dt = t - data_.last_time;
-      for (std::size_t k = 0; k < data_.dependent.size(); ++k)
-        data_.q[data_.dependent[k]] += data_.dep_time_rate[static_cast<Eigen::Index>(k)] * dt -
-                                       data_.step_m[static_cast<Eigen::Index>(k)] +
-                                       0.5 * data_.gamma_d[data_.dependent[k]] * dt * dt;
+        data.step_i[k] = q_independent[k] - data.q[data.independent[static_cast<std::size_t>(k)]];
+      data.step_m.noalias() = data.dep_of_ind.lazyProduct(data.step_i);
+      const double dt = t - data.last_time;
+      for (std::size_t k = 0; k < data.dependent.size(); ++k)
+        data.q[data.dependent[k]] += data.dep_time_rate[static_cast<Eigen::Index>(k)] * dt -
+                                     data.step_m[static_cast<Eigen::Index>(k)] +
+                                     0.5 * data.gamma_d[data.dependent[k]] * dt * dt;
     }
   }
-  for (std::size_t k = 0; k < data_.independent.size(); ++k) {
-    data_.q[data_.independent[k]] = q_independent[static_cast<Eigen::Index>(k)];
-    data_.qd[data_.independent[k]] = qd_independent[static_cast<Eigen::Index>(k)];
+  for (std::size_t k = 0; k < data.independent.size(); ++k) {
+    data.q[data.independent[k]] = q_independent[static_cast<Eigen::Index>(k)];
+    data.qd[data.independent[k]] = qd_independent[static_cast<Eigen::Index>(k)];
   }
-  solveLoopPositions(t, inputs.u);
+  solveLoopPositions(data, t, inputs.u);
   if (m > 0) {
     // B at the solved pose: solvePositions' last evaluation was there. One solve gives
     // E = B_d⁻¹B_i and B_d⁻¹g, then q̇_d = B_d⁻¹g − E·q̇_i.
     // Only E's structurally nonzero columns are solved for; the others are exact zeros.
-    factorDependent(t);
-    const std::vector<int>& active = data_.pattern.e_active_columns;
+    factorDependent(data, t);
+    const std::vector<int>& active = data.pattern.e_active_columns;
     const auto na = static_cast<Eigen::Index>(active.size());
-    data_.bi_g.resize(m, na + 1);
+    data.bi_g.resize(m, na + 1);
     for (Eigen::Index k = 0; k < na; ++k)
-      data_.bi_g.col(k) = data_.constraints.B.col(
-          data_.independent[static_cast<std::size_t>(active[static_cast<std::size_t>(k)])]);
-    data_.bi_g.col(na) = data_.constraints.g;
-    solveInto(data_.lu, data_.bi_g, data_.dep_solution);
-    data_.dep_of_ind.setZero(m, ni);
+      data.bi_g.col(k) = data.constraints.B.col(
+          data.independent[static_cast<std::size_t>(active[static_cast<std::size_t>(k)])]);
+    data.bi_g.col(na) = data.constraints.g;
+    solveInto(data, data.lu, data.bi_g, data.dep_solution);
+    data.dep_of_ind.setZero(m, ni);
     for (Eigen::Index k = 0; k < na; ++k)
-      data_.dep_of_ind.col(active[static_cast<std::size_t>(k)]) = data_.dep_solution.col(k);
-    data_.dep_time_rate = data_.dep_solution.col(na);
-    data_.qd_dep = data_.dep_time_rate;
-    data_.qd_dep.noalias() -= data_.dep_of_ind.lazyProduct(qd_independent);
-    for (std::size_t k = 0; k < data_.dependent.size(); ++k)
-      data_.qd[data_.dependent[k]] = data_.qd_dep[static_cast<Eigen::Index>(k)];
+      data.dep_of_ind.col(active[static_cast<std::size_t>(k)]) = data.dep_solution.col(k);
+    data.dep_time_rate = data.dep_solution.col(na);
+    data.qd_dep = data.dep_time_rate;
+    data.qd_dep.noalias() -= data.dep_of_ind.lazyProduct(qd_independent);
+    for (std::size_t k = 0; k < data.dependent.size(); ++k)
+      data.qd[data.dependent[k]] = data.qd_dep[static_cast<Eigen::Index>(k)];
   }
   // With constraints, the loop bodies' poses are those of Newton's last pass and only
   // their velocities are new; the other bodies get their whole motion once, here.
   // Without constraints, nothing has been computed yet.
   if (m > 0) {
-    for (std::size_t k = 0; k < data_.bodies.size(); ++k)
+    for (std::size_t k = 0; k < data.bodies.size(); ++k)
       if (in_loop_[k])
-        updateBodyVelocities(model_, k, data_.q, data_.qd, data_.bodies, inputs.u);
+        updateBodyVelocities(model_, k, data.q, data.qd, data.bodies, inputs.u);
       else
-        updateBodyMotion(model_, k, data_.q, data_.qd, data_.bodies, inputs.u);
+        updateBodyMotion(model_, k, data.q, data.qd, data.bodies, inputs.u);
     // Φ, g and γ at the new speeds; B (same pose) stays from solvePositions. γ_D = B_d⁻¹γ.
-    evaluateConstraints(model_, data_.bodies, data_.q, t, data_.constraints, false, false);
-    data_.step_m = data_.constraints.g;
-    data_.step_m.noalias() -= data_.constraints.B.lazyProduct(data_.qd);
-    data_.statistics.last_velocity_residual = maxAbs(data_.step_m);
-    solveInto(data_.lu, data_.constraints.gamma, data_.qd_dep);
+    evaluateConstraints(model_, data.bodies, data.q, t, data.constraints, false, false);
+    data.step_m = data.constraints.g;
+    data.step_m.noalias() -= data.constraints.B.lazyProduct(data.qd);
+    data.statistics.last_velocity_residual = maxAbs(data.step_m);
+    solveInto(data, data.lu, data.constraints.gamma, data.qd_dep);
   } else {
-    updateBodyMotion(model_, data_.q, data_.qd, data_.bodies, inputs.u);
-    data_.dep_of_ind.resize(0, ni);
-    data_.qd_dep.resize(0);
+    updateBodyMotion(model_, data.q, data.qd, data.bodies, inputs.u);
+    data.dep_of_ind.resize(0, ni);
+    data.qd_dep.resize(0);
   }
-  data_.generalized.setZero(n);
-  for (auto& load : data_.loads) load = BodyLoad<T>{};
-  const ForceInput<T> in{model_, data_.bodies, data_.q, data_.qd, t, inputs};
-  ForceOutput<T> out{data_.loads, data_.generalized};
+  data.generalized.setZero(n);
+  for (auto& load : data.loads) load = BodyLoad<T>{};
+  const ForceInput<T> in{model_, data.bodies, data.q, data.qd, t, inputs};
+  ForceOutput<T> out{data.loads, data.generalized};
   for (const auto& element : elements_) element->apply(in, out);
   // [A] and {R} body by body on the embedded columns (B_di = [I; −E], γ_d = [0; γ_D]).
-  assembleEmbeddedKane(model_, data_.pattern, data_.independent, data_.dependent, data_.bodies,
-                       data_.loads, data_.generalized, data_.dep_of_ind, data_.qd_dep,
-                       data_.decoupled_flags, data_.reduced_mass, data_.reduced_rhs, data_.kane);
+  assembleEmbeddedKane(model_, data.pattern, data.independent, data.dependent, data.bodies,
+                       data.loads, data.generalized, data.dep_of_ind, data.qd_dep,
+                       data.decoupled_flags, data.reduced_mass, data.reduced_rhs, data.kane);
   // γ_d in full order, for fullAccelerations().
-  data_.gamma_d.setZero(n);
-  for (std::size_t r = 0; r < data_.dependent.size(); ++r)
-    data_.gamma_d[data_.dependent[r]] = data_.qd_dep[static_cast<Eigen::Index>(r)];
+  data.gamma_d.setZero(n);
+  for (std::size_t r = 0; r < data.dependent.size(); ++r)
+    data.gamma_d[data.dependent[r]] = data.qd_dep[static_cast<Eigen::Index>(r)];
   if constexpr (std::is_same_v<T, double>) {
     // For the next call's predictor, E and B_d⁻¹g (the constraints' own time rate) stay.
-    data_.last_time = t;
-    data_.predictor_valid = m > 0;
+    data.last_time = t;
+    data.predictor_valid = m > 0;
   }
-  solveReduced(qdd);
+  solveReduced(data, qdd);
 }
 
 template <typename T>
-VectorX<T> Embedding<T>::accelerations(const VectorX<T>& q_independent,
-                                       const VectorX<T>& qd_independent, double t,
-                                       const EvaluationInputs& inputs) {
-  VectorX<T> qdd;
-  accelerations(q_independent, qd_independent, t, qdd, inputs);
-  return qdd;
-}
-
-template <typename T>
-void Embedding<T>::fullAccelerations(const VectorX<T>& qdd_independent, VectorX<T>& out) const {
+void EmbeddingModel<T>::fullAccelerations(const EmbeddingData<T>& data,
+                                          const VectorX<T>& qdd_independent,
+                                          VectorX<T>& out) const {
   if (model_.constraintEquationCount() == 0) {
     out.setZero(model_.coordinateCount());
-    for (std::size_t k = 0; k < data_.independent.size(); ++k)
-      out[data_.independent[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
+    for (std::size_t k = 0; k < data.independent.size(); ++k)
+      out[data.independent[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
     return;
   }
   // q̈_I = q̈_i and q̈_D = γ_D − E·q̈_i.
-  out = data_.gamma_d;
-  for (std::size_t k = 0; k < data_.independent.size(); ++k)
-    out[data_.independent[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
-  for (std::size_t r = 0; r < data_.dependent.size(); ++r)
-    out[data_.dependent[r]] -=
-        data_.dep_of_ind.row(static_cast<Eigen::Index>(r)).dot(qdd_independent);
+  out = data.gamma_d;
+  for (std::size_t k = 0; k < data.independent.size(); ++k)
+    out[data.independent[k]] = qdd_independent[static_cast<Eigen::Index>(k)];
+  for (std::size_t r = 0; r < data.dependent.size(); ++r)
+    out[data.dependent[r]] -=
+        data.dep_of_ind.row(static_cast<Eigen::Index>(r)).dot(qdd_independent);
 }
 
 template <typename T>
-void Embedding<T>::solveLoopPositions(double t, ValueView u) {
+void EmbeddingModel<T>::solveLoopPositions(EmbeddingData<T>& data, double t, ValueView u) const {
   const int m = model_.constraintEquationCount();
   if (m == 0) return;
   for (int iteration = 0;; ++iteration) {
     // After the first pass only q_d changes, so only the bodies it moves are updated.
-    updateBodyMotions(iteration == 0 ? in_loop_ : data_.newton_moving, u);
-    evaluateConstraints(model_, data_.bodies, data_.q, t, data_.constraints);
-    const double residual = maxAbs(data_.constraints.phi);
-    data_.statistics.last_position_residual = residual;
+    updateBodyMotions(data, iteration == 0 ? in_loop_ : data.newton_moving, u);
+    evaluateConstraints(model_, data.bodies, data.q, t, data.constraints);
+    const double residual = maxAbs(data.constraints.phi);
+    data.statistics.last_position_residual = residual;
     if (residual <= options_.position_tolerance) {
       // With dual numbers, convergence of the values says nothing about the derivative
       // parts: one more Newton step from the converged point sets them exactly,
       // ∂q_d = −B_d⁻¹ ∂Φ (the implicit-function theorem).
       if constexpr (!std::is_same_v<T, double>) {
-        factorDependent(t);
-        solveInto(data_.lu, data_.constraints.phi, data_.step_m);
-        for (std::size_t k = 0; k < data_.dependent.size(); ++k)
-          data_.q[data_.dependent[k]] -= data_.step_m[static_cast<Eigen::Index>(k)];
-        updateBodyMotions(data_.newton_moving, u);
-        evaluateConstraints(model_, data_.bodies, data_.q, t, data_.constraints);
+        factorDependent(data, t);
+        solveInto(data, data.lu, data.constraints.phi, data.step_m);
+        for (std::size_t k = 0; k < data.dependent.size(); ++k)
+          data.q[data.dependent[k]] -= data.step_m[static_cast<Eigen::Index>(k)];
+        updateBodyMotions(data, data.newton_moving, u);
+        evaluateConstraints(model_, data.bodies, data.q, t, data.constraints);
       }
       return;
     }
@@ -199,110 +199,112 @@ void Embedding<T>::solveLoopPositions(double t, ValueView u) {
       throw std::runtime_error("the constraints could not be solved at t = " + std::to_string(t) +
                                " s: |Phi| = " + std::to_string(residual) + " after " +
                                std::to_string(iteration) + " Newton iterations");
-    factorDependent(t);
-    solveInto(data_.lu, data_.constraints.phi, data_.step_m);
-    for (std::size_t k = 0; k < data_.dependent.size(); ++k)
-      data_.q[data_.dependent[k]] -= data_.step_m[static_cast<Eigen::Index>(k)];
-    ++data_.statistics.newton_iterations;
+    factorDependent(data, t);
+    solveInto(data, data.lu, data.constraints.phi, data.step_m);
+    for (std::size_t k = 0; k < data.dependent.size(); ++k)
+      data.q[data.dependent[k]] -= data.step_m[static_cast<Eigen::Index>(k)];
+    ++data.statistics.newton_iterations;
   }
 }
 
 template <typename T>
-void Embedding<T>::updateBodyMotions(const std::vector<bool>& which, ValueView u) {
-  for (std::size_t k = 0; k < data_.bodies.size(); ++k)
-    if (which[k]) updateBodyMotion(model_, k, data_.q, data_.qd, data_.bodies, u);
+void EmbeddingModel<T>::updateBodyMotions(EmbeddingData<T>& data, const std::vector<bool>& which,
+                                          ValueView u) const {
+  for (std::size_t k = 0; k < data.bodies.size(); ++k)
+    if (which[k]) updateBodyMotion(model_, k, data.q, data.qd, data.bodies, u);
 }
 
 template <typename T>
-double Embedding<T>::maxAbs(const VectorX<T>& v) {
+double EmbeddingModel<T>::maxAbs(const VectorX<T>& v) {
   double worst = 0.0;
   for (Eigen::Index i = 0; i < v.size(); ++i) worst = std::max(worst, std::abs(scalarOf(v[i])));
   return worst;
 }
 
 template <typename T>
-std::pair<MatrixX<T>, VectorX<T>> Embedding<T>::fullKane() const {
+std::pair<MatrixX<T>, VectorX<T>> EmbeddingModel<T>::fullKane(const EmbeddingData<T>& data) const {
   std::pair<MatrixX<T>, VectorX<T>> a_f;
   KaneScratch<T> scratch;
-  assembleKane(model_, data_.bodies, data_.loads, data_.generalized, a_f.first, a_f.second,
-               scratch);
+  assembleKane(model_, data.bodies, data.loads, data.generalized, a_f.first, a_f.second, scratch);
   return a_f;
 }
 
 template <typename T>
-void Embedding<T>::gatherColumns(const MatrixX<T>& b, const std::vector<int>& columns,
-                                 MatrixX<T>& out) {
+void EmbeddingModel<T>::gatherColumns(const MatrixX<T>& b, const std::vector<int>& columns,
+                                      MatrixX<T>& out) {
   out.resize(b.rows(), static_cast<Eigen::Index>(columns.size()));
   for (std::size_t k = 0; k < columns.size(); ++k)
     out.col(static_cast<Eigen::Index>(k)) = b.col(columns[k]);
 }
 
 template <typename T>
-void Embedding<T>::solveReduced(VectorX<T>& qdd) {
-  if (data_.decoupled.empty()) {
-    solveSpd(data_.reduced_mass, data_.reduced_rhs, qdd);
+void EmbeddingModel<T>::solveReduced(EmbeddingData<T>& data, VectorX<T>& qdd) const {
+  if (data.decoupled.empty()) {
+    solveSpd(data, data.reduced_mass, data.reduced_rhs, qdd);
     return;
   }
-  const auto nc = static_cast<Eigen::Index>(data_.coupled.size());
-  data_.coupled_mass.resize(nc, nc);
-  data_.coupled_rhs.resize(nc);
+  const auto nc = static_cast<Eigen::Index>(data.coupled.size());
+  data.coupled_mass.resize(nc, nc);
+  data.coupled_rhs.resize(nc);
   for (Eigen::Index j = 0; j < nc; ++j) {
-    data_.coupled_rhs[j] = data_.reduced_rhs[data_.coupled[static_cast<std::size_t>(j)]];
+    data.coupled_rhs[j] = data.reduced_rhs[data.coupled[static_cast<std::size_t>(j)]];
     for (Eigen::Index i = 0; i < nc; ++i)
-      data_.coupled_mass(i, j) = data_.reduced_mass(data_.coupled[static_cast<std::size_t>(i)],
-                                                    data_.coupled[static_cast<std::size_t>(j)]);
+      data.coupled_mass(i, j) = data.reduced_mass(data.coupled[static_cast<std::size_t>(i)],
+                                                  data.coupled[static_cast<std::size_t>(j)]);
   }
-  solveSpd(data_.coupled_mass, data_.coupled_rhs, data_.coupled_qdd);
-  qdd.resize(data_.reduced_rhs.size());
+  solveSpd(data, data.coupled_mass, data.coupled_rhs, data.coupled_qdd);
+  qdd.resize(data.reduced_rhs.size());
   for (Eigen::Index j = 0; j < nc; ++j)
-    qdd[data_.coupled[static_cast<std::size_t>(j)]] = data_.coupled_qdd[j];
-  for (int d : data_.decoupled) {
-    if (!(scalarOf(data_.reduced_mass(d, d)) > 0.0))
+    qdd[data.coupled[static_cast<std::size_t>(j)]] = data.coupled_qdd[j];
+  for (int d : data.decoupled) {
+    if (!(scalarOf(data.reduced_mass(d, d)) > 0.0))
       throw std::runtime_error(
           "the reduced mass matrix is not positive definite (a decoupled coordinate's diagonal)");
-    qdd[d] = data_.reduced_rhs[d] / data_.reduced_mass(d, d);
+    qdd[d] = data.reduced_rhs[d] / data.reduced_mass(d, d);
   }
 }
 
 template <typename T>
-void Embedding<T>::solveSpd(const MatrixX<T>& a, const VectorX<T>& b, VectorX<T>& x) {
-  data_.llt.compute(a);
-  if (data_.llt.info() != Eigen::Success)
+void EmbeddingModel<T>::solveSpd(EmbeddingData<T>& data, const MatrixX<T>& a, const VectorX<T>& b,
+                                 VectorX<T>& x) const {
+  data.llt.compute(a);
+  if (data.llt.info() != Eigen::Success)
     throw std::runtime_error("the reduced mass matrix is not positive definite");
-  solveInto(data_.llt, b, x);
+  solveInto(data, data.llt, b, x);
 }
 
 template <typename T>
 template <typename Decomposition, typename Rhs, typename Out>
-void Embedding<T>::solveInto(const Decomposition& d, const Rhs& rhs, Out& out) {
+void EmbeddingModel<T>::solveInto(EmbeddingData<T>& data, const Decomposition& d, const Rhs& rhs,
+                                  Out& out) const {
   if constexpr (std::is_same_v<T, double>) {
     out.noalias() = d.solve(rhs);
   } else {
     const Eigen::Index n = d.rows();
-    data_.inverse = d.solve(MatrixX<T>::Identity(n, n));
-    out.noalias() = data_.inverse * rhs;
+    data.inverse = d.solve(MatrixX<T>::Identity(n, n));
+    out.noalias() = data.inverse * rhs;
   }
 }
 
 template <typename T>
-void Embedding<T>::locateDecoupled() {
-  data_.decoupled.clear();
+void EmbeddingModel<T>::locateDecoupled(EmbeddingData<T>& data) const {
+  data.decoupled.clear();
   for (int q : decoupled_coordinates_) {
-    const auto at = std::find(data_.independent.begin(), data_.independent.end(), q);
-    if (at == data_.independent.end())
+    const auto at = std::find(data.independent.begin(), data.independent.end(), q);
+    if (at == data.independent.end())
       throw std::invalid_argument("coordinate " + std::to_string(q) +
                                   " is not independent, so it cannot be decoupled");
-    data_.decoupled.push_back(static_cast<int>(at - data_.independent.begin()));
+    data.decoupled.push_back(static_cast<int>(at - data.independent.begin()));
   }
-  data_.decoupled_flags.assign(data_.independent.size(), 0);
-  for (int d : data_.decoupled) data_.decoupled_flags[static_cast<std::size_t>(d)] = 1;
-  data_.coupled.clear();
-  for (std::size_t k = 0; k < data_.independent.size(); ++k)
-    if (!data_.decoupled_flags[k]) data_.coupled.push_back(static_cast<int>(k));
+  data.decoupled_flags.assign(data.independent.size(), 0);
+  for (int d : data.decoupled) data.decoupled_flags[static_cast<std::size_t>(d)] = 1;
+  data.coupled.clear();
+  for (std::size_t k = 0; k < data.independent.size(); ++k)
+    if (!data.decoupled_flags[k]) data.coupled.push_back(static_cast<int>(k));
 }
 
 template <typename T>
-void Embedding<T>::setPartition(std::vector<int> independent) {
+void EmbeddingModel<T>::setPartition(EmbeddingData<T>& data, std::vector<int> independent) const {
   const int n = model_.coordinateCount();
   std::vector<bool> is_independent(static_cast<std::size_t>(n), false);
   for (int i : independent) {
@@ -311,37 +313,36 @@ void Embedding<T>::setPartition(std::vector<int> independent) {
                                   " is out of range or repeated");
     is_independent[static_cast<std::size_t>(i)] = true;
   }
-  data_.independent = std::move(independent);
-  data_.predictor_valid = false;
-  data_.dependent.clear();
+  data.independent = std::move(independent);
+  data.predictor_valid = false;
+  data.dependent.clear();
   for (int i = 0; i < n; ++i)
-    if (!is_independent[static_cast<std::size_t>(i)]) data_.dependent.push_back(i);
-  data_.pattern = embeddingPattern(model_, data_.independent, data_.dependent);
+    if (!is_independent[static_cast<std::size_t>(i)]) data.dependent.push_back(i);
+  data.pattern = embeddingPattern(model_, data.independent, data.dependent);
   // The loop bodies that Newton moves: those with a dependent coordinate in their support.
-  data_.newton_moving.assign(model_.bodies().size(), false);
+  data.newton_moving.assign(model_.bodies().size(), false);
   for (std::size_t k = 0; k < model_.bodies().size(); ++k)
     for (int c : model_.bodies()[k].support)
-      if (in_loop_[k] && !is_independent[static_cast<std::size_t>(c)])
-        data_.newton_moving[k] = true;
+      if (in_loop_[k] && !is_independent[static_cast<std::size_t>(c)]) data.newton_moving[k] = true;
 }
 
 template <typename T>
-double Embedding<T>::pivotRatio() const {
-  const auto& lu = data_.lu.matrixLU();
+double EmbeddingModel<T>::pivotRatio(const EmbeddingData<T>& data) const {
+  const auto& lu = data.lu.matrixLU();
   double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
   for (Eigen::Index i = 0; i < lu.rows(); ++i)
     smallest = std::min(smallest, std::abs(scalarOf(lu(i, i))));
-  for (Eigen::Index j = 0; j < data_.constraints.B.cols(); ++j)
-    for (Eigen::Index i = 0; i < data_.constraints.B.rows(); ++i)
-      largest = std::max(largest, std::abs(scalarOf(data_.constraints.B(i, j))));
+  for (Eigen::Index j = 0; j < data.constraints.B.cols(); ++j)
+    for (Eigen::Index i = 0; i < data.constraints.B.rows(); ++i)
+      largest = std::max(largest, std::abs(scalarOf(data.constraints.B(i, j))));
   return largest > 0.0 ? smallest / largest : 0.0;
 }
 
 template <typename T>
-void Embedding<T>::factorDependent(double t) {
-  gatherColumns(data_.constraints.B, data_.dependent, data_.bd);
-  data_.lu.compute(data_.bd);
-  if (!(pivotRatio() >= options_.singular_pivot_ratio))
+void EmbeddingModel<T>::factorDependent(EmbeddingData<T>& data, double t) const {
+  gatherColumns(data.constraints.B, data.dependent, data.bd);
+  data.lu.compute(data.bd);
+  if (!(pivotRatio(data) >= options_.singular_pivot_ratio))
     throw std::runtime_error(
         "B_d is singular at t = " + std::to_string(t) +
         " s: the constraints are redundant, or the mechanism is at a dead point for this "
@@ -349,11 +350,11 @@ void Embedding<T>::factorDependent(double t) {
 }
 
 template <typename T>
-double Embedding<T>::reciprocalCondition() {
-  const Eigen::Index m = data_.lu.rows();
-  data_.identity.setIdentity(m, m);
-  solveInto(data_.lu, data_.identity,
-            data_.bd_inverse);  // not data_.inverse: solveInto uses it for Jets
+double EmbeddingModel<T>::reciprocalCondition(EmbeddingData<T>& data) const {
+  const Eigen::Index m = data.lu.rows();
+  data.identity.setIdentity(m, m);
+  solveInto(data, data.lu, data.identity,
+            data.bd_inverse);  // not data.inverse: solveInto uses it for Jets
   auto oneNorm = [](const MatrixX<T>& a) {
     double worst = 0.0;
     for (Eigen::Index j = 0; j < a.cols(); ++j) {
@@ -363,30 +364,31 @@ double Embedding<T>::reciprocalCondition() {
     }
     return worst;
   };
-  const double product = oneNorm(data_.constraints.B) * oneNorm(data_.bd_inverse);
+  const double product = oneNorm(data.constraints.B) * oneNorm(data.bd_inverse);
   return product > 0.0 && std::isfinite(product) ? 1.0 / product : 0.0;
 }
 
 template <typename T>
-bool Embedding<T>::repartition(double t, const EvaluationInputs& inputs) {
+bool EmbeddingModel<T>::repartition(EmbeddingData<T>& data, double t,
+                                    const EvaluationInputs& inputs) const {
   if (model_.constraintEquationCount() == 0) return false;
-  if (data_.statistics.evaluations == 0) {  // nothing factored yet
-    updateBodyMotion(model_, data_.q, data_.qd, data_.bodies, inputs.u);
-    evaluateConstraints(model_, data_.bodies, data_.q, t, data_.constraints);
-    factorDependent(t);
+  if (data.statistics.evaluations == 0) {  // nothing factored yet
+    updateBodyMotion(model_, data.q, data.qd, data.bodies, inputs.u);
+    evaluateConstraints(model_, data.bodies, data.q, t, data.constraints);
+    factorDependent(data, t);
   }
-  // B and the factored B_d are those of the last evaluation, at data_.q.
-  data_.last_rcond = reciprocalCondition();
-  if (data_.last_rcond >= options_.min_reciprocal_condition) return false;
+  // B and the factored B_d are those of the last evaluation, at data.q.
+  data.last_rcond = reciprocalCondition(data);
+  if (data.last_rcond >= options_.min_reciprocal_condition) return false;
   const Eigen::MatrixXd values =
-      data_.constraints.B.unaryExpr([](const T& x) { return scalarOf(x); });
+      data.constraints.B.unaryExpr([](const T& x) { return scalarOf(x); });
   const Eigen::FullPivLU<Eigen::MatrixXd> full(values);
   const auto& columns = full.permutationQ().indices();
   std::vector<int> independent;
   for (Eigen::Index k = model_.constraintEquationCount(); k < columns.size(); ++k)
     independent.push_back(columns[k]);
   std::sort(independent.begin(), independent.end());
-  std::vector<int> current = data_.independent;
+  std::vector<int> current = data.independent;
   std::sort(current.begin(), current.end());
   if (independent == current) return false;
   for (int q : decoupled_coordinates_)
@@ -395,9 +397,9 @@ bool Embedding<T>::repartition(double t, const EvaluationInputs& inputs) {
                                " s, and the better partition "
                                "would make the decoupled coordinate " +
                                std::to_string(q) + " dependent");
-  setPartition(std::move(independent));
-  locateDecoupled();
-  ++data_.statistics.repartitions;
+  setPartition(data, std::move(independent));
+  locateDecoupled(data);
+  ++data.statistics.repartitions;
   return true;
 }
 
