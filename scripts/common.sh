@@ -3,7 +3,7 @@
 
 # Every Debian package the build, the tests, the demo and the report use.
 STEERCAL_PACKAGES=(
-  g++ cmake make ccache pkg-config
+  g++ cmake ninja-build make ccache pkg-config
   libeigen3-dev libceres-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libssl-dev
   libgtest-dev libsimbody-dev libnlopt-cxx-dev gnuplot-nox clang-format-14
 )
@@ -25,10 +25,16 @@ steercal_install_dependencies() {
 }
 
 # steercal_configure BUILD_DIR [extra cmake arguments...]
+# A new build directory gets the Ninja generator: unlike Make, it starts a target's
+# compiles before the libraries it links are linked, which keeps both cores busy (a cold
+# build takes about 10 % less; docs/performance.md). A directory configured before keeps
+# its generator, which CMake cannot change.
 steercal_configure() {
   local build_dir=$1
   shift
-  cmake -S "$STEERCAL_ROOT" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@"
+  local generator=()
+  [ -f "$build_dir/CMakeCache.txt" ] || generator=(-G Ninja)
+  cmake -S "$STEERCAL_ROOT" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release "$@"
 }
 
 # steercal_compile BUILD_DIR [targets...]: everything when no target is named.
