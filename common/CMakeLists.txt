@@ -1,6 +1,8 @@
 find_package(Threads REQUIRED)
 add_library(steercal_common
   src/atomic_file.cpp
+  src/directory_lock.cpp
+  src/output_cleanup.cpp
   src/file_bytes.cpp
   src/sha256.cpp
   src/cubic_spline.cpp

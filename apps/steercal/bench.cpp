@@ -218,9 +218,11 @@ void addBenchCommand(CLI::App& app) {
     std::fputs(md.c_str(), stdout);
     if (!args->out.empty()) {
       std::filesystem::create_directories(args->out);
-      writeFileAtomically(std::filesystem::path(args->out) / kBenchMarkdown, md);
-      writeFileAtomically(std::filesystem::path(args->out) / kBenchJson,
-                          nlohmann::json(file).dump(2) + "\n");
+      OutputFileSet outputs;  // both files or neither
+      outputs.add(std::filesystem::path(args->out) / kBenchMarkdown) << md;
+      outputs.add(std::filesystem::path(args->out) / kBenchJson)
+          << nlohmann::json(file).dump(2) << "\n";
+      outputs.commit();
     }
   });
 }

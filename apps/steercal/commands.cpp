@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "steercal/common/output_cleanup.hpp"
 #include "steercal/common/version.hpp"
 
 namespace steercal::cli {
@@ -45,6 +46,7 @@ int runCommandLine(int argc, const char* const* argv) {
       "steercal: front-suspension kinematics, steering functions and vehicle models "
       "for driving simulators. Values are SI unless they carry a unit (mm, deg)."};
   addCommands(app);
+  removeTemporariesOnSignals();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

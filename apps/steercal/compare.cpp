@@ -117,13 +117,15 @@ void addCompareCommand(CLI::App& app) {
 
     const std::filesystem::path dir = args->out;
     std::filesystem::create_directories(dir);
-    for (const auto& [model, result] : runs)
-      dynamics::writeSimulationCsv(result, dir / ("run_" + model + ".csv"));
     const calibration::Comparison comparison = calibration::compareRuns(runs, args->reference);
-    writeFileAtomically(dir / kComparisonMarkdown,
-                        calibration::comparisonMarkdown(comparison, maneuver.name));
     const nlohmann::json json = calibration::comparisonFile(comparison, maneuver);
-    writeFileAtomically(dir / kComparisonJson, json.dump(2) + "\n");
+    OutputFileSet outputs;  // every run's CSV and the comparison, or none of them
+    for (const auto& [model, result] : runs)
+      outputs.add(dir / ("run_" + model + ".csv")) << dynamics::simulationCsv(result);
+    outputs.add(dir / kComparisonMarkdown)
+        << calibration::comparisonMarkdown(comparison, maneuver.name);
+    outputs.add(dir / kComparisonJson) << json.dump(2) << "\n";
+    outputs.commit();
     std::fputs(calibration::comparisonMarkdown(comparison, maneuver.name).c_str(), stdout);
 
     // Fig. 2: the reference against the linear model; Fig. 3: the multibody models.

@@ -130,8 +130,10 @@ void addCrvCommand(CLI::App& app) {
     std::filesystem::create_directories(dir);
     const std::string md = crvMarkdown(result, invocation);
     const nlohmann::json json = calibration::crvFile(result);
-    writeFileAtomically(dir / kCrvMarkdown, md);
-    writeFileAtomically(dir / kCrvJson, json.dump(2) + "\n");
+    OutputFileSet outputs;  // both files or neither
+    outputs.add(dir / kCrvMarkdown) << md;
+    outputs.add(dir / kCrvJson) << json.dump(2) << "\n";
+    outputs.commit();
     std::fputs(md.c_str(), stdout);
     fmt::print("wrote {}_{{delta,gamma}}_{{left,right}}.json and {}\n", args->out.c_str(),
                (dir / kCrvMarkdown).string().c_str());

@@ -64,7 +64,8 @@ SweepSidecar readSidecar(const std::filesystem::path& csv, const std::string& ta
         "--sweep '" + csv.string() + "': its sidecar " + path.string() +
         " is missing; the coefficient file must record the vehicle file's SHA-256 (write both with "
         "steercal sweep)");
-  const SweepSidecar sidecar = parseSweepSidecar(readFileBytes(path), path.string());
+  const SweepSidecar sidecar =
+      parseSweepSidecar(readFileBytes(path, kMaxTextInputBytes), path.string());
   if (sidecar.table_sha256 != table_sha256)
     throw CommandError("sidecar " + path.string() + ": field 'table_sha256': got " +
                        sidecar.table_sha256 + "; expected " + table_sha256 + ", the digest of " +

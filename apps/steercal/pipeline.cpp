@@ -20,6 +20,7 @@
 #include "report/pipeline_report.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
+#include "steercal/common/directory_lock.hpp"
 #include "steercal/common/sha256.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
@@ -196,7 +197,7 @@ bool outputsUnchanged(const Stage& stage, const PipelineStageState& recorded) {
 PipelineState readState(const fs::path& path) {
   if (!fs::exists(path)) return {};
   try {
-    return parsePipelineState(readFileBytes(path), path.string());
+    return parsePipelineState(readFileBytes(path, kMaxTextInputBytes), path.string());
   } catch (const std::runtime_error& e) {
     fmt::print(stderr,
                "steercal pipeline: warning: {} is not a pipeline state file this steercal reads "
@@ -234,6 +235,7 @@ void addPipelineCommand(CLI::App& app) {
     const auto start = std::chrono::steady_clock::now();
     const fs::path vehicle = fs::absolute(args->vehicle), dir = fs::absolute(args->out);
     fs::create_directories(dir);
+    const DirectoryLock lock(dir);  // one pipeline per output directory at a time
     const PipelineFiles files = pipelineFiles(dir);
     const fs::path state_path = files.state_json;
     PipelineState state = args->force ? PipelineState{} : readState(state_path);

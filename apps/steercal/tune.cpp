@@ -231,9 +231,11 @@ void addTuneCommand(CLI::App& app) {
     md += "\nProduced by `" + invocation + "`.\n";
     const nlohmann::json json = calibration::tuningFile(result, options.algorithm, training,
                                                         holdout, holdout_before, holdout_after);
-    writeFileAtomically(dir / kTuningMarkdown, md);
-    writeFileAtomically(dir / kTuningJson, json.dump(2) + "\n");
-    writeFileAtomically(dir / kTuningLog, log);
+    OutputFileSet outputs;  // all three files or none
+    outputs.add(dir / kTuningMarkdown) << md;
+    outputs.add(dir / kTuningJson) << json.dump(2) << "\n";
+    outputs.add(dir / kTuningLog) << log;
+    outputs.commit();
     std::fputs(md.c_str(), stdout);
     fmt::print("wrote {}_{{delta,gamma}}_{{left,right}}.json and {}\n", args->out.c_str(),
                (dir / kTuningMarkdown).string().c_str());

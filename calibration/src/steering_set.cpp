@@ -1,5 +1,6 @@
 #include "steercal/calibration/steering_set.hpp"
 
+#include "steercal/common/atomic_file.hpp"
 #include "steercal/dynamics/vehicle/steering_files.hpp"
 
 namespace steercal::calibration {
@@ -45,7 +46,10 @@ CoefficientSet readCoefficientSet(const std::filesystem::path& prefix) {
 
 void writeCoefficientSet(const CoefficientSet& set, const std::filesystem::path& prefix) {
   const auto names = dynamics::steeringFileNames(prefix);
-  for (std::size_t k = 0; k < 4; ++k) fit::writeCoefficientFile(set.files[k], names[k]);
+  OutputFileSet outputs;  // the four files of a set change together
+  for (std::size_t k = 0; k < 4; ++k)
+    outputs.add(names[k]) << fit::checkedCoefficientFileText(set.files[k], names[k]);
+  outputs.commit();
 }
 
 SteeringSet editedSet(const SteeringSet& set, const CoefficientEdit& edit) {

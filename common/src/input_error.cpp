@@ -46,7 +46,6 @@ std::string lowercase(std::string_view s) {
 }
 
 std::string shownValue(std::string text) {
-  constexpr std::size_t kMaxShownValue = 60;
   if (text.size() > kMaxShownValue) text = text.substr(0, kMaxShownValue) + "...";
   return text;
 }

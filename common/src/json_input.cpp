@@ -37,6 +37,8 @@ class CountingIterator {
 
 enum class Token { String, Number, Literal, Bracket };
 
+constexpr std::size_t kMaxJsonDepth = 64;
+
 bool numberChar(char c) {
   return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E';
 }
@@ -151,6 +153,15 @@ class PositionedBuilder final : public nlohmann::json_sax<InputJson> {
   }
 
   bool open(InputJson container) {
+    // Bounded work: steercal's files nest a few levels, and a deeper one is not one of
+    // them (each level also lengthens every field path below it).
+    if (frames_.size() >= kMaxJsonDepth) {
+      problems_.add(
+          position(tokenStart(Token::Bracket, 1)), shownValue(last_field_),
+          "arrays and objects nested more than " + std::to_string(kMaxJsonDepth) + " deep",
+          "at most " + std::to_string(kMaxJsonDepth) + " levels of nesting");
+      return false;  // stops the parser here
+    }
     InputJson* node = add(std::move(container), Token::Bracket);
     frames_.push_back({node, frames_.empty() ? std::string() : last_field_, {}, 0});
     return true;

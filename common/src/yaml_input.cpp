@@ -53,24 +53,41 @@ InputPosition positionOf(const YAML::Mark& mark) {
   return {mark.line + 1, mark.column + 1};
 }
 
-std::string describeYaml(const YAML::Node& node) {
-  std::string out;
+namespace {
+
+/// Appends node's text to `out` and stops as soon as `out` is longer than a message shows:
+/// the walk is bounded by the length of its output, so aliases that nest a sequence in
+/// itself many times over (a "billion laughs" file) cost no more than a short value.
+void appendYaml(const YAML::Node& node, std::string& out, std::size_t limit) {
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
-      return "nothing";
+      out += "nothing";
+      return;
     case YAML::NodeType::Null:
-      return "null";
+      out += "null";
+      return;
     case YAML::NodeType::Map:
-      return "a map";
+      out += "a map";
+      return;
     case YAML::NodeType::Scalar:
-      out = node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar();
-      break;
+      out += node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar();
+      return;
     case YAML::NodeType::Sequence:
-      out = "[";
-      for (std::size_t i = 0; i < node.size(); ++i) out += (i ? ", " : "") + describeYaml(node[i]);
+      out += "[";
+      for (std::size_t i = 0; i < node.size() && out.size() <= limit; ++i) {
+        if (i) out += ", ";
+        appendYaml(node[i], out, limit);
+      }
       out += "]";
-      break;
+      return;
   }
+}
+
+}  // namespace
+
+std::string describeYaml(const YAML::Node& node) {
+  std::string out;
+  appendYaml(node, out, kMaxShownValue);
   return shownValue(std::move(out));
 }
 

@@ -116,10 +116,15 @@ std::string coefficientFileText(const CoefficientFile& file) {
   return doc.dump(2) + "\n";
 }
 
-void writeCoefficientFile(const CoefficientFile& file, const std::filesystem::path& path) {
-  const std::string text = coefficientFileText(file);
+std::string checkedCoefficientFileText(const CoefficientFile& file,
+                                       const std::filesystem::path& path) {
+  std::string text = coefficientFileText(file);
   parseCoefficientFile(text, path.string() + " (before writing)");
-  writeFileAtomically(path, text);
+  return text;
+}
+
+void writeCoefficientFile(const CoefficientFile& file, const std::filesystem::path& path) {
+  writeFileAtomically(path, checkedCoefficientFileText(file, path));
 }
 
 namespace {
@@ -380,7 +385,7 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
 
 CoefficientFile readCoefficientFile(const std::filesystem::path& path) {
   try {
-    return parseCoefficientFile(readFileBytes(path), path.string());
+    return parseCoefficientFile(readFileBytes(path, kMaxTextInputBytes), path.string());
   } catch (const FileReadError& e) {
     throw CoefficientFileError(path.string(), {e.what()});
   }

@@ -358,7 +358,7 @@ VehicleSpec loadVehicleFile(const std::filesystem::path& path) {
 LoadedVehicle loadVehicleFileWithDigest(const std::filesystem::path& path) {
   std::string bytes;
   try {
-    bytes = readFileBytes(path);
+    bytes = readFileBytes(path, kMaxTextInputBytes);
   } catch (const FileReadError& e) {
     throw VehicleFileError(path.string(), {e.what()});
   }

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "command_run.hpp"
+#include "steercal/common/directory_lock.hpp"
 #include "steercal/common/sha256.hpp"
 #include "steercal/pipeline_state.hpp"
 
@@ -180,6 +181,9 @@ TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
   ASSERT_NE(status, 0)
       << "the first run finished before it was stopped, so nothing was interrupted";
   ASSERT_TRUE(fs::exists(dir / "pipeline.json")) << text(dir / "first.log");
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos)
+        << "SIGTERM left a temporary behind: " << entry.path();
   const nlohmann::json finished = stages(dir);
   ASSERT_GE(finished.size(), 2u) << "too little finished to test resuming: " << finished.dump();
   ASSERT_LT(finished.size(), kAllStages.size());
@@ -203,6 +207,25 @@ TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
     EXPECT_NE(html.substr(row, html.find("</tr>", row) - row).find("up to date"), std::string::npos)
         << name;
   }
+}
+
+// Two pipelines into one directory would interleave their stages' files; the second is
+// refused, naming the process that holds the directory, and writes nothing.
+TEST(Pipeline, ASecondRunIntoTheSameDirectoryIsRefusedWithTheFirstOnesPid) {
+  const fs::path dir = scratch("locked");
+  fs::create_directories(dir);
+  const DirectoryLock first_run(dir);  // this test process plays the first run
+  const std::string command =
+      std::string(STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle ") + kVehicles +
+      "reference.yaml --out " + dir.string() + " --no-bench > " + (dir / "second.log").string() +
+      " 2>&1";
+  EXPECT_NE(std::system(command.c_str()), 0);
+  const std::string log = text(dir / "second.log");
+  EXPECT_NE(log.find("in use by another steercal run (process " + std::to_string(::getpid()) + ")"),
+            std::string::npos)
+      << log;
+  EXPECT_FALSE(fs::exists(dir / "pipeline.json"));
+  EXPECT_FALSE(fs::exists(dir / "sweep.csv"));
 }
 
 }  // namespace

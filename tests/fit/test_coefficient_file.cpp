@@ -204,6 +204,14 @@ TEST(CoefficientFile, ReportsEveryProblemAtOnceInFileOrder) {
   }
 }
 
+// 100,000 nested arrays used to overflow the stack; the reader stops at its depth limit.
+TEST(CoefficientFile, RefusesNestingDeeperThanTheLimitWithoutOverflowingTheStack) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  expectRejected(edited("\"side\": \"right\"", "\"side\": " + deep),
+                 {"function.side", "nested more than 64 deep", "at most 64 levels of nesting"});
+  expectRejected(deep, {"bad.json:1:65: [0][0][0]", "nested more than 64 deep"});
+}
+
 TEST(CoefficientFile, MissingFileIsNamed) {
   EXPECT_THROW(readCoefficientFile("/nonexistent/x.json"), CoefficientFileError);
 }

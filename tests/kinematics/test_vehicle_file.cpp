@@ -487,5 +487,44 @@ TEST(VehicleFileErrors, MissingFileNamesThePath) {
   }
 }
 
+// A "billion laughs" file: nine levels of aliases, each a sequence of nine of the level
+// below, so the value stands for 9^9 scalars. yaml-cpp shares the aliased nodes; the error
+// message must not walk them all (it used to take minutes).
+TEST(VehicleFileErrors, AnAliasBombIsReportedWithoutWalkingIt) {
+  std::string bomb = "bomb_0: &l0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int level = 1; level < 9; ++level) {
+    const std::string below = "*l" + std::to_string(level - 1);
+    bomb += "bomb_" + std::to_string(level) + ": &l" + std::to_string(level) + " [" + below;
+    for (int k = 1; k < 9; ++k) bomb += ", " + below;
+    bomb += "]\n";
+  }
+  std::string anchors = "x_aliases:\n";  // first: an alias needs its anchor above it
+  for (std::size_t start = 0, end; (end = bomb.find('\n', start)) != std::string::npos;
+       start = end + 1)
+    anchors += "  " + bomb.substr(start, end - start + 1);
+  const std::string text = anchors + edited("rack_travel: 0.0745", "rack_travel: *l8");
+  try {
+    parseVehicleText(text, "bomb.yaml");
+    FAIL() << "loaded";
+  } catch (const VehicleFileError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("steering.rack_travel: got [[[[[[[[[lol, lol"), std::string::npos) << what;
+    EXPECT_NE(what.find("..."), std::string::npos) << what;
+  }
+}
+
+TEST(VehicleFileErrors, AnEndlessDeviceIsRefusedAfterTheTextLimit) {
+  try {
+    loadVehicleFile("/dev/zero");
+    FAIL() << "loaded";
+  } catch (const VehicleFileError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/dev/zero"), std::string::npos) << what;
+    EXPECT_NE(what.find("more than the " + std::to_string(kMaxTextInputBytes) + " bytes"),
+              std::string::npos)
+        << what;
+  }
+}
+
 }  // namespace
 }  // namespace steercal

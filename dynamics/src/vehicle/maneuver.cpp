@@ -188,7 +188,7 @@ Maneuver parseManeuverText(const std::string& text, const std::string& source_na
 
 Maneuver loadManeuverFile(const std::filesystem::path& path) {
   try {
-    return parseManeuverText(readFileBytes(path), path.string());
+    return parseManeuverText(readFileBytes(path, kMaxTextInputBytes), path.string());
   } catch (const FileReadError& e) {
     throw ManeuverFileError(path.string(), {e.what()});
   }

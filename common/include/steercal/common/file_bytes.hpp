@@ -12,6 +12,11 @@ namespace steercal {
 /// Above this, a file is not one steercal wrote or would read (the largest sweep tables
 /// are tens of MB).
 inline constexpr std::size_t kMaxInputFileBytes = std::size_t{1} << 30;
+/// The limit for the files a person writes or steercal writes for itself in YAML or JSON
+/// (vehicle, maneuver, coefficient, sweep sidecar, pipeline state): a few kB each, so
+/// 16 MiB is far above any real one, and /dev/zero or a log given by mistake is refused
+/// after reading that much, not after filling the memory.
+inline constexpr std::size_t kMaxTextInputBytes = std::size_t{16} << 20;
 
 /// Why a file could not be read; the message names the path and the reason.
 class FileReadError : public std::runtime_error {

@@ -76,7 +76,9 @@ std::string unknownKeyRule(std::string_view typed, const std::vector<std::string
 /// `s` in ASCII lower case (keys and special values compare case-insensitively).
 std::string lowercase(std::string_view s);
 
-/// A value as an error message shows it: cut to 60 characters, with "..." when cut.
+/// A value as an error message shows it: cut to kMaxShownValue characters, with "..."
+/// when cut.
+inline constexpr std::size_t kMaxShownValue = 60;
 std::string shownValue(std::string text);
 
 /// The rule for a key given twice.

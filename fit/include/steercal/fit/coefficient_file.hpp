@@ -63,6 +63,10 @@ class CoefficientFileError : public InputFileError {
 
 /// The file's text: deterministic, and every number written so it reads back bit for bit.
 std::string coefficientFileText(const CoefficientFile& file);
+/// coefficientFileText, read back before it is written: a file that would not read back
+/// (a non-finite value, say) is an error naming `path`, and nothing is written.
+std::string checkedCoefficientFileText(const CoefficientFile& file,
+                                       const std::filesystem::path& path);
 /// Writes atomically (temporary file, then rename), after checking that the text reads
 /// back: a file steercal writes is always one it can load.
 void writeCoefficientFile(const CoefficientFile& file, const std::filesystem::path& path);
