@@ -106,7 +106,9 @@ void addCompareCommand(CLI::App& app) {
     if (std::find(models.begin(), models.end(), args->reference) == models.end())
       models.insert(models.begin(), args->reference);
     ModelArguments options = args->model;
-    if (options.output_dt == 0.0) options.output_dt = 0.01;  // a common grid for the error measures
+    // A common grid for the error measures: the whole number of steps nearest 0.01 s.
+    if (options.output_dt == 0.0)
+      options.output_dt = options.dt * std::max(1.0, std::round(0.01 / options.dt));
     // The models are independent: run them in parallel, each once, in the order of their names.
     const std::set<std::string> distinct(models.begin(), models.end());
     const std::vector<std::string> order(distinct.begin(), distinct.end());
@@ -148,9 +150,7 @@ void addCompareCommand(CLI::App& app) {
               ": " + maneuver.name,
           fig3);
     for (const auto& [model, result] : runs)
-      for (const std::string& warning : result.warnings)
-        fmt::print(stderr, "steercal compare: warning ({}): {}\n", modelLabel(model).c_str(),
-                   warning.c_str());
+      printWarnings("steercal compare: warning (" + modelLabel(model) + "): ", result);
     fmt::print("wrote {}\n", dir.string().c_str());
   });
 }

@@ -53,8 +53,7 @@ void addSimulateCommand(CLI::App& app) {
         runModel(spec, maneuver, args->model.model, args->model);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (const std::string& warning : result.warnings)
-      std::cerr << "steercal simulate: warning: " << warning << '\n';
+    printWarnings("steercal simulate: warning: ", result);
     const std::filesystem::path out = args->out;
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
     dynamics::writeSimulationCsv(result, out);

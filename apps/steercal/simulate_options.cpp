@@ -1,5 +1,9 @@
 #include "steercal/simulate_options.hpp"
 
+#include <fmt/format.h>
+
+#include <iostream>
+
 #include "steercal/commands.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/steering_files.hpp"
@@ -71,6 +75,15 @@ dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Man
     steering = dynamics::loadSteeringFiles(args.coeffs);
   }
   return dynamics::simulate(spec, entry->kind, maneuver, options, steering);
+}
+
+void printWarnings(const std::string& prefix, const dynamics::SimulationResult& result) {
+  // std::cerr, as every message of the commands (the tests capture it).
+  for (const std::string& warning : result.warnings) std::cerr << prefix << warning << '\n';
+  const long kept = static_cast<long>(result.warnings.size());
+  if (result.warning_count > kept)
+    std::cerr << fmt::format("{}... and {} more like these, {} in all\n", prefix,
+                             result.warning_count - kept, result.warning_count);
 }
 
 }  // namespace steercal::cli

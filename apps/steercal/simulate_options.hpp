@@ -36,4 +36,8 @@ dynamics::SimulationOptions simulationOptions(const ModelArguments& args);
 dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver,
                                     const std::string& model, const ModelArguments& args);
 
+/// A run's warnings on stderr, each after `prefix`, and the count of those not kept (a run
+/// keeps the first SimulationResult::kMaxKeptWarnings).
+void printWarnings(const std::string& prefix, const dynamics::SimulationResult& result);
+
 }  // namespace steercal::cli

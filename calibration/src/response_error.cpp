@@ -1,5 +1,7 @@
 #include "steercal/calibration/response_error.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -44,7 +46,7 @@ double highFrequencyEnergy(const std::vector<double>& t, const std::vector<doubl
   if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 / dt))
     throw std::invalid_argument(
         "high-pass energy: the cut-off must be between 0 and the Nyquist frequency " +
-        std::to_string(0.5 / dt) + " Hz");
+        fmt::format("{:g}", 0.5 / dt) + " Hz");
   // Bilinear transform of s²/(s² + √2 ω s + ω²) with a pre-warped ω.
   const double k = std::tan(std::numbers::pi * cutoff_hz * dt),
                norm = 1.0 / (1.0 + std::numbers::sqrt2 * k + k * k);

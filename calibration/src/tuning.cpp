@@ -1,5 +1,7 @@
 #include "steercal/calibration/tuning.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -94,8 +96,8 @@ void checkWholeSteps(const std::vector<dynamics::Maneuver>& maneuvers, double dt
     const double steps = m.duration / dt;
     if (std::abs(steps - std::round(steps)) > 1e-6 * steps)
       throw std::invalid_argument(
-          "maneuver " + m.source + " lasts " + std::to_string(m.duration) +
-          " s, not a whole number of " + std::to_string(dt) +
+          "maneuver " + m.source + " lasts " + fmt::format("{:g}", m.duration) +
+          " s, not a whole number of " + fmt::format("{:g}", dt) +
           " s steps: choose a step that divides it (the error measures need uniform samples)");
   }
 }

@@ -1,6 +1,8 @@
 // The integrators of integrators.hpp (docs/dynamics.md, paper §6).
 #include "steercal/dynamics/mbs/integrators.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -18,9 +20,9 @@ void evaluate(Embedding<double>& system, const Eigen::VectorXd& q, const Eigen::
   system.accelerations(q, qd, t, qdd, inputs);
   for (Eigen::Index i = 0; i < qdd.size(); ++i)
     if (!std::isfinite(qdd[i]))
-      throw std::runtime_error("the simulation diverged at t = " + std::to_string(t) + " s: q_i[" +
-                               std::to_string(i) + "] = " + std::to_string(q[i]) +
-                               ", qd_i = " + std::to_string(qd[i]));
+      throw std::runtime_error("the simulation diverged at t = " + fmt::format("{:g}", t) +
+                               " s: q_i[" + std::to_string(i) + "] = " + fmt::format("{:g}", q[i]) +
+                               ", qd_i = " + fmt::format("{:g}", qd[i]));
 }
 
 Eigen::VectorXd evaluate(Embedding<double>& system, const Eigen::VectorXd& q,
@@ -121,8 +123,9 @@ void integrateAdaptive(Embedding<double>& system, IntegrationState& s, double t_
   while (s.t < t_end) {
     h = std::min(h, t_end - s.t);
     if (h < options.min_step)
-      throw std::runtime_error("the adaptive step fell below " + std::to_string(options.min_step) +
-                               " s at t = " + std::to_string(s.t) + " s");
+      throw std::runtime_error("the adaptive step fell below " +
+                               fmt::format("{:g}", options.min_step) +
+                               " s at t = " + fmt::format("{:g}", s.t) + " s");
     for (int i = 0; i < 7; ++i) {
       Eigen::VectorXd q = s.q, v = s.qd;
       for (int j = 0; j < i; ++j) {

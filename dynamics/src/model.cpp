@@ -1,5 +1,7 @@
 #include "steercal/dynamics/mbs/model.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -89,7 +91,7 @@ void Model::addConstraint(Constraint constraint) {
        constraint.type == ConstraintType::RevoluteSpherical) &&
       !(constraint.length > 0.0))
     throw std::invalid_argument("a distance or circle radius must be positive, got " +
-                                std::to_string(constraint.length));
+                                fmt::format("{:g}", constraint.length));
   if (constraint.type == ConstraintType::RevoluteSpherical ||
       constraint.type == ConstraintType::PointOnLine ||
       constraint.type == ConstraintType::PointCoordinate) {

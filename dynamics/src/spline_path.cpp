@@ -1,5 +1,7 @@
 #include "steercal/dynamics/mbs/spline_path.hpp"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -26,8 +28,8 @@ SplinePath::SplinePath(const std::vector<Eigen::Vector3d>& points) {
     if (i > 0 && !(knots[i] > knots[i - 1]))
       throw std::invalid_argument(
           "path point " + std::to_string(i) + " is not beyond point " + std::to_string(i - 1) +
-          " along the chord (abscissa " + std::to_string(knots[i]) + " m after " +
-          std::to_string(knots[i - 1]) + " m): the path must be a graph over its chord");
+          " along the chord (abscissa " + fmt::format("{:g}", knots[i]) + " m after " +
+          fmt::format("{:g}", knots[i - 1]) + " m): the path must be a graph over its chord");
   }
   for (int k = 0; k < 2; ++k) offsets_[k] = NaturalCubicSpline(knots, offsets[k]);
 }

@@ -1,6 +1,7 @@
 #include "steercal/fit/fit.hpp"
 
 #include <ceres/ceres.h>
+#include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -163,10 +164,10 @@ void requireValidOptions(const FitOptions& options) {
     throw std::invalid_argument("the literal correction form belongs to eq19 only");
   if (options.loss != Loss::None && !(options.loss_scale > 0.0))
     throw std::invalid_argument("the loss scale must be a positive angle, got " +
-                                std::to_string(options.loss_scale) + " rad");
+                                fmt::format("{:g}", options.loss_scale) + " rad");
   if (!(options.edge_weight > 0.0) || !std::isfinite(options.edge_weight))
     throw std::invalid_argument("the edge weight must be positive, got " +
-                                std::to_string(options.edge_weight));
+                                fmt::format("{:g}", options.edge_weight));
   if (!(options.r0 > 0.0)) throw std::invalid_argument("r0 must be a positive length");
 }
 
@@ -174,8 +175,8 @@ void requireValidOptions(const FitOptions& options) {
 void requireZeroInside(const Range& range, const char* variable) {
   if (!(range.min <= 0.0 && 0.0 <= range.max))
     throw std::invalid_argument(
-        std::string("the fitted samples' ") + variable + " range [" + std::to_string(range.min) +
-        ", " + std::to_string(range.max) +
+        std::string("the fitted samples' ") + variable + " range [" +
+        fmt::format("{:g}", range.min) + ", " + fmt::format("{:g}", range.max) +
         "] does not contain 0, the design position; widen the sub-range to include it");
 }
 

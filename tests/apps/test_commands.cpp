@@ -259,6 +259,26 @@ TEST(Commands, SimulateStopsWhenModel4LeavesItsValidityRange) {
                                  (dir / "c").string(), "--dt", "0.005", "--out", out.string()});
   EXPECT_EQ(warned.code, 0) << warned.err;
   EXPECT_NE(warned.err.find("warning"), std::string::npos);
+  // The first 20 are shown, and the total at the end: the run does not go silent.
+  EXPECT_NE(warned.err.find("more like these"), std::string::npos) << warned.err;
+  EXPECT_NE(warned.err.find(" in all"), std::string::npos) << warned.err;
+}
+
+TEST(Commands, SimulateRefusesAnOutputIntervalThatIsNotAWholeNumberOfSteps) {
+  const auto out = scratchDir() / "uneven.csv";
+  const CommandRun r = run({"simulate", "--vehicle", kReference, "--model", "linear", "--maneuver",
+                            shortManeuver("uneven.yaml", 0.5).string(), "--dt", "0.01",
+                            "--output-dt", "0.015", "--out", out.string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("the output interval 0.015 s is not a whole number of steps of 0.01 s"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("such as 0.02 s"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const CommandRun even = run({"simulate", "--vehicle", kReference, "--model", "linear",
+                               "--maneuver", shortManeuver("uneven.yaml", 0.5).string(), "--dt",
+                               "0.01", "--output-dt", "0.02", "--out", out.string()});
+  EXPECT_EQ(even.code, 0) << even.err;
 }
 
 TEST(Commands, CompareWritesErrorTablesAndFigures) {

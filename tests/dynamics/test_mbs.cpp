@@ -172,6 +172,32 @@ struct FourBar {
   }
 };
 
+// A Newton failure reports the residual it reached as %g does: "|Phi| = 2.8e-17", never
+// "0.000000", which reads as success.
+TEST(Mbs, ANewtonFailureShowsItsResidualInFull) {
+  FourBar bar;
+  Embedding<double> assembled(bar.model, {0});
+  assembled.setCoordinates(vec({0.3, -0.9}));
+  assembled.solvePositions(0.0);
+  Eigen::VectorXd start = assembled.coordinates();
+  start[1] += 1e-4;  // one Newton step from here leaves a residual of about 1e-8
+  EmbeddingOptions options;
+  options.max_newton_iterations = 1;
+  Embedding<double> system(bar.model, {0}, options);
+  system.setCoordinates(start);
+  try {
+    system.solvePositions(0.0);
+    FAIL() << "converged in one Newton step";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find("0.000000"), std::string::npos) << what;
+    EXPECT_NE(what.find("|Phi| = "), std::string::npos) << what;
+    const double shown = std::stod(what.substr(what.find("|Phi| = ") + 8));
+    EXPECT_GT(shown, options.position_tolerance) << what;
+    EXPECT_LT(shown, 1e-6) << what;  // so that a fixed six decimals would have shown 0.000000
+  }
+}
+
 TEST(Mbs, FourBarConservesEnergyWithFourthOrderConvergence) {
   FourBar bar;
   Embedding<double> system(bar.model, {0});

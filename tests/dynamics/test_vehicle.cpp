@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <map>
+#include <numeric>
 #include <string>
 #include <thread>
 
@@ -158,7 +159,14 @@ const SimulationResult& run(const std::string& model,
   SimulationOptions options;
   options.integrator = integrator;
   options.dt = dt;
-  options.output_interval = 0.02;  // a common grid: every 20 ms
+  // A common grid: every 20 ms, or for a step that does not divide 20 ms (Euler's 7 ms),
+  // the least whole number of steps that lands on it (140 ms), so that every row of the
+  // run is also a row of the 20 ms grid.
+  const long step_ms = std::lround(dt * 1e3);
+  const double steps = 0.02 / dt;
+  options.output_interval = std::abs(steps - std::round(steps)) < 1e-9
+                                ? 0.02
+                                : dt * static_cast<double>(std::lcm(step_ms, 20L) / step_ms);
   const Maneuver m = referenceManeuver();
   SimulationResult r = model == "linear" ? simulateLinear(referenceCar(), m, options)
                        : model == "4"
@@ -225,8 +233,7 @@ TEST(StepSize, PapersStepsAreStableAndAccurate) {
                                          std::tuple{IntegratorKind::RungeKutta4, 2e-2, 0.002}}) {
       const SimulationResult& r = run(model, integrator, dt);
       for (const char* channel : kChannels) {
-        // The fixed-step grids (7 ms) do not hit every 20 ms output time: compare at the
-        // common times only.
+        // The 7 ms grid's rows are every 140 ms: compare at the common times.
         std::vector<double> a, b;
         const std::vector<double> ta = r.column("t_s"), tb = reference.column("t_s"),
                                   va = r.column(channel), vb = reference.column(channel);

@@ -1,5 +1,7 @@
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -48,9 +50,7 @@ LinearModelParameters linearModelParameters(const VehicleSpec& spec) {
 
 SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver,
                                 const SimulationOptions& options) {
-  if (!(options.dt > 0.0))
-    throw std::invalid_argument("the step must be positive, got " + std::to_string(options.dt) +
-                                " s");
+  checkSimulationOptions(options);
   const LinearModelParameters p = linearModelParameters(spec);
   const double dt = options.integrator == IntegratorKind::Adaptive ? 1e-3 : options.dt;
   const double interval = options.output_interval > 0.0 ? options.output_interval : dt;
@@ -118,9 +118,10 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
     result.statistics.steps += 1;
     result.statistics.rhs_calls += 4;
     if (!std::isfinite(s.v) || !std::isfinite(s.r) || !(s.speed > 0.0))
-      throw SimulationError("the linear model diverged at t = " + std::to_string(t) +
-                            " s: v = " + std::to_string(s.v) + " m/s, r = " + std::to_string(s.r) +
-                            " rad/s, V = " + std::to_string(s.speed) + " m/s");
+      throw SimulationError("the linear model diverged at t = " + fmt::format("{:g}", t) +
+                            " s: v = " + fmt::format("{:g}", s.v) +
+                            " m/s, r = " + fmt::format("{:g}", s.r) +
+                            " rad/s, V = " + fmt::format("{:g}", s.speed) + " m/s");
     if (t >= next_output - 1e-9 * interval || t >= maneuver.duration - 1e-12) {
       record(s, t);
       next_output += interval;

@@ -270,7 +270,9 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
     run.advance(adaptive ? std::min(end, next_output) : end);
     if (const auto violation = run.rangeViolation()) {
       if (options.range_policy == RangePolicy::Stop) throw SimulationError(*violation);
-      if (result.warnings.size() < 20) result.warnings.push_back(*violation);
+      ++result.warning_count;
+      if (result.warnings.size() < SimulationResult::kMaxKeptWarnings)
+        result.warnings.push_back(*violation);
     }
     if (run.state().t >= next_output - 1e-9 * interval || run.state().t >= end - 1e-12) {
       record();
@@ -283,16 +285,35 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
 
 }  // namespace
 
+void checkSimulationOptions(const SimulationOptions& options) {
+  if (!(options.dt > 0.0) || !std::isfinite(options.dt))
+    throw std::invalid_argument(
+        fmt::format("the step must be positive and finite, got {:g} s", options.dt));
+  if (!std::isfinite(options.output_interval) || options.output_interval < 0.0)
+    throw std::invalid_argument(
+        fmt::format("the output interval must be zero (every step) or positive, got {:g} s",
+                    options.output_interval));
+  if (options.integrator == IntegratorKind::Adaptive || options.output_interval == 0.0) return;
+  const double steps = options.output_interval / options.dt, whole = std::round(steps);
+  if (whole < 1.0 || std::abs(steps - whole) > 1e-9 * steps)
+    throw std::invalid_argument(fmt::format(
+        "the output interval {:g} s is not a whole number of steps of {:g} s, so the output "
+        "rows would fall at uneven times; use a multiple of the step, such as {:g} s",
+        options.output_interval, options.dt, options.dt * std::max(1.0, whole)));
+}
+
 SimulationResult simulate(
     const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
     const SimulationOptions& options,
     const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
+  checkSimulationOptions(options);
   VehicleRun run(spec, kind, maneuver, options, steering);
   return simulateRun(run, maneuver, options);
 }
 
 SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
                           const Maneuver& maneuver, const SimulationOptions& options) {
+  checkSimulationOptions(options);
   VehicleRun run(std::move(vehicle), spec, maneuver, options);
   return simulateRun(run, maneuver, options);
 }

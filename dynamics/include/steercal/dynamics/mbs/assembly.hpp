@@ -4,6 +4,8 @@
 // point"; docs/forces.md: static setup). Newton with minimum-norm steps, since the system is
 // underdetermined: the coordinates move as little as the constraints allow.
 
+#include <fmt/format.h>
+
 #include <Eigen/QR>
 #include <stdexcept>
 #include <string>
@@ -32,8 +34,8 @@ inline int assemble(const Model& model, Eigen::VectorXd& q, double t,
     if (residual <= options.tolerance) return iteration;
     if (iteration == options.max_iterations || !std::isfinite(residual))
       throw std::runtime_error(
-          "the mechanism cannot be assembled: |Phi| = " + std::to_string(residual) + " after " +
-          std::to_string(iteration) + " iterations");
+          "the mechanism cannot be assembled: |Phi| = " + fmt::format("{:g}", residual) +
+          " after " + std::to_string(iteration) + " iterations");
     q -= constraints.B.completeOrthogonalDecomposition().solve(constraints.phi);
   }
 }

@@ -4,6 +4,8 @@
 // and the derivative tests' tests/dynamics/embedding_jet.cpp for ceres::Jet. Every other
 // file sees the declarations alone, so it neither parses nor instantiates the kernels.
 
+#include <fmt/format.h>
+
 #include "steercal/dynamics/mbs/embedding.hpp"
 
 namespace steercal::dynamics {
@@ -196,9 +198,10 @@ void EmbeddingModel<T>::solveLoopPositions(EmbeddingData<T>& data, double t, Val
       return;
     }
     if (iteration == options_.max_newton_iterations || !std::isfinite(residual))
-      throw std::runtime_error("the constraints could not be solved at t = " + std::to_string(t) +
-                               " s: |Phi| = " + std::to_string(residual) + " after " +
-                               std::to_string(iteration) + " Newton iterations");
+      throw std::runtime_error(
+          "the constraints could not be solved at t = " + fmt::format("{:g}", t) +
+          " s: |Phi| = " + fmt::format("{:g}", residual) + " after " + std::to_string(iteration) +
+          " Newton iterations");
     factorDependent(data, t);
     solveInto(data, data.lu, data.constraints.phi, data.step_m);
     for (std::size_t k = 0; k < data.dependent.size(); ++k)
@@ -344,7 +347,7 @@ void EmbeddingModel<T>::factorDependent(EmbeddingData<T>& data, double t) const 
   data.lu.compute(data.bd);
   if (!(pivotRatio(data) >= options_.singular_pivot_ratio))
     throw std::runtime_error(
-        "B_d is singular at t = " + std::to_string(t) +
+        "B_d is singular at t = " + fmt::format("{:g}", t) +
         " s: the constraints are redundant, or the mechanism is at a dead point for this "
         "choice of independent coordinates");
 }
@@ -393,7 +396,7 @@ bool EmbeddingModel<T>::repartition(EmbeddingData<T>& data, double t,
   if (independent == current) return false;
   for (int q : decoupled_coordinates_)
     if (std::find(independent.begin(), independent.end(), q) == independent.end())
-      throw std::runtime_error("B_d is ill-conditioned at t = " + std::to_string(t) +
+      throw std::runtime_error("B_d is ill-conditioned at t = " + fmt::format("{:g}", t) +
                                " s, and the better partition "
                                "would make the decoupled coordinate " +
                                std::to_string(q) + " dependent");

@@ -43,12 +43,19 @@ struct SimulationOptions {
   AdaptiveOptions adaptive{1e-8, 1e-10, 1e-3, 1e-12, 0.02};
 };
 
+/// Throws std::invalid_argument unless the step is positive and finite and, for the fixed
+/// steps, the output interval (when set) is a whole number of steps: the output rows of a
+/// fixed-step run fall on steps, so any other interval would space them unevenly.
+void checkSimulationOptions(const SimulationOptions& options);
+
 struct SimulationResult {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
   StaticEquilibrium equilibrium;
   IntegratorStatistics statistics;
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings;  // the first kMaxKeptWarnings
+  long warning_count = 0;             // all of them
+  static constexpr std::size_t kMaxKeptWarnings = 20;
   /// The values of one column; throws std::out_of_range for an unknown name.
   std::vector<double> column(const std::string& name) const;
 };
