@@ -26,7 +26,26 @@ struct SweepArguments {
   std::string vehicle, rack, height, roll = "0", out, report;
   bool ignore_limits = false;
   bool quiet = false;
+  double max_rows = 500000;  // about 0.7 GB of memory and 0.25 GB of CSV
 };
+
+// What one row costs: the solved point, and its CSV line (about 480 characters) twice,
+// in the text being built and in the stream that builds it.
+constexpr double kCsvBytesPerRow = 480.0;
+constexpr double kMemoryBytesPerRow = sizeof(SweepPoint) + 2 * kCsvBytesPerRow;
+
+/// Bounded work: the grid's rows are estimated before any is solved, and a grid above the
+/// limit is refused with the estimate (docs/reliability.md).
+void checkSweepSize(const SweepGrid& grid, double max_rows) {
+  const double rows = 2.0 * grid.rack.count * grid.height.count * grid.roll.count;
+  if (rows <= max_rows) return;
+  throw CommandError(fmt::format(
+      "the grid is {} rack × {} height × {} roll values × 2 sides = {:.4g} rows, about "
+      "{:.3g} GB of memory and {:.3g} GB of CSV; the limit is {:.4g} rows (raise it with "
+      "--max-rows)",
+      grid.rack.count, grid.height.count, grid.roll.count, rows, rows * kMemoryBytesPerRow / 1e9,
+      rows * kCsvBytesPerRow / 1e9, max_rows));
+}
 
 /// The sidecar sits beside the table: sweep.csv → sweep.json.
 std::filesystem::path sidecarPath(const std::filesystem::path& csv) {
@@ -101,10 +120,15 @@ void addSweepCommand(CLI::App& app) {
   command->add_flag("--ignore-travel-limits", args->ignore_limits,
                     "Solve beyond the rack travel and LCA rotation range (geometry permitting)");
   command->add_flag("--quiet", args->quiet, "No progress bar");
+  command
+      ->add_option("--max-rows", args->max_rows,
+                   "Refuse a grid of more rows than this (default 500000)")
+      ->check(CLI::PositiveNumber);
   command->callback([args] {
     const SweepGrid grid{parseRange("--rack", args->rack, Dimension::Length),
                          parseRange("--height", args->height, Dimension::Length),
                          parseRange("--roll", args->roll, Dimension::Angle)};
+    checkSweepSize(grid, args->max_rows);
     const std::filesystem::path out = args->out;
     if (out.extension() == ".json")
       throw CommandError("--out '" + args->out +

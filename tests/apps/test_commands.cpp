@@ -92,6 +92,29 @@ TEST(Commands, ModelChoicesComeFromTheRegistry) {
   EXPECT_NE(r.err.find(unknown), std::string::npos) << r.err;
 }
 
+// 10^7 rack values used to reach 9 GB in 40 s and die of a bare std::bad_alloc.
+TEST(Commands, SweepRefusesAGridAboveItsRowLimitWithTheEstimate) {
+  const auto out = scratchDir() / "huge.csv";
+  const CommandRun r = run({"sweep", "--vehicle", kReference, "--rack=-70mm:70mm:10000000",
+                            "--height=-80mm:80mm:21", "--out", out.string(), "--quiet"});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("10000000 rack × 21 height × 1 roll values × 2 sides = 4.2e+08 rows"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("GB of memory"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("raise it with --max-rows"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // Under a raised limit a small grid still runs; a lowered one refuses it.
+  EXPECT_NE(run({"sweep", "--vehicle", kReference, "--rack=-10mm:10mm:3", "--height=0", "--out",
+                 out.string(), "--quiet", "--max-rows", "5"})
+                .code,
+            0);
+  EXPECT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-10mm:10mm:3", "--height=0", "--out",
+                 out.string(), "--quiet", "--max-rows", "6"})
+                .code,
+            0);
+}
+
 TEST(Commands, SweepWritesTableAndSidecarWithProvenance) {
   const auto dir = scratchDir();
   const auto csv = dir / "sweep.csv";
