@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <array>
+#include <complex>
 #include <cstdio>
 #include <map>
 #include <numeric>
@@ -226,6 +228,52 @@ TEST(ModelAgreement, UntunedModel4AgainstModel1) {
 // docs/validation.md, paper §6: explicit Euler at 7 ms and RK4 at 20 ms are stable for every model
 // and agree with an adaptive reference: measured within 0.8% (Euler, roll rate worst) and
 // 0.05% (RK4) of each channel's peak, asserted at 2% and 0.2%.
+// Beyond RK4's stability limit the linear model gave ay of the wrong sign (0.5 s) and a
+// speed of 8 km/s (100 s), with exit code 0. The limit comes from its eigenvalues.
+TEST(StepSize, TheLinearModelRefusesAStepBeyondItsStabilityLimit) {
+  const LinearModelParameters p = linearModelParameters(referenceCar());
+  const Maneuver m = referenceManeuver();
+  const double limit = largestStableLinearStep(p, m.initial_speed);
+  // Independently: the bicycle model's matrix, Eigen's eigenvalues, and RK4's amplification
+  // |R(hλ)| = |1 + z + z²/2 + z³/6 + z⁴/24|, which must reach 1 at the limit and exceed it
+  // just beyond.
+  const double V = m.initial_speed, a = p.front_distance, b = p.rear_distance,
+               cf = p.front_cornering, cr = p.rear_cornering;
+  Eigen::Matrix2d A;
+  A << -(cf + cr) / (p.mass * V), -(a * cf - b * cr) / (p.mass * V) - V,
+      -(a * cf - b * cr) / (p.yaw_inertia * V), -(a * a * cf + b * b * cr) / (p.yaw_inertia * V);
+  const Eigen::Vector2cd lambda = Eigen::EigenSolver<Eigen::Matrix2d>(A).eigenvalues();
+  auto amplification = [&](double h) {
+    double worst = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      const std::complex<double> z = h * lambda[i];
+      worst =
+          std::max(worst, std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0));
+    }
+    return worst;
+  };
+  EXPECT_NEAR(amplification(limit), 1.0, 1e-6);
+  EXPECT_LT(amplification(0.99 * limit), 1.0);
+  EXPECT_GT(amplification(1.01 * limit), 1.0);
+  for (double dt : {0.5, 100.0}) {
+    SimulationOptions options;
+    options.dt = dt;
+    try {
+      simulateLinear(referenceCar(), m, options);
+      ADD_FAILURE() << "ran at dt = " << dt;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("beyond the linear model's stability limit"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  SimulationOptions inside;
+  inside.dt = 0.9 * largestStableLinearStep(p, m.initial_speed - 1.0);  // a margin for speed
+  inside.output_interval = 0.0;
+  const SimulationResult r = simulateLinear(referenceCar(), m, inside);
+  for (double v : r.column("speed_mps")) EXPECT_LT(v, 1.01 * m.initial_speed);
+}
+
 TEST(StepSize, PapersStepsAreStableAndAccurate) {
   for (const char* model : {"1", "2", "3", "4"}) {
     const SimulationResult& reference = run(model, IntegratorKind::Adaptive, 1e-3);

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 #include <string>
 
@@ -48,11 +50,73 @@ LinearModelParameters linearModelParameters(const VehicleSpec& spec) {
   return p;
 }
 
+namespace {
+
+/// The eigenvalues of the lateral dynamics [v̇; ṙ] = A [v; r] at speed V (the bicycle
+/// model of docs/vehicle-models.md, tyre forces F = −C α).
+std::array<std::complex<double>, 2> lateralEigenvalues(const LinearModelParameters& p, double V) {
+  const double a = p.front_distance, b = p.rear_distance, cf = p.front_cornering,
+               cr = p.rear_cornering;
+  const double a11 = -(cf + cr) / (p.mass * V), a12 = -(a * cf - b * cr) / (p.mass * V) - V,
+               a21 = -(a * cf - b * cr) / (p.yaw_inertia * V),
+               a22 = -(a * a * cf + b * b * cr) / (p.yaw_inertia * V);
+  const double half_trace = 0.5 * (a11 + a22), det = a11 * a22 - a12 * a21;
+  const std::complex<double> root = std::sqrt(std::complex<double>(half_trace * half_trace - det));
+  return {half_trace + root, half_trace - root};
+}
+
+std::string eigenvalueText(const std::array<std::complex<double>, 2>& eigenvalues) {
+  const std::complex<double>& l = eigenvalues[0];
+  if (l.imag() == 0.0) return fmt::format("{:.3g} and {:.3g}", l.real(), eigenvalues[1].real());
+  return fmt::format("{:.3g} ± {:.3g}i", l.real(), std::abs(l.imag()));
+}
+
+bool rk4Stable(const std::array<std::complex<double>, 2>& eigenvalues, double h) {
+  for (const std::complex<double>& lambda : eigenvalues) {
+    const std::complex<double> z = h * lambda;
+    if (std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0) > 1.0 + 1e-12)
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double largestStableLinearStep(const LinearModelParameters& p, double speed) {
+  const auto eigenvalues = lateralEigenvalues(p, speed);
+  // RK4 is stable near the origin for these decaying modes; grow h to the first unstable
+  // step, then bisect (the region's boundary is crossed once along each ray here).
+  double stable = 0.0, unstable = 1e-4;
+  while (rk4Stable(eigenvalues, unstable) && unstable < 1e6) {
+    stable = unstable;
+    unstable *= 2.0;
+  }
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (stable + unstable);
+    (rk4Stable(eigenvalues, mid) ? stable : unstable) = mid;
+  }
+  return stable;
+}
+
 SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver,
                                 const SimulationOptions& options) {
   checkSimulationOptions(options);
   const LinearModelParameters p = linearModelParameters(spec);
   const double dt = options.integrator == IntegratorKind::Adaptive ? 1e-3 : options.dt;
+  {
+    // The modes are fastest at the lowest speed: the end of a coast-down.
+    const double g_rr = maneuver.speed_hold ? 0.0 : p.rolling_resistance * 9.80665;
+    const double lowest_speed = maneuver.initial_speed - g_rr * maneuver.duration;
+    if (lowest_speed > 0.0) {
+      const double limit = largestStableLinearStep(p, lowest_speed);
+      if (dt > limit)
+        throw std::invalid_argument(fmt::format(
+            "the step {:g} s is beyond the linear model's stability limit: RK4 is stable up to "
+            "{:.3g} s for its lateral modes at {:.3g} m/s (eigenvalues {} 1/s), and a larger "
+            "step gives plausible-looking nonsense; use a smaller step",
+            dt, limit, lowest_speed, eigenvalueText(lateralEigenvalues(p, lowest_speed))));
+    }
+  }
   const double interval = options.output_interval > 0.0 ? options.output_interval : dt;
   const double g = 9.80665;
   SimulationResult result;

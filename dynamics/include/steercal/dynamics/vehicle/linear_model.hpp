@@ -25,8 +25,14 @@ struct LinearModelParameters {
 
 LinearModelParameters linearModelParameters(const VehicleSpec& spec);
 
+/// The largest RK4 step that is stable for the lateral dynamics at `speed` (m/s): the
+/// largest h with |R(hλ)| ≤ 1 for both eigenvalues λ of the 2×2 system matrix, where
+/// R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 is RK4's amplification factor.
+double largestStableLinearStep(const LinearModelParameters& p, double speed);
+
 /// Fixed-step RK4 at options.dt (the adaptive choice uses 1 ms steps); the output channels
-/// of simulate().
+/// of simulate(). A step beyond largestStableLinearStep at the run's lowest speed is
+/// refused (std::invalid_argument): the run would otherwise give plausible-looking nonsense.
 SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver,
                                 const SimulationOptions& options);
 
