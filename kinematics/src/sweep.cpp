@@ -4,14 +4,13 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+
+#include "steercal/common/file_bytes.hpp"
 
 namespace steercal {
 namespace {
@@ -327,13 +326,13 @@ int indexOn(const SweepAxis& axis, double value) {
 }  // namespace
 
 SweepResult readSweepCsv(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
-    throw SweepFileError("sweep table " + path.string() +
-                         ": cannot be opened: " + std::strerror(errno));
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parseSweepCsv(text.str(), path.string());
+  std::string text;
+  try {
+    text = readFileBytes(path);  // a directory or a device is refused with the path
+  } catch (const FileReadError& e) {
+    throw SweepFileError(std::string("sweep table ") + e.what());
+  }
+  return parseSweepCsv(text, path.string());
 }
 
 SweepResult parseSweepCsv(const std::string& text, const std::string& source) {

@@ -198,6 +198,22 @@ void expectReadError(const std::string& text, std::initializer_list<std::string>
   }
 }
 
+// A directory given as the sweep used to fail inside the stream with
+// "basic_filebuf::underflow error reading the file", naming no file.
+TEST(SweepCsv, ADirectoryIsRefusedNamingIt) {
+  const auto dir = scratchFile("not_a_table");
+  std::filesystem::create_directories(dir);
+  try {
+    readSweepCsv(dir);
+    ADD_FAILURE() << "accepted";
+  } catch (const SweepFileError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(dir.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("Is a directory"), std::string::npos) << message;
+    EXPECT_EQ(message.find("basic_filebuf"), std::string::npos) << message;
+  }
+}
+
 TEST(SweepCsv, MalformedTablesAreRejectedWithLineColumnAndValue) {
   const std::string good = sweepText();
   std::string bad_number = good;
