@@ -1,6 +1,7 @@
 #include "steercal/common/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -42,9 +43,12 @@ fs::path followLinks(fs::path path) {
 
 enum class Destination { RegularOrNew, WriteThrough };
 
+/// What the path is, its links followed by the kernel (so /dev/stdout, a link into /proc
+/// that names a pipe, is the pipe).
 Destination classify(const fs::path& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
+  if (ec && status.type() != fs::file_type::not_found) fail("examine the output", path, ec.value());
   switch (status.type()) {
     case fs::file_type::not_found:
     case fs::file_type::regular:
@@ -119,9 +123,13 @@ int openOutput(const fs::path& path, int flags) {
 
 }  // namespace
 
-AtomicOutputFile::AtomicOutputFile(std::filesystem::path target)
-    : destination_(followLinks(std::move(target))), stream_(nullptr) {
-  if (classify(destination_) == Destination::WriteThrough) {
+AtomicOutputFile::AtomicOutputFile(std::filesystem::path target) : stream_(nullptr) {
+  // A device or FIFO is opened by the path given; only a file to be replaced has its links
+  // followed by hand, to find the directory its temporary goes in.
+  const Destination kind = classify(target);
+  destination_ =
+      kind == Destination::WriteThrough ? std::move(target) : followLinks(std::move(target));
+  if (kind == Destination::WriteThrough) {
     const int fd = openOutput(destination_, 0);
     if (fd < 0) fail("open the output", destination_, errno);
     buffer_ = std::make_unique<DescriptorBuffer>(fd);
@@ -135,6 +143,12 @@ AtomicOutputFile::AtomicOutputFile(std::filesystem::path target)
       fail("create output file", temporary_, error);
     }
     buffer_ = std::make_unique<DescriptorBuffer>(fd);
+    // The replacement keeps the replaced file's permissions (and owner, where allowed).
+    struct stat existing {};
+    if (::stat(destination_.c_str(), &existing) == 0) {
+      ::fchmod(fd, existing.st_mode & 07777);
+      [[maybe_unused]] const int owner = ::fchown(fd, existing.st_uid, existing.st_gid);
+    }
   }
   stream_.rdbuf(buffer_.get());
 }

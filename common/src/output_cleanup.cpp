@@ -13,6 +13,10 @@ namespace {
 // Enough for every file a command writes at once (a pipeline stage writes a handful).
 constexpr int kSlots = 256;
 
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler reads these flags");
+
+// Outputs are opened and committed by the main thread only (the worker pools compute), so
+// a slot is never reused while the handler may be reading it on another thread.
 struct Slot {
   std::atomic<bool> used{false};   // claimed by a writer
   std::atomic<bool> ready{false};  // path complete: the handler may unlink it
@@ -36,7 +40,16 @@ void removeTemporariesOnSignals() {
   struct sigaction action {};
   action.sa_handler = removeTemporariesAndReraise;
   sigemptyset(&action.sa_mask);
-  for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(signal_number, &action, nullptr);
+  for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction inherited {};
+    ::sigaction(signal_number, nullptr, &inherited);
+    // A signal the parent ignores stays ignored (nohup, a background job's SIGINT).
+    if (inherited.sa_handler == SIG_IGN) continue;
+    ::sigaction(signal_number, &action, nullptr);
+  }
+  // A FIFO whose reader went away: the write fails with EPIPE, which the output reports,
+  // instead of the process dying with its temporaries on disk.
+  ::signal(SIGPIPE, SIG_IGN);
 }
 
 int registerTemporary(const std::filesystem::path& path) {

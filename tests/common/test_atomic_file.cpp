@@ -107,6 +107,7 @@ TEST(AtomicFile, ACharacterDeviceIsWrittenThroughAndNeverReplaced) {
 }
 
 TEST(AtomicFile, AFullDeviceIsAnErrorNamingItAndTheReason) {
+  if (!std::filesystem::is_character_file("/dev/full")) GTEST_SKIP() << "no /dev/full here";
   const std::string error =
       errorOf([] { writeFileAtomically("/dev/full", std::string(1 << 16, 'x')); });
   EXPECT_NE(error.find("/dev/full"), std::string::npos) << error;
@@ -124,6 +125,43 @@ TEST(AtomicFile, AFifoIsWrittenThroughToItsReader) {
   reader.join();
   EXPECT_EQ(received, "through the pipe\n");
   EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+}
+
+// Writing to /dev/stdout (a link into /proc) when stdout is a pipe: the pipe is written,
+// never a temporary beside a /proc path, and a file that replaces another keeps its mode.
+TEST(AtomicFile, DevStdoutOnAPipeIsWrittenThroughAndModesAreKept) {
+  int ends[2];
+  ASSERT_EQ(::pipe(ends), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::dup2(ends[1], STDOUT_FILENO);
+    ::close(ends[0]);
+    ::close(ends[1]);
+    try {
+      writeFileAtomically("/dev/stdout", "to the pipe\n");
+    } catch (...) {
+      ::_exit(2);
+    }
+    ::_exit(0);
+  }
+  ::close(ends[1]);
+  std::string received;
+  char buffer[256];
+  for (ssize_t n; (n = ::read(ends[0], buffer, sizeof buffer)) > 0;)
+    received.append(buffer, static_cast<std::size_t>(n));
+  ::close(ends[0]);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  EXPECT_EQ(received, "to the pipe\n");
+  const auto secret = scratch("secret.json");
+  writeFileAtomically(secret, "{}\n");
+  std::filesystem::permissions(
+      secret, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  writeFileAtomically(secret, "{\"new\": 1}\n");
+  EXPECT_EQ(std::filesystem::status(secret).permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
 }
 
 TEST(AtomicFile, ADirectoryOrASocketIsRefusedAndLeftAlone) {
@@ -147,6 +185,7 @@ TEST(AtomicFile, ADirectoryOrASocketIsRefusedAndLeftAlone) {
 }
 
 TEST(OutputFileSet, OneFailingFileLeavesEveryTargetAsItWas) {
+  if (!std::filesystem::is_character_file("/dev/full")) GTEST_SKIP() << "no /dev/full here";
   const auto first = scratch("set_first.json");
   writeFileAtomically(first, "old\n");
   const std::size_t before = filesIn(first.parent_path());
@@ -168,12 +207,16 @@ TEST(OutputCleanup, ASignalDuringAWriteLeavesNoTemporary) {
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    removeTemporariesOnSignals();
-    AtomicOutputFile file(dir / "big.csv");
-    file.stream() << std::string(1 << 20, 'x');
-    file.stream().flush();
-    ::raise(SIGTERM);
-    ::_exit(0);  // not reached: SIGTERM's default action ends the process
+    try {
+      ::signal(SIGTERM, SIG_DFL);  // as a fresh process has it
+      removeTemporariesOnSignals();
+      AtomicOutputFile file(dir / "big.csv");
+      file.stream() << std::string(1 << 20, 'x');
+      file.stream().flush();
+      ::raise(SIGTERM);
+    } catch (...) {
+    }
+    ::_exit(2);  // not reached: SIGTERM's default action ends the process
   }
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);
