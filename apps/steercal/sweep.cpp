@@ -146,16 +146,22 @@ void addSweepCommand(CLI::App& app) {
     std::ostringstream csv;
     writeSweepCsv(result, csv);
     const std::string text = csv.str();
-    AtomicOutputFile table(out), sidecar(sidecarPath(out));
-    table.stream() << text;
-    sidecar.stream() << sweepSidecarText(
-        sidecarOf(*args, sha, sha256OfBytes(text), spec, result, options));
-    table.sync();
-    sidecar.sync();
-    table.commit();
-    sidecar.commit();
-    std::cout << "wrote " << out.string() << " (" << result.points.size() << " rows, "
-              << result.okCount() << " ok) and " << sidecarPath(out).string() << '\n';
+    OutputFileSet outputs;
+    outputs.add(out) << text;
+    // A device or FIFO (/dev/stdout) has no directory for the sidecar to sit in, and the
+    // table may be on stdout: the summary then goes to stderr.
+    const bool through = isWrittenThrough(out);
+    if (!through)
+      outputs.add(sidecarPath(out))
+          << sweepSidecarText(sidecarOf(*args, sha, sha256OfBytes(text), spec, result, options));
+    outputs.commit();
+    (through ? std::cerr : std::cout)
+        << "wrote " << out.string() << " (" << result.points.size() << " rows, " << result.okCount()
+        << " ok)"
+        << (through ? std::string(", and no provenance sidecar, since it is a device or FIFO "
+                                  "(fit needs a table file with its sidecar)")
+                    : " and " + sidecarPath(out).string())
+        << '\n';
     if (!args->report.empty()) {
       const auto page =
           report::writeSweepReport(spec, result, {args->vehicle, sha, out.string()}, args->report);

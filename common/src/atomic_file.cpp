@@ -195,6 +195,10 @@ void OutputFileSet::commit() {
   for (auto& file : files_) file->commit();
 }
 
+bool isWrittenThrough(const std::filesystem::path& target) {
+  return classify(target) == Destination::WriteThrough;
+}
+
 void writeFileAtomically(const std::filesystem::path& target, std::string_view contents) {
   AtomicOutputFile file(target);
   file.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));

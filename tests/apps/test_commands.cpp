@@ -115,6 +115,17 @@ TEST(Commands, SweepRefusesAGridAboveItsRowLimitWithTheEstimate) {
             0);
 }
 
+// --out /dev/null used to be replaced by a regular file (as root, /dev/null itself); now it
+// is written through, and no sidecar is put beside it in /dev.
+TEST(Commands, SweepIntoADeviceWritesThroughAndPutsNothingBesideIt) {
+  const CommandRun r = run({"sweep", "--vehicle", kReference, "--rack=-10mm:10mm:3", "--height=0",
+                            "--out", "/dev/null", "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+  EXPECT_FALSE(std::filesystem::exists("/dev/null.json"));
+  EXPECT_NE(r.err.find("no provenance sidecar"), std::string::npos) << r.err;
+}
+
 TEST(Commands, SweepWritesTableAndSidecarWithProvenance) {
   const auto dir = scratchDir();
   const auto csv = dir / "sweep.csv";

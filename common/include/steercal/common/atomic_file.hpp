@@ -64,6 +64,10 @@ class OutputFileSet {
   std::vector<std::unique_ptr<AtomicOutputFile>> files_;
 };
 
+/// True when `target` is a character device or a FIFO (links followed), which an output
+/// writes through rather than replaces; such a target has no directory to put files beside.
+bool isWrittenThrough(const std::filesystem::path& target);
+
 /// Convenience for small files.
 void writeFileAtomically(const std::filesystem::path& target, std::string_view contents);
 
