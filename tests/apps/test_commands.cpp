@@ -396,6 +396,20 @@ TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("mixes fits of different cars"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("mixed_gamma_right.json"), std::string::npos) << r.err;
+
+  // A set with one eq. 19 file among eq. 20 ones (same car, same sweep) is refused too.
+  for (const char* name :
+       {"_delta_left.json", "_gamma_left.json", "_delta_right.json", "_gamma_right.json"})
+    std::filesystem::copy_file(dir / (std::string("eq20") + name),
+                               dir / (std::string("forms") + name));
+  std::filesystem::copy_file(dir / "eq19_gamma_right.json", dir / "forms_gamma_right.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  r = run({"simulate", "--vehicle", kReference, "--model", "4", "--maneuver", maneuver, "--coeffs",
+           (dir / "forms").string(), "--out", (dir / "forms.csv").string()});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("forms_gamma_right.json: form eq19"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("must be one form"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "forms.csv"));
 }
 
 }  // namespace

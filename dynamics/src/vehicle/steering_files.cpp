@@ -40,6 +40,13 @@ std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(
                                         ", but the set's other files are in the " +
                                         fit::frameName(*frame) + " frame");
       frame = file.frame;
+      // One set, one form: an eq. 19 file among eq. 20 ones would steer one wheel with a
+      // different function of different arguments.
+      if (first && file.function.form() != first->function.form())
+        throw fit::CoefficientFileError(
+            path.string() + ": form " + fit::formName(file.function.form()) + ", but " +
+            names[0].string() + " is " + fit::formName(first->function.form()) +
+            ": the four files of a set must be one form");
       // One set, one fit: a set whose files come from different cars or grids (say, half
       // rewritten by an interrupted run) is refused rather than simulated.
       if (!first) {
