@@ -1,5 +1,7 @@
 #include "steercal/bench_file.hpp"
 
+#include "steercal/common/json_optional.hpp"
+
 namespace steercal::cli {
 
 void to_json(nlohmann::json& json, const BenchFile& file) {
@@ -15,10 +17,7 @@ void from_json(const nlohmann::json& json, BenchFile& file) {
   json.at("repeats").get_to(file.repeats);
   json.at("maneuver").get_to(file.maneuver);
   json.at("models").get_to(file.models);
-  file.simbody_model1 =
-      json.contains("simbody_model1")
-          ? std::optional<BenchPeerRecord>(json.at("simbody_model1").get<BenchPeerRecord>())
-          : std::nullopt;
+  file.simbody_model1 = optionalMember<BenchPeerRecord>(json, "simbody_model1");
 }
 
 }  // namespace steercal::cli

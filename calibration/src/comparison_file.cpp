@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "steercal/common/json_optional.hpp"
+
 namespace steercal::calibration {
 
 ComparisonFile comparisonFile(const Comparison& comparison, const dynamics::Maneuver& maneuver) {
@@ -31,8 +33,7 @@ void from_json(const nlohmann::json& json, ChannelErrorRecord& r) {
   json.at("reference_peak").get_to(r.reference_peak);
   json.at("steady_model").get_to(r.steady_model);
   json.at("steady_reference").get_to(r.steady_reference);
-  const nlohmann::json& over = json.at("rms_over_peak");
-  r.rms_over_peak = over.is_null() ? std::nullopt : std::optional<double>(over.get<double>());
+  r.rms_over_peak = optionalValue<double>(json.at("rms_over_peak"));
 }
 
 void to_json(nlohmann::json& json, const ComparisonFile& file) {

@@ -1,5 +1,7 @@
 #include "steercal/calibration/tuning_file.hpp"
 
+#include "steercal/common/json_optional.hpp"
+
 namespace steercal::calibration {
 
 TuningEvaluationRecord tuningEvaluationRecord(const std::vector<dynamics::Maneuver>& maneuvers,
@@ -69,8 +71,7 @@ void to_json(nlohmann::json& json, const TuningEvaluationRecord& e) {
 }
 
 void from_json(const nlohmann::json& json, TuningEvaluationRecord& e) {
-  const nlohmann::json& objective = json.at("objective");
-  e.objective = objective.is_null() ? std::nullopt : std::optional<double>(objective.get<double>());
+  e.objective = optionalValue<double>(json.at("objective"));
   json.at("cases").get_to(e.cases);
 }
 
@@ -88,9 +89,7 @@ void from_json(const nlohmann::json& json, TuningFile& file) {
   json.at("seconds").get_to(file.seconds);
   json.at("parameters").get_to(file.parameters);
   json.at("training").get_to(file.training);
-  file.holdout = json.contains("holdout")
-                     ? std::optional<TuningSetRecord>(json.at("holdout").get<TuningSetRecord>())
-                     : std::nullopt;
+  file.holdout = optionalMember<TuningSetRecord>(json, "holdout");
 }
 
 }  // namespace steercal::calibration
