@@ -14,10 +14,12 @@
 #include <numbers>
 #include <optional>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 #include "spec_fields.hpp"
 #include "steercal/common/units.hpp"
+#include "steercal/kinematics/characteristics.hpp"
 #include "steercal/kinematics/corner_solver.hpp"
 
 namespace steercal {
@@ -29,6 +31,22 @@ constexpr double kLengthTolerance = 1e-4;    // m; given lengths vs the hardpoin
 constexpr double kRelativeTolerance = 1e-9;  // rounding allowance on inertia inequalities
 constexpr double kMaxAlignment = 10.0 * kRadiansPerDegree;
 constexpr double kMaxLcaRotationRange = 45.0 * kRadiansPerDegree;
+
+// Plausible ranges of the fields outside the plain-number tables (spec_fields.hpp).
+constexpr double kMaxCoordinate = 50.0;  // m
+constexpr fields::PlausibleRange kSpringRange{
+    100.0, 1e7, "road-vehicle springs have 1e4-3e5 N/m; a stiffer one is a rigid link"};
+constexpr fields::PlausibleRange kDamperRange{0.0, 1e6, "road-vehicle dampers have 1e3-3e4 N·s/m"};
+constexpr fields::PlausibleRange kBumpStopRange{
+    0.0, 1e8, "a bump stop is at most a few hundred times as stiff as its spring"};
+constexpr fields::PlausibleRange kChassisMass{20.0, 1e5,
+                                              "from a kart's chassis to a heavy truck's"};
+constexpr fields::PlausibleRange kPartMass{
+    0.01, 1e3, "suspension parts weigh from grams to a truck axle's hundreds of kilograms"};
+constexpr fields::PlausibleRange kAxleMass{1.0, 1e4, "from a kart's axle to a truck's"};
+constexpr fields::PlausibleRange kWheelMass{0.1, 2e3, "from a kart's wheel to a truck's"};
+// sqrt(I/m): 1.3 m for the reference chassis, 0.07 m for its knuckle.
+constexpr double kMinGyrationRadius = 1e-3, kMaxGyrationRadius = 10.0;  // m
 
 /// Concatenates strings, string views and literals.
 template <typename... Parts>
@@ -125,10 +143,15 @@ class Checks {
     }
   }
 
-  void nonNegative(const std::string& field, double value, std::string_view unit) {
-    if (!(std::isfinite(value) && value >= 0.0)) {
-      add(field, withUnit(general(value), unit), "a finite value >= 0");
-    }
+  /// A positive value inside its plausible range (a zero `low` only asks for > 0).
+  void plausible(const std::string& field, double value, std::string_view unit,
+                 const fields::PlausibleRange& range) {
+    const bool above_low = range.low == 0.0 ? value > 0.0 : value >= range.low;
+    if (above_low && value <= range.high) return;
+    const std::string low = range.low == 0.0 ? std::string("above 0")
+                                             : cat("from ", withUnit(general(range.low), unit));
+    add(field, withUnit(general(value), unit),
+        cat(low, " to ", withUnit(general(range.high), unit), ": ", range.reason));
   }
 
   void belowMagnitude(const std::string& field, double angle, double limit) {
@@ -138,12 +161,27 @@ class Checks {
   }
 
   void finitePoint(const std::string& field, const Vec3& p) {
-    if (!p.allFinite()) add(field, pointText(p), "finite coordinates");
+    if (!p.allFinite()) {
+      add(field, triple(p) + " m", "finite coordinates");
+    } else if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
+      add(field, triple(p) + " m",
+          cat("coordinates within ", general(kMaxCoordinate),
+              " m of the chassis origin: a vehicle is smaller than that"));
+    }
+  }
+
+  /// A finite value >= 0 up to `high`, for the elements a car may leave out (zero).
+  void nonNegativeUpTo(const std::string& field, double value, std::string_view unit, double high,
+                       std::string_view reason) {
+    if (std::isfinite(value) && value >= 0.0 && value <= high) return;
+    add(field, withUnit(general(value), unit),
+        cat("0 to ", withUnit(general(high), unit), ": ", reason));
   }
 
   /// Symmetric positive definite, and each principal moment at most the sum of the other
   /// two, which every real mass distribution satisfies.
-  void inertia(const std::string& field, const Mat3& tensor) {
+  /// `mass`, when it is plausible, also bounds the radii of gyration.
+  void inertia(const std::string& field, const Mat3& tensor, std::optional<double> mass) {
     if (!tensor.allFinite()) {
       add(field, "non-finite elements", "a finite tensor");
       return;
@@ -162,19 +200,46 @@ class Checks {
       // Eigenvalues come sorted, so only the largest can break the inequality.
       add(field, value,
           "each principal moment at most the sum of the other two (triangle inequality)");
+    } else {
+      if (mass) gyrationRadii(field, value, moments[0], moments[2], *mass);
     }
   }
 
-  void body(const std::string& path, const RigidBodySpec& b, Side side = Side::Left) {
-    positive(path + ".mass" + sideNote(side), b.mass, "kg");
+  /// The radii of gyration sqrt(I/m) of a body's smallest and largest moments.
+  void gyrationRadii(const std::string& field, const std::string& value, double smallest,
+                     double largest, double mass) {
+    const double low = std::sqrt(smallest / mass), high = std::sqrt(largest / mass);
+    if (low >= kMinGyrationRadius && high <= kMaxGyrationRadius) return;
+    add(field,
+        cat(value, " with mass ", general(mass), " kg: radii of gyration ", general(low), " to ",
+            general(high), " m"),
+        cat("radii of gyration sqrt(I/m) from ", general(kMinGyrationRadius), " to ",
+            general(kMaxGyrationRadius),
+            " m: a body's mass lies millimetres to metres from its "
+            "centre of mass"));
+  }
+
+  void body(const std::string& path, const RigidBodySpec& b, const fields::PlausibleRange& mass,
+            Side side = Side::Left) {
+    const std::size_t before = problems.size();
+    plausible(path + ".mass" + sideNote(side), b.mass, "kg", mass);
+    const bool mass_plausible = problems.size() == before;
     finitePoint(path + ".cg" + sideNote(side), b.cg);
-    inertia(path + ".inertia" + sideNote(side), b.inertia);
+    inertia(path + ".inertia" + sideNote(side), b.inertia,
+            mass_plausible ? std::optional(b.mass) : std::nullopt);
   }
 
   void wheel(const std::string& path, const WheelInertiaSpec& w) {
-    positive(path + ".mass", w.mass, "kg");
+    const std::size_t before = problems.size();
+    plausible(path + ".mass", w.mass, "kg", kWheelMass);
     positive(path + ".spin_inertia", w.spin_inertia, "kg·m²");
     positive(path + ".transverse_inertia", w.transverse_inertia, "kg·m²");
+    if (problems.size() == before) {
+      const std::string value = cat("spin ", general(w.spin_inertia), ", transverse ",
+                                    general(w.transverse_inertia), " kg·m²");
+      gyrationRadii(path + ".spin_inertia", value, std::min(w.spin_inertia, w.transverse_inertia),
+                    std::max(w.spin_inertia, w.transverse_inertia), w.mass);
+    }
     // The triangle inequality of an axisymmetric body.
     if (w.spin_inertia - 2.0 * w.transverse_inertia > kRelativeTolerance * w.spin_inertia) {
       add(path + ".transverse_inertia",
@@ -191,6 +256,30 @@ class Checks {
       finitePoint(c.field(static_cast<P>(i)), c.all()[i]);
     }
     return problems.size() == before;
+  }
+
+  /// Every hardpoint on its own side's half of the car: a point copied from the other side
+  /// (y not mirrored) folds the corner through the centre plane, and its kingpin and scrub
+  /// come out absurd rather than wrong by a little.
+  template <typename P>
+  void onItsSide(const CornerPoints<P>& c, Side side) {
+    for (std::size_t i = 0; i < c.all().size(); ++i) {
+      if (c.all()[i].y() * sideSign(side) >= 0.0) continue;
+      add(c.field(static_cast<P>(i)), pointText(c.all()[i]),
+          "a point on its own side of the car (y >= 0 on the left, y <= 0 on the right): a "
+          "point of the other side mirrors the corner through the centre plane");
+    }
+  }
+
+  /// An arm's outer joint farther from the centre plane than its inner one.
+  template <typename P>
+  void outboardOf(const CornerPoints<P>& c, P outer, P inner, Side side) {
+    const double margin = (c[outer].y() - c[inner].y()) * sideSign(side);
+    if (margin > 0.0) return;
+    add(c.field(outer),
+        cat(pointText(c[outer]), ", ", metres(-margin), " inboard of ", pointName(inner)),
+        cat("outboard of ", pointName(inner),
+            ": an arm reaches out from the chassis to the wheel"));
   }
 
   /// `b` more than 1 mm from `a`; returns whether it is.
@@ -267,6 +356,12 @@ std::vector<ValidationProblem> checkFrontCorner(const FrontCornerSpec& corner, S
   const CornerPoints<FrontPoint> c(corner.points, sideKey("front.hardpoints", side));
   checks.alignment(sideKey("front.alignment", side), corner.alignment);
   if (!checks.finitePoints(c)) return checks.problems;
+  checks.onItsSide(c, side);
+  for (const auto& [inner, outer] :
+       {std::pair{LCA_F, LCA_U}, std::pair{LCA_B, LCA_U}, std::pair{UCA_F, UCA_U},
+        std::pair{UCA_B, UCA_U}, std::pair{TIEROD_C, TIEROD_U}}) {
+    checks.outboardOf(c, outer, inner, side);
+  }
 
   const bool lca_axis = checks.separated(c, LCA_F, LCA_B, "leave the LCA axis undefined");
   const bool uca_axis = checks.separated(c, UCA_F, UCA_B, "leave the UCA axis undefined");
@@ -288,6 +383,7 @@ std::vector<ValidationProblem> checkRearCorner(const RearCornerSpec& corner, Sid
   const CornerPoints<RearPoint> c(corner.points, sideKey("rear.hardpoints", side));
   checks.alignment(sideKey("rear.alignment", side), corner.alignment);
   if (!checks.finitePoints(c)) return checks.problems;
+  checks.onItsSide(c, side);
 
   if (checks.separated(c, LOWER_LINK_C, LOWER_LINK_A, "leave the lower link without length")) {
     checks.lengthMatches(c, LOWER_LINK_C, LOWER_LINK_A, sideKey("rear.lower_link_length", side),
@@ -304,23 +400,58 @@ std::vector<ValidationProblem> checkRearCorner(const RearCornerSpec& corner, Sid
 
 void checkSprings(Checks& checks, const std::string& path, const SpringSpec& spring,
                   const DamperSpec& damper, const std::optional<BumpStopSpec>& bump_stop) {
-  checks.positive(path + ".spring.stiffness", spring.stiffness, "N/m");
-  checks.positive(path + ".damper.damping", damper.damping, "N·s/m");
+  checks.plausible(path + ".spring.stiffness", spring.stiffness, "N/m", kSpringRange);
+  checks.plausible(path + ".damper.damping", damper.damping, "N·s/m", kDamperRange);
   if (bump_stop) {
-    checks.nonNegative(path + ".bump_stop.clearance", bump_stop->clearance, "m");
-    checks.positive(path + ".bump_stop.stiffness", bump_stop->stiffness, "N/m");
+    checks.nonNegativeUpTo(path + ".bump_stop.clearance", bump_stop->clearance, "m", 0.5,
+                           "a suspension travels a few decimetres");
+    checks.plausible(path + ".bump_stop.stiffness", bump_stop->stiffness, "N/m", kBumpStopRange);
   }
 }
 
 void checkSteering(Checks& checks, const SteeringSpec& steering) {
-  for (const auto& [key, unit, member] : fields::kSteering) {
-    checks.positive(cat("steering.", key), steering.*member, unit);
+  for (const auto& f : fields::kSteering) {
+    checks.plausible(cat("steering.", f.key), steering.*f.member, f.unit, f.range);
   }
 }
 
 void checkTyre(Checks& checks, const std::string& path, const TyreSpec& tyre) {
-  for (const auto& [key, unit, member] : fields::kTyre) {
-    checks.positive(cat(path, ".", key), tyre.*member, unit);
+  for (const auto& f : fields::kTyre) {
+    checks.plausible(cat(path, ".", f.key), tyre.*f.member, f.unit, f.range);
+  }
+}
+
+/// Solved at design, the corner must show the file's toe and camber: loops that close on
+/// another branch (a tie rod whose inner point lies on the kingpin axis, say) give a pose
+/// that assembles but is not the car's. And the rack must steer the wheel.
+void checkSolvedDesign(std::vector<ValidationProblem>& problems, const VehicleSpec& spec,
+                       const CornerGeometry& g, Side side) {
+  using Jet2 = ceres::Jet<double, 2>;  // seeds: 0 -> r, 1 -> z
+  CornerSolver solver(g);
+  const CornerCharacteristics<Jet2> c =
+      characteristics(g, solver.solve(Jet2(0.0, 0), Jet2(0.0, 1)), 0.0);
+  const Alignment& file = spec.front.corner(side).alignment;
+  constexpr double kTolerance = 1e-3 * kRadiansPerDegree;
+  const std::string alignment = sideKey("front.alignment", side);
+  for (const auto& [key, solved, given] :
+       {std::tuple{".toe_deg", c.toe.a, file.toe},
+        std::tuple{".camber_deg", c.gamma_chassis.a, file.camber}}) {
+    if (std::abs(solved - given) <= kTolerance) continue;
+    problems.push_back({alignment + key,
+                        cat(degrees(given), " in the file, ", degrees(solved), " solved"),
+                        "the solved design pose's value within 0.001 deg: the corner's loops close "
+                        "in another pose than the file's (check the tie rod's points)"});
+  }
+  constexpr double kMinSteerOverTravel = 5.0 * kRadiansPerDegree;
+  const double steer_per_rack = c.delta_chassis.v[0];  // rad/m
+  const double travel = spec.steering.rack_travel;
+  if (!(std::abs(steer_per_rack) * travel >= kMinSteerOverTravel)) {
+    problems.push_back(
+        {sideKey("front.hardpoints", side) + ".TIEROD_C",
+         cat(general(steer_per_rack), " rad/m, ", degrees(std::abs(steer_per_rack) * travel),
+             " over the rack's travel of ", metres(travel)),
+         "a steering gain d(delta)/dr that turns the wheel at least 5 deg over the "
+         "rack's travel: the rack barely steers this wheel"});
   }
 }
 
@@ -365,6 +496,7 @@ std::vector<ValidationProblem> checkFrontAssembly(const VehicleSpec& spec, Side 
                         "an LCA whose ball joint moves monotonically up and down over its rotation "
                         "range (it reaches its highest or lowest point inside the range)"});
   }
+  if (problems.empty()) checkSolvedDesign(problems, spec, g, side);
   return problems;
 }
 
@@ -381,7 +513,8 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
   }
   checkSprings(checks, "front", front.spring, front.damper, front.bump_stop);
   // Zero is allowed: a car without a bar.
-  checks.nonNegative("front.anti_roll_bar.stiffness", front.anti_roll_bar.stiffness, "N·m/rad");
+  checks.nonNegativeUpTo("front.anti_roll_bar.stiffness", front.anti_roll_bar.stiffness, "N·m/rad",
+                         1e6, "car anti-roll bars have 1e2-1e5 N·m/rad");
 
   checkSteering(checks, spec.steering);
 
@@ -390,7 +523,7 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
   checkSprings(checks, "rear", rear.spring, rear.damper, rear.bump_stop);
 
   const MassSpec& m = spec.masses;
-  checks.body("bodies.chassis", m.chassis);
+  checks.body("bodies.chassis", m.chassis, kChassisMass);
   struct SideBody {
     std::string_view key;
     std::array<RigidBodySpec, 2> MassSpec::*member;
@@ -400,11 +533,11 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
   for (const auto& [key, member] : kSideBodies) {
     checks.bothSides([&](Side side) {
       Checks one;
-      one.body(cat("bodies.", key), (m.*member)[sideIndex(side)], side);
+      one.body(cat("bodies.", key), (m.*member)[sideIndex(side)], kPartMass, side);
       return one.problems;
     });
   }
-  checks.body("bodies.rear_axle", m.rear_axle);
+  checks.body("bodies.rear_axle", m.rear_axle, kAxleMass);
   checks.wheel("bodies.front_wheel", m.front_wheel);
   checks.wheel("bodies.rear_wheel", m.rear_wheel);
 

@@ -236,7 +236,7 @@ RearSuspensionSpec readRear(MapView& m) {
 
 SteeringSpec readSteering(MapView& m) {
   SteeringSpec steering;
-  for (const auto& [key, unit, member] : fields::kSteering) m.number(key, unit, steering.*member);
+  for (const auto& f : fields::kSteering) m.number(f.key, f.unit, steering.*f.member);
   return steering;
 }
 
@@ -303,7 +303,7 @@ MassSpec readBodies(MapView& m) {
 
 TyreSpec readTyre(MapView& m) {
   TyreSpec tyre;
-  for (const auto& [key, unit, member] : fields::kTyre) m.number(key, unit, tyre.*member);
+  for (const auto& f : fields::kTyre) m.number(f.key, f.unit, tyre.*f.member);
   return tyre;
 }
 

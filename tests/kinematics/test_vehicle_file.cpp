@@ -322,8 +322,71 @@ TEST(VehicleFileErrors, NaNAndInfinity) {
 TEST(VehicleFileErrors, NegativeMassIsReportedOnce) {
   // The right knuckle is mirrored from the left, so the problem is the left one only.
   const std::string text = edited("mass: 14,", "mass: -14,");
-  expectSingleProblem(
-      text, {at(text, "mass: -14"), "bodies.knuckle.mass: got -14 kg; expected a positive"});
+  expectSingleProblem(text, {at(text, "mass: -14"),
+                             "bodies.knuckle.mass: got -14 kg; expected from 0.01 kg to 1000 kg"});
+}
+
+// Values no road vehicle has are refused with the range and its reason; simulate used to
+// fail on NaN instead.
+TEST(VehicleFileErrors, ValuesOutsideTheirPlausibleRangeAreRefusedWithTheReason) {
+  const std::string heavy = edited("mass: 1280,", "mass: 1e300,");
+  expectSingleProblem(heavy, {at(heavy, "mass: 1e300"), "bodies.chassis.mass: got 1e+300 kg",
+                              "expected from 20 kg to 100000 kg", "heavy truck"});
+  const std::string stiff = edited("spring: {stiffness: 46000}", "spring: {stiffness: 1e308}");
+  expectSingleProblem(stiff, {"front.spring.stiffness: got 1e+308 N/m",
+                              "expected from 100 N/m to 1e+07 N/m", "rigid link"});
+  // A gain typed in mm/rad.
+  const std::string gain = edited("rack_pinion_gain: 0.008", "rack_pinion_gain: 8");
+  expectSingleProblem(gain, {"steering.rack_pinion_gain: got 8 m/rad",
+                             "from 0.001 m/rad to 0.1 m/rad", "per radian of pinion"});
+  // A knuckle of 14 kg with 1e4 kg·m² would have its mass 27 m from its centre.
+  const std::string wide = edited("inertia: {ixx: 0.08, iyy: 0.06, izz: 0.07}",
+                                  "inertia: {ixx: 1e4, iyy: 1e4, izz: 1e4}");
+  expectSingleProblem(wide, {"bodies.knuckle.inertia", "radii of gyration 26.7", "to 10 m"});
+}
+
+// A point at 1e200 m is named with its own value, not reported as -nan on another point.
+TEST(VehicleFileErrors, APointFarFromTheCarIsNamedWithItsValue) {
+  const std::string text =
+      edited("UCA_B:    [-0.105, 0.435,  0.196]", "UCA_B:    [1e200, 0.435,  0.196]");
+  const auto problems = problemsOf(text);
+  EXPECT_EQ(problems.size(), 1u) << joined(problems);
+  EXPECT_TRUE(hasProblem(problems,
+                         {at(text, "UCA_B"), "front.hardpoints.UCA_B: got (1e+200, 0.435, 0.196) m",
+                          "within 50 m of the chassis origin"}));
+  EXPECT_EQ(joined(problems).find("nan"), std::string::npos);
+}
+
+// A right-side point typed into the left corner used to pass, with a kingpin inclination of
+// -78 deg and a scrub radius of 2.2 m.
+TEST(VehicleFileErrors, AHardpointOfTheOtherSideIsRefused) {
+  const std::string ball =
+      edited("LCA_U:    [ 0.013, 0.737, -0.145]", "LCA_U:    [ 0.013, -0.737, -0.145]");
+  EXPECT_TRUE(hasProblem(problemsOf(ball), {at(ball, "LCA_U"), "front.hardpoints.LCA_U",
+                                            "a point on its own side of the car"}));
+  const std::string spindle =
+      edited("SPINDLE:  [ 0.000, 0.768,  0.000]", "SPINDLE:  [ 0.000, -0.768,  0.000]");
+  expectSingleProblem(spindle, {"front.hardpoints.SPINDLE", "on its own side"});
+  const std::string rear =
+      edited("LOWER_LINK_A: [-2.70, 0.55, -0.12]", "LOWER_LINK_A: [-2.70, -0.55, -0.12]");
+  expectSingleProblem(rear, {"rear.hardpoints.LOWER_LINK_A", "on its own side"});
+}
+
+// The tie rod's inner point on the kingpin axis: the rack cannot turn the knuckle about it.
+TEST(VehicleFileErrors, ATieRodOnTheKingpinAxisIsRefused) {
+  // LCA_U + 3 (UCA_U - LCA_U), inboard of TIEROD_U.
+  const std::string text =
+      edited("TIEROD_C: [-0.150, 0.380, -0.048]", "TIEROD_C: [-0.101, 0.566, 0.776]");
+  EXPECT_TRUE(hasProblem(problemsOf(text),
+                         {"front.hardpoints.TIEROD_U", "not aligned with the steering arm"}));
+}
+
+// A tie rod that assembles but barely steers: the rack's travel turns the wheel less than 5 deg.
+TEST(VehicleFileErrors, ARackThatBarelySteersIsRefused) {
+  const std::string text =
+      edited("TIEROD_C: [-0.150, 0.380, -0.048]", "TIEROD_C: [-0.2699, 0.6772, 0.2880]");
+  expectSingleProblem(text, {"front.hardpoints.TIEROD_C", "rad/m",
+                             "over the rack's travel of 0.0745 m", "at least 5 deg"});
 }
 
 TEST(VehicleFileErrors, InertiaNotPositiveDefinite) {
@@ -349,10 +412,14 @@ TEST(VehicleFileErrors, CoincidentLcaAxisPoints) {
 }
 
 TEST(VehicleFileErrors, BallJointOnItsArmAxis) {
-  // Midway between UCA_F and UCA_B.
+  // Midway between UCA_F and UCA_B, which are level in y: the ball joint is on the arm's
+  // axis, and not outboard of its pivots either.
   const std::string text =
       edited("UCA_U:    [-0.025, 0.680,  0.162]", "UCA_U:    [0.0085, 0.435, 0.213]");
-  expectSingleProblem(text, {at(text, "UCA_U"), "front.hardpoints.UCA_U", "UCA axis", "collinear"});
+  const auto problems = problemsOf(text);
+  EXPECT_TRUE(
+      hasProblem(problems, {at(text, "UCA_U"), "front.hardpoints.UCA_U", "UCA axis", "collinear"}));
+  EXPECT_TRUE(hasProblem(problems, {"front.hardpoints.UCA_U", "expected outboard of UCA_F"}));
 }
 
 TEST(VehicleFileErrors, TieRodLengthThatCannotReach) {
@@ -366,8 +433,9 @@ TEST(VehicleFileErrors, TieRodLengthThatCannotReach) {
 // cannot steer the wheel, and the solver could not tell the two assemblies apart.
 TEST(VehicleFileErrors, TieRodAtADeadPointAtDesign) {
   const std::string text =
-      edited("TIEROD_C: [-0.150, 0.380, -0.048]", "TIEROD_C: [ 0.1517, 0.7561, -0.0400]");
+      edited("TIEROD_C: [-0.150, 0.380, -0.048]", "TIEROD_C: [-0.3802, 0.6176, -0.0538]");
   const auto problems = problemsOf(text);
+  EXPECT_EQ(problems.size(), 1u);
   EXPECT_TRUE(
       hasProblem(problems, {"front.hardpoints.TIEROD_U", "not aligned with the steering arm"}))
       << joined(problems);
