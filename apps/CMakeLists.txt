@@ -13,6 +13,7 @@ add_library(steercal_cli
   steercal/output_files.cpp
   steercal/compare.cpp
   steercal/calibration_arguments.cpp
+  steercal/set_vehicle_check.cpp
   steercal/crv.cpp
   steercal/tune.cpp
   steercal/pipeline.cpp

@@ -23,6 +23,7 @@
 #include "steercal/dynamics/vehicle/steering_files.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/output_files.hpp"
+#include "steercal/set_vehicle_check.hpp"
 #include "steercal/simulate_options.hpp"
 
 namespace steercal::cli {
@@ -30,6 +31,7 @@ namespace {
 
 struct BenchArguments {
   std::string vehicle, maneuver, coeffs, out;
+  bool strict = false;
   std::vector<std::string> models;  // empty: every model the inputs allow
   int repeats = 5;
   bool peer = true;
@@ -84,11 +86,16 @@ void addBenchCommand(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::IsMember(modelChoices(false)));
   command->add_flag("!--no-peer", args->peer, "Skip the linear model and the Simbody peer");
+  addStrictOption(*command, args->strict);
   command->callback([args] {
-    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
+    const VehicleSpec& spec = vehicle.spec;
     dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
     std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
-    if (!args->coeffs.empty()) steering = dynamics::loadSteeringFiles(args->coeffs);
+    if (!args->coeffs.empty()) {
+      steering = dynamics::loadSteeringFiles(args->coeffs);
+      checkSetIsForVehicle("bench", args->coeffs, args->vehicle, vehicle, args->strict);
+    }
     std::vector<std::string> models;
     for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
       if (!entry.needs_coefficients || !args->coeffs.empty()) models.emplace_back(entry.name);

@@ -22,6 +22,7 @@
 #include "steercal/common/worker_pool.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/output_files.hpp"
+#include "steercal/set_vehicle_check.hpp"
 #include "steercal/simulate_options.hpp"
 
 namespace steercal::cli {
@@ -92,8 +93,12 @@ void addCompareCommand(CLI::App& app) {
       ->required();
   addModelOptions(*command, args->model);
   command->callback([args] {
-    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
+    const VehicleSpec& spec = vehicle.spec;
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
+    if (!args->model.coeffs.empty())
+      checkSetIsForVehicle("compare", args->model.coeffs, args->vehicle, vehicle,
+                           args->model.strict);
     std::vector<std::string> models = args->models;
     for (const std::string& model : models)
       if (const auto* entry = dynamics::findVehicleModel(model);

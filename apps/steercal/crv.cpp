@@ -15,12 +15,14 @@
 #include "steercal/common/sha256.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/output_files.hpp"
+#include "steercal/set_vehicle_check.hpp"
 
 namespace steercal::cli {
 namespace {
 
 struct CrvArguments {
   std::string vehicle, coeffs, maneuver, out, report;
+  bool strict = false;
   std::vector<double> speeds_kph{40, 60, 80, 100, 120, 140};
   bool same_input = false;
   double dt = 0.01, ay = 3.0;
@@ -76,11 +78,14 @@ void addCrvCommand(CLI::App& app) {
   command->add_flag("--same-input", args->same_input,
                     "Run the maneuver's steering input unchanged at every speed instead");
   command->add_option("--dt", args->dt, "RK4 step of the runs, s")->check(CLI::PositiveNumber);
+  addStrictOption(*command, args->strict);
   command->callback([args] {
-    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
+    const VehicleSpec& spec = vehicle.spec;
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
     calibration::CoefficientSet set =
         readCoefficientSetOfForm(args->coeffs, fit::Form::Eq19, "C_r(V) belongs to eq19");
+    checkSetIsForVehicle("crv", args->coeffs, args->vehicle, vehicle, args->strict);
     calibration::CrvOptions options;
     options.speeds_kph = args->speeds_kph;
     options.hold_lateral_acceleration = !args->same_input;

@@ -14,6 +14,7 @@
 #include "steercal/dynamics/vehicle/simulation.hpp"
 #include "steercal/dynamics/vehicle/steering_files.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
+#include "steercal/set_vehicle_check.hpp"
 #include "steercal/simulate_options.hpp"
 
 namespace steercal::cli {
@@ -46,8 +47,12 @@ void addSimulateCommand(CLI::App& app) {
       },
       "Print the output CSV's channels (name, unit, description) as a Markdown table, and exit");
   command->callback([args] {
-    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
+    const VehicleSpec& spec = vehicle.spec;
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
+    if (!args->model.coeffs.empty())
+      checkSetIsForVehicle("simulate", args->model.coeffs, args->vehicle, vehicle,
+                           args->model.strict);
     const auto start = std::chrono::steady_clock::now();
     const dynamics::SimulationResult result =
         runModel(spec, maneuver, args->model.model, args->model);

@@ -7,6 +7,7 @@
 #include "steercal/commands.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/steering_files.hpp"
+#include "steercal/set_vehicle_check.hpp"
 
 namespace steercal::cli {
 
@@ -47,6 +48,7 @@ void addModelOptions(CLI::App& command, ModelArguments& args) {
   command
       .add_option("--longitudinal", args.longitudinal, "Tyre longitudinal mode: rolling or slip")
       ->check(CLI::IsMember(enumNameList(dynamics::kLongitudinalModeNames)));
+  addStrictOption(command, args.strict);
 }
 
 dynamics::SimulationOptions simulationOptions(const ModelArguments& args) {

@@ -17,6 +17,7 @@ struct ModelArguments {
   double output_dt = 0.0;
   std::string on_range = "warn";
   std::string longitudinal = "rolling";
+  bool strict = false;  // a set fitted to another vehicle file is an error
 };
 
 /// The model names the CLI accepts: the registry's (dynamics/vehicle/model_registry.hpp) and,

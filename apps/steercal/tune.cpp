@@ -20,12 +20,14 @@
 #include "steercal/common/version.hpp"
 #include "steercal/kinematics/vehicle_file.hpp"
 #include "steercal/output_files.hpp"
+#include "steercal/set_vehicle_check.hpp"
 
 namespace steercal::cli {
 namespace {
 
 struct TuneArguments {
   std::string vehicle, coeffs, out, report, algorithm = "bobyqa";
+  bool strict = false;
   std::vector<std::string> train{std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml",
                                  std::string(kDataDirectory) + "/maneuvers/ramp-steer-100kph.yaml"};
   std::vector<std::string> holdout;
@@ -113,10 +115,13 @@ void addTuneCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   command->add_option("--cutoff", args->cutoff_hz, "The penalty's high-pass cut-off, Hz")
       ->check(CLI::PositiveNumber);
+  addStrictOption(*command, args->strict);
   command->callback([args] {
-    const VehicleSpec spec = loadVehicleFile(args->vehicle);
+    const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
+    const VehicleSpec& spec = vehicle.spec;
     calibration::CoefficientSet set = readCoefficientSetOfForm(
         args->coeffs, fit::Form::Eq20, "tuning scales the roll terms of eq20");
+    checkSetIsForVehicle("tune", args->coeffs, args->vehicle, vehicle, args->strict);
     for (double kph : args->speeds_kph)
       if (!(std::isfinite(kph) && kph > 0.0))
         throw CommandError(

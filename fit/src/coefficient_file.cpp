@@ -1,11 +1,14 @@
 #include "steercal/fit/coefficient_file.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
 
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/json_input.hpp"
+#include "steercal/common/units.hpp"
 
 namespace steercal::fit {
 namespace {
@@ -288,6 +291,47 @@ void readValidity(JsonObject& doc, CoefficientFile& file, bool function_read) {
   validity.rejectUnknownKeys();
 }
 
+/// Evenly spaced points of a range, both ends included.
+std::vector<double> rangePoints(const Range& range, int count) {
+  std::vector<double> points(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    points[static_cast<std::size_t>(i)] =
+        range.min + (range.max - range.min) * static_cast<double>(i) / (count - 1);
+  }
+  return points;
+}
+
+/// Over its validity box the function must give a road wheel's angles: no car steers a
+/// wheel beyond 60 deg, nor leans it beyond 30 deg. A coefficient of 1e308 that turned a
+/// wheel to 153 deg is refused here, not met mid-simulation. Checked on a 9 x 9 x 5 grid of
+/// (z, r, phi) and, for eq. 19's speed term, at rest and at 70 m/s.
+void checkPlausibleAngles(JsonObject& fn, const CoefficientFile& file) {
+  const SteeringFunction& f = file.function;
+  const bool steer = file.target == Target::Delta;
+  const double limit = (steer ? 60.0 : 30.0) * kRadiansPerDegree;
+  const Range no_roll{0.0, 0.0};
+  for (const double z : rangePoints(f.z_range, 9)) {
+    for (const double r : rangePoints(f.r_range, 9)) {
+      for (const double phi : rangePoints(f.phi_range.value_or(no_roll), f.phi_range ? 5 : 2)) {
+        for (const double speed : {0.0, 70.0}) {
+          const double angle = f.value(z, r, phi, speed);
+          if (std::abs(angle) <= limit) continue;
+          fn.failHere(
+              "coefficients",
+              fmt::format("{} = {:g} deg at z = {:g} m, r = {:g} m, phi = {:g} rad, "
+                          "V = {:g} m/s",
+                          targetName(file.target), angle * kDegreesPerRadian, z, r, phi, speed),
+              fmt::format("|{}| <= {:g} deg over the validity ranges: no road wheel {} "
+                          "further, so these coefficients are not a fitted car's",
+                          targetName(file.target), limit * kDegreesPerRadian,
+                          steer ? "steers" : "leans"));
+          return;
+        }
+      }
+    }
+  }
+}
+
 void readFit(JsonObject& doc, CoefficientFile& file) {
   JsonObject fit = doc.object("fit");
   set(file.loss, fit.choice("loss", kLossNames));
@@ -375,6 +419,8 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
   fn.rejectUnknownKeys();
   if (function) file.function = *function;
   readValidity(doc, file, function.has_value());
+  // Only a function read whole, with its ranges, can be evaluated.
+  if (function && problems.empty()) checkPlausibleAngles(fn, file);
   readFit(doc, file);
   readSource(doc, file.provenance);
   readCalibration(doc, file.calibration);

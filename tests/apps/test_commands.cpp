@@ -334,6 +334,46 @@ TEST(Commands, CompareWritesErrorTablesAndFigures) {
 
 // crv and tune on a small sweep's functions and a 1.5 s step steer: each writes its set and
 // its report, records the step in the files, and refuses the other form's files.
+// A set records the SHA-256 of the car it was fitted to; another car's file gets a warning,
+// and --strict refuses it before anything is run or written.
+TEST(Commands, ASetFittedToAnotherCarIsWarnedOfAndRefusedUnderStrict) {
+  const auto dir = scratchDir() / "other_car";
+  const auto sweep = dir / "sweep.csv";
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-20mm:20mm:5", "--height=-40mm:40mm:5",
+                 "--roll=-6deg:6deg:3", "--out", sweep.string(), "--quiet"})
+                .code,
+            0);
+  for (const char* target : {"delta", "gamma"})
+    ASSERT_EQ(run({"fit", "--sweep", sweep.string(), "--form", "eq20", "--target", target, "--side",
+                   "both", "--out", (dir / (std::string("c_") + target + ".json")).string()})
+                  .code,
+              0);
+  const std::string compact = std::string(STEERCAL_SOURCE_DIR) + "/data/vehicles/compact.yaml";
+  const std::string maneuver = shortManeuver("m_other.yaml", 0.2).string();
+  const auto out = dir / "run.csv";
+  const std::vector<std::string> simulate = {
+      "simulate", "--vehicle",          compact, "--model", "4",     "--maneuver", maneuver,
+      "--coeffs", (dir / "c").string(), "--dt",  "0.005",   "--out", out.string()};
+  const CommandRun warned = run(simulate);
+  EXPECT_EQ(warned.code, 0) << warned.err;
+  EXPECT_NE(warned.err.find("steercal simulate: warning: coefficient set"), std::string::npos)
+      << warned.err;
+  EXPECT_NE(warned.err.find("was fitted to the vehicle file"), std::string::npos) << warned.err;
+  EXPECT_NE(warned.err.find("--strict refuses this"), std::string::npos) << warned.err;
+  std::filesystem::remove(out);
+  std::vector<std::string> strict = simulate;
+  strict.emplace_back("--strict");
+  const CommandRun refused = run(strict);
+  EXPECT_NE(refused.code, 0);
+  EXPECT_NE(refused.err.find("refused under --strict"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The car it was fitted to passes under --strict, without a word about it.
+  strict[2] = kReference;
+  const CommandRun same = run(strict);
+  EXPECT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(same.err.find("was fitted to"), std::string::npos) << same.err;
+}
+
 TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
   const auto dir = scratchDir() / "calibrate";
   const auto sweep = dir / "sweep.csv";

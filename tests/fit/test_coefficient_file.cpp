@@ -133,6 +133,20 @@ TEST(CoefficientFile, RejectsNaN) {
   expectRejected(text, {"function.coefficients[7].value", "got null", "a finite number"});
 }
 
+// A value of 1e308 is finite, and used to steer a wheel to 153 deg mid-simulation.
+TEST(CoefficientFile, RefusesCoefficientsWhoseAnglesNoWheelReaches) {
+  for (const std::string value : {"1e308", "40"}) {
+    std::string text = coefficientFileText(fittedFile(Form::Eq20));
+    const auto at = text.find("\"value\": ", text.find("\"name\": \"p10\"")) + 9;
+    text.replace(at, text.find_first_of(",\n}", at) - at, value);
+    expectRejected(text, {"function.coefficients: got gamma = ", "deg at z = ",
+                          "expected |gamma| <= 30 deg over the validity ranges",
+                          "no road wheel leans further"});
+  }
+  // The fitted file itself is a car's, and passes.
+  EXPECT_NO_THROW(parseCoefficientFile(coefficientFileText(fittedFile(Form::Eq20)), "good.json"));
+}
+
 TEST(CoefficientFile, RejectsAValidityRangeWithoutZero) {
   std::string text = coefficientFileText(fittedFile(Form::Eq20));
   const auto at = text.find("\"z_m\": [") + 8;
