@@ -3,8 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -93,6 +95,13 @@ void addCrvCommand(CLI::App& app) {
     options.simulation.dt = args->dt;
     const calibration::CrvResult result =
         calibration::fitCrv(spec, set.functions(), maneuver, options);
+    for (const calibration::CrvPoint& p : result.points)
+      if (p.model4_range_warnings > 0)
+        std::cerr << fmt::format(
+            "steercal crv: warning: at {:g} km/h (steering x{:.3g}) Model 4 left its functions' "
+            "validity ranges ({} warnings): C_r there is fitted on extrapolated functions; fit "
+            "them on a wider sweep, or leave this speed out of --speeds\n",
+            p.speed_kph, p.input_scale, p.model4_range_warnings);
     std::string speeds;
     for (double kph : args->speeds_kph)
       speeds += (speeds.empty() ? "" : ",") + fmt::format("{:g}", kph);
@@ -124,8 +133,13 @@ void addCrvCommand(CLI::App& app) {
     for (int k = 0; k < 4; ++k)
       record.parameters.emplace_back("c" + std::to_string(k),
                                      result.c[static_cast<std::size_t>(k)]);
+    const auto [slowest, fastest] =
+        std::minmax_element(result.points.begin(), result.points.end(),
+                            [](const auto& a, const auto& b) { return a.speed_mps < b.speed_mps; });
     for (std::size_t k : {0u, 2u}) {  // the δ files
       set.files[k].function.correction().c = result.c;
+      set.files[k].function.correction().speeds =
+          fit::Range{slowest->speed_mps, fastest->speed_mps};
       set.files[k].calibration.push_back(record);
     }
     const std::filesystem::path out = args->out;

@@ -187,6 +187,7 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19,
               kph, p.input_scale) +
           e.what());
     }
+    p.model4_range_warnings = plain.warning_count;
     p.yaw_error_uncorrected = rmsOverPeak(plain, reference, "yaw_rate_radps");
     p.ay_error_uncorrected = rmsOverPeak(plain, reference, "ay_mps2");
     p.steady_yaw_gain_error_uncorrected =

@@ -70,6 +70,7 @@ std::string coefficientFileText(const CoefficientFile& file) {
                                  : "-C_r(V) * sign(r) * |r| * (1 - exp(-|r|/r0))"},
         {"r0_m", c.r0},
         {"c", Json::array({c.c[0], c.c[1], c.c[2], c.c[3]})}};
+    if (c.speeds) function["correction"]["speed_range_mps"] = rangeJson(*c.speeds);
   }
   Json doc = {{"schema", kCoefficientSchema},
               {"tool", {{"name", "steercal"}, {"version", file.provenance.tool_version}}},
@@ -231,6 +232,16 @@ std::optional<Correction> readCorrection(JsonObject& fn) {
   const auto cs = c.numbers("c", 4, "[c0, c1, c2, c3]");
   if (cs) std::copy(cs->begin(), cs->end(), correction.c.begin());
   ok = ok && cs;
+  if (c.value("speed_range_mps") != nullptr) {  // optional: older files lack it
+    constexpr std::string_view rule = "[min, max] with 0 <= min <= max, in m/s";
+    const auto speeds = c.numbers("speed_range_mps", 2, rule);
+    if (speeds && (*speeds)[0] >= 0.0 && (*speeds)[0] <= (*speeds)[1]) {
+      correction.speeds = Range{(*speeds)[0], (*speeds)[1]};
+    } else {
+      if (speeds) c.fail("speed_range_mps", rule);
+      ok = false;
+    }
+  }
   c.rejectUnknownKeys();
   if (!ok) return std::nullopt;
   return correction;
@@ -301,34 +312,52 @@ std::vector<double> rangePoints(const Range& range, int count) {
   return points;
 }
 
-/// Over its validity box the function must give a road wheel's angles: no car steers a
-/// wheel beyond 60 deg, nor leans it beyond 30 deg. A coefficient of 1e308 that turned a
-/// wheel to 153 deg is refused here, not met mid-simulation. Checked on a 9 x 9 x 5 grid of
-/// (z, r, phi) and, for eq. 19's speed term, at rest and at 70 m/s.
+/// Over its validity box the polynomial must give a road wheel's angles: a wheel turned 90
+/// deg rolls sideways, and one leaning 45 deg stands on its sidewall; no linkage reaches
+/// either (a car steers about 40 deg at lock). A coefficient of 1e308 that turned a wheel to
+/// 153 deg is refused here, not met mid-simulation. Checked on a 9 x 9 x 5 grid of (z, r,
+/// phi). Eq. 19's speed term is checked on its own (checkPlausibleCorrection): over the whole
+/// box it would combine full lock with the fastest speed, which no car drives.
 void checkPlausibleAngles(JsonObject& fn, const CoefficientFile& file) {
-  const SteeringFunction& f = file.function;
+  SteeringFunction polynomial = file.function;
+  polynomial.correction().c = {};
   const bool steer = file.target == Target::Delta;
-  const double limit = (steer ? 60.0 : 30.0) * kRadiansPerDegree;
+  const double limit = (steer ? 90.0 : 45.0) * kRadiansPerDegree;
   const Range no_roll{0.0, 0.0};
-  for (const double z : rangePoints(f.z_range, 9)) {
-    for (const double r : rangePoints(f.r_range, 9)) {
-      for (const double phi : rangePoints(f.phi_range.value_or(no_roll), f.phi_range ? 5 : 2)) {
-        for (const double speed : {0.0, 70.0}) {
-          const double angle = f.value(z, r, phi, speed);
-          if (std::abs(angle) <= limit) continue;
-          fn.failHere(
-              "coefficients",
-              fmt::format("{} = {:g} deg at z = {:g} m, r = {:g} m, phi = {:g} rad, "
-                          "V = {:g} m/s",
-                          targetName(file.target), angle * kDegreesPerRadian, z, r, phi, speed),
-              fmt::format("|{}| <= {:g} deg over the validity ranges: no road wheel {} "
-                          "further, so these coefficients are not a fitted car's",
-                          targetName(file.target), limit * kDegreesPerRadian,
-                          steer ? "steers" : "leans"));
-          return;
-        }
+  for (const double z : rangePoints(polynomial.z_range, 9)) {
+    for (const double r : rangePoints(polynomial.r_range, 9)) {
+      for (const double phi :
+           rangePoints(polynomial.phi_range.value_or(no_roll), polynomial.phi_range ? 5 : 2)) {
+        const double angle = polynomial.value(z, r, phi);
+        if (std::abs(angle) <= limit) continue;
+        fn.failHere("coefficients",
+                    fmt::format("{} = {:g} deg at z = {:g} m, r = {:g} m, phi = {:g} rad",
+                                targetName(file.target), angle * kDegreesPerRadian, z, r, phi),
+                    fmt::format("|{}| <= {:g} deg over the validity ranges: no road wheel {} "
+                                "that far, so these coefficients are not a fitted car's",
+                                targetName(file.target), limit * kDegreesPerRadian,
+                                steer ? "steers" : "leans"));
+        return;
       }
     }
+  }
+}
+
+/// C_r(V) changes the steer gain d(delta)/dr by -C_r (docs/calibration.md); a car's gain is
+/// about 10 rad/m, so a change of 100 rad/m is no car's. Checked at rest and over the speeds
+/// the cubic was fitted over (beyond them it is not bounded, and counts as out of range).
+void checkPlausibleCorrection(JsonObject& fn, const Correction& correction) {
+  constexpr double kMaxGainChange = 100.0;  // rad/m
+  std::vector<double> speeds{0.0};
+  if (correction.speeds) speeds = rangePoints(*correction.speeds, 9);
+  for (const double speed : speeds) {
+    const double gain_change = correction.speedFactor(speed);
+    if (std::abs(gain_change) <= kMaxGainChange) continue;
+    fn.failHere("correction.c", fmt::format("C_r = {:g} rad/m at V = {:g} m/s", gain_change, speed),
+                fmt::format("|C_r(V)| <= {:g} rad/m over the fitted speeds: C_r changes the steer "
+                            "gain, which is about 10 rad/m on a car",
+                            kMaxGainChange));
+    return;
   }
 }
 
@@ -420,7 +449,10 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
   if (function) file.function = *function;
   readValidity(doc, file, function.has_value());
   // Only a function read whole, with its ranges, can be evaluated.
-  if (function && problems.empty()) checkPlausibleAngles(fn, file);
+  if (function && problems.empty()) {
+    checkPlausibleAngles(fn, file);
+    checkPlausibleCorrection(fn, file.function.correction());
+  }
   readFit(doc, file);
   readSource(doc, file.provenance);
   readCalibration(doc, file.calibration);

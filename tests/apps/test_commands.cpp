@@ -374,6 +374,37 @@ TEST(Commands, ASetFittedToAnotherCarIsWarnedOfAndRefusedUnderStrict) {
   EXPECT_EQ(same.err.find("was fitted to"), std::string::npos) << same.err;
 }
 
+// Functions fitted over +-10 mm of wheel travel: crv's Model 4 runs leave them at every
+// speed, which it says, speed by speed. The corrected set records the speeds it was fitted
+// over, beyond which C_r(V) is extrapolated.
+TEST(Commands, CrvWarnsOfRunsOutsideTheFunctionsAndRecordsItsSpeeds) {
+  const auto dir = scratchDir() / "crv_narrow";
+  const auto sweep = dir / "sweep.csv";
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-20mm:20mm:9", "--height=-10mm:10mm:5",
+                 "--roll=-6deg:6deg:5", "--out", sweep.string(), "--quiet"})
+                .code,
+            0);
+  for (const char* target : {"delta", "gamma"})
+    ASSERT_EQ(run({"fit", "--sweep", sweep.string(), "--form", "eq19", "--target", target, "--side",
+                   "both", "--out", (dir / (std::string("e_") + target + ".json")).string()})
+                  .code,
+              0);
+  const CommandRun r = run({"crv", "--vehicle", kReference, "--coeffs", (dir / "e").string(),
+                            "--maneuver", shortManeuver("m_crv.yaml", 1.5).string(), "--speeds",
+                            "80,100,140,120", "--out", (dir / "crv").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* speed : {"at 80 km/h", "at 140 km/h"}) {
+    EXPECT_NE(r.err.find(std::string("steercal crv: warning: ") + speed), std::string::npos)
+        << r.err;
+  }
+  EXPECT_NE(r.err.find("fitted on extrapolated functions"), std::string::npos) << r.err;
+  std::ifstream in(dir / "crv_delta_right.json");
+  const auto doc = nlohmann::json::parse(in);
+  const auto& speeds = doc["function"]["correction"]["speed_range_mps"];
+  EXPECT_DOUBLE_EQ(speeds[0].get<double>(), 80.0 / 3.6);
+  EXPECT_DOUBLE_EQ(speeds[1].get<double>(), 140.0 / 3.6);
+}
+
 TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
   const auto dir = scratchDir() / "calibrate";
   const auto sweep = dir / "sweep.csv";

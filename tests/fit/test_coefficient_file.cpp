@@ -26,7 +26,10 @@ CoefficientFile fittedFile(Form form, FormDegrees degrees = {}) {
       options);
   CoefficientFile file;
   file.function = fit.function;
-  if (form == Form::Eq19) file.function.correction().c = {0.1, -0.002, 3e-5, -1e-7};
+  if (form == Form::Eq19) {
+    file.function.correction().c = {0.1, -0.002, 3e-5, -1e-7};
+    file.function.correction().speeds = Range{80.0 / 3.6, 140.0 / 3.6};
+  }
   file.target = Target::Gamma;
   file.side = Side::Right;
   file.statistics = fit.statistics;
@@ -140,9 +143,15 @@ TEST(CoefficientFile, RefusesCoefficientsWhoseAnglesNoWheelReaches) {
     const auto at = text.find("\"value\": ", text.find("\"name\": \"p10\"")) + 9;
     text.replace(at, text.find_first_of(",\n}", at) - at, value);
     expectRejected(text, {"function.coefficients: got gamma = ", "deg at z = ",
-                          "expected |gamma| <= 30 deg over the validity ranges",
-                          "no road wheel leans further"});
+                          "expected |gamma| <= 45 deg over the validity ranges",
+                          "no road wheel leans that far"});
   }
+  // Eq. 19's C_r(V), checked over the speeds it was fitted over.
+  std::string text = coefficientFileText(fittedFile(Form::Eq19));
+  const auto c = text.find("-0.002", text.find("\"c\": ["));
+  text.replace(c, 6, "-1e4");
+  expectRejected(text, {"function.correction.c: got C_r = ", "rad/m at V = 22.2",
+                        "|C_r(V)| <= 100 rad/m over the fitted speeds"});
   // The fitted file itself is a car's, and passes.
   EXPECT_NO_THROW(parseCoefficientFile(coefficientFileText(fittedFile(Form::Eq20)), "good.json"));
 }

@@ -159,6 +159,28 @@ TEST(SteeringFunction, CallsOutsideTheValidityRangesAreCounted) {
   EXPECT_EQ(f.outOfRangeCount(), 0u);
 }
 
+// C_r(V) is a cubic fitted over crv's speeds; beyond them it is extrapolated, and counted.
+TEST(SteeringFunction, SpeedsOutsideTheCorrectionsFittedSpeedsAreCounted) {
+  Correction correction;
+  correction.c = {0.3, 0.02, 0.001, -1e-5};
+  correction.speeds = Range{20.0, 40.0};
+  SteeringFunction f(Form::Eq19, {}, std::vector<double>(7, 0.01), correction);
+  f.z_range = {-0.08, 0.08};
+  f.r_range = {-0.07, 0.07};
+  f.value(0.0, 0.01, 0.0, 20.0);
+  f.value(0.0, 0.01, 0.0, 40.0);
+  EXPECT_EQ(f.outOfRangeCount(), 0u);
+  f.value(0.0, 0.01, 0.0, 45.0);
+  f.value(0.0, 0.01, 0.0, 10.0);
+  EXPECT_EQ(f.outOfRangeCount(), 2u);
+  // Without a correction, the speed plays no part.
+  SteeringFunction plain(Form::Eq19, {}, std::vector<double>(7, 0.01));
+  plain.z_range = f.z_range;
+  plain.r_range = f.r_range;
+  plain.value(0.0, 0.01, 0.0, 90.0);
+  EXPECT_EQ(plain.outOfRangeCount(), 0u);
+}
+
 TEST(SteeringFunction, MirrorImageIsTheOtherWheelsFunction) {
   Correction correction;
   correction.c = {0.2, 0.01, 0, 0};

@@ -40,6 +40,9 @@ struct CrvPoint {
   double yaw_error_corrected = 0.0, ay_error_corrected = 0.0;  // with the cubic C_r(V)
   double steady_yaw_gain_error_uncorrected = 0.0;              // Model 4 / Model 1 − 1, last 20 %
   int model4_runs = 0;
+  // Warnings of the uncorrected Model 4 run leaving its functions' validity ranges: C_r at
+  // this speed is then fitted on extrapolated functions.
+  long model4_range_warnings = 0;
 };
 
 struct CrvResult {

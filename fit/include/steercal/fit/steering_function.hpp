@@ -59,20 +59,23 @@ struct FormDegrees {
 };
 std::vector<Monomial> formMonomials(Form form, const FormDegrees& degrees);
 
+struct Range {
+  double min = 0.0, max = 0.0;
+  bool contains(double x) const { return x >= min && x <= max; }
+};
+
 /// C_r(V)·g(r), the correction term of eq. 19 (docs/calibration.md). Zero until tuning fits c.
 struct Correction {
   std::array<double, 4> c{};  // c0..c3 of C_r(V), rad/m
   double r0 = 1e-3;           // m
   bool literal = false;       // the paper's printed form, r ≥ 0 only
+  // m/s: the speeds `crv` fitted the cubic over; beyond them C_r(V) is extrapolated, and a
+  // call there counts as out of range. Unset in files written before it was recorded.
+  std::optional<Range> speeds;
   double speedFactor(double speed) const {
     return c[0] + speed * (c[1] + speed * (c[2] + speed * c[3]));
   }
   bool active() const { return c[0] != 0.0 || c[1] != 0.0 || c[2] != 0.0 || c[3] != 0.0; }
-};
-
-struct Range {
-  double min = 0.0, max = 0.0;
-  bool contains(double x) const { return x >= min && x <= max; }
 };
 
 struct ValueAndGradient {
