@@ -9,6 +9,7 @@
 #include <string>
 
 #include "steercal/commands.hpp"
+#include "steercal/common/atomic_file.hpp"
 #include "steercal/dynamics/vehicle/channels.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/simulation.hpp"
@@ -53,16 +54,26 @@ void addSimulateCommand(CLI::App& app) {
     if (!args->model.coeffs.empty())
       checkSetIsForVehicle("simulate", args->model.coeffs, args->vehicle, vehicle,
                            args->model.strict);
+    const std::filesystem::path out = args->out;
+    if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+    // The rows stream into the output as they are made, so memory stays flat however long
+    // the run; the file appears only when the run has finished.
+    AtomicOutputFile csv(out);
+    csv.stream() << dynamics::simulationCsvHeader(dynamics::simulationChannels());
+    std::vector<double> last;
+    long rows = 0;
     const auto start = std::chrono::steady_clock::now();
-    const dynamics::SimulationResult result =
-        runModel(spec, maneuver, args->model.model, args->model);
+    const dynamics::SimulationResult result = runModel(
+        spec, maneuver, args->model.model, args->model, [&](const std::vector<double>& row) {
+          csv.stream() << dynamics::simulationCsvRow(row);
+          if (!csv.stream()) csv.sync();  // throws the write's reason (a full disk) at once
+          last = row;
+          ++rows;
+        });
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     printWarnings("steercal simulate: warning: ", result);
-    const std::filesystem::path out = args->out;
-    if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
-    dynamics::writeSimulationCsv(result, out);
-    const auto& last = result.rows.back();
+    csv.commit();
     fmt::print(
         "model {}, {}, {} at dt = {:g} s: {} steps, {} right-hand sides, {} Newton iterations, "
         "{:.3f} s wall\n",
@@ -73,7 +84,7 @@ void addSimulateCommand(CLI::App& app) {
         "at t = {:.3g} s: ay {:.3f} m/s², yaw rate {:.4f} rad/s, roll {:.4f} rad, speed {:.3f} "
         "m/s\n",
         last[0], last[1], last[2], last[4], last[6]);
-    fmt::print("wrote {} ({} rows)\n", out.string().c_str(), result.rows.size());
+    fmt::print("wrote {} ({} rows)\n", out.string().c_str(), rows);
   });
 }
 

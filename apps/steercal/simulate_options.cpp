@@ -49,6 +49,14 @@ void addModelOptions(CLI::App& command, ModelArguments& args) {
       .add_option("--longitudinal", args.longitudinal, "Tyre longitudinal mode: rolling or slip")
       ->check(CLI::IsMember(enumNameList(dynamics::kLongitudinalModeNames)));
   addStrictOption(command, args.strict);
+  command
+      .add_option("--max-steps", args.max_steps,
+                  "Refuse a run of more steps than this (the estimate is checked before it starts)")
+      ->check(CLI::PositiveNumber);
+  command
+      .add_option("--max-rows", args.max_rows,
+                  "Refuse a run of more output rows than this (about 360 bytes of CSV each)")
+      ->check(CLI::PositiveNumber);
 }
 
 dynamics::SimulationOptions simulationOptions(const ModelArguments& args) {
@@ -59,13 +67,16 @@ dynamics::SimulationOptions simulationOptions(const ModelArguments& args) {
   o.output_interval = args.output_dt;
   o.range_policy = *enumValue(dynamics::kRangePolicyNames, args.on_range);
   o.longitudinal = *enumValue(dynamics::kLongitudinalModeNames, args.longitudinal);
+  o.max_steps = args.max_steps;
+  o.max_rows = args.max_rows;
   return o;
 }
 
 dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver,
-                                    const std::string& model, const ModelArguments& args) {
+                                    const std::string& model, const ModelArguments& args,
+                                    const dynamics::RowSink& sink) {
   const dynamics::SimulationOptions options = simulationOptions(args);
-  if (model == "linear") return dynamics::simulateLinear(spec, maneuver, options);
+  if (model == "linear") return dynamics::simulateLinear(spec, maneuver, options, sink);
   const dynamics::VehicleModelEntry* entry = dynamics::findVehicleModel(model);
   if (!entry) throw CommandError("--model '" + model + "': expected " + modelChoiceText(true));
   std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
@@ -76,7 +87,7 @@ dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Man
                          "PREFIX_{delta,gamma}_{left,right}.json");
     steering = dynamics::loadSteeringFiles(args.coeffs);
   }
-  return dynamics::simulate(spec, entry->kind, maneuver, options, steering);
+  return dynamics::simulate(spec, entry->kind, maneuver, options, steering, sink);
 }
 
 void printWarnings(const std::string& prefix, const dynamics::SimulationResult& result) {

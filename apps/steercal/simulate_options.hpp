@@ -18,6 +18,8 @@ struct ModelArguments {
   std::string on_range = "warn";
   std::string longitudinal = "rolling";
   bool strict = false;  // a set fitted to another vehicle file is an error
+  double max_steps = dynamics::SimulationOptions{}.max_steps;
+  double max_rows = dynamics::SimulationOptions{}.max_rows;
 };
 
 /// The model names the CLI accepts: the registry's (dynamics/vehicle/model_registry.hpp) and,
@@ -34,8 +36,10 @@ dynamics::SimulationOptions simulationOptions(const ModelArguments& args);
 
 /// Runs a registered model or "linear"; a model that needs coefficient files reads
 /// args.coeffs (a CommandError if missing).
+/// With a `sink`, the rows go to it (dynamics::simulate).
 dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver,
-                                    const std::string& model, const ModelArguments& args);
+                                    const std::string& model, const ModelArguments& args,
+                                    const dynamics::RowSink& sink = {});
 
 /// A run's warnings on stderr, each after `prefix`, and the count of those not kept (a run
 /// keeps the first SimulationResult::kMaxKeptWarnings).

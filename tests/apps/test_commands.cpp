@@ -315,6 +315,23 @@ TEST(Commands, SimulateRefusesAnOutputIntervalThatIsNotAWholeNumberOfSteps) {
   EXPECT_EQ(even.code, 0) << even.err;
 }
 
+TEST(Commands, SimulateRefusesARunAboveItsStepLimitAndWritesNothing) {
+  const auto out = scratchDir() / "tiny_step.csv";
+  const CommandRun r =
+      run({"simulate", "--vehicle", kReference, "--model", "2", "--maneuver",
+           shortManeuver("m_tiny.yaml", 1.0).string(), "--dt", "1e-9", "--out", out.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is 1e+09 steps; the limit is 1e+08 steps (raise it with --max-steps"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const CommandRun raised = run({"simulate", "--vehicle", kReference, "--model", "2", "--maneuver",
+                                 shortManeuver("m_tiny.yaml", 1.0).string(), "--dt", "0.005",
+                                 "--max-rows", "50", "--out", out.string()});
+  EXPECT_NE(raised.err.find("writes 201 rows"), std::string::npos) << raised.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST(Commands, CompareWritesErrorTablesAndFigures) {
   const auto dir = scratchDir() / "compare";
   const CommandRun r =

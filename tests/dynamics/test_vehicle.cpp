@@ -274,6 +274,56 @@ TEST(StepSize, TheLinearModelRefusesAStepBeyondItsStabilityLimit) {
   for (double v : r.column("speed_mps")) EXPECT_LT(v, 1.01 * m.initial_speed);
 }
 
+// A run's work is estimated before it starts: --dt 1e-9 or a maneuver of 1e9 s used to
+// grow by 150 MB/s until the machine ran out of memory.
+TEST(WorkLimits, ARunAboveItsStepOrRowLimitIsRefusedWithTheEstimate) {
+  Maneuver m = referenceManeuver();
+  SimulationOptions tiny;
+  tiny.dt = 1e-9;
+  const auto refusal = [&](const SimulationOptions& options) {
+    try {
+      simulate(referenceCar(), VehicleModelKind::Model2, m, options);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("ran");
+  };
+  EXPECT_NE(refusal(tiny).find("at a step of 1e-09 s is 5e+09 steps; the limit is 1e+08 steps "
+                               "(raise it with --max-steps"),
+            std::string::npos)
+      << refusal(tiny);
+  SimulationOptions few_rows;
+  few_rows.dt = 0.01;
+  few_rows.max_rows = 100;
+  EXPECT_NE(refusal(few_rows).find("writes 501 rows"), std::string::npos) << refusal(few_rows);
+  m.duration = 1e9;
+  SimulationOptions ordinary;
+  EXPECT_NE(refusal(ordinary).find("1e+12 steps"), std::string::npos) << refusal(ordinary);
+  // The adaptive method's steps are not known in advance: it stops at the limit.
+  m.duration = 1.0;
+  SimulationOptions adaptive;
+  adaptive.integrator = IntegratorKind::Adaptive;
+  adaptive.max_steps = 5;
+  EXPECT_THROW(simulate(referenceCar(), VehicleModelKind::Model2, m, adaptive), SimulationError);
+}
+
+// Rows given to a sink are not kept, so a long run's memory stays flat; they are the rows a
+// kept run would hold, bit for bit.
+TEST(WorkLimits, AStreamedRunKeepsNoRowsAndGivesTheKeptRunsCsv) {
+  Maneuver m = referenceManeuver();
+  m.duration = 0.8;
+  SimulationOptions options;
+  options.dt = 0.005;
+  const SimulationResult kept = simulate(referenceCar(), VehicleModelKind::Model2, m, options);
+  std::string streamed = simulationCsvHeader(simulationChannels());
+  const SimulationResult sunk =
+      simulate(referenceCar(), VehicleModelKind::Model2, m, options, {},
+               [&](const std::vector<double>& row) { streamed += simulationCsvRow(row); });
+  EXPECT_TRUE(sunk.rows.empty());
+  ASSERT_EQ(kept.rows.size(), 161u);
+  EXPECT_EQ(streamed, simulationCsv(kept));
+}
+
 TEST(StepSize, PapersStepsAreStableAndAccurate) {
   for (const char* model : {"1", "2", "3", "4"}) {
     const SimulationResult& reference = run(model, IntegratorKind::Adaptive, 1e-3);

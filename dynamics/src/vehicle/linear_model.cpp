@@ -99,8 +99,9 @@ double largestStableLinearStep(const LinearModelParameters& p, double speed) {
 }
 
 SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver,
-                                const SimulationOptions& options) {
+                                const SimulationOptions& options, const RowSink& sink) {
   checkSimulationOptions(options);
+  checkSimulationWork(maneuver, options);
   const LinearModelParameters p = linearModelParameters(spec);
   const double dt = options.integrator == IntegratorKind::Adaptive ? 1e-3 : options.dt;
   {
@@ -161,7 +162,11 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
       sample.fy_n[w] = 0.5 * (w < 2 ? k.front_force : k.rear_force);
       sample.fz_n[w] = p.wheel_load[w];
     }
-    result.rows.push_back(channelRow(sample));
+    if (sink) {
+      sink(channelRow(sample));
+    } else {
+      result.rows.push_back(channelRow(sample));
+    }
   };
   State s;
   s.speed = maneuver.initial_speed;

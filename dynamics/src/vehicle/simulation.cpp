@@ -245,7 +245,7 @@ namespace {
 
 /// The run through its maneuver, with the output rows every interval.
 SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
-                             const SimulationOptions& options) {
+                             const SimulationOptions& options, const RowSink& sink) {
   const VehicleModelKind kind = run.vehicle().kind;
   SimulationResult result;
   result.columns = simulationChannels();
@@ -261,13 +261,23 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
             fmt::format("Model {}: channel {} is not finite at t = {:.6g} s; state: {}",
                         vehicleModelName(kind), result.columns[c].c_str(), run.state().t,
                         stateText(run.state(), run.system().independent()).c_str()));
-    result.rows.push_back(std::move(row));
+    if (sink) {
+      sink(row);
+    } else {
+      result.rows.push_back(std::move(row));
+    }
   };
   record();
   double next_output = interval;
   const double end = maneuver.duration;
   while (run.state().t < end - 1e-12) {
     run.advance(adaptive ? std::min(end, next_output) : end);
+    if (static_cast<double>(run.statistics().steps) > options.max_steps)
+      throw SimulationError(
+          fmt::format("Model {} stopped at t = {:.6g} s after {} steps, the limit (raise it with "
+                      "--max-steps): the steps averaged {:.3g} s",
+                      vehicleModelName(kind), run.state().t, run.statistics().steps,
+                      run.state().t / static_cast<double>(run.statistics().steps)));
     if (const auto violation = run.rangeViolation()) {
       if (options.range_policy == RangePolicy::Stop) throw SimulationError(*violation);
       ++result.warning_count;
@@ -302,32 +312,69 @@ void checkSimulationOptions(const SimulationOptions& options) {
         options.output_interval, options.dt, options.dt * std::max(1.0, whole)));
 }
 
+SimulationWork estimateSimulationWork(const Maneuver& maneuver, const SimulationOptions& options) {
+  const bool adaptive = options.integrator == IntegratorKind::Adaptive;
+  const double interval =
+      options.output_interval > 0.0 ? options.output_interval : (adaptive ? 0.01 : options.dt);
+  SimulationWork work;
+  work.steps = adaptive ? 0.0 : std::ceil(maneuver.duration / options.dt);
+  work.rows = std::ceil(maneuver.duration / interval) + 1.0;
+  return work;
+}
+
+void checkSimulationWork(const Maneuver& maneuver, const SimulationOptions& options) {
+  const SimulationWork work = estimateSimulationWork(maneuver, options);
+  const std::string run = fmt::format("{:g} s of maneuver ({}) at a step of {:g} s",
+                                      maneuver.duration, maneuver.source, options.dt);
+  if (work.steps > options.max_steps)
+    throw std::invalid_argument(fmt::format(
+        "{} is {:.3g} steps; the limit is {:.3g} steps (raise it with --max-steps, or take a "
+        "larger step)",
+        run, work.steps, options.max_steps));
+  // A row is about 360 bytes of CSV (channels.hpp's columns at 10 digits).
+  if (work.rows > options.max_rows)
+    throw std::invalid_argument(fmt::format(
+        "{} writes {:.3g} rows, about {:.3g} GB of CSV; the limit is {:.3g} rows (raise it with "
+        "--max-rows, or set a longer --output-dt)",
+        run, work.rows, work.rows * 360e-9, options.max_rows));
+}
+
 SimulationResult simulate(
     const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
     const SimulationOptions& options,
-    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering,
+    const RowSink& sink) {
   checkSimulationOptions(options);
+  checkSimulationWork(maneuver, options);
   VehicleRun run(spec, kind, maneuver, options, steering);
-  return simulateRun(run, maneuver, options);
+  return simulateRun(run, maneuver, options, sink);
 }
 
 SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
-                          const Maneuver& maneuver, const SimulationOptions& options) {
+                          const Maneuver& maneuver, const SimulationOptions& options,
+                          const RowSink& sink) {
   checkSimulationOptions(options);
+  checkSimulationWork(maneuver, options);
   VehicleRun run(std::move(vehicle), spec, maneuver, options);
-  return simulateRun(run, maneuver, options);
+  return simulateRun(run, maneuver, options, sink);
+}
+
+std::string simulationCsvHeader(const std::vector<std::string>& columns) {
+  std::string text;
+  for (std::size_t c = 0; c < columns.size(); ++c) text += (c ? "," : "") + columns[c];
+  return text + "\n";
+}
+
+std::string simulationCsvRow(const std::vector<double>& row) {
+  std::string text;
+  for (std::size_t c = 0; c < row.size(); ++c)
+    text += fmt::format(c ? fmt::runtime(",{:.10g}") : fmt::runtime("{:.10g}"), row[c]);
+  return text + "\n";
 }
 
 std::string simulationCsv(const SimulationResult& result) {
-  std::string text;
-  for (std::size_t c = 0; c < result.columns.size(); ++c)
-    text += (c ? "," : "") + result.columns[c];
-  text += "\n";
-  for (const auto& row : result.rows) {
-    for (std::size_t c = 0; c < row.size(); ++c)
-      text += fmt::format(c ? fmt::runtime(",{:.10g}") : fmt::runtime("{:.10g}"), row[c]);
-    text += "\n";
-  }
+  std::string text = simulationCsvHeader(result.columns);
+  for (const auto& row : result.rows) text += simulationCsvRow(row);
   return text;
 }
 

@@ -33,7 +33,8 @@ double largestStableLinearStep(const LinearModelParameters& p, double speed);
 /// Fixed-step RK4 at options.dt (the adaptive choice uses 1 ms steps); the output channels
 /// of simulate(). A step beyond largestStableLinearStep at the run's lowest speed is
 /// refused (std::invalid_argument): the run would otherwise give plausible-looking nonsense.
+/// With a `sink`, the rows go to it and the result holds none.
 SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver,
-                                const SimulationOptions& options);
+                                const SimulationOptions& options, const RowSink& sink = {});
 
 }  // namespace steercal::dynamics

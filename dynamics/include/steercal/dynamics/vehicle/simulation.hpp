@@ -9,6 +9,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,7 +42,25 @@ struct SimulationOptions {
   LongitudinalMode longitudinal = LongitudinalMode::Rolling;
   RangePolicy range_policy = RangePolicy::Warn;
   AdaptiveOptions adaptive{1e-8, 1e-10, 1e-3, 1e-12, 0.02};
+  // Work limits (docs/reliability.md): a run is estimated before it starts and refused above
+  // them; an adaptive run, whose steps are not known in advance, stops on reaching max_steps.
+  double max_steps = 1e8;  // about 20 min of Model 1 at 10 µs per right-hand side
+  double max_rows = 2e6;   // about 0.7 GB of CSV, or of memory when the rows are kept
 };
+
+/// Receives each output row as it is made. A run given one keeps no rows, so its memory
+/// stays flat however long it runs.
+using RowSink = std::function<void(const std::vector<double>& row)>;
+
+/// The work of a run, estimated before it starts.
+struct SimulationWork {
+  double steps = 0.0;  // fixed-step runs; 0 when adaptive (not known in advance)
+  double rows = 0.0;
+};
+SimulationWork estimateSimulationWork(const Maneuver& maneuver, const SimulationOptions& options);
+/// Throws std::invalid_argument when the estimate is above the options' limits, with the
+/// estimate, the limit and how to raise it.
+void checkSimulationWork(const Maneuver& maneuver, const SimulationOptions& options);
 
 /// Throws std::invalid_argument unless the step is positive and finite and, for the fixed
 /// steps, the output interval (when set) is a whole number of steps: the output rows of a
@@ -132,17 +151,23 @@ class VehicleRun {
 
 /// Runs `kind` built from `spec` through `maneuver`. Model 4 needs both front wheels'
 /// steering functions.
+/// With a `sink`, the rows go to it and the result holds none.
 SimulationResult simulate(
     const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
     const SimulationOptions& options,
-    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {},
+    const RowSink& sink = {});
 /// The same on a shared model built for `maneuver` (buildVehicleForManeuver); runs on one
 /// model may go on side by side on several threads.
 SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
-                          const Maneuver& maneuver, const SimulationOptions& options);
+                          const Maneuver& maneuver, const SimulationOptions& options,
+                          const RowSink& sink = {});
 
 /// The result as CSV (one header line), written atomically.
 std::string simulationCsv(const SimulationResult& result);
+/// The CSV's header line and one row's line, each with its newline, for a streamed run.
+std::string simulationCsvHeader(const std::vector<std::string>& columns);
+std::string simulationCsvRow(const std::vector<double>& row);
 void writeSimulationCsv(const SimulationResult& result, const std::filesystem::path& path);
 
 }  // namespace steercal::dynamics
