@@ -307,6 +307,33 @@ TEST(WorkLimits, ARunAboveItsStepOrRowLimitIsRefusedWithTheEstimate) {
   EXPECT_THROW(simulate(referenceCar(), VehicleModelKind::Model2, m, adaptive), SimulationError);
 }
 
+// A sine at the step's Nyquist frequency is sampled at its zeros: the run used to go
+// straight with exit code 0. Output rows too sparse for the sine are warned of.
+TEST(WorkLimits, ASineSteerAboveTheStepsNyquistFrequencyIsRefused) {
+  Maneuver m = loadManeuverFile(testing::kManeuvers + "sine-steer-80kph.yaml");
+  m.duration = 1.0;
+  m.steering.frequency = 500.0;
+  SimulationOptions options;  // dt = 1 ms: Nyquist 500 Hz
+  try {
+    simulateLinear(referenceCar(), m, options);
+    ADD_FAILURE() << "ran";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("at or above the Nyquist frequency of the step of 0.001 s "
+                                         "(500 Hz)"),
+              std::string::npos)
+        << e.what();
+  }
+  m.steering.frequency = 20.0;
+  options.output_interval = 0.05;
+  const SimulationResult r = simulateLinear(referenceCar(), m, options);
+  ASSERT_EQ(r.warning_count, 1);
+  EXPECT_NE(r.warnings[0].find("sample the 20 Hz sine steer below its Nyquist rate"),
+            std::string::npos)
+      << r.warnings[0];
+  options.output_interval = 0.01;
+  EXPECT_EQ(simulateLinear(referenceCar(), m, options).warning_count, 0);
+}
+
 // Rows given to a sink are not kept, so a long run's memory stays flat; they are the rows a
 // kept run would hold, bit for bit.
 TEST(WorkLimits, AStreamedRunKeepsNoRowsAndGivesTheKeptRunsCsv) {

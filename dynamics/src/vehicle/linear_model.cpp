@@ -122,6 +122,10 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
   const double g = 9.80665;
   SimulationResult result;
   result.columns = simulationChannels();
+  if (auto aliasing = outputAliasingWarning(maneuver, options)) {
+    result.warnings.push_back(std::move(*aliasing));
+    ++result.warning_count;
+  }
   struct State {
     double v = 0.0, r = 0.0, speed = 0.0, heading = 0.0;
   };

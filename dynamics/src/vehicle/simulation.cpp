@@ -243,6 +243,12 @@ std::optional<std::string> VehicleRun::rangeViolation() const {
 
 namespace {
 
+/// The output interval of a run, 0.01 s for the adaptive method when none is set.
+double outputInterval(const SimulationOptions& options) {
+  if (options.output_interval > 0.0) return options.output_interval;
+  return options.integrator == IntegratorKind::Adaptive ? 0.01 : options.dt;
+}
+
 /// The run through its maneuver, with the output rows every interval.
 SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
                              const SimulationOptions& options, const RowSink& sink) {
@@ -251,8 +257,11 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
   result.columns = simulationChannels();
   result.equilibrium = run.equilibrium();
   const bool adaptive = options.integrator == IntegratorKind::Adaptive;
-  const double interval =
-      options.output_interval > 0.0 ? options.output_interval : (adaptive ? 0.01 : options.dt);
+  const double interval = outputInterval(options);
+  if (auto aliasing = outputAliasingWarning(maneuver, options)) {
+    result.warnings.push_back(std::move(*aliasing));
+    ++result.warning_count;
+  }
   auto record = [&]() {
     std::vector<double> row = run.channels();
     for (std::size_t c = 0; c < row.size(); ++c)
@@ -312,10 +321,40 @@ void checkSimulationOptions(const SimulationOptions& options) {
         options.output_interval, options.dt, options.dt * std::max(1.0, whole)));
 }
 
+namespace {
+
+/// A sine steer at or above the step's Nyquist frequency 1/(2 dt) is sampled at the same
+/// phase every step (at f = 1/(2 dt), at its zeros): the run would steer by an alias, or
+/// not at all.
+void checkSineSampling(const Maneuver& maneuver, const SimulationOptions& options) {
+  const SteeringProfile& s = maneuver.steering;
+  if (s.shape != SteeringShape::Sine || options.integrator == IntegratorKind::Adaptive) return;
+  const double nyquist = 0.5 / options.dt;
+  if (s.frequency < nyquist) return;
+  throw std::invalid_argument(fmt::format(
+      "the sine steer of {} at {:g} Hz is at or above the Nyquist frequency of the step of {:g} "
+      "s ({:g} Hz): the steps would sample an alias of it, not the sine; take a step below {:g} "
+      "s (and ten or more steps per period for an accurate run)",
+      maneuver.source, s.frequency, options.dt, nyquist, 0.5 / s.frequency));
+}
+
+}  // namespace
+
+std::optional<std::string> outputAliasingWarning(const Maneuver& maneuver,
+                                                 const SimulationOptions& options) {
+  const SteeringProfile& s = maneuver.steering;
+  const double interval = outputInterval(options);
+  if (s.shape != SteeringShape::Sine || s.frequency < 0.5 / interval) return std::nullopt;
+  return fmt::format(
+      "the output rows, every {:g} s, sample the {:g} Hz sine steer below its Nyquist rate: the "
+      "CSV shows an alias of the motion (the run itself is not affected); set --output-dt "
+      "below {:g} s",
+      interval, s.frequency, 0.5 / s.frequency);
+}
+
 SimulationWork estimateSimulationWork(const Maneuver& maneuver, const SimulationOptions& options) {
   const bool adaptive = options.integrator == IntegratorKind::Adaptive;
-  const double interval =
-      options.output_interval > 0.0 ? options.output_interval : (adaptive ? 0.01 : options.dt);
+  const double interval = outputInterval(options);
   SimulationWork work;
   work.steps = adaptive ? 0.0 : std::ceil(maneuver.duration / options.dt);
   work.rows = std::ceil(maneuver.duration / interval) + 1.0;
@@ -323,6 +362,7 @@ SimulationWork estimateSimulationWork(const Maneuver& maneuver, const Simulation
 }
 
 void checkSimulationWork(const Maneuver& maneuver, const SimulationOptions& options) {
+  checkSineSampling(maneuver, options);
   const SimulationWork work = estimateSimulationWork(maneuver, options);
   const std::string run = fmt::format("{:g} s of maneuver ({}) at a step of {:g} s",
                                       maneuver.duration, maneuver.source, options.dt);

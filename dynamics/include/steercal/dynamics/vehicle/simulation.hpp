@@ -59,8 +59,13 @@ struct SimulationWork {
 };
 SimulationWork estimateSimulationWork(const Maneuver& maneuver, const SimulationOptions& options);
 /// Throws std::invalid_argument when the estimate is above the options' limits, with the
-/// estimate, the limit and how to raise it.
+/// estimate, the limit and how to raise it, or when a sine steer is at or above the step's
+/// Nyquist frequency (the steps would sample an alias of it).
 void checkSimulationWork(const Maneuver& maneuver, const SimulationOptions& options);
+/// A warning when the output rows sample a sine steer below its Nyquist rate (the run is
+/// right, its CSV shows an alias).
+std::optional<std::string> outputAliasingWarning(const Maneuver& maneuver,
+                                                 const SimulationOptions& options);
 
 /// Throws std::invalid_argument unless the step is positive and finite and, for the fixed
 /// steps, the output interval (when set) is a whole number of steps: the output rows of a
