@@ -19,6 +19,7 @@ add_library(steercal_cli
   steercal/pipeline.cpp
   steercal/pipeline_state.cpp
   report/gnuplot.cpp
+  report/report_files.cpp
   report/sweep_report.cpp
   report/fit_report.cpp
   report/pipeline_report.cpp

@@ -47,10 +47,10 @@ std::string monomialText(const fit::Monomial& m) {
 
 }  // namespace
 
-std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const SweepResult& sweep,
-                                     const std::filesystem::path& coefficient_path,
-                                     const std::filesystem::path& directory) {
-  std::filesystem::create_directories(directory);
+ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep,
+                      const std::filesystem::path& coefficient_path,
+                      const std::filesystem::path& directory) {
+  ReportFiles report(directory);
   const std::string stem = coefficient_path.stem().string();
   const fit::SteeringFunction& f = file.function;
   const SweepGrid& g = sweep.grid;
@@ -61,9 +61,7 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
 
   // Exact points and fitted curves, one data block per (φ, z).
   {
-    const auto exact_path = directory / (stem + "_exact.dat"),
-               fitted_path = directory / (stem + "_fitted.dat");
-    std::ofstream exact(exact_path), fitted(fitted_path);
+    std::ostringstream exact, fitted;
     for (int iphi : rolls) {
       for (int iz : heights) {
         for (int ir = 0; ir < g.rack.count; ++ir) {
@@ -86,13 +84,12 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
         fitted << "\n\n";
       }
     }
-    closeChecked(exact, exact_path);
-    closeChecked(fitted, fitted_path);
+    report.add(stem + "_exact.dat", exact.str());
+    report.add(stem + "_fitted.dat", fitted.str());
   }
   // Residual map over (z, r) at the roll nearest zero.
   {
-    const auto map_path = directory / (stem + "_residual.dat");
-    std::ofstream map(map_path);
+    std::ostringstream map;
     for (int ir = 0; ir < g.rack.count; ++ir) {
       for (int iz = 0; iz < g.height.count; ++iz) {
         const SweepPoint& p = sweep.at(file.side, ir, iz, iphi0);
@@ -106,14 +103,13 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
       }
       map << '\n';
     }
-    closeChecked(map, map_path);
+    report.add(stem + "_residual.dat", map.str());
   }
   const std::string title = fmt::format(
       "{} {}, {} wheel, {} frame", fit::formName(f.form()), fit::targetName(file.target),
       std::string(sideName(file.side)).c_str(), fit::frameName(file.frame));
   {
-    const auto gp_path = directory / (stem + ".gp");
-    std::ofstream gp(gp_path);
+    std::ostringstream gp;
     gp << "set terminal pngcairo size " << 420 * rolls.size() + 120
        << ",520 font 'sans,10' noenhanced\n"
        << "set datafile missing '?'\nset output '" << stem
@@ -145,9 +141,9 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
        // pm3d leaves the cells of unassemblable poses ('?') blank; `with image` cannot.
        << "set cbrange [-limit:limit]\nset view map\nset pm3d map corners2color c1\nsplot '" << stem
        << "_residual.dat' using 1:2:3 with pm3d notitle\n";
-    closeChecked(gp, gp_path);
+    report.add(stem + ".gp", gp.str());
   }
-  runGnuplot(directory / (stem + ".gp"));
+  report.render(stem + ".gp");
 
   const fit::FitStatistics& s = file.statistics;
   std::ostringstream md;
@@ -174,9 +170,8 @@ std::filesystem::path writeFitReport(const fit::CoefficientFile& file, const Swe
     md << "| " << f.monomials()[k].name << " | " << monomialText(f.monomials()[k]) << " | "
        << fmt::format("{:.10g}", f.coefficients()[k]) << " |\n";
   md << "\n![curves](" << stem << "_curves.png)\n\n![residual map](" << stem << "_residual.png)\n";
-  const std::filesystem::path page = directory / (stem + ".md");
-  writeFileAtomically(page, md.str());
-  return page;
+  report.add(stem + ".md", md.str());
+  return report;
 }
 
 }  // namespace steercal::report

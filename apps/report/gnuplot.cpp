@@ -51,11 +51,6 @@ void runGnuplot(const std::filesystem::path& script) {
   std::filesystem::remove(log, ignored);
 }
 
-void closeChecked(std::ofstream& out, const std::filesystem::path& path) {
-  out.close();
-  if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
-}
-
 std::string gnuplotNumber(double value) {
   if (!std::isfinite(value)) return "?";
   return fmt::format("{:.9g}", value);

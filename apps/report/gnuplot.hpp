@@ -12,9 +12,6 @@ namespace steercal::report {
 /// is missing or fails, quoting its error output.
 void runGnuplot(const std::filesystem::path& script);
 
-/// Closes a data or script file and throws std::runtime_error naming it if any write failed.
-void closeChecked(std::ofstream& out, const std::filesystem::path& path);
-
 /// Gnuplot's literal for a number; non-finite values become the missing-data marker "?".
 std::string gnuplotNumber(double value);
 

@@ -206,11 +206,10 @@ std::vector<int> plotHeights(const SweepAxis& axis) {
   return rows;
 }
 
-void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0, int iphi0) {
+void addPlots(ReportFiles& report, const SweepResult& s, int ir0, int iphi0) {
   const std::vector<int> heights = plotHeights(s.grid.height);
   {
-    const auto path = dir / "steer_vs_rack.dat";
-    std::ofstream dat(path);
+    std::ostringstream dat;
     for (Side side : kBothSides) {
       for (int iz : heights) {
         dat << "# side " << sideName(side) << " z_mm " << s.grid.height.value(iz) * 1e3 << '\n';
@@ -224,11 +223,10 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
         dat << "\n\n";
       }
     }
-    closeChecked(dat, path);
+    report.add("steer_vs_rack.dat", dat.str());
   }
   {
-    const auto path = dir / "travel.dat";
-    std::ofstream dat(path);
+    std::ostringstream dat;
     dat << "# z_mm toe_left toe_right camber_left camber_right wc_travel_left_mm "
            "wc_travel_right_mm\n";
     for (int iz = 0; iz < s.grid.height.count; ++iz) {
@@ -244,9 +242,9 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
           << v(l, l.values.wheel_centre_travel * 1e3) << ' '
           << v(r, r.values.wheel_centre_travel * 1e3) << '\n';
     }
-    closeChecked(dat, path);
+    report.add("travel.dat", dat.str());
   }
-  std::ofstream gp(dir / "plots.gp");
+  std::ostringstream gp;
   gp << "set terminal pngcairo size 900,600 font 'sans,11' noenhanced\nset datafile missing '?'\n"
         "set grid\nset key outside right\n";
   gp << "set output 'steer_vs_rack.png'\nset title 'Steer angle vs rack displacement (chassis "
@@ -273,16 +271,15 @@ void writePlots(const SweepResult& s, const std::filesystem::path& dir, int ir0,
         "'camber [deg] (+ = top outward)'\nplot 'travel.dat' using 1:4 with linespoints lw 2 title "
         "'left', '' "
         "using 1:5 with linespoints lw 2 dt 2 title 'right'\n";
-  closeChecked(gp, dir / "plots.gp");
-  runGnuplot(dir / "plots.gp");
+  report.add("plots.gp", gp.str());
+  report.render("plots.gp");
 }
 
 }  // namespace
 
-std::filesystem::path writeSweepReport(const VehicleSpec& spec, const SweepResult& s,
-                                       const SweepProvenance& provenance,
-                                       const std::filesystem::path& directory) {
-  std::filesystem::create_directories(directory);
+ReportFiles sweepReport(const VehicleSpec& spec, const SweepResult& s,
+                        const SweepProvenance& provenance, const std::filesystem::path& directory) {
+  ReportFiles report(directory);
   const int iz0 = indexOfZero(s.grid.height), ir0 = indexOfZero(s.grid.rack),
             iphi0 = indexOfZero(s.grid.roll);
   std::ostringstream md;
@@ -310,12 +307,11 @@ std::filesystem::path writeSweepReport(const VehicleSpec& spec, const SweepResul
     writeRoll(md, s, iz0, ir0);
   }
   writeStatusSummary(md, s);
-  writePlots(s, directory, std::max(ir0, 0), std::max(iphi0, 0));
+  addPlots(report, s, std::max(ir0, 0), std::max(iphi0, 0));
   md << "## Figures\n\n![steer vs rack](steer_vs_rack.png)\n\n![bump steer](bump_steer.png)\n\n"
         "![camber vs z](camber_vs_z.png)\n";
-  const std::filesystem::path page = directory / "characteristics.md";
-  writeFileAtomically(page, md.str());
-  return page;
+  report.add("characteristics.md", md.str());
+  return report;
 }
 
 }  // namespace steercal::report

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "report/report_files.hpp"
 #include "steercal/kinematics/sweep.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
@@ -16,10 +17,9 @@ struct SweepProvenance {
   std::string sweep_csv;
 };
 
-/// Writes DIRECTORY/characteristics.md and its PNG figures. The figures need gnuplot;
-/// the Markdown page is written atomically. Returns the path of the page.
-std::filesystem::path writeSweepReport(const VehicleSpec& spec, const SweepResult& sweep,
-                                       const SweepProvenance& provenance,
-                                       const std::filesystem::path& directory);
+/// DIRECTORY/characteristics.md and its PNG figures (gnuplot's), rendered but not yet
+/// written.
+ReportFiles sweepReport(const VehicleSpec& spec, const SweepResult& sweep,
+                        const SweepProvenance& provenance, const std::filesystem::path& directory);
 
 }  // namespace steercal::report

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -15,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "report/gnuplot.hpp"
+#include "report/report_files.hpp"
 #include "steercal/calibration/comparison_file.hpp"
 #include "steercal/commands.hpp"
 #include "steercal/common/atomic_file.hpp"
@@ -43,14 +42,11 @@ constexpr Panel kPanels[] = {{"ay_mps2", "lateral acceleration [m/s^2]"},
                              {"roll_rate_radps", "roll velocity [rad/s]"}};
 
 /// Three stacked panels against time, one curve per model (paper Fig. 2 and Fig. 3 layout).
-void plotFigure(const std::filesystem::path& dir, const std::string& stem, const std::string& title,
+/// The figure is rendered from the run CSVs already in `files`.
+void plotFigure(report::ReportFiles& files, const std::string& stem, const std::string& title,
                 const std::vector<std::string>& models) {
-  const std::filesystem::path script = dir / (stem + ".gp");
-  std::ofstream gp(script);
-  // Rendered under a temporary name and renamed once gnuplot succeeds: never a half-drawn
-  // figure under the final name.
-  gp << "set terminal svg size 900,900 font 'sans,11' noenhanced\nset output '" << stem
-     << ".svg.part'\n"
+  std::ostringstream gp;
+  gp << "set terminal svg size 900,900 font 'sans,11' noenhanced\nset output '" << stem << ".svg'\n"
      << "set datafile separator ','\nset key top right\nset grid\nset multiplot layout 3,1 title '"
      << title << "'\n";
   for (const Panel& panel : kPanels) {
@@ -62,9 +58,8 @@ void plotFigure(const std::filesystem::path& dir, const std::string& stem, const
     gp << "\n";
   }
   gp << "unset multiplot\n";
-  report::closeChecked(gp, script);
-  report::runGnuplot(script);
-  std::filesystem::rename(dir / (stem + ".svg.part"), dir / (stem + ".svg"));
+  files.add(stem + ".gp", gp.str());
+  files.render(stem + ".gp");
 }
 
 std::string modelLabel(const std::string& model) {
@@ -126,14 +121,12 @@ void addCompareCommand(CLI::App& app) {
     std::filesystem::create_directories(dir);
     const calibration::Comparison comparison = calibration::compareRuns(runs, args->reference);
     const nlohmann::json json = calibration::comparisonFile(comparison, maneuver);
-    OutputFileSet outputs;  // every run's CSV and the comparison, or none of them
+    // Every run's CSV, the comparison and the figures, or none of them.
+    report::ReportFiles files(dir);
     for (const auto& [model, result] : runs)
-      outputs.add(dir / ("run_" + model + ".csv")) << dynamics::simulationCsv(result);
-    outputs.add(dir / kComparisonMarkdown)
-        << calibration::comparisonMarkdown(comparison, maneuver.name);
-    outputs.add(dir / kComparisonJson) << json.dump(2) << "\n";
-    outputs.commit();
-    std::fputs(calibration::comparisonMarkdown(comparison, maneuver.name).c_str(), stdout);
+      files.add("run_" + model + ".csv", dynamics::simulationCsv(result));
+    files.add(kComparisonMarkdown, calibration::comparisonMarkdown(comparison, maneuver.name));
+    files.add(kComparisonJson, json.dump(2) + "\n");
 
     // Fig. 2: the reference against the linear model; Fig. 3: the multibody models.
     std::vector<std::string> fig2{args->reference}, fig3;
@@ -141,11 +134,11 @@ void addCompareCommand(CLI::App& app) {
     for (const std::string& m : dynamics::vehicleModelNames())
       if (runs.count(m)) fig3.push_back(m);
     if (fig2.size() > 1)
-      plotFigure(dir, kFig2,
+      plotFigure(files, kFig2,
                  modelLabel(args->reference) + " and the linear model: " + maneuver.name, fig2);
     if (fig3.size() > 1)
       plotFigure(
-          dir, kFig3,
+          files, kFig3,
           "Models " +
               [&] {
                 std::string list;
@@ -154,6 +147,10 @@ void addCompareCommand(CLI::App& app) {
               }() +
               ": " + maneuver.name,
           fig3);
+    OutputFileSet outputs;
+    files.addTo(outputs);
+    outputs.commit();
+    std::fputs(calibration::comparisonMarkdown(comparison, maneuver.name).c_str(), stdout);
     for (const auto& [model, result] : runs)
       printWarnings("steercal compare: warning (" + modelLabel(model) + "): ", result);
     fmt::print("wrote {}\n", dir.string().c_str());

@@ -207,7 +207,11 @@ void addFitCommand(CLI::App& app) {
             ? (out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path()) /
                   "fit-report"
             : std::filesystem::path(args->report);
-    if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+    // Both sides' files and reports are one set: all are made in memory first, and written
+    // together, or none of them.
+    std::vector<std::pair<std::filesystem::path, std::string>> coefficient_texts;
+    std::vector<report::ReportFiles> reports;
+    std::vector<std::string> lines;
     std::optional<fit::SteeringFunction> left_function;
     for (Side side : kBothSides) {
       if (!both && args->side != sideName(side)) continue;
@@ -228,8 +232,9 @@ void addFitCommand(CLI::App& app) {
       file.provenance = {args->sweep, sidecar.vehicle_file, sidecar.vehicle_sha256, kToolVersion,
                          sweep.grid};
       const std::filesystem::path path = outputFor(out, side, both);
-      fit::writeCoefficientFile(file, path);
-      const auto page = report::writeFitReport(file, sweep, path, report_dir);
+      coefficient_texts.emplace_back(path, fit::checkedCoefficientFileText(file, path));
+      reports.push_back(report::fitReport(file, sweep, path, report_dir));
+      const std::filesystem::path page = report_dir / (path.stem().string() + ".md");
       const fit::FitStatistics& s = result.statistics;
       const double deg = 180.0 / std::numbers::pi;
       const std::string line = fmt::format(
@@ -239,13 +244,20 @@ void addFitCommand(CLI::App& app) {
           fit::formName(options.form), fit::targetName(args->target), sideName(side),
           fit::frameName(args->frame), result.function.coefficients().size(), s.samples,
           s.rms * deg, s.max_abs * deg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * deg, s.r_squared);
-      std::cout << line << " -> " << path.string() << " (report " << page.string() << ")\n";
+      lines.push_back(line + " -> " + path.string() + " (report " + page.string() + ")");
       if (side == Side::Left) {
         left_function = result.function;
       } else if (left_function) {
         reportMirrorIdentity(*left_function, result.function, args->target, samples);
       }
     }
+    if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+    std::filesystem::create_directories(report_dir);
+    OutputFileSet outputs;
+    for (const auto& [path, text] : coefficient_texts) outputs.add(path) << text;
+    for (const report::ReportFiles& report : reports) report.addTo(outputs);
+    outputs.commit();
+    for (const std::string& line : lines) std::cout << line << '\n';
   });
 }
 

@@ -154,6 +154,13 @@ void addSweepCommand(CLI::App& app) {
     if (!through)
       outputs.add(sidecarPath(out))
           << sweepSidecarText(sidecarOf(*args, sha, sha256OfBytes(text), spec, result, options));
+    // The report, if asked for, is part of the set.
+    if (!args->report.empty()) {
+      const report::ReportFiles report =
+          report::sweepReport(spec, result, {args->vehicle, sha, out.string()}, args->report);
+      std::filesystem::create_directories(args->report);
+      report.addTo(outputs);
+    }
     outputs.commit();
     (through ? std::cerr : std::cout)
         << "wrote " << out.string() << " (" << result.points.size() << " rows, " << result.okCount()
@@ -162,11 +169,9 @@ void addSweepCommand(CLI::App& app) {
                                   "(fit needs a table file with its sidecar)")
                     : " and " + sidecarPath(out).string())
         << '\n';
-    if (!args->report.empty()) {
-      const auto page =
-          report::writeSweepReport(spec, result, {args->vehicle, sha, out.string()}, args->report);
-      std::cout << "wrote " << page.string() << " and its figures\n";
-    }
+    if (!args->report.empty())
+      std::cout << "wrote " << (std::filesystem::path(args->report) / "characteristics.md").string()
+                << " and its figures\n";
     if (result.okCount() != result.points.size())
       std::cout << "note: " << result.points.size() - result.okCount()
                 << " rows could not be assembled; their status column says why\n";

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -181,6 +182,27 @@ TEST(Commands, FitWritesBothSidesAndTheirReports) {
                                         (std::string("eq20_") + side + "_curves.png")));
   }
   EXPECT_NE(r.out.find("RMS"), std::string::npos);
+}
+
+// Both sides' files and their reports are one set: when the report cannot be rendered
+// (here, no gnuplot on the PATH) nothing is written, where one JSON and empty .dat files
+// used to be left behind.
+TEST(Commands, FitAndSweepWriteTheirReportsWithTheirOutputsOrNothing) {
+  const auto dir = scratchDir() / "fit_none";
+  const std::string path = std::getenv("PATH");
+  ::setenv("PATH", "/nonexistent", 1);
+  const CommandRun fit = run({"fit", "--sweep", smallSweep().string(), "--form", "eq20", "--target",
+                              "delta", "--side", "both", "--out", (dir / "eq20.json").string()});
+  const CommandRun sweep = run({"sweep", "--vehicle", kReference, "--rack=-20mm:20mm:3",
+                                "--height=-20mm:20mm:3", "--out", (dir / "sweep.csv").string(),
+                                "--report", (dir / "report").string(), "--quiet"});
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_EQ(fit.code, 1);
+  EXPECT_NE(fit.err.find("gnuplot is not installed"), std::string::npos) << fit.err;
+  EXPECT_EQ(sweep.code, 1);
+  EXPECT_NE(sweep.err.find("gnuplot is not installed"), std::string::npos) << sweep.err;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir))
+    EXPECT_TRUE(entry.is_directory()) << "left behind: " << entry.path();
 }
 
 TEST(Commands, FitRefusesASweepWithoutItsSidecarAndBadOptions) {
