@@ -70,3 +70,23 @@ set_target_properties(test_simbody_peer PROPERTIES CXX_STANDARD 17)
 steercal_add_test(test_mbs_allocation dynamics/test_mbs_allocation.cpp
   LIBS steercal_dynamics steercal_kinematics)
 target_compile_options(test_mbs_allocation PRIVATE -Wno-mismatched-new-delete)
+
+# The data-driven bad-input suite (docs/reliability.md): runs the steercal program itself on
+# each case of tests/bad_inputs/cases/*.yaml. The manifests are read when ctest lists the
+# tests, so a new case needs no rebuild.
+add_executable(test_bad_inputs
+  bad_inputs/bad_input_case.cpp
+  bad_inputs/child_process.cpp
+  bad_inputs/derive.cpp
+  bad_inputs/fixture.cpp
+  bad_inputs/message_rules.cpp
+  bad_inputs/test_bad_inputs.cpp)
+target_link_libraries(test_bad_inputs PRIVATE yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main
+  steercal_warnings)
+target_compile_definitions(test_bad_inputs PRIVATE
+  STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  STEERCAL_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  STEERCAL_EXECUTABLE="$<TARGET_FILE:steercal>")
+add_dependencies(test_bad_inputs steercal)
+gtest_discover_tests(test_bad_inputs DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS bad_input)
