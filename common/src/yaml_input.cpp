@@ -1,5 +1,7 @@
 #include "steercal/common/yaml_input.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -136,6 +138,12 @@ std::optional<YAML::Node> YamlReader::loadDocument(std::string_view text) {
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(std::string(text));
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's depth guard stops the parser's recursion but says only "bad file".
+    const std::string limit = std::to_string(e.depth() - 1);
+    report(e.mark, "YAML syntax", "sequences and maps nested more than " + limit + " deep",
+           "at most " + limit + " levels of nesting");
+    return std::nullopt;
   } catch (const YAML::Exception& e) {
     report(e.mark, "YAML syntax", "\"" + e.msg + "\"", "well-formed YAML");
     return std::nullopt;
