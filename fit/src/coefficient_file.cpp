@@ -312,6 +312,15 @@ std::vector<double> rangePoints(const Range& range, int count) {
   return points;
 }
 
+/// An angle for a message: a coefficient near DBL_MAX gives one beyond a double in degrees
+/// (or even in radians), which fmt would print as "inf".
+std::string shownAngle(double angle) {
+  const double degrees = angle * kDegreesPerRadian;
+  if (std::isfinite(degrees)) return fmt::format("{:g} deg", degrees);
+  const std::string beyond = angle < 0.0 ? "below -1e+308 deg" : "above 1e+308 deg";
+  return std::isfinite(angle) ? fmt::format("{:g} rad, {}", angle, beyond) : beyond;
+}
+
 /// Over its validity box the polynomial must give a road wheel's angles: a wheel turned 90
 /// deg rolls sideways, and one leaning 45 deg stands on its sidewall; no linkage reaches
 /// either (a car steers about 40 deg at lock). A coefficient of 1e308 that turned a wheel to
@@ -331,8 +340,8 @@ void checkPlausibleAngles(JsonObject& fn, const CoefficientFile& file) {
         const double angle = polynomial.value(z, r, phi);
         if (std::abs(angle) <= limit) continue;
         fn.failHere("coefficients",
-                    fmt::format("{} = {:g} deg at z = {:g} m, r = {:g} m, phi = {:g} rad",
-                                targetName(file.target), angle * kDegreesPerRadian, z, r, phi),
+                    fmt::format("{} = {} at z = {:g} m, r = {:g} m, phi = {:g} rad",
+                                targetName(file.target), shownAngle(angle), z, r, phi),
                     fmt::format("|{}| <= {:g} deg over the validity ranges: no road wheel {} "
                                 "that far, so these coefficients are not a fitted car's",
                                 targetName(file.target), limit * kDegreesPerRadian,
