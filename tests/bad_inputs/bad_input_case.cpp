@@ -68,8 +68,10 @@ std::vector<JsonEdit> jsonEdits(const YAML::Node& node, const std::string& at) {
 }
 
 Derivation derivation(const YAML::Node& node, const std::string& at) {
-  requireKeys(
-      node, {"to", "from", "set", "text", "generate", "make", "replace", "json", "unchanged"}, at);
+  requireKeys(node,
+              {"to", "from", "set", "text", "generate", "make", "replace", "json", "drop_tail",
+               "unchanged"},
+              at);
   Derivation d;
   if (!node["to"]) throw ManifestError(at + ": derive: 'to' is required");
   d.to = node["to"].as<std::string>();
@@ -91,6 +93,7 @@ Derivation derivation(const YAML::Node& node, const std::string& at) {
   if (node["unchanged"]) d.unchanged = node["unchanged"].as<bool>();
   if (node["replace"]) d.replace = replacements(node["replace"], at);
   if (node["json"]) d.json = jsonEdits(node["json"], at);
+  if (node["drop_tail"]) d.drop_tail = node["drop_tail"].as<long long>();
   if (d.set && (d.from.empty() || !d.replace.empty() || !d.json.empty()))
     throw ManifestError(at + ": derive: a set is copied from a prefix, without replace");
   return d;

@@ -35,7 +35,8 @@ struct Derivation {
   std::string make;
   std::vector<Replacement> replace;
   std::vector<JsonEdit> json;
-  bool unchanged = false;  // an existing output the failed command must leave as it was
+  long long drop_tail = 0;  // bytes cut from the end, last: a file truncated mid-row
+  bool unchanged = false;   // an existing output the failed command must leave as it was
 };
 
 struct BadInputCase {

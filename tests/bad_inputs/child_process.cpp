@@ -70,7 +70,6 @@ ChildResult runChild(const std::vector<std::string>& argv, const std::filesystem
         deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       result.timed_out = true;
-      ::kill(pid, SIGKILL);
       break;
     }
     const int ready = ::poll(fds.data(), fds.size(), static_cast<int>(left.count()));
@@ -92,16 +91,21 @@ ChildResult runChild(const std::vector<std::string>& argv, const std::filesystem
     if (p.fd >= 0) ::close(p.fd);
 
   // A child that closed its pipes may still be running: wait for it up to the deadline too.
+  // Past it, SIGTERM lets steercal remove its temporaries; SIGKILL follows 5 s later.
   int status = 0;
+  bool terminated = false;
   for (;;) {
-    const pid_t done = ::waitpid(pid, &status, result.timed_out ? 0 : WNOHANG);
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
     if (done == pid || (done < 0 && errno != EINTR)) break;
-    if (done == 0 && std::chrono::steady_clock::now() >= deadline) {
-      result.timed_out = true;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) result.timed_out = true;
+    if (result.timed_out && !terminated) {
+      ::kill(pid, SIGTERM);
+      terminated = true;
+    } else if (terminated && now >= deadline + std::chrono::seconds(5)) {
       ::kill(pid, SIGKILL);
-    } else if (done == 0) {
-      ::usleep(2000);
     }
+    ::usleep(2000);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (WIFEXITED(status)) {

@@ -54,7 +54,11 @@ std::string editedJson(const std::string& text, const std::vector<JsonEdit>& edi
     const nlohmann::ordered_json::json_pointer pointer(e.pointer);
     if (e.remove) {
       if (!doc.contains(pointer)) throw std::runtime_error("json: no " + e.pointer + " to remove");
-      doc[pointer.parent_pointer()].erase(pointer.back());
+      auto& parent = doc[pointer.parent_pointer()];
+      if (parent.is_array())
+        parent.erase(std::stoul(pointer.back()));
+      else
+        parent.erase(pointer.back());
       continue;
     }
     const std::string token = "@@RAW" + std::to_string(tokens.size()) + "@@";
@@ -140,6 +144,9 @@ void derive(const Derivation& d, const Placeholders& placeholders,
     text.replace(text.find(r.old_text), r.old_text.size(), replacement);
   }
   if (!d.json.empty()) text = editedJson(text, d.json, gen);
+  if (d.drop_tail < 0 || static_cast<std::size_t>(d.drop_tail) > text.size())
+    throw std::runtime_error("derive " + d.to + ": drop_tail beyond the file's size");
+  text.resize(text.size() - static_cast<std::size_t>(d.drop_tail));
   writeText(to, text);
 }
 

@@ -329,6 +329,17 @@
   timeout: 10
   stderr: ["x_aliases: got an unknown key", "steering.rack_travel: got [[[[[[[[[lol, lol", "...; expected a number in m"]
 
+- name: vehicle_deeply_nested_yaml
+  derive:
+    - from: "@DATA@/vehicles/reference.yaml"
+      generate: {nested_arrays: 100000}
+      replace: ["rack_travel: 0.0745", "rack_travel: @GENERATED@"]
+      to: "@WORK@/v.yaml"
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  timeout: 10
+  stderr: ["v.yaml:43:", "YAML syntax: got sequences and maps nested more than 499 deep"]
+
 - name: vehicle_directory
   args: [check, --vehicle, "@WORK@"]
   exit: 1

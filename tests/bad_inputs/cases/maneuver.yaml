@@ -1,0 +1,169 @@
+# Bad maneuver files (docs/maneuver-file.md), run by `steercal simulate` with the linear model
+# (it starts at once) unless a case needs another; none may write its --out.
+
+- name: maneuver_negative_duration
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["duration: 5.0", "duration: -1"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["maneuver file", "m.yaml:7:11", "duration: got -1", "a positive number in s"]
+
+- name: maneuver_quoted_number
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["duration: 5.0", "duration: \"5\""], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:7:11", "duration: got \"5\"", "a number in s"]
+
+- name: maneuver_quoted_bool
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["speed_hold: false", "speed_hold: \"yes\""], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:8:13", "speed_hold: got \"yes\"", "true or false"]
+
+- name: maneuver_unknown_shape
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["shape: ramp_step", "shape: ramp"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:11:10", "steering.shape: got ramp", "ramp_step, sine or table"]
+
+- name: maneuver_unknown_input
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["input: rack", "input: wheel"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:10:10", "steering.input: got wheel", "rack or steering_wheel"]
+
+- name: maneuver_ramp_ends_before_it_starts
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["  end: 0.7 ", "  end: 0.4 "], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:13:8", "steering.end: got 0.4", "a time after start"]
+
+- name: maneuver_two_initial_speeds
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["initial_speed_kph: 100", "initial_speed_kph: 100\ninitial_speed: 27.7"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:6:20", "initial_speed_kph: got 100", "exactly one of initial_speed (m/s) and initial_speed_kph (km/h)"]
+
+- name: maneuver_no_initial_speed
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["initial_speed_kph: 100\n", ""], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:4:1", "initial_speed", "exactly one of initial_speed (m/s) and initial_speed_kph (km/h)"]
+
+- name: maneuver_misspelt_key
+  derive:
+    - {from: "@DATA@/maneuvers/sine-steer-80kph.yaml", replace: ["frequency: 0.5", "frequncy: 0.5"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["2 problem(s)", "steering.frequency: got nothing (key missing)", "m.yaml:12:3: steering.frequncy: got an unknown key", "did you mean frequency?"]
+
+- name: maneuver_negative_cycles
+  derive:
+    - {from: "@DATA@/maneuvers/sine-steer-80kph.yaml", replace: ["cycles: 2", "cycles: -2"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:13:11", "steering.cycles: got -2", "0 or more"]
+
+- name: maneuver_zero_frequency
+  derive:
+    - {from: "@DATA@/maneuvers/sine-steer-80kph.yaml", replace: ["frequency: 0.5", "frequency: 0"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:12:14", "steering.frequency: got 0", "a positive number in Hz"]
+
+# A steering-wheel input takes its value in degrees, under value_deg.
+- name: maneuver_steering_wheel_value_without_deg
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["input: rack", "input: steering_wheel"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["steering.value_deg: got nothing (key missing)", "steering.value: got an unknown key", "did you mean value_deg?"]
+
+- name: maneuver_wrong_schema
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["schema: steercal.maneuver/1", "schema: steercal.vehicle/1"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:4:9", "schema: got steercal.vehicle/1", "steercal.maneuver/1"]
+
+- name: maneuver_table_times_not_increasing
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@FILES@/table-times-not-increasing.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["2 problem(s)", "table-times-not-increasing.yaml:10:26: steering.times[3]: got 0.9", "times strictly increasing",
+           "steering.values: got [0.0, -0.002, -0.004, -0.004]; expected 5 entries, one per time"]
+
+- name: maneuver_every_problem_at_once
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@FILES@/every-problem-at-once.yaml", --model, "1", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["5 problem(s)", "every-problem-at-once.yaml:4:16: initial_speed: got \"20\"", "6:11: duration: got -1",
+           "7:13: speed_hold: got \"yes\"", "steering.frequency: got nothing", "13:3: steering.frequncy: got an unknown key"]
+
+- name: maneuver_directory
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["maneuver file @WORK@", "cannot read the file: Is a directory"]
+
+- name: maneuver_endless_device
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, /dev/zero, --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  timeout: 10
+  stderr: ["maneuver file /dev/zero", "more than the 16777216 bytes"]
+
+- name: maneuver_alias_bomb
+  derive:
+    - from: "@DATA@/maneuvers/step-steer-100kph.yaml"
+      generate: {alias_bomb: 9}
+      replace:
+        - ["schema: steercal.maneuver/1", "@GENERATED@schema: steercal.maneuver/1"]
+        - ["duration: 5.0", "duration: *l8"]
+      to: "@WORK@/m.yaml"
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  timeout: 10
+  stderr: ["x_aliases: got an unknown key", "duration: got [[[[[[[[[lol, lol", "a number in s"]
+
+# 100,000 nested flow sequences: yaml-cpp's depth guard stops the parser (its own message is
+# "bad file").
+- name: maneuver_deeply_nested_yaml
+  derive:
+    - from: "@DATA@/maneuvers/step-steer-100kph.yaml"
+      generate: {nested_arrays: 100000}
+      replace: ["duration: 5.0", "duration: @GENERATED@"]
+      to: "@WORK@/m.yaml"
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  timeout: 10
+  stderr: ["maneuver file", "m.yaml:7:", "YAML syntax: got sequences and maps nested more than 499 deep", "at most 499 levels of nesting"]
+
+# Nonsense that reads as numbers.
+- name: maneuver_speed_of_1e300_kph
+  defect: "the reader has no plausible range for the speed: the linear model runs, exits 0 and prints a speed of 300 digits"
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["initial_speed_kph: 100", "initial_speed_kph: 1e300"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:6:20", "initial_speed_kph: got 1e+300"]
+
+- name: maneuver_rack_beyond_its_travel
+  defect: "a rack input of 0.6 m on a rack of 0.0745 m travel is accepted: the linear model exits 0 with ay = 1069 m/s^2 (Model 1 fails later on Newton, naming no field)"
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["value: -0.006 ", "value: -0.6 "], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml:", "steering.value", "rack_travel"]
+
+- name: maneuver_duration_of_1e9_s
+  defect: "no estimate of a simulation's work before it starts: Model 1 runs for ever on a 1e9 s maneuver (the linear model diverges at 236 s and prints -inf)"
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["duration: 5.0", "duration: 1e9"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
+  exit: 1
+  timeout: 5
+  stderr: ["m.yaml:7:11", "duration: got 1e+09"]
