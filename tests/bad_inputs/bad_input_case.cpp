@@ -69,8 +69,8 @@ std::vector<JsonEdit> jsonEdits(const YAML::Node& node, const std::string& at) {
 
 Derivation derivation(const YAML::Node& node, const std::string& at) {
   requireKeys(node,
-              {"to", "from", "set", "text", "generate", "make", "replace", "json", "drop_tail",
-               "unchanged"},
+              {"to", "from", "set", "text", "generate", "make", "replace", "json", "delete_lines",
+               "drop_tail", "unchanged"},
               at);
   Derivation d;
   if (!node["to"]) throw ManifestError(at + ": derive: 'to' is required");
@@ -93,6 +93,7 @@ Derivation derivation(const YAML::Node& node, const std::string& at) {
   if (node["unchanged"]) d.unchanged = node["unchanged"].as<bool>();
   if (node["replace"]) d.replace = replacements(node["replace"], at);
   if (node["json"]) d.json = jsonEdits(node["json"], at);
+  if (node["delete_lines"]) d.delete_lines = node["delete_lines"].as<std::vector<int>>();
   if (node["drop_tail"]) d.drop_tail = node["drop_tail"].as<long long>();
   if (d.set && (d.from.empty() || !d.replace.empty() || !d.json.empty()))
     throw ManifestError(at + ": derive: a set is copied from a prefix, without replace");

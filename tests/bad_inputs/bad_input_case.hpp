@@ -35,8 +35,9 @@ struct Derivation {
   std::string make;
   std::vector<Replacement> replace;
   std::vector<JsonEdit> json;
-  long long drop_tail = 0;  // bytes cut from the end, last: a file truncated mid-row
-  bool unchanged = false;   // an existing output the failed command must leave as it was
+  std::vector<int> delete_lines;  // 1-based, after the edits: a row missing from a table
+  long long drop_tail = 0;        // bytes cut from the end, last: a file truncated mid-row
+  bool unchanged = false;         // an existing output the failed command must leave as it was
 };
 
 struct BadInputCase {

@@ -4,6 +4,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -70,6 +71,24 @@ std::string editedJson(const std::string& text, const std::vector<JsonEdit>& edi
   }
   std::string out = doc.dump(2) + "\n";
   for (const auto& [token, raw] : tokens) out.replace(out.find(token), token.size(), raw);
+  return out;
+}
+
+std::string withoutLines(const std::string& text, const std::vector<int>& lines,
+                         const std::string& to) {
+  std::string out;
+  int line = 1;
+  std::size_t found = 0;
+  for (std::size_t start = 0; start < text.size(); ++line) {
+    const std::size_t end = std::min(text.find('\n', start), text.size() - 1) + 1;
+    if (std::find(lines.begin(), lines.end(), line) == lines.end())
+      out.append(text, start, end - start);
+    else
+      ++found;
+    start = end;
+  }
+  if (found != lines.size())
+    throw std::runtime_error("derive " + to + ": delete_lines beyond the file");
   return out;
 }
 
@@ -144,6 +163,7 @@ void derive(const Derivation& d, const Placeholders& placeholders,
     text.replace(text.find(r.old_text), r.old_text.size(), replacement);
   }
   if (!d.json.empty()) text = editedJson(text, d.json, gen);
+  if (!d.delete_lines.empty()) text = withoutLines(text, d.delete_lines, d.to);
   if (d.drop_tail < 0 || static_cast<std::size_t>(d.drop_tail) > text.size())
     throw std::runtime_error("derive " + d.to + ": drop_tail beyond the file's size");
   text.resize(text.size() - static_cast<std::size_t>(d.drop_tail));
