@@ -72,8 +72,10 @@ steercal_add_test(test_mbs_allocation dynamics/test_mbs_allocation.cpp
 target_compile_options(test_mbs_allocation PRIVATE -Wno-mismatched-new-delete)
 
 # The data-driven bad-input suite (docs/reliability.md): runs the steercal program itself on
-# each case of tests/bad_inputs/cases/*.yaml. The manifests are read when ctest lists the
-# tests, so a new case needs no rebuild.
+# each case of tests/bad_inputs/cases/*.yaml. The executable reads the manifests when ctest
+# lists its tests, and ctest lists them again only when the executable changes: so it is
+# relinked whenever a manifest changes (a build after editing a case takes a second).
+file(GLOB bad_input_manifests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/cases/*.yaml)
 add_executable(test_bad_inputs
   bad_inputs/bad_input_case.cpp
   bad_inputs/child_process.cpp
@@ -88,5 +90,6 @@ target_compile_definitions(test_bad_inputs PRIVATE
   STEERCAL_BINARY_DIR="${PROJECT_BINARY_DIR}"
   STEERCAL_EXECUTABLE="$<TARGET_FILE:steercal>")
 add_dependencies(test_bad_inputs steercal)
+set_target_properties(test_bad_inputs PROPERTIES LINK_DEPENDS "${bad_input_manifests}")
 gtest_discover_tests(test_bad_inputs DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS bad_input)

@@ -33,7 +33,8 @@ std::vector<std::string> messageFaults(const std::string& text) {
         faults.push_back("a non-finite value printed as '" + word + "': " + context(text, at));
     }
   }
-  for (const std::string internal : {"basic_filebuf", "basic_ios", "std::", "what():"})
+  for (const std::string internal :
+       {"basic_filebuf", "basic_ios", "std::", "what():", "filesystem error:"})
     if (const std::size_t at = text.find(internal); at != std::string::npos)
       faults.push_back("a library's internal message (" + internal + "): " + context(text, at));
 
