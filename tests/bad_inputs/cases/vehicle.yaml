@@ -122,6 +122,13 @@
   exit: 1
   stderr: ["v.yaml:19:15", "front.hardpoints.LCA_F: got [0.148, 0.320]", "a point [x, y, z] in m"]
 
+- name: vehicle_number_too_large_for_a_double
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["mass: 1280,", "mass: 1e400,"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["v.yaml:68:21", "bodies.chassis.mass: got 1e400", "a finite number in kg"]
+
 # Plausible ranges
 - name: vehicle_mass_1e300
   derive:
@@ -203,6 +210,14 @@
   stderr: ["v.yaml:33:24", "front.alignment.toe_deg: got 15.00 deg", "below 10.00 deg"]
 
 # Geometry
+# Points in metres under hardpoint_unit: mm shrink the car a thousandfold.
+- name: vehicle_metres_read_as_millimetres
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["hardpoint_unit: m\n", "hardpoint_unit: mm\n"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["9 problem(s)", "v.yaml:20:15: front.hardpoints.LCA_B: got (-0.0003, 0.0003, -0.0001) m", "LCA axis undefined"]
+
 - name: vehicle_right_side_point_on_the_left
   derive:
     - from: "@DATA@/vehicles/reference.yaml"
