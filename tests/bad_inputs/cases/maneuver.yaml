@@ -165,5 +165,5 @@
     - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["duration: 5.0", "duration: 1e9"], to: "@WORK@/m.yaml"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
   exit: 1
-  timeout: 5
+  timeout: 3
   stderr: ["m.yaml:7:11", "duration: got 1e+09"]

@@ -51,6 +51,12 @@
   exit: 1
   stderr: ["steercal corner: error: the pose cannot be assembled on every wheel"]
 
+- name: options_corner_roll_of_1e308
+  defect: "--roll has no range: a roll of 1e308 rad (or 100 deg) is solved, exits 0 and prints phi = inf deg and a road-frame steer angle of 180 deg"
+  args: [corner, --vehicle, "@DATA@/vehicles/reference.yaml", --rack, "0", --height, "0", --roll, "1e308"]
+  exit: 1
+  stderr: ["--roll '1e308'"]
+
 # sweep: grids, the row limit and the output
 - name: options_sweep_grid_beyond_max_rows
   args: [sweep, --vehicle, "@DATA@/vehicles/reference.yaml", "--rack=-74.5mm:74.5mm:10000000", "--height=-80mm:80mm:21", --out, "@OUT@/s.csv"]
@@ -156,6 +162,13 @@
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, linear, --dt, "0.5", --out, "@OUT@/run.csv"]
   exit: 1
   stderr: ["beyond the linear model's stability limit"]
+
+- name: options_simulate_step_of_1e_9
+  defect: "no estimate of a simulation's work before it starts: --dt 1e-9 means 5e9 steps, and the run goes on for hours"
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, linear, --dt, "1e-9", --out, "@OUT@/run.csv"]
+  exit: 1
+  timeout: 3
+  stderr: ["--dt", "1e-09"]
 
 - name: options_simulate_output_interval_not_a_whole_number_of_steps
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, linear, --dt, "0.01", --output-dt, "0.015", --out, "@OUT@/run.csv"]
