@@ -88,6 +88,7 @@ void addBenchCommand(CLI::App& app) {
   command->add_flag("!--no-peer", args->peer, "Skip the linear model and the Simbody peer");
   addStrictOption(*command, args->strict);
   command->callback([args] {
+    if (!args->out.empty()) checkOutputDirectory("--out", args->out);
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const VehicleSpec& spec = vehicle.spec;
     dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);

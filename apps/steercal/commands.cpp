@@ -1,11 +1,33 @@
 #include "steercal/commands.hpp"
 
+#include <cmath>
 #include <iostream>
 
 #include "steercal/common/output_cleanup.hpp"
 #include "steercal/common/version.hpp"
 
 namespace steercal::cli {
+
+namespace {
+
+/// A validator of a number against `accepts`, whose failure names the value and `rule`.
+CLI::Validator numberCheck(bool (*accepts)(double), const std::string& rule) {
+  return CLI::Validator(
+      [accepts, rule](std::string& text) -> std::string {
+        double value = 0.0;
+        if (!CLI::detail::lexical_cast(text, value) || !accepts(value))
+          return "got " + text + "; expected " + rule;
+        return {};
+      },
+      "NUMBER");
+}
+
+}  // namespace
+
+const CLI::Validator kPositiveNumber =
+    numberCheck([](double x) { return std::isfinite(x) && x > 0.0; }, "a finite number above 0");
+const CLI::Validator kNonNegativeNumber =
+    numberCheck([](double x) { return std::isfinite(x) && x >= 0.0; }, "a finite number >= 0");
 
 namespace {
 

@@ -14,6 +14,11 @@ class CommandError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Option checks for numbers that say the rule in words ("a number above 0"): CLI11's own
+/// PositiveNumber and NonNegativeNumber print the range's upper end, DBL_MAX, in 309 digits.
+extern const CLI::Validator kPositiveNumber;
+extern const CLI::Validator kNonNegativeNumber;
+
 void addCheckCommand(CLI::App& app);
 void addCornerCommand(CLI::App& app);
 void addSweepCommand(CLI::App& app);

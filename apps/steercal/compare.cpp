@@ -88,6 +88,7 @@ void addCompareCommand(CLI::App& app) {
       ->required();
   addModelOptions(*command, args->model);
   command->callback([args] {
+    checkOutputDirectory("--out", args->out);
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const VehicleSpec& spec = vehicle.spec;
     const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);

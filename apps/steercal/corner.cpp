@@ -124,6 +124,11 @@ void addCornerCommand(CLI::App& app) {
     const double rack = parseQuantity("--rack", args->rack, Dimension::Length);
     const double height = parseQuantity("--height", args->height, Dimension::Length);
     const double roll = parseQuantity("--roll", args->roll, Dimension::Angle);
+    if (!(std::abs(roll) <= 45.0 * kRadiansPerDegree))
+      throw CommandError(fmt::format(
+          "--roll {}: got {:g} rad; expected at most 45 deg (0.785 rad) either way: a car "
+          "rolls a few degrees, and at 45 deg it is falling over",
+          args->roll, roll));
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const SweepGrid grid{{rack, rack, 1}, {height, height, 1}, {roll, roll, 1}};
     const SweepResult result = runSweep(vehicle.spec, grid);

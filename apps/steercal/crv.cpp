@@ -76,10 +76,10 @@ void addCrvCommand(CLI::App& app) {
                    "Steady lateral acceleration every speed is run at, m/s², by scaling the "
                    "steering input on Model 1's runs "
                    "(0: Model 1's on the maneuver as written)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   command->add_flag("--same-input", args->same_input,
                     "Run the maneuver's steering input unchanged at every speed instead");
-  command->add_option("--dt", args->dt, "RK4 step of the runs, s")->check(CLI::PositiveNumber);
+  command->add_option("--dt", args->dt, "RK4 step of the runs, s")->check(kPositiveNumber);
   addStrictOption(*command, args->strict);
   command->callback([args] {
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);

@@ -162,7 +162,7 @@ void addFitCommand(CLI::App& app) {
   command
       ->add_option("--edge-weight", args->edge_weight,
                    "Weight of the samples on the edge of the rack or height range")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   command->add_flag("--literal-correction", args->literal,
                     "eq19: the paper's literal correction r(1 - e^(-r/r0)), r >= 0 only");
   command->add_option("--r0", args->r0, "eq19: scale r0 of the correction term (m, or mm)");
@@ -191,7 +191,12 @@ void addFitCommand(CLI::App& app) {
     if (!(options.r0 > 0.0))
       throw CommandError("--r0 '" + args->r0 + "': expected a positive length");
 
-    const std::string table = readFileBytes(args->sweep);
+    std::string table;
+    try {
+      table = readFileBytes(args->sweep);
+    } catch (const FileReadError& e) {
+      throw CommandError(std::string("sweep table ") + e.what());
+    }
     const SweepResult sweep = parseSweepCsv(table, args->sweep);
     const SweepSidecar sidecar = readSidecar(args->sweep, sha256OfBytes(table), sweep.grid);
     const bool zero_roll_only = args->form == fit::Form::Eq19;

@@ -1,8 +1,21 @@
 #include "steercal/output_files.hpp"
 
+#include "steercal/commands.hpp"
+
 namespace steercal::cli {
 
 namespace fs = std::filesystem;
+
+void checkOutputDirectory(const std::string& option, const fs::path& dir) {
+  std::error_code error;
+  fs::path existing = fs::absolute(dir, error);
+  while (!existing.empty() && !fs::exists(fs::status(existing, error)) &&
+         existing != existing.parent_path())
+    existing = existing.parent_path();
+  if (fs::is_directory(fs::status(existing, error))) return;
+  throw CommandError(option + " '" + dir.string() + "': '" + existing.string() +
+                     "' is not a directory, so the output directory cannot be made there");
+}
 
 std::vector<fs::path> coefficientFiles(const fs::path& prefix) {
   std::vector<fs::path> files;

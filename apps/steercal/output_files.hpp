@@ -24,6 +24,11 @@ inline constexpr const char* kTuningLog = "tuning.log";
 inline constexpr const char* kBenchJson = "bench.json";
 inline constexpr const char* kBenchMarkdown = "bench.md";
 
+/// Checks, before any work, that `dir` (given as `option`) can hold a command's outputs: it
+/// is a directory, or its nearest existing ancestor is one. Throws CommandError naming the
+/// option and the path in the way, so that no model runs only to fail at its output.
+void checkOutputDirectory(const std::string& option, const std::filesystem::path& dir);
+
 /// A coefficient set's four files: PREFIX_{delta,gamma}_{left,right}.json.
 std::vector<std::filesystem::path> coefficientFiles(const std::filesystem::path& prefix);
 

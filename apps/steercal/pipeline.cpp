@@ -233,6 +233,7 @@ void addPipelineCommand(CLI::App& app) {
   command->add_flag("--force", args->force, "Run every stage, even those that are up to date");
   command->callback([args] {
     const auto start = std::chrono::steady_clock::now();
+    checkOutputDirectory("--out", args->out);
     const fs::path vehicle = fs::absolute(args->vehicle), dir = fs::absolute(args->out);
     fs::create_directories(dir);
     const DirectoryLock lock(dir);  // one pipeline per output directory at a time

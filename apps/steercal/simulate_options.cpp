@@ -36,11 +36,11 @@ void addModelOptions(CLI::App& command, ModelArguments& args) {
   command.add_option("--integrator", args.integrator, "euler, semi-euler, rk4 or adaptive")
       ->check(CLI::IsMember(enumNameList(dynamics::kIntegratorNames)));
   command.add_option("--dt", args.dt, "Fixed step, s (the adaptive method's first step)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   command
       .add_option("--output-dt", args.output_dt,
                   "Output interval, s (default: every step; 0.01 s adaptive)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   command
       .add_option("--on-range", args.on_range,
                   "Model 4 leaving its coefficient files' validity range: warn or stop")
@@ -52,11 +52,11 @@ void addModelOptions(CLI::App& command, ModelArguments& args) {
   command
       .add_option("--max-steps", args.max_steps,
                   "Refuse a run of more steps than this (the estimate is checked before it starts)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   command
       .add_option("--max-rows", args.max_rows,
                   "Refuse a run of more output rows than this (about 360 bytes of CSV each)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
 }
 
 dynamics::SimulationOptions simulationOptions(const ModelArguments& args) {

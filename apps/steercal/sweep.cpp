@@ -123,7 +123,7 @@ void addSweepCommand(CLI::App& app) {
   command
       ->add_option("--max-rows", args->max_rows,
                    "Refuse a grid of more rows than this (default 500000)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   command->callback([args] {
     const SweepGrid grid{parseRange("--rack", args->rack, Dimension::Length),
                          parseRange("--height", args->height, Dimension::Length),

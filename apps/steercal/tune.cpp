@@ -108,13 +108,13 @@ void addTuneCommand(CLI::App& app) {
   command->add_option("--evaluations", args->evaluations, "Budget of objective evaluations")
       ->check(CLI::Range(17, 100000));
   command->add_option("--seed", args->seed, "Seed of CRS2's random numbers");
-  command->add_option("--dt", args->dt, "RK4 step of the runs, s")->check(CLI::PositiveNumber);
+  command->add_option("--dt", args->dt, "RK4 step of the runs, s")->check(kPositiveNumber);
   command
       ->add_option("--oscillation-weight", args->oscillation_weight,
                    "Weight of the roll-oscillation penalty")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   command->add_option("--cutoff", args->cutoff_hz, "The penalty's high-pass cut-off, Hz")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   addStrictOption(*command, args->strict);
   command->callback([args] {
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);

@@ -102,6 +102,7 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
                                 const SimulationOptions& options, const RowSink& sink) {
   checkSimulationOptions(options);
   checkSimulationWork(maneuver, options);
+  checkManeuverFitsVehicle(maneuver, spec);
   const LinearModelParameters p = linearModelParameters(spec);
   const double dt = options.integrator == IntegratorKind::Adaptive ? 1e-3 : options.dt;
   {

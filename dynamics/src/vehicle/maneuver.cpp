@@ -1,5 +1,8 @@
 #include "steercal/dynamics/vehicle/maneuver.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -56,6 +59,32 @@ void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, doub
   }
 }
 
+LargestRack largestRack(const Maneuver& maneuver, double gain) {
+  const SteeringProfile& s = maneuver.steering;
+  const bool wheel = s.input == SteeringInput::SteeringWheel;
+  const double scale = wheel ? gain : 1.0;
+  const std::string suffix = wheel ? "_deg" : "";
+  switch (s.shape) {
+    case SteeringShape::RampStep:
+      return {std::abs(s.value) * scale, "steering.value" + suffix};
+    case SteeringShape::Sine:
+      return {std::abs(s.amplitude) * scale, "steering.amplitude" + suffix};
+    case SteeringShape::Table:
+      break;
+  }
+  // A cubic spline may overshoot its samples: look between them too.
+  double largest = 0.0;
+  for (std::size_t i = 0; i + 1 < s.table_times.size(); ++i) {
+    for (int k = 0; k <= 16; ++k) {
+      const double t = s.table_times[i] + (s.table_times[i + 1] - s.table_times[i]) * k / 16.0;
+      double r = 0.0, rdot = 0.0, rddot = 0.0;
+      s.evaluate(t, r, rdot, rddot);
+      largest = std::max(largest, std::abs(r));
+    }
+  }
+  return {largest * scale, "steering.values" + suffix};
+}
+
 namespace {
 
 constexpr std::string_view kSchema = "steercal.maneuver/1";
@@ -71,6 +100,8 @@ std::optional<double> numberOf(YamlMap& m, std::string_view key, std::string_vie
   return x;
 }
 
+constexpr std::string_view kTopSpeedReason = "no road car is faster";
+
 /// A number that must be positive; left unset if it is not.
 void positive(YamlMap& m, std::string_view key, std::string_view unit, double& out) {
   const auto x = numberOf(m, key, unit);
@@ -79,6 +110,18 @@ void positive(YamlMap& m, std::string_view key, std::string_view unit, double& o
     out = *x;
   } else {
     m.fail(key, "a positive number in " + std::string(unit));
+  }
+}
+
+/// A positive number up to a plausible `high`, with the reason for the bound.
+void positiveUpTo(YamlMap& m, std::string_view key, std::string_view unit, double high,
+                  std::string_view reason, double& out) {
+  const auto x = numberOf(m, key, unit);
+  if (!x) return;
+  if (*x > 0.0 && *x <= high) {
+    out = *x;
+  } else {
+    m.fail(key, fmt::format("a positive number up to {:g} {}: {}", high, unit, reason));
   }
 }
 
@@ -161,13 +204,14 @@ Maneuver readManeuver(YamlReader& reader, const YAML::Node& root, const std::str
     top.fail(in_mps ? "initial_speed_kph" : "initial_speed",
              "exactly one of initial_speed (m/s) and initial_speed_kph (km/h)");
   } else if (in_mps) {
-    positive(top, "initial_speed", "m/s", m.initial_speed);
+    positiveUpTo(top, "initial_speed", "m/s", 140.0, kTopSpeedReason, m.initial_speed);
   } else {
     double kph = 0.0;
-    positive(top, "initial_speed_kph", "km/h", kph);
+    positiveUpTo(top, "initial_speed_kph", "km/h", 500.0, kTopSpeedReason, kph);
     m.initial_speed = kph / 3.6;
   }
-  positive(top, "duration", "s", m.duration);
+  positiveUpTo(top, "duration", "s", 1e5,
+               "a maneuver lasts seconds to minutes (1e5 s is more than a day)", m.duration);
   top.boolean("speed_hold", m.speed_hold);
   top.map("steering", [&](YamlMap& steering) { readSteering(steering, m.steering); });
   top.rejectUnknownKeys();

@@ -361,6 +361,16 @@ SimulationWork estimateSimulationWork(const Maneuver& maneuver, const Simulation
   return work;
 }
 
+void checkManeuverFitsVehicle(const Maneuver& maneuver, const VehicleSpec& spec) {
+  const LargestRack largest = largestRack(maneuver, spec.steering.rack_pinion_gain);
+  const double travel = spec.steering.rack_travel;
+  if (largest.rack <= travel) return;
+  throw std::invalid_argument(
+      fmt::format("{}: {}: the maneuver moves the rack {:g} m from centre, beyond the vehicle's "
+                  "steering.rack_travel of {:g} m each way: the rack would leave its housing",
+                  maneuver.source, largest.key, largest.rack, travel));
+}
+
 void checkSimulationWork(const Maneuver& maneuver, const SimulationOptions& options) {
   checkSineSampling(maneuver, options);
   const SimulationWork work = estimateSimulationWork(maneuver, options);
@@ -386,6 +396,7 @@ SimulationResult simulate(
     const RowSink& sink) {
   checkSimulationOptions(options);
   checkSimulationWork(maneuver, options);
+  checkManeuverFitsVehicle(maneuver, spec);
   VehicleRun run(spec, kind, maneuver, options, steering);
   return simulateRun(run, maneuver, options, sink);
 }
@@ -395,6 +406,7 @@ SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const Veh
                           const RowSink& sink) {
   checkSimulationOptions(options);
   checkSimulationWork(maneuver, options);
+  checkManeuverFitsVehicle(maneuver, spec);
   VehicleRun run(std::move(vehicle), spec, maneuver, options);
   return simulateRun(run, maneuver, options, sink);
 }

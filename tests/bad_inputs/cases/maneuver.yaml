@@ -6,7 +6,7 @@
     - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["duration: 5.0", "duration: -1"], to: "@WORK@/m.yaml"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
   exit: 1
-  stderr: ["maneuver file", "m.yaml:7:11", "duration: got -1", "a positive number in s"]
+  stderr: ["maneuver file", "m.yaml:7:11", "duration: got -1", "a positive number up to 100000 s"]
 
 - name: maneuver_quoted_number
   derive:
@@ -144,15 +144,13 @@
 
 # Nonsense that reads as numbers.
 - name: maneuver_speed_of_1e300_kph
-  defect: "the reader has no plausible range for the speed: the linear model runs, exits 0 and prints a speed of 300 digits"
   derive:
     - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["initial_speed_kph: 100", "initial_speed_kph: 1e300"], to: "@WORK@/m.yaml"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
   exit: 1
-  stderr: ["m.yaml:6:20", "initial_speed_kph: got 1e+300"]
+  stderr: ["m.yaml:6:20", "initial_speed_kph: got 1e300"]
 
 - name: maneuver_rack_beyond_its_travel
-  defect: "a rack input of 0.6 m on a rack of 0.0745 m travel is accepted: the linear model exits 0 with ay = 1069 m/s^2 (Model 1 fails later on Newton, naming no field)"
   derive:
     - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["value: -0.006 ", "value: -0.6 "], to: "@WORK@/m.yaml"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
@@ -160,10 +158,9 @@
   stderr: ["m.yaml:", "steering.value", "rack_travel"]
 
 - name: maneuver_duration_of_1e9_s
-  defect: "no estimate of a simulation's work before it starts: Model 1 runs for ever on a 1e9 s maneuver (the linear model diverges at 236 s and prints -inf)"
   derive:
     - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["duration: 5.0", "duration: 1e9"], to: "@WORK@/m.yaml"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
   exit: 1
   timeout: 3
-  stderr: ["m.yaml:7:11", "duration: got 1e+09"]
+  stderr: ["m.yaml:7:11", "duration: got 1e9"]

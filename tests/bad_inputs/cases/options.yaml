@@ -52,10 +52,9 @@
   stderr: ["steercal corner: error: the pose cannot be assembled on every wheel"]
 
 - name: options_corner_roll_of_1e308
-  defect: "--roll has no range: a roll of 1e308 rad (or 100 deg) is solved, exits 0 and prints phi = inf deg and a road-frame steer angle of 180 deg"
   args: [corner, --vehicle, "@DATA@/vehicles/reference.yaml", --rack, "0", --height, "0", --roll, "1e308"]
   exit: 1
-  stderr: ["--roll '1e308'"]
+  stderr: ["--roll 1e308", "at most 45 deg"]
 
 # sweep: grids, the row limit and the output
 - name: options_sweep_grid_beyond_max_rows
@@ -74,7 +73,6 @@
   stderr: ["4.2e+08 rows", "raise it with --max-rows"]
 
 - name: options_sweep_negative_max_rows
-  defect: "CLI11's NonNegativeNumber check prints DBL_MAX with all 309 digits (\"not in range 0.000000 to 1797693...\")"
   args: [sweep, --vehicle, "@DATA@/vehicles/reference.yaml", "--rack=-10mm:10mm:3", "--height=-10mm:10mm:3", --max-rows, "-1", --out, "@OUT@/s.csv"]
   exit: 105
   stderr: ["--max-rows", "-1"]
@@ -133,20 +131,17 @@
   stderr: ["--r-range '10mm:-10mm': MIN must be less than MAX"]
 
 - name: options_fit_zero_edge_weight
-  defect: "CLI11's PositiveNumber check prints DBL_MAX with all 309 digits (\"not in range 0.000000 to 1797693...\")"
   args: [fit, --sweep, "@FIXTURE@/sweep.csv", --form, eq20, --target, delta, --edge-weight, "0", --out, "@OUT@/f.json"]
   exit: 105
   stderr: ["--edge-weight", "0"]
 
 # simulate: step settings, models and outputs
 - name: options_simulate_zero_step
-  defect: "CLI11's PositiveNumber check prints DBL_MAX with all 309 digits (\"--dt: Value 0 not in range 0.000000 to 1797693...\")"
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, linear, --dt, "0", --out, "@OUT@/run.csv"]
   exit: 105
   stderr: ["--dt", "0"]
 
 - name: options_simulate_negative_output_interval
-  defect: "CLI11's NonNegativeNumber check prints DBL_MAX with all 309 digits"
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, linear, --output-dt, "-1", --out, "@OUT@/run.csv"]
   exit: 105
   stderr: ["--output-dt", "-1"]
@@ -164,11 +159,10 @@
   stderr: ["beyond the linear model's stability limit"]
 
 - name: options_simulate_step_of_1e_9
-  defect: "no estimate of a simulation's work before it starts: --dt 1e-9 means 5e9 steps, and the run goes on for hours"
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, linear, --dt, "1e-9", --out, "@OUT@/run.csv"]
   exit: 1
   timeout: 3
-  stderr: ["--dt", "1e-09"]
+  stderr: ["at a step of 1e-09 s is 5e+09 steps", "--max-steps"]
 
 - name: options_simulate_output_interval_not_a_whole_number_of_steps
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, linear, --dt, "0.01", --output-dt, "0.015", --out, "@OUT@/run.csv"]
@@ -214,12 +208,11 @@
   stderr: ["--models: 9 not in {1,2,3,4,linear}"]
 
 - name: options_compare_out_is_a_file
-  defect: "the output directory is made only after the models ran, and its failure is std::filesystem's text: \"filesystem error: cannot create directories: Not a directory [PATH]\", naming no option"
   derive:
     - {text: "not a directory\n", to: "@WORK@/afile"}
   args: [compare, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --models, "linear,2", --reference, "2", --out, "@WORK@/afile"]
   exit: 1
-  stderr: ["--out", "@WORK@/afile", "Not a directory"]
+  stderr: ["--out", "@WORK@/afile", "is not a directory"]
 
 - name: options_bench_zero_repeats
   args: [bench, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --repeats, "0", --out, "@OUT@/b"]
@@ -227,12 +220,11 @@
   stderr: ["--repeats: Value 0 not in range 1 to 1000"]
 
 - name: options_bench_out_is_a_socket
-  defect: "bench times every model first, then fails on the output with std::filesystem's text (\"filesystem error: cannot create directories: Not a directory [PATH]\"), naming no option"
   derive:
     - {make: socket, to: "@WORK@/out.sock"}
   args: [bench, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --models, "2", --no-peer, --repeats, "1", --out, "@WORK@/out.sock"]
   exit: 1
-  stderr: ["--out", "@WORK@/out.sock", "Not a directory"]
+  stderr: ["--out", "@WORK@/out.sock", "is not a directory"]
 
 - name: options_bench_linear_is_not_a_bench_model
   args: [bench, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --models, linear, --out, "@OUT@/b"]
@@ -245,7 +237,6 @@
   stderr: ["C_r(V) is a cubic: it needs four or more distinct speeds, got 2"]
 
 - name: options_crv_zero_step
-  defect: "CLI11's PositiveNumber check prints DBL_MAX with all 309 digits"
   args: [crv, --vehicle, "@DATA@/vehicles/reference.yaml", --coeffs, "@FIXTURE@/eq19", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --dt, "0", --out, "@OUT@/crv"]
   exit: 105
   stderr: ["--dt", "0"]
@@ -261,9 +252,8 @@
   stderr: ["--evaluations: Value 0 not in range 17 to 100000"]
 
 - name: options_pipeline_out_is_a_file
-  defect: "std::filesystem's text (\"filesystem error: cannot create directories: Not a directory [PATH]\"), naming no option"
   derive:
     - {text: "not a directory\n", to: "@WORK@/afile"}
   args: [pipeline, --vehicle, "@DATA@/vehicles/reference.yaml", --out, "@WORK@/afile"]
   exit: 1
-  stderr: ["--out", "@WORK@/afile", "Not a directory"]
+  stderr: ["--out", "@WORK@/afile", "is not a directory"]

@@ -93,7 +93,6 @@
   stderr: ["--sweep '@WORK@/s.csv': its sidecar @WORK@/s.json is missing", "write both with steercal sweep"]
 
 - name: sweep_directory
-  defect: "fit reads the table itself (apps/steercal/fit.cpp), so the message lacks 'sweep table' (docs/reliability.md promises \"sweep table PATH: cannot read the file: Is a directory\")"
   derive:
     - {from: "@FIXTURE@/sweep.json", to: "@WORK@/s.json"}
     - {from: "@FIXTURE@/sweep.json", to: "@WORK@/s/inside.json"}
@@ -102,7 +101,6 @@
   stderr: ["sweep table @WORK@/s", "cannot read the file: Is a directory"]
 
 - name: sweep_missing_table
-  defect: "as sweep_directory: the message does not say the missing file is the sweep table"
   args: [fit, --sweep, "@WORK@/none.csv", --form, eq20, --target, delta, --side, both, --out, "@OUT@/f.json"]
   exit: 1
   stderr: ["sweep table @WORK@/none.csv", "cannot read the file: No such file or directory"]

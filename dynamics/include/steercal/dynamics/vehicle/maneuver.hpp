@@ -68,4 +68,11 @@ Maneuver parseManeuverText(const std::string& text, const std::string& source_na
 void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
                 double& rddot);
 
+/// The largest |r| the maneuver asks of the rack (m), with the file key that sets it.
+struct LargestRack {
+  double rack = 0.0;
+  std::string key;  // "steering.value", "steering.amplitude_deg", ...
+};
+LargestRack largestRack(const Maneuver& maneuver, double gain);
+
 }  // namespace steercal::dynamics

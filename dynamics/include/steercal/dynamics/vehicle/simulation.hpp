@@ -62,6 +62,9 @@ SimulationWork estimateSimulationWork(const Maneuver& maneuver, const Simulation
 /// estimate, the limit and how to raise it, or when a sine steer is at or above the step's
 /// Nyquist frequency (the steps would sample an alias of it).
 void checkSimulationWork(const Maneuver& maneuver, const SimulationOptions& options);
+/// Throws std::invalid_argument when the maneuver moves the rack beyond the vehicle's travel,
+/// naming the maneuver's key and the vehicle's.
+void checkManeuverFitsVehicle(const Maneuver& maneuver, const VehicleSpec& spec);
 /// A warning when the output rows sample a sine steer below its Nyquist rate (the run is
 /// right, its CSV shows an alias).
 std::optional<std::string> outputAliasingWarning(const Maneuver& maneuver,
