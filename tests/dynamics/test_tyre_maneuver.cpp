@@ -200,7 +200,10 @@ TEST(Maneuver, ReportsEveryProblemAtOnceInFileOrder) {
   ASSERT_EQ(problems.size(), 5u) << ::testing::PrintToString(problems);
   // A quoted number is a string, and so is a quoted bool.
   EXPECT_EQ(problems[0], "bad.yaml:2:16: initial_speed: got \"20\"; expected a number in m/s");
-  EXPECT_EQ(problems[1], "bad.yaml:3:11: duration: got -1; expected a positive number in s");
+  EXPECT_EQ(problems[1],
+            "bad.yaml:3:11: duration: got -1; expected a positive number up to 100000 s: a "
+            "maneuver lasts "
+            "seconds to minutes (1e5 s is more than a day)");
   EXPECT_EQ(problems[2], "bad.yaml:4:13: speed_hold: got \"yes\"; expected true or false");
   EXPECT_NE(problems[3].find("steering.frequency: got nothing (key missing)"), std::string::npos);
   EXPECT_NE(problems[4].find("steering.frequncy: got an unknown key; expected a key of steering; "
