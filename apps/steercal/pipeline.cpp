@@ -41,6 +41,7 @@ struct PipelineArguments {
                                    "/maneuvers/sine-steer-80kph.yaml"};
   std::string height = "-80mm:80mm:21", roll = "-6deg:6deg:11";
   int evaluations = 120, bench_repeats = 3;
+  std::string max_rows;  // the sweep's --max-rows, passed on when given
   bool force = false, no_bench = false;
 };
 
@@ -109,10 +110,22 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
   const std::string rack =
       fmt::format("--rack={:.6g}mm:{:.6g}mm:41", -1e3 * spec.steering.rack_travel,
                   1e3 * spec.steering.rack_travel);
+  std::vector<std::string> sweep = {"sweep",
+                                    "--vehicle",
+                                    v,
+                                    rack,
+                                    "--height=" + a.height,
+                                    "--roll=" + a.roll,
+                                    "--out",
+                                    f.sweep_csv.string(),
+                                    "--report",
+                                    f.sweep_report.string(),
+                                    "--quiet"};
+  // Only when given, so that a run without it keeps its stage's key (and resumes).
+  if (!a.max_rows.empty()) sweep.insert(sweep.end(), {"--max-rows", a.max_rows});
   stages.push_back({"sweep",
                     "the kinematic sweep over the whole rack travel",
-                    {"sweep", "--vehicle", v, rack, "--height=" + a.height, "--roll=" + a.roll,
-                     "--out", f.sweep_csv.string(), "--report", f.sweep_report.string(), "--quiet"},
+                    std::move(sweep),
                     {vehicle},
                     {f.sweep_csv, f.sweep_json}});
   for (const char* form : {"eq19", "eq20"})
@@ -223,6 +236,8 @@ void addPipelineCommand(CLI::App& app) {
       ->delimiter(',');
   command->add_option("--height", args->height, "The sweep's wheel-height range MIN:MAX:N");
   command->add_option("--roll", args->roll, "The sweep's roll range MIN:MAX:N");
+  command->add_option("--max-rows", args->max_rows,
+                      "The sweep's row limit (steercal sweep --max-rows), for a finer grid");
   command
       ->add_option("--evaluations", args->evaluations,
                    "The tuning's budget of objective evaluations")

@@ -147,6 +147,17 @@ TEST(Pipeline, RunsOnASecondDifferentlyShapedCar) {
       << crv["tendency"];
 }
 
+// The sweep's row limit is the sweep's own, and the pipeline passes it on.
+TEST(Pipeline, PassesTheRowLimitOnToItsSweep) {
+  const fs::path dir = scratch("row_limit");
+  const CommandRun r = run({"pipeline", "--vehicle", kVehicles + "reference.yaml", "--out",
+                            dir.string(), "--max-rows", "100", "--no-bench"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("stage 'sweep' failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the limit is 100 rows (raise it with --max-rows)"), std::string::npos)
+      << r.err;
+}
+
 TEST(Pipeline, FailsCleanlyWithTheStageAndTheReasonWhenTheTieRodCannotReach) {
   const fs::path dir = scratch("short_tie_rod");
   std::string vehicle = text(kVehicles + "reference.yaml");
