@@ -36,6 +36,7 @@ add_library(steercal_vehicle
   src/vehicle/simulation.cpp
   src/vehicle/steering_files.cpp
   src/vehicle/linear_model.cpp
+  src/vehicle/step_stability.cpp
 )
 target_include_directories(steercal_vehicle PUBLIC include)
 target_link_libraries(steercal_vehicle PUBLIC steercal_dynamics steercal_kinematics steercal_fit PRIVATE steercal_warnings yaml-cpp)

@@ -351,6 +351,30 @@ TEST(WorkLimits, AStreamedRunKeepsNoRowsAndGivesTheKeptRunsCsv) {
   EXPECT_EQ(streamed, simulationCsv(kept));
 }
 
+// The multibody models linearised about their initial state: at 50 ms RK4 lets the wheel
+// hop (about 13 Hz, lambda near -33 +- 81i 1/s) grow, and Newton used to fail mid-run; the
+// step is now refused before the run, and one just inside the limit runs.
+TEST(StepSize, TheMultibodyModelsRefuseAStepBeyondTheirStabilityLimit) {
+  Maneuver m = referenceManeuver();
+  m.duration = 0.6;
+  SimulationOptions options;
+  options.dt = 0.05;
+  try {
+    simulate(referenceCar(), VehicleModelKind::Model2, m, options);
+    ADD_FAILURE() << "ran at dt = 0.05 s";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("beyond Model 2's stability limit at its initial state: rk4 is stable "
+                           "up to 0.03"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("lambda = -3"), std::string::npos) << message;
+  }
+  options.dt = 0.025;
+  options.output_interval = 0.05;
+  EXPECT_NO_THROW(simulate(referenceCar(), VehicleModelKind::Model2, m, options));
+}
+
 TEST(StepSize, PapersStepsAreStableAndAccurate) {
   for (const char* model : {"1", "2", "3", "4"}) {
     const SimulationResult& reference = run(model, IntegratorKind::Adaptive, 1e-3);

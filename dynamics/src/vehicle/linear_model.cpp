@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "steercal/dynamics/vehicle/step_stability.hpp"
 #include "steercal/kinematics/sweep.hpp"
 
 namespace steercal::dynamics {
@@ -71,31 +72,11 @@ std::string eigenvalueText(const std::array<std::complex<double>, 2>& eigenvalue
   return fmt::format("{:.3g} ± {:.3g}i", l.real(), std::abs(l.imag()));
 }
 
-bool rk4Stable(const std::array<std::complex<double>, 2>& eigenvalues, double h) {
-  for (const std::complex<double>& lambda : eigenvalues) {
-    const std::complex<double> z = h * lambda;
-    if (std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0) > 1.0 + 1e-12)
-      return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 double largestStableLinearStep(const LinearModelParameters& p, double speed) {
   const auto eigenvalues = lateralEigenvalues(p, speed);
-  // RK4 is stable near the origin for these decaying modes; grow h to the first unstable
-  // step, then bisect (the region's boundary is crossed once along each ray here).
-  double stable = 0.0, unstable = 1e-4;
-  while (rk4Stable(eigenvalues, unstable) && unstable < 1e6) {
-    stable = unstable;
-    unstable *= 2.0;
-  }
-  for (int k = 0; k < 60; ++k) {
-    const double mid = 0.5 * (stable + unstable);
-    (rk4Stable(eigenvalues, mid) ? stable : unstable) = mid;
-  }
-  return stable;
+  return largestStableStep(eigenvalues, ExplicitMethod::RungeKutta4);
 }
 
 SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuver,

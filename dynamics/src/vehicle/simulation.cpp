@@ -2,12 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <complex>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <utility>
 
 #include "steercal/common/atomic_file.hpp"
+#include "steercal/dynamics/vehicle/step_stability.hpp"
 
 namespace steercal::dynamics {
 
@@ -219,6 +223,29 @@ std::vector<double> VehicleRun::channels() {
   return vehicleChannels(*vehicle_, forces_, system_, qdd_, state_.t);
 }
 
+Eigen::VectorXcd VehicleRun::linearizedEigenvalues() {
+  const Eigen::Index n = state_.q.size();
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  jacobian.topRightCorner(n, n).setIdentity();  // d(q̇)/d(q̇)
+  Eigen::VectorXd q = state_.q, qd = state_.qd, plus, minus;
+  for (Eigen::Index k = 0; k < 2 * n; ++k) {
+    double& x = k < n ? q[k] : qd[k - n];
+    const double x0 = x, h = 1e-6 * (1.0 + std::abs(x0));
+    try {
+      x = x0 + h;
+      system_.accelerations(q, qd, state_.t, plus, inputs());
+      x = x0 - h;
+      system_.accelerations(q, qd, state_.t, minus, inputs());
+    } catch (const std::runtime_error& e) {
+      throw stopped(e);
+    }
+    x = x0;
+    jacobian.col(k).tail(n) = (plus - minus) / (2.0 * h);
+  }
+  system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());  // back to the state
+  return Eigen::EigenSolver<Eigen::MatrixXd>(jacobian, false).eigenvalues();
+}
+
 std::optional<std::string> VehicleRun::rangeViolation() const {
   if (!vehicleModel(vehicle_->kind).needs_coefficients) return std::nullopt;
   const Eigen::VectorXd& q = system_.coordinates();
@@ -249,6 +276,33 @@ double outputInterval(const SimulationOptions& options) {
   return options.integrator == IntegratorKind::Adaptive ? 0.01 : options.dt;
 }
 
+/// An explicit fixed step must keep the model's decaying modes decaying, at the initial
+/// state (step_stability.hpp): at 50 ms Model 1's wheel hop grows under RK4, and Newton
+/// then fails mid-run; a step just inside that would run and give nonsense.
+void checkStableStep(VehicleRun& run, const SimulationOptions& options) {
+  if (options.integrator != IntegratorKind::RungeKutta4 &&
+      options.integrator != IntegratorKind::ExplicitEuler)
+    return;
+  const ExplicitMethod method = options.integrator == IntegratorKind::RungeKutta4
+                                    ? ExplicitMethod::RungeKutta4
+                                    : ExplicitMethod::Euler;
+  const Eigen::VectorXcd lambda = run.linearizedEigenvalues();
+  const std::span<const std::complex<double>> modes(lambda.data(),
+                                                    static_cast<std::size_t>(lambda.size()));
+  if (stableAtStep(modes, method, options.dt)) return;
+  const double limit = largestStableStep(modes, method);
+  std::complex<double> fastest;
+  for (const auto& l : modes)
+    if (l.real() < 0.0 && std::abs(l) > std::abs(fastest)) fastest = l;
+  throw std::invalid_argument(fmt::format(
+      "the step {:g} s is beyond Model {}'s stability limit at its initial state: {} is stable "
+      "up to {:.3g} s for the model's decaying modes (the fastest: lambda = {:.4g} {:+.4g}i "
+      "1/s), and a larger step gives a diverging run or plausible-looking nonsense; use a "
+      "smaller step",
+      options.dt, vehicleModelName(run.vehicle().kind), integratorName(options.integrator), limit,
+      fastest.real(), fastest.imag()));
+}
+
 /// The run through its maneuver, with the output rows every interval.
 SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
                              const SimulationOptions& options, const RowSink& sink) {
@@ -256,6 +310,7 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
   SimulationResult result;
   result.columns = simulationChannels();
   result.equilibrium = run.equilibrium();
+  checkStableStep(run, options);
   const bool adaptive = options.integrator == IntegratorKind::Adaptive;
   const double interval = outputInterval(options);
   if (auto aliasing = outputAliasingWarning(maneuver, options)) {

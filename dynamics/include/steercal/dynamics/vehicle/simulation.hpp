@@ -123,6 +123,10 @@ class VehicleRun {
   void advance(double until);
   /// The output channels at the current state.
   std::vector<double> channels();
+  /// Eigenvalues of the equations linearised about the current state, ẋ = f(x) in
+  /// x = (q_i, q̇_i), from central differences of the accelerations; the step check reads
+  /// them (step_stability.hpp). Costs 4·n_i right-hand sides.
+  Eigen::VectorXcd linearizedEigenvalues();
   /// Model 4: a message when a front wheel is outside its coefficient files' ranges.
   std::optional<std::string> rangeViolation() const;
 
