@@ -397,10 +397,11 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
   };
   static constexpr std::array<SideBody, 3> kSideBodies{
       {{"lca", &MassSpec::lca}, {"uca", &MassSpec::uca}, {"knuckle", &MassSpec::knuckle}}};
-  for (const auto& [key, member] : kSideBodies) {
+  // Not a structured binding: Clang 14 cannot capture one in a lambda (the fuzz build).
+  for (const SideBody& body : kSideBodies) {
     checks.bothSides([&](Side side) {
       Checks one;
-      one.body(cat("bodies.", key), (m.*member)[sideIndex(side)], side);
+      one.body(cat("bodies.", body.key), (m.*body.member)[sideIndex(side)], side);
       return one.problems;
     });
   }

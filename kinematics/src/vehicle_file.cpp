@@ -288,11 +288,12 @@ MassSpec readBodies(MapView& m) {
       {{"lca", &MassSpec::lca}, {"uca", &MassSpec::uca}, {"knuckle", &MassSpec::knuckle}}};
   MassSpec masses;
   m.map("chassis", [&](MapView& b) { masses.chassis = readBody(b); });
-  for (const auto& [key, member] : kSideBodies) {
-    m.map(key, [&](MapView& b) {
+  // Not a structured binding: Clang 14 cannot capture one in a lambda (the fuzz build).
+  for (const SideBody& body : kSideBodies) {
+    m.map(body.key, [&](MapView& b) {
       RigidBodySpec left = readBody(b);
       RigidBodySpec right{left.mass, mirrorY(left.cg), mirrorY(left.inertia)};
-      masses.*member = {left, right};
+      masses.*body.member = {left, right};
     });
   }
   m.map("rear_axle", [&](MapView& b) { masses.rear_axle = readBody(b); });
