@@ -55,6 +55,23 @@ if(STEERCAL_SANITIZE)
   target_link_options(steercal_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# libFuzzer harnesses of the input readers (fuzz/, docs/reliability.md#fuzzing). Every
+# library is instrumented for coverage and the sanitizers, so the flags are set here, before
+# the libraries; fuzz/CMakeLists.txt adds the harnesses.
+option(STEERCAL_FUZZ "Build the readers' libFuzzer harnesses (Clang) instead of the program" OFF)
+if(STEERCAL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "STEERCAL_FUZZ needs Clang's libFuzzer, but the compiler is "
+                        "${CMAKE_CXX_COMPILER_ID}; configure with CC=clang CXX=clang++ "
+                        "(scripts/fuzz.sh does)")
+  endif()
+  # No recovery: a UBSan report must stop the run, or libFuzzer would not see it. Without
+  # NDEBUG, Eigen's index checks are on too.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -UNDEBUG)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 option(STEERCAL_AVX2 "Compile for x86-64-v3 (AVX2, FMA) when the building machine has it" ON)
 
 # The numeric core is small dense linear algebra on 3- and 6-vectors, and AVX2/FMA are worth
@@ -98,12 +115,16 @@ add_subdirectory(common)
 add_subdirectory(kinematics)
 add_subdirectory(fit)
 add_subdirectory(dynamics)
-add_subdirectory(calibration)
-add_subdirectory(apps)
-add_subdirectory(bench)
-
-if(STEERCAL_BUILD_TESTS)
-  enable_testing()
-  find_package(GTest REQUIRED)
-  add_subdirectory(tests)
+# The fuzz build needs only the readers' libraries (the maneuver reader is steercal_vehicle's).
+if(STEERCAL_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(calibration)
+  add_subdirectory(apps)
+  add_subdirectory(bench)
+  if(STEERCAL_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+  endif()
 endif()

@@ -1,0 +1,17 @@
+# libFuzzer harnesses, one per input reader (docs/reliability.md#fuzzing). Only with
+# STEERCAL_FUZZ, which also instruments the libraries (the top-level CMakeLists.txt).
+
+# steercal_add_fuzzer(NAME SOURCE LIBS...): a harness linked with libFuzzer's main.
+function(steercal_add_fuzzer name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} steercal_warnings)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+steercal_add_fuzzer(fuzz_vehicle vehicle.cpp steercal_kinematics)
+steercal_add_fuzzer(fuzz_maneuver maneuver.cpp steercal_vehicle)
+steercal_add_fuzzer(fuzz_coefficients coefficients.cpp steercal_fit)
+steercal_add_fuzzer(fuzz_sweep sweep.cpp steercal_kinematics)
+
+add_custom_target(steercal_fuzzers DEPENDS fuzz_vehicle fuzz_maneuver fuzz_coefficients fuzz_sweep)
