@@ -1,10 +1,13 @@
 #include "steercal/common/yaml_input.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <system_error>
 #include <utility>
 
@@ -132,21 +135,82 @@ YAML::Mark YamlReader::markOf(const std::string& field) const {
   return top != marks_.end() ? top->second : YAML::Mark::null_mark();
 }
 
+namespace {
+
+/// Where each document of a stream starts, and where its root node is (the null mark for a
+/// null root, as YAML::Node::Mark has it), from yaml-cpp's events, without building nodes.
+class YamlDocumentStarts : public YAML::EventHandler {
+ public:
+  struct Document {
+    YAML::Mark start;
+    YAML::Mark root = YAML::Mark::null_mark();
+    bool has_root = false;
+  };
+  std::vector<Document> documents;
+
+  void OnDocumentStart(const YAML::Mark& mark) override { documents.push_back({mark}); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { root(YAML::Mark::null_mark()); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { root(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    root(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    root(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    root(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void root(const YAML::Mark& mark) {
+    Document& d = documents.back();
+    if (d.has_root) return;
+    d.root = mark;
+    d.has_root = true;
+  }
+};
+
+}  // namespace
+
 std::optional<YAML::Node> YamlReader::loadDocument(std::string_view text) {
-  std::vector<YAML::Node> documents;
+  // Not YAML::LoadAll: in yaml-cpp 0.7 (Debian 12's), a token that cannot start a node, such
+  // as a ',' outside a flow collection (",", "a\n,"), gives a null document without being
+  // consumed, so LoadAll collects null documents until memory runs out (yaml-cpp issue 1040,
+  // fixed after 0.8; found by fuzz/maneuver.cpp). So the documents are counted with the
+  // event parser, which stops at a document that starts where the one before it did (every
+  // real document consumes a token), and only the first is built, with YAML::Load.
+  const std::string yaml(text);
+  YamlDocumentStarts stream;
+  YAML::Node first;
   try {
-    documents = YAML::LoadAll(std::string(text));
+    std::istringstream in(yaml);
+    YAML::Parser parser(in);
+    // Three documents tell a second document from a token the parser is stuck at.
+    while (stream.documents.size() < 3 && parser.HandleNextDocument(stream)) {
+      const auto& d = stream.documents;
+      if (d.size() < 2 || d[d.size() - 1].start.pos != d[d.size() - 2].start.pos) continue;
+      const YAML::Mark at = d.back().start;
+      const auto index = static_cast<std::size_t>(at.pos);
+      const std::string token = index < yaml.size() ? yaml.substr(index, 1) : "";
+      report(at, "YAML syntax", "'" + token + "' where no value can start", "well-formed YAML");
+      return std::nullopt;
+    }
+    first = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
     report(e.mark, "YAML syntax", "\"" + e.msg + "\"", "well-formed YAML");
     return std::nullopt;
   }
-  if (documents.empty()) return YAML::Node(YAML::NodeType::Null);
-  if (documents.size() > 1) {
-    const YAML::Node& second = documents[1];
-    report(second.IsDefined() && !second.IsNull() ? second.Mark() : YAML::Mark::null_mark(),
-           "document 2", "a second YAML document", "one document per file");
+  if (stream.documents.size() > 1) {
+    report(stream.documents[1].root, "document 2", "a second YAML document",
+           "one document per file");
   }
-  return documents.front();
+  return first;
 }
 
 // ---- YamlMap --------------------------------------------------------------------------

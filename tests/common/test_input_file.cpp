@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "steercal/common/enum_names.hpp"
 #include "steercal/common/file_bytes.hpp"
@@ -90,6 +91,19 @@ TEST(InputFile, YamlRefusesASecondDocumentAndReportsSyntax) {
   problems = yamlProblems("speed_kph: [1\n", read);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("YAML syntax"), std::string::npos) << problems[0];
+}
+
+// yaml-cpp 0.7's LoadAll never returned on these (fuzz/regressions/maneuver/).
+TEST(InputFile, YamlRefusesACommaWhereNoValueCanStart) {
+  Read read;
+  for (const auto& [text, at] :
+       {std::pair{",", "1:1"}, {"speed_kph: 1\n...\n,\n", "3:1"}, {"[1, 2],\n", "1:7"}}) {
+    const auto problems = yamlProblems(text, read);
+    ASSERT_EQ(problems.size(), 1u) << text;
+    EXPECT_EQ(problems[0], std::string("t.yaml:") + at +
+                               ": YAML syntax: got ',' where no value can start; expected "
+                               "well-formed YAML");
+  }
 }
 
 TEST(InputFile, JsonRecordsKeyPositionsDuplicatesAndUnknownKeys) {
