@@ -5,6 +5,7 @@ add_library(steercal_kinematics
   src/corner_solver.cpp
   src/characteristics.cpp
   src/sweep.cpp
+  src/sweep_csv_reader.cpp
   src/sweep_sidecar.cpp
 )
 target_include_directories(steercal_kinematics PUBLIC include)

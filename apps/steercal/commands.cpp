@@ -46,6 +46,20 @@ void addCommands(CLI::App& app) {
   addPipelineCommand(app);
 }
 
+/// Prints the error and returns its exit code. CLI11 reports a first word that names no
+/// command only as "A subcommand is required"; that error names the word and the commands.
+int exitOnParseError(const CLI::App& app, const CLI::ParseError& error) {
+  const std::vector<std::string> words = app.remaining();
+  if (!app.get_subcommands().empty() || words.empty() || words.front().rfind('-', 0) == 0)
+    return app.exit(error);
+  std::string names;
+  for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; }))
+    names += (names.empty() ? "" : ", ") + command->get_name();
+  return app.exit(CLI::ExtrasError(
+      "'" + words.front() + "' is not a steercal command; expected one of " + names,
+      CLI::ExitCodes::ExtrasError));
+}
+
 }  // namespace
 
 std::string runSubcommand(const std::vector<std::string>& args) {
@@ -72,7 +86,7 @@ int runCommandLine(int argc, const char* const* argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return exitOnParseError(app, e);
   } catch (const std::exception& e) {
     const std::string name = app.get_subcommands().empty()
                                  ? "steercal"

@@ -53,10 +53,50 @@ std::optional<fit::Range> parseSubRange(const char* option, const std::string& t
   return range;
 }
 
+std::string axisText(const SweepAxis& axis) {
+  return fmt::format("{} values from {} to {}", axis.count, axis.min, axis.max);
+}
+
+std::string statusCountsText(const std::map<std::string, std::size_t>& counts) {
+  std::string text;
+  for (const auto& [status, count] : counts)
+    text += fmt::format("{}{}: {}", text.empty() ? "" : ", ", status, count);
+  return "{" + text + "}";
+}
+
+/// The sidecar must describe this very table: its digest, its grid and its rows.
+void checkSidecarDescribes(const SweepSidecar& sidecar, const std::filesystem::path& path,
+                           const std::filesystem::path& csv, const std::string& table_sha256,
+                           const SweepResult& table) {
+  const auto mismatch = [&](const std::string& field, const std::string& got,
+                            const std::string& expected) {
+    throw CommandError("sidecar " + path.string() + ": field '" + field + "': got " + got +
+                       "; expected " + expected);
+  };
+  if (sidecar.table_sha256 != table_sha256)
+    mismatch("table_sha256", sidecar.table_sha256,
+             table_sha256 + ", the digest of " + csv.string() +
+                 " (the sidecar belongs to another table)");
+  for (const auto& [key, recorded, axis] : {std::tuple{"r_m", &sidecar.grid.rack, &table.grid.rack},
+                                            {"z_m", &sidecar.grid.height, &table.grid.height},
+                                            {"phi_rad", &sidecar.grid.roll, &table.grid.roll}}) {
+    if (recorded->count != axis->count || recorded->min != axis->min || recorded->max != axis->max)
+      mismatch(std::string("grid.") + key, axisText(*recorded), "the table's " + axisText(*axis));
+  }
+  if (sidecar.rows_total != table.points.size())
+    mismatch("rows.total", std::to_string(sidecar.rows_total),
+             fmt::format("{}, the table's rows", table.points.size()));
+  std::map<std::string, std::size_t> by_status;
+  for (const SweepPoint& p : table.points) ++by_status[std::string(statusWord(p.status))];
+  if (sidecar.rows_by_status != by_status)
+    mismatch("rows.by_status", statusCountsText(sidecar.rows_by_status),
+             "the table's " + statusCountsText(by_status));
+}
+
 /// The sweep's sidecar (sweep.csv → sweep.json) gives the vehicle file and its digest; it
-/// must belong to this very table (its recorded table digest and grid).
+/// must belong to this very table.
 SweepSidecar readSidecar(const std::filesystem::path& csv, const std::string& table_sha256,
-                         const SweepGrid& grid) {
+                         const SweepResult& table) {
   std::filesystem::path path = csv;
   path.replace_extension(".json");
   if (!std::filesystem::exists(path))
@@ -66,17 +106,7 @@ SweepSidecar readSidecar(const std::filesystem::path& csv, const std::string& ta
         "steercal sweep)");
   const SweepSidecar sidecar =
       parseSweepSidecar(readFileBytes(path, kMaxTextInputBytes), path.string());
-  if (sidecar.table_sha256 != table_sha256)
-    throw CommandError("sidecar " + path.string() + ": field 'table_sha256': got " +
-                       sidecar.table_sha256 + "; expected " + table_sha256 + ", the digest of " +
-                       csv.string() + " (the sidecar belongs to another table)");
-  for (const auto& [key, recorded, axis] : {std::tuple{"r_m", &sidecar.grid.rack, &grid.rack},
-                                            {"z_m", &sidecar.grid.height, &grid.height},
-                                            {"phi_rad", &sidecar.grid.roll, &grid.roll}}) {
-    if (recorded->count != axis->count || recorded->min != axis->min || recorded->max != axis->max)
-      throw CommandError("sidecar " + path.string() + ": field 'grid." + key +
-                         "' does not match the table's grid");
-  }
+  checkSidecarDescribes(sidecar, path, csv, table_sha256, table);
   return sidecar;
 }
 
@@ -198,7 +228,7 @@ void addFitCommand(CLI::App& app) {
       throw CommandError(std::string("sweep table ") + e.what());
     }
     const SweepResult sweep = parseSweepCsv(table, args->sweep);
-    const SweepSidecar sidecar = readSidecar(args->sweep, sha256OfBytes(table), sweep.grid);
+    const SweepSidecar sidecar = readSidecar(args->sweep, sha256OfBytes(table), sweep);
     const bool zero_roll_only = args->form == fit::Form::Eq19;
     const std::vector<double> rolls = sweep.grid.roll.values();
     if (zero_roll_only && std::find(rolls.begin(), rolls.end(), 0.0) == rolls.end())

@@ -2,15 +2,11 @@
 
 #include <ceres/jet.h>
 
-#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
-
-#include "steercal/common/file_bytes.hpp"
 
 namespace steercal {
 namespace {
@@ -215,6 +211,11 @@ std::array<double, kSweepValueCount> sweepPointValues(const SweepPoint& p) {
   return values;
 }
 
+void setSweepPointValues(SweepPoint& p, const std::array<double, kSweepValueCount>& values) {
+  const auto fields = valueFields(p);
+  for (std::size_t k = 0; k < kSweepValueCount; ++k) *fields[k] = values[k];
+}
+
 std::vector<std::string> sweepCsvColumns() {
   std::vector<std::string> columns = {"side", "r_m", "z_m", "phi_rad", "status"};
   for (std::string_view name : sweepValueColumns()) columns.emplace_back(name);
@@ -247,171 +248,6 @@ void writeSweepCsv(const SweepResult& result, std::ostream& out) {
     line += '\n';
     out << line;
   }
-}
-
-}  // namespace steercal
-
-namespace steercal {
-namespace {
-
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-      cells.back() += '"';
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      cells.emplace_back();
-    } else {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
-
-class CsvReader {
- public:
-  explicit CsvReader(std::string file) : file_(std::move(file)) {}
-  [[noreturn]] void fail(std::size_t line, const std::string& column, const std::string& value,
-                         const std::string& expected) const {
-    throw SweepFileError("sweep table " + file_ + ":" + std::to_string(line) + ": column '" +
-                         column + "': got '" + value + "'; expected " + expected);
-  }
-  double number(std::size_t line, const std::string& column, const std::string& text) const {
-    double value = 0.0;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-      fail(line, column, text, "a finite number");
-    return value;
-  }
-
- private:
-  std::string file_;
-};
-
-PoseStatus statusFromWord(const std::string& word, bool& known) {
-  for (int s = 0; s <= static_cast<int>(PoseStatus::BranchFlip); ++s) {
-    if (statusWord(static_cast<PoseStatus>(s)) == word) {
-      known = true;
-      return static_cast<PoseStatus>(s);
-    }
-  }
-  known = false;
-  return PoseStatus::Ok;
-}
-
-/// The axis whose values are the sorted distinct `values`, if they are evenly spaced as
-/// SweepAxis makes them.
-bool axisFrom(std::vector<double> values, SweepAxis& axis) {
-  std::sort(values.begin(), values.end());
-  values.erase(std::unique(values.begin(), values.end()), values.end());
-  axis = {values.front(), values.back(), static_cast<int>(values.size())};
-  for (int i = 0; i < axis.count; ++i)
-    if (std::abs(axis.value(i) - values[static_cast<std::size_t>(i)]) >
-        1e-12 * (1.0 + std::abs(values.back() - values.front())))
-      return false;
-  return true;
-}
-
-int indexOn(const SweepAxis& axis, double value) {
-  if (axis.count == 1) return 0;
-  return static_cast<int>(
-      std::lround((value - axis.min) / (axis.max - axis.min) * (axis.count - 1)));
-}
-
-}  // namespace
-
-SweepResult readSweepCsv(const std::filesystem::path& path) {
-  std::string text;
-  try {
-    text = readFileBytes(path);  // a directory or a device is refused with the path
-  } catch (const FileReadError& e) {
-    throw SweepFileError(std::string("sweep table ") + e.what());
-  }
-  return parseSweepCsv(text, path.string());
-}
-
-SweepResult parseSweepCsv(const std::string& text, const std::string& source) {
-  const CsvReader csv(source);
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line))
-    csv.fail(1, "(header)", "", "the header row of a steercal sweep table");
-  const std::vector<std::string> header = splitCsvLine(line);
-  const std::vector<std::string> expected = sweepCsvColumns();
-  if (header != expected) {
-    std::string list;
-    for (const auto& c : expected) list += (list.empty() ? "" : ",") + c;
-    csv.fail(1, "(header)", line, "the columns " + list);
-  }
-  struct Row {
-    std::size_t line;
-    SweepPoint point;
-  };
-  std::vector<Row> rows;
-  std::vector<double> racks, heights, rolls;
-  for (std::size_t number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = splitCsvLine(line);
-    if (cells.size() != header.size())
-      csv.fail(number, "(row)", line,
-               std::to_string(header.size()) + " cells, got " + std::to_string(cells.size()));
-    SweepPoint p;
-    if (cells[0] == "left")
-      p.side = Side::Left;
-    else if (cells[0] == "right")
-      p.side = Side::Right;
-    else
-      csv.fail(number, header[0], cells[0], "'left' or 'right'");
-    p.rack = csv.number(number, header[1], cells[1]);
-    p.height = csv.number(number, header[2], cells[2]);
-    p.roll = csv.number(number, header[3], cells[3]);
-    bool known = false;
-    p.status = statusFromWord(cells[4], known);
-    if (!known) csv.fail(number, header[4], cells[4], "'ok' or a status word of the corner solver");
-    std::array<double, kSweepValueCount> values{};
-    for (std::size_t k = 0; k < kSweepValueCount; ++k) {
-      const std::string& cell = cells[5 + k];
-      if (p.status != PoseStatus::Ok) {
-        if (!cell.empty())
-          csv.fail(number, header[5 + k], cell, "an empty cell on a row whose status is not ok");
-      } else {
-        values[k] = csv.number(number, header[5 + k], cell);
-      }
-    }
-    const auto fields = valueFields(p);
-    for (std::size_t k = 0; k < kSweepValueCount; ++k) *fields[k] = values[k];
-    p.reason = cells.back();
-    racks.push_back(p.rack);
-    heights.push_back(p.height);
-    rolls.push_back(p.roll);
-    rows.push_back({number, std::move(p)});
-  }
-  if (rows.empty()) csv.fail(2, "(rows)", "", "at least one row");
-
-  SweepResult result;
-  if (!axisFrom(racks, result.grid.rack) || !axisFrom(heights, result.grid.height) ||
-      !axisFrom(rolls, result.grid.roll))
-    csv.fail(2, "r_m/z_m/phi_rad", "", "values on an evenly spaced grid");
-  const std::size_t full = 2 * result.grid.poseCount();
-  if (rows.size() != full)
-    csv.fail(rows.back().line, "(rows)", std::to_string(rows.size()) + " rows",
-             std::to_string(full) + " rows: both sides at every grid point");
-  result.points.resize(full);
-  std::vector<bool> filled(full, false);
-  for (Row& row : rows) {
-    const std::size_t i = result.index(row.point.side, indexOn(result.grid.rack, row.point.rack),
-                                       indexOn(result.grid.height, row.point.height),
-                                       indexOn(result.grid.roll, row.point.roll));
-    if (filled[i]) csv.fail(row.line, "(row)", "", "each (side, r, z, phi) once");
-    filled[i] = true;
-    result.points[i] = std::move(row.point);
-  }
-  return result;
 }
 
 }  // namespace steercal

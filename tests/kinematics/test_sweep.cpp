@@ -224,8 +224,32 @@ TEST(SweepCsv, MalformedTablesAreRejectedWithLineColumnAndValue) {
   expectReadError(bad_status, {":2:", "column 'status'", "got 'fine'"});
   expectReadError("side,r\n", {":1:", "(header)", "the columns side,r_m"});
   expectReadError(good.substr(0, good.rfind('\n', good.size() - 2) + 1),
-                  {"rows", "both sides at every grid point"});
+                  {"rows", "both sides at every grid point (2 r × 1 z × 1 phi)",
+                   "none is for right at r_m 0.01, z_m 0, phi_rad 0"});
   expectReadError("", {":1:", "the header row"});
+}
+
+// The table with `to` in place of `from` in the r column of every row.
+std::string withRackValue(const std::string& table, const std::string& from,
+                          const std::string& to) {
+  std::istringstream in(table);
+  std::string out, line;
+  while (std::getline(in, line)) {
+    const std::size_t start = line.find(',') + 1, end = line.find(',', start);
+    if (line.compare(start, end - start, from) == 0) line.replace(start, end - start, to);
+    out += line + "\n";
+  }
+  return out;
+}
+
+TEST(SweepCsv, AGridThatIsNotEvenlySpacedIsRefusedAtItsFirstWrongValue) {
+  const SweepResult result =
+      runSweep(referenceCar(), {{-0.02, 0.02, 5}, {0.0, 0.0, 1}, {0.0, 0.0, 1}});
+  std::ostringstream table;
+  writeSweepCsv(result, table);
+  expectReadError(withRackValue(table.str(), "0.02", "0.05"),
+                  {":3:", "column 'r_m': got '-0.00999999",
+                   "expected an evenly spaced grid: value 2 of the 5 from -0.02 to 0.05 is"});
 }
 
 SweepSidecar exampleSidecar() {

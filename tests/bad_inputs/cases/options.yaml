@@ -10,10 +10,9 @@
   stderr: ["A subcommand is required"]
 
 - name: options_unknown_subcommand
-  defect: "CLI11 says only \"A subcommand is required\", not which word it did not know"
   args: [frobnicate]
-  exit: 106
-  stderr: ["frobnicate"]
+  exit: 109
+  stderr: ["'frobnicate' is not a steercal command; expected one of check, corner, sweep"]
 
 - name: options_check_without_vehicle
   args: [check]

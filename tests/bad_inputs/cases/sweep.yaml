@@ -61,13 +61,28 @@
   stderr: ["sweep table @WORK@/s.csv:150: column '(rows)': got '149 rows'", "expected 150 rows: both sides at every grid point"]
 
 - name: sweep_row_off_the_grid
-  defect: "the grid check shows no value (got '') and names line 2, not line 3 where phi is 0.05"
   derive:
     - {from: "@FIXTURE@/sweep.csv", replace: ["left,-0.02,-0.04,0,ok,", "left,-0.02,-0.04,0.05,ok,"], to: "@WORK@/s.csv"}
     - {from: "@FIXTURE@/sweep.json", to: "@WORK@/s.json"}
   args: [fit, --sweep, "@WORK@/s.csv", --form, eq20, --target, delta, --side, both, --out, "@OUT@/f.json"]
   exit: 1
-  stderr: ["s.csv:3: column", "0.05", "evenly spaced grid"]
+  stderr: ["s.csv:3: column 'phi_rad': got '0.05'", "a value of the table's evenly spaced grid: 0.05 is on 1 row, -0.10471975511965977 on 50"]
+
+- name: sweep_repeated_row
+  derive:
+    - {from: "@FIXTURE@/sweep.csv", replace: ["left,-0.02,-0.04,0,ok,", "left,-0.02,-0.04,-0.10471975511965977,ok,"], to: "@WORK@/s.csv"}
+    - {from: "@FIXTURE@/sweep.json", to: "@WORK@/s.json"}
+  args: [fit, --sweep, "@WORK@/s.csv", --form, eq20, --target, delta, --side, both, --out, "@OUT@/f.json"]
+  exit: 1
+  stderr: ["s.csv:3: column '(row)': got 'left at r_m -0.02, z_m -0.04, phi_rad -0.10471975511965977'", "each (side, r, z, phi) once; line 2 has it too"]
+
+- name: sweep_coordinate_of_1e308
+  derive:
+    - {from: "@FIXTURE@/sweep.csv", replace: ["left,-0.02,-0.04,0,ok,", "left,-0.02,-1e308,0,ok,"], to: "@WORK@/s.csv"}
+    - {from: "@FIXTURE@/sweep.json", to: "@WORK@/s.json"}
+  args: [fit, --sweep, "@WORK@/s.csv", --form, eq20, --target, delta, --side, both, --out, "@OUT@/f.json"]
+  exit: 1
+  stderr: ["s.csv:3: column 'z_m': got '-1e308'", "a grid coordinate within ±1000"]
 
 - name: sweep_wrong_header
   derive:
@@ -147,19 +162,25 @@
   stderr: ["sidecar @WORK@/s.json: field 'table_sha256': got 0123456789abcdef", "the digest of @WORK@/s.csv", "belongs to another table"]
 
 - name: sweep_sidecar_grid_not_the_tables
-  defect: "the message names the field but neither value: the sidecar's 7 rack values against the table's 5"
   derive:
     - {from: "@FIXTURE@/sweep.csv", to: "@WORK@/s.csv"}
     - {from: "@FIXTURE@/sweep.json", json: [[/grid/r_m/count, "7"]], to: "@WORK@/s.json"}
   args: [fit, --sweep, "@WORK@/s.csv", --form, eq20, --target, delta, --side, both, --out, "@OUT@/f.json"]
   exit: 1
-  stderr: ["sidecar @WORK@/s.json: field 'grid.r_m'", "7", "5"]
+  stderr: ["sidecar @WORK@/s.json: field 'grid.r_m': got 7 values from -0.02 to 0.02", "expected the table's 5 values from -0.02 to 0.02"]
 
 - name: sweep_sidecar_row_count_not_the_tables
-  defect: "the sidecar's row counts are not checked against the table: a total of 151 for 150 rows is accepted and fit exits 0"
   derive:
     - {from: "@FIXTURE@/sweep.csv", to: "@WORK@/s.csv"}
     - {from: "@FIXTURE@/sweep.json", json: [[/rows/total, "151"]], to: "@WORK@/s.json"}
   args: [fit, --sweep, "@WORK@/s.csv", --form, eq20, --target, delta, --side, both, --out, "@OUT@/f.json"]
   exit: 1
-  stderr: ["s.json:", "rows.total: got 151", "150"]
+  stderr: ["sidecar @WORK@/s.json: field 'rows.total': got 151", "expected 150, the table's rows"]
+
+- name: sweep_sidecar_status_counts_not_the_tables
+  derive:
+    - {from: "@FIXTURE@/sweep.csv", to: "@WORK@/s.csv"}
+    - {from: "@FIXTURE@/sweep.json", json: [[/rows/by_status/ok, "148"], [/rows/by_status/rack_beyond_travel, "2"]], to: "@WORK@/s.json"}
+  args: [fit, --sweep, "@WORK@/s.csv", --form, eq20, --target, delta, --side, both, --out, "@OUT@/f.json"]
+  exit: 1
+  stderr: ["sidecar @WORK@/s.json: field 'rows.by_status': got {ok: 148, rack_beyond_travel: 2}", "expected the table's {ok: 150}"]

@@ -77,6 +77,7 @@ SweepResult runSweep(const VehicleSpec& spec, const SweepGrid& grid,
 inline constexpr std::size_t kSweepValueCount = 21;
 const std::array<std::string_view, kSweepValueCount>& sweepValueColumns();
 std::array<double, kSweepValueCount> sweepPointValues(const SweepPoint& point);
+void setSweepPointValues(SweepPoint& point, const std::array<double, kSweepValueCount>& values);
 
 /// The column names of the CSV table, in order: side, r_m, z_m, phi_rad, status, the value
 /// columns, reason.
