@@ -13,5 +13,12 @@ steercal_add_fuzzer(fuzz_vehicle vehicle.cpp steercal_kinematics)
 steercal_add_fuzzer(fuzz_maneuver maneuver.cpp steercal_vehicle)
 steercal_add_fuzzer(fuzz_coefficients coefficients.cpp steercal_fit)
 steercal_add_fuzzer(fuzz_sweep sweep.cpp steercal_kinematics)
+steercal_add_fuzzer(fuzz_sweep_sidecar sweep_sidecar.cpp steercal_kinematics)
+# The pipeline state's reader is the program's (apps/), which the fuzz build leaves out: its
+# one source is compiled into the harness.
+steercal_add_fuzzer(fuzz_pipeline_state pipeline_state.cpp steercal_common)
+target_sources(fuzz_pipeline_state PRIVATE ${PROJECT_SOURCE_DIR}/apps/steercal/pipeline_state.cpp)
+target_include_directories(fuzz_pipeline_state PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 
-add_custom_target(steercal_fuzzers DEPENDS fuzz_vehicle fuzz_maneuver fuzz_coefficients fuzz_sweep)
+add_custom_target(steercal_fuzzers DEPENDS fuzz_vehicle fuzz_maneuver fuzz_coefficients fuzz_sweep
+                                           fuzz_sweep_sidecar fuzz_pipeline_state)

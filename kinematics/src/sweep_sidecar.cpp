@@ -1,5 +1,6 @@
 #include "steercal/kinematics/sweep_sidecar.hpp"
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <utility>
@@ -26,12 +27,17 @@ void readAxis(JsonObject& grid, std::string_view key, SweepAxis& axis) {
   a.rejectUnknownKeys();
 }
 
+/// Row counts are whole numbers; a sweep's rows are far fewer than an int holds.
 void readRows(JsonObject& doc, SweepSidecar& s) {
+  constexpr int kMostRows = std::numeric_limits<int>::max();
   JsonObject rows = doc.object("rows");
-  if (const auto total = rows.number("total")) s.rows_total = static_cast<std::size_t>(*total);
-  if (const auto counts = rows.namedNumbers("by_status"))
-    for (const auto& [status, count] : *counts)
-      s.rows_by_status[status] = static_cast<std::size_t>(count);
+  if (const auto total = rows.integer("total", 0, kMostRows))
+    s.rows_total = static_cast<std::size_t>(*total);
+  JsonObject by_status = rows.object("by_status");
+  if (const InputJson* counts = rows.value("by_status"); by_status.present())
+    for (const auto& [status, x] : counts->items())
+      if (const auto count = by_status.integer(status, 0, kMostRows))
+        s.rows_by_status[status] = static_cast<std::size_t>(*count);
   rows.rejectUnknownKeys();
 }
 

@@ -143,9 +143,11 @@
   stderr: ["s_delta_left.json:3:12", "JSON syntax", "expected well-formed JSON"]
 
 - name: coefficient_truncated_file
+  # Cut in the validity box, the end of the file, which is the same text whatever the fitted
+  # digits of the build (a cut among the coefficients lands inside a number or a string).
   derive:
     - {from: "@FIXTURE@/eq20", set: true, to: "@WORK@/s"}
-    - {from: "@WORK@/s_gamma_left.json", drop_tail: 2000, to: "@WORK@/s_gamma_left.json"}
+    - {from: "@WORK@/s_gamma_left.json", drop_tail: 60, to: "@WORK@/s_gamma_left.json"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, "4", --coeffs, "@WORK@/s", --out, "@OUT@/run.csv"]
   exit: 1
   stderr: ["s_gamma_left.json:", "JSON syntax", "unexpected end of input"]

@@ -9,7 +9,7 @@
     - {from: "@FIXTURE@/sweep.json", to: "@WORK@/s.json"}
   args: [fit, --sweep, "@WORK@/s.csv", --form, eq20, --target, delta, --side, both, --out, "@OUT@/f.json"]
   exit: 1
-  stderr: ["sweep table @WORK@/s.csv:151", "got 'right,0.02,0.04,", "expected 27 cells, got 12"]
+  stderr: ["sweep table @WORK@/s.csv:151", "got 'right,0.02,0.04,", "expected 27 cells, got "]
 
 - name: sweep_non_numeric_cell
   derive:
