@@ -1,17 +1,30 @@
 include(GoogleTest)
 
-# steercal_add_test(NAME SOURCES... [LIBS ...]): one GoogleTest executable, registered with
-# ctest. Its tests are listed when ctest runs (PRE_TEST), not as a step of the build.
+# steercal_add_test(NAME SOURCES... [LIBS ...] [LONG pattern...]): one GoogleTest executable,
+# registered with ctest. Its tests are listed when ctest runs (PRE_TEST), not as a step of
+# the build. Tests matching a LONG pattern (GoogleTest's filter syntax) get the label `long`
+# (`ctest -LE long` leaves them out) and a high COST, so ctest starts them first and the
+# cores finish together. Under the sanitizers STEERCAL_SANITIZED is defined, and the long
+# tests of the calibration and the pipeline run shorter settings (docs/reliability.md).
 function(steercal_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "LIBS;LONG" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main steercal_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kinematics
                                              ${CMAKE_CURRENT_SOURCE_DIR}/dynamics)
   target_compile_definitions(${name} PRIVATE
     STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    STEERCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+    STEERCAL_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    $<$<BOOL:${STEERCAL_SANITIZE}>:STEERCAL_SANITIZED>)
+  set(discovery DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+  if(ARG_LONG)
+    list(JOIN ARG_LONG ":" long)
+    gtest_discover_tests(${name} ${discovery} TEST_FILTER "${long}" TEST_LIST ${name}_long
+                         PROPERTIES LABELS long COST 1000)
+    gtest_discover_tests(${name} ${discovery} TEST_FILTER "*-${long}")
+  else()
+    gtest_discover_tests(${name} ${discovery})
+  endif()
 endfunction()
 
 # A few executables rather than one per source file: each link and each executable's
@@ -38,7 +51,10 @@ steercal_add_test(test_dynamics
   dynamics/test_vehicle.cpp
   dynamics/test_tyre_maneuver.cpp
   dynamics/test_simbody_vehicle.cpp
-  LIBS steercal_vehicle steercal_simbody_peer)
+  LIBS steercal_vehicle steercal_simbody_peer
+  LONG ModelAgreement.* StepSize.PapersStepsAreStableAndAccurate ReferenceManeuver.*
+       Energy.* SpeedHold.* SimbodyVehicle.Model1AgreesOnTheReferenceManeuver
+       SimbodyVehicle.EveryChannelAgreesWhenBothIntegrateTightly)
 # The dual-number instantiation is the build's largest translation unit; alone, it
 # compiles beside the tests rather than in series with them.
 set_source_files_properties(dynamics/embedding_jet.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
@@ -50,7 +66,12 @@ steercal_add_test(test_apps
   apps/test_commands.cpp
   apps/test_outputs.cpp
   apps/test_pipeline.cpp
-  LIBS steercal_cli nlohmann_json::nlohmann_json)
+  LIBS steercal_cli nlohmann_json::nlohmann_json
+  LONG TuningOnTheReferenceCar.* Crv.FittedCorrectionReducesModel4sYawRateErrorAt100Kph
+       Pipeline.RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate
+       Pipeline.RunsOnASecondDifferentlyShapedCar
+       Pipeline.AnInterruptedRunResumesWithoutRedoingFinishedStages
+       Commands.CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm)
 add_dependencies(test_apps steercal)
 
 steercal_share_precompiled_headers(test_core test_dynamics test_apps EXTRA <gtest/gtest.h>)
@@ -60,7 +81,8 @@ steercal_share_precompiled_headers(test_core test_dynamics test_apps EXTRA <gtes
 # operators (ambiguous ==), so this executable is C++17 without NDEBUG.
 find_package(Simbody 3.7 CONFIG REQUIRED)
 steercal_add_test(test_simbody_peer dynamics/test_simbody_peer.cpp
-  LIBS steercal_dynamics steercal_kinematics ${Simbody_LIBRARIES})
+  LIBS steercal_dynamics steercal_kinematics ${Simbody_LIBRARIES}
+  LONG SimbodyPeer.TrajectoriesOverOneSecondAgree)
 target_include_directories(test_simbody_peer SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_compile_options(test_simbody_peer PRIVATE -UNDEBUG)
 set_target_properties(test_simbody_peer PROPERTIES CXX_STANDARD 17)

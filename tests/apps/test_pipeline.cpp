@@ -47,6 +47,35 @@ std::string text(const fs::path& path) {
   return s.str();
 }
 
+// Under the sanitizers (tests/CMakeLists.txt) the pipelines run on a coarser sweep (41 × 11 × 5
+// rather than 41 × 21 × 11) and 2.5 s and 4 s maneuvers (C_r(V), the tuning and the validation
+// runs): a quarter of the work. These tests check the stages, not the physics, and every
+// stage still runs.
+std::vector<std::string> sanitizedSettings() {
+#ifdef STEERCAL_SANITIZED
+  const fs::path dir = scratch("maneuvers");
+  const std::string step = (dir / "step.yaml").string(), ramp = (dir / "ramp.yaml").string();
+  std::ofstream(step) << "schema: steercal.maneuver/1\nname: short step steer\n"
+                         "initial_speed_kph: 100\nduration: 2.5\nspeed_hold: false\n"
+                         "steering: {input: rack, shape: ramp_step, start: 0.5, end: 0.7, "
+                         "value: -0.006}\n";
+  std::ofstream(ramp) << "schema: steercal.maneuver/1\nname: short ramp steer\n"
+                         "initial_speed_kph: 100\nduration: 4.0\nspeed_hold: true\n"
+                         "steering: {input: rack, shape: ramp_step, start: 0.5, end: 3.5, "
+                         "value: -0.008}\n";
+  return {"--height=-80mm:80mm:11", "--roll=-6deg:6deg:5", "--maneuver", step, "--train",
+          step + "," + ramp};
+#else
+  return {};
+#endif
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += " " + w;
+  return out;
+}
+
 const std::vector<std::string> kAllStages{
     "check", "sweep", "fit-eq19-delta",   "fit-eq19-gamma", "fit-eq20-delta",   "fit-eq20-gamma",
     "crv",   "tune",  "validate-untuned", "validate-tuned", "validate-eq19_crv"};
@@ -102,9 +131,10 @@ TEST(PipelineState, RoundTripsAndReportsEveryProblemAtOnce) {
 
 TEST(Pipeline, RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate) {
   const fs::path dir = scratch("reference");
-  const std::vector<std::string> args{"pipeline", "--vehicle",  kVehicles + "reference.yaml",
-                                      "--out",    dir.string(), "--evaluations",
-                                      "20",       "--no-bench"};
+  std::vector<std::string> args{"pipeline", "--vehicle",  kVehicles + "reference.yaml",
+                                "--out",    dir.string(), "--evaluations",
+                                "20",       "--no-bench"};
+  for (const std::string& a : sanitizedSettings()) args.push_back(a);
   const CommandRun first = run(args);
   ASSERT_EQ(first.code, 0) << first.err;
   expectComplete(dir);
@@ -135,8 +165,11 @@ TEST(Pipeline, RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate) {
 
 TEST(Pipeline, RunsOnASecondDifferentlyShapedCar) {
   const fs::path dir = scratch("compact");
-  const CommandRun r = run({"pipeline", "--vehicle", kVehicles + "compact.yaml", "--out",
-                            dir.string(), "--evaluations", "20", "--no-bench"});
+  std::vector<std::string> args{"pipeline", "--vehicle",  kVehicles + "compact.yaml",
+                                "--out",    dir.string(), "--evaluations",
+                                "20",       "--no-bench"};
+  for (const std::string& a : sanitizedSettings()) args.push_back(a);
+  const CommandRun r = run(args);
   ASSERT_EQ(r.code, 0) << r.err;
   expectComplete(dir);
   // Its rack is ahead of the axle, so its steer gain has the other sign from the reference car's.
@@ -182,10 +215,11 @@ TEST(Pipeline, FailsCleanlyWithTheStageAndTheReasonWhenTheTieRodCannotReach) {
 TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
   const fs::path dir = scratch("interrupted");
   const std::string state = (dir / "pipeline.json").string();
+  const std::string settings = joined(sanitizedSettings());
   const std::string command =
       std::string("bash -c '") + STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle " +
-      kVehicles + "reference.yaml --out " + dir.string() + " --evaluations 20 --no-bench > " +
-      (dir / "first.log").string() +
+      kVehicles + "reference.yaml --out " + dir.string() + " --evaluations 20 --no-bench" +
+      settings + " > " + (dir / "first.log").string() +
       " 2>&1 & pid=$!; for i in $(seq 3000); do grep -q \"\\\"sweep\\\"\" " + state +
       " 2>/dev/null && break; sleep 0.02; done; kill -TERM $pid; wait $pid'";
   const int status = std::system(command.c_str());
@@ -203,8 +237,8 @@ TEST(Pipeline, AnInterruptedRunResumesWithoutRedoingFinishedStages) {
   // The same program again (a stage's key includes the executable's own digest).
   const std::string rerun = std::string(STEERCAL_BINARY_DIR "/apps/steercal pipeline --vehicle ") +
                             kVehicles + "reference.yaml --out " + dir.string() +
-                            " --evaluations 20 --no-bench > " + (dir / "second.log").string() +
-                            " 2>&1";
+                            " --evaluations 20 --no-bench" + settings + " > " +
+                            (dir / "second.log").string() + " 2>&1";
   ASSERT_EQ(std::system(rerun.c_str()), 0) << text(dir / "second.log");
   expectComplete(dir);
   const std::string html = text(dir / "report.html");

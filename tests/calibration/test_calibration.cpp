@@ -14,6 +14,14 @@
 namespace steercal::calibration {
 namespace {
 
+// Under the sanitizers (tests/CMakeLists.txt) the runs of C_r(V) and of the tuning take RK4's
+// 20 ms step, the paper's, in place of 10 ms: half the work, and the same assertions.
+#ifdef STEERCAL_SANITIZED
+constexpr double kRunStep = 0.02;
+#else
+constexpr double kRunStep = 0.01;
+#endif
+
 std::vector<double> times(double dt, int n) {
   std::vector<double> t(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) t[static_cast<std::size_t>(i)] = i * dt;
@@ -75,6 +83,7 @@ TEST(Crv, FittedCorrectionReducesModel4sYawRateErrorAt100Kph) {
   const SteeringSet eq19 = testing::fittedSet(spec, testing::demoGrid(), fit::Form::Eq19);
   CrvOptions options;
   options.speeds_kph = {70, 85, 100, 115, 130};
+  options.simulation.dt = kRunStep;
   const CrvResult result = fitCrv(spec, eq19, testing::referenceManeuver(), options);
   ASSERT_EQ(result.points.size(), 5u);
   fmt::print(
@@ -120,19 +129,27 @@ class TuningOnTheReferenceCar : public ::testing::Test {
     eq20_ = new SteeringSet(testing::fittedSet(*spec_, testing::demoGrid(), fit::Form::Eq20));
     options_ = new TuningOptions;
     options_->max_evaluations = 60;
+    options_->simulation.dt = kRunStep;
     training_ = new ReferenceRuns(
         referenceRuns(*spec_,
                       {dynamics::loadManeuverFile(testing::kManeuvers + "step-steer-100kph.yaml"),
                        dynamics::loadManeuverFile(testing::kManeuvers + "ramp-steer-100kph.yaml")},
                       options_->simulation));
-    result_ = new TuningResult(tuneModel4(*spec_, *eq20_, *training_, *options_));
   }
   static void TearDownTestSuite() {
     delete result_;
+    result_ = nullptr;
     delete training_;
     delete options_;
     delete eq20_;
     delete spec_;
+  }
+  // Tuned on first use: ctest runs each test in a process of its own, and IsDeterministic
+  // does not need this run.
+  static const TuningResult& result() {
+    if (result_ == nullptr)
+      result_ = new TuningResult(tuneModel4(*spec_, *eq20_, *training_, *options_));
+    return *result_;
   }
   static VehicleSpec* spec_;
   static SteeringSet* eq20_;
@@ -147,7 +164,7 @@ ReferenceRuns* TuningOnTheReferenceCar::training_ = nullptr;
 TuningResult* TuningOnTheReferenceCar::result_ = nullptr;
 
 TEST_F(TuningOnTheReferenceCar, HalvesTheTrainingObjective) {
-  const TuningResult& r = *result_;
+  const TuningResult& r = result();
   fmt::print("objective {:.5f} -> {:.5f} in {} evaluations ({})\n", r.untuned.objective,
              r.tuned.objective, r.evaluations, r.termination.c_str());
   for (std::size_t k = 0; k < r.after.size(); ++k)
@@ -165,18 +182,18 @@ TEST_F(TuningOnTheReferenceCar, HeldOutSineSteerDoesNotGetWorse) {
       *spec_, {dynamics::loadManeuverFile(testing::kManeuvers + "sine-steer-80kph.yaml")},
       options_->simulation);
   const Evaluation before = evaluateModel4(*spec_, *eq20_, holdout, *options_);
-  const Evaluation after = evaluateModel4(*spec_, result_->functions, holdout, *options_);
+  const Evaluation after = evaluateModel4(*spec_, result().functions, holdout, *options_);
   fmt::print("held-out sine steer: weighted error {:.4f} -> {:.4f}\n", before.cases[0].weighted,
              after.cases[0].weighted);
   EXPECT_LE(after.cases[0].weighted, before.cases[0].weighted);
 }
 
 TEST_F(TuningOnTheReferenceCar, AddsNoOscillationByThePenaltysOwnMeasure) {
-  for (std::size_t k = 0; k < result_->tuned.cases.size(); ++k) {
+  const TuningResult& r = result();
+  for (std::size_t k = 0; k < r.tuned.cases.size(); ++k) {
     fmt::print("{}: oscillation {:.3g} -> {:.3g}\n", training_->maneuvers[k].name.c_str(),
-               result_->untuned.cases[k].oscillation, result_->tuned.cases[k].oscillation);
-    EXPECT_LE(result_->tuned.cases[k].oscillation,
-              std::max(result_->untuned.cases[k].oscillation, 1e-3));
+               r.untuned.cases[k].oscillation, r.tuned.cases[k].oscillation);
+    EXPECT_LE(r.tuned.cases[k].oscillation, std::max(r.untuned.cases[k].oscillation, 1e-3));
   }
 }
 

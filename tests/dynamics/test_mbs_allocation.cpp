@@ -47,6 +47,11 @@ TEST(MbsAllocation, RightHandSideOfTheQuarterCarAllocatesNothing) {
   q << 0.05;
   u << 0.7;
   system.accelerations(q, u, 0.0, qdd);  // sizes the workspace
+  // The counting operator new must be the one called: the executable's replaces the
+  // library's, and also AddressSanitizer's (which then still sees the malloc and free).
+  const long probe = g_news.load();
+  ::operator delete(::operator new(16));
+  ASSERT_EQ(g_news.load() - probe, 1) << "the counting operator new is not the one called";
   Eigen::internal::set_is_malloc_allowed(false);
   EXPECT_THROW(Eigen::VectorXd(64).setZero(), EigenAllocation)
       << "the allocation check itself must be live";
