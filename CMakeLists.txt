@@ -54,9 +54,12 @@ if(STEERCAL_SANITIZE)
   # -fno-sanitize-recover: an undefined-behaviour report ends the process, so its test fails
   # (UBSan would print and carry on, and ctest shows a passing test's output only in its log).
   # -O1, as ASan's manual advises for a usable speed: at -O0 every Eigen operation on a
-  # 3-vector is a call, and the suite took well over an hour (docs/reliability.md).
+  # 3-vector is a call, and the suite took well over an hour. Without UBSan's alignment
+  # check, which doubles the compile time at -O1: Eigen's own assertions (no NDEBUG here)
+  # check its aligned members, and the full set ran clean (docs/reliability.md, "Sanitizers").
   target_compile_options(steercal_warnings INTERFACE -fsanitize=address,undefined
-                         -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
+                         -fno-sanitize=alignment -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer -O1)
   target_link_options(steercal_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
