@@ -4,12 +4,12 @@
 // a hang is a bug. A state it accepts must round-trip: written with pipelineStateText and read
 // back, it gives the same text (std::abort otherwise).
 
+#include "steercal/pipeline_state.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
-
-#include "steercal/pipeline_state.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using steercal::cli::parsePipelineState;

@@ -4,12 +4,12 @@
 // sweepSidecarText and read back, it gives the same text (std::abort otherwise), as
 // `steercal sweep` and `steercal fit` rely on.
 
+#include "steercal/kinematics/sweep_sidecar.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
-
-#include "steercal/kinematics/sweep_sidecar.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

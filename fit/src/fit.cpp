@@ -283,7 +283,6 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples,
   if (result.function.dependsOnRoll()) result.function.phi_range = extent(samples, &FitSample::phi);
 
   result.statistics = statisticsOf(result.function, samples);
-  result.function.resetOutOfRangeCount();
   result.scaling = design.scaling;
   return result;
 }

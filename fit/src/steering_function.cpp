@@ -97,12 +97,14 @@ SteeringFunction::SteeringFunction(Form form, FormDegrees degrees, std::vector<d
     throw std::invalid_argument("the C_r(V) correction term belongs to eq19 only");
 }
 
+bool SteeringFunction::covers(double z, double r, double phi, double speed) const {
+  return z_range.contains(z) && r_range.contains(r) && (!phi_range || phi_range->contains(phi)) &&
+         (!correction_.speeds || !correction_.active() || correction_.speeds->contains(speed));
+}
+
 template <bool kHessian>
 void SteeringFunction::horner(double z, double r, double phi, double speed,
                               ValueGradientHessian& out) const {
-  if (!z_range.contains(z) || !r_range.contains(r) || (phi_range && !phi_range->contains(phi)) ||
-      (correction_.speeds && correction_.active() && !correction_.speeds->contains(speed)))
-    ++out_of_range_;
   // Nested Horner over φ (innermost), z and r, carrying the partial derivatives: for
   // p = Σ a_k x^k, p'' ← p''·x + 2p', then p' ← p'·x + p, then p ← p·x + a_k (each update
   // reads the lower derivatives before theirs).

@@ -354,6 +354,39 @@ TEST(WorkLimits, AStreamedRunKeepsNoRowsAndGivesTheKeptRunsCsv) {
 // The multibody models linearised about their initial state: at 50 ms RK4 lets the wheel
 // hop (about 13 Hz, lambda near -33 +- 81i 1/s) grow, and Newton used to fail mid-run; the
 // step is now refused before the run, and one just inside the limit runs.
+// A C_r(V) correction fitted over 10-20 m/s, run at 100 km/h (27.8 m/s), is extrapolated in
+// V: the run says so, as it does for a wheel beyond the functions' (z, r, φ) ranges.
+TEST(ValidityRange, ACorrectionBeyondItsFittedSpeedsIsOutOfRange) {
+  const auto eq19 = steercal::testing::fittedSet(
+      referenceCar(), {{-0.03, 0.03, 7}, {-0.06, 0.06, 7}, {0.0, 0.0, 1}}, fit::Form::Eq19);
+  const auto withSpeeds = [&](fit::Range speeds) {
+    std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> set;
+    for (Side side : kBothSides) {
+      auto f = std::make_shared<WheelSteeringFunctions>(*eq19[sideIndex(side)]);
+      f->delta.correction().c = {1e-3, 0.0, 0.0, 0.0};
+      f->delta.correction().speeds = speeds;
+      set[sideIndex(side)] = f;
+    }
+    return set;
+  };
+  Maneuver m = referenceManeuver();
+  m.duration = 0.1;  // before the steer: the wheels stay well inside (z, r)
+  SimulationOptions options;
+  options.range_policy = RangePolicy::Stop;
+  try {
+    simulate(referenceCar(), VehicleModelKind::Model4, m, options, withSpeeds({10.0, 20.0}));
+    ADD_FAILURE() << "ran";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("left its coefficient files' validity range"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("speed = 27.7"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(simulate(referenceCar(), VehicleModelKind::Model4, m, options, withSpeeds({20.0, 40.0}))
+                .warning_count,
+            0);
+}
+
 TEST(StepSize, TheMultibodyModelsRefuseAStepBeyondTheirStabilityLimit) {
   Maneuver m = referenceManeuver();
   m.duration = 0.6;

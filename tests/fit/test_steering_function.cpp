@@ -144,41 +144,40 @@ TEST(SteeringFunction, CorrectionTermIsOddAndTheLiteralFormAgreesForPositiveRack
   EXPECT_GT(std::abs(g.value(0, -0.05, 0)), 1e10) << "the printed form diverges for r < 0";
 }
 
-TEST(SteeringFunction, CallsOutsideTheValidityRangesAreCounted) {
+TEST(SteeringFunction, CoversItsValidityRangesOnly) {
   SteeringFunction f(Form::Eq20, {}, randomCoefficients(21, 3));
   f.z_range = {-0.08, 0.08};
   f.r_range = {-0.07, 0.07};
   f.phi_range = Range{-0.1, 0.1};
-  f.value(0.0, 0.0, 0.0);
-  f.value(0.07, -0.06, 0.09);
-  EXPECT_EQ(f.outOfRangeCount(), 0u);
-  f.value(0.09, 0.0, 0.0);
-  f.value(0.0, 0.0, -0.2);
-  EXPECT_EQ(f.outOfRangeCount(), 2u);
-  f.resetOutOfRangeCount();
-  EXPECT_EQ(f.outOfRangeCount(), 0u);
+  EXPECT_TRUE(f.covers(0.0, 0.0, 0.0, 0.0));
+  EXPECT_TRUE(f.covers(0.08, -0.07, 0.1, 0.0));
+  EXPECT_FALSE(f.covers(0.09, 0.0, 0.0, 0.0));
+  EXPECT_FALSE(f.covers(0.0, 0.071, 0.0, 0.0));
+  EXPECT_FALSE(f.covers(0.0, 0.0, -0.2, 0.0));
 }
 
-// C_r(V) is a cubic fitted over crv's speeds; beyond them it is extrapolated, and counted.
-TEST(SteeringFunction, SpeedsOutsideTheCorrectionsFittedSpeedsAreCounted) {
+// C_r(V) is a cubic fitted over crv's speeds; beyond them it is extrapolated.
+TEST(SteeringFunction, SpeedsOutsideTheCorrectionsFittedSpeedsAreNotCovered) {
   Correction correction;
   correction.c = {0.3, 0.02, 0.001, -1e-5};
   correction.speeds = Range{20.0, 40.0};
   SteeringFunction f(Form::Eq19, {}, std::vector<double>(7, 0.01), correction);
   f.z_range = {-0.08, 0.08};
   f.r_range = {-0.07, 0.07};
-  f.value(0.0, 0.01, 0.0, 20.0);
-  f.value(0.0, 0.01, 0.0, 40.0);
-  EXPECT_EQ(f.outOfRangeCount(), 0u);
-  f.value(0.0, 0.01, 0.0, 45.0);
-  f.value(0.0, 0.01, 0.0, 10.0);
-  EXPECT_EQ(f.outOfRangeCount(), 2u);
-  // Without a correction, the speed plays no part.
+  EXPECT_TRUE(f.covers(0.0, 0.01, 0.0, 20.0));
+  EXPECT_TRUE(f.covers(0.0, 0.01, 0.0, 40.0));
+  EXPECT_FALSE(f.covers(0.0, 0.01, 0.0, 45.0));
+  EXPECT_FALSE(f.covers(0.0, 0.01, 0.0, 10.0));
+  // Without a correction, or without its recorded speeds, the speed plays no part.
   SteeringFunction plain(Form::Eq19, {}, std::vector<double>(7, 0.01));
   plain.z_range = f.z_range;
   plain.r_range = f.r_range;
-  plain.value(0.0, 0.01, 0.0, 90.0);
-  EXPECT_EQ(plain.outOfRangeCount(), 0u);
+  EXPECT_TRUE(plain.covers(0.0, 0.01, 0.0, 90.0));
+  correction.speeds.reset();
+  SteeringFunction older(Form::Eq19, {}, std::vector<double>(7, 0.01), correction);
+  older.z_range = f.z_range;
+  older.r_range = f.r_range;
+  EXPECT_TRUE(older.covers(0.0, 0.01, 0.0, 90.0));
 }
 
 TEST(SteeringFunction, MirrorImageIsTheOtherWheelsFunction) {

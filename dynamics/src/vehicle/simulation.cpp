@@ -249,20 +249,18 @@ Eigen::VectorXcd VehicleRun::linearizedEigenvalues() {
 std::optional<std::string> VehicleRun::rangeViolation() const {
   if (!vehicleModel(vehicle_->kind).needs_coefficients) return std::nullopt;
   const Eigen::VectorXd& q = system_.coordinates();
+  const double speed = forwardSpeed(*vehicle_, system_.bodies());
   for (Side side : kBothSides) {
     const WheelSteeringFunctions& f = *vehicle_->steering[sideIndex(side)];
     const double z = vehicle_->wheelHeight(side, q[vehicle_->coordinate(lcaAngle(side))]),
                  r = q[vehicle_->coordinate(VehicleCoordinate::Rack)],
                  phi = q[vehicle_->coordinate(VehicleCoordinate::ChassisRoll)];
     for (const fit::SteeringFunction* function : {&f.delta, &f.gamma}) {
-      const bool inside = function->z_range.contains(z) && function->r_range.contains(r) &&
-                          (!function->phi_range || function->phi_range->contains(phi));
-      if (!inside)
+      if (!function->covers(z, r, phi, speed))
         return fmt::format(
             "t = {:.4g} s: the {} front wheel left its coefficient files' validity range at z = "
-            "{:.4g} m, "
-            "r = {:.4g} m, roll = {:.4g} rad",
-            state_.t, std::string(sideName(side)).c_str(), z, r, phi);
+            "{:.4g} m, r = {:.4g} m, roll = {:.4g} rad, speed = {:.4g} m/s",
+            state_.t, std::string(sideName(side)).c_str(), z, r, phi, speed);
     }
   }
   return std::nullopt;

@@ -69,8 +69,8 @@ struct Correction {
   std::array<double, 4> c{};  // c0..c3 of C_r(V), rad/m
   double r0 = 1e-3;           // m
   bool literal = false;       // the paper's printed form, r ≥ 0 only
-  // m/s: the speeds `crv` fitted the cubic over; beyond them C_r(V) is extrapolated, and a
-  // call there counts as out of range. Unset in files written before it was recorded.
+  // m/s: the speeds `crv` fitted the cubic over; beyond them C_r(V) is extrapolated, which
+  // `covers` reports. Unset in files written before it was recorded.
   std::optional<Range> speeds;
   double speedFactor(double speed) const {
     return c[0] + speed * (c[1] + speed * (c[2] + speed * c[3]));
@@ -122,10 +122,10 @@ class SteeringFunction {
     return evaluate(z, r, phi, speed).value;
   }
 
-  /// Calls whose (z, r, φ) lay outside the validity ranges, since construction or reset.
-  /// The count is per object and not synchronised: give each thread its own function.
-  std::size_t outOfRangeCount() const { return out_of_range_; }
-  void resetOutOfRangeCount() const { out_of_range_ = 0; }
+  /// True when (z, r, φ) lies within the validity ranges and, for an active C_r(V)
+  /// correction that records its fitted speeds, V within them: beyond, the polynomial or the
+  /// cubic in V is extrapolated. Model 4's runs check it at each output step.
+  bool covers(double z, double r, double phi, double speed) const;
 
  private:
   Form form_ = Form::Poly;
@@ -140,7 +140,6 @@ class SteeringFunction {
   // nested Horner evaluation: index (j·nz + i)·nφ + k for z^i r^j φ^k.
   int nz_ = 1, nr_ = 1, nphi_ = 1;
   std::vector<double> dense_;
-  mutable std::size_t out_of_range_ = 0;
 };
 
 /// The function of the other wheel of a car symmetric in y (docs/fit.md):

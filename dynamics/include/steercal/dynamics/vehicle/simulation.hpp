@@ -127,7 +127,8 @@ class VehicleRun {
   /// x = (q_i, q̇_i), from central differences of the accelerations; the step check reads
   /// them (step_stability.hpp). Costs 4·n_i right-hand sides.
   Eigen::VectorXcd linearizedEigenvalues();
-  /// Model 4: a message when a front wheel is outside its coefficient files' ranges.
+  /// Model 4: a message when a front wheel is outside its coefficient files' ranges, or the
+  /// speed outside a C_r(V) correction's fitted speeds (SteeringFunction::covers).
   std::optional<std::string> rangeViolation() const;
 
   const IntegrationState& state() const { return state_; }
