@@ -21,3 +21,10 @@ target_include_directories(bench_mbs PRIVATE ${PROJECT_SOURCE_DIR}/tests/dynamic
 target_compile_options(bench_mbs PRIVATE -UNDEBUG)
 target_compile_definitions(bench_mbs PRIVATE STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_mbs PROPERTIES CXX_STANDARD 17)  # Simbody 3.7's headers predate C++20
+
+# Model 4k's right-hand side against Model 4's (the fits come from the tests' fixtures).
+add_executable(bench_model4k bench_model4k.cpp)
+target_link_libraries(bench_model4k PRIVATE steercal_vehicle steercal_fit steercal_bench_support steercal_warnings)
+target_include_directories(bench_model4k PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics
+                                                 ${PROJECT_SOURCE_DIR}/tests/dynamics)
+target_compile_definitions(bench_model4k PRIVATE STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

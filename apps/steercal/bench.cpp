@@ -60,7 +60,7 @@ struct ModelTiming {
 std::string modelListHelp() {
   std::vector<std::string> needing;
   for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
-    if (entry.needs_coefficients) needing.emplace_back(entry.name);
+    if (entry.needs_coefficients && entry.on_command_line) needing.emplace_back(entry.name);
   return joinedNames(modelChoices(false), ",", ",") + "; " + joinedNames(needing, ", ", " and ") +
          (needing.size() == 1 ? " needs" : " need") + " --coeffs";
 }
@@ -99,7 +99,8 @@ void addBenchCommand(CLI::App& app) {
     }
     std::vector<std::string> models;
     for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
-      if (!entry.needs_coefficients || !args->coeffs.empty()) models.emplace_back(entry.name);
+      if (entry.on_command_line && (!entry.needs_coefficients || !args->coeffs.empty()))
+        models.emplace_back(entry.name);
     if (!args->models.empty()) {
       for (const std::string& model : args->models)
         if (dynamics::findVehicleModel(model)->needs_coefficients && args->coeffs.empty())

@@ -12,7 +12,9 @@
 namespace steercal::cli {
 
 std::vector<std::string> modelChoices(bool with_linear) {
-  std::vector<std::string> names = dynamics::vehicleModelNames();
+  std::vector<std::string> names;
+  for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
+    if (entry.on_command_line) names.emplace_back(entry.name);
   if (with_linear) names.emplace_back("linear");
   return names;
 }

@@ -72,11 +72,14 @@ TEST(Commands, BadUnitIsAUsageError) {
 // The CLI's model choices are the registry's: each command's --model(s) check lists exactly
 // the registered names (and linear where the command runs the linear model), and a name
 // the registry lacks is refused.
+// The command line offers the models whose coefficient sets it can read (Model 4k's wheel-path
+// files cannot be written yet: docs/vehicle-models.md, Model 4k).
 TEST(Commands, ModelChoicesComeFromTheRegistry) {
   std::string names;
-  for (const std::string& name : dynamics::vehicleModelNames())
-    names += (names.empty() ? "" : ",") + name;
+  for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
+    if (entry.on_command_line) names += (names.empty() ? "" : ",") + std::string(entry.name);
   ASSERT_FALSE(names.empty());
+  EXPECT_EQ(names, "1,2,3,4");
   for (const auto& [command, choices] :
        {std::pair<std::string, std::string>{"simulate", "{" + names + ",linear}"},
         {"compare", "{" + names + ",linear}"},

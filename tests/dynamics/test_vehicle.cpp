@@ -36,6 +36,19 @@ const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& eq20() {
   return functions;
 }
 
+/// Model 4k's functions over the full rack travel and ±80 mm of wheel travel.
+const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& kinematic() {
+  static const auto functions = steercal::testing::fittedKinematicSet(
+      referenceCar(), {-0.0745, 0.0745, 31}, {-0.08, 0.08, 17});
+  return functions;
+}
+
+/// The functions model `kind` reads: Model 4's eq. 20, Model 4k's path, none for the others.
+const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& functionsOf(
+    VehicleModelKind kind) {
+  return kind == VehicleModelKind::Model4k ? kinematic() : eq20();
+}
+
 TEST(VehicleModels, Table1Counts) {
   struct Row {
     VehicleModelKind kind;
@@ -44,8 +57,10 @@ TEST(VehicleModels, Table1Counts) {
   };
   for (const Row& row :
        {Row{VehicleModelKind::Model1, 14, 28, 13}, Row{VehicleModelKind::Model2, 12, 26, 11},
-        Row{VehicleModelKind::Model3, 12, 26, 11}, Row{VehicleModelKind::Model4, 9, 19, 4}}) {
-    const VehicleModel v = buildVehicleModel(referenceCar(), row.kind, noSteer, eq20());
+        Row{VehicleModelKind::Model3, 12, 26, 11}, Row{VehicleModelKind::Model4, 9, 19, 4},
+        Row{VehicleModelKind::Model4k, 11, 19, 4}}) {
+    const VehicleModel v =
+        buildVehicleModel(referenceCar(), row.kind, noSteer, functionsOf(row.kind));
     EXPECT_EQ(v.model.bodies().size(), row.bodies) << "Model " << vehicleModelName(row.kind);
     EXPECT_EQ(v.model.coordinateCount(), row.coordinates) << "Model " << vehicleModelName(row.kind);
     EXPECT_EQ(v.loop_equations, row.loops) << "Model " << vehicleModelName(row.kind);
@@ -54,7 +69,9 @@ TEST(VehicleModels, Table1Counts) {
     // The rack's driving constraint comes on top: 14 independent coordinates in motion.
     EXPECT_EQ(v.model.constraintEquationCount(), row.loops + 1);
     EXPECT_EQ(static_cast<int>(v.independent.size()), v.model.degreesOfFreedom());
-    const bool split = row.kind == VehicleModelKind::Model3 || row.kind == VehicleModelKind::Model4;
+    const bool split = row.kind == VehicleModelKind::Model3 ||
+                       row.kind == VehicleModelKind::Model4 ||
+                       row.kind == VehicleModelKind::Model4k;
     // Model 3: 15 = 11 coupled + 4 wheel spins solved separately.
     EXPECT_EQ(v.decoupled.size(), split ? 4u : 0u);
     // The registry holds the same row, which the builder checks every model against.
@@ -599,9 +616,11 @@ TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
     t->vertical_damping = t->rolling_resistance = 0.0;
     t->cornering_stiffness = t->camber_stiffness = 0.0;
   }
-  for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model4}) {
-    // Model 4's steered wheels are driven joints: conservation checks their bias terms too.
-    const VehicleModel v = buildVehicleModel(spec, kind, noSteer, eq20());
+  for (VehicleModelKind kind :
+       {VehicleModelKind::Model1, VehicleModelKind::Model4, VehicleModelKind::Model4k}) {
+    // Model 4's steered wheels are driven joints, and Model 4k's also translate: conservation
+    // checks their bias terms too.
+    const VehicleModel v = buildVehicleModel(spec, kind, noSteer, functionsOf(kind));
     const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
     const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
     Embedding<double> system(v.model, v.independent);

@@ -71,6 +71,52 @@ inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fi
   return out;
 }
 
+/// Model 4k's fitted quantities, in the order kinematicSamples gives them.
+inline constexpr const char* kKinematicTargets[5] = {"delta", "gamma", "wc_x", "wc_y", "wc_z"};
+
+/// The ok rows of one side of a zero-roll sweep as samples of Model 4k's functions of (z, r):
+/// chassis-frame δ and γ, rad, and the wheel centre's x, y and z, m.
+inline std::array<std::vector<fit::FitSample>, 5> kinematicSamples(const SweepResult& sweep,
+                                                                   Side side) {
+  std::array<std::vector<fit::FitSample>, 5> samples;
+  samples[0] = fit::samplesFromSweep(sweep, side, fit::Target::Delta, fit::Frame::Chassis, true);
+  samples[1] = fit::samplesFromSweep(sweep, side, fit::Target::Gamma, fit::Frame::Chassis, true);
+  for (const SweepPoint& p : sweep.points)
+    if (p.side == side && p.status == PoseStatus::Ok && p.roll == 0.0)
+      for (int i = 0; i < 3; ++i)
+        samples[static_cast<std::size_t>(2 + i)].push_back(
+            {p.height, p.rack, 0.0, p.values.wheel_centre[i], 1.0});
+  return samples;
+}
+
+/// A polynomial of degree `degree` in z and in r.
+inline fit::FitOptions kinematicFitOptions(int degree = 7) {
+  fit::FitOptions options;
+  options.form = fit::Form::Poly;
+  options.degrees = {degree, degree, 0};
+  return options;
+}
+
+/// Model 4k's functions fitted to a zero-roll sweep of the car on `rack` × `height`.
+inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedKinematicSet(
+    const VehicleSpec& spec, const SweepAxis& rack, const SweepAxis& height, int degree = 7) {
+  const SweepResult sweep = runSweep(spec, {rack, height, {0.0, 0.0, 1}});
+  std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> out;
+  for (Side side : kBothSides) {
+    const auto samples = kinematicSamples(sweep, side);
+    std::array<fit::SteeringFunction, 5> fitted;
+    for (std::size_t k = 0; k < samples.size(); ++k)
+      fitted[k] = fit::fitSteeringFunction(samples[k], kinematicFitOptions(degree)).function;
+    auto f = std::make_shared<dynamics::WheelSteeringFunctions>();
+    f->frame = fit::Frame::Chassis;
+    f->delta = fitted[0];
+    f->gamma = fitted[1];
+    f->wheel_centre = std::array{fitted[2], fitted[3], fitted[4]};
+    out[sideIndex(side)] = f;
+  }
+  return out;
+}
+
 /// Eq. 20 on a coarse sweep (±30 mm of rack, ±60 mm of wheel travel, ±0.08 rad of roll).
 inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedEq20(
     const VehicleSpec& spec, int degree_r = 1) {

@@ -255,7 +255,11 @@ std::optional<std::string> VehicleRun::rangeViolation() const {
     const double z = vehicle_->wheelHeight(side, q[vehicle_->coordinate(lcaAngle(side))]),
                  r = q[vehicle_->coordinate(VehicleCoordinate::Rack)],
                  phi = q[vehicle_->coordinate(VehicleCoordinate::ChassisRoll)];
-    for (const fit::SteeringFunction* function : {&f.delta, &f.gamma}) {
+    std::array<const fit::SteeringFunction*, 5> functions{&f.delta, &f.gamma};
+    if (f.wheel_centre)
+      for (std::size_t k = 0; k < 3; ++k) functions[2 + k] = &(*f.wheel_centre)[k];
+    for (const fit::SteeringFunction* function : functions) {
+      if (function == nullptr) break;
       if (!function->covers(z, r, phi, speed))
         return fmt::format(
             "t = {:.4g} s: the {} front wheel left its coefficient files' validity range at z = "

@@ -106,6 +106,12 @@ VehicleModel buildVehicleModel(
   if (entry.needs_coefficients && (!steering[0] || !steering[1]))
     throw std::invalid_argument(std::string("Model ") + entry.name +
                                 " needs the steering and camber functions of both front wheels");
+  if (entry.needs_wheel_path)
+    for (const auto& functions : steering)
+      if (!functions->wheel_centre || functions->frame != fit::Frame::Chassis)
+        throw std::invalid_argument(std::string("Model ") + entry.name +
+                                    " needs chassis-frame functions of both front wheels with "
+                                    "their wheel centres' paths");
   VehicleModel v;
   v.kind = kind;
   v.steering = steering;

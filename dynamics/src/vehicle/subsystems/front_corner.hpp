@@ -26,6 +26,9 @@ extern const FrontCornerVariant kDoubleWishbone;
 extern const FrontCornerVariant kRevoluteSphericalComposite;
 /// Model 4: the wheel swings with the LCA and steers by fitted functions (front_swing_arm.cpp).
 extern const FrontCornerVariant kSwingArm;
+/// Model 4k: the same swing arm, whose wheel also moves along the fitted wheel-centre path
+/// (front_swing_arm.cpp).
+extern const FrontCornerVariant kKinematicSwingArm;
 
 /// The wheel position of one side's front wheel.
 constexpr WheelPosition frontWheel(Side side) {

@@ -9,7 +9,7 @@
 
 namespace steercal::dynamics {
 
-enum class VehicleModelKind { Model1, Model2, Model3, Model4 };
+enum class VehicleModelKind { Model1, Model2, Model3, Model4, Model4k };
 
 /// A front-corner builder (dynamics/src/vehicle/subsystems/front_corner.hpp).
 struct FrontCornerVariant;
@@ -33,6 +33,10 @@ struct VehicleModelEntry {
   const char* name;  // as the CLI spells it
   const char* description;
   bool needs_coefficients;  // the steering and camber functions of both front wheels
+  bool needs_wheel_path;    // and their wheel centres' paths (Model 4k)
+  /// False while the program cannot read this model's coefficient set from files (Model 4k,
+  /// until `steercal fit` writes its wheel-path files): the command line does not offer it.
+  bool on_command_line;
   ModelRecipe recipe;
   TableOneCounts counts;
 };

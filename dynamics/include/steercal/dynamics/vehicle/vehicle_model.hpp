@@ -7,21 +7,24 @@
 // The chassis body frame is the chassis frame of the vehicle file (origin at the midpoint
 // of the front wheel centres at design ride height); its free joint to the ground has
 // x, y, z, φ, θ, ψ with R = Rz(ψ)·Ry(θ)·Rx(φ). Every other body frame coincides with the
-// chassis frame at design, except Model 4's front wheels, whose frame is the steered and
-// cambered wheel frame. Arm angles follow the kinematics (LCA_B → LCA_F, right-hand rule,
-// 0 at design) on both sides, so bump is a positive left and a negative right LCA angle.
+// chassis frame at design, except Model 4's front wheels and Model 4k's front wheels and
+// wheel carriers, whose frame is the steered and cambered wheel frame. Arm angles follow the
+// kinematics (LCA_B → LCA_F, right-hand rule, 0 at design) on both sides, so bump is a positive
+// left and a negative right LCA angle.
 //
 // | model | bodies | coordinates | loop equations | DOF |
 // |   1   |   14   |     28      |      13        | 15  |
 // |   2   |   12   |     26      |      11        | 15  |
 // |   3   |   12   |     26      |      11        | 15 (4 spins decoupled) |
 // |   4   |    9   |     19      |       4        | 15  |
+// |   4k  |   11   |     19      |       4        | 15  |
 // The rack's driving constraint r = r(t) comes on top of the loop equations. The registry
 // holds these counts, and the builder checks every model it builds against them.
 
 #include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,10 +36,14 @@
 
 namespace steercal::dynamics {
 
-/// The steering function pair of one front wheel for Model 4 (docs/vehicle-models.md, docs/fit.md).
+/// The fitted functions of one front wheel (docs/vehicle-models.md, docs/fit.md): for Model 4
+/// its steer and camber; for Model 4k also the wheel centre's path, both in the chassis frame
+/// as functions of (z, r).
 struct WheelSteeringFunctions {
   fit::SteeringFunction delta, gamma;
   fit::Frame frame = fit::Frame::Road;
+  /// Model 4k: the wheel centre's x, y and z in the chassis frame, m.
+  std::optional<std::array<fit::SteeringFunction, 3>> wheel_centre;
 };
 
 /// The prescribed rack displacement r(t) with its first two derivatives.
