@@ -47,6 +47,12 @@ std::string monomialText(const fit::Monomial& m) {
 
 }  // namespace
 
+DisplayUnit displayUnit(fit::Target target) {
+  if (target == fit::Target::Delta) return {"steer angle delta", "deg", "rad", kDegreesPerRadian};
+  if (target == fit::Target::Gamma) return {"camber gamma", "deg", "rad", kDegreesPerRadian};
+  return {std::string("wheel centre ") + "xyz"[fit::wheelCentreAxis(target)], "mm", "m", 1e3};
+}
+
 ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep,
                       const std::filesystem::path& coefficient_path,
                       const std::filesystem::path& directory) {
@@ -57,7 +63,7 @@ ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep
   const int iphi0 = nearestZeroIndex(g.roll);
   const std::vector<int> rolls = f.dependsOnRoll() ? lowZeroHigh(g.roll) : std::vector<int>{iphi0};
   const std::vector<int> heights = lowZeroHigh(g.height);
-  const char* quantity = file.target == fit::Target::Delta ? "steer angle delta" : "camber gamma";
+  const DisplayUnit unit = displayUnit(file.target);
 
   // Exact points and fitted curves, one data block per (φ, z).
   {
@@ -68,16 +74,14 @@ ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep
           const SweepPoint& p = sweep.at(file.side, ir, iz, iphi);
           exact << gnuplotNumber(p.rack * 1e3) << ' '
                 << gnuplotNumber(p.status == PoseStatus::Ok
-                                     ? fit::sampleValue(p, file.target, file.frame) *
-                                           kDegreesPerRadian
+                                     ? fit::sampleValue(p, file.target, file.frame) * unit.per_si
                                      : NAN)
                 << '\n';
         }
         for (int k = 0; k <= 100; ++k) {
           const double r = f.r_range.min + (f.r_range.max - f.r_range.min) * k / 100.0;
           fitted << gnuplotNumber(r * 1e3) << ' '
-                 << gnuplotNumber(f.value(g.height.value(iz), r, g.roll.value(iphi)) *
-                                  kDegreesPerRadian)
+                 << gnuplotNumber(f.value(g.height.value(iz), r, g.roll.value(iphi)) * unit.per_si)
                  << '\n';
         }
         exact << "\n\n";
@@ -96,7 +100,7 @@ ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep
         const double residual = p.status == PoseStatus::Ok
                                     ? (f.value(p.height, p.rack, p.roll) -
                                        fit::sampleValue(p, file.target, file.frame)) *
-                                          kDegreesPerRadian
+                                          unit.per_si
                                     : NAN;
         map << gnuplotNumber(p.rack * 1e3) << ' ' << gnuplotNumber(p.height * 1e3) << ' '
             << gnuplotNumber(residual) << '\n';
@@ -115,7 +119,7 @@ ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep
        << "set datafile missing '?'\nset output '" << stem
        << "_curves.png'\nset multiplot layout 1," << rolls.size() << " title '" << title
        << ": exact (points) and fitted (lines)'\nset grid\nset key top right font ',8'\n"
-       << "set xlabel 'rack r [mm]'\nset ylabel '" << quantity << " [deg]'\n";
+       << "set xlabel 'rack r [mm]'\nset ylabel '" << unit.quantity << " [" << unit.unit << "]'\n";
     int block = 0;
     for (int iphi : rolls) {
       gp << "set title 'phi = " << fmt::format("{:.1f}", g.roll.value(iphi) * kDegreesPerRadian)
@@ -130,8 +134,8 @@ ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep
     }
     gp << "unset multiplot\nset terminal pngcairo size 800,600 font 'sans,10' noenhanced\nset "
           "output '"
-       << stem << "_residual.png'\nset title '" << title << ": fitted - exact [deg] at phi = "
-       << fmt::format("{:.1f}", g.roll.value(iphi0) * kDegreesPerRadian)
+       << stem << "_residual.png'\nset title '" << title << ": fitted - exact [" << unit.unit
+       << "] at phi = " << fmt::format("{:.1f}", g.roll.value(iphi0) * kDegreesPerRadian)
        << " deg'\nset xlabel 'rack r [mm]'\nset ylabel 'wheel height z [mm]'\n"
        << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset autoscale xfix\nset autoscale "
           "yfix\n"
@@ -158,13 +162,15 @@ ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep
     md << ", φ "
        << fmt::format("{:.2f}…{:.2f} deg", f.phi_range->min * kDegreesPerRadian,
                       f.phi_range->max * kDegreesPerRadian);
-  md << "\n\n## Residuals (fitted − exact, over the fitted samples)\n\n| samples | RMS [deg] | max "
-        "[deg] | at z [mm] | at r [mm] | at φ [deg] | R² |\n"
+  md << "\n\n## Residuals (fitted − exact, over the fitted samples)\n\n| samples | RMS ["
+     << unit.unit << "] | max [" << unit.unit
+     << "] | at z [mm] | at r [mm] | at φ [deg] | R² |\n"
         "|---:|---:|---:|---:|---:|---:|---:|\n";
   md << fmt::format("| {} | {:.5f} | {:.5f} | {:.1f} | {:.1f} | {:.2f} | {:.9f} |\n\n", s.samples,
-                    s.rms * kDegreesPerRadian, s.max_abs * kDegreesPerRadian, s.max_z * 1e3,
-                    s.max_r * 1e3, s.max_phi * kDegreesPerRadian, s.r_squared);
-  md << "## Coefficients (SI: z and r in m, φ in rad, result in rad)\n\n| name | term | value "
+                    s.rms * unit.per_si, s.max_abs * unit.per_si, s.max_z * 1e3, s.max_r * 1e3,
+                    s.max_phi * kDegreesPerRadian, s.r_squared);
+  md << "## Coefficients (SI: z and r in m, φ in rad, result in " << unit.si_unit
+     << ")\n\n| name | term | value "
         "|\n|---|---|---:|\n";
   for (std::size_t k = 0; k < f.monomials().size(); ++k)
     md << "| " << f.monomials()[k].name << " | " << monomialText(f.monomials()[k]) << " | "

@@ -60,7 +60,7 @@ struct ModelTiming {
 std::string modelListHelp() {
   std::vector<std::string> needing;
   for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
-    if (entry.needs_coefficients && entry.on_command_line) needing.emplace_back(entry.name);
+    if (entry.needs_coefficients) needing.emplace_back(entry.name);
   return joinedNames(modelChoices(false), ",", ",") + "; " + joinedNames(needing, ", ", " and ") +
          (needing.size() == 1 ? " needs" : " need") + " --coeffs";
 }
@@ -92,21 +92,30 @@ void addBenchCommand(CLI::App& app) {
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const VehicleSpec& spec = vehicle.spec;
     dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
-    std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
-    if (!args->coeffs.empty()) {
-      steering = dynamics::loadSteeringFiles(args->coeffs);
-      checkSetIsForVehicle("bench", args->coeffs, args->vehicle, vehicle, args->strict);
-    }
+    // The set feeds Model 4, and Model 4k when it has the wheel path's files too.
+    bool with_path = false;
+    if (!args->coeffs.empty())
+      for (const auto& name : dynamics::wheelPathFileNames(args->coeffs))
+        with_path = with_path || std::filesystem::exists(name);
     std::vector<std::string> models;
     for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
-      if (entry.on_command_line && (!entry.needs_coefficients || !args->coeffs.empty()))
+      if (!entry.needs_coefficients ||
+          (!args->coeffs.empty() && (with_path || !entry.needs_wheel_path)))
         models.emplace_back(entry.name);
     if (!args->models.empty()) {
-      for (const std::string& model : args->models)
-        if (dynamics::findVehicleModel(model)->needs_coefficients && args->coeffs.empty())
+      for (const std::string& model : args->models) {
+        const dynamics::VehicleModelEntry& entry = *dynamics::findVehicleModel(model);
+        if (entry.needs_coefficients && args->coeffs.empty())
           throw std::invalid_argument("--models " + model + ": Model " + model +
                                       " needs --coeffs, its coefficient-file prefix");
+        with_path = with_path || entry.needs_wheel_path;
+      }
       models = args->models;
+    }
+    std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
+    if (!args->coeffs.empty()) {
+      steering = dynamics::loadSteeringFiles(args->coeffs, with_path);
+      checkSetIsForVehicle("bench", args->coeffs, args->vehicle, vehicle, args->strict);
     }
     std::vector<ModelTiming> timings;
     for (const std::string& model : models) {

@@ -118,8 +118,9 @@ std::filesystem::path outputFor(const std::filesystem::path& out, Side side, boo
   return path;
 }
 
-/// docs/fit.md: say whether δ_R(z, r, φ) = −δ_L(z, −r, −φ) (γ: γ_R = γ_L(z, −r, −φ)) holds
-/// between the two fits, measured over the right wheel's samples.
+/// docs/fit.md: say whether δ_R(z, r, φ) = −δ_L(z, −r, −φ) (γ: γ_R = γ_L(z, −r, −φ); the wheel
+/// centre's y as δ, its x and z as γ) holds between the two fits, measured over the right
+/// wheel's samples.
 void reportMirrorIdentity(const fit::SteeringFunction& left, const fit::SteeringFunction& right,
                           fit::Target target, const std::vector<fit::FitSample>& right_samples) {
   const fit::SteeringFunction mirrored = fit::mirroredAcrossCentreline(left, target);
@@ -138,8 +139,10 @@ void reportMirrorIdentity(const fit::SteeringFunction& left, const fit::Steering
     worst =
         std::max(worst, std::abs(right.value(s.z, s.r, s.phi) - mirrored.value(s.z, s.r, s.phi)));
   }
-  const char* identity = target == fit::Target::Delta ? "delta_R(z,r,phi) = -delta_L(z,-r,-phi)"
-                                                      : "gamma_R(z,r,phi) = gamma_L(z,-r,-phi)";
+  const std::string name = fit::targetName(target);
+  const bool odd = target == fit::Target::Delta || target == fit::Target::WheelCentreY;
+  const std::string identity = name + "_R(z,r,phi) = " + (odd ? "-" : "") + name + "_L(z,-r,-phi)";
+  const report::DisplayUnit unit = report::displayUnit(target);
   std::string line;
   if (compared == 0)
     line = fmt::format(
@@ -147,10 +150,10 @@ void reportMirrorIdentity(const fit::SteeringFunction& left, const fit::Steering
         "mirror images (a one-sided r range, or the literal correction's r >= 0)",
         identity);
   else
-    line = fmt::format("mirror identity {}: {} (largest difference {:.3g} deg over {} samples)",
+    line = fmt::format("mirror identity {}: {} (largest difference {:.3g} {} over {} samples)",
                        identity,
                        worst < 1e-9 ? "holds" : "does not hold: the geometry is not symmetric",
-                       worst * 180.0 / std::numbers::pi, compared);
+                       worst * unit.per_si, unit.unit, compared);
   std::cout << line << '\n';
 }
 
@@ -167,7 +170,10 @@ void addFitCommand(CLI::App& app) {
   command->add_option("--form", args->form, "eq19, eq20 or poly")
       ->required()
       ->transform(CLI::CheckedTransformer(enumNameMap(fit::kFormNames)));
-  command->add_option("--target", args->target, "delta (steer) or gamma (camber)")
+  command
+      ->add_option("--target", args->target,
+                   "delta (steer), gamma (camber), or wc_x, wc_y, wc_z: the wheel centre's "
+                   "coordinates, chassis frame (Model 4k's path)")
       ->transform(CLI::CheckedTransformer(enumNameMap(fit::kTargetNames)));
   std::vector<std::string> sides = enumNameList(kSideNames);
   sides.emplace_back("both");
@@ -185,7 +191,8 @@ void addFitCommand(CLI::App& app) {
   command->add_option("--loss", args->loss, "Robust loss: none, huber, cauchy or soft_l1")
       ->transform(CLI::CheckedTransformer(enumNameMap(fit::kLossNames)));
   command->add_option("--loss-scale", args->loss_scale,
-                      "Residual at which the loss starts to down-weight (rad, or deg)");
+                      "Residual at which the loss starts to down-weight (rad, or deg; for the "
+                      "wheel centre m, or mm)");
   command->add_option("--z-range", args->z_range, "Fit only z in MIN:MAX (m, or mm)");
   command->add_option("--r-range", args->r_range, "Fit only r in MIN:MAX (m, or mm)");
   command->add_option("--phi-range", args->phi_range, "Fit only phi in MIN:MAX (rad, or deg)");
@@ -203,7 +210,15 @@ void addFitCommand(CLI::App& app) {
       ->required();
   command->add_option("--report", args->report,
                       "Report directory (default: fit-report beside --out)");
-  command->callback([args] {
+  const CLI::Option* frame_option = command->get_option("--frame");
+  const CLI::Option* loss_scale_option = command->get_option("--loss-scale");
+  command->callback([args, frame_option, loss_scale_option] {
+    // The wheel centre is a chassis-frame path (docs/vehicle-models.md, Model 4k).
+    const bool angle = fit::isAngle(args->target);
+    if (!angle && frame_option->count() > 0 && args->frame != fit::Frame::Chassis)
+      throw CommandError(std::string("--frame road: ") + fit::targetName(args->target) +
+                         " is the wheel centre's coordinate, fitted in the chassis frame only");
+    const fit::Frame frame = angle ? args->frame : fit::Frame::Chassis;
     fit::FitOptions options;
     options.form = args->form;
     options.degrees = args->degrees;
@@ -211,7 +226,11 @@ void addFitCommand(CLI::App& app) {
       throw CommandError(
           "--degree-r: eq19 is linear in r by definition; use eq20 or poly for other degrees");
     options.loss = args->loss;
-    options.loss_scale = parseQuantity("--loss-scale", args->loss_scale, Dimension::Angle);
+    // The default scale, 0.05 deg, is an angle's; the wheel centre's is 0.05 mm.
+    const std::string loss_scale =
+        angle || loss_scale_option->count() > 0 ? args->loss_scale : "0.05mm";
+    options.loss_scale =
+        parseQuantity("--loss-scale", loss_scale, angle ? Dimension::Angle : Dimension::Length);
     options.z_range = parseSubRange("--z-range", args->z_range, Dimension::Length);
     options.r_range = parseSubRange("--r-range", args->r_range, Dimension::Length);
     options.phi_range = parseSubRange("--phi-range", args->phi_range, Dimension::Angle);
@@ -250,14 +269,13 @@ void addFitCommand(CLI::App& app) {
     std::optional<fit::SteeringFunction> left_function;
     for (Side side : kBothSides) {
       if (!both && args->side != sideName(side)) continue;
-      const auto samples =
-          fit::samplesFromSweep(sweep, side, args->target, args->frame, zero_roll_only);
+      const auto samples = fit::samplesFromSweep(sweep, side, args->target, frame, zero_roll_only);
       const fit::FitResult result = fit::fitSteeringFunction(samples, options);
       fit::CoefficientFile file;
       file.function = result.function;
       file.target = args->target;
       file.side = side;
-      file.frame = args->frame;
+      file.frame = frame;
       file.loss = options.loss;
       file.loss_scale = options.loss_scale;
       file.scaling = result.scaling;
@@ -272,13 +290,14 @@ void addFitCommand(CLI::App& app) {
       const std::filesystem::path page = report_dir / (path.stem().string() + ".md");
       const fit::FitStatistics& s = result.statistics;
       const double deg = 180.0 / std::numbers::pi;
+      const report::DisplayUnit unit = report::displayUnit(args->target);
       const std::string line = fmt::format(
-          "{} {} {} {}: {} coefficients, {} samples, RMS {:.5f} deg, max {:.5f} deg at z = {:.1f} "
-          "mm, r = {:.1f} mm, "
-          "phi = {:.2f} deg, R^2 = {:.8f}",
+          "{} {} {} {}: {} coefficients, {} samples, RMS {:.5f} {}, max {:.5f} {} at z = {:.1f} "
+          "mm, r = {:.1f} mm, phi = {:.2f} deg, R^2 = {:.8f}",
           fit::formName(options.form), fit::targetName(args->target), sideName(side),
-          fit::frameName(args->frame), result.function.coefficients().size(), s.samples,
-          s.rms * deg, s.max_abs * deg, s.max_z * 1e3, s.max_r * 1e3, s.max_phi * deg, s.r_squared);
+          fit::frameName(frame), result.function.coefficients().size(), s.samples,
+          s.rms * unit.per_si, unit.unit, s.max_abs * unit.per_si, unit.unit, s.max_z * 1e3,
+          s.max_r * 1e3, s.max_phi * deg, s.r_squared);
       lines.push_back(line + " -> " + path.string() + " (report " + page.string() + ")");
       if (side == Side::Left) {
         left_function = result.function;

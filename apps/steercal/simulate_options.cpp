@@ -12,9 +12,7 @@
 namespace steercal::cli {
 
 std::vector<std::string> modelChoices(bool with_linear) {
-  std::vector<std::string> names;
-  for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
-    if (entry.on_command_line) names.emplace_back(entry.name);
+  std::vector<std::string> names = dynamics::vehicleModelNames();
   if (with_linear) names.emplace_back("linear");
   return names;
 }
@@ -25,6 +23,13 @@ std::string joinedNames(const std::vector<std::string>& names, const std::string
   for (std::size_t k = 0; k < names.size(); ++k)
     text += (k == 0 ? "" : k + 1 == names.size() ? last : separator) + names[k];
   return text;
+}
+
+std::string coefficientSetText(const dynamics::VehicleModelEntry& entry) {
+  return entry.needs_wheel_path ? "the steering and camber functions and the wheel path, "
+                                  "PREFIX_{delta,gamma,wc_x,wc_y,wc_z}_{left,right}.json"
+                                : "the steering and camber functions "
+                                  "PREFIX_{delta,gamma}_{left,right}.json";
 }
 
 std::string modelChoiceText(bool with_linear) {
@@ -85,9 +90,8 @@ dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Man
   if (entry->needs_coefficients) {
     if (args.coeffs.empty())
       throw CommandError("--model " + model +
-                         " needs --coeffs PREFIX: the steering and camber functions "
-                         "PREFIX_{delta,gamma}_{left,right}.json");
-    steering = dynamics::loadSteeringFiles(args.coeffs);
+                         " needs --coeffs PREFIX: " + coefficientSetText(*entry));
+    steering = dynamics::loadSteeringFiles(args.coeffs, entry->needs_wheel_path);
   }
   return dynamics::simulate(spec, entry->kind, maneuver, options, steering, sink);
 }

@@ -28,6 +28,8 @@ std::vector<std::string> modelChoices(bool with_linear);
 /// Names joined for a help text: `separator` between them, `last` before the last one.
 std::string joinedNames(const std::vector<std::string>& names, const std::string& separator,
                         const std::string& last);
+/// The files of a model's coefficient set, for a message.
+std::string coefficientSetText(const dynamics::VehicleModelEntry& entry);
 /// The choices for a help text or a message: "1, 2, 3, 4 or linear".
 std::string modelChoiceText(bool with_linear);
 

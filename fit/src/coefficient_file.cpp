@@ -35,6 +35,18 @@ const char* variableNote(char variable) {
   }
 }
 
+std::string outputNote(Target target) {
+  switch (target) {
+    case Target::Delta:
+      return "rad: steer angle delta, + left";
+    case Target::Gamma:
+      return "rad: camber gamma, + top of the wheel away from the car";
+    default:
+      return std::string("m: the wheel centre's ") + "xyz"[wheelCentreAxis(target)] +
+             " coordinate (Model 4k's wheel path)";
+  }
+}
+
 }  // namespace
 
 std::string coefficientFileText(const CoefficientFile& file) {
@@ -51,11 +63,7 @@ std::string coefficientFileText(const CoefficientFile& file) {
       {"side", std::string(sideName(file.side))},
       {"frame", frameName(file.frame)},
       {"degrees", {{"z", f.degrees().z}, {"r", f.degrees().r}, {"phi", f.degrees().phi}}},
-      {"output",
-       std::string("rad: ") +
-           (file.target == Target::Delta ? "steer angle delta, + left"
-                                         : "camber gamma, + top of the wheel away from the car") +
-           ", in the " + frameName(file.frame) + " frame"},
+      {"output", outputNote(file.target) + ", in the " + frameName(file.frame) + " frame"},
       {"variables",
        {{"z", variableNote('z')},
         {"r", variableNote('r')},
@@ -253,6 +261,9 @@ std::optional<SteeringFunction> readFunction(JsonObject& fn, CoefficientFile& fi
   set(file.target, fn.choice("target", kTargetNames));
   set(file.side, fn.choice("side", kSideNames));
   set(file.frame, fn.choice("frame", kFrameNames));
+  if (!isAngle(file.target) && file.frame != Frame::Chassis)
+    fn.fail("frame", std::string("'chassis' for ") + targetName(file.target) +
+                         ": the wheel centre is fitted in the chassis frame only");
   fn.text("output");
   fn.namedTexts("variables");
   JsonObject deg = fn.object("degrees");
@@ -321,31 +332,45 @@ std::string shownAngle(double angle) {
   return std::isfinite(angle) ? fmt::format("{:g} rad, {}", angle, beyond) : beyond;
 }
 
+/// The point of the validity box the check found out of bounds, as the message shows it.
+std::string boxPoint(double z, double r, double phi) {
+  return fmt::format("z = {:g} m, r = {:g} m, phi = {:g} rad", z, r, phi);
+}
+
 /// Over its validity box the polynomial must give a road wheel's angles: a wheel turned 90
 /// deg rolls sideways, and one leaning 45 deg stands on its sidewall; no linkage reaches
 /// either (a car steers about 40 deg at lock). A coefficient of 1e308 that turned a wheel to
-/// 153 deg is refused here, not met mid-simulation. Checked on a 9 x 9 x 5 grid of (z, r,
-/// phi). Eq. 19's speed term is checked on its own (checkPlausibleCorrection): over the whole
-/// box it would combine full lock with the fastest speed, which no car drives.
-void checkPlausibleAngles(JsonObject& fn, const CoefficientFile& file) {
+/// 153 deg is refused here, not met mid-simulation. A wheel centre must stay within 0.5 m of
+/// where it is at design: suspensions move it by centimetres. Checked on a 9 x 9 x 5 grid of
+/// (z, r, phi). Eq. 19's speed term is checked on its own (checkPlausibleCorrection): over
+/// the whole box it would combine full lock with the fastest speed, which no car drives.
+void checkPlausibleValues(JsonObject& fn, const CoefficientFile& file) {
   SteeringFunction polynomial = file.function;
   polynomial.correction().c = {};
-  const bool steer = file.target == Target::Delta;
-  const double limit = (steer ? 90.0 : 45.0) * kRadiansPerDegree;
+  const bool angle = isAngle(file.target), steer = file.target == Target::Delta;
+  const double limit = angle ? (steer ? 90.0 : 45.0) * kRadiansPerDegree : 0.5;
+  const double centre = angle ? 0.0 : polynomial.value(0.0, 0.0, 0.0);
   const Range no_roll{0.0, 0.0};
   for (const double z : rangePoints(polynomial.z_range, 9)) {
     for (const double r : rangePoints(polynomial.r_range, 9)) {
       for (const double phi :
            rangePoints(polynomial.phi_range.value_or(no_roll), polynomial.phi_range ? 5 : 2)) {
-        const double angle = polynomial.value(z, r, phi);
-        if (std::abs(angle) <= limit) continue;
-        fn.failHere("coefficients",
-                    fmt::format("{} = {} at z = {:g} m, r = {:g} m, phi = {:g} rad",
-                                targetName(file.target), shownAngle(angle), z, r, phi),
-                    fmt::format("|{}| <= {:g} deg over the validity ranges: no road wheel {} "
-                                "that far, so these coefficients are not a fitted car's",
-                                targetName(file.target), limit * kDegreesPerRadian,
-                                steer ? "steers" : "leans"));
+        const double value = polynomial.value(z, r, phi);
+        if (std::abs(value - centre) <= limit) continue;
+        const std::string name = targetName(file.target);
+        if (angle)
+          fn.failHere("coefficients",
+                      fmt::format("{} = {} at {}", name, shownAngle(value), boxPoint(z, r, phi)),
+                      fmt::format("|{}| <= {:g} deg over the validity ranges: no road wheel {} "
+                                  "that far, so these coefficients are not a fitted car's",
+                                  name, limit * kDegreesPerRadian, steer ? "steers" : "leans"));
+        else
+          fn.failHere("coefficients",
+                      fmt::format("{} = {:g} m at {}, {:g} m at design", name, value,
+                                  boxPoint(z, r, phi), centre),
+                      fmt::format("{} within {:g} m of its design value over the validity "
+                                  "ranges: a suspension moves its wheel centre by centimetres",
+                                  name, limit));
         return;
       }
     }
@@ -459,7 +484,7 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
   readValidity(doc, file, function.has_value());
   // Only a function read whole, with its ranges, can be evaluated.
   if (function && problems.empty()) {
-    checkPlausibleAngles(fn, file);
+    checkPlausibleValues(fn, file);
     checkPlausibleCorrection(fn, file.function.correction());
   }
   readFit(doc, file);

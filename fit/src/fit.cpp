@@ -189,7 +189,11 @@ const char* lossName(Loss loss) {
 double sampleValue(const SweepPoint& point, Target target, Frame frame) {
   const CornerCharacteristics<double>& c = point.values;
   if (target == Target::Delta) return frame == Frame::Road ? c.delta_road : c.delta_chassis;
-  return frame == Frame::Road ? c.gamma_road : c.gamma_chassis;
+  if (target == Target::Gamma) return frame == Frame::Road ? c.gamma_road : c.gamma_chassis;
+  if (frame != Frame::Chassis)
+    throw std::invalid_argument(std::string("the wheel centre (") + targetName(target) +
+                                ") is fitted in the chassis frame only");
+  return c.wheel_centre[wheelCentreAxis(target)];
 }
 
 std::vector<FitSample> samplesFromSweep(const SweepResult& sweep, Side side, Target target,

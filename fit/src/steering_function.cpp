@@ -174,7 +174,7 @@ ValueGradientHessian SteeringFunction::evaluateWithHessian(double z, double r, d
 }
 
 SteeringFunction mirroredAcrossCentreline(const SteeringFunction& f, Target target) {
-  const double sign = target == Target::Delta ? -1.0 : 1.0;
+  const double sign = target == Target::Delta || target == Target::WheelCentreY ? -1.0 : 1.0;
   std::vector<double> coefficients = f.coefficients();
   for (std::size_t k = 0; k < coefficients.size(); ++k) {
     const Monomial& m = f.monomials()[k];
@@ -183,7 +183,7 @@ SteeringFunction mirroredAcrossCentreline(const SteeringFunction& f, Target targ
   Correction correction = f.correction();
   // The odd correction term mirrors onto itself for δ; for γ (even) or the literal form
   // (r ≥ 0 only) it has no mirror image of the same form.
-  if (correction.active() && (target == Target::Gamma || correction.literal))
+  if (correction.active() && (target != Target::Delta || correction.literal))
     throw std::invalid_argument("this correction term has no mirror image of the same form");
   SteeringFunction mirrored(f.form(), f.degrees(), std::move(coefficients), correction);
   mirrored.z_range = f.z_range;

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "command_run.hpp"
 #include "steercal/dynamics/vehicle/model_registry.hpp"
@@ -72,14 +76,11 @@ TEST(Commands, BadUnitIsAUsageError) {
 // The CLI's model choices are the registry's: each command's --model(s) check lists exactly
 // the registered names (and linear where the command runs the linear model), and a name
 // the registry lacks is refused.
-// The command line offers the models whose coefficient sets it can read (Model 4k's wheel-path
-// files cannot be written yet: docs/vehicle-models.md, Model 4k).
 TEST(Commands, ModelChoicesComeFromTheRegistry) {
   std::string names;
-  for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
-    if (entry.on_command_line) names += (names.empty() ? "" : ",") + std::string(entry.name);
+  for (const std::string& name : dynamics::vehicleModelNames())
+    names += (names.empty() ? "" : ",") + name;
   ASSERT_FALSE(names.empty());
-  EXPECT_EQ(names, "1,2,3,4");
   for (const auto& [command, choices] :
        {std::pair<std::string, std::string>{"simulate", "{" + names + ",linear}"},
         {"compare", "{" + names + ",linear}"},
@@ -98,7 +99,10 @@ TEST(Commands, ModelChoicesComeFromTheRegistry) {
 
 // 10^7 rack values used to reach 9 GB in 40 s and die of a bare std::bad_alloc.
 TEST(Commands, SweepRefusesAGridAboveItsRowLimitWithTheEstimate) {
+  // The scratch directory is named by the process id, which a later run may reuse: the
+  // table this test writes at its end must not be there at its start.
   const auto out = scratchDir() / "huge.csv";
+  std::filesystem::remove(out);
   const CommandRun r = run({"sweep", "--vehicle", kReference, "--rack=-70mm:70mm:10000000",
                             "--height=-80mm:80mm:21", "--out", out.string(), "--quiet"});
   EXPECT_NE(r.code, 0);
@@ -321,6 +325,78 @@ TEST(Commands, SimulateStopsWhenModel4LeavesItsValidityRange) {
   // The first 20 are shown, and the total at the end: the run does not go silent.
   EXPECT_NE(warned.err.find("more like these"), std::string::npos) << warned.err;
   EXPECT_NE(warned.err.find(" in all"), std::string::npos) << warned.err;
+}
+
+/// One column of a CSV file steercal wrote, by its header name.
+std::vector<double> csvColumn(const std::filesystem::path& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream header(line);
+  int index = -1;
+  for (int k = 0; std::getline(header, cell, ','); ++k)
+    if (cell == name) index = k;
+  std::vector<double> values;
+  while (index >= 0 && std::getline(in, line)) {
+    std::istringstream row(line);
+    for (int k = 0; std::getline(row, cell, ','); ++k)
+      if (k == index) values.push_back(std::stod(cell));
+  }
+  return values;
+}
+
+// Model 4k from the command line: a sweep at zero roll, the five fits of each wheel (delta,
+// gamma and the wheel centre, chassis frame, degree 7), and `simulate --model 4k` on the
+// set, which follows Model 1 (docs/vehicle-models.md, Model 4k).
+TEST(Commands, Model4kRunsOnItsFittedSetAndFollowsModel1) {
+  const auto dir = scratchDir() / "model4k";
+  const auto sweep = dir / "k.csv";
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-30mm:30mm:13", "--height=-80mm:80mm:17",
+                 "--roll=0", "--out", sweep.string(), "--quiet"})
+                .code,
+            0);
+  for (const char* target : {"delta", "gamma", "wc_x", "wc_y", "wc_z"}) {
+    const CommandRun fit =
+        run({"fit", "--sweep", sweep.string(), "--form", "poly", "--target", target, "--frame",
+             "chassis", "--degree-z", "7", "--degree-r", "7", "--degree-phi", "0", "--side", "both",
+             "--out", (dir / (std::string("k_") + target + ".json")).string()});
+    ASSERT_EQ(fit.code, 0) << fit.err;
+    EXPECT_NE(fit.out.find("mirror identity"), std::string::npos) << fit.out;
+  }
+  const auto maneuver = shortManeuver("m4k.yaml", 2.0).string();
+  const auto run1 = dir / "run1.csv", run4k = dir / "run4k.csv";
+  ASSERT_EQ(run({"simulate", "--vehicle", kReference, "--model", "1", "--maneuver", maneuver,
+                 "--dt", "0.002", "--out", run1.string()})
+                .code,
+            0);
+  const CommandRun r =
+      run({"simulate", "--vehicle", kReference, "--model", "4k", "--maneuver", maneuver, "--coeffs",
+           (dir / "k").string(), "--dt", "0.002", "--out", run4k.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rad"}) {
+    const std::vector<double> a = csvColumn(run4k, channel), b = csvColumn(run1, channel);
+    ASSERT_EQ(a.size(), b.size()) << channel;
+    double rms = 0.0, peak = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      rms += (a[k] - b[k]) * (a[k] - b[k]);
+      peak = std::max(peak, std::abs(b[k]));
+    }
+    rms = std::sqrt(rms / static_cast<double>(a.size()));
+    EXPECT_LT(rms, 0.01 * peak) << channel;
+  }
+  // The set without its wheel path is refused, naming the missing file.
+  std::filesystem::remove(dir / "k_wc_z_right.json");
+  const CommandRun missing =
+      run({"simulate", "--vehicle", kReference, "--model", "4k", "--maneuver", maneuver, "--coeffs",
+           (dir / "k").string(), "--out", (dir / "none.csv").string()});
+  EXPECT_NE(missing.code, 0);
+  EXPECT_NE(missing.err.find("k_wc_z_right.json"), std::string::npos) << missing.err;
+  // The wheel centre is a chassis-frame path.
+  const CommandRun road = run({"fit", "--sweep", sweep.string(), "--form", "poly", "--target",
+                               "wc_x", "--frame", "road", "--out", (dir / "road.json").string()});
+  EXPECT_NE(road.code, 0);
+  EXPECT_NE(road.err.find("fitted in the chassis frame only"), std::string::npos) << road.err;
 }
 
 TEST(Commands, SimulateRefusesAnOutputIntervalThatIsNotAWholeNumberOfSteps) {

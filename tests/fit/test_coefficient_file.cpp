@@ -156,6 +156,50 @@ TEST(CoefficientFile, RefusesCoefficientsWhoseAnglesNoWheelReaches) {
   EXPECT_NO_THROW(parseCoefficientFile(coefficientFileText(fittedFile(Form::Eq20)), "good.json"));
 }
 
+// Model 4k's wheel path: a coordinate of the wheel centre, in metres and the chassis frame.
+CoefficientFile wheelCentreFile() {
+  static const SweepResult sweep =
+      runSweep(testing::referenceCar(), {{-0.03, 0.03, 7}, {-0.08, 0.08, 9}, {0.0, 0.0, 1}});
+  FitOptions options;
+  options.form = Form::Poly;
+  options.degrees = {3, 3, 0};
+  const FitResult fit = fitSteeringFunction(
+      samplesFromSweep(sweep, Side::Left, Target::WheelCentreY, Frame::Chassis), options);
+  CoefficientFile file;
+  file.function = fit.function;
+  file.target = Target::WheelCentreY;
+  file.side = Side::Left;
+  file.frame = Frame::Chassis;
+  file.statistics = fit.statistics;
+  file.scaling = fit.scaling;
+  file.provenance = {"out/sweep.csv", "data/vehicles/reference.yaml", std::string(64, 'a'), "0.1.0",
+                     sweep.grid};
+  return file;
+}
+
+TEST(CoefficientFile, AWheelCentreFileRoundTripsAndIsChecked) {
+  const std::string text = coefficientFileText(wheelCentreFile());
+  const CoefficientFile back = parseCoefficientFile(text, "c.json");
+  EXPECT_EQ(coefficientFileText(back), text);
+  EXPECT_EQ(back.target, Target::WheelCentreY);
+  EXPECT_NE(text.find("m: the wheel centre's y coordinate"), std::string::npos);
+  const auto replaced = [&text](const std::string& from, const std::string& to) {
+    std::string out = text;
+    const auto at = out.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return out.replace(at, from.size(), to);
+  };
+  // In the road frame it would not be Model 4k's chassis-frame path.
+  expectRejected(replaced("\"frame\": \"chassis\"", "\"frame\": \"road\""),
+                 {"function.frame: got \"road\"", "expected 'chassis' for wc_y"});
+  // A coefficient that moves the wheel centre by metres is no suspension's.
+  std::string far = text;
+  const auto at = far.find("\"value\": ", far.find("\"name\": \"c_z1r0phi0\"")) + 9;
+  far.replace(at, far.find_first_of(",\n}", at) - at, "100");
+  expectRejected(far, {"function.coefficients: got wc_y = ",
+                       "expected wc_y within 0.5 m of its design value"});
+}
+
 TEST(CoefficientFile, RejectsAValidityRangeWithoutZero) {
   std::string text = coefficientFileText(fittedFile(Form::Eq20));
   const auto at = text.find("\"z_m\": [") + 8;

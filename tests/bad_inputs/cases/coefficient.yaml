@@ -167,7 +167,7 @@
     - {from: "@FIXTURE@/eq19_gamma_right.json", to: "@WORK@/s_gamma_right.json"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, "4", --coeffs, "@WORK@/s", --out, "@OUT@/run.csv"]
   exit: 1
-  stderr: ["s_gamma_right.json: form eq19", "s_delta_left.json is eq20", "the four files of a set must be one form"]
+  stderr: ["s_gamma_right.json: form eq19", "s_delta_left.json is eq20", "the delta and gamma files of a set must be one form"]
 
 - name: coefficient_gamma_file_in_the_delta_place
   derive:

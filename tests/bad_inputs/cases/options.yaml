@@ -176,7 +176,7 @@
 - name: options_simulate_unknown_model
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, "5", --out, "@OUT@/run.csv"]
   exit: 105
-  stderr: ["--model: 5 not in {1,2,3,4,linear}"]
+  stderr: ["--model: 5 not in {1,2,3,4,4k,linear}"]
 
 - name: options_simulate_unknown_integrator
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, linear, --integrator, rk5, --out, "@OUT@/run.csv"]
@@ -204,7 +204,7 @@
 - name: options_compare_unknown_model
   args: [compare, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --models, "linear,9", --out, "@OUT@/c"]
   exit: 105
-  stderr: ["--models: 9 not in {1,2,3,4,linear}"]
+  stderr: ["--models: 9 not in {1,2,3,4,4k,linear}"]
 
 - name: options_compare_out_is_a_file
   derive:
@@ -228,7 +228,7 @@
 - name: options_bench_linear_is_not_a_bench_model
   args: [bench, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --models, linear, --out, "@OUT@/b"]
   exit: 105
-  stderr: ["--models: linear not in {1,2,3,4}"]
+  stderr: ["--models: linear not in {1,2,3,4,4k}"]
 
 - name: options_crv_fewer_than_four_speeds
   args: [crv, --vehicle, "@DATA@/vehicles/reference.yaml", --coeffs, "@FIXTURE@/eq19", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --speeds, "40,60", --out, "@OUT@/crv"]

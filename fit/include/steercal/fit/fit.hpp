@@ -17,7 +17,7 @@ namespace steercal::fit {
 
 struct FitSample {
   double z = 0.0, r = 0.0, phi = 0.0;
-  double value = 0.0;  // rad
+  double value = 0.0;  // rad, or m for the wheel centre
   double weight = 1.0;
 };
 
@@ -45,8 +45,8 @@ struct FitOptions {
 
 struct FitStatistics {
   std::size_t samples = 0;
-  double rms = 0.0;                                // rad
-  double max_abs = 0.0;                            // rad
+  double rms = 0.0;                                // the target's unit: rad or m
+  double max_abs = 0.0;                            // the same
   double max_z = 0.0, max_r = 0.0, max_phi = 0.0;  // where max_abs occurs
   double r_squared = 0.0;
 };
@@ -70,7 +70,8 @@ struct FitResult {
   VariableScaling scaling;
 };
 
-/// δ or γ of a sweep row in the chosen frame.
+/// δ or γ of a sweep row in the chosen frame, or a coordinate of its wheel centre (chassis
+/// frame only: std::invalid_argument for the road frame).
 double sampleValue(const SweepPoint& point, Target target, Frame frame);
 
 /// The ok rows of one side of a sweep as samples of δ or γ in the chosen frame, weight 1.

@@ -30,18 +30,31 @@
 namespace steercal::fit {
 
 enum class Form { Eq19, Eq20, Poly };
-enum class Target { Delta, Gamma };
+/// What a function gives: the steer angle δ or the camber γ (rad), or, for Model 4k, one
+/// coordinate of the wheel centre in the chassis frame (m).
+enum class Target { Delta, Gamma, WheelCentreX, WheelCentreY, WheelCentreZ };
 enum class Frame { Road, Chassis };
 
 inline constexpr EnumNames<Form, 3> kFormNames{
     {{"eq19", Form::Eq19}, {"eq20", Form::Eq20}, {"poly", Form::Poly}}};
-inline constexpr EnumNames<Target, 2> kTargetNames{
-    {{"delta", Target::Delta}, {"gamma", Target::Gamma}}};
+inline constexpr EnumNames<Target, 5> kTargetNames{{{"delta", Target::Delta},
+                                                    {"gamma", Target::Gamma},
+                                                    {"wc_x", Target::WheelCentreX},
+                                                    {"wc_y", Target::WheelCentreY},
+                                                    {"wc_z", Target::WheelCentreZ}}};
 inline constexpr EnumNames<Frame, 2> kFrameNames{
     {{"road", Frame::Road}, {"chassis", Frame::Chassis}}};
 
 const char* formName(Form form);
 const char* targetName(Target target);
+/// True for δ and γ (rad); false for the wheel centre's coordinates (m).
+constexpr bool isAngle(Target target) {
+  return target == Target::Delta || target == Target::Gamma;
+}
+/// Which coordinate of the wheel centre a WheelCentre target is (0 for x).
+constexpr int wheelCentreAxis(Target target) {
+  return static_cast<int>(target) - static_cast<int>(Target::WheelCentreX);
+}
 const char* frameName(Frame frame);
 
 /// Highest exponent any variable may have; sizes the allocation-free power tables.
@@ -143,8 +156,9 @@ class SteeringFunction {
 };
 
 /// The function of the other wheel of a car symmetric in y (docs/fit.md):
-/// δ_R(z, r, φ) = −δ_L(z, −r, −φ) and γ_R(z, r, φ) = γ_L(z, −r, −φ). Validity ranges of r and φ
-/// are mirrored too. Eq. 19's correction term is odd in r, so it carries over for δ.
+/// δ_R(z, r, φ) = −δ_L(z, −r, −φ) and γ_R(z, r, φ) = γ_L(z, −r, −φ); of the wheel centre, y
+/// changes sign as δ does and x and z do not. Validity ranges of r and φ are mirrored too. Eq. 19's
+/// correction term is odd in r, so it carries over for δ.
 SteeringFunction mirroredAcrossCentreline(const SteeringFunction& function, Target target);
 
 }  // namespace steercal::fit

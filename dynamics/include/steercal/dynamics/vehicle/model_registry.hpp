@@ -34,9 +34,6 @@ struct VehicleModelEntry {
   const char* description;
   bool needs_coefficients;  // the steering and camber functions of both front wheels
   bool needs_wheel_path;    // and their wheel centres' paths (Model 4k)
-  /// False while the program cannot read this model's coefficient set from files (Model 4k,
-  /// until `steercal fit` writes its wheel-path files): the command line does not offer it.
-  bool on_command_line;
   ModelRecipe recipe;
   TableOneCounts counts;
 };
