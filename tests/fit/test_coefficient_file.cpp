@@ -13,7 +13,9 @@
 namespace steercal::fit {
 namespace {
 
-CoefficientFile fittedFile(Form form, FormDegrees degrees = {}) {
+/// A fit to the reference car's right wheel: of γ in the road frame, or of a wheel-centre
+/// coordinate (Model 4k's path) in the chassis frame at zero roll.
+CoefficientFile fittedFile(Form form, FormDegrees degrees = {}, Target target = Target::Gamma) {
   static const SweepResult sweep =
       runSweep(testing::referenceCar(), {{-0.0745, 0.0745, 11},
                                          {-0.08, 0.08, 9},
@@ -21,16 +23,18 @@ CoefficientFile fittedFile(Form form, FormDegrees degrees = {}) {
   FitOptions options;
   options.form = form;
   options.degrees = degrees;
+  const Frame frame = isAngle(target) ? Frame::Road : Frame::Chassis;
   const FitResult fit = fitSteeringFunction(
-      samplesFromSweep(sweep, Side::Right, Target::Gamma, Frame::Road, form == Form::Eq19),
+      samplesFromSweep(sweep, Side::Right, target, frame, form == Form::Eq19 || !isAngle(target)),
       options);
   CoefficientFile file;
   file.function = fit.function;
+  file.frame = frame;
   if (form == Form::Eq19) {
     file.function.correction().c = {0.1, -0.002, 3e-5, -1e-7};
     file.function.correction().speeds = Range{80.0 / 3.6, 140.0 / 3.6};
   }
-  file.target = Target::Gamma;
+  file.target = target;
   file.side = Side::Right;
   file.statistics = fit.statistics;
   file.scaling = fit.scaling;
@@ -156,29 +160,10 @@ TEST(CoefficientFile, RefusesCoefficientsWhoseAnglesNoWheelReaches) {
   EXPECT_NO_THROW(parseCoefficientFile(coefficientFileText(fittedFile(Form::Eq20)), "good.json"));
 }
 
-// Model 4k's wheel path: a coordinate of the wheel centre, in metres and the chassis frame.
-CoefficientFile wheelCentreFile() {
-  static const SweepResult sweep =
-      runSweep(testing::referenceCar(), {{-0.03, 0.03, 7}, {-0.08, 0.08, 9}, {0.0, 0.0, 1}});
-  FitOptions options;
-  options.form = Form::Poly;
-  options.degrees = {3, 3, 0};
-  const FitResult fit = fitSteeringFunction(
-      samplesFromSweep(sweep, Side::Left, Target::WheelCentreY, Frame::Chassis), options);
-  CoefficientFile file;
-  file.function = fit.function;
-  file.target = Target::WheelCentreY;
-  file.side = Side::Left;
-  file.frame = Frame::Chassis;
-  file.statistics = fit.statistics;
-  file.scaling = fit.scaling;
-  file.provenance = {"out/sweep.csv", "data/vehicles/reference.yaml", std::string(64, 'a'), "0.1.0",
-                     sweep.grid};
-  return file;
-}
-
 TEST(CoefficientFile, AWheelCentreFileRoundTripsAndIsChecked) {
-  const std::string text = coefficientFileText(wheelCentreFile());
+  // Model 4k's wheel path: a coordinate of the wheel centre, in metres, chassis frame.
+  const std::string text =
+      coefficientFileText(fittedFile(Form::Poly, {3, 3, 0}, Target::WheelCentreY));
   const CoefficientFile back = parseCoefficientFile(text, "c.json");
   EXPECT_EQ(coefficientFileText(back), text);
   EXPECT_EQ(back.target, Target::WheelCentreY);
