@@ -55,7 +55,8 @@ steercal_add_test(test_dynamics
   LIBS steercal_vehicle steercal_simbody_peer
   LONG ModelAgreement.* StepSize.PapersStepsAreStableAndAccurate ReferenceManeuver.*
        Energy.* SpeedHold.* SimbodyVehicle.Model1AgreesOnTheReferenceManeuver
-       SimbodyVehicle.EveryChannelAgreesWhenBothIntegrateTightly)
+       SimbodyVehicle.EveryChannelAgreesWhenBothIntegrateTightly
+       Model4k.UntunedFollowsModel1WithinOnePercentOnEveryManeuverAndCar)
 # The dual-number instantiation is the build's largest translation unit; alone, it
 # compiles beside the tests rather than in series with them.
 set_source_files_properties(dynamics/embedding_jet.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
