@@ -16,6 +16,7 @@
 
 #include "command_run.hpp"
 #include "steercal/dynamics/vehicle/model_registry.hpp"
+#include "vehicle_fixtures.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -377,13 +378,7 @@ TEST(Commands, Model4kRunsOnItsFittedSetAndFollowsModel1) {
   for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rad"}) {
     const std::vector<double> a = csvColumn(run4k, channel), b = csvColumn(run1, channel);
     ASSERT_EQ(a.size(), b.size()) << channel;
-    double rms = 0.0, peak = 0.0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      rms += (a[k] - b[k]) * (a[k] - b[k]);
-      peak = std::max(peak, std::abs(b[k]));
-    }
-    rms = std::sqrt(rms / static_cast<double>(a.size()));
-    EXPECT_LT(rms, 0.01 * peak) << channel;
+    EXPECT_LT(steercal::testing::channelError(a, b).relative(), 0.01) << channel;
   }
   // The set without its wheel path is refused, naming the missing file.
   std::filesystem::remove(dir / "k_wc_z_right.json");

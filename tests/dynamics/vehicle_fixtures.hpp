@@ -79,13 +79,10 @@ inline constexpr const char* kKinematicTargets[5] = {"delta", "gamma", "wc_x", "
 inline std::array<std::vector<fit::FitSample>, 5> kinematicSamples(const SweepResult& sweep,
                                                                    Side side) {
   std::array<std::vector<fit::FitSample>, 5> samples;
-  samples[0] = fit::samplesFromSweep(sweep, side, fit::Target::Delta, fit::Frame::Chassis, true);
-  samples[1] = fit::samplesFromSweep(sweep, side, fit::Target::Gamma, fit::Frame::Chassis, true);
-  for (const SweepPoint& p : sweep.points)
-    if (p.side == side && p.status == PoseStatus::Ok && p.roll == 0.0)
-      for (int i = 0; i < 3; ++i)
-        samples[static_cast<std::size_t>(2 + i)].push_back(
-            {p.height, p.rack, 0.0, p.values.wheel_centre[i], 1.0});
+  const fit::Target targets[5] = {fit::Target::Delta, fit::Target::Gamma, fit::Target::WheelCentreX,
+                                  fit::Target::WheelCentreY, fit::Target::WheelCentreZ};
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    samples[k] = fit::samplesFromSweep(sweep, side, targets[k], fit::Frame::Chassis, true);
   return samples;
 }
 
