@@ -6,7 +6,8 @@
 // Microseconds per right-hand side as a simulation calls it: RK4 at 1 ms over the first
 // second, divided by the right-hand-side calls, the two models taking turns so that the
 // machine's drift falls on both alike. Model 4 runs the eq. 20 functions of the tests'
-// fixture, Model 4k its five functions of degree 7 in z and r per wheel, over ±30 mm of rack.
+// fixture, Model 4k its five bspline functions of (z, r) per wheel, fitted as the pipeline
+// fits them, over the whole rack travel.
 
 #include <fmt/format.h>
 
@@ -43,7 +44,7 @@ int run(int argc, char** argv) {
   const VehicleSpec& spec = testing::referenceCar();
   const Maneuver maneuver = testing::referenceManeuver();
   const auto eq20 = testing::fittedEq20(spec);
-  const auto path = testing::fittedKinematicSet(spec, {-0.03, 0.03, 13}, {-0.08, 0.08, 17});
+  const auto path = testing::fittedKinematicSet(spec, testing::kinematicGrid(spec));
   std::vector<double> model4, model4k;
   for (int k = 0; k < repeats; ++k) {
     model4.push_back(secondsPerRightHandSide(spec, VehicleModelKind::Model4, maneuver, eq20));

@@ -39,6 +39,7 @@ steercal_add_test(test_core
   kinematics/test_sweep.cpp
   fit/test_steering_function.cpp
   fit/test_fit.cpp
+  fit/test_spline.cpp
   fit/test_coefficient_file.cpp
   LIBS steercal_fit)
 

@@ -169,12 +169,21 @@ ReportFiles fitReport(const fit::CoefficientFile& file, const SweepResult& sweep
   md << fmt::format("| {} | {:.5f} | {:.5f} | {:.1f} | {:.1f} | {:.2f} | {:.9f} |\n\n", s.samples,
                     s.rms * unit.per_si, s.max_abs * unit.per_si, s.max_z * 1e3, s.max_r * 1e3,
                     s.max_phi * kDegreesPerRadian, s.r_squared);
-  md << "## Coefficients (SI: z and r in m, φ in rad, result in " << unit.si_unit
-     << ")\n\n| name | term | value "
-        "|\n|---|---|---:|\n";
-  for (std::size_t k = 0; k < f.monomials().size(); ++k)
-    md << "| " << f.monomials()[k].name << " | " << monomialText(f.monomials()[k]) << " | "
-       << fmt::format("{:.10g}", f.coefficients()[k]) << " |\n";
+  if (f.form() == fit::Form::Spline) {
+    const fit::SplineKnots& k = f.knots();
+    md << fmt::format(
+        "## Knots\n\nCubic B-splines on uniform knots: z {:.1f}…{:.1f} mm in {} intervals, r "
+        "{:.1f}…{:.1f} mm in {} intervals; {} control points, in the coefficient file.\n",
+        k.z.min * 1e3, k.z.max * 1e3, k.z_intervals, k.r.min * 1e3, k.r.max * 1e3, k.r_intervals,
+        k.coefficientCount());
+  } else {
+    md << "## Coefficients (SI: z and r in m, φ in rad, result in " << unit.si_unit
+       << ")\n\n| name | term | value "
+          "|\n|---|---|---:|\n";
+    for (std::size_t k = 0; k < f.monomials().size(); ++k)
+      md << "| " << f.monomials()[k].name << " | " << monomialText(f.monomials()[k]) << " | "
+         << fmt::format("{:.10g}", f.coefficients()[k]) << " |\n";
+  }
   md << "\n![curves](" << stem << "_curves.png)\n\n![residual map](" << stem << "_residual.png)\n";
   report.add(stem + ".md", md.str());
   return report;

@@ -36,6 +36,9 @@ struct FitArguments {
   std::string loss_scale = "0.05deg";
   std::string z_range, r_range, phi_range;
   double edge_weight = 1.0;
+  int intervals_z = fit::FitOptions{}.spline_intervals.z;
+  int intervals_r = fit::FitOptions{}.spline_intervals.r;
+  double smoothing = fit::FitOptions{}.smoothing;
   bool literal = false;
   std::string r0 = "1mm";
 };
@@ -167,7 +170,9 @@ void addFitCommand(CLI::App& app) {
       ->add_option("--sweep", args->sweep,
                    "Sweep table written by `steercal sweep` (its .json sidecar beside it)")
       ->required();
-  command->add_option("--form", args->form, "eq19, eq20 or poly")
+  command
+      ->add_option("--form", args->form,
+                   "eq19, eq20, poly, or bspline: cubic B-splines in (z, r), chassis frame")
       ->required()
       ->transform(CLI::CheckedTransformer(enumNameMap(fit::kFormNames)));
   command
@@ -188,6 +193,21 @@ void addFitCommand(CLI::App& app) {
       ->check(CLI::Range(0, fit::kMaxDegree));
   command->add_option("--degree-phi", args->degrees.phi, "poly: degree in phi")
       ->check(CLI::Range(0, fit::kMaxDegree));
+  command
+      ->add_option("--intervals-z", args->intervals_z,
+                   "bspline: knot intervals over the fitted z span (default: one per two "
+                   "of the sweep's height spacings)")
+      ->check(CLI::Range(1, fit::kMaxSplineIntervals));
+  command
+      ->add_option("--intervals-r", args->intervals_r,
+                   "bspline: knot intervals over the fitted r span (default: one per two "
+                   "of the sweep's rack spacings)")
+      ->check(CLI::Range(1, fit::kMaxSplineIntervals));
+  command
+      ->add_option("--smoothing", args->smoothing,
+                   "bspline: weight of the curvature penalty, a share of the samples' weight "
+                   "(default 1e-8)")
+      ->check(kNonNegativeNumber);
   command->add_option("--loss", args->loss, "Robust loss: none, huber, cauchy or soft_l1")
       ->transform(CLI::CheckedTransformer(enumNameMap(fit::kLossNames)));
   command->add_option("--loss-scale", args->loss_scale,
@@ -213,12 +233,18 @@ void addFitCommand(CLI::App& app) {
   const CLI::Option* frame_option = command->get_option("--frame");
   const CLI::Option* loss_scale_option = command->get_option("--loss-scale");
   command->callback([args, frame_option, loss_scale_option] {
-    // The wheel centre is a chassis-frame path (docs/vehicle-models.md, Model 4k).
+    // The wheel centre is a chassis-frame path (docs/vehicle-models.md, Model 4k); a bspline
+    // is a function of (z, r), which the road frame's angles are not.
     const bool angle = fit::isAngle(args->target);
-    if (!angle && frame_option->count() > 0 && args->frame != fit::Frame::Chassis)
-      throw CommandError(std::string("--frame road: ") + fit::targetName(args->target) +
-                         " is the wheel centre's coordinate, fitted in the chassis frame only");
-    const fit::Frame frame = angle ? args->frame : fit::Frame::Chassis;
+    const bool spline = args->form == fit::Form::Spline;
+    if (frame_option->count() > 0 && args->frame != fit::Frame::Chassis && (!angle || spline))
+      throw CommandError(
+          std::string("--frame road: ") +
+          (spline ? "the bspline form is a function of (z, r) only, and the road-frame angles "
+                    "change with roll; fit it in the chassis frame"
+                  : std::string(fit::targetName(args->target)) +
+                        " is the wheel centre's coordinate, fitted in the chassis frame only"));
+    const fit::Frame frame = angle && !spline ? args->frame : fit::Frame::Chassis;
     fit::FitOptions options;
     options.form = args->form;
     options.degrees = args->degrees;
@@ -237,6 +263,8 @@ void addFitCommand(CLI::App& app) {
     options.literal_correction = args->literal;
     options.r0 = parseQuantity("--r0", args->r0, Dimension::Length);
     options.edge_weight = args->edge_weight;
+    options.spline_intervals = {args->intervals_z, args->intervals_r};
+    options.smoothing = args->smoothing;
     if (!(options.r0 > 0.0))
       throw CommandError("--r0 '" + args->r0 + "': expected a positive length");
 
@@ -248,10 +276,12 @@ void addFitCommand(CLI::App& app) {
     }
     const SweepResult sweep = parseSweepCsv(table, args->sweep);
     const SweepSidecar sidecar = readSidecar(args->sweep, sha256OfBytes(table), sweep);
-    const bool zero_roll_only = args->form == fit::Form::Eq19;
+    // Eq. 19 ignores roll; the chassis-frame pose a bspline follows does not change with it.
+    const bool zero_roll_only = args->form == fit::Form::Eq19 || spline;
     const std::vector<double> rolls = sweep.grid.roll.values();
     if (zero_roll_only && std::find(rolls.begin(), rolls.end(), 0.0) == rolls.end())
-      throw CommandError("eq19 is fitted at phi = 0, but the sweep '" + args->sweep +
+      throw CommandError(std::string(fit::formName(args->form)) +
+                         " is fitted at phi = 0, but the sweep '" + args->sweep +
                          "' has no phi = 0 rows");
 
     const bool both = args->side == "both";

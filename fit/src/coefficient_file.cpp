@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <tuple>
 
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/json_input.hpp"
@@ -47,29 +48,48 @@ std::string outputNote(Target target) {
   }
 }
 
-}  // namespace
-
-std::string coefficientFileText(const CoefficientFile& file) {
-  const SteeringFunction& f = file.function;
+/// A polynomial's degrees and its coefficients, each with its name and exponents.
+void addMonomials(Json& function, const SteeringFunction& f) {
+  function["degrees"] = {{"z", f.degrees().z}, {"r", f.degrees().r}, {"phi", f.degrees().phi}};
   Json coefficients = Json::array();
   for (std::size_t k = 0; k < f.monomials().size(); ++k) {
     const Monomial& m = f.monomials()[k];
     coefficients.push_back(
         {{"name", m.name}, {"z", m.z}, {"r", m.r}, {"phi", m.phi}, {"value", f.coefficients()[k]}});
   }
+  function["coefficients"] = coefficients;
+}
+
+/// A bspline's knots and its coefficients, z-major (docs/coefficient-file.md).
+void addSpline(Json& function, const SteeringFunction& f) {
+  const SplineKnots& k = f.knots();
+  function["knots"] = {{"z_m", rangeJson(k.z)},
+                       {"z_intervals", k.z_intervals},
+                       {"r_m", rangeJson(k.r)},
+                       {"r_intervals", k.r_intervals}};
+  function["control_points"] = f.coefficients();
+}
+
+}  // namespace
+
+std::string coefficientFileText(const CoefficientFile& file) {
+  const SteeringFunction& f = file.function;
   Json function = {
       {"form", formName(f.form())},
       {"target", targetName(file.target)},
       {"side", std::string(sideName(file.side))},
       {"frame", frameName(file.frame)},
-      {"degrees", {{"z", f.degrees().z}, {"r", f.degrees().r}, {"phi", f.degrees().phi}}},
       {"output", outputNote(file.target) + ", in the " + frameName(file.frame) + " frame"},
       {"variables",
        {{"z", variableNote('z')},
         {"r", variableNote('r')},
         {"phi", variableNote('p')},
-        {"V", variableNote('V')}}},
-      {"coefficients", coefficients}};
+        {"V", variableNote('V')}}}};
+  if (f.form() == Form::Spline) {
+    addSpline(function, f);
+  } else {
+    addMonomials(function, f);
+  }
   if (f.form() == Form::Eq19) {
     const Correction& c = f.correction();
     function["correction"] = {
@@ -255,6 +275,34 @@ std::optional<Correction> readCorrection(JsonObject& fn) {
   return correction;
 }
 
+/// A bspline's knots and control points; nothing if any is wrong.
+std::optional<SteeringFunction> readSpline(JsonObject& fn) {
+  JsonObject k = fn.object("knots");
+  SplineKnots knots;
+  bool ok = k.present();
+  for (const auto& [key, intervals_key, span, intervals] :
+       {std::tuple{"z_m", "z_intervals", &knots.z, &knots.z_intervals},
+        {"r_m", "r_intervals", &knots.r, &knots.r_intervals}}) {
+    const auto ends = k.numbers(key, 2, "[min, max] with two finite numbers, min < max");
+    if (ends && !((*ends)[0] < (*ends)[1])) k.fail(key, "[min, max] with min < max");
+    const auto n = k.integer(intervals_key, 1, kMaxSplineIntervals);
+    ok = ok && ends && (*ends)[0] < (*ends)[1] && n;
+    if (ends) *span = Range{(*ends)[0], (*ends)[1]};
+    set(*intervals, n);
+  }
+  k.rejectUnknownKeys();
+  if (!ok) {
+    fn.value("control_points");
+    return std::nullopt;
+  }
+  const auto values = fn.numbers(
+      "control_points", knots.coefficientCount(),
+      fmt::format("{} numbers: (z_intervals + 3) x (r_intervals + 3) control points, z-major",
+                  knots.coefficientCount()));
+  if (!values) return std::nullopt;
+  return SteeringFunction(knots, *values);
+}
+
 /// The function: its form, degrees, coefficients and correction; nothing if any is wrong.
 std::optional<SteeringFunction> readFunction(JsonObject& fn, CoefficientFile& file) {
   const auto form = fn.choice("form", kFormNames);
@@ -266,6 +314,13 @@ std::optional<SteeringFunction> readFunction(JsonObject& fn, CoefficientFile& fi
                          ": the wheel centre is fitted in the chassis frame only");
   fn.text("output");
   fn.namedTexts("variables");
+  if (form == Form::Spline) {
+    if (file.frame != Frame::Chassis)
+      fn.fail("frame",
+              "'chassis' for bspline: a function of (z, r) alone cannot follow the road "
+              "frame's roll");
+    return readSpline(fn);
+  }
   JsonObject deg = fn.object("degrees");
   const auto z = deg.integer("z", 0, kMaxDegree);
   const auto r = deg.integer("r", form == Form::Eq20 ? 1 : 0, kMaxDegree);

@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 
 namespace steercal::fit {
@@ -35,16 +36,93 @@ struct Scaling : VariableScaling {
   }
 };
 
-/// Row-major N × n matrix of the scaled monomials at each sample, times the weight.
+Range extent(const std::vector<FitSample>& samples, double FitSample::*member) {
+  Range range{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const FitSample& s : samples) {
+    range.min = std::min(range.min, s.*member);
+    range.max = std::max(range.max, s.*member);
+  }
+  return range;
+}
+
+/// One interval per two spacings of the samples' distinct values of `member`.
+int automaticIntervals(const std::vector<FitSample>& samples, double FitSample::*member) {
+  std::set<double> distinct;
+  for (const FitSample& s : samples) distinct.insert(s.*member);
+  return std::clamp(static_cast<int>(distinct.size() - 1) / 2, 1, kMaxSplineIntervals);
+}
+
+/// The bspline's knots span the samples.
+SplineKnots knotsOver(const std::vector<FitSample>& samples, const FitOptions& options) {
+  const auto& n = options.spline_intervals;
+  return {extent(samples, &FitSample::z), extent(samples, &FitSample::r),
+          n.z > 0 ? n.z : automaticIntervals(samples, &FitSample::z),
+          n.r > 0 ? n.r : automaticIntervals(samples, &FitSample::r)};
+}
+
+/// Row-major matrix of the basis at each sample, times the weight: the scaled monomials, or
+/// the B-splines. A bspline's rows are followed by its smoothing rows (docs/fit.md): the
+/// second differences of neighbouring coefficients along z and along r, which decide the
+/// coefficients of basis functions no sample reaches (rows beyond the travel).
 struct Design {
-  std::vector<Monomial> monomials;
+  std::vector<std::string> names;  // of the columns, for messages
+  std::vector<double> unscale_factor;
   Scaling scaling;
   std::vector<double> rows;
-  std::size_t columns = 0;
+  std::size_t columns = 0, sample_rows = 0;
   Design(const std::vector<FitSample>& samples, const FitOptions& options)
-      : monomials(formMonomials(options.form, options.degrees)),
-        scaling(Scaling::of(samples)),
-        columns(monomials.size()) {
+      : scaling(options.form == Form::Spline ? Scaling{} : Scaling::of(samples)),
+        sample_rows(samples.size()) {
+    if (options.form == Form::Spline) {
+      splineRows(samples, options);
+    } else {
+      monomialRows(samples, options);
+    }
+  }
+  std::size_t rowCount() const { return rows.size() / std::max<std::size_t>(columns, 1); }
+  const double* row(std::size_t i) const { return &rows[i * columns]; }
+  /// Coefficients the samples cannot determine: their column is zero, or the columns are
+  /// dependent (smallest eigenvalue of AᵀA negligible against the largest).
+  void requireDetermined(Form form) const {
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+        a(rows.data(), static_cast<Eigen::Index>(rowCount()), static_cast<Eigen::Index>(columns));
+    std::string zero;
+    for (std::size_t k = 0; k < columns; ++k)
+      if (a.col(static_cast<Eigen::Index>(k)).cwiseAbs().maxCoeff() == 0.0) zero += " " + names[k];
+    if (!zero.empty())
+      throw std::invalid_argument(
+          "the samples do not determine the coefficients" + zero +
+          (form == Form::Spline
+               ? " (no sample lies under their basis functions); use fewer intervals, or more "
+                 "smoothing"
+               : " (their variables do not vary over the fitted samples)"));
+    const Eigen::MatrixXd normal = a.transpose() * a;
+    const Eigen::VectorXd eigenvalues =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(normal).eigenvalues();
+    if (!(eigenvalues.minCoeff() > 1e-13 * eigenvalues.maxCoeff()))
+      throw std::invalid_argument(
+          "the samples do not determine all coefficients: the design matrix is rank "
+          "deficient or too ill-conditioned " +
+          std::string(form == Form::Spline
+                          ? "(knot intervals without samples enough to shape them); use fewer "
+                            "intervals, or more smoothing"
+                          : "(too few distinct values of some variable for its degree, or "
+                            "degrees too high for this basis); lower the degrees"));
+  }
+  std::vector<double> unscale(const std::vector<double>& scaled) const {
+    std::vector<double> si(columns);
+    for (std::size_t k = 0; k < columns; ++k) si[k] = scaled[k] / unscale_factor[k];
+    return si;
+  }
+
+ private:
+  void monomialRows(const std::vector<FitSample>& samples, const FitOptions& options) {
+    const std::vector<Monomial> monomials = formMonomials(options.form, options.degrees);
+    columns = monomials.size();
+    for (const Monomial& m : monomials) {
+      names.push_back(m.name);
+      unscale_factor.push_back(scaling.factor(m));
+    }
     rows.resize(samples.size() * columns);
     for (std::size_t i = 0; i < samples.size(); ++i) {
       const FitSample& x = samples[i];
@@ -56,32 +134,41 @@ struct Design {
       }
     }
   }
-  /// Coefficients the samples cannot determine: their column is zero, or the columns are
-  /// dependent (smallest eigenvalue of AᵀA negligible against the largest).
-  void requireDetermined() const {
-    const std::size_t n = columns, m = rows.size() / std::max<std::size_t>(columns, 1);
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-        a(rows.data(), static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n));
-    std::string zero;
-    for (std::size_t k = 0; k < n; ++k)
-      if (a.col(static_cast<Eigen::Index>(k)).cwiseAbs().maxCoeff() == 0.0)
-        zero += " " + monomials[k].name;
-    if (!zero.empty())
-      throw std::invalid_argument("the samples do not determine the coefficients" + zero +
-                                  " (their variables do not vary over the fitted samples)");
-    const Eigen::MatrixXd normal = a.transpose() * a;
-    const Eigen::VectorXd eigenvalues =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(normal).eigenvalues();
-    if (!(eigenvalues.minCoeff() > 1e-13 * eigenvalues.maxCoeff()))
-      throw std::invalid_argument(
-          "the samples do not determine all coefficients: the design matrix is rank "
-          "deficient or too ill-conditioned (too few distinct values of some variable for "
-          "its degree, or degrees too high for this basis); lower the degrees");
-  }
-  std::vector<double> unscale(const std::vector<double>& scaled) const {
-    std::vector<double> si(columns);
-    for (std::size_t k = 0; k < columns; ++k) si[k] = scaled[k] / scaling.factor(monomials[k]);
-    return si;
+  void splineRows(const std::vector<FitSample>& samples, const FitOptions& options) {
+    const SplineKnots knots = knotsOver(samples, options);
+    requireValidKnots(knots);
+    const int nz = knots.zBasisCount(), nr = knots.rBasisCount();
+    columns = knots.coefficientCount();
+    for (int i = 0; i < nz; ++i)
+      for (int j = 0; j < nr; ++j) names.push_back(fmt::format("c_{}_{}", i, j));
+    unscale_factor.assign(columns, 1.0);
+    // The basis at a sample is the spline whose coefficient k is 1 and the rest 0.
+    std::vector<double> unit(columns, 0.0);
+    rows.assign(samples.size() * columns, 0.0);
+    for (std::size_t k = 0; k < columns; ++k) {
+      unit[k] = 1.0;
+      const SteeringFunction basis(knots, unit);
+      for (std::size_t i = 0; i < samples.size(); ++i)
+        rows[i * columns + k] = samples[i].weight * basis.value(samples[i].z, samples[i].r, 0.0);
+      unit[k] = 0.0;
+    }
+    // Each smoothing row weighs sqrt(λ·N/P) for N samples and P rows: λ is the penalty's
+    // share of the data's total weight.
+    const std::size_t penalties = static_cast<std::size_t>((nz - 2) * nr + nz * (nr - 2));
+    const double w = std::sqrt(options.smoothing * static_cast<double>(samples.size()) /
+                               static_cast<double>(penalties));
+    auto difference = [&](int i, int j, int di, int dj) {
+      std::vector<double> row(columns, 0.0);
+      row[static_cast<std::size_t>((i - di) * nr + j - dj)] = w;
+      row[static_cast<std::size_t>(i * nr + j)] = -2.0 * w;
+      row[static_cast<std::size_t>((i + di) * nr + j + dj)] = w;
+      rows.insert(rows.end(), row.begin(), row.end());
+    };
+    if (w == 0.0) return;
+    for (int i = 1; i + 1 < nz; ++i)
+      for (int j = 0; j < nr; ++j) difference(i, j, 1, 0);
+    for (int i = 0; i < nz; ++i)
+      for (int j = 1; j + 1 < nr; ++j) difference(i, j, 0, 1);
   }
 };
 
@@ -124,19 +211,12 @@ ceres::LossFunction* makeLoss(Loss loss, double scale) {
   return nullptr;
 }
 
-Range extent(const std::vector<FitSample>& samples, double FitSample::*member) {
-  Range range{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  for (const FitSample& s : samples) {
-    range.min = std::min(range.min, s.*member);
-    range.max = std::max(range.max, s.*member);
-  }
-  return range;
-}
-
-void requireEnoughSamples(const std::vector<FitSample>& samples, std::size_t coefficients) {
+void requireEnoughSamples(const std::vector<FitSample>& samples, std::size_t coefficients,
+                          Form form) {
   if (samples.size() < coefficients)
     throw std::invalid_argument("the fit has " + std::to_string(samples.size()) + " samples for " +
-                                std::to_string(coefficients) + " coefficients");
+                                std::to_string(coefficients) + " coefficients" +
+                                (form == Form::Spline ? "; use fewer intervals" : ""));
 }
 
 /// The first and last sample of every rack line (fixed z, φ) and height line (fixed r, φ)
@@ -169,6 +249,9 @@ void requireValidOptions(const FitOptions& options) {
     throw std::invalid_argument("the edge weight must be positive, got " +
                                 fmt::format("{:g}", options.edge_weight));
   if (!(options.r0 > 0.0)) throw std::invalid_argument("r0 must be a positive length");
+  if (!(options.smoothing >= 0.0) || !std::isfinite(options.smoothing))
+    throw std::invalid_argument("the bspline's smoothing must be zero or positive, got " +
+                                fmt::format("{:g}", options.smoothing));
 }
 
 /// A coefficient file's ranges must contain the design position (z = r = φ = 0).
@@ -233,21 +316,25 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples,
   requireValidOptions(options);
   const std::vector<FitSample> samples = selectSamples(all_samples, options);
   const Design design(samples, options);
-  requireEnoughSamples(samples, design.columns);
+  requireEnoughSamples(samples, design.columns, options.form);
   requireZeroInside(extent(samples, &FitSample::z), "z");
   requireZeroInside(extent(samples, &FitSample::r), "r");
-  if (std::any_of(design.monomials.begin(), design.monomials.end(),
-                  [](const Monomial& m) { return m.phi > 0; }))
+  const std::vector<Monomial> monomials = options.form == Form::Spline
+                                              ? std::vector<Monomial>{}
+                                              : formMonomials(options.form, options.degrees);
+  if (std::any_of(monomials.begin(), monomials.end(), [](const Monomial& m) { return m.phi > 0; }))
     requireZeroInside(extent(samples, &FitSample::phi), "phi");
-  design.requireDetermined();
+  design.requireDetermined(options.form);
 
   std::vector<double> scaled(design.columns, 0.0);
   ceres::Problem problem;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
+  for (std::size_t i = 0; i < design.rowCount(); ++i) {
+    // The smoothing rows after the samples aim at zero, and no robust loss applies to them.
+    const bool sample = i < samples.size();
     problem.AddResidualBlock(
-        new SampleResidual(&design.rows[i * design.columns], static_cast<int>(design.columns),
-                           samples[i].weight * samples[i].value),
-        makeLoss(options.loss, options.loss_scale), scaled.data());
+        new SampleResidual(design.row(i), static_cast<int>(design.columns),
+                           sample ? samples[i].weight * samples[i].value : 0.0),
+        sample ? makeLoss(options.loss, options.loss_scale) : nullptr, scaled.data());
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
@@ -281,7 +368,9 @@ FitResult fitSteeringFunction(const std::vector<FitSample>& all_samples,
   correction.r0 = options.r0;
   correction.literal = options.literal_correction;
   result.function =
-      SteeringFunction(options.form, options.degrees, design.unscale(scaled), correction);
+      options.form == Form::Spline
+          ? SteeringFunction(knotsOver(samples, options), design.unscale(scaled))
+          : SteeringFunction(options.form, options.degrees, design.unscale(scaled), correction);
   result.function.z_range = extent(samples, &FitSample::z);
   result.function.r_range = extent(samples, &FitSample::r);
   if (result.function.dependsOnRoll()) result.function.phi_range = extent(samples, &FitSample::phi);
@@ -320,13 +409,13 @@ std::vector<double> leastSquaresByQr(const std::vector<FitSample>& all_samples,
                                      const FitOptions& options) {
   const std::vector<FitSample> samples = selectSamples(all_samples, options);
   const Design design(samples, options);
-  requireEnoughSamples(samples, design.columns);
+  requireEnoughSamples(samples, design.columns, options.form);
   const Eigen::Index n = static_cast<Eigen::Index>(design.columns);
-  const Eigen::Index m = static_cast<Eigen::Index>(samples.size());
+  const Eigen::Index m = static_cast<Eigen::Index>(design.rowCount());
   const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> a(
       design.rows.data(), m, n);
-  Eigen::VectorXd b(m);
-  for (Eigen::Index i = 0; i < m; ++i)
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(m);  // the smoothing rows aim at zero
+  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(samples.size()); ++i)
     b[i] = samples[static_cast<std::size_t>(i)].weight * samples[static_cast<std::size_t>(i)].value;
   const Eigen::VectorXd x = a.colPivHouseholderQr().solve(b);
   return design.unscale(std::vector<double>(x.data(), x.data() + n));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace steercal::fit {
 namespace {
@@ -23,7 +24,50 @@ Monomial monomial(int z, int r, int phi, std::string name) {
           static_cast<std::uint8_t>(phi), std::move(name)};
 }
 
+/// The four uniform cubic B-splines that are non-zero at x, the first of them, and their
+/// first and second derivatives in x (docs/fit.md, "bspline").
+struct AxisBasis {
+  int first = 0;
+  double value[4], slope[4], curvature[4];
+};
+
+AxisBasis axisBasis(const Range& span, int intervals, double x) {
+  const double h = (span.max - span.min) / intervals;
+  const double u = (x - span.min) / h;
+  AxisBasis b;
+  // Beyond the span (or at its upper end) the end interval's cubic pieces extend; a NaN
+  // takes interval 0 and stays NaN.
+  b.first = u >= 1.0 ? std::min(static_cast<int>(std::min(u, 1e9)), intervals - 1) : 0;
+  const double t = u - b.first, s = 1.0 - t;
+  b.value[0] = s * s * s / 6.0;
+  b.value[1] = (3.0 * t * t * t - 6.0 * t * t + 4.0) / 6.0;
+  b.value[2] = (-3.0 * t * t * t + 3.0 * t * t + 3.0 * t + 1.0) / 6.0;
+  b.value[3] = t * t * t / 6.0;
+  b.slope[0] = -s * s / (2.0 * h);
+  b.slope[1] = (3.0 * t * t - 4.0 * t) / (2.0 * h);
+  b.slope[2] = (-3.0 * t * t + 2.0 * t + 1.0) / (2.0 * h);
+  b.slope[3] = t * t / (2.0 * h);
+  b.curvature[0] = s / (h * h);
+  b.curvature[1] = (3.0 * t - 2.0) / (h * h);
+  b.curvature[2] = (1.0 - 3.0 * t) / (h * h);
+  b.curvature[3] = t / (h * h);
+  return b;
+}
+
 }  // namespace
+
+void requireValidKnots(const SplineKnots& k) {
+  for (const auto& [axis, span, intervals] :
+       {std::tuple{"z", &k.z, k.z_intervals}, {"r", &k.r, k.r_intervals}}) {
+    if (!(span->min < span->max) || !std::isfinite(span->max - span->min))
+      throw std::invalid_argument(std::string("the bspline's ") + axis +
+                                  " knots need a finite span with min < max");
+    if (intervals < 1 || intervals > kMaxSplineIntervals)
+      throw std::invalid_argument(std::string("the bspline's intervals in ") + axis +
+                                  " must be between 1 and " + std::to_string(kMaxSplineIntervals) +
+                                  ", got " + std::to_string(intervals));
+  }
+}
 
 const char* formName(Form form) {
   return enumName(kFormNames, form).data();
@@ -64,6 +108,8 @@ std::vector<Monomial> formMonomials(Form form, const FormDegrees& d) {
                 i, j, k,
                 "c_z" + std::to_string(i) + "r" + std::to_string(j) + "phi" + std::to_string(k)));
       break;
+    case Form::Spline:
+      throw std::invalid_argument("the bspline form has knots, not monomials");
   }
   return terms;
 }
@@ -95,6 +141,19 @@ SteeringFunction::SteeringFunction(Form form, FormDegrees degrees, std::vector<d
   }
   if (form != Form::Eq19 && correction_.active())
     throw std::invalid_argument("the C_r(V) correction term belongs to eq19 only");
+}
+
+SteeringFunction::SteeringFunction(SplineKnots knots, std::vector<double> coefficients)
+    : form_(Form::Spline),
+      degrees_{3, 3, 0},
+      coefficients_(std::move(coefficients)),
+      knots_(knots) {
+  requireValidKnots(knots_);
+  if (coefficients_.size() != knots_.coefficientCount())
+    throw std::invalid_argument("bspline with " + std::to_string(knots_.z_intervals) + " x " +
+                                std::to_string(knots_.r_intervals) + " intervals needs " +
+                                std::to_string(knots_.coefficientCount()) + " coefficients, got " +
+                                std::to_string(coefficients_.size()));
 }
 
 bool SteeringFunction::covers(double z, double r, double phi, double speed) const {
@@ -160,21 +219,76 @@ void SteeringFunction::horner(double z, double r, double phi, double speed,
   }
 }
 
-ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, double speed) const {
+template <bool kHessian>
+void SteeringFunction::spline(double z, double r, ValueGradientHessian& out) const {
+  // Σ_ab c_(i+a)(j+b) B_a(z) B_b(r) over the 4 × 4 basis functions non-zero at (z, r).
+  const AxisBasis bz = axisBasis(knots_.z, knots_.z_intervals, z);
+  const AxisBasis br = axisBasis(knots_.r, knots_.r_intervals, r);
+  const int stride = knots_.rBasisCount();
+  for (int a = 0; a < 4; ++a) {
+    const double* row = coefficients_.data() + (bz.first + a) * stride + br.first;
+    double sum = 0.0, sum_r = 0.0, sum_rr = 0.0;
+    for (int b = 0; b < 4; ++b) {
+      sum += row[b] * br.value[b];
+      sum_r += row[b] * br.slope[b];
+      if constexpr (kHessian) sum_rr += row[b] * br.curvature[b];
+    }
+    out.value += bz.value[a] * sum;
+    out.d_dz += bz.slope[a] * sum;
+    out.d_dr += bz.value[a] * sum_r;
+    if constexpr (kHessian) {
+      out.d_dz_dz += bz.curvature[a] * sum;
+      out.d_dz_dr += bz.slope[a] * sum_r;
+      out.d_dr_dr += bz.value[a] * sum_rr;
+    }
+  }
+}
+
+template <bool kHessian>
+ValueGradientHessian SteeringFunction::evaluated(double z, double r, double phi,
+                                                 double speed) const {
   ValueGradientHessian out;
-  horner<false>(z, r, phi, speed, out);
+  if (form_ == Form::Spline) {
+    spline<kHessian>(z, r, out);
+  } else {
+    horner<kHessian>(z, r, phi, speed, out);
+  }
   return out;
+}
+
+ValueAndGradient SteeringFunction::evaluate(double z, double r, double phi, double speed) const {
+  return evaluated<false>(z, r, phi, speed);
 }
 
 ValueGradientHessian SteeringFunction::evaluateWithHessian(double z, double r, double phi,
                                                            double speed) const {
-  ValueGradientHessian out;
-  horner<true>(z, r, phi, speed, out);
-  return out;
+  return evaluated<true>(z, r, phi, speed);
 }
+
+namespace {
+
+/// The bspline of the mirrored wheel: r ↦ −r reverses the uniform basis in r (basis j, centred
+/// at r_min + (j − 1)h, becomes basis rBasisCount() − 1 − j of the mirrored span).
+SteeringFunction mirroredSpline(const SteeringFunction& f, double sign) {
+  SplineKnots knots = f.knots();
+  knots.r = {-f.knots().r.max, -f.knots().r.min};
+  const int nz = knots.zBasisCount(), nr = knots.rBasisCount();
+  std::vector<double> coefficients(f.coefficients().size());
+  for (int i = 0; i < nz; ++i)
+    for (int j = 0; j < nr; ++j)
+      coefficients[static_cast<std::size_t>(i * nr + j)] =
+          sign * f.coefficients()[static_cast<std::size_t>(i * nr + (nr - 1 - j))];
+  SteeringFunction mirrored(knots, std::move(coefficients));
+  mirrored.z_range = f.z_range;
+  mirrored.r_range = {-f.r_range.max, -f.r_range.min};
+  return mirrored;
+}
+
+}  // namespace
 
 SteeringFunction mirroredAcrossCentreline(const SteeringFunction& f, Target target) {
   const double sign = target == Target::Delta || target == Target::WheelCentreY ? -1.0 : 1.0;
+  if (f.form() == Form::Spline) return mirroredSpline(f, sign);
   std::vector<double> coefficients = f.coefficients();
   for (std::size_t k = 0; k < coefficients.size(); ++k) {
     const Monomial& m = f.monomials()[k];

@@ -1,7 +1,7 @@
 // Model 4k (docs/vehicle-models.md): Model 4's coordinates, with each front wheel carrier driven
 // along the double wishbone's own path, fitted as functions of (z, r). Untuned, it must follow
 // Model 1 within 1% RMS of peak on every channel, on every bundled maneuver and car; and its
-// fits must reproduce the kinematics within 0.05 mm and 0.005°.
+// fits must reproduce the kinematics within 0.05 mm and 0.005° RMS over the whole travel.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -19,37 +19,81 @@ using steercal::testing::channelError;
 
 const std::string kVehicles = STEERCAL_SOURCE_DIR "/data/vehicles/";
 
-// ±30 mm of rack (about 18° of steer, four times what the maneuvers at 80 and 100 km/h use)
-// and ±80 mm of wheel travel. Over the rack's full travel (±74.5 mm) the polynomials of
-// degree 8 miss the targets: 0.016° RMS of δ on the reference car and 0.05° on the compact
-// one, 0.38° at the end of its travel, and Model 4k then strays by up to 1.0% from Model 1
-// on the compact car's sine steer (docs/vehicle-models.md, Model 4k).
-constexpr SweepAxis kRack{-0.03, 0.03, 13}, kHeight{-0.08, 0.08, 17};
-
 const VehicleSpec& car(const std::string& name) {
   static const VehicleSpec reference = loadVehicleFile(kVehicles + "reference.yaml"),
                            compact = loadVehicleFile(kVehicles + "compact.yaml");
   return name == "reference" ? reference : compact;
 }
 
-TEST(Model4k, FitsReproduceTheKinematicsOverTheirValidityRange) {
+/// The points halfway between the grid's values on each axis: the fits never saw them.
+SweepGrid midpointsOf(const SweepGrid& grid) {
+  auto between = [](const SweepAxis& a) {
+    const double half = 0.5 * (a.max - a.min) / (a.count - 1);
+    return SweepAxis{a.min + half, a.max - half, a.count - 1};
+  };
+  return {between(grid.rack), between(grid.height), grid.roll};
+}
+
+/// The held-out points of target `target`, each at the centre of a cell of `grid_sweep`,
+/// split by whether the cell is at least one cell from any pose that could not be assembled.
+/// There the tie rod is at the end of its reach, and δ(r) has a square-root singularity
+/// beside it that no smooth function follows (docs/fit.md, "Beside a pose beyond reach").
+struct HeldOut {
+  std::vector<fit::FitSample> clear, beside_unreachable;
+};
+
+HeldOut heldOutSamples(const SweepResult& grid_sweep, const SweepResult& held_out, Side side,
+                       fit::Target target) {
+  const SweepGrid& g = grid_sweep.grid;
+  const auto ok = [&](int ir, int iz) {
+    return ir < 0 || iz < 0 || ir >= g.rack.count || iz >= g.height.count ||
+           grid_sweep.at(side, ir, iz, 0).status == PoseStatus::Ok;
+  };
+  HeldOut out;
+  for (int ir = 0; ir < held_out.grid.rack.count; ++ir)
+    for (int iz = 0; iz < held_out.grid.height.count; ++iz) {
+      const SweepPoint& p = held_out.at(side, ir, iz, 0);
+      if (p.status != PoseStatus::Ok) continue;
+      bool clear = true;  // the cell's corners and those of its neighbours assembled
+      for (int dr = -1; dr <= 2; ++dr)
+        for (int dz = -1; dz <= 2; ++dz) clear = clear && ok(ir + dr, iz + dz);
+      (clear ? out.clear : out.beside_unreachable)
+          .push_back({p.height, p.rack, 0.0, fit::sampleValue(p, target, fit::Frame::Chassis)});
+    }
+  return out;
+}
+
+// The fits over the whole rack travel and ±80 mm of wheel travel, checked between the
+// samples they were fitted to. Global polynomials of degree 8 miss there: 0.05° RMS of δ on
+// the compact car, 0.38° at the end of its travel (docs/fit.md, "bspline").
+TEST(Model4k, FitsReproduceTheKinematicsBetweenTheirSamples) {
+  const fit::Target targets[5] = {fit::Target::Delta, fit::Target::Gamma, fit::Target::WheelCentreX,
+                                  fit::Target::WheelCentreY, fit::Target::WheelCentreZ};
   for (const char* name : {"reference", "compact"}) {
-    const SweepResult sweep = runSweep(car(name), {kRack, kHeight, {0.0, 0.0, 1}});
+    const SweepGrid grid = steercal::testing::kinematicGrid(car(name));
+    const SweepResult fitted_on = runSweep(car(name), grid);
+    const SweepResult held_out = runSweep(car(name), midpointsOf(grid));
     for (Side side : kBothSides) {
-      const auto samples = steercal::testing::kinematicSamples(sweep, side);
+      const auto samples = steercal::testing::kinematicSamples(fitted_on, side);
       for (std::size_t k = 0; k < samples.size(); ++k) {
         const fit::FitResult r =
             fit::fitSteeringFunction(samples[k], steercal::testing::kinematicFitOptions());
+        const HeldOut checks = heldOutSamples(fitted_on, held_out, side, targets[k]);
+        const fit::FitStatistics between = fit::statisticsOf(r.function, checks.clear);
+        const fit::FitStatistics beside = fit::statisticsOf(r.function, checks.beside_unreachable);
         const bool angle = k < 2;
-        const double rms = r.statistics.rms / (angle ? kRadiansPerDegree : 1e-3);
+        const double unit = angle ? kRadiansPerDegree : 1e-3;
         fmt::print(
-            "{} {} {}: RMS {:.2g} {} over {} samples, largest {:.2g} at z = {:.3f} m, "
-            "r = {:.4f} m\n",
-            name, sideName(side), steercal::testing::kKinematicTargets[k], rms,
-            angle ? "deg" : "mm", r.statistics.samples,
-            r.statistics.max_abs / (angle ? kRadiansPerDegree : 1e-3), r.statistics.max_z,
-            r.statistics.max_r);
-        EXPECT_LT(rms, angle ? 0.005 : 0.05) << name << " " << sideName(side) << " " << k;
+            "{} {} {}: RMS {:.2g} {} over the {} samples; between them, {:.2g} over {} cell "
+            "centres, largest {:.2g} at z = {:.3f} m, r = {:.4f} m; beside poses beyond reach "
+            "{:.2g} over {}, largest {:.2g}\n",
+            name, sideName(side), steercal::testing::kKinematicTargets[k], r.statistics.rms / unit,
+            angle ? "deg" : "mm", r.statistics.samples, between.rms / unit, between.samples,
+            between.max_abs / unit, between.max_z, between.max_r, beside.rms / unit, beside.samples,
+            beside.max_abs / unit);
+        EXPECT_GT(between.samples, 700u);
+        EXPECT_LT(between.rms / unit, angle ? 0.005 : 0.05)
+            << name << " " << sideName(side) << " " << k;
       }
     }
   }
@@ -63,7 +107,8 @@ TEST(Model4k, UntunedFollowsModel1WithinOnePercentOnEveryManeuverAndCar) {
   options.dt = 2e-3;
   options.output_interval = 0.01;
   for (const char* name : {"reference", "compact"}) {
-    const auto functions = steercal::testing::fittedKinematicSet(car(name), kRack, kHeight);
+    const auto functions = steercal::testing::fittedKinematicSet(
+        car(name), steercal::testing::kinematicGrid(car(name)));
     for (const char* file :
          {"step-steer-100kph.yaml", "ramp-steer-100kph.yaml", "sine-steer-80kph.yaml"}) {
       const Maneuver m = loadManeuverFile(steercal::testing::kManeuvers + file);

@@ -39,7 +39,7 @@ const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& eq20() {
 /// Model 4k's functions over the full rack travel and ±80 mm of wheel travel.
 const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& kinematic() {
   static const auto functions = steercal::testing::fittedKinematicSet(
-      referenceCar(), {-0.0745, 0.0745, 31}, {-0.08, 0.08, 17});
+      referenceCar(), steercal::testing::kinematicGrid(referenceCar()));
   return functions;
 }
 

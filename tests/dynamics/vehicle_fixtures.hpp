@@ -86,24 +86,31 @@ inline std::array<std::vector<fit::FitSample>, 5> kinematicSamples(const SweepRe
   return samples;
 }
 
-/// A polynomial of degree `degree` in z and in r.
-inline fit::FitOptions kinematicFitOptions(int degree = 7) {
+/// Model 4k's fits: cubic B-splines in (z, r) with the fit's default knots, one interval per
+/// two sweep spacings on each axis (docs/fit.md).
+inline fit::FitOptions kinematicFitOptions() {
   fit::FitOptions options;
-  options.form = fit::Form::Poly;
-  options.degrees = {degree, degree, 0};
+  options.form = fit::Form::Spline;
   return options;
 }
 
-/// Model 4k's functions fitted to a zero-roll sweep of the car on `rack` × `height`.
+/// The sweep Model 4k's fits take, as the pipeline's: the car's whole rack travel in 41
+/// values, ±80 mm of wheel travel in 21, no roll.
+inline SweepGrid kinematicGrid(const VehicleSpec& spec) {
+  const double travel = spec.steering.rack_travel;
+  return {{-travel, travel, 41}, {-0.08, 0.08, 21}, {0.0, 0.0, 1}};
+}
+
+/// Model 4k's functions fitted to a zero-roll sweep of the car on `grid`.
 inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fittedKinematicSet(
-    const VehicleSpec& spec, const SweepAxis& rack, const SweepAxis& height, int degree = 7) {
-  const SweepResult sweep = runSweep(spec, {rack, height, {0.0, 0.0, 1}});
+    const VehicleSpec& spec, const SweepGrid& grid) {
+  const SweepResult sweep = runSweep(spec, grid);
   std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> out;
   for (Side side : kBothSides) {
     const auto samples = kinematicSamples(sweep, side);
     std::array<fit::SteeringFunction, 5> fitted;
     for (std::size_t k = 0; k < samples.size(); ++k)
-      fitted[k] = fit::fitSteeringFunction(samples[k], kinematicFitOptions(degree)).function;
+      fitted[k] = fit::fitSteeringFunction(samples[k], kinematicFitOptions()).function;
     auto f = std::make_shared<dynamics::WheelSteeringFunctions>();
     f->frame = fit::Frame::Chassis;
     f->delta = fitted[0];

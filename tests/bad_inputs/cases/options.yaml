@@ -112,7 +112,27 @@
 - name: options_fit_unknown_form
   args: [fit, --sweep, "@FIXTURE@/sweep.csv", --form, eq21, --target, delta, --out, "@OUT@/f.json"]
   exit: 105
-  stderr: ["--form: Check eq21 value in {eq19->0,eq20->1,poly->2}"]
+  stderr: ["--form: Check eq21 value in {bspline->3,eq19->0,eq20->1,poly->2}"]
+
+- name: options_fit_bspline_in_the_road_frame
+  args: [fit, --sweep, "@FIXTURE@/sweep.csv", --form, bspline, --target, delta, --frame, road, --out, "@OUT@/f.json"]
+  exit: 1
+  stderr: ["--frame road: the bspline form is a function of (z, r) only", "fit it in the chassis frame"]
+
+- name: options_fit_bspline_no_intervals
+  args: [fit, --sweep, "@FIXTURE@/sweep.csv", --form, bspline, --target, wc_y, --intervals-r, "0", --out, "@OUT@/f.json"]
+  exit: 105
+  stderr: ["--intervals-r: Value 0 not in range 1 to 64"]
+
+- name: options_fit_bspline_negative_smoothing
+  args: [fit, --sweep, "@FIXTURE@/sweep.csv", --form, bspline, --target, wc_y, --smoothing, "-1", --out, "@OUT@/f.json"]
+  exit: 105
+  stderr: ["--smoothing: got -1; expected a finite number >= 0"]
+
+- name: options_fit_bspline_more_intervals_than_samples_shape
+  args: [fit, --sweep, "@FIXTURE@/sweep.csv", --form, bspline, --target, wc_y, --intervals-z, "64", --intervals-r, "64", --smoothing, "0", --out, "@OUT@/f.json"]
+  exit: 1
+  stderr: ["samples for 4489 coefficients; use fewer intervals"]
 
 - name: options_fit_degree_beyond_8
   args: [fit, --sweep, "@FIXTURE@/sweep.csv", --form, eq20, --target, delta, --degree-r, "9", --out, "@OUT@/f.json"]

@@ -1,11 +1,11 @@
 #pragma once
 // Least-squares fits of steering functions to sweep samples, with Ceres (docs/fit.md).
 //
-// The forms are linear in their coefficients, but they are fitted as Ceres fits any
-// nonlinear model — one residual block per sample with its exact Jacobian — so that robust
-// losses and, later, nonlinear terms work the same way. Variables are scaled by their
-// largest magnitude in the data before fitting, for conditioning; the returned
-// coefficients are for the unscaled SI variables.
+// The forms are linear in their coefficients (the bspline's smoothing rows too), but they
+// are fitted as Ceres fits any nonlinear model — one residual block per sample with its
+// exact Jacobian — so that robust losses and, later, nonlinear terms work the same way.
+// Polynomial variables are scaled by their largest magnitude in the data before fitting,
+// for conditioning; the returned coefficients are for the unscaled SI variables.
 
 #include <optional>
 #include <vector>
@@ -41,6 +41,14 @@ struct FitOptions {
   /// Weight of the selected samples at the ends of their rack or height line (the first
   /// and last r at each (z, φ), the first and last z at each (r, φ)); the others weigh 1.
   double edge_weight = 1.0;
+  /// bspline: intervals of the uniform knots over the samples' z and r spans; 0 takes one
+  /// interval per two spacings of the samples' distinct values (10 for 21 heights).
+  struct SplineIntervals {
+    int z = 0, r = 0;
+  } spline_intervals;
+  /// bspline: weight λ of the second-difference penalty as a share of the samples' total
+  /// weight; it decides coefficients no sample reaches (docs/fit.md).
+  double smoothing = 1e-8;
 };
 
 struct FitStatistics {

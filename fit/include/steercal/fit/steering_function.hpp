@@ -15,6 +15,11 @@
 //            in z and φ, named s{m}_{j}{k}.
 //   poly:    Σ c_z{i}r{j}phi{k} z^i r^j φ^k over i ≤ dz, j ≤ dr, k ≤ dφ.
 //
+// and one piecewise form, for functions of (z, r) that no global polynomial follows over the
+// whole travel (Model 4k's chassis-frame path, docs/fit.md):
+//
+//   bspline: Σ_ij c_ij B_i(z) B_j(r), cubic B-splines on uniform knots over each span.
+//
 // Evaluation of a value and its gradient allocates nothing: Model 4 calls it in its
 // right-hand side. Calls outside the validity ranges are allowed and counted.
 
@@ -29,14 +34,14 @@
 
 namespace steercal::fit {
 
-enum class Form { Eq19, Eq20, Poly };
+enum class Form { Eq19, Eq20, Poly, Spline };
 /// What a function gives: the steer angle δ or the camber γ (rad), or, for Model 4k, one
 /// coordinate of the wheel centre in the chassis frame (m).
 enum class Target { Delta, Gamma, WheelCentreX, WheelCentreY, WheelCentreZ };
 enum class Frame { Road, Chassis };
 
-inline constexpr EnumNames<Form, 3> kFormNames{
-    {{"eq19", Form::Eq19}, {"eq20", Form::Eq20}, {"poly", Form::Poly}}};
+inline constexpr EnumNames<Form, 4> kFormNames{
+    {{"eq19", Form::Eq19}, {"eq20", Form::Eq20}, {"poly", Form::Poly}, {"bspline", Form::Spline}}};
 inline constexpr EnumNames<Target, 5> kTargetNames{{{"delta", Target::Delta},
                                                     {"gamma", Target::Gamma},
                                                     {"wc_x", Target::WheelCentreX},
@@ -91,6 +96,25 @@ struct Correction {
   bool active() const { return c[0] != 0.0 || c[1] != 0.0 || c[2] != 0.0 || c[3] != 0.0; }
 };
 
+/// The uniform knots of the bspline form: each span cut into equal intervals, with three more
+/// knots beyond each end, so that each axis has intervals + 3 cubic basis functions and
+/// every point of the span lies under four of them. Beyond the span the end pieces extend.
+struct SplineKnots {
+  Range z, r;  // m
+  int z_intervals = 1, r_intervals = 1;
+  int zBasisCount() const { return z_intervals + 3; }
+  int rBasisCount() const { return r_intervals + 3; }
+  std::size_t coefficientCount() const {
+    return static_cast<std::size_t>(zBasisCount()) * static_cast<std::size_t>(rBasisCount());
+  }
+};
+/// Most intervals on one axis: a sweep has tens of values per axis, and each interval needs
+/// some of them.
+inline constexpr int kMaxSplineIntervals = 64;
+/// Throws std::invalid_argument unless both spans are non-empty and the interval counts lie
+/// in 1..kMaxSplineIntervals.
+void requireValidKnots(const SplineKnots& knots);
+
 struct ValueAndGradient {
   double value = 0.0;
   double d_dz = 0.0, d_dr = 0.0, d_dphi = 0.0;
@@ -112,10 +136,15 @@ class SteeringFunction {
   SteeringFunction() = default;
   SteeringFunction(Form form, FormDegrees degrees, std::vector<double> coefficients,
                    Correction correction = {});
+  /// The bspline form; coefficient c_ij at index i·rBasisCount() + j (z-major).
+  SteeringFunction(SplineKnots knots, std::vector<double> coefficients);
 
   Form form() const { return form_; }
   const FormDegrees& degrees() const { return degrees_; }
+  /// The monomials of a polynomial form; empty for bspline.
   const std::vector<Monomial>& monomials() const { return monomials_; }
+  /// The knots of the bspline form (unused by the others).
+  const SplineKnots& knots() const { return knots_; }
   const std::vector<double>& coefficients() const { return coefficients_; }
   const Correction& correction() const { return correction_; }
   Correction& correction() { return correction_; }
@@ -147,8 +176,13 @@ class SteeringFunction {
   std::vector<double> coefficients_;
   Correction correction_;
   bool depends_on_roll_ = false;
+  SplineKnots knots_;
   template <bool kHessian>
   void horner(double z, double r, double phi, double speed, ValueGradientHessian& out) const;
+  template <bool kHessian>
+  void spline(double z, double r, ValueGradientHessian& out) const;
+  template <bool kHessian>
+  ValueGradientHessian evaluated(double z, double r, double phi, double speed) const;
   // The coefficients as a dense (r, z, φ) tensor, zero where a form has no term, for
   // nested Horner evaluation: index (j·nz + i)·nφ + k for z^i r^j φ^k.
   int nz_ = 1, nr_ = 1, nphi_ = 1;
@@ -157,8 +191,9 @@ class SteeringFunction {
 
 /// The function of the other wheel of a car symmetric in y (docs/fit.md):
 /// δ_R(z, r, φ) = −δ_L(z, −r, −φ) and γ_R(z, r, φ) = γ_L(z, −r, −φ); of the wheel centre, y
-/// changes sign as δ does and x and z do not. Validity ranges of r and φ are mirrored too. Eq. 19's
-/// correction term is odd in r, so it carries over for δ.
+/// changes sign as δ does and x and z do not. Validity ranges of r and φ are mirrored too, and a
+/// bspline's r knots (its coefficients in r reversed). Eq. 19's correction term is odd in r, so
+/// it carries over for δ.
 SteeringFunction mirroredAcrossCentreline(const SteeringFunction& function, Target target);
 
 }  // namespace steercal::fit
