@@ -132,6 +132,54 @@ std::string tuningRows(const std::string& set, const calibration::TuningSetRecor
   return html;
 }
 
+/// Steady state of `channel` of `model` over Model 1's, less one; none without a reference.
+std::optional<double> steadyGainError(const calibration::ComparisonFile& doc,
+                                      const std::string& model, const std::string& channel) {
+  const auto m = doc.models.find(model);
+  if (m == doc.models.end() || !m->second.count(channel)) return std::nullopt;
+  const calibration::ChannelErrorRecord& e = m->second.at(channel);
+  if (e.steady_reference == 0.0) return std::nullopt;
+  return e.steady_model / e.steady_reference - 1.0;
+}
+
+/// Whether the paper's Model 4 oversteers or understeers against Model 1, from the steady
+/// yaw rate each reaches on the same steering input, and what Model 4k changes.
+std::string steerTendencySentence(const calibration::ComparisonFile& doc) {
+  const auto m4 = steadyGainError(doc, "4", "yaw_rate_radps");
+  const auto m4k = steadyGainError(doc, "4k", "yaw_rate_radps");
+  if (!m4 || !m4k) return "";
+  const auto ay = steadyGainError(doc, "4", "ay_mps2");
+  const auto change = [](double e) {
+    return fmt::format("{:.1f} % {}", 100.0 * std::abs(e), e < 0.0 ? "lower" : "higher");
+  };
+  return fmt::format(
+      "<p><b>On {}, the paper's Model 4 {} against Model 1</b>: on the same steering input its "
+      "steady yaw rate is {}{}. Model 4k, whose wheels follow the double wishbone's own path, "
+      "reaches Model 1's within {:+.2f} %.</p>\n",
+      escaped(fs::path(doc.maneuver).filename().string()), *m4 < 0.0 ? "understeers" : "oversteers",
+      change(*m4), ay ? " and its lateral acceleration " + change(*ay) : "", 100.0 * *m4k);
+}
+
+/// The section of the pipeline's Fig. 3: Models 1, 4 (fitted and tuned) and 4k on the
+/// reference maneuver, with each validate-4k stage's table.
+std::string model4kSection(const std::vector<PipelineStageRecord>& stages,
+                           const cli::PipelineFiles& files) {
+  std::string html =
+      "<h2>Fig. 3: Model 1, the paper's Model 4 fitted and tuned, and Model 4k</h2>\n";
+  bool first = true;
+  for (const PipelineStageRecord& stage : stages) {
+    if (stage.name.rfind("validate-4k-", 0) != 0) continue;
+    const cli::ValidationFiles v =
+        files.validation(stage.name.substr(std::string("validate-").size()));
+    const auto doc = readRecord<calibration::ComparisonFile>(v.comparison_json);
+    if (first) html += steerTendencySentence(doc) + inlineSvg(v.fig3_svg);
+    html += "<h3>" + escaped(fs::path(doc.maneuver).filename().string()) + "</h3>\n" +
+            comparisonTable(v.comparison_json, "eq20") + commandOf(stages, stage.name);
+    first = false;
+  }
+  return first ? "" : html;
+}
+
 }  // namespace
 
 std::string pipelineReportHtml(const PipelineReportInputs& in) {
@@ -176,6 +224,8 @@ std::string pipelineReportHtml(const PipelineReportInputs& in) {
   html += "<h2>Fig. 3 after tuning: Model 1 and the tuned Model 4</h2>\n" +
           inlineSvg(tuned.fig3_svg) + comparisonTable(tuned.comparison_json, "eq20 tuned") +
           commandOf(in.stages, "validate-tuned");
+
+  html += model4kSection(in.stages, files);
 
   const auto tuning = readRecord<calibration::TuningFile>(files.tuning_json);
   const double before = objectiveOf(tuning.training.untuned),

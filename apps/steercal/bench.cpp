@@ -30,7 +30,7 @@ namespace steercal::cli {
 namespace {
 
 struct BenchArguments {
-  std::string vehicle, maneuver, coeffs, out;
+  std::string vehicle, maneuver, coeffs, coeffs_4k, out;
   bool strict = false;
   std::vector<std::string> models;  // empty: every model the inputs allow
   int repeats = 5;
@@ -76,7 +76,10 @@ void addBenchCommand(CLI::App& app) {
       ->add_option("--maneuver", args->maneuver, "Maneuver file (YAML); its first second is timed")
       ->required();
   command->add_option("--coeffs", args->coeffs,
-                      "Model 4's coefficient-file prefix (without it, Model 4 is skipped)");
+                      "Model 4's coefficient-file prefix (without it, Model 4 is skipped), and "
+                      "Model 4k's when it has the wheel path's files");
+  command->add_option("--coeffs-4k", args->coeffs_4k,
+                      "Model 4k's own coefficient-file prefix, with the wheel path's files");
   command->add_option("--repeats", args->repeats, "Repeats per figure; medians are reported")
       ->check(CLI::Range(1, 1000));
   command->add_option("--out", args->out, "Directory for bench.json and bench.md");
@@ -92,41 +95,55 @@ void addBenchCommand(CLI::App& app) {
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const VehicleSpec& spec = vehicle.spec;
     dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
-    // The set feeds Model 4, and Model 4k when it has the wheel path's files too.
-    bool with_path = false;
-    if (!args->coeffs.empty())
-      for (const auto& name : dynamics::wheelPathFileNames(args->coeffs))
-        with_path = with_path || std::filesystem::exists(name);
+    // --coeffs feeds Model 4, and Model 4k when it has the wheel path's files too; --coeffs-4k
+    // gives Model 4k a set of its own.
+    const std::string path_set = args->coeffs_4k.empty() ? args->coeffs : args->coeffs_4k;
+    bool has_path = !path_set.empty();
+    for (const auto& name : dynamics::wheelPathFileNames(path_set))
+      has_path = has_path && std::filesystem::exists(name);
+    auto available = [&](const dynamics::VehicleModelEntry& entry) {
+      return !entry.needs_coefficients ||
+             (entry.needs_wheel_path ? has_path || !args->coeffs_4k.empty()
+                                     : !args->coeffs.empty());
+    };
     std::vector<std::string> models;
     for (const dynamics::VehicleModelEntry& entry : dynamics::vehicleModels())
-      if (!entry.needs_coefficients ||
-          (!args->coeffs.empty() && (with_path || !entry.needs_wheel_path)))
-        models.emplace_back(entry.name);
+      if (available(entry)) models.emplace_back(entry.name);
     if (!args->models.empty()) {
-      for (const std::string& model : args->models) {
-        const dynamics::VehicleModelEntry& entry = *dynamics::findVehicleModel(model);
-        if (entry.needs_coefficients && args->coeffs.empty())
+      for (const std::string& model : args->models)
+        if (!available(*dynamics::findVehicleModel(model)))
           throw std::invalid_argument("--models " + model + ": Model " + model +
                                       " needs --coeffs, its coefficient-file prefix");
-        with_path = with_path || entry.needs_wheel_path;
-      }
       models = args->models;
     }
-    std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
-    if (!args->coeffs.empty()) {
-      steering = dynamics::loadSteeringFiles(args->coeffs, with_path);
+    // Each set is read only when a benched model reads it.
+    auto benched = [&](bool wheel_path) {
+      return std::any_of(models.begin(), models.end(), [&](const std::string& m) {
+        const dynamics::VehicleModelEntry& entry = *dynamics::findVehicleModel(m);
+        return entry.needs_coefficients && entry.needs_wheel_path == wheel_path;
+      });
+    };
+    std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering, path;
+    if (benched(false)) {
+      steering = dynamics::loadSteeringFiles(args->coeffs);
       checkSetIsForVehicle("bench", args->coeffs, args->vehicle, vehicle, args->strict);
+    }
+    if (benched(true)) {
+      path = dynamics::loadSteeringFiles(path_set, true);
+      checkSetIsForVehicle("bench", path_set, args->vehicle, vehicle, args->strict);
     }
     std::vector<ModelTiming> timings;
     for (const std::string& model : models) {
-      const dynamics::VehicleModelKind kind = dynamics::findVehicleModel(model)->kind;
+      const dynamics::VehicleModelEntry& entry = *dynamics::findVehicleModel(model);
+      const dynamics::VehicleModelKind kind = entry.kind;
+      const auto& functions = entry.needs_wheel_path ? path : steering;
       ModelTiming timing{model, 0.0, {}};
       for (const Scheme& scheme : kSchemes) {
         dynamics::SimulationOptions options;
         options.integrator = scheme.integrator;
         options.dt = scheme.dt;
         timing.seconds_per_simulated_second.push_back(medianOf(args->repeats, [&] {
-          dynamics::VehicleRun run(spec, kind, maneuver, options, steering);
+          dynamics::VehicleRun run(spec, kind, maneuver, options, functions);
           const auto start = std::chrono::steady_clock::now();
           while (run.state().t < 1.0 - 1e-12) run.advance(1.0);
           return seconds(start);
@@ -140,7 +157,7 @@ void addBenchCommand(CLI::App& app) {
         options.dt = 0.001;
         long calls = 0;
         const double total = medianOf(args->repeats, [&] {
-          dynamics::VehicleRun run(spec, kind, maneuver, options, steering);
+          dynamics::VehicleRun run(spec, kind, maneuver, options, functions);
           const auto start = std::chrono::steady_clock::now();
           while (run.state().t < 1.0 - 1e-12) run.advance(1.0);
           const double elapsed = seconds(start);
@@ -233,6 +250,16 @@ void addBenchCommand(CLI::App& app) {
           "\nEuler 7 ms against RK4 20 ms, Model 1: {:.2f}.\n",
           timings[0].seconds_per_simulated_second[1] / timings[0].seconds_per_simulated_second[0]);
     }
+    const auto timed = [&](dynamics::VehicleModelKind kind) {
+      const std::string name = dynamics::vehicleModelName(kind);
+      const auto t = std::find_if(timings.begin(), timings.end(),
+                                  [&](const ModelTiming& m) { return m.model == name; });
+      return t == timings.end() ? 0.0 : t->rhs_us;
+    };
+    const double rhs4 = timed(dynamics::VehicleModelKind::Model4),
+                 rhs4k = timed(dynamics::VehicleModelKind::Model4k);
+    if (rhs4 > 0.0 && rhs4k > 0.0)
+      md += fmt::format("\nModel 4k against Model 4, one right-hand side: {:.2f}.\n", rhs4k / rhs4);
     std::fputs(md.c_str(), stdout);
     if (!args->out.empty()) {
       std::filesystem::create_directories(args->out);

@@ -30,8 +30,39 @@ namespace {
 struct CompareArguments {
   std::string vehicle, maneuver, out, reference = "1";
   std::vector<std::string> models = modelChoices(true);
+  std::vector<std::string> variants;
   ModelArguments model;
 };
+
+/// --variant NAME=MODEL:PREFIX: one more run, of MODEL with the coefficient set PREFIX, named
+/// NAME in the files, the tables and the figure (the pipeline's Fig. 3 shows Model 4 with its
+/// fitted and its tuned set, and Model 4k with its own).
+struct Variant {
+  std::string name, model, coeffs;
+};
+
+Variant parseVariant(const std::string& text) {
+  const auto fail = [&](const std::string& rule) -> Variant {
+    throw CommandError("--variant '" + text + "': " + rule);
+  };
+  const auto equals = text.find('='), colon = text.find(':', equals + 1);
+  if (equals == std::string::npos || colon == std::string::npos)
+    return fail("expected NAME=MODEL:PREFIX, e.g. 4-tuned=4:out/coefficients/eq20_tuned");
+  Variant v{text.substr(0, equals), text.substr(equals + 1, colon - equals - 1),
+            text.substr(colon + 1)};
+  if (v.name.empty() || v.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUV"
+                                                 "WXYZ0123456789_-.") != std::string::npos)
+    return fail("NAME '" + v.name + "' must be letters, digits, '_', '-' or '.' (it names run_" +
+                "NAME.csv)");
+  const std::vector<std::string> names = modelChoices(true);
+  if (std::find(names.begin(), names.end(), v.name) != names.end() && v.name != v.model)
+    return fail("NAME '" + v.name + "' is another model's name; choose another");
+  const dynamics::VehicleModelEntry* entry = dynamics::findVehicleModel(v.model);
+  if (!entry || !entry->needs_coefficients)
+    return fail("MODEL '" + v.model + "': expected a model that reads a coefficient set");
+  if (v.coeffs.empty()) return fail("PREFIX is empty: " + coefficientSetText(*entry));
+  return v;
+}
 
 struct Panel {
   const char* channel;
@@ -86,6 +117,9 @@ void addCompareCommand(CLI::App& app) {
       ->add_option("--out", args->out,
                    "Output directory: run_<model>.csv, comparison.md/.json, fig2.svg, fig3.svg")
       ->required();
+  command->add_option(
+      "--variant", args->variants,
+      "NAME=MODEL:PREFIX: also run MODEL with the set PREFIX, as NAME (repeatable)");
   addModelOptions(*command, args->model);
   command->callback([args] {
     checkOutputDirectory("--out", args->out);
@@ -106,17 +140,36 @@ void addCompareCommand(CLI::App& app) {
             model + " out of --models");
     if (std::find(models.begin(), models.end(), args->reference) == models.end())
       models.insert(models.begin(), args->reference);
+    std::vector<Variant> variants;
+    for (const std::string& text : args->variants) {
+      variants.push_back(parseVariant(text));
+      const std::string& name = variants.back().name;
+      const bool repeated = std::any_of(variants.begin(), variants.end() - 1,
+                                        [&](const Variant& v) { return v.name == name; });
+      if (repeated || std::find(models.begin(), models.end(), name) != models.end())
+        throw CommandError("--variant '" + text + "': NAME '" + name + "' is " +
+                           (repeated ? "given twice" : "also a run of --models"));
+      checkSetIsForVehicle("compare", variants.back().coeffs, args->vehicle, vehicle,
+                           args->model.strict);
+    }
     ModelArguments options = args->model;
     // A common grid for the error measures: the whole number of steps nearest 0.01 s.
     if (options.output_dt == 0.0)
       options.output_dt = options.dt * std::max(1.0, std::round(0.01 / options.dt));
-    // The models are independent: run them in parallel, each once, in the order of their names.
+    // The runs are independent: in parallel, each model once in the order of their names, then
+    // the variants.
     const std::set<std::string> distinct(models.begin(), models.end());
-    const std::vector<std::string> order(distinct.begin(), distinct.end());
-    std::vector<dynamics::SimulationResult> results = parallelMap(
-        order.size(), [&](std::size_t k) { return runModel(spec, maneuver, order[k], options); });
+    std::vector<Variant> order;
+    for (const std::string& m : distinct) order.push_back({m, m, options.coeffs});
+    order.insert(order.end(), variants.begin(), variants.end());
+    std::vector<dynamics::SimulationResult> results = parallelMap(order.size(), [&](std::size_t k) {
+      ModelArguments run_options = options;
+      run_options.coeffs = order[k].coeffs;
+      return runModel(spec, maneuver, order[k].model, run_options);
+    });
     std::map<std::string, dynamics::SimulationResult> runs;
-    for (std::size_t k = 0; k < order.size(); ++k) runs.emplace(order[k], std::move(results[k]));
+    for (std::size_t k = 0; k < order.size(); ++k)
+      runs.emplace(order[k].name, std::move(results[k]));
 
     const std::filesystem::path dir = args->out;
     std::filesystem::create_directories(dir);
@@ -134,6 +187,7 @@ void addCompareCommand(CLI::App& app) {
     if (runs.count("linear") && args->reference != "linear") fig2.push_back("linear");
     for (const std::string& m : dynamics::vehicleModelNames())
       if (runs.count(m)) fig3.push_back(m);
+    for (const Variant& v : variants) fig3.push_back(v.name);
     if (fig2.size() > 1)
       plotFigure(files, kFig2,
                  modelLabel(args->reference) + " and the linear model: " + maneuver.name, fig2);

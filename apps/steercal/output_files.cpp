@@ -1,6 +1,7 @@
 #include "steercal/output_files.hpp"
 
 #include "steercal/commands.hpp"
+#include "steercal/dynamics/vehicle/steering_files.hpp"
 
 namespace steercal::cli {
 
@@ -23,6 +24,11 @@ std::vector<fs::path> coefficientFiles(const fs::path& prefix) {
     for (const char* target : {"delta", "gamma"})
       files.push_back(fs::path(prefix.string() + "_" + target + "_" + side + ".json"));
   return files;
+}
+
+std::vector<fs::path> wheelPathFiles(const fs::path& prefix) {
+  const auto names = dynamics::wheelPathFileNames(prefix);
+  return {names.begin(), names.end()};
 }
 
 fs::path PipelineFiles::coefficientPrefix(const std::string& name) const {

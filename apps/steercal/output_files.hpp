@@ -31,6 +31,8 @@ void checkOutputDirectory(const std::string& option, const std::filesystem::path
 
 /// A coefficient set's four files: PREFIX_{delta,gamma}_{left,right}.json.
 std::vector<std::filesystem::path> coefficientFiles(const std::filesystem::path& prefix);
+/// The wheel path's files of a Model 4k set, PREFIX_wc_{x,y,z}_{left,right}.json.
+std::vector<std::filesystem::path> wheelPathFiles(const std::filesystem::path& prefix);
 
 /// One validation stage's directory (`compare --out`) and what the pipeline reads from it.
 struct ValidationFiles {

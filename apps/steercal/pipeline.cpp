@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -142,6 +143,21 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
            {f.sweep_csv, f.sweep_json},
            files});
     }
+  // Model 4k's set: chassis-frame δ and γ and the wheel centre, as cubic B-splines of (z, r)
+  // over the whole sweep (docs/fit.md, "bspline").
+  for (const char* target : {"delta", "gamma", "wc_x", "wc_y", "wc_z"}) {
+    const fs::path out = f.coefficients / (std::string("4k_") + target + ".json");
+    std::vector<fs::path> files;
+    for (const char* side : {"left", "right"})
+      files.push_back(f.coefficients / (std::string("4k_") + target + "_" + side + ".json"));
+    stages.push_back(
+        {std::string("fit-4k-") + target,
+         std::string("Model 4k's bspline fit of ") + target + ", chassis frame",
+         {"fit", "--sweep", f.sweep_csv.string(), "--form", "bspline", "--target", target, "--side",
+          "both", "--out", out.string(), "--report", f.fit_report.string()},
+         {f.sweep_csv, f.sweep_json},
+         files});
+  }
   stages.push_back(
       {"crv",
        "C_r(V) of eq. 19 from Model 1 and Model 4 runs at six speeds",
@@ -184,15 +200,37 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
          plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix(prefix))),
          outputs});
   }
+  // Fig. 3 of the pipeline: Model 1 against the paper's Model 4, fitted and tuned, and Model
+  // 4k, on the reference maneuver and on each training and held-out one.
+  std::vector<fs::path> validated{maneuver};
+  for (const fs::path& m : plus(train_files, holdout_files))
+    if (std::find(validated.begin(), validated.end(), m) == validated.end()) validated.push_back(m);
+  const std::vector<fs::path> sets = plus(
+      plus(coefficientFiles(f.coefficientPrefix("eq20")),
+           coefficientFiles(f.coefficientPrefix("eq20_tuned"))),
+      plus(coefficientFiles(f.coefficientPrefix("4k")), wheelPathFiles(f.coefficientPrefix("4k"))));
+  for (const fs::path& m : validated) {
+    const std::string name = "4k-" + m.stem().string();
+    const ValidationFiles out = f.validation(name);
+    stages.push_back({"validate-" + name,
+                      "Models 4, 4 tuned and 4k against Model 1 on " + m.filename().string(),
+                      {"compare", "--vehicle", v, "--maneuver", m.string(), "--models", "1,4",
+                       "--reference", "1", "--coeffs", f.coefficientPrefix("eq20").string(),
+                       "--variant", "4-tuned=4:" + f.coefficientPrefix("eq20_tuned").string(),
+                       "--variant", "4k=4k:" + f.coefficientPrefix("4k").string(), "--dt", "0.005",
+                       "--out", out.dir.string()},
+                      plus({vehicle, m}, sets),
+                      {out.comparison_json, out.fig3_svg}});
+  }
   if (!a.no_bench)
-    stages.push_back(
-        {"bench",
-         "the Fig. 4 timing table, with Simbody's Model 1 in the same run",
-         {"bench", "--vehicle", v, "--maneuver", maneuver.string(), "--coeffs",
-          f.coefficientPrefix("eq20_tuned").string(), "--repeats", std::to_string(a.bench_repeats),
-          "--out", f.bench.string()},
-         plus({vehicle, maneuver}, coefficientFiles(f.coefficientPrefix("eq20_tuned"))),
-         {f.bench_json}});
+    stages.push_back({"bench",
+                      "the Fig. 4 timing table, with Simbody's Model 1 in the same run",
+                      {"bench", "--vehicle", v, "--maneuver", maneuver.string(), "--coeffs",
+                       f.coefficientPrefix("eq20_tuned").string(), "--coeffs-4k",
+                       f.coefficientPrefix("4k").string(), "--repeats",
+                       std::to_string(a.bench_repeats), "--out", f.bench.string()},
+                      plus({vehicle, maneuver}, sets),
+                      {f.bench_json}});
   return stages;
 }
 

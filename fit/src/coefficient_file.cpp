@@ -67,6 +67,17 @@ void addSpline(Json& function, const SteeringFunction& f) {
                        {"z_intervals", k.z_intervals},
                        {"r_m", rangeJson(k.r)},
                        {"r_intervals", k.r_intervals}};
+  if (!k.sampled_cells.empty()) {
+    // One text per z interval, a character per r interval: '#' held samples, '.' did not.
+    Json rows = Json::array();
+    for (int i = 0; i < k.z_intervals; ++i) {
+      std::string row;
+      for (int j = 0; j < k.r_intervals; ++j)
+        row += k.sampled_cells[static_cast<std::size_t>(i * k.r_intervals + j)] ? '#' : '.';
+      rows.push_back(row);
+    }
+    function["knots"]["sampled_cells"] = rows;
+  }
   function["control_points"] = f.coefficients();
 }
 
@@ -275,6 +286,26 @@ std::optional<Correction> readCorrection(JsonObject& fn) {
   return correction;
 }
 
+/// The cells that held samples: a text of r_intervals characters, '#' or '.', per z interval.
+bool readSampledCells(JsonObject& k, SplineKnots& knots) {
+  const std::string rule = fmt::format(
+      "{} texts (one per z interval) of {} characters (one per r interval), each '#' (the cell "
+      "held samples) or '.'",
+      knots.z_intervals, knots.r_intervals);
+  const auto rows = k.texts("sampled_cells");
+  bool ok = rows && rows->size() == static_cast<std::size_t>(knots.z_intervals);
+  for (std::size_t i = 0; ok && i < rows->size(); ++i)
+    ok = (*rows)[i].size() == static_cast<std::size_t>(knots.r_intervals) &&
+         (*rows)[i].find_first_not_of("#.") == std::string::npos;
+  if (!ok) {
+    if (rows) k.fail("sampled_cells", rule);
+    return false;
+  }
+  for (const std::string& row : *rows)
+    for (char c : row) knots.sampled_cells.push_back(c == '#' ? 1 : 0);
+  return true;
+}
+
 /// A bspline's knots and control points; nothing if any is wrong.
 std::optional<SteeringFunction> readSpline(JsonObject& fn) {
   JsonObject k = fn.object("knots");
@@ -290,6 +321,7 @@ std::optional<SteeringFunction> readSpline(JsonObject& fn) {
     if (ends) *span = Range{(*ends)[0], (*ends)[1]};
     set(*intervals, n);
   }
+  if (ok && k.value("sampled_cells") != nullptr) ok = readSampledCells(k, knots);
   k.rejectUnknownKeys();
   if (!ok) {
     fn.value("control_points");
@@ -410,8 +442,11 @@ void checkPlausibleValues(JsonObject& fn, const CoefficientFile& file) {
     for (const double r : rangePoints(polynomial.r_range, 9)) {
       for (const double phi :
            rangePoints(polynomial.phi_range.value_or(no_roll), polynomial.phi_range ? 5 : 2)) {
+        // A bspline's cells without samples are outside its validity, which runs report.
+        const bool unsampled =
+            polynomial.form() == Form::Spline && !polynomial.knots().sampledAt(z, r);
         const double value = polynomial.value(z, r, phi);
-        if (std::abs(value - centre) <= limit) continue;
+        if (unsampled || std::abs(value - centre) <= limit) continue;
         const std::string name = targetName(file.target);
         if (angle)
           fn.failHere("coefficients",

@@ -52,12 +52,21 @@ int automaticIntervals(const std::vector<FitSample>& samples, double FitSample::
   return std::clamp(static_cast<int>(distinct.size() - 1) / 2, 1, kMaxSplineIntervals);
 }
 
-/// The bspline's knots span the samples.
+/// The bspline's knots span the samples; the cells without one are recorded (an empty list
+/// when there are none).
 SplineKnots knotsOver(const std::vector<FitSample>& samples, const FitOptions& options) {
   const auto& n = options.spline_intervals;
-  return {extent(samples, &FitSample::z), extent(samples, &FitSample::r),
-          n.z > 0 ? n.z : automaticIntervals(samples, &FitSample::z),
-          n.r > 0 ? n.r : automaticIntervals(samples, &FitSample::r)};
+  SplineKnots knots{extent(samples, &FitSample::z),
+                    extent(samples, &FitSample::r),
+                    n.z > 0 ? n.z : automaticIntervals(samples, &FitSample::z),
+                    n.r > 0 ? n.r : automaticIntervals(samples, &FitSample::r),
+                    {}};
+  if (!(knots.z.min < knots.z.max && knots.r.min < knots.r.max)) return knots;
+  std::vector<std::uint8_t> sampled(knots.cellCount(), 0);
+  for (const FitSample& s : samples) sampled[knots.cellOf(s.z, s.r)] = 1;
+  if (std::find(sampled.begin(), sampled.end(), 0) != sampled.end())
+    knots.sampled_cells = std::move(sampled);
+  return knots;
 }
 
 /// Row-major matrix of the basis at each sample, times the weight: the scaled monomials, or

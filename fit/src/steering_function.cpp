@@ -24,6 +24,13 @@ Monomial monomial(int z, int r, int phi, std::string name) {
           static_cast<std::uint8_t>(phi), std::move(name)};
 }
 
+/// The interval of `span` cut in `intervals` that holds x; beyond the span (or at its upper
+/// end), the end one; for a NaN, the first.
+int intervalOf(const Range& span, int intervals, double x) {
+  const double u = (x - span.min) / ((span.max - span.min) / intervals);
+  return u >= 1.0 ? std::min(static_cast<int>(std::min(u, 1e9)), intervals - 1) : 0;
+}
+
 /// The four uniform cubic B-splines that are non-zero at x, the first of them, and their
 /// first and second derivatives in x (docs/fit.md, "bspline").
 struct AxisBasis {
@@ -35,9 +42,8 @@ AxisBasis axisBasis(const Range& span, int intervals, double x) {
   const double h = (span.max - span.min) / intervals;
   const double u = (x - span.min) / h;
   AxisBasis b;
-  // Beyond the span (or at its upper end) the end interval's cubic pieces extend; a NaN
-  // takes interval 0 and stays NaN.
-  b.first = u >= 1.0 ? std::min(static_cast<int>(std::min(u, 1e9)), intervals - 1) : 0;
+  // Beyond the span the end interval's cubic pieces extend; a NaN stays NaN.
+  b.first = intervalOf(span, intervals, x);
   const double t = u - b.first, s = 1.0 - t;
   b.value[0] = s * s * s / 6.0;
   b.value[1] = (3.0 * t * t * t - 6.0 * t * t + 4.0) / 6.0;
@@ -56,6 +62,17 @@ AxisBasis axisBasis(const Range& span, int intervals, double x) {
 
 }  // namespace
 
+std::size_t SplineKnots::cellOf(double z_value, double r_value) const {
+  // A point within rounding of a knot belongs to the cell above it, as a sweep's grid value
+  // on a knot line does however it was computed.
+  const auto cell = [](const Range& span, int intervals, double x) {
+    const double h = (span.max - span.min) / intervals;
+    return intervalOf(span, intervals, x + 1e-9 * h);
+  };
+  return static_cast<std::size_t>(cell(z, z_intervals, z_value) * r_intervals +
+                                  cell(r, r_intervals, r_value));
+}
+
 void requireValidKnots(const SplineKnots& k) {
   for (const auto& [axis, span, intervals] :
        {std::tuple{"z", &k.z, k.z_intervals}, {"r", &k.r, k.r_intervals}}) {
@@ -67,6 +84,10 @@ void requireValidKnots(const SplineKnots& k) {
                                   " must be between 1 and " + std::to_string(kMaxSplineIntervals) +
                                   ", got " + std::to_string(intervals));
   }
+  if (!k.sampled_cells.empty() && k.sampled_cells.size() != k.cellCount())
+    throw std::invalid_argument("the bspline's sampled cells must be one flag per cell, " +
+                                std::to_string(k.cellCount()) + ", got " +
+                                std::to_string(k.sampled_cells.size()));
 }
 
 const char* formName(Form form) {
@@ -158,6 +179,7 @@ SteeringFunction::SteeringFunction(SplineKnots knots, std::vector<double> coeffi
 
 bool SteeringFunction::covers(double z, double r, double phi, double speed) const {
   return z_range.contains(z) && r_range.contains(r) && (!phi_range || phi_range->contains(phi)) &&
+         (form_ != Form::Spline || knots_.sampledAt(z, r)) &&
          (!correction_.speeds || !correction_.active() || correction_.speeds->contains(speed));
 }
 
@@ -278,6 +300,11 @@ SteeringFunction mirroredSpline(const SteeringFunction& f, double sign) {
     for (int j = 0; j < nr; ++j)
       coefficients[static_cast<std::size_t>(i * nr + j)] =
           sign * f.coefficients()[static_cast<std::size_t>(i * nr + (nr - 1 - j))];
+  if (!knots.sampled_cells.empty())
+    for (int i = 0; i < knots.z_intervals; ++i) {
+      auto row = knots.sampled_cells.begin() + i * knots.r_intervals;
+      std::reverse(row, row + knots.r_intervals);
+    }
   SteeringFunction mirrored(knots, std::move(coefficients));
   mirrored.z_range = f.z_range;
   mirrored.r_range = {-f.r_range.max, -f.r_range.min};

@@ -76,25 +76,40 @@ std::string joined(const std::vector<std::string>& words) {
   return out;
 }
 
-const std::vector<std::string> kAllStages{
-    "check", "sweep", "fit-eq19-delta",   "fit-eq19-gamma", "fit-eq20-delta",   "fit-eq20-gamma",
-    "crv",   "tune",  "validate-untuned", "validate-tuned", "validate-eq19_crv"};
+const std::vector<std::string> kAllStages{"check",          "sweep",
+                                          "fit-eq19-delta", "fit-eq19-gamma",
+                                          "fit-eq20-delta", "fit-eq20-gamma",
+                                          "fit-4k-delta",   "fit-4k-gamma",
+                                          "fit-4k-wc_x",    "fit-4k-wc_y",
+                                          "fit-4k-wc_z",    "crv",
+                                          "tune",           "validate-untuned",
+                                          "validate-tuned", "validate-eq19_crv"};
 
 void expectComplete(const fs::path& dir) {
   const nlohmann::json s = stages(dir);
   for (const std::string& stage : kAllStages) EXPECT_TRUE(s.contains(stage)) << stage;
+  // Model 4k's validation, one stage per maneuver: the reference one and those of tuning.
+  std::size_t model4k_validations = 0;
+  for (const auto& [name, stage] : s.items())
+    model4k_validations += name.rfind("validate-4k-", 0) == 0;
+  EXPECT_GE(model4k_validations, 2u);
   const std::string html = text(dir / "report.html");
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
-  // Fig. 2, and Fig. 3 before and after tuning, inlined; no external references.
+  // Fig. 2, Fig. 3 before and after tuning, and with Model 4k, inlined; no external references.
   std::size_t svgs = 0;
   for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
     ++svgs;
-  EXPECT_EQ(svgs, 3u);
+  EXPECT_EQ(svgs, 4u);
   EXPECT_EQ(html.find("src=\""), std::string::npos);
   for (const char* section : {"Fig. 2", "Fig. 3 before tuning", "Fig. 3 after tuning", "Tuning",
-                              "C_r(V)", "steercal tune --vehicle"})
+                              "C_r(V)", "steercal tune --vehicle",
+                              "Fig. 3: Model 1, the paper's Model 4 fitted and tuned, and "
+                              "Model 4k",
+                              "the paper's Model 4 ", "steercal compare --vehicle"})
     EXPECT_NE(html.find(section), std::string::npos) << section;
-  for (const char* prefix : {"eq19", "eq20", "eq19_crv", "eq20_tuned"})
+  EXPECT_TRUE(html.find("understeers against Model 1") != std::string::npos ||
+              html.find("oversteers against Model 1") != std::string::npos);
+  for (const char* prefix : {"eq19", "eq20", "eq19_crv", "eq20_tuned", "4k"})
     for (const char* file : {"_delta_left.json", "_gamma_right.json"})
       EXPECT_TRUE(fs::exists(dir / "coefficients" / (std::string(prefix) + file)))
           << prefix << file;

@@ -15,7 +15,7 @@
 namespace steercal::fit {
 namespace {
 
-const SplineKnots kKnots{{-0.08, 0.08}, {-0.07, 0.075}, 5, 7};
+const SplineKnots kKnots{{-0.08, 0.08}, {-0.07, 0.075}, 5, 7, {}};
 
 SteeringFunction randomSpline(unsigned seed, double magnitude = 1.0) {
   std::mt19937 rng(seed);
@@ -143,14 +143,35 @@ TEST(Spline, SmoothingDecidesTheKnotsNoSampleReaches) {
   const FitResult fit = fitSteeringFunction(samples, options);
   EXPECT_LT(fit.statistics.rms, 1e-6);
   EXPECT_TRUE(std::isfinite(fit.function.value(0.07, 0.06, 0.0)));
+  // The hole is outside the function's validity, and nothing else is.
+  EXPECT_FALSE(fit.function.covers(0.07, 0.06, 0.0, 0.0));
+  EXPECT_TRUE(fit.function.covers(0.07, -0.06, 0.0, 0.0));
+  EXPECT_TRUE(fit.function.covers(-0.07, 0.06, 0.0, 0.0));
+  for (const FitSample& s : samples) EXPECT_TRUE(fit.function.covers(s.z, s.r, 0.0, 0.0));
+  // The mirror image has its hole at −r.
+  const SteeringFunction mirrored = mirroredAcrossCentreline(fit.function, Target::Delta);
+  EXPECT_FALSE(mirrored.covers(0.07, -0.06, 0.0, 0.0));
+  EXPECT_TRUE(mirrored.covers(0.07, 0.06, 0.0, 0.0));
+  // The coefficient file keeps the hole.
+  CoefficientFile file;
+  file.function = fit.function;
+  file.target = Target::Delta;
+  file.frame = Frame::Chassis;
+  file.provenance = {"s.csv", "v.yaml", std::string(64, 'a'), "0.1.0", {}};
+  const std::string text = coefficientFileText(file);
+  EXPECT_NE(text.find("\"sampled_cells\""), std::string::npos);
+  const CoefficientFile back = parseCoefficientFile(text, "mem.json");
+  EXPECT_EQ(back.function.knots().sampled_cells, fit.function.knots().sampled_cells);
+  EXPECT_EQ(coefficientFileText(back), text);
 }
 
 TEST(Spline, KnotsOutOfRangeAreRefused) {
-  EXPECT_THROW(SteeringFunction(SplineKnots{{0.0, 0.0}, {-1, 1}, 2, 2}, std::vector<double>(25)),
+  EXPECT_THROW(
+      SteeringFunction(SplineKnots{{0.0, 0.0}, {-1, 1}, 2, 2, {}}, std::vector<double>(25)),
+      std::invalid_argument);
+  EXPECT_THROW(SteeringFunction(SplineKnots{{-1, 1}, {-1, 1}, 0, 2, {}}, std::vector<double>(15)),
                std::invalid_argument);
-  EXPECT_THROW(SteeringFunction(SplineKnots{{-1, 1}, {-1, 1}, 0, 2}, std::vector<double>(15)),
-               std::invalid_argument);
-  EXPECT_THROW(SteeringFunction(SplineKnots{{-1, 1}, {-1, 1}, 2, 2}, std::vector<double>(24)),
+  EXPECT_THROW(SteeringFunction(SplineKnots{{-1, 1}, {-1, 1}, 2, 2, {}}, std::vector<double>(24)),
                std::invalid_argument);
   EXPECT_THROW(formMonomials(Form::Spline, {}), std::invalid_argument);
 }
@@ -161,8 +182,8 @@ CoefficientFile splineFile() {
   file.target = Target::WheelCentreY;
   file.frame = Frame::Chassis;
   file.side = Side::Left;
-  file.provenance = {"out/sweep.csv", "data/vehicles/reference.yaml", std::string(64, 'a'), "0.1.0",
-                     {}};
+  file.provenance = {
+      "out/sweep.csv", "data/vehicles/reference.yaml", std::string(64, 'a'), "0.1.0", {}};
   return file;
 }
 
@@ -203,6 +224,11 @@ TEST(Spline, MalformedCoefficientFilesAreRefusedWithTheField) {
   text = good;
   replaceOnce(text, "\"frame\": \"chassis\"", "\"frame\": \"road\"");
   EXPECT_NE(errorOf(text).find("'chassis' for"), std::string::npos) << errorOf(text);
+  text = good;
+  replaceOnce(text, "\"r_intervals\": 7", "\"r_intervals\": 7, \"sampled_cells\": [\"#######\"]");
+  EXPECT_NE(errorOf(text).find("function.knots.sampled_cells"), std::string::npos) << errorOf(text);
+  EXPECT_NE(errorOf(text).find("5 texts (one per z interval) of 7 characters"), std::string::npos)
+      << errorOf(text);
   text = good;
   replaceOnce(text, "\"z_m\": [\n        -0.08", "\"z_m\": [\n        0.09");
   EXPECT_NE(errorOf(text).find("function.knots.z_m"), std::string::npos) << errorOf(text);

@@ -99,20 +99,36 @@ struct Correction {
 /// The uniform knots of the bspline form: each span cut into equal intervals, with three more
 /// knots beyond each end, so that each axis has intervals + 3 cubic basis functions and
 /// every point of the span lies under four of them. Beyond the span the end pieces extend.
+///
+/// The cells between knots that held samples are recorded: a sweep leaves holes where the
+/// linkage cannot be assembled (the tie rod beyond its reach), and there the spline is only
+/// the smoothing's continuation of the cells beside, which `covers` reports.
 struct SplineKnots {
   Range z, r;  // m
   int z_intervals = 1, r_intervals = 1;
+  /// 1 for a cell that held a sample, 0 for a hole; z-major, z_intervals × r_intervals.
+  /// Empty: every cell held one.
+  std::vector<std::uint8_t> sampled_cells;
   int zBasisCount() const { return z_intervals + 3; }
   int rBasisCount() const { return r_intervals + 3; }
   std::size_t coefficientCount() const {
     return static_cast<std::size_t>(zBasisCount()) * static_cast<std::size_t>(rBasisCount());
   }
+  std::size_t cellCount() const {
+    return static_cast<std::size_t>(z_intervals) * static_cast<std::size_t>(r_intervals);
+  }
+  /// The cell (z-major index) that holds (z, r); beyond the span, the nearest one.
+  std::size_t cellOf(double z_value, double r_value) const;
+  /// False for a point in a cell without samples.
+  bool sampledAt(double z_value, double r_value) const {
+    return sampled_cells.empty() || sampled_cells[cellOf(z_value, r_value)] != 0;
+  }
 };
 /// Most intervals on one axis: a sweep has tens of values per axis, and each interval needs
 /// some of them.
 inline constexpr int kMaxSplineIntervals = 64;
-/// Throws std::invalid_argument unless both spans are non-empty and the interval counts lie
-/// in 1..kMaxSplineIntervals.
+/// Throws std::invalid_argument unless both spans are non-empty, the interval counts lie in
+/// 1..kMaxSplineIntervals and the sampled cells are none or one flag per cell.
 void requireValidKnots(const SplineKnots& knots);
 
 struct ValueAndGradient {
@@ -164,9 +180,10 @@ class SteeringFunction {
     return evaluate(z, r, phi, speed).value;
   }
 
-  /// True when (z, r, φ) lies within the validity ranges and, for an active C_r(V)
-  /// correction that records its fitted speeds, V within them: beyond, the polynomial or the
-  /// cubic in V is extrapolated. Model 4's runs check it at each output step.
+  /// True when (z, r, φ) lies within the validity ranges, in a bspline's cell that held
+  /// samples, and, for an active C_r(V) correction that records its fitted speeds, V within
+  /// them: beyond, the function or the cubic in V is extrapolated. Model 4's runs check it
+  /// at each output step.
   bool covers(double z, double r, double phi, double speed) const;
 
  private:
