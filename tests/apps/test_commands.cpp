@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command_run.hpp"
+#include "steercal/common/atomic_file.hpp"
 #include "steercal/dynamics/vehicle/model_registry.hpp"
 #include "vehicle_fixtures.hpp"
 
@@ -352,15 +353,14 @@ std::vector<double> csvColumn(const std::filesystem::path& path, const std::stri
 TEST(Commands, Model4kRunsOnItsFittedSetAndFollowsModel1) {
   const auto dir = scratchDir() / "model4k";
   const auto sweep = dir / "k.csv";
-  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-30mm:30mm:13", "--height=-80mm:80mm:17",
-                 "--roll=0", "--out", sweep.string(), "--quiet"})
+  ASSERT_EQ(run({"sweep", "--vehicle", kReference, "--rack=-74.5mm:74.5mm:41",
+                 "--height=-80mm:80mm:21", "--roll=0", "--out", sweep.string(), "--quiet"})
                 .code,
             0);
   for (const char* target : {"delta", "gamma", "wc_x", "wc_y", "wc_z"}) {
     const CommandRun fit =
-        run({"fit", "--sweep", sweep.string(), "--form", "poly", "--target", target, "--frame",
-             "chassis", "--degree-z", "7", "--degree-r", "7", "--degree-phi", "0", "--side", "both",
-             "--out", (dir / (std::string("k_") + target + ".json")).string()});
+        run({"fit", "--sweep", sweep.string(), "--form", "bspline", "--target", target, "--side",
+             "both", "--out", (dir / (std::string("k_") + target + ".json")).string()});
     ASSERT_EQ(fit.code, 0) << fit.err;
     EXPECT_NE(fit.out.find("mirror identity"), std::string::npos) << fit.out;
   }
@@ -380,6 +380,32 @@ TEST(Commands, Model4kRunsOnItsFittedSetAndFollowsModel1) {
     ASSERT_EQ(a.size(), b.size()) << channel;
     EXPECT_LT(steercal::testing::channelError(a, b).relative(), 0.01) << channel;
   }
+  // compare runs a set as a variant, under its name, beside the models.
+  const auto cmp = dir / "cmp";
+  const CommandRun c =
+      run({"compare", "--vehicle", kReference, "--maneuver", maneuver, "--models", "1", "--variant",
+           "path=4k:" + (dir / "k").string(), "--dt", "0.002", "--out", cmp.string()});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(std::filesystem::exists(cmp / "run_path.csv"));
+  EXPECT_NE(readFileBytes(cmp / "comparison.md").find("| path | yaw_rate_radps |"),
+            std::string::npos);
+  // The same run as simulate's, on compare's 0.01 s grid (every fifth step of 2 ms).
+  const std::vector<double> variant_roll = csvColumn(cmp / "run_path.csv", "roll_rad"),
+                            simulated_roll = csvColumn(run4k, "roll_rad");
+  ASSERT_EQ(5 * (variant_roll.size() - 1), simulated_roll.size() - 1);
+  for (std::size_t k = 0; k < variant_roll.size(); ++k)
+    EXPECT_EQ(variant_roll[k], simulated_roll[5 * k]) << k;
+  for (const auto& [variant, message] :
+       {std::pair<std::string, std::string>{"path", "expected NAME=MODEL:PREFIX"},
+        {"path=1:" + (dir / "k").string(), "expected a model that reads a coefficient set"},
+        {"4=4k:" + (dir / "k").string(), "is another model's name"},
+        {"1=4k:x", "is another model's name"},
+        {"a/b=4k:" + (dir / "k").string(), "must be letters, digits"}}) {
+    const CommandRun bad = run({"compare", "--vehicle", kReference, "--maneuver", maneuver,
+                                "--models", "1", "--variant", variant, "--out", cmp.string()});
+    EXPECT_EQ(bad.code, 1) << variant;
+    EXPECT_NE(bad.err.find(message), std::string::npos) << variant << ": " << bad.err;
+  }
   // The set without its wheel path is refused, naming the missing file.
   std::filesystem::remove(dir / "k_wc_z_right.json");
   const CommandRun missing =
@@ -390,6 +416,8 @@ TEST(Commands, Model4kRunsOnItsFittedSetAndFollowsModel1) {
   // The wheel centre is a chassis-frame path.
   const CommandRun road = run({"fit", "--sweep", sweep.string(), "--form", "poly", "--target",
                                "wc_x", "--frame", "road", "--out", (dir / "road.json").string()});
+  // compare's output directory was left as the good run wrote it.
+  EXPECT_TRUE(std::filesystem::exists(cmp / "run_path.csv"));
   EXPECT_NE(road.code, 0);
   EXPECT_NE(road.err.find("fitted in the chassis frame only"), std::string::npos) << road.err;
 }
