@@ -70,7 +70,7 @@ steercal_add_test(test_apps
   apps/test_outputs.cpp
   apps/test_pipeline.cpp
   LIBS steercal_cli nlohmann_json::nlohmann_json
-  LONG TuningOnTheReferenceCar.* Crv.FittedCorrectionReducesModel4sYawRateErrorAt100Kph
+  LONG TuningOnTheReferenceCar.* TuningOnTheCompactCar.* Crv.FittedCorrectionReducesModel4sYawRateErrorAt100Kph
        Pipeline.RunsEndToEndOnTheReferenceCarAndSkipsWhatIsUpToDate
        Pipeline.RunsOnASecondDifferentlyShapedCar
        Pipeline.AnInterruptedRunResumesWithoutRedoingFinishedStages

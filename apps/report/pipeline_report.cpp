@@ -240,7 +240,20 @@ std::string pipelineReportHtml(const PipelineReportInputs& in) {
     html += "<tr><td>" + escaped(name) +
             fmt::format("</td><td>{:.4g}</td><td>{:.4g}</td></tr>\n", p.before, p.after);
   html +=
-      "</table>\n<table><tr><th>set</th><th>maneuver</th><th>ay</th><th>yaw rate</th><th>roll "
+      "</table>\n<p>Constrained: the tuned set's ay and yaw-rate errors are no larger than "
+      "the untuned set's on every training and held-out maneuver.";
+  const auto listed = [](const std::vector<std::string>& items) {
+    std::string text;
+    for (const std::string& item : items) text += (text.empty() ? "" : "; ") + escaped(item);
+    return text;
+  };
+  html += tuning.on_bounds.empty() ? std::string(" No parameter ended on a bound.")
+                                   : " On a bound: " + listed(tuning.on_bounds) + ".";
+  html += tuning.active_constraints.empty()
+              ? std::string(" No constraint held it back.</p>\n")
+              : " Held back by the constraints on " + listed(tuning.active_constraints) + ".</p>\n";
+  html +=
+      "<table><tr><th>set</th><th>maneuver</th><th>ay</th><th>yaw rate</th><th>roll "
       "rate</th><th>roll</th><th>oscillation</th></tr>\n";
   html += tuningRows("training", tuning.training);
   if (tuning.holdout) html += tuningRows("held out", *tuning.holdout);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,6 +28,7 @@ namespace {
 
 struct TuneArguments {
   std::string vehicle, coeffs, out, report, algorithm = "bobyqa";
+  std::vector<std::string> weights;
   bool strict = false;
   std::vector<std::string> train{std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml",
                                  std::string(kDataDirectory) + "/maneuvers/ramp-steer-100kph.yaml"};
@@ -79,6 +81,81 @@ std::string errorRows(const std::string& set, const std::vector<dynamics::Maneuv
   return md;
 }
 
+/// A tuned channel's name without its unit: ay, yaw_rate, roll_rate, roll.
+std::string channelShortName(std::size_t channel) {
+  const std::string name = calibration::kTunedChannels[channel];
+  return name.substr(0, name.rfind('_'));
+}
+
+/// The weights as --weights takes them, when any is not 1.
+std::string weightsText(const calibration::ChannelWeights& weights) {
+  std::string text;
+  for (std::size_t c = 0; c < weights.weight.size(); ++c) {
+    text +=
+        fmt::format("{}{}={:g}", text.empty() ? "" : ",", channelShortName(c), weights.weight[c]);
+  }
+  const bool all_one =
+      std::all_of(weights.weight.begin(), weights.weight.end(), [](double w) { return w == 1.0; });
+  return all_one ? "" : " --weights " + text;
+}
+
+/// What held the tuning: the parameters on a bound and the constraints at their bound.
+std::string limitsText(const calibration::TuningResult& result,
+                       const calibration::TuningOptions& options) {
+  std::string md = "What held the tuning back:\n\n";
+  if (result.after == result.before)
+    return md +
+           "- no set it tried that kept ay and yaw rate from getting worse lowered the "
+           "objective, so the untuned set is kept: what is left of Model 4's error cannot "
+           "be traded away by the roll terms of eq. 20 (on a car whose roll error comes "
+           "from the wheel's path, Model 4k is the model that follows it).\n";
+  if (result.on_bounds.empty() && result.active_constraints.empty())
+    return md +
+           "- nothing: no parameter on a bound and no constraint active; the optimizer "
+           "stopped on its own criteria (" +
+           result.termination + ").\n";
+  for (const std::string& name : result.on_bounds)
+    md += fmt::format(
+        "- {} ended on a bound of [{:g}, {:g}]: a wider range might go further, "
+        "but a scale beyond it changes the fitted roll term's sign or triples it\n",
+        name, options.scale_min, options.scale_max);
+  for (const std::string& constraint : result.active_constraints)
+    md += "- the constraint on " + constraint +
+          ": going further on roll would make it worse, which the tuning may not\n";
+  return md;
+}
+
+/// --weights ay=W,yaw_rate=W,roll_rate=W,roll=W: any of the four, the others 1.
+calibration::ChannelWeights parseWeights(const std::vector<std::string>& items) {
+  calibration::ChannelWeights weights;
+  const std::string names = "ay, yaw_rate, roll_rate or roll";
+  for (const std::string& item : items) {
+    const auto equals = item.find('=');
+    const std::string name = item.substr(0, equals);
+    std::size_t c = 0;
+    while (c < calibration::kTunedChannels.size() && channelShortName(c) != name) ++c;
+    if (equals == std::string::npos || c == calibration::kTunedChannels.size())
+      throw CommandError("--weights '" + item + "': expected CHANNEL=WEIGHT, CHANNEL one of " +
+                         names);
+    const std::string text = item.substr(equals + 1);
+    std::size_t used = 0;
+    double w = -1.0;
+    try {
+      w = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text.size() || !std::isfinite(w) || w < 0.0)
+      throw CommandError("--weights '" + item + "': the weight '" + text +
+                         "' must be a finite number >= 0");
+    weights.weight[c] = w;
+  }
+  double total = 0.0;
+  for (double w : weights.weight) total += w;
+  if (!(total > 0.0)) throw CommandError("--weights: at least one weight must be above 0");
+  return weights;
+}
+
 }  // namespace
 
 void addTuneCommand(CLI::App& app) {
@@ -103,7 +180,15 @@ void addTuneCommand(CLI::App& app) {
                    "Run each training maneuver at these speeds, km/h, steering scaled by "
                    "(V_file/V)² (default: as written)")
       ->delimiter(',');
-  command->add_option("--algorithm", args->algorithm, "bobyqa (local), direct-l or crs2 (global)")
+  command
+      ->add_option("--weights", args->weights,
+                   "Channel weights of the objective, e.g. ay=2,yaw_rate=2,roll_rate=1,roll=1 "
+                   "(default all 1)")
+      ->delimiter(',');
+  command
+      ->add_option("--algorithm", args->algorithm,
+                   "bobyqa (local, default), cobyla (local), direct-l or crs2 (global); all under "
+                   "the constraint that ay and yaw rate get no worse")
       ->check(CLI::IsMember(enumNameList(calibration::kTuningAlgorithmNames)));
   command->add_option("--evaluations", args->evaluations, "Budget of objective evaluations")
       ->check(CLI::Range(17, 100000));
@@ -135,6 +220,7 @@ void addTuneCommand(CLI::App& app) {
     options.simulation.dt = args->dt;
     options.oscillation_weight = args->oscillation_weight;
     options.oscillation_cutoff_hz = args->cutoff_hz;
+    options.weights = parseWeights(args->weights);
     const std::filesystem::path out = args->out;
     const std::filesystem::path dir = reportDirectory(args->report, out);
     std::filesystem::create_directories(dir);
@@ -152,18 +238,11 @@ void addTuneCommand(CLI::App& app) {
     };
     const calibration::ReferenceRuns references =
         calibration::referenceRuns(spec, training, options.simulation);
-    const calibration::TuningResult result =
-        calibration::tuneModel4(spec, set.functions(), references, options);
-    if (terminal) std::fputc('\n', stderr);
-    calibration::Evaluation holdout_before, holdout_after;
     const calibration::ReferenceRuns holdout_references =
         calibration::referenceRuns(spec, holdout, options.simulation);
-    if (!holdout.empty()) {
-      holdout_before =
-          calibration::evaluateModel4(spec, set.functions(), holdout_references, options);
-      holdout_after =
-          calibration::evaluateModel4(spec, result.functions, holdout_references, options);
-    }
+    const calibration::TuningResult result =
+        calibration::tuneModel4(spec, set.functions(), references, options, holdout_references);
+    if (terminal) std::fputc('\n', stderr);
 
     auto joined = [](const auto& items) {
       std::string text;
@@ -181,7 +260,7 @@ void addTuneCommand(CLI::App& app) {
         fmt::format(" --evaluations {} --seed {} --dt {:g} --oscillation-weight {:g} --cutoff {:g}",
                     args->evaluations, args->seed, args->dt, args->oscillation_weight,
                     args->cutoff_hz) +
-        " --out " + args->out;
+        weightsText(options.weights) + " --out " + args->out;
     fit::CalibrationRecord record;
     record.step = "tune";
     record.description = std::string(
@@ -194,12 +273,14 @@ void addTuneCommand(CLI::App& app) {
     record.vehicle_file = args->vehicle;
     record.vehicle_sha256 = sha256OfFile(args->vehicle);
     for (const auto& m : training) record.training.push_back(m.name + " (" + m.source + ")");
+    const auto& w = options.weights.weight;
     record.objective = fmt::format(
-        "mean over the training maneuvers of the mean RMS error / Model 1's peak of ay, yaw rate, "
-        "roll "
-        "rate and roll, plus {:g} x the roll-rate energy above {:g} Hz in excess of Model 1's, "
-        "over Model 1's",
-        options.oscillation_weight, options.oscillation_cutoff_hz);
+        "mean over the training maneuvers of the weighted mean RMS error / Model 1's peak of ay "
+        "(weight {:g}), yaw rate ({:g}), roll rate ({:g}) and roll ({:g}), plus {:g} x the "
+        "roll-rate energy above {:g} Hz in excess of Model 1's, over Model 1's; subject to the "
+        "RMS errors of ay and yaw rate on every training and held-out maneuver being no larger "
+        "than the untuned set's",
+        w[0], w[1], w[2], w[3], options.oscillation_weight, options.oscillation_cutoff_hz);
     record.objective_before = result.untuned.objective;
     record.objective_after = result.tuned.objective;
     for (std::size_t k = 0; k < result.parameter_names.size(); ++k)
@@ -232,10 +313,12 @@ void addTuneCommand(CLI::App& app) {
         "roll rate | roll | weighted | "
         "oscillation |\n|---|---|---|---|---|---|---|---|\n";
     md += errorRows("training", training, result.untuned, result.tuned);
-    if (!holdout.empty()) md += errorRows("held out", holdout, holdout_before, holdout_after);
+    if (!holdout.empty())
+      md += errorRows("held out", holdout, result.holdout_untuned, result.holdout_tuned);
+    md += "\n" + limitsText(result, options);
     md += "\nProduced by `" + invocation + "`.\n";
-    const nlohmann::json json = calibration::tuningFile(result, options.algorithm, training,
-                                                        holdout, holdout_before, holdout_after);
+    const nlohmann::json json =
+        calibration::tuningFile(result, options.algorithm, training, holdout);
     OutputFileSet outputs;  // all three files or none
     outputs.add(dir / kTuningMarkdown) << md;
     outputs.add(dir / kTuningJson) << json.dump(2) << "\n";

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -23,44 +24,165 @@ int rollGroup(const fit::Monomial& m) {
   return 2 * m.r + (m.phi - 1);
 }
 
+/// J over the cases [first, last) of an evaluation: the mean weighted error plus the weighted
+/// mean oscillation excess.
+double objectiveOver(const Evaluation& e, std::size_t first, std::size_t last,
+                     const TuningOptions& options) {
+  double error = 0.0, oscillation = 0.0;
+  for (std::size_t k = first; k < last; ++k) {
+    error += e.cases[k].weighted;
+    oscillation += e.cases[k].oscillation;
+  }
+  const auto count = static_cast<double>(last - first);
+  return error / count + options.oscillation_weight * oscillation / count;
+}
+
+/// The cases [first, last) of an evaluation as an evaluation of their own.
+Evaluation part(const Evaluation& e, std::size_t first, std::size_t last,
+                const TuningOptions& options) {
+  Evaluation out;
+  out.cases.assign(e.cases.begin() + static_cast<long>(first),
+                   e.cases.begin() + static_cast<long>(last));
+  out.failures.assign(e.failures.begin() + static_cast<long>(first),
+                      e.failures.begin() + static_cast<long>(last));
+  for (std::size_t k = 0; k < out.failures.size(); ++k)
+    if (!out.failures[k].empty()) {
+      out.failed = true;
+      out.failure += (out.failure.empty() ? "" : "\n") + out.failures[k];
+    }
+  out.objective = out.failed || last == first ? (out.failed ? kFailedObjective : 0.0)
+                                              : objectiveOver(out, 0, out.cases.size(), options);
+  return out;
+}
+
+/// Each guarded error less its untuned value, per (maneuver, channel): the constraints g ≤ 0.
+/// A failed run violates them all.
+std::vector<double> constraintValues(const Evaluation& e, const std::vector<double>& untuned) {
+  std::vector<double> g;
+  for (std::size_t k = 0; k < e.cases.size(); ++k)
+    for (std::size_t c : kGuardedChannels)
+      g.push_back(e.failures[k].empty() ? e.cases[k].rms_over_peak[c] - untuned[g.size()] : 1.0);
+  return g;
+}
+
+/// Slack below which a constraint counts as met (RMS over peak: 1e-9 of a fraction).
+constexpr double kConstraintTolerance = 1e-9;
+
 struct ObjectiveData {
+  ObjectiveData(const VehicleSpec& spec_in, const SteeringSet& eq20_in,
+                const ReferenceRuns& runs_in, std::size_t training_count_in,
+                const TuningOptions& options_in, std::vector<double> untuned_errors_in)
+      : spec(spec_in),
+        eq20(eq20_in),
+        runs(runs_in),
+        training_count(training_count_in),
+        options(options_in),
+        untuned_errors(std::move(untuned_errors_in)) {}
   const VehicleSpec& spec;
   const SteeringSet& eq20;
-  const ReferenceRuns& training;
+  const ReferenceRuns& runs;  // the training maneuvers, then the held-out ones
+  std::size_t training_count;
   const TuningOptions& options;
-  std::chrono::steady_clock::time_point start;
+  std::vector<double> untuned_errors;  // the constraints' bounds, constraintValues' order
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   int evaluations = 0, failed = 0;
   double best = std::numeric_limits<double>::infinity();
   nlopt::opt* opt = nullptr;
   std::string error;  // an exception inside the objective, which NLopt's wrapper would hide
-  double penalty =
-      kFailedObjective;  // what a failed run scores: worse than the start, not absurdly
+  double penalty = kFailedObjective;  // what a failed run scores: worse than the start
+  // NLopt asks for the objective and the constraints at the same point: evaluated once.
+  std::vector<double> last_x;
+  Evaluation last;
+  // The best point that meets the constraints, and its evaluation: the result.
+  std::vector<double> best_feasible_x;
+  Evaluation best_feasible;
+  double best_feasible_objective = std::numeric_limits<double>::infinity();
+
+  const Evaluation& at(const std::vector<double>& x) {
+    if (x == last_x) return last;
+    last = evaluateModel4(spec, scaledRollTerms(eq20, x), runs, options);
+    last.objective = last.failed ? penalty : objectiveOver(last, 0, training_count, options);
+    last_x = x;
+    ++evaluations;
+    failed += last.failed ? 1 : 0;
+    best = std::min(best, last.objective);
+    const std::vector<double> g = constraintValues(last, untuned_errors);
+    const bool feasible =
+        std::all_of(g.begin(), g.end(), [](double v) { return v <= kConstraintTolerance; });
+    if (feasible && !last.failed && last.objective < best_feasible_objective) {
+      best_feasible_objective = last.objective;
+      best_feasible_x = x;
+      best_feasible = last;
+    }
+    if (options.progress)
+      options.progress(
+          evaluations, best_feasible_objective,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return last;
+  }
+  /// Runs `f` on the evaluation at x; an exception stops NLopt, and is rethrown after it.
+  template <typename F>
+  void guarded(const double* x, unsigned n, F&& f) {
+    try {
+      f(at(std::vector<double>(x, x + n)));
+    } catch (const std::exception& failure) {
+      error = failure.what();
+      opt->force_stop();
+    }
+  }
 };
 
 double objective(unsigned n, const double* x, double* gradient, void* data) {
   if (gradient)
     throw std::logic_error("the tuning objective has no gradient: use a derivative-free algorithm");
   auto& d = *static_cast<ObjectiveData*>(data);
-  Evaluation e;
-  try {
-    e = evaluateModel4(d.spec, scaledRollTerms(d.eq20, std::vector<double>(x, x + n)), d.training,
-                       d.options);
-  } catch (const std::exception& failure) {
-    d.error = failure.what();
-    d.opt->force_stop();
-    return kFailedObjective;
+  double value = kFailedObjective;
+  d.guarded(x, n, [&](const Evaluation& e) { value = e.objective; });
+  return value;
+}
+
+void constraints(unsigned m, double* result, unsigned n, const double* x, double* gradient,
+                 void* data) {
+  if (gradient)
+    throw std::logic_error(
+        "the tuning constraints have no gradient: use a derivative-free "
+        "algorithm");
+  auto& d = *static_cast<ObjectiveData*>(data);
+  std::fill(result, result + m, 1.0);
+  d.guarded(x, n, [&](const Evaluation& e) {
+    const std::vector<double> g = constraintValues(e, d.untuned_errors);
+    std::copy(g.begin(), g.end(), result);
+  });
+}
+
+nlopt::algorithm nloptAlgorithm(TuningAlgorithm algorithm) {
+  switch (algorithm) {
+    case TuningAlgorithm::Cobyla:
+      return nlopt::LN_COBYLA;
+    case TuningAlgorithm::Bobyqa:
+      return nlopt::LN_BOBYQA;
+    case TuningAlgorithm::DirectL:
+      return nlopt::GN_DIRECT_L;
+    case TuningAlgorithm::Crs2:
+      return nlopt::GN_CRS2_LM;
   }
-  ++d.evaluations;
-  if (e.failed) {
-    ++d.failed;
-    e.objective = d.penalty;
-  }
-  d.best = std::min(d.best, e.objective);
-  if (d.options.progress)
-    d.options.progress(
-        d.evaluations, d.best,
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - d.start).count());
-  return e.objective;
+  return nlopt::LN_COBYLA;
+}
+
+/// NLopt's stopping rules and, for the local methods, the first step: a quarter of the range.
+void setStopping(nlopt::opt& opt, const TuningOptions& options) {
+  opt.set_xtol_abs(1e-3);
+  opt.set_ftol_rel(1e-6);
+  if (options.algorithm == TuningAlgorithm::Cobyla || options.algorithm == TuningAlgorithm::Bobyqa)
+    opt.set_initial_step(0.25 * (options.scale_max - options.scale_min));
+}
+
+std::string terminationText(nlopt::result r) {
+  return r == nlopt::MAXEVAL_REACHED ? "evaluation budget reached"
+         : r == nlopt::XTOL_REACHED  ? "parameters converged"
+         : r == nlopt::FTOL_REACHED
+             ? "objective converged"
+             : "stopped (NLopt result " + std::to_string(static_cast<int>(r)) + ")";
 }
 
 }  // namespace
@@ -124,13 +246,10 @@ Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set,
                            options.simulation, copied(set));
     return responseError(run, references.model1[k], options.weights, options.oscillation_cutoff_hz);
   });
-  double error = 0.0, oscillation = 0.0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     try {
       e.cases.push_back(runs[k].get());
       e.failures.emplace_back();
-      error += e.cases.back().weighted;
-      oscillation += e.cases.back().oscillation;
     } catch (const dynamics::SimulationError& failure) {
       e.failed = true;
       e.failures.push_back(failure.what());
@@ -139,66 +258,96 @@ Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set,
       e.cases.push_back({});
     }
   }
-  const auto count = static_cast<double>(references.maneuvers.size());
-  e.objective = e.failed ? kFailedObjective
-                         : error / count + options.oscillation_weight * oscillation / count;
+  e.objective = e.failed ? kFailedObjective : objectiveOver(e, 0, e.cases.size(), options);
   return e;
 }
 
+namespace {
+
+/// Both sets of maneuvers as one: each evaluation runs them all in parallel.
+ReferenceRuns joined(const ReferenceRuns& a, const ReferenceRuns& b) {
+  ReferenceRuns r = a;
+  r.maneuvers.insert(r.maneuvers.end(), b.maneuvers.begin(), b.maneuvers.end());
+  r.model1.insert(r.model1.end(), b.model1.begin(), b.model1.end());
+  return r;
+}
+
+/// What holds the result: the parameters on a bound, and the constraints at their bound.
+void recordLimits(TuningResult& result, const Evaluation& at_result,
+                  const std::vector<double>& untuned_errors, const ReferenceRuns& runs,
+                  const TuningOptions& options) {
+  const double span = options.scale_max - options.scale_min;
+  for (std::size_t k = 0; k < result.after.size(); ++k)
+    if (result.after[k] - options.scale_min <= 1e-3 * span ||
+        options.scale_max - result.after[k] <= 1e-3 * span)
+      result.on_bounds.push_back(result.parameter_names[k]);
+  if (result.after == result.before) return;
+  const std::vector<double> g = constraintValues(at_result, untuned_errors);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const std::size_t k = i / kGuardedChannels.size(),
+                      c = kGuardedChannels[i % kGuardedChannels.size()];
+    // Active: within 1 % of its bound (relative to the untuned error).
+    if (g[i] >= -0.01 * untuned_errors[i])
+      result.active_constraints.push_back(
+          fmt::format("{} on {}: {:.2f} % RMS of peak, the untuned error", kTunedChannels[c],
+                      runs.maneuvers[k].name, 100.0 * untuned_errors[i]));
+  }
+}
+
+}  // namespace
+
 TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
-                        const ReferenceRuns& training, const TuningOptions& options) {
+                        const ReferenceRuns& training, const TuningOptions& options,
+                        const ReferenceRuns& holdout) {
   if (training.maneuvers.empty()) throw std::invalid_argument("the training set is empty");
   if (!(options.scale_min < 1.0 && options.scale_max > 1.0))
     throw std::invalid_argument("the scale bounds must contain 1 (the untuned functions)");
-  if (options.max_evaluations < 2 * kParameters + 1)
+  if (options.algorithm == TuningAlgorithm::Bobyqa && options.max_evaluations < 2 * kParameters + 1)
     throw std::invalid_argument(
         "BOBYQA needs at least 2n + 1 = 17 evaluations for eight parameters; the budget is " +
         std::to_string(options.max_evaluations));
+  const ReferenceRuns runs = joined(training, holdout);
+  const std::size_t n_train = training.maneuvers.size(), n_all = runs.maneuvers.size();
   TuningResult result;
   result.parameter_names = tuningParameterNames();
   result.before.assign(kParameters, 1.0);
-  result.untuned = evaluateModel4(spec, scaledRollTerms(eq20, result.before), training, options);
-  if (result.untuned.failed)
-    throw dynamics::SimulationError("the untuned Model 4 fails: " + result.untuned.failure);
+  const Evaluation untuned =
+      evaluateModel4(spec, scaledRollTerms(eq20, result.before), runs, options);
+  if (untuned.failed)
+    throw dynamics::SimulationError("the untuned Model 4 fails: " + untuned.failure);
+  std::vector<double> untuned_errors(2 * n_all, 0.0);
+  untuned_errors = constraintValues(untuned, untuned_errors);
 
-  const nlopt::algorithm algorithm = options.algorithm == TuningAlgorithm::Bobyqa ? nlopt::LN_BOBYQA
-                                     : options.algorithm == TuningAlgorithm::DirectL
-                                         ? nlopt::GN_DIRECT_L
-                                         : nlopt::GN_CRS2_LM;
   nlopt::srand(options.seed);
-  nlopt::opt opt(algorithm, kParameters);
+  // COBYLA takes the constraints itself; the others under the augmented Lagrangian.
+  const bool direct = options.algorithm == TuningAlgorithm::Cobyla;
+  nlopt::opt opt(direct ? nlopt::LN_COBYLA : nlopt::AUGLAG, kParameters);
+  nlopt::opt inner(nloptAlgorithm(options.algorithm), kParameters);
   opt.set_lower_bounds(std::vector<double>(kParameters, options.scale_min));
   opt.set_upper_bounds(std::vector<double>(kParameters, options.scale_max));
   opt.set_maxeval(options.max_evaluations);
-  opt.set_xtol_abs(1e-3);
-  opt.set_ftol_rel(1e-6);
-  if (options.algorithm == TuningAlgorithm::Bobyqa)
-    opt.set_initial_step(0.25 * (options.scale_max - options.scale_min));
-  ObjectiveData data{spec,
-                     eq20,
-                     training,
-                     options,
-                     std::chrono::steady_clock::now(),
-                     0,
-                     0,
-                     std::numeric_limits<double>::infinity(),
-                     &opt,
-                     {},
-                     10.0 * result.untuned.objective};
+  setStopping(opt, options);
+  if (!direct) {
+    setStopping(inner, options);
+    opt.set_local_optimizer(inner);
+  }
+  ObjectiveData data(spec, eq20, runs, n_train, options, untuned_errors);
+  data.opt = &opt;
+  data.penalty = 10.0 * objectiveOver(untuned, 0, n_train, options);
+  // The untuned set meets the constraints (with equality): the result is never worse.
+  data.best_feasible_x = result.before;
+  data.best_feasible = untuned;
+  data.best_feasible_objective = objectiveOver(untuned, 0, n_train, options);
   opt.set_min_objective(objective, &data);
+  opt.add_inequality_mconstraint(constraints, &data,
+                                 std::vector<double>(untuned_errors.size(), kConstraintTolerance));
   std::vector<double> x = result.before;
   double best = 0.0;
   try {
-    const nlopt::result r = opt.optimize(x, best);
-    result.termination = r == nlopt::MAXEVAL_REACHED ? "evaluation budget reached"
-                         : r == nlopt::XTOL_REACHED  ? "parameters converged"
-                         : r == nlopt::FTOL_REACHED
-                             ? "objective converged"
-                             : "stopped (NLopt result " + std::to_string(static_cast<int>(r)) + ")";
+    result.termination = terminationText(opt.optimize(x, best));
   } catch (const nlopt::roundoff_limited&) {
     result.termination = "round-off limited (the best point is kept)";
   } catch (const nlopt::forced_stop&) {
-    if (!data.error.empty()) throw std::runtime_error("tuning stopped: " + data.error);
     result.termination = "stopped";
   }
   if (!data.error.empty()) throw std::runtime_error("tuning stopped: " + data.error);
@@ -206,16 +355,17 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
   result.failed_evaluations = data.failed;
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - data.start).count();
-  // Never return something worse than the start (a global method's budget can run out).
-  result.after = x;
-  result.functions = scaledRollTerms(eq20, x);
-  result.tuned = evaluateModel4(spec, result.functions, training, options);
-  if (result.tuned.failed || result.tuned.objective > result.untuned.objective) {
-    result.after = result.before;
-    result.functions = scaledRollTerms(eq20, result.before);
-    result.tuned = result.untuned;
-    result.termination += "; no improvement on the untuned functions, which are kept";
-  }
+  // The best point that met the constraints; the untuned set when none beat it.
+  const bool improved = data.best_feasible_x != result.before;
+  result.after = data.best_feasible_x;
+  const Evaluation& at_result = data.best_feasible;
+  if (!improved) result.termination += "; no improvement on the untuned functions, which are kept";
+  result.functions = scaledRollTerms(eq20, result.after);
+  result.untuned = part(untuned, 0, n_train, options);
+  result.tuned = part(at_result, 0, n_train, options);
+  result.holdout_untuned = part(untuned, n_train, n_all, options);
+  result.holdout_tuned = part(at_result, n_train, n_all, options);
+  recordLimits(result, at_result, untuned_errors, runs, options);
   return result;
 }
 

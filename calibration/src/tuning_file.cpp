@@ -25,8 +25,7 @@ TuningEvaluationRecord tuningEvaluationRecord(const std::vector<dynamics::Maneuv
 
 TuningFile tuningFile(const TuningResult& result, TuningAlgorithm algorithm,
                       const std::vector<dynamics::Maneuver>& training,
-                      const std::vector<dynamics::Maneuver>& holdout,
-                      const Evaluation& holdout_before, const Evaluation& holdout_after) {
+                      const std::vector<dynamics::Maneuver>& holdout) {
   TuningFile file;
   file.algorithm = tuningAlgorithmName(algorithm);
   file.evaluations = result.evaluations;
@@ -34,11 +33,13 @@ TuningFile tuningFile(const TuningResult& result, TuningAlgorithm algorithm,
   file.seconds = result.seconds;
   for (std::size_t k = 0; k < result.parameter_names.size(); ++k)
     file.parameters[result.parameter_names[k]] = {result.before[k], result.after[k]};
+  file.on_bounds = result.on_bounds;
+  file.active_constraints = result.active_constraints;
   file.training = {tuningEvaluationRecord(training, result.untuned),
                    tuningEvaluationRecord(training, result.tuned)};
   if (!holdout.empty())
-    file.holdout = {tuningEvaluationRecord(holdout, holdout_before),
-                    tuningEvaluationRecord(holdout, holdout_after)};
+    file.holdout = {tuningEvaluationRecord(holdout, result.holdout_untuned),
+                    tuningEvaluationRecord(holdout, result.holdout_tuned)};
   return file;
 }
 
@@ -76,9 +77,14 @@ void from_json(const nlohmann::json& json, TuningEvaluationRecord& e) {
 }
 
 void to_json(nlohmann::json& json, const TuningFile& file) {
-  json = {{"algorithm", file.algorithm},     {"evaluations", file.evaluations},
-          {"termination", file.termination}, {"seconds", file.seconds},
-          {"parameters", file.parameters},   {"training", file.training}};
+  json = {{"algorithm", file.algorithm},
+          {"evaluations", file.evaluations},
+          {"termination", file.termination},
+          {"seconds", file.seconds},
+          {"parameters", file.parameters},
+          {"on_bounds", file.on_bounds},
+          {"active_constraints", file.active_constraints},
+          {"training", file.training}};
   if (file.holdout) json["holdout"] = *file.holdout;
 }
 
@@ -88,6 +94,8 @@ void from_json(const nlohmann::json& json, TuningFile& file) {
   json.at("termination").get_to(file.termination);
   json.at("seconds").get_to(file.seconds);
   json.at("parameters").get_to(file.parameters);
+  json.at("on_bounds").get_to(file.on_bounds);
+  json.at("active_constraints").get_to(file.active_constraints);
   json.at("training").get_to(file.training);
   file.holdout = optionalMember<TuningSetRecord>(json, "holdout");
 }

@@ -99,7 +99,8 @@ TEST(StageFiles, TuningJsonRoundTripsWithAFailedRunAndWithoutHeldOutManeuvers) {
       R"({"objective": null, "cases": [{"maneuver": "step", "failed": "diverged"}]})";
   const std::string head =
       R"({"algorithm": "bobyqa", "evaluations": 120, "termination": "budget", "seconds": 5.25,
-      "parameters": {"delta.p1": {"after": 2.5, "before": 1.0}}, )";
+      "parameters": {"delta.p1": {"after": 3.0, "before": 1.0}}, "on_bounds": ["delta.p1"],
+      "active_constraints": ["ay_mps2 on step: 1.00 % RMS of peak, the untuned error"], )";
   expectRoundTrip<calibration::TuningFile>(head + R"("training": {"untuned": )" + evaluation +
                                            R"(, "tuned": )" + failed + "}}");
   expectRoundTrip<calibration::TuningFile>(

@@ -4,11 +4,13 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "steercal/calibration/crv.hpp"
 #include "steercal/calibration/tuning.hpp"
+#include "steercal/kinematics/vehicle_file.hpp"
 #include "vehicle_fixtures.hpp"
 
 namespace steercal::calibration {
@@ -148,8 +150,14 @@ class TuningOnTheReferenceCar : public ::testing::Test {
   // does not need this run.
   static const TuningResult& result() {
     if (result_ == nullptr)
-      result_ = new TuningResult(tuneModel4(*spec_, *eq20_, *training_, *options_));
+      result_ = new TuningResult(tuneModel4(*spec_, *eq20_, *training_, *options_, holdout()));
     return *result_;
+  }
+  static const ReferenceRuns& holdout() {
+    static const ReferenceRuns runs = referenceRuns(
+        *spec_, {dynamics::loadManeuverFile(testing::kManeuvers + "sine-steer-80kph.yaml")},
+        options_->simulation);
+    return runs;
   }
   static VehicleSpec* spec_;
   static SteeringSet* eq20_;
@@ -186,6 +194,67 @@ TEST_F(TuningOnTheReferenceCar, HeldOutSineSteerDoesNotGetWorse) {
   fmt::print("held-out sine steer: weighted error {:.4f} -> {:.4f}\n", before.cases[0].weighted,
              after.cases[0].weighted);
   EXPECT_LE(after.cases[0].weighted, before.cases[0].weighted);
+}
+
+/// The tuned set's ay and yaw-rate errors are no larger than the untuned's on every case.
+void expectNeverWorseOnAyOrYawRate(const Evaluation& untuned, const Evaluation& tuned,
+                                   const char* set) {
+  ASSERT_EQ(untuned.cases.size(), tuned.cases.size());
+  for (std::size_t k = 0; k < tuned.cases.size(); ++k)
+    for (std::size_t c : kGuardedChannels) {
+      fmt::print("{} {}: {} {:.3f}% -> {:.3f}%\n", set, k, kTunedChannels[c],
+                 100 * untuned.cases[k].rms_over_peak[c], 100 * tuned.cases[k].rms_over_peak[c]);
+      EXPECT_LE(tuned.cases[k].rms_over_peak[c], untuned.cases[k].rms_over_peak[c] + 1e-9)
+          << set << " case " << k << ", " << kTunedChannels[c];
+    }
+}
+
+/// The parameters reported on a bound are exactly those within 0.1 % of the range of one.
+void expectBoundsReported(const TuningResult& r, const TuningOptions& options) {
+  const double span = options.scale_max - options.scale_min;
+  for (std::size_t k = 0; k < r.after.size(); ++k) {
+    const bool on_bound = r.after[k] - options.scale_min <= 1e-3 * span ||
+                          options.scale_max - r.after[k] <= 1e-3 * span;
+    const bool reported = std::find(r.on_bounds.begin(), r.on_bounds.end(), r.parameter_names[k]) !=
+                          r.on_bounds.end();
+    EXPECT_EQ(on_bound, reported) << r.parameter_names[k] << " = " << r.after[k];
+  }
+}
+
+TEST_F(TuningOnTheReferenceCar, IsNeverWorseOnAyOrYawRateOnTrainingOrHeldOutManeuvers) {
+  const TuningResult& r = result();
+  expectNeverWorseOnAyOrYawRate(r.untuned, r.tuned, "training");
+  ASSERT_EQ(r.holdout_tuned.cases.size(), 1u);
+  expectNeverWorseOnAyOrYawRate(r.holdout_untuned, r.holdout_tuned, "held out");
+  expectBoundsReported(r, *options_);
+}
+
+// The compact car's Model 4 has a roll error that tuning eq. 20's roll terms can only trade
+// for ay and yaw-rate error (docs/calibration.md): the constraint must forbid the trade.
+TEST(TuningOnTheCompactCar, NeverBuysRollWithYaw) {
+  const VehicleSpec spec = loadVehicleFile(STEERCAL_SOURCE_DIR "/data/vehicles/compact.yaml");
+  const SweepGrid grid{{-0.07, 0.07, 41}, testing::demoGrid().height, testing::demoGrid().roll};
+  const SteeringSet eq20 = testing::fittedSet(spec, grid, fit::Form::Eq20);
+  TuningOptions options;
+  options.max_evaluations = 40;
+  options.simulation.dt = kRunStep;
+  const ReferenceRuns training = referenceRuns(
+      spec, {dynamics::loadManeuverFile(testing::kManeuvers + "step-steer-100kph.yaml")},
+      options.simulation);
+  const ReferenceRuns holdout = referenceRuns(
+      spec, {dynamics::loadManeuverFile(testing::kManeuvers + "sine-steer-80kph.yaml")},
+      options.simulation);
+  const TuningResult r = tuneModel4(spec, eq20, training, options, holdout);
+  fmt::print("objective {:.5f} -> {:.5f}, {} ({} constraints active)\n", r.untuned.objective,
+             r.tuned.objective, r.termination, r.active_constraints.size());
+  EXPECT_LE(r.tuned.objective, r.untuned.objective);
+  expectNeverWorseOnAyOrYawRate(r.untuned, r.tuned, "training");
+  expectNeverWorseOnAyOrYawRate(r.holdout_untuned, r.holdout_tuned, "held out");
+  expectBoundsReported(r, options);
+  // Whatever holds it back is named.
+  if (r.after != r.before) {
+    EXPECT_FALSE(r.on_bounds.empty() && r.active_constraints.empty());
+  }
 }
 
 TEST_F(TuningOnTheReferenceCar, AddsNoOscillationByThePenaltysOwnMeasure) {

@@ -260,10 +260,25 @@
   exit: 105
   stderr: ["--dt", "0"]
 
+- name: options_tune_weights_unknown_channel
+  args: [tune, --vehicle, "@DATA@/vehicles/reference.yaml", --coeffs, "@FIXTURE@/eq20", --weights, "ay=2,sideslip=1", --out, "@OUT@/t"]
+  exit: 1
+  stderr: ["--weights 'sideslip=1': expected CHANNEL=WEIGHT, CHANNEL one of ay, yaw_rate, roll_rate or roll"]
+
+- name: options_tune_weights_negative
+  args: [tune, --vehicle, "@DATA@/vehicles/reference.yaml", --coeffs, "@FIXTURE@/eq20", --weights, "roll=-1", --out, "@OUT@/t"]
+  exit: 1
+  stderr: ["--weights 'roll=-1': the weight '-1' must be a finite number >= 0"]
+
+- name: options_tune_weights_all_zero
+  args: [tune, --vehicle, "@DATA@/vehicles/reference.yaml", --coeffs, "@FIXTURE@/eq20", --weights, "ay=0,yaw_rate=0,roll_rate=0,roll=0", --out, "@OUT@/t"]
+  exit: 1
+  stderr: ["--weights: at least one weight must be above 0"]
+
 - name: options_tune_unknown_algorithm
   args: [tune, --vehicle, "@DATA@/vehicles/reference.yaml", --coeffs, "@FIXTURE@/eq20", --algorithm, foo, --out, "@OUT@/t"]
   exit: 105
-  stderr: ["--algorithm: foo not in {bobyqa,direct-l,crs2}"]
+  stderr: ["--algorithm: foo not in {cobyla,bobyqa,direct-l,crs2}"]
 
 - name: options_tune_too_few_evaluations
   args: [tune, --vehicle, "@DATA@/vehicles/reference.yaml", --coeffs, "@FIXTURE@/eq20", --evaluations, "0", --out, "@OUT@/t"]

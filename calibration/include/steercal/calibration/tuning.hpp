@@ -8,9 +8,15 @@
 // The objective, over a training set of maneuvers (each run in parallel), is
 //   J = mean over maneuvers of the weighted RMS error (response_error.hpp)
 //       + oscillation_weight · mean over maneuvers of the roll-rate oscillation excess.
-// BOBYQA (local, derivative-free) by default; DIRECT-L or CRS2 for a global search. Runs are
-// deterministic: CRS2's random numbers come from the seed.
+// subject to: on every training and held-out maneuver, the tuned set's RMS errors of ay and of
+// the yaw rate are no larger than the untuned set's. Tuning may trade roll for nothing the
+// driver feels first (docs/calibration.md, "Never roll for yaw").
+// BOBYQA (local, derivative-free) by default, DIRECT-L or CRS2 (global), each under NLopt's
+// augmented Lagrangian for the constraints; or COBYLA, which takes them itself. Whatever the
+// algorithm, the result is the best point found that meets the constraints (the untuned set at
+// worst). Runs are deterministic: CRS2's random numbers come from the seed.
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,12 +27,16 @@
 
 namespace steercal::calibration {
 
-enum class TuningAlgorithm { Bobyqa, DirectL, Crs2 };
-inline constexpr EnumNames<TuningAlgorithm, 3> kTuningAlgorithmNames{
-    {{"bobyqa", TuningAlgorithm::Bobyqa},
+enum class TuningAlgorithm { Cobyla, Bobyqa, DirectL, Crs2 };
+inline constexpr EnumNames<TuningAlgorithm, 4> kTuningAlgorithmNames{
+    {{"cobyla", TuningAlgorithm::Cobyla},
+     {"bobyqa", TuningAlgorithm::Bobyqa},
      {"direct-l", TuningAlgorithm::DirectL},
      {"crs2", TuningAlgorithm::Crs2}}};
-const char* tuningAlgorithmName(TuningAlgorithm algorithm);  // bobyqa, direct-l, crs2
+const char* tuningAlgorithmName(TuningAlgorithm algorithm);  // cobyla, bobyqa, direct-l, crs2
+
+/// The channels the tuning must not make worse, kTunedChannels indices: ay and yaw rate.
+inline constexpr std::array<std::size_t, 2> kGuardedChannels = {0, 1};
 
 struct TuningOptions {
   TuningAlgorithm algorithm = TuningAlgorithm::Bobyqa;
@@ -75,13 +85,20 @@ struct TuningResult {
   std::vector<std::string> parameter_names;
   std::vector<double> before, after;  // the scale factors
   Evaluation untuned, tuned;
+  Evaluation holdout_untuned, holdout_tuned;  // no cases without held-out maneuvers
+  /// The parameters that ended on a bound of [scale_min, scale_max].
+  std::vector<std::string> on_bounds;
+  /// The constraints that hold the result: "ay on step steer ...", each at its untuned error.
+  std::vector<std::string> active_constraints;
   int evaluations = 0, failed_evaluations = 0;
   double seconds = 0.0;
   std::string termination;  // NLopt's result
   SteeringSet functions;    // the tuned set
 };
 
+/// Tunes on `training`, under the constraints on `training` and `holdout` (which may be empty).
 TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
-                        const ReferenceRuns& training, const TuningOptions& options);
+                        const ReferenceRuns& training, const TuningOptions& options,
+                        const ReferenceRuns& holdout = {});
 
 }  // namespace steercal::calibration

@@ -39,6 +39,8 @@ struct TuningFile {
   std::string termination;
   double seconds = 0.0;
   std::map<std::string, TuningParameterRecord> parameters;
+  std::vector<std::string> on_bounds;           // parameters that ended on a bound
+  std::vector<std::string> active_constraints;  // the guarded errors at their untuned value
   TuningSetRecord training;
   std::optional<TuningSetRecord> holdout;  // when there are held-out maneuvers
 };
@@ -47,12 +49,10 @@ struct TuningFile {
 TuningEvaluationRecord tuningEvaluationRecord(const std::vector<dynamics::Maneuver>& maneuvers,
                                               const Evaluation& evaluation);
 
-/// The tuning's record; `holdout` is empty, or the held-out maneuvers with their evaluations
-/// before and after.
+/// The tuning's record; `holdout` is empty, or the held-out maneuvers.
 TuningFile tuningFile(const TuningResult& result, TuningAlgorithm algorithm,
                       const std::vector<dynamics::Maneuver>& training,
-                      const std::vector<dynamics::Maneuver>& holdout,
-                      const Evaluation& holdout_before, const Evaluation& holdout_after);
+                      const std::vector<dynamics::Maneuver>& holdout);
 
 void to_json(nlohmann::json& json, const TuningCaseRecord& record);
 void from_json(const nlohmann::json& json, TuningCaseRecord& record);
