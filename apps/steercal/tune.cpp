@@ -29,7 +29,7 @@ namespace {
 struct TuneArguments {
   std::string vehicle, coeffs, out, report, algorithm = "bobyqa";
   std::vector<std::string> weights;
-  bool strict = false;
+  bool strict = false, free_cr = false;
   std::vector<std::string> train{std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml",
                                  std::string(kDataDirectory) + "/maneuvers/ramp-steer-100kph.yaml"};
   std::vector<std::string> holdout;
@@ -115,10 +115,15 @@ std::string limitsText(const calibration::TuningResult& result,
            "stopped on its own criteria (" +
            result.termination + ").\n";
   for (const std::string& name : result.on_bounds)
-    md += fmt::format(
-        "- {} ended on a bound of [{:g}, {:g}]: a wider range might go further, "
-        "but a scale beyond it changes the fitted roll term's sign or triples it\n",
-        name, options.scale_min, options.scale_max);
+    md += name == "delta.cr"
+              ? fmt::format(
+                    "- delta.cr ended on a bound of [{:g}, {:g}] rad/m: a change of the "
+                    "steer gain (about 10 rad/m on a car) beyond that is no correction\n",
+                    options.cr_min, options.cr_max)
+              : fmt::format(
+                    "- {} ended on a bound of [{:g}, {:g}]: a scale beyond it changes the "
+                    "fitted roll term's sign or triples it\n",
+                    name, options.scale_min, options.scale_max);
   for (const std::string& constraint : result.active_constraints)
     md += "- the constraint on " + constraint +
           ": going further on roll would make it worse, which the tuning may not\n";
@@ -180,6 +185,9 @@ void addTuneCommand(CLI::App& app) {
                    "Run each training maneuver at these speeds, km/h, steering scaled by "
                    "(V_file/V)² (default: as written)")
       ->delimiter(',');
+  command->add_flag("--free-cr", args->free_cr,
+                    "Also tune a constant C_r (rad/m, within ±20) of -C_r·g(r) on delta: the steer "
+                    "gain's own error (parameter delta.cr)");
   command
       ->add_option("--weights", args->weights,
                    "Channel weights of the objective, e.g. ay=2,yaw_rate=2,roll_rate=1,roll=1 "
@@ -221,6 +229,7 @@ void addTuneCommand(CLI::App& app) {
     options.oscillation_weight = args->oscillation_weight;
     options.oscillation_cutoff_hz = args->cutoff_hz;
     options.weights = parseWeights(args->weights);
+    options.tune_cr = args->free_cr;
     const std::filesystem::path out = args->out;
     const std::filesystem::path dir = reportDirectory(args->report, out);
     std::filesystem::create_directories(dir);
@@ -260,16 +269,18 @@ void addTuneCommand(CLI::App& app) {
         fmt::format(" --evaluations {} --seed {} --dt {:g} --oscillation-weight {:g} --cutoff {:g}",
                     args->evaluations, args->seed, args->dt, args->oscillation_weight,
                     args->cutoff_hz) +
-        weightsText(options.weights) + " --out " + args->out;
+        weightsText(options.weights) + (args->free_cr ? " --free-cr" : "") + " --out " + args->out;
     fit::CalibrationRecord record;
     record.step = "tune";
-    record.description = std::string(
-                             "scale factors on the roll-dependent eq20 terms (p_j1, p_j2, q_j1, "
-                             "q_j2 of delta and gamma), ") +
-                         tuningAlgorithmName(options.algorithm) +
-                         fmt::format(", seed {}, RK4 at {:g} s, ", args->seed, args->dt) +
-                         std::to_string(result.evaluations) +
-                         " evaluations: " + result.termination + "; by `" + invocation + "`";
+    record.description =
+        std::string(
+            "scale factors on the roll-dependent eq20 terms (p_j1, p_j2, q_j1, "
+            "q_j2 of delta and gamma), ") +
+        (args->free_cr ? "a constant C_r of -C_r g(r) on delta (delta.cr), " : "") +
+        tuningAlgorithmName(options.algorithm) +
+        fmt::format(", seed {}, RK4 at {:g} s, ", args->seed, args->dt) +
+        std::to_string(result.evaluations) + " evaluations: " + result.termination + "; by `" +
+        invocation + "`";
     record.vehicle_file = args->vehicle;
     record.vehicle_sha256 = sha256OfFile(args->vehicle);
     for (const auto& m : training) record.training.push_back(m.name + " (" + m.source + ")");

@@ -169,12 +169,32 @@ nlopt::algorithm nloptAlgorithm(TuningAlgorithm algorithm) {
   return nlopt::LN_COBYLA;
 }
 
-/// NLopt's stopping rules and, for the local methods, the first step: a quarter of the range.
-void setStopping(nlopt::opt& opt, const TuningOptions& options) {
+/// Each parameter's range: the scale factors', then C_r's.
+struct Bounds {
+  std::vector<double> lower, upper;
+};
+
+Bounds boundsOf(const TuningOptions& options) {
+  Bounds b{std::vector<double>(kParameters, options.scale_min),
+           std::vector<double>(kParameters, options.scale_max)};
+  if (options.tune_cr) {
+    b.lower.push_back(options.cr_min);
+    b.upper.push_back(options.cr_max);
+  }
+  return b;
+}
+
+/// NLopt's stopping rules and, for the local methods, the first step: a quarter of each
+/// parameter's range.
+void setStopping(nlopt::opt& opt, const TuningOptions& options, const Bounds& bounds) {
   opt.set_xtol_abs(1e-3);
   opt.set_ftol_rel(1e-6);
-  if (options.algorithm == TuningAlgorithm::Cobyla || options.algorithm == TuningAlgorithm::Bobyqa)
-    opt.set_initial_step(0.25 * (options.scale_max - options.scale_min));
+  if (options.algorithm != TuningAlgorithm::Cobyla && options.algorithm != TuningAlgorithm::Bobyqa)
+    return;
+  std::vector<double> step(bounds.lower.size());
+  for (std::size_t k = 0; k < step.size(); ++k)
+    step[k] = 0.25 * (bounds.upper[k] - bounds.lower[k]);
+  opt.set_initial_step(step);
 }
 
 std::string terminationText(nlopt::result r) {
@@ -191,26 +211,31 @@ const char* tuningAlgorithmName(TuningAlgorithm algorithm) {
   return enumName(kTuningAlgorithmNames, algorithm).data();
 }
 
-std::vector<std::string> tuningParameterNames() {
+std::vector<std::string> tuningParameterNames(bool with_cr) {
   std::vector<std::string> names;
   for (const char* target : {"delta", "gamma"})
     for (const char* group : {"p1", "p2", "q1", "q2"})
       names.push_back(std::string(target) + "." + group);
+  if (with_cr) names.emplace_back("delta.cr");
   return names;
 }
 
 SteeringSet scaledRollTerms(const SteeringSet& eq20, const std::vector<double>& scales) {
-  if (scales.size() != kParameters) throw std::invalid_argument("tuning takes eight scale factors");
+  if (scales.size() != kParameters && scales.size() != kParameters + 1)
+    throw std::invalid_argument("tuning takes eight scale factors, and C_r");
   for (const auto& wheel : eq20)
     if (wheel->delta.form() != fit::Form::Eq20 || wheel->gamma.form() != fit::Form::Eq20)
       throw std::invalid_argument(
           "tuning scales the roll terms of eq. 20; these files are not all eq20");
-  return editedSet(eq20, [&](fit::Target target, const fit::Monomial& m, double value) {
-    const int group = rollGroup(m);
-    return group < 0 ? value
-                     : value * scales[static_cast<std::size_t>(
-                                   (target == fit::Target::Delta ? 0 : 4) + group)];
-  });
+  const SteeringSet scaled =
+      editedSet(eq20, [&](fit::Target target, const fit::Monomial& m, double value) {
+        const int group = rollGroup(m);
+        return group < 0 ? value
+                         : value * scales[static_cast<std::size_t>(
+                                       (target == fit::Target::Delta ? 0 : 4) + group)];
+      });
+  if (scales.size() == kParameters) return scaled;
+  return withCorrection(scaled, {scales[kParameters], 0.0, 0.0, 0.0});
 }
 
 void checkWholeSteps(const std::vector<dynamics::Maneuver>& maneuvers, double dt) {
@@ -276,11 +301,13 @@ ReferenceRuns joined(const ReferenceRuns& a, const ReferenceRuns& b) {
 void recordLimits(TuningResult& result, const Evaluation& at_result,
                   const std::vector<double>& untuned_errors, const ReferenceRuns& runs,
                   const TuningOptions& options) {
-  const double span = options.scale_max - options.scale_min;
-  for (std::size_t k = 0; k < result.after.size(); ++k)
-    if (result.after[k] - options.scale_min <= 1e-3 * span ||
-        options.scale_max - result.after[k] <= 1e-3 * span)
+  const Bounds bounds = boundsOf(options);
+  for (std::size_t k = 0; k < result.after.size(); ++k) {
+    const double span = bounds.upper[k] - bounds.lower[k];
+    if (result.after[k] - bounds.lower[k] <= 1e-3 * span ||
+        bounds.upper[k] - result.after[k] <= 1e-3 * span)
       result.on_bounds.push_back(result.parameter_names[k]);
+  }
   if (result.after == result.before) return;
   const std::vector<double> g = constraintValues(at_result, untuned_errors);
   for (std::size_t i = 0; i < g.size(); ++i) {
@@ -302,15 +329,22 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
   if (training.maneuvers.empty()) throw std::invalid_argument("the training set is empty");
   if (!(options.scale_min < 1.0 && options.scale_max > 1.0))
     throw std::invalid_argument("the scale bounds must contain 1 (the untuned functions)");
-  if (options.algorithm == TuningAlgorithm::Bobyqa && options.max_evaluations < 2 * kParameters + 1)
-    throw std::invalid_argument(
-        "BOBYQA needs at least 2n + 1 = 17 evaluations for eight parameters; the budget is " +
-        std::to_string(options.max_evaluations));
+  if (options.tune_cr &&
+      !(options.cr_min <= 0.0 && options.cr_max >= 0.0 && options.cr_min < options.cr_max))
+    throw std::invalid_argument("the C_r bounds must contain 0 (the untuned functions)");
+  const int n = kParameters + (options.tune_cr ? 1 : 0);
+  if (options.algorithm == TuningAlgorithm::Bobyqa && options.max_evaluations < 2 * n + 1)
+    throw std::invalid_argument("BOBYQA needs at least 2n + 1 = " + std::to_string(2 * n + 1) +
+                                " evaluations for " + std::to_string(n) +
+                                " parameters; the budget is " +
+                                std::to_string(options.max_evaluations));
   const ReferenceRuns runs = joined(training, holdout);
   const std::size_t n_train = training.maneuvers.size(), n_all = runs.maneuvers.size();
   TuningResult result;
-  result.parameter_names = tuningParameterNames();
+  result.parameter_names = tuningParameterNames(options.tune_cr);
   result.before.assign(kParameters, 1.0);
+  if (options.tune_cr) result.before.push_back(0.0);
+  const Bounds bounds = boundsOf(options);
   const Evaluation untuned =
       evaluateModel4(spec, scaledRollTerms(eq20, result.before), runs, options);
   if (untuned.failed)
@@ -321,14 +355,15 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
   nlopt::srand(options.seed);
   // COBYLA takes the constraints itself; the others under the augmented Lagrangian.
   const bool direct = options.algorithm == TuningAlgorithm::Cobyla;
-  nlopt::opt opt(direct ? nlopt::LN_COBYLA : nlopt::AUGLAG, kParameters);
-  nlopt::opt inner(nloptAlgorithm(options.algorithm), kParameters);
-  opt.set_lower_bounds(std::vector<double>(kParameters, options.scale_min));
-  opt.set_upper_bounds(std::vector<double>(kParameters, options.scale_max));
+  const auto size = static_cast<unsigned>(n);
+  nlopt::opt opt(direct ? nlopt::LN_COBYLA : nlopt::AUGLAG, size);
+  nlopt::opt inner(nloptAlgorithm(options.algorithm), size);
+  opt.set_lower_bounds(bounds.lower);
+  opt.set_upper_bounds(bounds.upper);
   opt.set_maxeval(options.max_evaluations);
-  setStopping(opt, options);
+  setStopping(opt, options, bounds);
   if (!direct) {
-    setStopping(inner, options);
+    setStopping(inner, options, bounds);
     opt.set_local_optimizer(inner);
   }
   ObjectiveData data(spec, eq20, runs, n_train, options, untuned_errors);

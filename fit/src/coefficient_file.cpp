@@ -101,7 +101,8 @@ std::string coefficientFileText(const CoefficientFile& file) {
   } else {
     addMonomials(function, f);
   }
-  if (f.form() == Form::Eq19) {
+  // Eq. 19's term always; eq. 20's only when tuning gave it one.
+  if (f.form() == Form::Eq19 || f.correction().active()) {
     const Correction& c = f.correction();
     function["correction"] = {
         {"form", c.literal ? "literal" : "odd"},
@@ -378,7 +379,8 @@ std::optional<SteeringFunction> readFunction(JsonObject& fn, CoefficientFile& fi
   }
   auto values = readCoefficients(fn, *form, degrees);
   std::optional<Correction> correction = Correction{};
-  if (*form == Form::Eq19) correction = readCorrection(fn);
+  if (*form == Form::Eq19 || (*form == Form::Eq20 && fn.value("correction") != nullptr))
+    correction = readCorrection(fn);
   if (!values || !correction) return std::nullopt;
   return SteeringFunction(*form, degrees, std::move(*values), *correction);
 }

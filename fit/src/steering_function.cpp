@@ -160,8 +160,9 @@ SteeringFunction::SteeringFunction(Form form, FormDegrees degrees, std::vector<d
     const Monomial& m = monomials_[t];
     dense_[static_cast<std::size_t>((m.r * nz_ + m.z) * nphi_ + m.phi)] = coefficients_[t];
   }
-  if (form != Form::Eq19 && correction_.active())
-    throw std::invalid_argument("the C_r(V) correction term belongs to eq19 only");
+  // eq19's own term, which tuning may also give eq20's δ (docs/calibration.md).
+  if (form != Form::Eq19 && form != Form::Eq20 && correction_.active())
+    throw std::invalid_argument("the C_r(V) correction term belongs to eq19 and eq20 only");
 }
 
 SteeringFunction::SteeringFunction(SplineKnots knots, std::vector<double> coefficients)

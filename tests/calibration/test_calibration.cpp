@@ -211,10 +211,11 @@ void expectNeverWorseOnAyOrYawRate(const Evaluation& untuned, const Evaluation& 
 
 /// The parameters reported on a bound are exactly those within 0.1 % of the range of one.
 void expectBoundsReported(const TuningResult& r, const TuningOptions& options) {
-  const double span = options.scale_max - options.scale_min;
   for (std::size_t k = 0; k < r.after.size(); ++k) {
-    const bool on_bound = r.after[k] - options.scale_min <= 1e-3 * span ||
-                          options.scale_max - r.after[k] <= 1e-3 * span;
+    const bool cr = r.parameter_names[k] == "delta.cr";
+    const double lower = cr ? options.cr_min : options.scale_min,
+                 upper = cr ? options.cr_max : options.scale_max, span = upper - lower;
+    const bool on_bound = r.after[k] - lower <= 1e-3 * span || upper - r.after[k] <= 1e-3 * span;
     const bool reported = std::find(r.on_bounds.begin(), r.on_bounds.end(), r.parameter_names[k]) !=
                           r.on_bounds.end();
     EXPECT_EQ(on_bound, reported) << r.parameter_names[k] << " = " << r.after[k];
@@ -238,6 +239,8 @@ TEST(TuningOnTheCompactCar, NeverBuysRollWithYaw) {
   TuningOptions options;
   options.max_evaluations = 40;
   options.simulation.dt = kRunStep;
+  options.algorithm = TuningAlgorithm::Cobyla;
+  options.tune_cr = true;  // the steer gain's own error, free too
   const ReferenceRuns training = referenceRuns(
       spec, {dynamics::loadManeuverFile(testing::kManeuvers + "step-steer-100kph.yaml")},
       options.simulation);
@@ -255,6 +258,28 @@ TEST(TuningOnTheCompactCar, NeverBuysRollWithYaw) {
   if (r.after != r.before) {
     EXPECT_FALSE(r.on_bounds.empty() && r.active_constraints.empty());
   }
+}
+
+TEST(TuningParameters, CrIsEq19sCorrectionOnBothSteerFunctions) {
+  const VehicleSpec& spec = testing::referenceCar();
+  const SteeringSet eq20 = testing::fittedEq20(spec);
+  std::vector<double> x(8, 1.0);
+  EXPECT_EQ(tuningParameterNames(true).back(), "delta.cr");
+  x.push_back(-2.5);  // rad/m
+  const SteeringSet tuned = scaledRollTerms(eq20, x);
+  for (std::size_t s = 0; s < 2; ++s) {
+    for (double r : {-0.02, 0.004, 0.03}) {
+      // −C_r·sign(r)|r|(1 − e^{−|r|/r0}), r0 = 1 mm, on δ; γ untouched.
+      const double g = r * (1.0 - std::exp(-std::abs(r) / 1e-3));
+      EXPECT_NEAR(tuned[s]->delta.value(0.01, r, 0.02) - eq20[s]->delta.value(0.01, r, 0.02),
+                  2.5 * g, 1e-14);
+      EXPECT_EQ(tuned[s]->gamma.value(0.01, r, 0.02), eq20[s]->gamma.value(0.01, r, 0.02));
+    }
+  }
+  // The mirror identity holds with it: the term is odd in r.
+  const fit::SteeringFunction right =
+      fit::mirroredAcrossCentreline(tuned[0]->delta, fit::Target::Delta);
+  EXPECT_NEAR(right.value(0.01, 0.02, 0.03), tuned[1]->delta.value(0.01, 0.02, 0.03), 1e-9);
 }
 
 TEST_F(TuningOnTheReferenceCar, AddsNoOscillationByThePenaltysOwnMeasure) {

@@ -43,6 +43,19 @@ CoefficientFile fittedFile(Form form, FormDegrees degrees = {}, Target target = 
   return file;
 }
 
+TEST(CoefficientFile, Eq20WithATunedCorrectionRoundTrips) {
+  CoefficientFile file = fittedFile(Form::Eq20, {}, Target::Delta);
+  const std::string plain = coefficientFileText(file);
+  EXPECT_EQ(plain.find("\"correction\""), std::string::npos);  // none until tuning gives one
+  file.function.correction().c = {-0.75, 0.0, 0.0, 0.0};
+  const std::string text = coefficientFileText(file);
+  EXPECT_NE(text.find("\"correction\""), std::string::npos);
+  const CoefficientFile back = parseCoefficientFile(text, "mem.json");
+  EXPECT_EQ(back.function.correction().c, file.function.correction().c);
+  EXPECT_EQ(back.function.value(0.01, 0.02, 0.03), file.function.value(0.01, 0.02, 0.03));
+  EXPECT_EQ(coefficientFileText(back), text);
+}
+
 TEST(CoefficientFile, RoundTripsBitForBit) {
   for (auto [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}},
                                {Form::Eq20, FormDegrees{}},

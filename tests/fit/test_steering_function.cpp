@@ -203,9 +203,12 @@ TEST(SteeringFunction, MirrorImageIsTheOtherWheelsFunction) {
 
 TEST(SteeringFunction, RejectsInconsistentDefinitions) {
   EXPECT_THROW(SteeringFunction(Form::Eq20, {}, std::vector<double>(20)), std::invalid_argument);
+  // Eq. 19's correction, which tuning may give eq. 20 too, belongs to no other form.
   Correction c;
   c.c[0] = 1.0;
-  EXPECT_THROW(SteeringFunction(Form::Eq20, {}, std::vector<double>(21), c), std::invalid_argument);
+  EXPECT_NO_THROW(SteeringFunction(Form::Eq20, {}, std::vector<double>(21), c));
+  EXPECT_THROW(SteeringFunction(Form::Poly, {1, 1, 0}, std::vector<double>(4), c),
+               std::invalid_argument);
 }
 
 }  // namespace

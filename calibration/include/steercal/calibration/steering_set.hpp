@@ -30,7 +30,7 @@ void writeCoefficientSet(const CoefficientSet& set, const std::filesystem::path&
 /// Every function of the set with its coefficients replaced by edit(target, monomial, value).
 using CoefficientEdit = std::function<double(fit::Target, const fit::Monomial&, double)>;
 SteeringSet editedSet(const SteeringSet& set, const CoefficientEdit& edit);
-/// The δ functions' C_r(V) coefficients set to c (eq. 19 only).
+/// The δ functions' C_r(V) coefficients set to c (eq. 19, or eq. 20 tuned with C_r).
 SteeringSet withCorrection(const SteeringSet& set, const std::array<double, 4>& c);
 /// Fresh copies (each run counts its own out-of-range calls).
 SteeringSet copied(const SteeringSet& set);

@@ -46,18 +46,24 @@ struct TuningOptions {
   double oscillation_cutoff_hz = 4.0;
   double oscillation_weight = 1.0;
   double scale_min = -1.0, scale_max = 3.0;
+  /// Also tune a constant C_r, rad/m, of eq. 19's −C_r·g(r) on both δ functions, within
+  /// [cr_min, cr_max] (parameter delta.cr, starting at 0): it corrects the steer gain itself,
+  /// which the roll terms can only trade against roll.
+  bool tune_cr = false;
+  double cr_min = -20.0, cr_max = 20.0;
   dynamics::SimulationOptions simulation{dynamics::IntegratorKind::RungeKutta4, 0.01};
   /// Called after every objective evaluation: the count, the best objective so far, seconds.
   std::function<void(int evaluations, double best, double seconds)> progress;
 };
 
-/// The eight parameter names, in order (delta.p1 … gamma.q2).
-std::vector<std::string> tuningParameterNames();
+/// The parameter names, in order: delta.p1 … gamma.q2, then delta.cr when it is tuned.
+std::vector<std::string> tuningParameterNames(bool with_cr = false);
 /// Checks that every maneuver's duration is a whole number of steps `dt` (the error
 /// measures need uniform samples); throws std::invalid_argument naming the maneuver.
 void checkWholeSteps(const std::vector<dynamics::Maneuver>& maneuvers, double dt);
 
-/// The set with the eight scale factors applied.
+/// The set with the eight scale factors applied and, given a ninth parameter, C_r = that
+/// constant on both δ functions.
 SteeringSet scaledRollTerms(const SteeringSet& eq20, const std::vector<double>& scales);
 
 /// Model 1's runs of the maneuvers, the fixed side of every comparison.
@@ -83,10 +89,10 @@ Evaluation evaluateModel4(const VehicleSpec& spec, const SteeringSet& set,
 
 struct TuningResult {
   std::vector<std::string> parameter_names;
-  std::vector<double> before, after;  // the scale factors
+  std::vector<double> before, after;  // the scale factors (and C_r, rad/m)
   Evaluation untuned, tuned;
   Evaluation holdout_untuned, holdout_tuned;  // no cases without held-out maneuvers
-  /// The parameters that ended on a bound of [scale_min, scale_max].
+  /// The parameters that ended on a bound of theirs.
   std::vector<std::string> on_bounds;
   /// The constraints that hold the result: "ay on step steer ...", each at its untuned error.
   std::vector<std::string> active_constraints;
