@@ -27,7 +27,7 @@ namespace steercal::cli {
 namespace {
 
 struct TuneArguments {
-  std::string vehicle, coeffs, out, report, algorithm = "bobyqa";
+  std::string vehicle, coeffs, out, report, algorithm = "cobyla";
   std::vector<std::string> weights;
   bool strict = false, free_cr = false;
   std::vector<std::string> train{std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml",
@@ -195,7 +195,7 @@ void addTuneCommand(CLI::App& app) {
       ->delimiter(',');
   command
       ->add_option("--algorithm", args->algorithm,
-                   "bobyqa (local, default), cobyla (local), direct-l or crs2 (global); all under "
+                   "cobyla (local, default), bobyqa (local), direct-l or crs2 (global); all under "
                    "the constraint that ay and yaw rate get no worse")
       ->check(CLI::IsMember(enumNameList(calibration::kTuningAlgorithmNames)));
   command->add_option("--evaluations", args->evaluations, "Budget of objective evaluations")

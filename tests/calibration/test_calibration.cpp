@@ -130,6 +130,8 @@ class TuningOnTheReferenceCar : public ::testing::Test {
     // The functions the demo and the pipeline fit, on the full rack travel.
     eq20_ = new SteeringSet(testing::fittedSet(*spec_, testing::demoGrid(), fit::Form::Eq20));
     options_ = new TuningOptions;
+    // BOBYQA under the augmented Lagrangian; COBYLA, the default, on the compact car below.
+    options_->algorithm = TuningAlgorithm::Bobyqa;
     options_->max_evaluations = 60;
     options_->simulation.dt = kRunStep;
     training_ = new ReferenceRuns(

@@ -11,8 +11,8 @@
 // subject to: on every training and held-out maneuver, the tuned set's RMS errors of ay and of
 // the yaw rate are no larger than the untuned set's. Tuning may trade roll for nothing the
 // driver feels first (docs/calibration.md, "Never roll for yaw").
-// BOBYQA (local, derivative-free) by default, DIRECT-L or CRS2 (global), each under NLopt's
-// augmented Lagrangian for the constraints; or COBYLA, which takes them itself. Whatever the
+// COBYLA (local, derivative-free), which takes the constraints itself, by default; BOBYQA
+// (local), DIRECT-L or CRS2 (global) under NLopt's augmented Lagrangian. Whatever the
 // algorithm, the result is the best point found that meets the constraints (the untuned set at
 // worst). Runs are deterministic: CRS2's random numbers come from the seed.
 
@@ -39,7 +39,7 @@ const char* tuningAlgorithmName(TuningAlgorithm algorithm);  // cobyla, bobyqa, 
 inline constexpr std::array<std::size_t, 2> kGuardedChannels = {0, 1};
 
 struct TuningOptions {
-  TuningAlgorithm algorithm = TuningAlgorithm::Bobyqa;
+  TuningAlgorithm algorithm = TuningAlgorithm::Cobyla;
   int max_evaluations = 120;
   unsigned seed = 1;
   ChannelWeights weights;
