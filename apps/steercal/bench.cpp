@@ -111,9 +111,14 @@ void addBenchCommand(CLI::App& app) {
       if (available(entry)) models.emplace_back(entry.name);
     if (!args->models.empty()) {
       for (const std::string& model : args->models)
-        if (!available(*dynamics::findVehicleModel(model)))
-          throw std::invalid_argument("--models " + model + ": Model " + model +
-                                      " needs --coeffs, its coefficient-file prefix");
+        if (const auto& entry = *dynamics::findVehicleModel(model); !available(entry))
+          throw std::invalid_argument(
+              "--models " + model + ": Model " + model +
+              (entry.needs_wheel_path && !args->coeffs.empty()
+                   ? " needs the wheel path's files PREFIX_wc_{x,y,z}_{left,right}.json, which "
+                     "--coeffs " +
+                         args->coeffs + " does not have; give them, or --coeffs-4k"
+                   : " needs --coeffs, its coefficient-file prefix"));
       models = args->models;
     }
     // Each set is read only when a benched model reads it.

@@ -186,7 +186,7 @@ void addCompareCommand(CLI::App& app) {
     std::vector<std::string> fig2{args->reference}, fig3;
     if (runs.count("linear") && args->reference != "linear") fig2.push_back("linear");
     for (const std::string& m : dynamics::vehicleModelNames())
-      if (runs.count(m)) fig3.push_back(m);
+      if (distinct.count(m)) fig3.push_back(m);
     for (const Variant& v : variants) fig3.push_back(v.name);
     if (fig2.size() > 1)
       plotFigure(files, kFig2,

@@ -213,8 +213,12 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
       plus(coefficientFiles(f.coefficientPrefix("eq20")),
            coefficientFiles(f.coefficientPrefix("eq20_tuned"))),
       plus(coefficientFiles(f.coefficientPrefix("4k")), wheelPathFiles(f.coefficientPrefix("4k"))));
+  std::vector<std::string> names;
   for (const fs::path& m : validated) {
-    const std::string name = "4k-" + m.stem().string();
+    // Unique even for two maneuvers of one file name in different directories.
+    std::string name = "4k-" + m.stem().string();
+    while (std::find(names.begin(), names.end(), name) != names.end()) name += "-2";
+    names.push_back(name);
     const ValidationFiles out = f.validation(name);
     stages.push_back({"validate-" + name,
                       "Models 4, 4 tuned and 4k against Model 1 on " + m.filename().string(),

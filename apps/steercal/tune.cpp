@@ -178,7 +178,10 @@ void addTuneCommand(CLI::App& app) {
       "Directory for tuning.md, tuning.json and tuning.log (default: beside --out)");
   command->add_option("--train", args->train, "Training maneuvers (YAML), comma-separated")
       ->delimiter(',');
-  command->add_option("--holdout", args->holdout, "Held-out maneuvers, reported but not tuned on")
+  command
+      ->add_option("--holdout", args->holdout,
+                   "Held-out maneuvers: outside the objective, but their ay and yaw-rate errors "
+                   "are constrained as the training ones' are")
       ->delimiter(',');
   command
       ->add_option("--speeds", args->speeds_kph,

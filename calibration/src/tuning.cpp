@@ -194,6 +194,8 @@ void setStopping(nlopt::opt& opt, const TuningOptions& options, const Bounds& bo
   std::vector<double> step(bounds.lower.size());
   for (std::size_t k = 0; k < step.size(); ++k)
     step[k] = 0.25 * (bounds.upper[k] - bounds.lower[k]);
+  // C_r's first step 1 rad/m, a tenth of a car's steer gain, not a quarter of its range.
+  if (options.tune_cr) step[kParameters] = 1.0;
   opt.set_initial_step(step);
 }
 
@@ -235,7 +237,10 @@ SteeringSet scaledRollTerms(const SteeringSet& eq20, const std::vector<double>& 
                                        (target == fit::Target::Delta ? 0 : 4) + group)];
       });
   if (scales.size() == kParameters) return scaled;
-  return withCorrection(scaled, {scales[kParameters], 0.0, 0.0, 0.0});
+  // C_r's constant term; a speed dependence the set already has is kept.
+  std::array<double, 4> c = eq20[0]->delta.correction().c;
+  c[0] = scales[kParameters];
+  return withCorrection(scaled, c);
 }
 
 void checkWholeSteps(const std::vector<dynamics::Maneuver>& maneuvers, double dt) {
@@ -329,9 +334,12 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
   if (training.maneuvers.empty()) throw std::invalid_argument("the training set is empty");
   if (!(options.scale_min < 1.0 && options.scale_max > 1.0))
     throw std::invalid_argument("the scale bounds must contain 1 (the untuned functions)");
-  if (options.tune_cr &&
-      !(options.cr_min <= 0.0 && options.cr_max >= 0.0 && options.cr_min < options.cr_max))
-    throw std::invalid_argument("the C_r bounds must contain 0 (the untuned functions)");
+  const double cr_start = eq20[0]->delta.correction().c[0];
+  if (options.tune_cr && !(options.cr_min <= cr_start && options.cr_max >= cr_start &&
+                           options.cr_min < options.cr_max))
+    throw std::invalid_argument(
+        fmt::format("the C_r bounds [{:g}, {:g}] rad/m must contain the set's own C_r, {:g} rad/m",
+                    options.cr_min, options.cr_max, cr_start));
   const int n = kParameters + (options.tune_cr ? 1 : 0);
   if (options.algorithm == TuningAlgorithm::Bobyqa && options.max_evaluations < 2 * n + 1)
     throw std::invalid_argument("BOBYQA needs at least 2n + 1 = " + std::to_string(2 * n + 1) +
@@ -343,7 +351,8 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
   TuningResult result;
   result.parameter_names = tuningParameterNames(options.tune_cr);
   result.before.assign(kParameters, 1.0);
-  if (options.tune_cr) result.before.push_back(0.0);
+  // C_r starts where the set has it (0 for a set never tuned with it).
+  if (options.tune_cr) result.before.push_back(eq20[0]->delta.correction().c[0]);
   const Bounds bounds = boundsOf(options);
   const Evaluation untuned =
       evaluateModel4(spec, scaledRollTerms(eq20, result.before), runs, options);

@@ -94,8 +94,11 @@ void from_json(const nlohmann::json& json, TuningFile& file) {
   json.at("termination").get_to(file.termination);
   json.at("seconds").get_to(file.seconds);
   json.at("parameters").get_to(file.parameters);
-  json.at("on_bounds").get_to(file.on_bounds);
-  json.at("active_constraints").get_to(file.active_constraints);
+  // Absent from files written before the tuning was constrained.
+  file.on_bounds = optionalMember<std::vector<std::string>>(json, "on_bounds")
+                       .value_or(std::vector<std::string>{});
+  file.active_constraints = optionalMember<std::vector<std::string>>(json, "active_constraints")
+                                .value_or(std::vector<std::string>{});
   json.at("training").get_to(file.training);
   file.holdout = optionalMember<TuningSetRecord>(json, "holdout");
 }

@@ -316,13 +316,19 @@ std::optional<SteeringFunction> readSpline(JsonObject& fn) {
        {std::tuple{"z_m", "z_intervals", &knots.z, &knots.z_intervals},
         {"r_m", "r_intervals", &knots.r, &knots.r_intervals}}) {
     const auto ends = k.numbers(key, 2, "[min, max] with two finite numbers, min < max");
-    if (ends && !((*ends)[0] < (*ends)[1])) k.fail(key, "[min, max] with min < max");
+    const bool ordered = ends && (*ends)[0] < (*ends)[1] && std::isfinite((*ends)[1] - (*ends)[0]);
+    if (ends && !ordered) k.fail(key, "[min, max] with min < max and a finite max - min");
     const auto n = k.integer(intervals_key, 1, kMaxSplineIntervals);
-    ok = ok && ends && (*ends)[0] < (*ends)[1] && n;
+    ok = ok && ordered && n;
     if (ends) *span = Range{(*ends)[0], (*ends)[1]};
     set(*intervals, n);
   }
-  if (ok && k.value("sampled_cells") != nullptr) ok = readSampledCells(k, knots);
+  if (k.value("sampled_cells") != nullptr && ok) ok = readSampledCells(k, knots);
+  // The design position must be inside the function's validity.
+  if (ok && !knots.sampledAt(0.0, 0.0)) {
+    k.fail("sampled_cells", "a sampled cell ('#') at z = r = 0, the design position");
+    ok = false;
+  }
   k.rejectUnknownKeys();
   if (!ok) {
     fn.value("control_points");
@@ -431,8 +437,9 @@ std::string boxPoint(double z, double r, double phi) {
 /// either (a car steers about 40 deg at lock). A coefficient of 1e308 that turned a wheel to
 /// 153 deg is refused here, not met mid-simulation. A wheel centre must stay within 0.5 m of
 /// where it is at design: suspensions move it by centimetres. Checked on a 9 x 9 x 5 grid of
-/// (z, r, phi). Eq. 19's speed term is checked on its own (checkPlausibleCorrection): over
-/// the whole box it would combine full lock with the fastest speed, which no car drives.
+/// (z, r, phi), a bspline's at its knots and between them. Eq. 19's speed term is checked on its
+/// own (checkPlausibleCorrection): over the whole box it would combine full lock with the fastest
+/// speed, which no car drives.
 void checkPlausibleValues(JsonObject& fn, const CoefficientFile& file) {
   SteeringFunction polynomial = file.function;
   polynomial.correction().c = {};
@@ -440,8 +447,14 @@ void checkPlausibleValues(JsonObject& fn, const CoefficientFile& file) {
   const double limit = angle ? (steer ? 90.0 : 45.0) * kRadiansPerDegree : 0.5;
   const double centre = angle ? 0.0 : polynomial.value(0.0, 0.0, 0.0);
   const Range no_roll{0.0, 0.0};
-  for (const double z : rangePoints(polynomial.z_range, 9)) {
-    for (const double r : rangePoints(polynomial.r_range, 9)) {
+  // A bspline at its knots and halfway between them: every basis function is positive at
+  // some of those points, so no control point hides between them.
+  const bool spline = polynomial.form() == Form::Spline;
+  const int z_points = spline ? 2 * polynomial.knots().z_intervals + 1 : 9;
+  const int r_points = spline ? 2 * polynomial.knots().r_intervals + 1 : 9;
+  for (const double z : rangePoints(spline ? polynomial.knots().z : polynomial.z_range, z_points)) {
+    for (const double r :
+         rangePoints(spline ? polynomial.knots().r : polynomial.r_range, r_points)) {
       for (const double phi :
            rangePoints(polynomial.phi_range.value_or(no_roll), polynomial.phi_range ? 5 : 2)) {
         // A bspline's cells without samples are outside its validity, which runs report.

@@ -49,7 +49,9 @@ Range extent(const std::vector<FitSample>& samples, double FitSample::*member) {
 int automaticIntervals(const std::vector<FitSample>& samples, double FitSample::*member) {
   std::set<double> distinct;
   for (const FitSample& s : samples) distinct.insert(s.*member);
-  return std::clamp(static_cast<int>(distinct.size() - 1) / 2, 1, kMaxSplineIntervals);
+  const std::size_t spacings = distinct.empty() ? 0 : distinct.size() - 1;
+  return static_cast<int>(
+      std::clamp<std::size_t>(spacings / 2, 1, static_cast<std::size_t>(kMaxSplineIntervals)));
 }
 
 /// The bspline's knots span the samples; the cells without one are recorded (an empty list

@@ -387,6 +387,17 @@ TEST(Commands, Model4kRunsOnItsFittedSetAndFollowsModel1) {
            "path=4k:" + (dir / "k").string(), "--dt", "0.002", "--out", cmp.string()});
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_TRUE(std::filesystem::exists(cmp / "run_path.csv"));
+  // A variant named as its model is drawn once.
+  const auto cmp_4k = dir / "cmp4k";
+  ASSERT_EQ(run({"compare", "--vehicle", kReference, "--maneuver", maneuver, "--models", "1",
+                 "--variant", "4k=4k:" + (dir / "k").string(), "--out", cmp_4k.string()})
+                .code,
+            0);
+  const std::string gp = readFileBytes(cmp_4k / "fig3.gp");
+  std::size_t curves = 0;  // one per panel: ay, yaw rate, roll rate
+  for (auto at = gp.find("run_4k.csv"); at != std::string::npos; at = gp.find("run_4k.csv", at + 1))
+    ++curves;
+  EXPECT_EQ(curves, 3u) << gp;
   EXPECT_NE(readFileBytes(cmp / "comparison.md").find("| path | yaw_rate_radps |"),
             std::string::npos);
   // The same run as simulate's, on compare's 0.01 s grid (every fifth step of 2 ms).

@@ -212,6 +212,19 @@ void replaceOnce(std::string& text, const std::string& from, const std::string& 
   text.replace(at, from.size(), to);
 }
 
+TEST(Spline, AnAbsurdControlPointIsFoundWhereverItHides) {
+  // 32 intervals: basis 3's support, (0, 4h), lies between the points of a 9-point grid.
+  const SplineKnots knots{{-0.08, 0.08}, {-0.08, 0.08}, 32, 4, {}};
+  std::vector<double> c(knots.coefficientCount(), 0.001);
+  c[static_cast<std::size_t>(3 * knots.rBasisCount() + 2)] = 1e3;  // m
+  CoefficientFile file = splineFile();
+  file.function = SteeringFunction(knots, c);
+  file.function.z_range = knots.z;
+  file.function.r_range = knots.r;
+  const std::string error = errorOf(coefficientFileText(file));
+  EXPECT_NE(error.find("within 0.5 m of its design value"), std::string::npos) << error;
+}
+
 TEST(Spline, MalformedCoefficientFilesAreRefusedWithTheField) {
   const std::string good = coefficientFileText(splineFile());
   std::string text = good;
@@ -228,6 +241,18 @@ TEST(Spline, MalformedCoefficientFilesAreRefusedWithTheField) {
   replaceOnce(text, "\"r_intervals\": 7", "\"r_intervals\": 7, \"sampled_cells\": [\"#######\"]");
   EXPECT_NE(errorOf(text).find("function.knots.sampled_cells"), std::string::npos) << errorOf(text);
   EXPECT_NE(errorOf(text).find("5 texts (one per z interval) of 7 characters"), std::string::npos)
+      << errorOf(text);
+  // A span whose width overflows is refused as a file's error, not thrown from inside.
+  text = good;
+  replaceOnce(text, "\"z_m\": [\n        -0.08,\n        0.08",
+              "\"z_m\": [\n        -1.5e308,\n        1.5e308");
+  EXPECT_NE(errorOf(text).find("a finite max - min"), std::string::npos) << errorOf(text);
+  // No sampled cell at the design position.
+  text = good;
+  replaceOnce(text, "\"r_intervals\": 7",
+              "\"r_intervals\": 7, \"sampled_cells\": [\".......\", \".......\", \".......\", "
+              "\".......\", \".......\"]");
+  EXPECT_NE(errorOf(text).find("at z = r = 0, the design position"), std::string::npos)
       << errorOf(text);
   text = good;
   replaceOnce(text, "\"z_m\": [\n        -0.08", "\"z_m\": [\n        0.09");

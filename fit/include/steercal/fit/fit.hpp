@@ -46,8 +46,8 @@ struct FitOptions {
   struct SplineIntervals {
     int z = 0, r = 0;
   } spline_intervals;
-  /// bspline: weight λ of the second-difference penalty as a share of the samples' total
-  /// weight; it decides coefficients no sample reaches (docs/fit.md).
+  /// bspline: weight λ of the second-difference penalty as a share of the sample count (each
+  /// of P rows weighs √(λ·N/P) for N samples); it decides coefficients no sample reaches.
   double smoothing = 1e-8;
 };
 
