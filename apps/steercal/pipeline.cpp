@@ -176,19 +176,20 @@ std::vector<Stage> pipelineStages(const PipelineArguments& a, const fs::path& ve
                                 "--evaluations",
                                 std::to_string(a.evaluations),
                                 "--free-cr",
+                                "--free-roll-stiffness",
                                 "--out",
                                 f.coefficientPrefix("eq20_tuned").string(),
                                 "--report",
                                 f.calibration.string()};
   if (!holdout.empty()) tune.insert(tune.end(), {"--holdout", joined(holdout)});
-  stages.push_back(
-      {"tune",
-       "NLopt tuning of eq. 20's roll terms and C_r against Model 1, ay and yaw rate no worse",
-       tune,
-       plus(plus({vehicle}, coefficientFiles(f.coefficientPrefix("eq20"))),
-            plus(train_files, holdout_files)),
-       plus({f.tuning_json, f.tuning_md, f.tuning_log},
-            coefficientFiles(f.coefficientPrefix("eq20_tuned")))});
+  stages.push_back({"tune",
+                    "NLopt tuning of eq. 20's roll terms, C_r and the front anti-roll bar against "
+                    "Model 1, ay and yaw rate no worse",
+                    tune,
+                    plus(plus({vehicle}, coefficientFiles(f.coefficientPrefix("eq20"))),
+                         plus(train_files, holdout_files)),
+                    plus({f.tuning_json, f.tuning_md, f.tuning_log},
+                         coefficientFiles(f.coefficientPrefix("eq20_tuned")))});
   for (const auto& [name, prefix, models] : {std::tuple{"untuned", "eq20", "1,2,3,4,linear"},
                                              {"tuned", "eq20_tuned", "1,4"},
                                              {"eq19_crv", "eq19_crv", "1,4"}}) {

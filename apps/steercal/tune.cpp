@@ -29,7 +29,7 @@ namespace {
 struct TuneArguments {
   std::string vehicle, coeffs, out, report, algorithm = "cobyla";
   std::vector<std::string> weights;
-  bool strict = false, free_cr = false;
+  bool strict = false, free_cr = false, free_roll_stiffness = false;
   std::vector<std::string> train{std::string(kDataDirectory) + "/maneuvers/step-steer-100kph.yaml",
                                  std::string(kDataDirectory) + "/maneuvers/ramp-steer-100kph.yaml"};
   std::vector<std::string> holdout;
@@ -191,6 +191,9 @@ void addTuneCommand(CLI::App& app) {
   command->add_flag("--free-cr", args->free_cr,
                     "Also tune a constant C_r (rad/m, within ±20) of -C_r·g(r) on delta: the steer "
                     "gain's own error (parameter delta.cr)");
+  command->add_flag("--free-roll-stiffness", args->free_roll_stiffness,
+                    "Also tune Model 4's front anti-roll bar, a factor in [0, 4] on its stiffness "
+                    "(parameter front_arb.scale), stored in the tuned files");
   command
       ->add_option("--weights", args->weights,
                    "Channel weights of the objective, e.g. ay=2,yaw_rate=2,roll_rate=1,roll=1 "
@@ -233,6 +236,7 @@ void addTuneCommand(CLI::App& app) {
     options.oscillation_cutoff_hz = args->cutoff_hz;
     options.weights = parseWeights(args->weights);
     options.tune_cr = args->free_cr;
+    options.tune_front_anti_roll_bar = args->free_roll_stiffness;
     const std::filesystem::path out = args->out;
     const std::filesystem::path dir = reportDirectory(args->report, out);
     std::filesystem::create_directories(dir);
@@ -272,7 +276,8 @@ void addTuneCommand(CLI::App& app) {
         fmt::format(" --evaluations {} --seed {} --dt {:g} --oscillation-weight {:g} --cutoff {:g}",
                     args->evaluations, args->seed, args->dt, args->oscillation_weight,
                     args->cutoff_hz) +
-        weightsText(options.weights) + (args->free_cr ? " --free-cr" : "") + " --out " + args->out;
+        weightsText(options.weights) + (args->free_cr ? " --free-cr" : "") +
+        (args->free_roll_stiffness ? " --free-roll-stiffness" : "") + " --out " + args->out;
     fit::CalibrationRecord record;
     record.step = "tune";
     record.description =
@@ -280,6 +285,8 @@ void addTuneCommand(CLI::App& app) {
             "scale factors on the roll-dependent eq20 terms (p_j1, p_j2, q_j1, "
             "q_j2 of delta and gamma), ") +
         (args->free_cr ? "a constant C_r of -C_r g(r) on delta (delta.cr), " : "") +
+        (args->free_roll_stiffness ? "a factor on the front anti-roll bar (front_arb.scale), "
+                                   : "") +
         tuningAlgorithmName(options.algorithm) +
         fmt::format(", seed {}, RK4 at {:g} s, ", args->seed, args->dt) +
         std::to_string(result.evaluations) + " evaluations: " + result.termination + "; by `" +
@@ -305,6 +312,8 @@ void addTuneCommand(CLI::App& app) {
       set.files[2 * s + 1].function = tuned[s]->gamma;
       set.files[2 * s].calibration.push_back(record);
       set.files[2 * s + 1].calibration.push_back(record);
+      for (std::size_t k : {2 * s, 2 * s + 1})
+        set.files[k].front_anti_roll_bar_stiffness = tuned[s]->front_anti_roll_bar_stiffness;
     }
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
     calibration::writeCoefficientSet(set, out);

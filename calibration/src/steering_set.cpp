@@ -31,6 +31,7 @@ SteeringSet CoefficientSet::functions() const {
     w->delta = files[2 * s].function;
     w->gamma = files[2 * s + 1].function;
     w->frame = files[2 * s].frame;
+    w->front_anti_roll_bar_stiffness = files[2 * s].front_anti_roll_bar_stiffness;
     set[s] = w;
   }
   return set;

@@ -90,6 +90,7 @@ struct ObjectiveData {
   nlopt::opt* opt = nullptr;
   std::string error;  // an exception inside the objective, which NLopt's wrapper would hide
   double penalty = kFailedObjective;  // what a failed run scores: worse than the start
+  double anti_roll_bar = 0.0;         // N·m/rad that front_arb.scale multiplies
   // NLopt asks for the objective and the constraints at the same point: evaluated once.
   std::vector<double> last_x;
   Evaluation last;
@@ -100,7 +101,7 @@ struct ObjectiveData {
 
   const Evaluation& at(const std::vector<double>& x) {
     if (x == last_x) return last;
-    last = evaluateModel4(spec, scaledRollTerms(eq20, x), runs, options);
+    last = evaluateModel4(spec, tunedSet(eq20, x, options, anti_roll_bar), runs, options);
     last.objective = last.failed ? penalty : objectiveOver(last, 0, training_count, options);
     last_x = x;
     ++evaluations;
@@ -181,6 +182,10 @@ Bounds boundsOf(const TuningOptions& options) {
     b.lower.push_back(options.cr_min);
     b.upper.push_back(options.cr_max);
   }
+  if (options.tune_front_anti_roll_bar) {
+    b.lower.push_back(0.0);
+    b.upper.push_back(options.anti_roll_bar_scale_max);
+  }
   return b;
 }
 
@@ -213,13 +218,28 @@ const char* tuningAlgorithmName(TuningAlgorithm algorithm) {
   return enumName(kTuningAlgorithmNames, algorithm).data();
 }
 
-std::vector<std::string> tuningParameterNames(bool with_cr) {
+std::vector<std::string> tuningParameterNames(bool with_cr, bool with_anti_roll_bar) {
   std::vector<std::string> names;
   for (const char* target : {"delta", "gamma"})
     for (const char* group : {"p1", "p2", "q1", "q2"})
       names.push_back(std::string(target) + "." + group);
   if (with_cr) names.emplace_back("delta.cr");
+  if (with_anti_roll_bar) names.emplace_back("front_arb.scale");
   return names;
+}
+
+SteeringSet tunedSet(const SteeringSet& eq20, const std::vector<double>& x,
+                     const TuningOptions& options, double anti_roll_bar) {
+  const std::size_t steering = kParameters + (options.tune_cr ? 1 : 0);
+  SteeringSet set = scaledRollTerms(
+      eq20, std::vector<double>(x.begin(), x.begin() + static_cast<long>(steering)));
+  if (!options.tune_front_anti_roll_bar) return set;
+  for (auto& wheel : set) {
+    auto w = std::make_shared<dynamics::WheelSteeringFunctions>(*wheel);
+    w->front_anti_roll_bar_stiffness = x[steering] * anti_roll_bar;
+    wheel = w;
+  }
+  return set;
 }
 
 SteeringSet scaledRollTerms(const SteeringSet& eq20, const std::vector<double>& scales) {
@@ -340,7 +360,16 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
     throw std::invalid_argument(
         fmt::format("the C_r bounds [{:g}, {:g}] rad/m must contain the set's own C_r, {:g} rad/m",
                     options.cr_min, options.cr_max, cr_start));
-  const int n = kParameters + (options.tune_cr ? 1 : 0);
+  const int n =
+      kParameters + (options.tune_cr ? 1 : 0) + (options.tune_front_anti_roll_bar ? 1 : 0);
+  const double anti_roll_bar =
+      eq20[0]->front_anti_roll_bar_stiffness.value_or(spec.front.anti_roll_bar.stiffness);
+  if (options.tune_front_anti_roll_bar &&
+      !(anti_roll_bar > 0.0 && options.anti_roll_bar_scale_max > 1.0))
+    throw std::invalid_argument(fmt::format(
+        "tuning the front anti-roll bar scales its stiffness, {:g} N·m/rad, within [0, {:g}]: "
+        "it needs a bar and a range that contains 1",
+        anti_roll_bar, options.anti_roll_bar_scale_max));
   if (options.algorithm == TuningAlgorithm::Bobyqa && options.max_evaluations < 2 * n + 1)
     throw std::invalid_argument("BOBYQA needs at least 2n + 1 = " + std::to_string(2 * n + 1) +
                                 " evaluations for " + std::to_string(n) +
@@ -349,13 +378,14 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
   const ReferenceRuns runs = joined(training, holdout);
   const std::size_t n_train = training.maneuvers.size(), n_all = runs.maneuvers.size();
   TuningResult result;
-  result.parameter_names = tuningParameterNames(options.tune_cr);
+  result.parameter_names = tuningParameterNames(options.tune_cr, options.tune_front_anti_roll_bar);
   result.before.assign(kParameters, 1.0);
   // C_r starts where the set has it (0 for a set never tuned with it).
   if (options.tune_cr) result.before.push_back(eq20[0]->delta.correction().c[0]);
+  if (options.tune_front_anti_roll_bar) result.before.push_back(1.0);
   const Bounds bounds = boundsOf(options);
   const Evaluation untuned =
-      evaluateModel4(spec, scaledRollTerms(eq20, result.before), runs, options);
+      evaluateModel4(spec, tunedSet(eq20, result.before, options, anti_roll_bar), runs, options);
   if (untuned.failed)
     throw dynamics::SimulationError("the untuned Model 4 fails: " + untuned.failure);
   std::vector<double> untuned_errors(2 * n_all, 0.0);
@@ -378,6 +408,7 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
   ObjectiveData data(spec, eq20, runs, n_train, options, untuned_errors);
   data.opt = &opt;
   data.penalty = 10.0 * objectiveOver(untuned, 0, n_train, options);
+  data.anti_roll_bar = anti_roll_bar;
   // The untuned set meets the constraints (with equality): the result is never worse.
   data.best_feasible_x = result.before;
   data.best_feasible = untuned;
@@ -404,7 +435,7 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
   result.after = data.best_feasible_x;
   const Evaluation& at_result = data.best_feasible;
   if (!improved) result.termination += "; no improvement on the untuned functions, which are kept";
-  result.functions = scaledRollTerms(eq20, result.after);
+  result.functions = tunedSet(eq20, result.after, options, anti_roll_bar);
   result.untuned = part(untuned, 0, n_train, options);
   result.tuned = part(at_result, 0, n_train, options);
   result.holdout_untuned = part(untuned, n_train, n_all, options);

@@ -140,6 +140,9 @@ std::string coefficientFileText(const CoefficientFile& file) {
                     {{"r_m", axisJson(p.grid.rack)},
                      {"z_m", axisJson(p.grid.height)},
                      {"phi_rad", axisJson(p.grid.roll)}}}};
+  if (file.front_anti_roll_bar_stiffness)
+    doc["vehicle_parameters"] = {
+        {"front_anti_roll_bar_Nm_per_rad", *file.front_anti_roll_bar_stiffness}};
   if (!file.calibration.empty()) {
     Json steps = Json::array();
     for (const CalibrationRecord& c : file.calibration) {
@@ -595,6 +598,16 @@ CoefficientFile parseCoefficientFile(const std::string& text, const std::string&
   readFit(doc, file);
   readSource(doc, file.provenance);
   readCalibration(doc, file.calibration);
+  if (doc.value("vehicle_parameters") != nullptr) {
+    JsonObject parameters = doc.object("vehicle_parameters");
+    const auto k = parameters.number("front_anti_roll_bar_Nm_per_rad");
+    if (k && !(*k >= 0.0 && *k <= 1e7))
+      parameters.fail("front_anti_roll_bar_Nm_per_rad",
+                      "a stiffness from 0 to 1e7 N·m/rad (a car's bar is thousands)");
+    else if (k)
+      file.front_anti_roll_bar_stiffness = *k;
+    parameters.rejectUnknownKeys();
+  }
   doc.rejectUnknownKeys();
   problems.throwIfAny<CoefficientFileError>();
   return file;

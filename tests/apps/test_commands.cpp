@@ -602,6 +602,18 @@ TEST(Commands, CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm) {
   EXPECT_EQ(record["parameters"].size(), 8u);
   for (const char* file : {"tuning.md", "tuning.json", "tuning.log"})
     EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+  // With the free vehicle parameter, the files carry it and simulate runs it.
+  r = run({"tune", "--vehicle", kReference, "--coeffs", (dir / "eq20").string(), "--train",
+           maneuver, "--evaluations", "17", "--free-cr", "--free-roll-stiffness", "--out",
+           (dir / "eq20_arb").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream arb_file(dir / "eq20_arb_delta_right.json");
+  const auto arb = nlohmann::json::parse(arb_file);
+  EXPECT_EQ(arb["calibration"][0]["parameters"].size(), 10u);
+  ASSERT_TRUE(arb.contains("vehicle_parameters")) << arb.dump();
+  const double scale = arb["calibration"][0]["parameters"]["front_arb.scale"].get<double>();
+  EXPECT_DOUBLE_EQ(arb["vehicle_parameters"]["front_anti_roll_bar_Nm_per_rad"].get<double>(),
+                   scale * 1800.0);  // the reference car's bar (data/vehicles/reference.yaml)
 
   // A set whose files were fitted to different cars is refused, naming the odd file.
   for (const char* name :

@@ -243,6 +243,7 @@ TEST(TuningOnTheCompactCar, NeverBuysRollWithYaw) {
   options.simulation.dt = kRunStep;
   options.algorithm = TuningAlgorithm::Cobyla;
   options.tune_cr = true;  // the steer gain's own error, free too
+  options.tune_front_anti_roll_bar = true;
   const ReferenceRuns training = referenceRuns(
       spec, {dynamics::loadManeuverFile(testing::kManeuvers + "step-steer-100kph.yaml")},
       options.simulation);
@@ -256,10 +257,10 @@ TEST(TuningOnTheCompactCar, NeverBuysRollWithYaw) {
   expectNeverWorseOnAyOrYawRate(r.untuned, r.tuned, "training");
   expectNeverWorseOnAyOrYawRate(r.holdout_untuned, r.holdout_tuned, "held out");
   expectBoundsReported(r, options);
-  // Whatever holds it back is named.
-  if (r.after != r.before) {
-    EXPECT_FALSE(r.on_bounds.empty() && r.active_constraints.empty());
-  }
+  // The anti-roll bar reaches roll without going through ay and yaw: the objective falls,
+  // and roll with it (41 % of peak untuned on the step steer).
+  EXPECT_LT(r.tuned.objective, 0.5 * r.untuned.objective);
+  EXPECT_LT(r.tuned.cases[0].rms_over_peak[3], 0.5 * r.untuned.cases[0].rms_over_peak[3]);
 }
 
 TEST(TuningParameters, CrIsEq19sCorrectionOnBothSteerFunctions) {
@@ -282,6 +283,35 @@ TEST(TuningParameters, CrIsEq19sCorrectionOnBothSteerFunctions) {
   const fit::SteeringFunction right =
       fit::mirroredAcrossCentreline(tuned[0]->delta, fit::Target::Delta);
   EXPECT_NEAR(right.value(0.01, 0.02, 0.03), tuned[1]->delta.value(0.01, 0.02, 0.03), 1e-9);
+}
+
+TEST(TuningParameters, ASetsFrontAntiRollBarIsTheOneModel4Runs) {
+  const VehicleSpec& spec = testing::referenceCar();
+  const SteeringSet eq20 = testing::fittedEq20(spec);
+  const dynamics::Maneuver maneuver = testing::referenceManeuver();
+  dynamics::SimulationOptions options{dynamics::IntegratorKind::RungeKutta4, 0.01};
+  TuningOptions tuning;
+  tuning.tune_front_anti_roll_bar = true;
+  std::vector<double> x(8, 1.0);
+  x.push_back(2.0);
+  const SteeringSet stiffer = tunedSet(eq20, x, tuning, spec.front.anti_roll_bar.stiffness);
+  ASSERT_TRUE(stiffer[1]->front_anti_roll_bar_stiffness);
+  EXPECT_EQ(*stiffer[1]->front_anti_roll_bar_stiffness, 2.0 * spec.front.anti_roll_bar.stiffness);
+  VehicleSpec stiffer_car = spec;
+  stiffer_car.front.anti_roll_bar.stiffness *= 2.0;
+  const auto roll = [&](const VehicleSpec& car, const SteeringSet& set) {
+    return dynamics::simulate(car, dynamics::VehicleModelKind::Model4, maneuver, options,
+                              copied(set))
+        .column("roll_rad");
+  };
+  // The set's bar is the car's: the same bits as the car with that bar, and less roll.
+  const std::vector<double> with_set = roll(spec, stiffer);
+  EXPECT_EQ(with_set, roll(stiffer_car, eq20));
+  EXPECT_LT(std::abs(with_set.back()), 0.98 * std::abs(roll(spec, eq20).back()));
+  // A scale of 1 is the vehicle file's bar.
+  x.back() = 1.0;
+  EXPECT_EQ(roll(spec, tunedSet(eq20, x, tuning, spec.front.anti_roll_bar.stiffness)),
+            roll(spec, eq20));
 }
 
 TEST_F(TuningOnTheReferenceCar, AddsNoOscillationByThePenaltysOwnMeasure) {

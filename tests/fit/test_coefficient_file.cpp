@@ -56,6 +56,26 @@ TEST(CoefficientFile, Eq20WithATunedCorrectionRoundTrips) {
   EXPECT_EQ(coefficientFileText(back), text);
 }
 
+TEST(CoefficientFile, VehicleParametersRoundTripAndAreChecked) {
+  CoefficientFile file = fittedFile(Form::Eq20);
+  file.front_anti_roll_bar_stiffness = 3150.5;
+  const std::string text = coefficientFileText(file);
+  EXPECT_NE(text.find("\"front_anti_roll_bar_Nm_per_rad\": 3150.5"), std::string::npos);
+  const CoefficientFile back = parseCoefficientFile(text, "mem.json");
+  EXPECT_EQ(back.front_anti_roll_bar_stiffness, file.front_anti_roll_bar_stiffness);
+  EXPECT_EQ(coefficientFileText(back), text);
+  std::string bad = text;
+  bad.replace(bad.find("3150.5"), 6, "-1");
+  try {
+    parseCoefficientFile(bad, "bad.json");
+    ADD_FAILURE() << "a negative anti-roll bar was accepted";
+  } catch (const CoefficientFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle_parameters.front_anti_roll_bar_Nm_per_rad"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CoefficientFile, RoundTripsBitForBit) {
   for (auto [form, degrees] : {std::pair{Form::Eq19, FormDegrees{}},
                                {Form::Eq20, FormDegrees{}},

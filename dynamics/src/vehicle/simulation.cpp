@@ -153,7 +153,12 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
     };
   }
   integrator_inputs_.u = u_;
-  forces_ = makeVehicleForces(spec, vehicle, equilibrium_.preloads, force_options);
+  // A set tuned with the front anti-roll bar brings its own (docs/calibration.md); the bar
+  // acts on the LCA angle difference, which is zero at the static equilibrium.
+  VehicleSpec with_set = spec;
+  if (vehicle.steering[0] && vehicle.steering[0]->front_anti_roll_bar_stiffness)
+    with_set.front.anti_roll_bar.stiffness = *vehicle.steering[0]->front_anti_roll_bar_stiffness;
+  forces_ = makeVehicleForces(with_set, vehicle, equilibrium_.preloads, force_options);
   for (const auto& element : forces_.elements) system_.addForceElement(element);
   system_.setDecoupled(vehicle.decoupled);
   system_.setCoordinates(equilibrium_.q);

@@ -1,5 +1,7 @@
 #include "steercal/dynamics/vehicle/steering_files.hpp"
 
+#include <fmt/format.h>
+
 #include <optional>
 
 #include "steercal/fit/coefficient_file.hpp"
@@ -15,6 +17,10 @@ std::filesystem::path fileName(const std::filesystem::path& prefix, fit::Target 
 
 constexpr std::array<fit::Target, 3> kWheelCentre{
     fit::Target::WheelCentreX, fit::Target::WheelCentreY, fit::Target::WheelCentreZ};
+
+std::string shown(const std::optional<double>& value) {
+  return value ? fmt::format("{:g}", *value) : std::string("none");
+}
 
 /// Reads the files of one set, checking each against what its name says and against the
 /// set's first file: one frame, one form for δ and γ, one car and one sweep.
@@ -32,6 +38,12 @@ class SetReader {
       first_path_ = path;
       return file;
     }
+    if (file.front_anti_roll_bar_stiffness != first_->front_anti_roll_bar_stiffness)
+      throw fit::CoefficientFileError(
+          path.string() + ": vehicle_parameters.front_anti_roll_bar_Nm_per_rad " +
+          shown(file.front_anti_roll_bar_stiffness) + ", but " + first_path_.string() + " has " +
+          shown(first_->front_anti_roll_bar_stiffness) +
+          ": the files of a set carry the same vehicle parameters");
     if (file.frame != first_->frame)
       throw fit::CoefficientFileError(path.string() + ": frame " + fit::frameName(file.frame) +
                                       ", but the set's other files are in the " +
@@ -57,6 +69,7 @@ class SetReader {
     return file;
   }
   fit::Frame frame() const { return first_->frame; }
+  std::optional<double> frontAntiRollBar() const { return first_->front_anti_roll_bar_stiffness; }
 
  private:
   std::optional<fit::CoefficientFile> first_;
@@ -99,6 +112,7 @@ std::array<std::shared_ptr<const WheelSteeringFunctions>, 2> loadSteeringFiles(
             reader.read(fileName(prefix, kWheelCentre[i], side), kWheelCentre[i], side).function;
     }
     functions->frame = reader.frame();
+    functions->front_anti_roll_bar_stiffness = reader.frontAntiRollBar();
     out[sideIndex(side)] = functions;
   }
   return out;

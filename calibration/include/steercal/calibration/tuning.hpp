@@ -51,13 +51,21 @@ struct TuningOptions {
   /// which the roll terms can only trade against roll.
   bool tune_cr = false;
   double cr_min = -20.0, cr_max = 20.0;
+  /// Also tune Model 4's front anti-roll bar (parameter front_arb.scale, a factor in
+  /// [0, anti_roll_bar_scale_max] on the set's or the vehicle file's stiffness, starting at
+  /// 1): roll stiffness, which reaches roll without going through the tyre forces. The tuned
+  /// stiffness is stored in the set's files (vehicle_parameters).
+  bool tune_front_anti_roll_bar = false;
+  double anti_roll_bar_scale_max = 4.0;
   dynamics::SimulationOptions simulation{dynamics::IntegratorKind::RungeKutta4, 0.01};
   /// Called after every objective evaluation: the count, the best objective so far, seconds.
   std::function<void(int evaluations, double best, double seconds)> progress;
 };
 
-/// The parameter names, in order: delta.p1 … gamma.q2, then delta.cr when it is tuned.
-std::vector<std::string> tuningParameterNames(bool with_cr = false);
+/// The parameter names, in order: delta.p1 … gamma.q2, then delta.cr and front_arb.scale
+/// when they are tuned.
+std::vector<std::string> tuningParameterNames(bool with_cr = false,
+                                              bool with_anti_roll_bar = false);
 /// Checks that every maneuver's duration is a whole number of steps `dt` (the error
 /// measures need uniform samples); throws std::invalid_argument naming the maneuver.
 void checkWholeSteps(const std::vector<dynamics::Maneuver>& maneuvers, double dt);
@@ -65,6 +73,10 @@ void checkWholeSteps(const std::vector<dynamics::Maneuver>& maneuvers, double dt
 /// The set with the eight scale factors applied and, given a ninth parameter, C_r = that
 /// constant on both δ functions.
 SteeringSet scaledRollTerms(const SteeringSet& eq20, const std::vector<double>& scales);
+/// The set at the parameters `x` (tuningParameterNames order): scaledRollTerms, and the
+/// front anti-roll bar at x's last value times `anti_roll_bar` (N·m/rad) when it is tuned.
+SteeringSet tunedSet(const SteeringSet& eq20, const std::vector<double>& x,
+                     const TuningOptions& options, double anti_roll_bar);
 
 /// Model 1's runs of the maneuvers, the fixed side of every comparison.
 struct ReferenceRuns {

@@ -4,6 +4,7 @@
 // provenance. The format is documented in docs/coefficient-file.md.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,6 +52,10 @@ struct CoefficientFile {
   std::string solver_termination;  // Ceres' message
   CoefficientProvenance provenance;
   std::vector<CalibrationRecord> calibration;  // in the order applied; empty for a plain fit
+  /// A vehicle parameter the calibration tuned with the set, which replaces the vehicle file's
+  /// for the model that reads it: the front anti-roll bar, N·m/rad on the LCA angle
+  /// difference. Every file of a set carries the same.
+  std::optional<double> front_anti_roll_bar_stiffness;
 };
 
 class CoefficientFileError : public InputFileError {

@@ -44,6 +44,9 @@ struct WheelSteeringFunctions {
   fit::Frame frame = fit::Frame::Road;
   /// Model 4k: the wheel centre's x, y and z in the chassis frame, m.
   std::optional<std::array<fit::SteeringFunction, 3>> wheel_centre;
+  /// A tuned front anti-roll bar, N·m/rad on the LCA angle difference, in place of the
+  /// vehicle file's for the model that reads this set (docs/calibration.md).
+  std::optional<double> front_anti_roll_bar_stiffness;
 };
 
 /// The prescribed rack displacement r(t) with its first two derivatives.
