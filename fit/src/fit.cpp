@@ -64,8 +64,29 @@ SplineKnots knotsOver(const std::vector<FitSample>& samples, const FitOptions& o
                     n.r > 0 ? n.r : automaticIntervals(samples, &FitSample::r),
                     {}};
   if (!(knots.z.min < knots.z.max && knots.r.min < knots.r.max)) return knots;
-  std::vector<std::uint8_t> sampled(knots.cellCount(), 0);
-  for (const FitSample& s : samples) sampled[knots.cellOf(s.z, s.r)] = 1;
+  // A cell is sampled when every grid point in it and on its edges has a sample: one that
+  // touches a pose the sweep could not assemble lies at the edge of the linkage's reach.
+  std::set<double> zs, rs;
+  std::set<std::pair<double, double>> present;
+  for (const FitSample& s : samples) {
+    zs.insert(s.z);
+    rs.insert(s.r);
+    present.insert({s.z, s.r});
+  }
+  const double hz = (knots.z.max - knots.z.min) / knots.z_intervals,
+               hr = (knots.r.max - knots.r.min) / knots.r_intervals;
+  std::vector<std::uint8_t> sampled(knots.cellCount(), 1);
+  for (int i = 0; i < knots.z_intervals; ++i)
+    for (int j = 0; j < knots.r_intervals; ++j) {
+      const double z0 = knots.z.min + i * hz, r0 = knots.r.min + j * hr;
+      const auto z_end = zs.upper_bound(z0 + hz * (1 + 1e-9)),
+                 r_end = rs.upper_bound(r0 + hr * (1 + 1e-9));
+      bool complete = true;
+      for (auto z = zs.lower_bound(z0 - 1e-9 * hz); complete && z != z_end; ++z)
+        for (auto r = rs.lower_bound(r0 - 1e-9 * hr); complete && r != r_end; ++r)
+          complete = present.count({*z, *r}) > 0;
+      sampled[static_cast<std::size_t>(i * knots.r_intervals + j)] = complete ? 1 : 0;
+    }
   if (std::find(sampled.begin(), sampled.end(), 0) != sampled.end())
     knots.sampled_cells = std::move(sampled);
   return knots;

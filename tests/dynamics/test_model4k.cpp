@@ -79,6 +79,12 @@ TEST(Model4k, FitsReproduceTheKinematicsBetweenTheirSamples) {
         const fit::FitResult r =
             fit::fitSteeringFunction(samples[k], steercal::testing::kinematicFitOptions());
         const HeldOut checks = heldOutSamples(fitted_on, held_out, side, targets[k]);
+        // Where the function says it holds (SteeringFunction::covers): its sampled cells.
+        std::vector<fit::FitSample> covered;
+        for (const auto& group : {checks.clear, checks.beside_unreachable})
+          for (const fit::FitSample& s : group)
+            if (r.function.covers(s.z, s.r, 0.0, 0.0)) covered.push_back(s);
+        const fit::FitStatistics valid = fit::statisticsOf(r.function, covered);
         const fit::FitStatistics between = fit::statisticsOf(r.function, checks.clear);
         const fit::FitStatistics beside = fit::statisticsOf(r.function, checks.beside_unreachable);
         const bool angle = k < 2;
@@ -86,11 +92,11 @@ TEST(Model4k, FitsReproduceTheKinematicsBetweenTheirSamples) {
         fmt::print(
             "{} {} {}: RMS {:.2g} {} over the {} samples; between them, {:.2g} over {} cell "
             "centres, largest {:.2g} at z = {:.3f} m, r = {:.4f} m; beside poses beyond reach "
-            "{:.2g} over {}, largest {:.2g}\n",
+            "{:.2g} over {}, largest {:.2g}; where covers() holds {:.2g} over {}\n",
             name, sideName(side), steercal::testing::kKinematicTargets[k], r.statistics.rms / unit,
             angle ? "deg" : "mm", r.statistics.samples, between.rms / unit, between.samples,
             between.max_abs / unit, between.max_z, between.max_r, beside.rms / unit, beside.samples,
-            beside.max_abs / unit);
+            beside.max_abs / unit, valid.rms / unit, valid.samples);
         EXPECT_GT(between.samples, 700u);
         EXPECT_LT(between.rms / unit, angle ? 0.005 : 0.05)
             << name << " " << sideName(side) << " " << k;

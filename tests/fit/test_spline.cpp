@@ -147,7 +147,18 @@ TEST(Spline, SmoothingDecidesTheKnotsNoSampleReaches) {
   EXPECT_FALSE(fit.function.covers(0.07, 0.06, 0.0, 0.0));
   EXPECT_TRUE(fit.function.covers(0.07, -0.06, 0.0, 0.0));
   EXPECT_TRUE(fit.function.covers(-0.07, 0.06, 0.0, 0.0));
-  for (const FitSample& s : samples) EXPECT_TRUE(fit.function.covers(s.z, s.r, 0.0, 0.0));
+  // A cell is valid only whole: the samples a knot interval or more from the hole are covered,
+  // those on the edge of the hole are not.
+  const double hz = 0.16 / 12, hr = 0.145 / 12;
+  std::size_t edge = 0;
+  for (const FitSample& s : samples) {
+    if (s.z <= 0.04 - hz - 1e-12 || s.r <= 0.03 - hr - 1e-12) {
+      EXPECT_TRUE(fit.function.covers(s.z, s.r, 0.0, 0.0)) << s.z << " " << s.r;
+    } else {
+      edge += fit.function.covers(s.z, s.r, 0.0, 0.0) ? 0 : 1;
+    }
+  }
+  EXPECT_GT(edge, 0u);
   // The mirror image has its hole at −r.
   const SteeringFunction mirrored = mirroredAcrossCentreline(fit.function, Target::Delta);
   EXPECT_FALSE(mirrored.covers(0.07, -0.06, 0.0, 0.0));
