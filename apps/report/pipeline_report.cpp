@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -84,6 +85,12 @@ std::string percent(double fraction) {
   return fmt::format("{:.2f} %", 100.0 * fraction);
 }
 
+/// A channel's steady state over the reference's, less one; none where the reference's is 0.
+std::optional<double> steadyGainError(const calibration::ChannelErrorRecord& e) {
+  if (e.steady_reference == 0.0) return std::nullopt;
+  return e.steady_model / e.steady_reference - 1.0;
+}
+
 /// The comparison.json of a validation stage as a table: RMS over peak and steady gain error.
 std::string comparisonTable(const fs::path& file, const std::string& label) {
   const auto doc = readRecord<calibration::ComparisonFile>(file);
@@ -92,10 +99,9 @@ std::string comparisonTable(const fs::path& file, const std::string& label) {
       "error</th><th>steady gain error</th></tr>\n";
   for (const auto& [model, channels] : doc.models)
     for (const auto& [channel, e] : channels) {
+      const auto gain_error = steadyGainError(e);
       const std::string gain =
-          e.steady_reference != 0.0
-              ? fmt::format("{:+.1f} %", 100.0 * (e.steady_model / e.steady_reference - 1.0))
-              : "n/a";
+          gain_error ? fmt::format("{:+.1f} %", 100.0 * *gain_error) : std::string("n/a");
       const std::string over = e.rms_over_peak ? percent(*e.rms_over_peak) : "n/a";
       html +=
           "<tr><td>" +
@@ -137,9 +143,7 @@ std::optional<double> steadyGainError(const calibration::ComparisonFile& doc,
                                       const std::string& model, const std::string& channel) {
   const auto m = doc.models.find(model);
   if (m == doc.models.end() || !m->second.count(channel)) return std::nullopt;
-  const calibration::ChannelErrorRecord& e = m->second.at(channel);
-  if (e.steady_reference == 0.0) return std::nullopt;
-  return e.steady_model / e.steady_reference - 1.0;
+  return steadyGainError(m->second.at(channel));
 }
 
 /// Whether the paper's Model 4 oversteers or understeers against Model 1, from the steady

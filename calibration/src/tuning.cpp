@@ -86,7 +86,6 @@ struct ObjectiveData {
   std::vector<double> untuned_errors;  // the constraints' bounds, constraintValues' order
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   int evaluations = 0, failed = 0;
-  double best = std::numeric_limits<double>::infinity();
   nlopt::opt* opt = nullptr;
   std::string error;  // an exception inside the objective, which NLopt's wrapper would hide
   double penalty = kFailedObjective;  // what a failed run scores: worse than the start
@@ -106,7 +105,6 @@ struct ObjectiveData {
     last_x = x;
     ++evaluations;
     failed += last.failed ? 1 : 0;
-    best = std::min(best, last.objective);
     const std::vector<double> g = constraintValues(last, untuned_errors);
     const bool feasible =
         std::all_of(g.begin(), g.end(), [](double v) { return v <= kConstraintTolerance; });
@@ -388,8 +386,9 @@ TuningResult tuneModel4(const VehicleSpec& spec, const SteeringSet& eq20,
       evaluateModel4(spec, tunedSet(eq20, result.before, options, anti_roll_bar), runs, options);
   if (untuned.failed)
     throw dynamics::SimulationError("the untuned Model 4 fails: " + untuned.failure);
-  std::vector<double> untuned_errors(2 * n_all, 0.0);
-  untuned_errors = constraintValues(untuned, untuned_errors);
+  // The guarded errors themselves: constraintValues against zero bounds.
+  const std::vector<double> untuned_errors =
+      constraintValues(untuned, std::vector<double>(kGuardedChannels.size() * n_all, 0.0));
 
   nlopt::srand(options.seed);
   // COBYLA takes the constraints itself; the others under the augmented Lagrangian.
