@@ -54,6 +54,15 @@ int automaticIntervals(const std::vector<FitSample>& samples, double FitSample::
       std::clamp<std::size_t>(spacings / 2, 1, static_cast<std::size_t>(kMaxSplineIntervals)));
 }
 
+/// The values of `values` in [low, high], and the one on either side of them when there is one.
+std::pair<std::set<double>::const_iterator, std::set<double>::const_iterator> widenedByOne(
+    const std::set<double>& values, double low, double high) {
+  auto begin = values.lower_bound(low), end = values.upper_bound(high);
+  if (begin != values.begin()) --begin;
+  if (end != values.end()) ++end;
+  return {begin, end};
+}
+
 /// The bspline's knots span the samples; the cells without one are recorded (an empty list
 /// when there are none).
 SplineKnots knotsOver(const std::vector<FitSample>& samples, const FitOptions& options) {
@@ -64,8 +73,10 @@ SplineKnots knotsOver(const std::vector<FitSample>& samples, const FitOptions& o
                     n.r > 0 ? n.r : automaticIntervals(samples, &FitSample::r),
                     {}};
   if (!(knots.z.min < knots.z.max && knots.r.min < knots.r.max)) return knots;
-  // A cell is sampled when every grid point in it and on its edges has a sample: one that
-  // touches a pose the sweep could not assemble lies at the edge of the linkage's reach.
+  // A cell is sampled when every grid point in it, on its edges and one spacing beyond them
+  // has a sample. The linkage's reach ends somewhere in the gap after the last pose the sweep
+  // could assemble, and beside that end δ(r) has a square-root branch point that no spline
+  // follows (docs/fit.md, "Beside a pose beyond reach").
   std::set<double> zs, rs;
   std::set<std::pair<double, double>> present;
   for (const FitSample& s : samples) {
@@ -79,12 +90,11 @@ SplineKnots knotsOver(const std::vector<FitSample>& samples, const FitOptions& o
   for (int i = 0; i < knots.z_intervals; ++i)
     for (int j = 0; j < knots.r_intervals; ++j) {
       const double z0 = knots.z.min + i * hz, r0 = knots.r.min + j * hr;
-      const auto z_end = zs.upper_bound(z0 + hz * (1 + 1e-9)),
-                 r_end = rs.upper_bound(r0 + hr * (1 + 1e-9));
+      const auto [z_begin, z_end] = widenedByOne(zs, z0 - 1e-9 * hz, z0 + hz * (1 + 1e-9));
+      const auto [r_begin, r_end] = widenedByOne(rs, r0 - 1e-9 * hr, r0 + hr * (1 + 1e-9));
       bool complete = true;
-      for (auto z = zs.lower_bound(z0 - 1e-9 * hz); complete && z != z_end; ++z)
-        for (auto r = rs.lower_bound(r0 - 1e-9 * hr); complete && r != r_end; ++r)
-          complete = present.count({*z, *r}) > 0;
+      for (auto z = z_begin; complete && z != z_end; ++z)
+        for (auto r = r_begin; complete && r != r_end; ++r) complete = present.count({*z, *r}) > 0;
       sampled[static_cast<std::size_t>(i * knots.r_intervals + j)] = complete ? 1 : 0;
     }
   if (std::find(sampled.begin(), sampled.end(), 0) != sampled.end())

@@ -97,9 +97,14 @@ TEST(Model4k, FitsReproduceTheKinematicsBetweenTheirSamples) {
             angle ? "deg" : "mm", r.statistics.samples, between.rms / unit, between.samples,
             between.max_abs / unit, between.max_z, between.max_r, beside.rms / unit, beside.samples,
             beside.max_abs / unit, valid.rms / unit, valid.samples);
-        EXPECT_GT(between.samples, 700u);
-        EXPECT_LT(between.rms / unit, angle ? 0.005 : 0.05)
+        // The target holds over the validity range the function declares.
+        EXPECT_GT(valid.samples, 700u);
+        EXPECT_LT(valid.rms / unit, angle ? 0.005 : 0.05)
             << name << " " << sideName(side) << " " << k;
+        // None of the held-out poses beside one beyond reach is inside it.
+        for (const fit::FitSample& s : checks.beside_unreachable)
+          EXPECT_FALSE(r.function.covers(s.z, s.r, 0.0, 0.0))
+              << name << " z " << s.z << " r " << s.r;
       }
     }
   }

@@ -176,6 +176,29 @@ TEST(Spline, SmoothingDecidesTheKnotsNoSampleReaches) {
   EXPECT_EQ(coefficientFileText(back), text);
 }
 
+TEST(Spline, ACellWithinOneSpacingOfAMissingPoseIsNotCovered) {
+  // Two spacings per interval, and one pose missing inside cell (9, 9): that cell, and the
+  // cells whose edges lie one spacing from the pose (8 and 10 on each axis), are not covered.
+  std::vector<FitSample> samples = gridSamples(cubic, 25, 25);
+  const double hz = 0.16 / 12, hr = 0.145 / 12;
+  const double z_missing = -0.08 + 9.5 * hz, r_missing = -0.07 + 9.5 * hr;
+  std::erase_if(samples, [&](const FitSample& s) {
+    return std::abs(s.z - z_missing) < 1e-12 && std::abs(s.r - r_missing) < 1e-12;
+  });
+  ASSERT_EQ(samples.size(), 25u * 25u - 1u);
+  FitOptions options;
+  options.form = Form::Spline;
+  options.spline_intervals = {12, 12};
+  const FitResult fit = fitSteeringFunction(samples, options);
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) {
+      const bool near = i >= 8 && i <= 10 && j >= 8 && j <= 10;
+      EXPECT_EQ(fit.function.covers(-0.08 + (i + 0.5) * hz, -0.07 + (j + 0.5) * hr, 0.0, 0.0),
+                !near)
+          << "cell " << i << ", " << j;
+    }
+}
+
 TEST(Spline, KnotsOutOfRangeAreRefused) {
   EXPECT_THROW(
       SteeringFunction(SplineKnots{{0.0, 0.0}, {-1, 1}, 2, 2, {}}, std::vector<double>(25)),
