@@ -6,6 +6,7 @@ add_library(steercal_common
   src/file_bytes.cpp
   src/sha256.cpp
   src/cubic_spline.cpp
+  src/pchip.cpp
   src/input_error.cpp
   src/yaml_input.cpp
   src/json_input.cpp

@@ -38,10 +38,14 @@ void requireFinite(const steercal::TyreSpec& t) {
                    t.pneumatic_trail, t.rolling_resistance, t.longitudinal_stiffness})
     requireFinite(x);
 }
-void requireFinite(const std::optional<steercal::BumpStopSpec>& b) {
-  if (!b) return;
-  requireFinite(b->clearance);
-  requireFinite(b->stiffness);
+void requireFinite(const steercal::SuspensionStopsSpec& stops) {
+  for (const auto* stop : {&stops.bump, &stops.rebound}) {
+    if (!*stop) continue;
+    requireFinite((*stop)->gap);
+    requireFinite((*stop)->damping);
+    for (double x : (*stop)->compression) requireFinite(x);
+    for (double x : (*stop)->force) requireFinite(x);
+  }
 }
 void requireFinite(const std::optional<double>& x) {
   if (x) requireFinite(*x);
@@ -60,7 +64,7 @@ void requireFinite(const VehicleSpec& v) {
   for (double x : {v.front.lca_rotation_range, v.front.spring.stiffness, v.front.damper.damping,
                    v.front.anti_roll_bar.stiffness})
     requireFinite(x);
-  requireFinite(v.front.bump_stop);
+  requireFinite(v.front.stops);
   for (double x : {v.steering.rack_travel, v.steering.rack_pinion_gain, v.steering.rack_mass,
                    v.steering.pinion_polar_inertia})
     requireFinite(x);
@@ -72,7 +76,7 @@ void requireFinite(const VehicleSpec& v) {
   }
   requireFinite(v.rear.spring.stiffness);
   requireFinite(v.rear.damper.damping);
-  requireFinite(v.rear.bump_stop);
+  requireFinite(v.rear.stops);
   const steercal::MassSpec& m = v.masses;
   requireFinite(m.chassis);
   for (const auto* side : {&m.lca, &m.uca, &m.knuckle})

@@ -32,6 +32,7 @@ endfunction()
 steercal_add_test(test_core
   common/test_atomic_file.cpp
   common/test_input_file.cpp
+  common/test_pchip.cpp
   common/test_worker_pool.cpp
   kinematics/test_vehicle_file.cpp
   kinematics/test_corner_solver.cpp

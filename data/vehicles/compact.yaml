@@ -28,6 +28,9 @@ front:
   spring: {stiffness: 45000}          # N/m along SPRING_C-SPRING_A
   damper: {damping: 4000}             # N·s/m, coaxial with the spring
   anti_roll_bar: {stiffness: 3000}    # N·m/rad on the LCA angle difference
+  stops:                              # on the wheel travel at LCA_U (docs/forces.md)
+    bump:    {gap: 0.060, compression: [0, 0.010, 0.020], force: [0, 2000, 8000], damping: 800}
+    rebound: {gap: 0.070, compression: [0, 0.010, 0.020], force: [0, 2000, 8000], damping: 800}
 
 steering:
   rack_travel: 0.070                  # m each way
@@ -50,6 +53,9 @@ rear:
   alignment: {toe_deg: 0.0, camber_deg: 0.0}
   spring: {stiffness: 34000}          # N/m
   damper: {damping: 3200}             # N·s/m
+  stops:                              # on the wheel-centre travel (docs/forces.md)
+    bump:    {gap: 0.065, compression: [0, 0.010, 0.020], force: [0, 2000, 8000], damping: 800}
+    rebound: {gap: 0.075, compression: [0, 0.010, 0.020], force: [0, 2000, 8000], damping: 800}
 
 # Masses in kg; CG in the chassis frame; inertia in kg·m² about the CG in chassis axes.
 bodies:

@@ -38,6 +38,9 @@ front:
   spring: {stiffness: 46000}          # N/m along SPRING_C-SPRING_A (docs/reference-car.md)
   damper: {damping: 4000}             # N·s/m, coaxial with the spring (docs/reference-car.md)
   anti_roll_bar: {stiffness: 1800}    # N·m/rad on the LCA angle difference (docs/reference-car.md)
+  stops:                              # on the wheel travel at LCA_U (docs/forces.md)
+    bump:    {gap: 0.070, compression: [0, 0.010, 0.020], force: [0, 2500, 10000], damping: 1000}
+    rebound: {gap: 0.080, compression: [0, 0.010, 0.020], force: [0, 2500, 10000], damping: 1000}
 
 steering:                             # docs/reference-car.md
   rack_travel: 0.0745                 # m each way
@@ -61,6 +64,9 @@ rear:
   alignment: {toe_deg: 0.0, camber_deg: 0.0}
   spring: {stiffness: 32000}          # N/m (docs/reference-car.md)
   damper: {damping: 3200}             # N·s/m (docs/reference-car.md)
+  stops:                              # on the wheel-centre travel (docs/forces.md)
+    bump:    {gap: 0.070, compression: [0, 0.010, 0.020], force: [0, 2500, 10000], damping: 1000}
+    rebound: {gap: 0.080, compression: [0, 0.010, 0.020], force: [0, 2500, 10000], damping: 1000}
 
 # docs/reference-car.md. Masses in kg; CG in the chassis frame; inertia in kg·m² about the CG in
 # chassis axes. lca, uca and knuckle are the left ones (the right ones are mirrored).

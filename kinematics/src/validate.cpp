@@ -37,8 +37,9 @@ constexpr double kMaxCoordinate = 50.0;  // m
 constexpr fields::PlausibleRange kSpringRange{
     100.0, 1e7, "road-vehicle springs have 1e4-3e5 N/m; a stiffer one is a rigid link"};
 constexpr fields::PlausibleRange kDamperRange{0.0, 1e6, "road-vehicle dampers have 1e3-3e4 N·s/m"};
-constexpr fields::PlausibleRange kBumpStopRange{
-    0.0, 1e8, "a bump stop is at most a few hundred times as stiff as its spring"};
+constexpr std::size_t kMaxStopPoints = 64;
+constexpr double kMaxStopTravel = 0.2;  // m of compression
+constexpr double kMaxStopForce = 1e6;   // N: a hundred times a heavy car's wheel load
 constexpr fields::PlausibleRange kChassisMass{20.0, 1e5,
                                               "from a kart's chassis to a heavy truck's"};
 constexpr fields::PlausibleRange kPartMass{
@@ -398,15 +399,52 @@ std::vector<ValidationProblem> checkRearCorner(const RearCornerSpec& corner, Sid
   return checks.problems;
 }
 
+/// A stop's table: (0, 0) first, compressions increasing, forces not decreasing, some force.
+void checkStopTable(Checks& checks, const std::string& path, const TravelStopSpec& stop) {
+  if (stop.compression.size() != stop.force.size()) {
+    checks.add(path + ".force", std::to_string(stop.force.size()) + " values",
+               "one force per compression (" + std::to_string(stop.compression.size()) + ")");
+    return;
+  }
+  if (stop.compression.size() > kMaxStopPoints)
+    checks.add(path + ".compression", std::to_string(stop.compression.size()) + " values",
+               "at most " + std::to_string(kMaxStopPoints) + " points");
+  if (stop.compression.front() != 0.0 || stop.force.front() != 0.0)
+    checks.add(path + ".compression", general(stop.compression.front()) + " m",
+               "the table starts at contact: compression 0 m with force 0 N");
+  for (std::size_t i = 1; i < stop.compression.size(); ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    if (!(stop.compression[i] > stop.compression[i - 1]) || stop.compression[i] > kMaxStopTravel)
+      checks.add(path + ".compression" + at, withUnit(general(stop.compression[i]), "m"),
+                 "increasing from the one before, and at most " + general(kMaxStopTravel) +
+                     " m: a stop compresses by centimetres");
+    if (!(stop.force[i] >= stop.force[i - 1]) || stop.force[i] > kMaxStopForce)
+      checks.add(path + ".force" + at, withUnit(general(stop.force[i]), "N"),
+                 "not below the one before (a stop stiffens as it compresses), and at most " +
+                     general(kMaxStopForce) + " N");
+  }
+  if (!(stop.force.back() > 0.0))
+    checks.add(path + ".force", withUnit(general(stop.force.back()), "N"),
+               "a stop that pushes: its last force above 0 N");
+}
+
+void checkStops(Checks& checks, const std::string& path, const SuspensionStopsSpec& stops) {
+  for (const auto& [name, stop] : {std::pair{"bump", &stops.bump}, {"rebound", &stops.rebound}}) {
+    if (!*stop) continue;
+    const std::string at = path + ".stops." + name;
+    checks.nonNegativeUpTo(at + ".gap", (*stop)->gap, "m", 0.5,
+                           "a wheel travels a few decimetres from design");
+    checks.nonNegativeUpTo(at + ".damping", (*stop)->damping, "N·s/m", kDamperRange.high,
+                           std::string(kDamperRange.reason));
+    checkStopTable(checks, at, **stop);
+  }
+}
+
 void checkSprings(Checks& checks, const std::string& path, const SpringSpec& spring,
-                  const DamperSpec& damper, const std::optional<BumpStopSpec>& bump_stop) {
+                  const DamperSpec& damper, const SuspensionStopsSpec& stops) {
   checks.plausible(path + ".spring.stiffness", spring.stiffness, "N/m", kSpringRange);
   checks.plausible(path + ".damper.damping", damper.damping, "N·s/m", kDamperRange);
-  if (bump_stop) {
-    checks.nonNegativeUpTo(path + ".bump_stop.clearance", bump_stop->clearance, "m", 0.5,
-                           "a suspension travels a few decimetres");
-    checks.plausible(path + ".bump_stop.stiffness", bump_stop->stiffness, "N/m", kBumpStopRange);
-  }
+  checkStops(checks, path, stops);
 }
 
 void checkSteering(Checks& checks, const SteeringSpec& steering) {
@@ -511,7 +549,7 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
     checks.add("front.lca_rotation_range_deg", degrees(front.lca_rotation_range),
                "more than 0 and at most 45 deg");
   }
-  checkSprings(checks, "front", front.spring, front.damper, front.bump_stop);
+  checkSprings(checks, "front", front.spring, front.damper, front.stops);
   // Zero is allowed: a car without a bar.
   checks.nonNegativeUpTo("front.anti_roll_bar.stiffness", front.anti_roll_bar.stiffness, "N·m/rad",
                          1e6, "car anti-roll bars have 1e2-1e5 N·m/rad");
@@ -520,7 +558,7 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
 
   const RearSuspensionSpec& rear = spec.rear;
   checks.bothSides([&](Side side) { return checkRearCorner(rear.corner(side), side); });
-  checkSprings(checks, "rear", rear.spring, rear.damper, rear.bump_stop);
+  checkSprings(checks, "rear", rear.spring, rear.damper, rear.stops);
 
   const MassSpec& m = spec.masses;
   checks.body("bodies.chassis", m.chassis, kChassisMass);

@@ -68,7 +68,12 @@ class MapView {
   void angle(std::string_view key, double& out, Need need = Need::Required) {
     map_.number(key, "deg", out, need, kRadiansPerDegree);
   }
+  void numbers(std::string_view key, std::string_view unit, std::vector<double>& out) {
+    map_.numbers(key, unit, out, 2);
+  }
   void text(std::string_view key, std::string& out) { map_.text(key, out); }
+  bool has(std::string_view key) { return map_.has(key); }
+  void fail(std::string_view key, std::string_view rule) { map_.fail(key, rule); }
   std::optional<std::string> choice(std::string_view key,
                                     std::initializer_list<std::string_view> options) {
     return map_.choice(key, options);
@@ -199,16 +204,35 @@ DamperSpec readDamper(MapView& section) {
   return damper;
 }
 
-std::optional<BumpStopSpec> readBumpStop(MapView& section) {
-  BumpStopSpec stop;
-  const bool present = section.map(
-      "bump_stop",
+std::optional<TravelStopSpec> readTravelStop(MapView& stops, std::string_view key) {
+  TravelStopSpec stop;
+  const bool present = stops.map(
+      key,
       [&](MapView& m) {
-        m.number("clearance", "m", stop.clearance);
-        m.number("stiffness", "N/m", stop.stiffness);
+        m.number("gap", "m", stop.gap);
+        m.numbers("compression", "m", stop.compression);
+        m.numbers("force", "N", stop.force);
+        m.number("damping", "N·s/m", stop.damping);
       },
       Need::Optional);
   return present ? std::optional(stop) : std::nullopt;
+}
+
+SuspensionStopsSpec readStops(MapView& section) {
+  // The one-sided spring on the spring's length that came before the stops on the wheel travel.
+  if (section.has("bump_stop"))
+    section.fail("bump_stop",
+                 "stops: {bump: {gap, compression, force, damping}, rebound: {...}} on the wheel "
+                 "travel (docs/vehicle-file.md); bump_stop on the spring's length was replaced");
+  SuspensionStopsSpec stops;
+  section.map(
+      "stops",
+      [&](MapView& m) {
+        stops.bump = readTravelStop(m, "bump");
+        stops.rebound = readTravelStop(m, "rebound");
+      },
+      Need::Optional);
+  return stops;
 }
 
 FrontSuspensionSpec readFront(MapView& m) {
@@ -220,7 +244,7 @@ FrontSuspensionSpec readFront(MapView& m) {
   front.damper = readDamper(m);
   m.map("anti_roll_bar",
         [&](MapView& bar) { bar.number("stiffness", "N·m/rad", front.anti_roll_bar.stiffness); });
-  front.bump_stop = readBumpStop(m);
+  front.stops = readStops(m);
   return front;
 }
 
@@ -230,7 +254,7 @@ RearSuspensionSpec readRear(MapView& m) {
   rear.corners = readCorners<RearCornerSpec>(m);
   rear.spring = readSpring(m);
   rear.damper = readDamper(m);
-  rear.bump_stop = readBumpStop(m);
+  rear.stops = readStops(m);
   return rear;
 }
 

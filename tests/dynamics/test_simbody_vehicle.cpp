@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "steercal/dynamics/peer/simbody_model1.hpp"
 #include "steercal/dynamics/vehicle/vehicle_forces.hpp"
@@ -79,8 +81,10 @@ TEST(SimbodyVehicle, Model1AgreesOnTheReferenceManeuver) {
 // Beyond the 1% of docs/validation.md: with both codes integrated tightly, every channel agrees to
 // integration accuracy, so any modelling difference shows (the RK4 run above is limited by
 // its own step error, about 2e-5 on roll rate).
-TEST(SimbodyVehicle, EveryChannelAgreesWhenBothIntegrateTightly) {
-  const VehicleSpec& spec = referenceCar();
+/// Both models of `spec` through the reference maneuver, adaptive with tight tolerances: each
+/// channel's RMS difference over its peak must be below 1e-6. Returns the largest, and prints
+/// which channel it was.
+double agreementWhenBothIntegrateTightly(const VehicleSpec& spec, const char* label) {
   const Maneuver maneuver = referenceManeuver();
   SimulationOptions options;
   options.integrator = IntegratorKind::Adaptive;
@@ -90,21 +94,52 @@ TEST(SimbodyVehicle, EveryChannelAgreesWhenBothIntegrateTightly) {
   const SimulationResult ours = simulate(spec, VehicleModelKind::Model1, maneuver, options);
   SimbodyModel1 model(spec, maneuver);
   const SimulationResult peer = model.simulate(1e-9, 0.01);
-  ASSERT_EQ(ours.rows.size(), peer.rows.size());
+  EXPECT_EQ(ours.rows.size(), peer.rows.size()) << label;
   double worst = 0.0;
   std::string worst_channel;
   for (const std::string& channel : ours.columns) {
     const auto e = channelError(ours.column(channel), peer.column(channel));
     if (!(e.peak > 0.0)) continue;
-    EXPECT_LT(e.relative(), 1e-6) << channel << ": RMS error " << e.rms << " against a peak of "
-                                  << e.peak;
+    EXPECT_LT(e.relative(), 1e-6) << label << ", " << channel << ": RMS error " << e.rms
+                                  << " against a peak of " << e.peak;
     if (e.relative() > worst) {
       worst = e.relative();
       worst_channel = channel;
     }
   }
-  std::printf("largest RMS/peak over all channels, both adaptive: %.2g (%s)\n", worst,
+  std::printf("%s: largest RMS/peak over all channels, both adaptive: %.2g (%s)\n", label, worst,
               worst_channel.c_str());
+  return worst;
+}
+
+TEST(SimbodyVehicle, EveryChannelAgreesWhenBothIntegrateTightly) {
+  agreementWhenBothIntegrateTightly(referenceCar(), "reference car");
+}
+
+// With the stops moved in so that the step steer drives the outer wheels into their bump
+// stops and the inner ones into their rebound stops, the peer's stops (the same law, placed
+// and applied through Simbody's own kinematics) give the same motion.
+TEST(SimbodyVehicle, EveryChannelAgreesWithTheStopsEngaged) {
+  VehicleSpec spec = referenceCar();
+  for (SuspensionStopsSpec* stops : {&spec.front.stops, &spec.rear.stops}) {
+    stops->bump->gap = 0.015;
+    stops->rebound->gap = 0.005;
+  }
+  agreementWhenBothIntegrateTightly(spec, "stops at 15 mm of bump and 5 mm of rebound");
+  SimulationOptions options;
+  options.dt = 2e-3;
+  options.output_interval = 0.01;
+  const SimulationResult run =
+      simulate(spec, VehicleModelKind::Model1, referenceManeuver(), options);
+  const std::vector<double> fl = run.column("travel_fl_m"), fr = run.column("travel_fr_m");
+  EXPECT_GT(
+      std::max(*std::max_element(fl.begin(), fl.end()), *std::max_element(fr.begin(), fr.end())),
+      0.015)
+      << "no bump stop reached";
+  EXPECT_LT(
+      std::min(*std::min_element(fl.begin(), fl.end()), *std::min_element(fr.begin(), fr.end())),
+      -0.005)
+      << "no rebound stop reached";
 }
 
 TEST(SimbodyVehicle, EvaluationTimes) {

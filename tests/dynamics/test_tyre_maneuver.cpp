@@ -37,6 +37,28 @@ TEST(Tyre, VerticalSpringAndNoForceInTheAir) {
   EXPECT_EQ(air.fx, 0.0);
 }
 
+// A wheel landing at 2 m/s: the vertical force rises from zero with the deflection, its
+// damping share growing over the first millimetre, so that touchdown has no step in force;
+// leaving the ground at the same speed, the tyre never pulls.
+TEST(Tyre, LandsWithoutAStepInForceAndNeverPulls) {
+  auto vertical = [](double deflection, double down_speed) {
+    const double radius = tyre().unloaded_radius - deflection;
+    return tyreForces<double>(tyre(), LongitudinalMode::Rolling, Vec3(0, 0, radius), Vec3::UnitY(),
+                              Vec3(20.0, 0.0, -down_speed), Vec3::Zero(), 20.0 / radius)
+        .fz;
+  };
+  const double k = tyre().vertical_stiffness, c = tyre().vertical_damping;
+  for (double deflection : {1e-7, 1e-5, 1e-4, 5e-4}) {
+    // Spring and damping both vanish with the deflection: at most k·Δ + c·v·Δ/1 mm.
+    EXPECT_NEAR(vertical(deflection, 2.0), k * deflection + c * 2.0 * deflection / 1e-3,
+                1e-9 * k * deflection)
+        << deflection;
+    EXPECT_GE(vertical(deflection, -2.0), 0.0) << deflection;
+  }
+  EXPECT_LT(vertical(1e-7, 2.0), 0.1);                               // N: no step at contact
+  EXPECT_NEAR(vertical(0.002, 2.0), k * 0.002 + c * 2.0, 1e-9 * k);  // full damping beyond 1 mm
+}
+
 TEST(Tyre, FialaCubicMatchesItsClosedForm) {
   const double fz = tyre().nominal_load, deflection = fz / tyre().vertical_stiffness;
   const double c = tyre().cornering_stiffness, mu = tyre().friction_coefficient;

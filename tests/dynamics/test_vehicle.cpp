@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "steercal/common/pchip.hpp"
 #include "steercal/dynamics/mbs/energy.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
 #include "steercal/dynamics/vehicle/simulation.hpp"
@@ -474,26 +475,87 @@ TEST(SpeedHold, HoldsTheInitialSpeedThroughASineSteer) {
   EXPECT_LT(c.column("speed_mps").back(), sine.initial_speed - 0.5);
 }
 
-// A bump stop engages once its spring is compressed beyond the clearance, and only then:
-// with a 20 mm clearance the reference step steer's outer wheel (about 25 mm of bump)
-// reaches it, and the stop reduces the roll.
-TEST(BumpStops, EngageBeyondTheirClearanceAndStiffenRoll) {
+// A stop engages once the wheel travels beyond its gap, and only then: with a 20 mm bump gap
+// the reference step steer's outer wheels (about 25 mm of bump) reach it, and the stops
+// reduce the roll. The reference car's own stops (70 mm, 80 mm) are never touched by it: the
+// run is the same to the bit as without them.
+TEST(TravelStops, EngageBeyondTheirGapAndStiffenRoll) {
   Maneuver m = referenceManeuver();
   m.duration = 2.0;
   SimulationOptions options;
   options.dt = 2e-3;
   options.output_interval = 0.02;
-  VehicleSpec with = referenceCar();
-  with.front.bump_stop = BumpStopSpec{0.020, 200000.0};
-  with.rear.bump_stop = BumpStopSpec{0.020, 200000.0};
+  VehicleSpec near = referenceCar();
+  near.front.stops.bump->gap = near.rear.stops.bump->gap = 0.020;
   const SimulationResult plain = simulate(referenceCar(), VehicleModelKind::Model1, m, options);
-  const SimulationResult stopped = simulate(with, VehicleModelKind::Model1, m, options);
+  const SimulationResult stopped = simulate(near, VehicleModelKind::Model1, m, options);
   EXPECT_LT(meanOver(stopped, "roll_rad", 1.5, 2.0), meanOver(plain, "roll_rad", 1.5, 2.0));
-  // Far clearance: never touched, the same run to the bit.
-  VehicleSpec far = referenceCar();
-  far.front.bump_stop = BumpStopSpec{0.2, 200000.0};
-  const SimulationResult untouched = simulate(far, VehicleModelKind::Model1, m, options);
+  VehicleSpec none = referenceCar();
+  none.front.stops = none.rear.stops = {};
+  const SimulationResult untouched = simulate(none, VehicleModelKind::Model1, m, options);
   EXPECT_EQ(untouched.column("roll_rad"), plain.column("roll_rad"));
+  EXPECT_EQ(untouched.column("travel_fl_m"), plain.column("travel_fl_m"));
+}
+
+/// The largest travel beyond each stop's gap over a run, m, at any wheel; negative when no
+/// wheel reached it.
+struct StopReach {
+  double bump = -1.0, rebound = -1.0;
+};
+StopReach stopReach(const SimulationResult& run, const VehicleSpec& spec) {
+  StopReach reach;
+  const char* const channels[4] = {"travel_fl_m", "travel_fr_m", "travel_rl_m", "travel_rr_m"};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const SuspensionStopsSpec& stops = k < 2 ? spec.front.stops : spec.rear.stops;
+    for (double s : run.column(channels[k])) {
+      reach.bump = std::max(reach.bump, s - stops.bump->gap);
+      reach.rebound = std::max(reach.rebound, -s - stops.rebound->gap);
+    }
+  }
+  return reach;
+}
+
+// With soft front springs a driver's hard cornering jacks the car up and droops the inner wheels
+// past the linkages' reach. The stops hold them: the run goes to the end, the stops engaged,
+// the travel within their gaps plus the 20 mm at which they reach their full force. Without
+// the stops the run stops, and says which corner and why.
+TEST(TravelStops, HoldASoftlySprungCarThroughHardCornering) {
+  SimulationOptions options;
+  options.dt = 2e-3;
+  options.output_interval = 0.01;
+  struct Case {
+    const char* car;
+    const char* maneuver;
+  };
+  for (const Case& c : {Case{"reference.yaml", "ramp-steer-100kph.yaml"},
+                        Case{"compact.yaml", "step-steer-100kph.yaml"}}) {
+    VehicleSpec soft = loadVehicleFile(std::string(STEERCAL_SOURCE_DIR "/data/vehicles/") + c.car);
+    soft.front.spring.stiffness = 12000.0;
+    const Maneuver m = loadManeuverFile(steercal::testing::kManeuvers + c.maneuver);
+    const SimulationResult run = simulate(soft, VehicleModelKind::Model1, m, options);
+    EXPECT_NEAR(run.column("t_s").back(), m.duration, 1e-9) << c.car;
+    const StopReach reach = stopReach(run, soft);
+    fmt::print(
+        "{} with 12 kN/m front springs, {}: {:.1f} mm into a rebound stop, {:.1f} mm into a bump "
+        "stop\n",
+        c.car, c.maneuver, 1e3 * reach.rebound, 1e3 * reach.bump);
+    EXPECT_GT(reach.rebound, 0.0) << c.car;
+    EXPECT_LT(reach.rebound, 0.020) << c.car;
+    EXPECT_LT(reach.bump, 0.020) << c.car;
+
+    soft.front.stops = soft.rear.stops = {};
+    try {
+      simulate(soft, VehicleModelKind::Model1, m, options);
+      ADD_FAILURE() << c.car << " without stops ran to the end";
+    } catch (const SimulationError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("corner is at the edge of its linkage's reach: wheel travel z = -"),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find("give the car a rebound stop (front.stops.rebound)"), std::string::npos)
+          << what;
+    }
+  }
 }
 
 // Left and right step steers mirror each other.
@@ -606,59 +668,103 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
   }
 }
 
-// With the tyres' lateral forces, rolling resistance and every damper off, the car is
-// conservative: a free roll with a bounce keeps its energy, and RK4's error falls at 4th
-// order.
-TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
+/// The reference car with the tyres' lateral forces, rolling resistance and every damper
+/// off: conservative.
+VehicleSpec conservativeCar() {
   VehicleSpec spec = referenceCar();
   spec.front.damper.damping = spec.rear.damper.damping = 0.0;
   for (TyreSpec* t : {&spec.tyres.front, &spec.tyres.rear}) {
     t->vertical_damping = t->rolling_resistance = 0.0;
     t->cornering_stiffness = t->camber_stiffness = 0.0;
   }
+  return spec;
+}
+
+struct EnergyDrift {
+  double worst = 0.0, initial = 0.0;  // J
+  double largest_front_travel = 0.0;  // m, |travel| of the front left wheel
+};
+
+/// A free roll with a bounce (`bounce`, m/s, up) for 1 s under RK4 at `dt`: the largest
+/// change of the total energy.
+EnergyDrift energyDrift(const VehicleSpec& spec, VehicleModelKind kind, double dt, double bounce) {
+  const VehicleModel v = buildVehicleModel(spec, kind, noSteer, functionsOf(kind));
+  const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
+  const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
+  Embedding<double> system(v.model, v.independent);
+  for (const auto& element : forces.elements) system.addForceElement(element);
+  const std::array<double, kVehicleInputCount> at_rest{};  // C_r(V) at V = 0
+  const IntegratorInputs inputs{at_rest, {}};
+  auto energy = [&] {
+    return kineticEnergy(v.model, system.bodies()) + gravitationalEnergy(v.model, system.bodies()) +
+           system.potentialEnergy(0.0);
+  };
+  system.setCoordinates(rest.q);
+  IntegrationState s{0.0, rest.q(v.independent), Eigen::VectorXd::Zero(14)};
+  s.qd[v.independentIndex(VehicleCoordinate::ChassisX)] = 20.0;      // rolling forward
+  s.qd[v.independentIndex(VehicleCoordinate::ChassisZ)] = bounce;    // bouncing
+  s.qd[v.independentIndex(VehicleCoordinate::ChassisRoll)] = 0.3;    // rolling
+  s.qd[v.independentIndex(VehicleCoordinate::ChassisPitch)] = -0.1;  // pitching
+  for (WheelPosition p : kWheelPositions) s.qd[v.independentIndex(wheelSpin(p))] = 20.0 / 0.284;
+  IntegratorStatistics stats;
+  StepWorkspace workspace;
+  system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
+  EnergyDrift out;
+  out.initial = energy();
+  for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
+    step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace, inputs);
+    system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
+    out.worst = std::max(out.worst, std::abs(energy() - out.initial));
+    const double travel =
+        v.wheelHeight(Side::Left, system.coordinates()[v.coordinate(lcaAngle(Side::Left))]);
+    out.largest_front_travel = std::max(out.largest_front_travel, std::abs(travel));
+  }
+  return out;
+}
+
+// Without dissipation the car is conservative: a free roll with a bounce keeps its energy,
+// and RK4's error falls at 4th order.
+TEST(Energy, FreeRollWithoutDissipationConservesEnergy) {
   for (VehicleModelKind kind :
        {VehicleModelKind::Model1, VehicleModelKind::Model4, VehicleModelKind::Model4k}) {
     // Model 4's steered wheels are driven joints, and Model 4k's also translate: conservation
     // checks their bias terms too.
-    const VehicleModel v = buildVehicleModel(spec, kind, noSteer, functionsOf(kind));
-    const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
-    const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
-    Embedding<double> system(v.model, v.independent);
-    for (const auto& element : forces.elements) system.addForceElement(element);
-    const std::array<double, kVehicleInputCount> at_rest{};  // C_r(V) at V = 0
-    const IntegratorInputs inputs{at_rest, {}};
-    auto energy = [&] {
-      return kineticEnergy(v.model, system.bodies()) +
-             gravitationalEnergy(v.model, system.bodies()) + system.potentialEnergy(0.0);
-    };
-    auto drift = [&](double dt) {
-      system.setCoordinates(rest.q);
-      IntegrationState s{0.0, rest.q(v.independent), Eigen::VectorXd::Zero(14)};
-      s.qd[v.independentIndex(VehicleCoordinate::ChassisX)] = 20.0;      // rolling forward
-      s.qd[v.independentIndex(VehicleCoordinate::ChassisZ)] = 0.15;      // bouncing
-      s.qd[v.independentIndex(VehicleCoordinate::ChassisRoll)] = 0.3;    // rolling
-      s.qd[v.independentIndex(VehicleCoordinate::ChassisPitch)] = -0.1;  // pitching
-      for (WheelPosition p : kWheelPositions) s.qd[v.independentIndex(wheelSpin(p))] = 20.0 / 0.284;
-      IntegratorStatistics stats;
-      StepWorkspace workspace;
-      system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
-      const double e0 = energy();
-      double worst = 0.0;
-      for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
-        step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace, inputs);
-        system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
-        worst = std::max(worst, std::abs(energy() - e0));
-      }
-      return std::pair{worst, e0};
-    };
-    const auto [coarse, e0] = drift(2e-3);
-    const auto [fine, e1] = drift(1e-3);
+    const EnergyDrift coarse = energyDrift(conservativeCar(), kind, 2e-3, 0.15),
+                      fine = energyDrift(conservativeCar(), kind, 1e-3, 0.15);
     fmt::print(
         "Model {} free roll, RK4: energy error {:.3g} J at 2 ms, {:.3g} J at 1 ms (ratio {:.1f}), "
         "of {:.4g} J\n",
-        vehicleModelName(kind), coarse, fine, coarse / fine, e0);
-    EXPECT_GT(coarse / fine, 10.0) << "Model " << vehicleModelName(kind);
-    EXPECT_LT(fine, 1e-6 * std::abs(e0)) << "Model " << vehicleModelName(kind);
+        vehicleModelName(kind), coarse.worst, fine.worst, coarse.worst / fine.worst, fine.initial);
+    EXPECT_GT(coarse.worst / fine.worst, 10.0) << "Model " << vehicleModelName(kind);
+    EXPECT_LT(fine.worst, 1e-6 * std::abs(fine.initial)) << "Model " << vehicleModelName(kind);
+  }
+}
+
+// The stops store what they take: with their damping off and gaps of 10 mm, which the
+// bounce goes well beyond, the energy still holds; its error falls with the step, if not at
+// 4th order, since a stop's stiffness jumps at contact.
+TEST(Energy, StopsStoreTheEnergyTheyTake) {
+  VehicleSpec spec = conservativeCar();
+  for (SuspensionStopsSpec* stops : {&spec.front.stops, &spec.rear.stops}) {
+    stops->bump->gap = stops->rebound->gap = 0.010;
+    stops->bump->damping = stops->rebound->damping = 0.0;
+  }
+  for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model4}) {
+    const EnergyDrift coarse = energyDrift(spec, kind, 2e-3, 0.4),
+                      fine = energyDrift(spec, kind, 1e-3, 0.4);
+    fmt::print(
+        "Model {} bouncing on its stops, RK4: front travel up to {:.1f} mm; energy error {:.3g} J "
+        "at 2 ms, {:.3g} J at 1 ms (ratio {:.1f}), of {:.4g} J\n",
+        vehicleModelName(kind), 1e3 * fine.largest_front_travel, coarse.worst, fine.worst,
+        coarse.worst / fine.worst, fine.initial);
+    EXPECT_GT(fine.largest_front_travel, 0.015) << "the stops were not reached";
+    EXPECT_GT(coarse.worst / fine.worst, 2.0) << "Model " << vehicleModelName(kind);
+    // Against what a front stop holds at the largest travel: tens of joules.
+    const TravelStopSpec& stop = *spec.front.stops.bump;
+    const double held = PchipInterpolant(stop.compression, stop.force)
+                            .integral(fine.largest_front_travel - stop.gap);
+    EXPECT_LT(fine.worst, 1e-3 * held)
+        << "Model " << vehicleModelName(kind) << ", " << held << " J";
   }
 }
 

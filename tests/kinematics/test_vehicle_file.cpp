@@ -126,6 +126,19 @@ std::vector<std::pair<std::string, double>> flatten(const VehicleSpec& s) {
     add(name + ".given", v ? 1.0 : 0.0);
     add(name, v.value_or(0.0));
   };
+  const auto addStops = [&](const std::string& axle, const SuspensionStopsSpec& stops) {
+    for (const auto& [name, stop] : {std::pair{"bump", &stops.bump}, {"rebound", &stops.rebound}}) {
+      const std::string p = axle + ".stops." + name;
+      add(p + ".given", *stop ? 1.0 : 0.0);
+      if (!*stop) continue;
+      add(p + ".gap", (*stop)->gap);
+      add(p + ".damping", (*stop)->damping);
+      for (std::size_t i = 0; i < (*stop)->compression.size(); ++i)
+        add(p + ".point" + std::to_string(i), (*stop)->compression[i]);
+      for (std::size_t i = 0; i < (*stop)->force.size(); ++i)
+        add(p + ".force" + std::to_string(i), (*stop)->force[i]);
+    }
+  };
   for (const Side side : kBothSides) {
     const std::string sn(sideName(side));
     const auto& f = s.front.corner(side);
@@ -152,10 +165,10 @@ std::vector<std::pair<std::string, double>> flatten(const VehicleSpec& s) {
   add("front.spring", s.front.spring.stiffness);
   add("front.damper", s.front.damper.damping);
   add("front.arb", s.front.anti_roll_bar.stiffness);
-  add("front.bump_stop", s.front.bump_stop ? 1.0 : 0.0);
+  addStops("front", s.front.stops);
   add("rear.spring", s.rear.spring.stiffness);
   add("rear.damper", s.rear.damper.damping);
-  add("rear.bump_stop", s.rear.bump_stop ? 1.0 : 0.0);
+  addStops("rear", s.rear.stops);
   add("steering.rack_travel", s.steering.rack_travel);
   add("steering.rack_pinion_gain", s.steering.rack_pinion_gain);
   add("steering.rack_mass", s.steering.rack_mass);
@@ -201,7 +214,12 @@ TEST(VehicleFile, ReferenceLoadsInSI) {
   EXPECT_DOUBLE_EQ(spec.front.lca_rotation_range, 12.0 * kRadiansPerDegree);
   EXPECT_EQ(spec.front.spring.stiffness, 46000.0);
   EXPECT_EQ(spec.front.anti_roll_bar.stiffness, 1800.0);
-  EXPECT_FALSE(spec.front.bump_stop.has_value());
+  ASSERT_TRUE(spec.front.stops.bump && spec.front.stops.rebound && spec.rear.stops.bump);
+  EXPECT_EQ(spec.front.stops.bump->gap, 0.070);
+  EXPECT_EQ(spec.front.stops.rebound->gap, 0.080);
+  EXPECT_EQ(spec.front.stops.bump->compression, (std::vector<double>{0.0, 0.010, 0.020}));
+  EXPECT_EQ(spec.front.stops.bump->force, (std::vector<double>{0.0, 2500.0, 10000.0}));
+  EXPECT_EQ(spec.rear.stops.bump->damping, 1000.0);
   EXPECT_EQ(spec.steering.rack_pinion_gain, 0.008);
 
   expectVec(spec.rear.corner(Side::Left)[RearPoint::UPPER_LINK_A], {-2.62, 0.20, 0.10});

@@ -11,12 +11,14 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "steercal/dynamics/mbs/embedding.hpp"
 #include "steercal/dynamics/vehicle/channels.hpp"
+#include "steercal/dynamics/vehicle/stop_law.hpp"
 #include "steercal/dynamics/vehicle/vehicle_forces.hpp"
 
 namespace steercal::dynamics {
@@ -108,6 +110,47 @@ class AntiRollBarImplementation final : public SimTK::Force::Custom::Implementat
   double twist(const SimTK::State& s) const { return left_.getOneQ(s, 0) + right_.getOneQ(s, 0); }
   SimTK::MobilizedBody left_, right_;
   double stiffness_;
+};
+
+/// One wheel's bump and rebound stops through our stop law (stop_law.hpp), on its travel:
+/// the height of a station on its carrier above design along the chassis's z axis, the force
+/// along that axis on the station and, opposite, on the chassis at the same place.
+class TravelStopsImplementation final : public SimTK::Force::Custom::Implementation {
+ public:
+  TravelStopsImplementation(SimTK::MobilizedBody chassis, SimTK::MobilizedBody carrier,
+                            SimTK::Vec3 station, double design_height,
+                            const SuspensionStopsSpec& spec)
+      : chassis_(chassis), carrier_(carrier), station_(station), design_height_(design_height) {
+    if (spec.bump) bump_.emplace(*spec.bump);
+    if (spec.rebound) rebound_.emplace(*spec.rebound);
+  }
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    const SimTK::Vec3 p = carrier_.findStationLocationInGround(s, station_);
+    const SimTK::Vec3 on_chassis = chassis_.findStationAtGroundPoint(s, p);
+    const SimTK::Vec3 axis = chassis_.getBodyRotation(s).z().asVec3();
+    const double travel = travelAt(s),
+                 rate = ~axis * (carrier_.findStationVelocityInGround(s, station_) -
+                                 chassis_.findStationVelocityInGround(s, on_chassis));
+    const double up = (rebound_ ? rebound_->force(-travel, -rate) : 0.0) -
+                      (bump_ ? bump_->force(travel, rate) : 0.0);
+    carrier_.applyForceToBodyPoint(s, station_, up * axis, body_forces);
+    chassis_.applyForceToBodyPoint(s, on_chassis, -up * axis, body_forces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    const double travel = travelAt(s);
+    return (bump_ ? bump_->energy(travel) : 0.0) + (rebound_ ? rebound_->energy(-travel) : 0.0);
+  }
+
+ private:
+  double travelAt(const SimTK::State& s) const {
+    const SimTK::Vec3 p = carrier_.findStationLocationInGround(s, station_);
+    return chassis_.findStationAtGroundPoint(s, p)[2] - design_height_;
+  }
+  SimTK::MobilizedBody chassis_, carrier_;
+  SimTK::Vec3 station_;
+  double design_height_;
+  std::optional<StopLaw> bump_, rebound_;
 };
 
 /// One wheel for the tyres: its spinning body (a pin on its carrier) and spin axis.
@@ -336,6 +379,9 @@ struct SimbodyModel1::Impl {
       wheels[s] = {wheel, toSimTK(spin_axis), spec.tyres.front};
       lca_u_on_lca[s] = toSimTK(lca_u - lca_b);
       lca_u_design[s] = lca_u;
+      if (spec.front.stops.bump || spec.front.stops.rebound)
+        SimTK::Force::Custom(forces, new TravelStopsImplementation(chassis, lca[s], lca_u_on_lca[s],
+                                                                   lca_u.z(), spec.front.stops));
 
       // Loop closures: the upper ball joint, the tie rod from the rack to the steering arm.
       SimTK::Constraint::Ball(knuckle[s], toSimTK(c[FrontPoint::UCA_U] - lca_u), uca[s],
@@ -372,6 +418,10 @@ struct SimbodyModel1::Impl {
       link(wheel, wheel_name, centre);
       wheels[2 + s] = {wheel, toSimTK(spin_axis), spec.tyres.rear};
       rear_centre_design[s] = centre;
+      if (spec.rear.stops.bump || spec.rear.stops.rebound)
+        SimTK::Force::Custom(
+            forces, new TravelStopsImplementation(chassis, axle, toSimTK(centre - axle_centre),
+                                                  centre.z(), spec.rear.stops));
 
       for (auto [chassis_end, axle_end] :
            {std::pair{RearPoint::LOWER_LINK_C, RearPoint::LOWER_LINK_A},

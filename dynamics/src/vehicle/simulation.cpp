@@ -11,7 +11,9 @@
 #include <utility>
 
 #include "steercal/common/atomic_file.hpp"
+#include "steercal/common/units.hpp"
 #include "steercal/dynamics/vehicle/step_stability.hpp"
+#include "steercal/kinematics/corner_solver.hpp"
 
 namespace steercal::dynamics {
 
@@ -138,6 +140,9 @@ VehicleRun::VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const Vehicl
 void VehicleRun::setUp(const VehicleSpec& spec) {
   const VehicleModel& vehicle = *vehicle_;
   const Maneuver& maneuver = maneuver_;
+  for (Side side : kBothSides) corners_[sideIndex(side)] = makeCornerGeometry(spec, side);
+  lca_rotation_range_ = spec.front.lca_rotation_range;
+  front_stops_ = spec.front.stops;
   if (!(options_.dt > 0.0))
     throw std::invalid_argument(fmt::format("the step must be positive, got {:g} s", options_.dt));
   ForceOptions force_options{options_.longitudinal, std::nullopt};
@@ -214,9 +219,57 @@ void VehicleRun::advance(double until) {
 }
 
 SimulationError VehicleRun::stopped(const std::runtime_error& e) const {
-  return SimulationError(fmt::format("Model {} stopped at t = {:.6g} s: {}; state: {}",
-                                     vehicleModelName(vehicle_->kind), state_.t, e.what(),
+  const std::optional<std::string> reach = cornerBeyondReach();
+  return SimulationError(fmt::format("Model {} stopped at t = {:.6g} s: {}{}; state: {}",
+                                     vehicleModelName(vehicle_->kind), state_.t,
+                                     reach ? *reach + "; " : "", e.what(),
                                      stateText(state_, system_.independent()).c_str()));
+}
+
+namespace {
+
+/// What most likely took a corner beyond its linkage's reach, from its travel.
+std::string likelyCause(double travel, const SuspensionStopsSpec& stops) {
+  const bool rebound = travel < 0.0;
+  const std::optional<TravelStopSpec>& stop = rebound ? stops.rebound : stops.bump;
+  const std::string key = rebound ? "front.stops.rebound" : "front.stops.bump";
+  const std::string motion = rebound ? "drooped" : "rose";
+  if (!stop)
+    return fmt::format(
+        "the wheel {} further than its linkage allows, and nothing stops it: give the car a "
+        "{} stop ({}), or stiffer springs",
+        motion, rebound ? "rebound" : "bump", key);
+  return fmt::format(
+      "the wheel {} beyond its {} stop (gap {:.4g} m), which was too far or too soft to hold "
+      "it: a smaller {}.gap or a stiffer {}.force, or stiffer springs",
+      motion, rebound ? "rebound" : "bump", stop->gap, key, key);
+}
+
+}  // namespace
+
+std::optional<std::string> VehicleRun::cornerBeyondReach() const {
+  const VehicleModel& v = *vehicle_;
+  const double rack = system_.coordinates()[v.coordinate(VehicleCoordinate::Rack)];
+  for (Side side : kBothSides) {
+    const Eigen::Index k = v.independentIndex(lcaAngle(side));
+    for (double ahead : {0.0, options_.dt}) {
+      const double angle = state_.q[k] + ahead * state_.qd[k], travel = v.wheelHeight(side, angle);
+      CornerSolver solver(corners_[sideIndex(side)]);
+      const CornerPose<double> pose = solver.solve(rack, travel);
+      if (pose.ok()) continue;
+      // The LCA angle's sign for bump is the side's: positive on the left.
+      const double bump_angle = side == Side::Left ? angle : -angle;
+      return fmt::format(
+          "the front {} corner is at the edge of its linkage's reach{}: wheel travel z = {:.4g} m "
+          "(LCA angle {:.3g} deg of bump, its range ±{:.3g} deg), rack r = {:.4g} m: {}; likely "
+          "cause: {}",
+          sideName(side), ahead > 0.0 ? " a step ahead" : "", travel,
+          bump_angle / kRadiansPerDegree, lca_rotation_range_ / kRadiansPerDegree, rack,
+          pose.reason.empty() ? std::string(statusWord(pose.status)) : pose.reason,
+          likelyCause(travel, front_stops_));
+    }
+  }
+  return std::nullopt;
 }
 
 std::vector<double> VehicleRun::channels() {

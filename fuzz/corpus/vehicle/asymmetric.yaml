@@ -25,7 +25,9 @@ front:
   spring: {stiffness: 46000}
   damper: {damping: 4000}
   anti_roll_bar: {stiffness: 1800}
-  bump_stop: {clearance: 0.06, stiffness: 200000}
+  stops:
+    bump: {gap: 0.06, compression: [0, 0.01, 0.02], force: [0, 2000, 9000], damping: 900}
+    rebound: {gap: 0.09, compression: [0, 0.015], force: [0, 5000], damping: 0}
 steering:
   rack_travel: 0.0745
   rack_pinion_gain: 0.008
@@ -49,7 +51,8 @@ rear:
   upper_link_length: 0.36851
   spring: {stiffness: 32000}
   damper: {damping: 3200}
-  bump_stop: {clearance: 0.08, stiffness: 150000}
+  stops:
+    rebound: {gap: 0.07, compression: [0, 0.005, 0.01, 0.03], force: [0, 500, 2500, 12000], damping: 1200}
 bodies:
   chassis:   {mass: 1280, cg: [-1.20, 0.00,  0.25], inertia: {ixx: 480, iyy: 1950, izz: 2150, ixz: -40}}
   lca:       {mass: 4.5,  cg: [-0.02, 0.52, -0.11], inertia: {ixx: 0.05, iyy: 0.03, izz: 0.07, ixy: 0.001}}

@@ -38,7 +38,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:42:1", "steering.rack_mass: got nothing (key missing)", "a number in kg"]
+  stderr: ["v.yaml:45:1", "steering.rack_mass: got nothing (key missing)", "a number in kg"]
 
 - name: vehicle_duplicate_key
   derive:
@@ -47,7 +47,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:46:3", "steering.rack_mass: got a duplicate key", "each key once"]
+  stderr: ["v.yaml:49:3", "steering.rack_mass: got a duplicate key", "each key once"]
 
 - name: vehicle_second_document
   derive:
@@ -75,7 +75,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:43:16", "steering.rack_travel: got 74.5mm", "expected a number in m"]
+  stderr: ["v.yaml:46:16", "steering.rack_travel: got 74.5mm", "expected a number in m"]
 
 - name: vehicle_non_numeric_value
   derive:
@@ -84,7 +84,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:43:16", "steering.rack_travel: got abc", "a number in m"]
+  stderr: ["v.yaml:46:16", "steering.rack_travel: got abc", "a number in m"]
 
 - name: vehicle_quoted_number
   derive:
@@ -102,7 +102,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:68:21", "bodies.chassis.mass: got .nan", "a finite number in kg"]
+  stderr: ["v.yaml:74:21", "bodies.chassis.mass: got .nan", "a finite number in kg"]
 
 - name: vehicle_infinity
   derive:
@@ -127,7 +127,7 @@
     - {from: "@DATA@/vehicles/reference.yaml", replace: ["mass: 1280,", "mass: 1e400,"], to: "@WORK@/v.yaml"}
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:68:21", "bodies.chassis.mass: got 1e400", "a finite number in kg"]
+  stderr: ["v.yaml:74:21", "bodies.chassis.mass: got 1e400", "a finite number in kg"]
 
 # Plausible ranges
 - name: vehicle_mass_1e300
@@ -135,7 +135,7 @@
     - {from: "@DATA@/vehicles/reference.yaml", replace: ["mass: 1280,", "mass: 1e300,"], to: "@WORK@/v.yaml"}
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:68:21", "bodies.chassis.mass: got 1e+300 kg", "from 20 kg to 100000 kg"]
+  stderr: ["v.yaml:74:21", "bodies.chassis.mass: got 1e+300 kg", "from 20 kg to 100000 kg"]
 
 - name: vehicle_spring_1e308
   derive:
@@ -151,7 +151,7 @@
     - {from: "@DATA@/vehicles/reference.yaml", replace: ["mass: 14,", "mass: -14,"], to: "@WORK@/v.yaml"}
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:71:21", "bodies.knuckle.mass: got -14 kg", "from 0.01 kg to 1000 kg"]
+  stderr: ["v.yaml:77:21", "bodies.knuckle.mass: got -14 kg", "from 0.01 kg to 1000 kg"]
 
 # A gain typed in mm/rad.
 - name: vehicle_rack_gain_in_mm_per_rad
@@ -161,7 +161,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:44:21", "steering.rack_pinion_gain: got 8 m/rad", "from 0.001 m/rad to 0.1 m/rad"]
+  stderr: ["v.yaml:47:21", "steering.rack_pinion_gain: got 8 m/rad", "from 0.001 m/rad to 0.1 m/rad"]
 
 - name: vehicle_radius_of_gyration_too_large
   derive:
@@ -170,7 +170,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:71:62", "bodies.knuckle.inertia", "radii of gyration 26.7261", "from 0.001 to 10 m"]
+  stderr: ["v.yaml:77:62", "bodies.knuckle.inertia", "radii of gyration 26.7261", "from 0.001 to 10 m"]
 
 - name: vehicle_tyre_friction_of_30
   derive:
@@ -180,7 +180,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:84:27", "tyres.front.friction_coefficient: got 30", "from 0.05 to 3"]
+  stderr: ["v.yaml:90:27", "tyres.front.friction_coefficient: got 30", "from 0.05 to 3"]
 
 - name: vehicle_point_at_1e200
   derive:
@@ -235,7 +235,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:54:19", "rear.hardpoints.LOWER_LINK_A", "on its own side of the car"]
+  stderr: ["v.yaml:57:19", "rear.hardpoints.LOWER_LINK_A", "on its own side of the car"]
 
 # LCA_U + 3 (UCA_U - LCA_U): on the kingpin axis, inboard of TIEROD_U.
 - name: vehicle_tie_rod_on_the_kingpin_axis
@@ -310,7 +310,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:69:62", "bodies.lca.inertia: got principal moments (-0.0604988, 0.07, 0.140499)", "positive-definite"]
+  stderr: ["v.yaml:75:62", "bodies.lca.inertia: got principal moments (-0.0604988, 0.07, 0.140499)", "positive-definite"]
 
 - name: vehicle_inertia_triangle_inequality
   derive:
@@ -319,7 +319,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:70:62", "bodies.uca.inertia: got principal moments (0.01, 0.02, 0.05)", "triangle inequality"]
+  stderr: ["v.yaml:76:62", "bodies.uca.inertia: got principal moments (0.01, 0.02, 0.05)", "triangle inequality"]
 
 - name: vehicle_wheel_inertia_triangle_inequality
   derive:
@@ -328,7 +328,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:73:66", "bodies.front_wheel.transverse_inertia: got 0.4", "2·transverse >= spin"]
+  stderr: ["v.yaml:79:66", "bodies.front_wheel.transverse_inertia: got 0.4", "2·transverse >= spin"]
 
 # The file itself
 - name: vehicle_alias_bomb
@@ -353,7 +353,7 @@
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
   timeout: 10
-  stderr: ["v.yaml:43:", "YAML syntax: got sequences and maps nested more than 499 deep"]
+  stderr: ["v.yaml:46:", "YAML syntax: got sequences and maps nested more than 499 deep"]
 
 - name: vehicle_directory
   args: [check, --vehicle, "@WORK@"]
@@ -387,7 +387,7 @@
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
   timeout: 10
-  stderr: ["v.yaml: 17005038 bytes, more than the 16777216"]
+  stderr: ["v.yaml: 17005600 bytes, more than the 16777216"]
 
 # Through the other commands: the same message, and no output written.
 - name: vehicle_bad_in_sweep_writes_nothing
@@ -412,3 +412,49 @@
   args: [pipeline, --vehicle, "@WORK@/v.yaml", --out, "@OUT@"]
   exit: 1
   stderr: ["stage 'check' failed", "bodies.chassis.mass: got 1e+300 kg", "command: steercal check"]
+
+# The stops: the former bump_stop, and tables that are not a stop's.
+- name: vehicle_former_bump_stop
+  derive:
+    - from: "@DATA@/vehicles/reference.yaml"
+      replace: ["anti_roll_bar: {stiffness: 1800}", "anti_roll_bar: {stiffness: 1800}\n  bump_stop: {clearance: 0.06, stiffness: 200000}"]
+      to: "@WORK@/v.yaml"
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["v.yaml:41:14", "front.bump_stop", "stops: {bump: {gap, compression, force, damping}", "bump_stop on the spring's length was replaced"]
+
+- name: vehicle_stop_table_not_from_contact
+  derive:
+    - from: "@DATA@/vehicles/reference.yaml"
+      replace: ["at LCA_U (docs/forces.md)\n    bump:    {gap: 0.070, compression: [0,", "at LCA_U (docs/forces.md)\n    bump:    {gap: 0.070, compression: [0.005,"]
+      to: "@WORK@/v.yaml"
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["front.stops.bump.compression: got 0.005 m", "the table starts at contact: compression 0 m with force 0 N"]
+
+- name: vehicle_stop_force_falls
+  derive:
+    - from: "@DATA@/vehicles/reference.yaml"
+      replace: ["force: [0, 2500, 10000], damping: 1000}\n\nsteering", "force: [0, 2500, 1000], damping: 1000}\n\nsteering"]
+      to: "@WORK@/v.yaml"
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["front.stops.rebound.force[2]: got 1000 N", "not below the one before"]
+
+- name: vehicle_stop_table_lengths_differ
+  derive:
+    - from: "@DATA@/vehicles/reference.yaml"
+      replace: ["compression: [0, 0.010, 0.020], force: [0, 2500, 10000], damping: 1000}\n\nsteering", "compression: [0, 0.010, 0.020], force: [0, 2500], damping: 1000}\n\nsteering"]
+      to: "@WORK@/v.yaml"
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["front.stops.rebound.force: got 2 values", "one force per compression (3)"]
+
+- name: vehicle_stop_gap_negative
+  derive:
+    - from: "@DATA@/vehicles/reference.yaml"
+      replace: ["wheel-centre travel (docs/forces.md)\n    bump:    {gap: 0.070,", "wheel-centre travel (docs/forces.md)\n    bump:    {gap: -0.070,"]
+      to: "@WORK@/v.yaml"
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["rear.stops.bump.gap: got -0.07 m", "0 to 0.5 m"]

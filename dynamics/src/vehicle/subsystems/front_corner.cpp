@@ -19,6 +19,8 @@ int addLca(VehicleBuild& build, Side side, const std::vector<RigidBodySpec>& par
   build.name(v.lca[s], std::array{lcaAngle(side)});
   v.attachments.front_spring_top[s] = {v.chassis, c[FrontPoint::SPRING_C]};
   v.attachments.front_spring_bottom[s] = {v.lca[s], c[FrontPoint::SPRING_A] - lca_b};
+  v.attachments.travel_point[static_cast<std::size_t>(frontWheel(side))] = {
+      v.lca[s], c[FrontPoint::LCA_U] - lca_b};
   return v.lca[s];
 }
 

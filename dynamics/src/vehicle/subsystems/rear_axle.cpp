@@ -46,6 +46,8 @@ void addRearAxle(VehicleBuild& build) {
     v.attachments.rear_spring_bottom[s] = {v.rear_axle, c[RearPoint::SPRING_A] - axle_centre};
     v.attachments.rear_damper_top[s] = {v.chassis, c[RearPoint::SHOCK_C]};
     v.attachments.rear_damper_bottom[s] = {v.rear_axle, c[RearPoint::SHOCK_A] - axle_centre};
+    v.attachments.travel_point[static_cast<std::size_t>(rearWheel(side))] = {v.rear_axle,
+                                                                             centre - axle_centre};
   }
 }
 

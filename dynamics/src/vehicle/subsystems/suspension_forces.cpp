@@ -1,5 +1,9 @@
 #include "suspension_forces.hpp"
 
+#include <optional>
+
+#include "steercal/dynamics/vehicle/stop_law.hpp"
+
 namespace steercal::dynamics {
 namespace {
 
@@ -7,36 +11,52 @@ double length(const VehicleModel& vehicle, const BodyPoint& a, const BodyPoint& 
   return (vehicle.designPosition(a) - vehicle.designPosition(b)).norm();
 }
 
-/// A one-sided spring along a coil-over or rear spring: it pushes the ends apart by
-/// k·(compression − clearance) once the element is compressed beyond `clearance` from its
-/// design length.
-class BumpStop final : public ForceElement<double> {
+/// A wheel's bump and rebound stops (docs/forces.md): on its travel s, the height of
+/// `point` above its design height along the chassis's z axis. Beyond a gap the stop pushes
+/// the point and the chassis apart (bump) or together (rebound), along the chassis's z axis
+/// and through the point, so that its power is exactly force · ṡ and its energy ∫ force ds.
+class TravelStops final : public ForceElement<double> {
  public:
-  BumpStop(BodyPoint top, BodyPoint bottom, double design_length, const BumpStopSpec& spec)
-      : top_(top), bottom_(bottom), design_length_(design_length), spec_(spec) {}
+  TravelStops(int chassis, BodyPoint point, double design_height, const SuspensionStopsSpec& spec)
+      : chassis_(chassis), point_(point), design_height_(design_height) {
+    if (spec.bump) bump_.emplace(*spec.bump);
+    if (spec.rebound) rebound_.emplace(*spec.rebound);
+  }
   void apply(const ForceInput<double>& in, ForceOutput<double>& out) const override {
-    Vec3 pa, va, pb, vb;
-    pointPositionVelocity(in.bodies, top_, pa, va);
-    pointPositionVelocity(in.bodies, bottom_, pb, vb);
-    const Vec3 d = pb - pa;
-    const double penetration = design_length_ - d.norm() - spec_.clearance;
-    if (penetration <= 0.0) return;
-    const Vec3 push = spec_.stiffness * penetration * d.normalized();  // on the bottom end
-    addPointForce(in.model, in.bodies, bottom_, Vector3<double>(push), out.loads);
-    addPointForce(in.model, in.bodies, top_, Vector3<double>(-push), out.loads);
+    const Travel t = travel(in);
+    // Upwards on the point in rebound, downwards in bump.
+    const double up = (rebound_ ? rebound_->force(-t.s, -t.rate) : 0.0) -
+                      (bump_ ? bump_->force(t.s, t.rate) : 0.0);
+    if (up == 0.0) return;
+    const BodyMotion<double>& c = in.bodies[static_cast<std::size_t>(chassis_)];
+    const Vec3 force = up * t.axis;
+    addPointForce(in.model, in.bodies, point_, Vector3<double>(force), out.loads);
+    const BodyPoint on_chassis{chassis_, c.rotation.transpose() * (t.position - c.origin)};
+    addPointForce(in.model, in.bodies, on_chassis, Vector3<double>(-force), out.loads);
   }
   double potentialEnergy(const ForceInput<double>& in) const override {
-    Vec3 pa, va, pb, vb;
-    pointPositionVelocity(in.bodies, top_, pa, va);
-    pointPositionVelocity(in.bodies, bottom_, pb, vb);
-    const double penetration = design_length_ - (pb - pa).norm() - spec_.clearance;
-    return penetration > 0.0 ? 0.5 * spec_.stiffness * penetration * penetration : 0.0;
+    const double s = travel(in).s;
+    return (bump_ ? bump_->energy(s) : 0.0) + (rebound_ ? rebound_->energy(-s) : 0.0);
   }
 
  private:
-  BodyPoint top_, bottom_;
-  double design_length_;
-  BumpStopSpec spec_;
+  struct Travel {
+    Vec3 position, axis;
+    double s, rate;
+  };
+  Travel travel(const ForceInput<double>& in) const {
+    const BodyMotion<double>& c = in.bodies[static_cast<std::size_t>(chassis_)];
+    Vec3 p, v;
+    pointPositionVelocity(in.bodies, point_, p, v);
+    const Vec3 axis = c.rotation.col(2);
+    const Vec3 chassis_velocity = c.velocity + c.omega.cross(p - c.origin);
+    return {p, axis, axis.dot(p - c.origin) - design_height_, axis.dot(v - chassis_velocity)};
+  }
+
+  int chassis_;
+  BodyPoint point_;
+  double design_height_;
+  std::optional<StopLaw> bump_, rebound_;
 };
 
 }  // namespace
@@ -56,18 +76,15 @@ void addSuspensionForces(const VehicleSpec& spec, const VehicleModel& vehicle,
         at.rear_damper_top[s], at.rear_damper_bottom[s], 0.0, spec.rear.damper.damping,
         length(vehicle, at.rear_damper_top[s], at.rear_damper_bottom[s])));
   }
-  // Bump stops, where the vehicle file has them: on the coil-over length at the front, on
-  // the spring length at the rear.
-  for (std::size_t k = 0; k < 2; ++k) {
-    if (spec.front.bump_stop)
-      elements.push_back(std::make_shared<BumpStop>(
-          at.front_spring_top[k], at.front_spring_bottom[k],
-          length(vehicle, at.front_spring_top[k], at.front_spring_bottom[k]),
-          *spec.front.bump_stop));
-    if (spec.rear.bump_stop)
-      elements.push_back(std::make_shared<BumpStop>(
-          at.rear_spring_top[k], at.rear_spring_bottom[k],
-          length(vehicle, at.rear_spring_top[k], at.rear_spring_bottom[k]), *spec.rear.bump_stop));
+  // The stops, where the vehicle file has them, at each wheel's travel point.
+  for (WheelPosition w : kWheelPositions) {
+    const bool front = w == WheelPosition::FrontLeft || w == WheelPosition::FrontRight;
+    const SuspensionStopsSpec& stops = front ? spec.front.stops : spec.rear.stops;
+    if (!stops.bump && !stops.rebound) continue;
+    const BodyPoint& point = at.travel_point[static_cast<std::size_t>(w)];
+    const double design_height = vehicle.designPosition(point).z() -
+                                 vehicle.designPosition({vehicle.chassis, Vec3::Zero()}).z();
+    elements.push_back(std::make_shared<TravelStops>(vehicle.chassis, point, design_height, stops));
   }
   // The bar twists with the difference of the two sides' bump travel; bump is a positive
   // left and a negative right LCA angle, so Δ = θ_L + θ_R.

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "steercal/common/enum_names.hpp"
 
@@ -126,9 +127,19 @@ struct AntiRollBarSpec {
   double stiffness = 0.0;  // N·m/rad on the difference of the two LCA angles
 };
 
-struct BumpStopSpec {
-  double clearance = 0.0;  // m of compression from design before contact
-  double stiffness = 0.0;  // N/m once in contact
+/// A bump or rebound stop on one wheel's travel from design (docs/forces.md): no force
+/// until the travel passes `gap`, then the force of the table, interpolated monotonically
+/// in the compression beyond the gap, plus damping.
+struct TravelStopSpec {
+  double gap = 0.0;                 // m of wheel travel from design before contact
+  std::vector<double> compression;  // m beyond the gap: 0 first, then increasing
+  std::vector<double> force;        // N at each compression: 0 first, then non-decreasing
+  double damping = 0.0;             // N·s/m once 1 mm in contact
+};
+
+/// The stops of an axle, the same at both wheels; either may be absent.
+struct SuspensionStopsSpec {
+  std::optional<TravelStopSpec> bump, rebound;
 };
 
 struct TyreSpec {
@@ -157,7 +168,7 @@ struct FrontSuspensionSpec {
   SpringSpec spring;
   DamperSpec damper;
   AntiRollBarSpec anti_roll_bar;
-  std::optional<BumpStopSpec> bump_stop;
+  SuspensionStopsSpec stops;
   const FrontCornerSpec& corner(Side side) const { return corners[side == Side::Left ? 0 : 1]; }
 };
 
@@ -165,7 +176,7 @@ struct RearSuspensionSpec {
   std::array<RearCornerSpec, 2> corners;  // indexed by Side
   SpringSpec spring;
   DamperSpec damper;
-  std::optional<BumpStopSpec> bump_stop;
+  SuspensionStopsSpec stops;
   const RearCornerSpec& corner(Side side) const { return corners[side == Side::Left ? 0 : 1]; }
 };
 

@@ -19,6 +19,7 @@
 #include "steercal/dynamics/vehicle/channels.hpp"
 #include "steercal/dynamics/vehicle/maneuver.hpp"
 #include "steercal/dynamics/vehicle/static_equilibrium.hpp"
+#include "steercal/kinematics/corner_geometry.hpp"
 
 namespace steercal::dynamics {
 
@@ -142,8 +143,12 @@ class VehicleRun {
  private:
   /// The forces, the initial state and the first evaluation, after the members are built.
   void setUp(const VehicleSpec& spec);
-  /// A core error (Newton, a singular B_d) as a SimulationError with the time and the state.
+  /// A core error (Newton, a singular B_d) as a SimulationError with the time and the state,
+  /// and, when a front corner is at the edge of its linkage's reach, which and why.
   SimulationError stopped(const std::runtime_error& e) const;
+  /// The first front corner whose linkage cannot be assembled at the state, or at the state
+  /// a step ahead at its rates: what, where, and the likely cause.
+  std::optional<std::string> cornerBeyondReach() const;
 
   Maneuver maneuver_;
   SimulationOptions options_;
@@ -160,6 +165,10 @@ class VehicleRun {
   FixedStepMethod method_ = FixedStepMethod::RungeKutta4;
   long steps_ = 0;  // full fixed steps taken
   Eigen::VectorXd qdd_;
+  // For cornerBeyondReach: the front corners' linkages, the LCA's range and the stops.
+  std::array<CornerGeometry, 2> corners_;
+  double lca_rotation_range_ = 0.0;
+  SuspensionStopsSpec front_stops_;
 };
 
 /// Runs `kind` built from `spec` through `maneuver`. Model 4 needs both front wheels'

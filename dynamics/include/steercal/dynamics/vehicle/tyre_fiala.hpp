@@ -44,9 +44,10 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   using std::sin;
   using std::sqrt;
   using std::tan;
-  constexpr double kRestSpeed = 0.1;       // m/s, smoothing of sign(v_x)
-  constexpr double kMinSlipSpeed = 1.0;    // m/s, floor of the slip ratio's denominator
-  constexpr double kSlipAngleSpeed = 0.5;  // m/s, v_α
+  constexpr double kRestSpeed = 0.1;             // m/s, smoothing of sign(v_x)
+  constexpr double kMinSlipSpeed = 1.0;          // m/s, floor of the slip ratio's denominator
+  constexpr double kSlipAngleSpeed = 0.5;        // m/s, v_α
+  constexpr double kContactDampingDepth = 1e-3;  // m
   const Vector3<T> n = Vector3<T>::UnitZ();
   TyreForces<T> f;
   f.centre = centre;
@@ -67,7 +68,12 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   f.camber = atan2(-s.dot(n), sqrt(T(1.0) - s.dot(n) * s.dot(n)));
   if (!(f.deflection > T(0.0))) return f;  // in the air
   const T penetration_rate = -v.dot(n);
-  f.fz = T(spec.vertical_stiffness) * f.deflection + T(spec.vertical_damping) * penetration_rate;
+  // The damping rises over the first millimetre of deflection, so that a wheel that lifted
+  // off lands without a step in force (docs/forces.md).
+  const T damping_share =
+      f.deflection < T(kContactDampingDepth) ? f.deflection / T(kContactDampingDepth) : T(1.0);
+  f.fz = T(spec.vertical_stiffness) * f.deflection +
+         T(spec.vertical_damping) * damping_share * penetration_rate;
   if (!(f.fz > T(0.0))) {
     f.fz = T(0.0);
     return f;

@@ -76,6 +76,9 @@ struct SuspensionAttachments {
   std::array<BodyPoint, 2> front_spring_top, front_spring_bottom;  // by side
   std::array<BodyPoint, 2> rear_spring_top, rear_spring_bottom;
   std::array<BodyPoint, 2> rear_damper_top, rear_damper_bottom;
+  /// Where each wheel's travel is measured, as the travel channels measure it (the stops
+  /// act there): LCA_U on the LCA at the front, the wheel centre at the rear. By WheelPosition.
+  std::array<BodyPoint, 4> travel_point;
 };
 
 /// The layout of a vehicle model's exogenous inputs u (evaluation_inputs.hpp), which every
