@@ -401,6 +401,11 @@ std::vector<ValidationProblem> checkRearCorner(const RearCornerSpec& corner, Sid
 
 /// A stop's table: (0, 0) first, compressions increasing, forces not decreasing, some force.
 void checkStopTable(Checks& checks, const std::string& path, const TravelStopSpec& stop) {
+  if (stop.compression.size() < 2) {
+    checks.add(path + ".compression", std::to_string(stop.compression.size()) + " values",
+               "a table of two or more points");
+    return;
+  }
   if (stop.compression.size() != stop.force.size()) {
     checks.add(path + ".force", std::to_string(stop.force.size()) + " values",
                "one force per compression (" + std::to_string(stop.compression.size()) + ")");

@@ -110,8 +110,10 @@ TEST(Model4k, FitsReproduceTheKinematicsBetweenTheirSamples) {
   }
 }
 
-const char* const kAllChannels[] = {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad",
-                                    "sideslip_rad"};
+// The steering drive's force on the rack too: in Model 4k it comes out of Kane's equations
+// through the wheel carriers' Jacobian in r, in Model 1 through the tie rods.
+const char* const kAllChannels[] = {"ay_mps2",  "yaw_rate_radps", "roll_rate_radps",
+                                    "roll_rad", "sideslip_rad",   "rack_force_n"};
 
 TEST(Model4k, UntunedFollowsModel1WithinOnePercentOnEveryManeuverAndCar) {
   SimulationOptions options;

@@ -68,7 +68,8 @@ TEST(SimbodyVehicle, Model1AgreesOnTheReferenceManeuver) {
     std::printf("%-18s %12.4g %12.4g %11.2e\n", channel.c_str(), e.rms, e.peak,
                 e.peak > 0.0 ? e.relative() : 0.0);
   }
-  for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps"}) {
+  // The steering drive's force on the rack too: what the driver feels (issue 15's 1 %).
+  for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "rack_force_n"}) {
     const auto e = channelError(ours.column(channel), peer.column(channel));
     EXPECT_LT(e.relative(), 0.01) << channel << ": RMS error " << e.rms << " against a peak of "
                                   << e.peak;

@@ -568,8 +568,8 @@ TEST(Symmetry, LeftAndRightStepSteersMirror) {
   options.output_interval = 0.02;
   const SimulationResult a = simulate(referenceCar(), VehicleModelKind::Model1, left, options);
   const SimulationResult b = simulate(referenceCar(), VehicleModelKind::Model1, right, options);
-  for (const char* channel :
-       {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad", "sideslip_rad"}) {
+  for (const char* channel : {"ay_mps2", "yaw_rate_radps", "roll_rate_radps", "roll_rad",
+                              "sideslip_rad", "rack_force_n", "steering_wheel_torque_nm"}) {
     const std::vector<double> va = a.column(channel), vb = b.column(channel);
     double worst = 0.0, peak = 0.0;
     for (std::size_t i = 0; i < va.size(); ++i) {

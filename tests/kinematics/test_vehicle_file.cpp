@@ -304,6 +304,19 @@ TEST(ValidateVehicle, RightSideOnlyProblemsOfABuiltSpec) {
   EXPECT_EQ(problems[1].value, "-1 kg");
 }
 
+// A built spec's stops are checked as a file's are, an empty table included.
+TEST(ValidateVehicle, StopsOfABuiltSpec) {
+  VehicleSpec spec = loadVehicleFile(kVehicles + "reference.yaml");
+  spec.front.stops.bump->compression.clear();
+  spec.rear.stops.rebound->force = {0.0, 3000.0, 2000.0};
+  const auto problems = validateVehicle(spec);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0].field, "front.stops.bump.compression");
+  EXPECT_EQ(problems[0].rule, "a table of two or more points");
+  EXPECT_EQ(problems[1].field, "rear.stops.rebound.force[2]");
+  EXPECT_EQ(problems[1].value, "2000 N");
+}
+
 // ---- malformed files ------------------------------------------------------------------
 
 TEST(VehicleFileErrors, MissingFieldPointsAtItsParent) {

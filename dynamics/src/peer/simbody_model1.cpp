@@ -621,6 +621,16 @@ struct SimbodyModel1::Impl {
       const SimTK::Vec3 p = ~r * (wheels[2 + k].body.getBodyOriginLocation(s) - origin);
       sample.travel_m[2 + k] = p[2] - rear_centre_design[k].z();
     }
+    // The force that prescribes the rack's Motion (the stage is Acceleration here). Simbody's
+    // prescribed-motion multipliers τ enter its equations as M·u̇ + τ = f, as its constraint
+    // multipliers do, so the force the Motion applies is −τ.
+    SimTK::Vector motion_forces;
+    matter.findMotionForces(s, motion_forces);
+    const double gain = spec.steering.rack_pinion_gain;
+    sample.rack_force_n = -rack.getOneFromUPartition(s, 0, motion_forces);
+    sample.steering_wheel_angle_rad = sample.rack_m / gain;
+    sample.steering_wheel_torque_nm = sample.rack_force_n * gain;
+    sample.pinion_angle_rad = pinion.getOneQ(s, 0);
     return channelRow(sample);
   }
 };

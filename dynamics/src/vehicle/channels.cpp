@@ -70,6 +70,20 @@ constexpr std::array<Channel, kChannelCount> kChannels = {{
     {"travel_fr_m", "m", kFrontTravel, travel<1>},
     {"travel_rl_m", "m", kRearTravel, travel<2>},
     {"travel_rr_m", "m", kRearTravel, travel<3>},
+    {"rack_force_n", "N",
+     "the steering drive's force on the rack along +y (left): what holds the rack on its "
+     "prescribed motion against the tie rods and its own inertia",
+     [](const Sample& s) { return s.rack_force_n; }},
+    {"steering_wheel_angle_rad", "rad",
+     "steering-wheel angle, positive to the left: r over the rack–pinion gain",
+     [](const Sample& s) { return s.steering_wheel_angle_rad; }},
+    {"steering_wheel_torque_nm", "N·m",
+     "the torque the driver applies to the steering wheel to hold its motion (the rack force "
+     "through the gear), positive to the left",
+     [](const Sample& s) { return s.steering_wheel_torque_nm; }},
+    {"pinion_angle_rad", "rad",
+     "pinion angle, positive to the left; the steering wheel's while the column is rigid",
+     [](const Sample& s) { return s.pinion_angle_rad; }},
 }};
 
 }  // namespace

@@ -32,6 +32,30 @@ std::vector<double> SimulationResult::column(const std::string& name) const {
   throw std::out_of_range("no output channel named '" + name + "'");
 }
 
+/// The steering system in angle mode (docs/vehicle-models.md): the rack's driving constraint
+/// is the model's last, and its multiplier the drive's force on the rack. A model without
+/// Model 1's pinion body adds the pinion's own reaction, I·(θ̈ + α·x̂)/c about its
+/// longitudinal axis, so that every model's force holds the same parts in motion.
+void steeringChannels(const VehicleModel& vehicle, const Embedding<double>& system,
+                      const Eigen::VectorXd& qdd, ChannelSample& sample) {
+  const int driver = vehicle.model.constraintEquationCount() - 1;
+  const int rack = vehicle.coordinate(VehicleCoordinate::Rack);
+  const double c = vehicle.rack_pinion_gain;
+  sample.rack_force_n =
+      system.constraintValues().B(driver, rack) * system.constraintMultipliers(qdd)[driver];
+  sample.steering_wheel_angle_rad = sample.rack_m / c;
+  if (vehicle.coordinates.has(VehicleCoordinate::Pinion)) {
+    sample.pinion_angle_rad = system.coordinates()[vehicle.coordinate(VehicleCoordinate::Pinion)];
+  } else {
+    const BodyMotion<double>& chassis = system.bodies()[static_cast<std::size_t>(vehicle.chassis)];
+    const double roll_acceleration =
+        chassis.rotation.col(0).dot(chassis.W * qdd + chassis.alpha_bias);
+    sample.rack_force_n += vehicle.pinion_polar_inertia * (qdd[rack] / c + roll_acceleration) / c;
+    sample.pinion_angle_rad = sample.steering_wheel_angle_rad;
+  }
+  sample.steering_wheel_torque_nm = sample.rack_force_n * c;
+}
+
 /// One output row at the system's last evaluation.
 std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces,
                                     const Embedding<double>& system,
@@ -78,6 +102,7 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
   for (Side side : kBothSides)
     sample.travel_m[sideIndex(side)] =
         vehicle.wheelHeight(side, q[vehicle.coordinate(lcaAngle(side))]);
+  steeringChannels(vehicle, system, qdd, sample);
   const Vec3 origin = bodies[static_cast<std::size_t>(vehicle.chassis)].origin;
   for (std::size_t k = 2; k < 4; ++k) {
     const WheelIndices& w = vehicle.wheels[k];

@@ -5,6 +5,8 @@ namespace steercal::dynamics {
 void addSteering(VehicleBuild& build) {
   const SteeringSpec& steering = build.spec.steering;
   VehicleModel& v = build.vehicle;
+  v.rack_pinion_gain = steering.rack_pinion_gain;
+  v.pinion_polar_inertia = steering.pinion_polar_inertia;
   if (build.recipe.pinion) {
     // The pinion and column turn about a longitudinal axis; only their polar inertia counts.
     const Vec3 axis = Vec3::UnitX();

@@ -152,6 +152,11 @@ class EmbeddingModel {
   /// Kane's a and f − b q̇ in all n coordinates at the Data's last motion and loads (the
   /// embedded equations are assembled without them; for inspection and checks, allocating).
   std::pair<MatrixX<T>, VectorX<T>> fullKane(const EmbeddingData<T>& data) const;
+  /// The constraint multipliers λ at the Data's last evaluation, given all of q̈: with
+  /// a·q̈ = f − b q̇ + Bᵀλ, from the dependent coordinates' rows, B_dᵀ·λ = a_d·q̈ − (f − b q̇)_d.
+  /// Constraint k's generalized force is B_kᵀ·λ_k; a driving constraint's λ is the drive's
+  /// force on its coordinate. For outputs (allocating).
+  VectorX<T> constraintMultipliers(const EmbeddingData<T>& data, const VectorX<T>& qdd) const;
 
   /// Positions of the decoupled coordinates in the Data's independent set; each must be in
   /// it.
@@ -240,6 +245,9 @@ class Embedding {
   }
   void fullAccelerations(const VectorX<T>& qdd_independent, VectorX<T>& out) const {
     model_.fullAccelerations(data_, qdd_independent, out);
+  }
+  VectorX<T> constraintMultipliers(const VectorX<T>& qdd) const {
+    return model_.constraintMultipliers(data_, qdd);
   }
   MatrixX<T> massMatrix() const { return model_.fullKane(data_).first; }
   VectorX<T> kaneRightHandSide() const { return model_.fullKane(data_).second; }

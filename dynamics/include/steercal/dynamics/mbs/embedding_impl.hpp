@@ -233,6 +233,22 @@ std::pair<MatrixX<T>, VectorX<T>> EmbeddingModel<T>::fullKane(const EmbeddingDat
 }
 
 template <typename T>
+VectorX<T> EmbeddingModel<T>::constraintMultipliers(const EmbeddingData<T>& data,
+                                                    const VectorX<T>& qdd) const {
+  const auto [a, f] = fullKane(data);
+  const VectorX<T> residual = a * qdd - f;
+  const auto m = static_cast<Eigen::Index>(data.dependent.size());
+  MatrixX<T> b_d_transposed(m, m);
+  VectorX<T> residual_d(m);
+  for (Eigen::Index r = 0; r < m; ++r) {
+    const int coordinate = data.dependent[static_cast<std::size_t>(r)];
+    residual_d[r] = residual[coordinate];
+    b_d_transposed.row(r) = data.constraints.B.col(coordinate).transpose();
+  }
+  return b_d_transposed.partialPivLu().solve(residual_d);
+}
+
+template <typename T>
 void EmbeddingModel<T>::gatherColumns(const MatrixX<T>& b, const std::vector<int>& columns,
                                       MatrixX<T>& out) {
   out.resize(b.rows(), static_cast<Eigen::Index>(columns.size()));

@@ -27,6 +27,11 @@ struct ChannelSample {
   double delta_fl_rad = 0.0, delta_fr_rad = 0.0;  // road wheels' steer, to the chassis
   std::array<double, 4> fx_n{}, fy_n{}, fz_n{};   // tyre forces
   std::array<double, 4> travel_m{};               // wheel travel from design
+  // The steering system, angle mode: the drive's force on the rack, and at the steering
+  // wheel the angle and the torque the driver must apply to hold that motion.
+  double rack_force_n = 0.0;
+  double steering_wheel_angle_rad = 0.0, steering_wheel_torque_nm = 0.0;
+  double pinion_angle_rad = 0.0;
 };
 
 struct Channel {
@@ -36,7 +41,7 @@ struct Channel {
   double (*extract)(const ChannelSample&);
 };
 
-inline constexpr std::size_t kChannelCount = 28;
+inline constexpr std::size_t kChannelCount = 32;
 
 /// The channels, in CSV column order.
 const std::array<Channel, kChannelCount>& channelTable();

@@ -94,6 +94,8 @@ struct VehicleModel {
   std::vector<int> independent;   // 14: chassis 6, LCA angles 2, axle z and roll, 4 spins
   std::vector<int> decoupled;     // Models 3 and 4: the spin coordinates
   int chassis = 0, rack = 0, rear_axle = 0;
+  double rack_pinion_gain = 0.0;         // m of rack per rad of pinion and steering wheel
+  double pinion_polar_inertia = 0.0;     // kg·m², pinion and column, a body only in Model 1
   std::array<int, 2> lca{};              // by side
   std::array<WheelIndices, 4> wheels{};  // by WheelPosition
   SuspensionAttachments attachments;
