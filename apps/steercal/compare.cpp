@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -70,16 +71,19 @@ struct Panel {
 };
 constexpr Panel kPanels[] = {{"ay_mps2", "lateral acceleration [m/s^2]"},
                              {"yaw_rate_radps", "yaw rate [rad/s]"},
-                             {"roll_rate_radps", "roll velocity [rad/s]"}};
+                             {"roll_rate_radps", "roll velocity [rad/s]"},
+                             {"steering_wheel_torque_nm", "steering-wheel torque [N m]"}};
 
-/// Three stacked panels against time, one curve per model (paper Fig. 2 and Fig. 3 layout).
+/// Stacked panels against time, one curve per model: the paper's Fig. 2 and Fig. 3 layout,
+/// and below them the torque the driver feels.
 /// The figure is rendered from the run CSVs already in `files`.
 void plotFigure(report::ReportFiles& files, const std::string& stem, const std::string& title,
                 const std::vector<std::string>& models) {
   std::ostringstream gp;
-  gp << "set terminal svg size 900,900 font 'sans,11' noenhanced\nset output '" << stem << ".svg'\n"
-     << "set datafile separator ','\nset key top right\nset grid\nset multiplot layout 3,1 title '"
-     << title << "'\n";
+  gp << "set terminal svg size 900," << 300 * std::size(kPanels)
+     << " font 'sans,11' noenhanced\nset output '" << stem << ".svg'\n"
+     << "set datafile separator ','\nset key top right\nset grid\nset multiplot layout "
+     << std::size(kPanels) << ",1 title '" << title << "'\n";
   for (const Panel& panel : kPanels) {
     gp << "set ylabel '" << panel.label << "'\nset xlabel 'time [s]'\nplot ";
     for (std::size_t k = 0; k < models.size(); ++k)

@@ -394,10 +394,10 @@ TEST(Commands, Model4kRunsOnItsFittedSetAndFollowsModel1) {
                 .code,
             0);
   const std::string gp = readFileBytes(cmp_4k / "fig3.gp");
-  std::size_t curves = 0;  // one per panel: ay, yaw rate, roll rate
+  std::size_t curves = 0;  // one per panel: ay, yaw rate, roll rate, steering-wheel torque
   for (auto at = gp.find("run_4k.csv"); at != std::string::npos; at = gp.find("run_4k.csv", at + 1))
     ++curves;
-  EXPECT_EQ(curves, 3u) << gp;
+  EXPECT_EQ(curves, 4u) << gp;
   EXPECT_NE(readFileBytes(cmp / "comparison.md").find("| path | yaw_rate_radps |"),
             std::string::npos);
   // The same run as simulate's, on compare's 0.01 s grid (every fifth step of 2 ms).

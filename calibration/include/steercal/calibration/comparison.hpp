@@ -11,8 +11,11 @@
 
 namespace steercal::calibration {
 
-inline constexpr const char* kComparedChannels[] = {"ay_mps2", "yaw_rate_radps", "roll_rate_radps",
-                                                    "roll_rad", "sideslip_rad"};
+/// The paper's channels, and the steering-wheel torque: a driver feels it, so it is as much
+/// a target as ay.
+inline constexpr const char* kComparedChannels[] = {"ay_mps2",         "yaw_rate_radps",
+                                                    "roll_rate_radps", "roll_rad",
+                                                    "sideslip_rad",    "steering_wheel_torque_nm"};
 
 struct ChannelComparison {
   std::string channel;
