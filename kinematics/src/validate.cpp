@@ -440,7 +440,7 @@ void checkStops(Checks& checks, const std::string& path, const SuspensionStopsSp
     checks.nonNegativeUpTo(at + ".gap", (*stop)->gap, "m", 0.5,
                            "a wheel travels a few decimetres from design");
     checks.nonNegativeUpTo(at + ".damping", (*stop)->damping, "N·s/m", kDamperRange.high,
-                           std::string(kDamperRange.reason));
+                           kDamperRange.reason);
     checkStopTable(checks, at, **stop);
   }
 }

@@ -11,7 +11,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -120,37 +119,34 @@ class TravelStopsImplementation final : public SimTK::Force::Custom::Implementat
   TravelStopsImplementation(SimTK::MobilizedBody chassis, SimTK::MobilizedBody carrier,
                             SimTK::Vec3 station, double design_height,
                             const SuspensionStopsSpec& spec)
-      : chassis_(chassis), carrier_(carrier), station_(station), design_height_(design_height) {
-    if (spec.bump) bump_.emplace(*spec.bump);
-    if (spec.rebound) rebound_.emplace(*spec.rebound);
-  }
+      : chassis_(chassis),
+        carrier_(carrier),
+        station_(station),
+        design_height_(design_height),
+        laws_(spec) {}
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
-    const SimTK::Vec3 p = carrier_.findStationLocationInGround(s, station_);
-    const SimTK::Vec3 on_chassis = chassis_.findStationAtGroundPoint(s, p);
+    const SimTK::Vec3 on_chassis = stationOnChassis(s);
     const SimTK::Vec3 axis = chassis_.getBodyRotation(s).z().asVec3();
-    const double travel = travelAt(s),
-                 rate = ~axis * (carrier_.findStationVelocityInGround(s, station_) -
+    const double rate = ~axis * (carrier_.findStationVelocityInGround(s, station_) -
                                  chassis_.findStationVelocityInGround(s, on_chassis));
-    const double up = (rebound_ ? rebound_->force(-travel, -rate) : 0.0) -
-                      (bump_ ? bump_->force(travel, rate) : 0.0);
+    const double up = laws_.upwardForce(on_chassis[2] - design_height_, rate);
     carrier_.applyForceToBodyPoint(s, station_, up * axis, body_forces);
     chassis_.applyForceToBodyPoint(s, on_chassis, -up * axis, body_forces);
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
-    const double travel = travelAt(s);
-    return (bump_ ? bump_->energy(travel) : 0.0) + (rebound_ ? rebound_->energy(-travel) : 0.0);
+    return laws_.energy(stationOnChassis(s)[2] - design_height_);
   }
 
  private:
-  double travelAt(const SimTK::State& s) const {
-    const SimTK::Vec3 p = carrier_.findStationLocationInGround(s, station_);
-    return chassis_.findStationAtGroundPoint(s, p)[2] - design_height_;
+  /// The carrier's station, where it is now, in the chassis's frame.
+  SimTK::Vec3 stationOnChassis(const SimTK::State& s) const {
+    return chassis_.findStationAtGroundPoint(s, carrier_.findStationLocationInGround(s, station_));
   }
   SimTK::MobilizedBody chassis_, carrier_;
   SimTK::Vec3 station_;
   double design_height_;
-  std::optional<StopLaw> bump_, rebound_;
+  WheelStopLaws laws_;
 };
 
 /// One wheel for the tyres: its spinning body (a pin on its carrier) and spin axis.

@@ -1,7 +1,5 @@
 #include "suspension_forces.hpp"
 
-#include <optional>
-
 #include "steercal/dynamics/vehicle/stop_law.hpp"
 
 namespace steercal::dynamics {
@@ -18,25 +16,19 @@ double length(const VehicleModel& vehicle, const BodyPoint& a, const BodyPoint& 
 class TravelStops final : public ForceElement<double> {
  public:
   TravelStops(int chassis, BodyPoint point, double design_height, const SuspensionStopsSpec& spec)
-      : chassis_(chassis), point_(point), design_height_(design_height) {
-    if (spec.bump) bump_.emplace(*spec.bump);
-    if (spec.rebound) rebound_.emplace(*spec.rebound);
-  }
+      : chassis_(chassis), point_(point), design_height_(design_height), laws_(spec) {}
   void apply(const ForceInput<double>& in, ForceOutput<double>& out) const override {
     const Travel t = travel(in);
-    // Upwards on the point in rebound, downwards in bump.
-    const double up = (rebound_ ? rebound_->force(-t.s, -t.rate) : 0.0) -
-                      (bump_ ? bump_->force(t.s, t.rate) : 0.0);
+    const double up = laws_.upwardForce(t.s, t.rate);
     if (up == 0.0) return;
     const BodyMotion<double>& c = in.bodies[static_cast<std::size_t>(chassis_)];
     const Vec3 force = up * t.axis;
-    addPointForce(in.model, in.bodies, point_, Vector3<double>(force), out.loads);
+    addPointForce(in.model, in.bodies, point_, force, out.loads);
     const BodyPoint on_chassis{chassis_, c.rotation.transpose() * (t.position - c.origin)};
-    addPointForce(in.model, in.bodies, on_chassis, Vector3<double>(-force), out.loads);
+    addPointForce(in.model, in.bodies, on_chassis, Vec3(-force), out.loads);
   }
   double potentialEnergy(const ForceInput<double>& in) const override {
-    const double s = travel(in).s;
-    return (bump_ ? bump_->energy(s) : 0.0) + (rebound_ ? rebound_->energy(-s) : 0.0);
+    return laws_.energy(travel(in).s);
   }
 
  private:
@@ -56,7 +48,7 @@ class TravelStops final : public ForceElement<double> {
   int chassis_;
   BodyPoint point_;
   double design_height_;
-  std::optional<StopLaw> bump_, rebound_;
+  WheelStopLaws laws_;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 // step in force. A stop only ever pushes.
 
 #include <algorithm>
+#include <optional>
 
 #include "steercal/common/pchip.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
@@ -28,6 +29,23 @@ struct StopLaw {
   }
   /// The energy it holds at `travel`, J.
   double energy(double travel) const { return travel > gap ? table.integral(travel - gap) : 0.0; }
+};
+
+/// A wheel's bump and rebound stops together, on its travel s (m, up from design).
+struct WheelStopLaws {
+  std::optional<StopLaw> bump, rebound;
+  explicit WheelStopLaws(const SuspensionStopsSpec& spec) {
+    if (spec.bump) bump.emplace(*spec.bump);
+    if (spec.rebound) rebound.emplace(*spec.rebound);
+  }
+  /// The force on the wheel, N, up along the chassis's z axis (the chassis takes the
+  /// opposite): up in rebound, down in bump, at travel s rising at `rate`.
+  double upwardForce(double s, double rate) const {
+    return (rebound ? rebound->force(-s, -rate) : 0.0) - (bump ? bump->force(s, rate) : 0.0);
+  }
+  double energy(double s) const {
+    return (bump ? bump->energy(s) : 0.0) + (rebound ? rebound->energy(-s) : 0.0);
+  }
 };
 
 }  // namespace steercal::dynamics
