@@ -14,8 +14,8 @@
 
 namespace {
 
+using steercal::dynamics::InputProfile;
 using steercal::dynamics::Maneuver;
-using steercal::dynamics::SteeringProfile;
 using steercal::dynamics::SteeringShape;
 
 void require(bool condition) {
@@ -25,7 +25,7 @@ void require(bool condition) {
 void check(const Maneuver& m) {
   require(std::isfinite(m.initial_speed) && m.initial_speed > 0.0);
   require(std::isfinite(m.duration) && m.duration > 0.0);
-  const SteeringProfile& s = m.steering;
+  const InputProfile& s = m.steering;
   switch (s.shape) {
     case SteeringShape::RampStep:
       require(std::isfinite(s.start) && std::isfinite(s.end) && s.end > s.start);

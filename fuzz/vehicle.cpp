@@ -38,14 +38,26 @@ void requireFinite(const steercal::TyreSpec& t) {
                    t.pneumatic_trail, t.rolling_resistance, t.longitudinal_stiffness})
     requireFinite(x);
 }
+void requireFinite(const std::optional<steercal::TravelStopSpec>& stop) {
+  if (!stop) return;
+  requireFinite(stop->gap);
+  requireFinite(stop->damping);
+  for (double x : stop->compression) requireFinite(x);
+  for (double x : stop->force) requireFinite(x);
+}
 void requireFinite(const steercal::SuspensionStopsSpec& stops) {
-  for (const auto* stop : {&stops.bump, &stops.rebound}) {
-    if (!*stop) continue;
-    requireFinite((*stop)->gap);
-    requireFinite((*stop)->damping);
-    for (double x : (*stop)->compression) requireFinite(x);
-    for (double x : (*stop)->force) requireFinite(x);
-  }
+  requireFinite(stops.bump);
+  requireFinite(stops.rebound);
+}
+void requireFinite(const steercal::SteeringSpec& s) {
+  for (double x : {s.rack_travel, s.rack_pinion_gain, s.rack_mass, s.pinion_polar_inertia})
+    requireFinite(x);
+  if (s.column)
+    for (double x :
+         {s.column->steering_wheel_inertia, s.column->torsion_bar_stiffness,
+          s.column->torsion_bar_damping, s.column->rack_friction, s.column->power_assist_gain})
+      requireFinite(x);
+  requireFinite(s.rack_end_stop);
 }
 void requireFinite(const std::optional<double>& x) {
   if (x) requireFinite(*x);
@@ -65,9 +77,7 @@ void requireFinite(const VehicleSpec& v) {
                    v.front.anti_roll_bar.stiffness})
     requireFinite(x);
   requireFinite(v.front.stops);
-  for (double x : {v.steering.rack_travel, v.steering.rack_pinion_gain, v.steering.rack_mass,
-                   v.steering.pinion_polar_inertia})
-    requireFinite(x);
+  requireFinite(v.steering);
   for (const auto& c : v.rear.corners) {
     for (const auto& p : c.points) requireFinite(p);
     requireFinite(c.alignment);

@@ -72,7 +72,7 @@ dynamics::Maneuver maneuverAtSpeed(const dynamics::Maneuver& maneuver, double sp
                                    double input_scale) {
   dynamics::Maneuver m = maneuver;
   m.initial_speed = speed_kph * kKph;
-  dynamics::SteeringProfile& s = m.steering;
+  dynamics::InputProfile& s = m.steering;
   s.value *= input_scale;
   s.amplitude *= input_scale;
   for (double& v : s.table_values) v *= input_scale;
@@ -94,6 +94,11 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19,
   if (distinct.size() < 4)
     throw std::invalid_argument("C_r(V) is a cubic: it needs four or more distinct speeds, got " +
                                 std::to_string(distinct.size()));
+  if (maneuver.torqueSteered())
+    throw std::invalid_argument(
+        "C_r(V) corrects the rack's steer, so it is fitted with the rack "
+        "driven; " +
+        maneuver.source + " steers by the steering wheel's torque");
   if (options.hold_lateral_acceleration &&
       maneuver.steering.shape != dynamics::SteeringShape::RampStep)
     throw std::invalid_argument(
@@ -117,6 +122,11 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19,
           : std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1,
                                                    maneuver, options.simulation),
                                 "ay_mps2"));
+  if (maneuver.torqueSteered())
+    throw std::invalid_argument(
+        "C_r(V) corrects the rack's steer, so it is fitted with the rack "
+        "driven; " +
+        maneuver.source + " steers by the steering wheel's torque");
   if (options.hold_lateral_acceleration && !(target_ay > 0.1))
     throw std::invalid_argument(fmt::format(
         "C_r(V): a steady lateral acceleration of {:.3g} m/s² is too small to fit against",

@@ -36,7 +36,17 @@ steering:
   rack_travel: 0.070                  # m each way
   rack_pinion_gain: 0.008             # m of rack per rad of pinion
   rack_mass: 3.0                      # kg
-  pinion_polar_inertia: 0.04          # kg·m², pinion and column
+  pinion_polar_inertia: 0.04          # kg·m², the whole column: steering wheel to pinion
+  column:                             # torque mode
+    steering_wheel_inertia: 0.035     # kg·m², a smaller wheel
+    torsion_bar_stiffness: 130        # N·m/rad
+    torsion_bar_damping: 0.4          # N·m·s/rad
+    rack_friction: 250                # N
+    power_assist_gain: 2.5            # an electric assist
+  rack_end_stop:
+    compression: [0.0, 0.001, 0.002]  # m beyond ±rack_travel
+    force: [0.0, 2500.0, 10000.0]     # N
+    damping: 1500.0                   # N·s/m
 
 rear:
   suspension: four_link_rigid_axle

@@ -34,7 +34,17 @@ steering:                             # docs/reference-car.md
   rack_travel: 0.0745                 # m each way
   rack_pinion_gain: 0.008             # m of rack per rad of pinion
   rack_mass: 3.0                      # kg
-  pinion_polar_inertia: 0.04          # kg·m², pinion and column
+  pinion_polar_inertia: 0.04          # kg·m², the whole column: steering wheel to pinion
+  column:                             # torque mode (docs/vehicle-models.md, "Steering system")
+    steering_wheel_inertia: 0.04      # kg·m², above the torsion bar
+    torsion_bar_stiffness: 115        # N·m/rad
+    torsion_bar_damping: 0.5          # N·m·s/rad
+    rack_friction: 300                # N, smoothed Coulomb
+    power_assist_gain: 0              # none; 3 for a typical assist
+  rack_end_stop:                      # beyond ±rack_travel
+    compression: [0.0, 0.001, 0.002]  # m
+    force: [0.0, 3000.0, 12000.0]     # N
+    damping: 2000.0                   # N·s/m once 1 mm in contact
 
 rear:
   suspension: four_link_rigid_axle

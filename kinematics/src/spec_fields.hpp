@@ -12,11 +12,13 @@ namespace steercal::fields {
 /// The values a real road vehicle can have, from a kart to a heavy truck, with a margin
 /// (docs/vehicle-file.md, "Plausible ranges"). A value outside is a typo or a unit mistake;
 /// accepted, it would make the equations of motion stiff or singular rather than give a
-/// result. `low` is exclusive when it is zero (the value must be positive).
+/// result. `low` is exclusive when it is zero (the value must be positive), unless zero is
+/// allowed (a friction or a gain that may be absent).
 struct PlausibleRange {
   double low;
   double high;
   std::string_view reason;
+  bool zero_allowed = false;
 };
 
 /// A plain number of a spec struct, its file key, unit and plausible range.
@@ -45,6 +47,30 @@ inline constexpr std::array<NumberField<SteeringSpec>, 4> kSteering{{
      "kg·m²",
      &SteeringSpec::pinion_polar_inertia,
      {1e-6, 10.0, "a steering column and wheel have 0.01-0.1 kg·m²"}},
+}};
+
+inline constexpr std::array<NumberField<SteeringColumnSpec>, 5> kSteeringColumn{{
+    {"steering_wheel_inertia",
+     "kg·m²",
+     &SteeringColumnSpec::steering_wheel_inertia,
+     {1e-4, 1.0, "a steering wheel has 0.02-0.06 kg·m², a truck's up to 0.3"}},
+    {"torsion_bar_stiffness",
+     "N·m/rad",
+     &SteeringColumnSpec::torsion_bar_stiffness,
+     {10.0, 1e5, "power-steering torsion bars have 100-300 N·m/rad, a column without one 1e3-1e4"}},
+    {"torsion_bar_damping",
+     "N·m·s/rad",
+     &SteeringColumnSpec::torsion_bar_damping,
+     {0.0, 50.0, "a column's damping is a fraction of a N·m·s/rad to a few", true}},
+    {"rack_friction",
+     "N",
+     &SteeringColumnSpec::rack_friction,
+     {0.0, 5000.0, "a rack's friction is a few hundred newtons", true}},
+    {"power_assist_gain",
+     "",
+     &SteeringColumnSpec::power_assist_gain,
+     {0.0, 20.0, "hydraulic and electric assists boost the driver's torque 2-10 times (0: none)",
+      true}},
 }};
 
 inline constexpr std::array<NumberField<TyreSpec>, 10> kTyre{{

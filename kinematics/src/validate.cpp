@@ -147,10 +147,11 @@ class Checks {
   /// A positive value inside its plausible range (a zero `low` only asks for > 0).
   void plausible(const std::string& field, double value, std::string_view unit,
                  const fields::PlausibleRange& range) {
-    const bool above_low = range.low == 0.0 ? value > 0.0 : value >= range.low;
+    const bool exclusive = range.low == 0.0 && !range.zero_allowed;
+    const bool above_low = exclusive ? value > 0.0 : value >= range.low;
     if (above_low && value <= range.high) return;
-    const std::string low = range.low == 0.0 ? std::string("above 0")
-                                             : cat("from ", withUnit(general(range.low), unit));
+    const std::string low =
+        exclusive ? std::string("above 0") : cat("from ", withUnit(general(range.low), unit));
     add(field, withUnit(general(value), unit),
         cat(low, " to ", withUnit(general(range.high), unit), ": ", range.reason));
   }
@@ -455,6 +456,24 @@ void checkSprings(Checks& checks, const std::string& path, const SpringSpec& spr
 void checkSteering(Checks& checks, const SteeringSpec& steering) {
   for (const auto& f : fields::kSteering) {
     checks.plausible(cat("steering.", f.key), steering.*f.member, f.unit, f.range);
+  }
+  if (steering.column) {
+    for (const auto& f : fields::kSteeringColumn)
+      checks.plausible(cat("steering.column.", f.key), (*steering.column).*f.member, f.unit,
+                       f.range);
+    // The wheel is the top of the column whose whole inertia pinion_polar_inertia gives; the
+    // rest turns below the torsion bar with the pinion.
+    if (steering.column->steering_wheel_inertia > steering.pinion_polar_inertia)
+      checks.add("steering.column.steering_wheel_inertia",
+                 withUnit(general(steering.column->steering_wheel_inertia), "kg·m²"),
+                 "at most steering.pinion_polar_inertia (" +
+                     withUnit(general(steering.pinion_polar_inertia), "kg·m²") +
+                     "), the whole column's, of which the steering wheel is a part");
+  }
+  if (steering.rack_end_stop) {
+    checks.nonNegativeUpTo("steering.rack_end_stop.damping", steering.rack_end_stop->damping,
+                           "N·s/m", kDamperRange.high, kDamperRange.reason);
+    checkStopTable(checks, "steering.rack_end_stop", *steering.rack_end_stop);
   }
 }
 

@@ -261,6 +261,24 @@ RearSuspensionSpec readRear(MapView& m) {
 SteeringSpec readSteering(MapView& m) {
   SteeringSpec steering;
   for (const auto& f : fields::kSteering) m.number(f.key, f.unit, steering.*f.member);
+  m.map(
+      "column",
+      [&](MapView& c) {
+        SteeringColumnSpec& column = steering.column.emplace();
+        for (const auto& f : fields::kSteeringColumn) c.number(f.key, f.unit, column.*f.member);
+      },
+      Need::Optional);
+  // The end stops meet the rack at its travel: their gap is rack_travel, not a key.
+  m.map(
+      "rack_end_stop",
+      [&](MapView& e) {
+        TravelStopSpec& stop = steering.rack_end_stop.emplace();
+        e.numbers("compression", "m", stop.compression);
+        e.numbers("force", "N", stop.force);
+        e.number("damping", "N·s/m", stop.damping);
+      },
+      Need::Optional);
+  if (steering.rack_end_stop) steering.rack_end_stop->gap = steering.rack_travel;
   return steering;
 }
 

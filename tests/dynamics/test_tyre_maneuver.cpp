@@ -191,7 +191,7 @@ TEST(Maneuver, ErrorsNameTheFileTheFieldTheValueAndTheRule) {
   EXPECT_NE(e.find("initial_speed_kph"), std::string::npos) << e;
   EXPECT_NE(e.find("-5"), std::string::npos) << e;
   e = error(head + "steering: {input: wheel, shape: sine}\n");
-  EXPECT_NE(e.find("rack or steering_wheel"), std::string::npos) << e;
+  EXPECT_NE(e.find("rack, steering_wheel or steering_wheel_torque"), std::string::npos) << e;
   e = error(head + "steering: {input: rack, shape: table, times: [0, 2, 1], values: [0, 1, 2]}\n");
   EXPECT_NE(e.find("steering.times[2]"), std::string::npos) << e;
 }

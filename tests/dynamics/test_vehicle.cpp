@@ -24,30 +24,17 @@ namespace steercal::dynamics {
 namespace {
 
 using steercal::testing::channelError;
+using steercal::testing::conservativeCar;
+using steercal::testing::EnergyDrift;
+using steercal::testing::eq20;
+using steercal::testing::functionsOf;
+using steercal::testing::kinematic;
 using steercal::testing::meanOver;
 using steercal::testing::referenceCar;
 using steercal::testing::referenceManeuver;
 
 void noSteer(double, double& r, double& rdot, double& rddot) {
   r = rdot = rddot = 0.0;
-}
-
-const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& eq20() {
-  static const auto functions = steercal::testing::fittedEq20(referenceCar());
-  return functions;
-}
-
-/// Model 4k's functions over the full rack travel and ±80 mm of wheel travel.
-const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& kinematic() {
-  static const auto functions = steercal::testing::fittedKinematicSet(
-      referenceCar(), steercal::testing::kinematicGrid(referenceCar()));
-  return functions;
-}
-
-/// The functions model `kind` reads: Model 4's eq. 20, Model 4k's path, none for the others.
-const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& functionsOf(
-    VehicleModelKind kind) {
-  return kind == VehicleModelKind::Model4k ? kinematic() : eq20();
 }
 
 TEST(VehicleModels, Table1Counts) {
@@ -668,58 +655,17 @@ TEST(Embedding, BodyByBodyAssemblyEqualsTheReducedFullEquations) {
   }
 }
 
-/// The reference car with the tyres' lateral forces, rolling resistance and every damper
-/// off: conservative.
-VehicleSpec conservativeCar() {
-  VehicleSpec spec = referenceCar();
-  spec.front.damper.damping = spec.rear.damper.damping = 0.0;
-  for (TyreSpec* t : {&spec.tyres.front, &spec.tyres.rear}) {
-    t->vertical_damping = t->rolling_resistance = 0.0;
-    t->cornering_stiffness = t->camber_stiffness = 0.0;
-  }
-  return spec;
-}
-
-struct EnergyDrift {
-  double worst = 0.0, initial = 0.0;  // J
-  double largest_front_travel = 0.0;  // m, |travel| of the front left wheel
-};
-
 /// A free roll with a bounce (`bounce`, m/s, up) for 1 s under RK4 at `dt`: the largest
 /// change of the total energy.
 EnergyDrift energyDrift(const VehicleSpec& spec, VehicleModelKind kind, double dt, double bounce) {
   const VehicleModel v = buildVehicleModel(spec, kind, noSteer, functionsOf(kind));
-  const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
-  const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
-  Embedding<double> system(v.model, v.independent);
-  for (const auto& element : forces.elements) system.addForceElement(element);
-  const std::array<double, kVehicleInputCount> at_rest{};  // C_r(V) at V = 0
-  const IntegratorInputs inputs{at_rest, {}};
-  auto energy = [&] {
-    return kineticEnergy(v.model, system.bodies()) + gravitationalEnergy(v.model, system.bodies()) +
-           system.potentialEnergy(0.0);
-  };
-  system.setCoordinates(rest.q);
-  IntegrationState s{0.0, rest.q(v.independent), Eigen::VectorXd::Zero(14)};
-  s.qd[v.independentIndex(VehicleCoordinate::ChassisX)] = 20.0;      // rolling forward
-  s.qd[v.independentIndex(VehicleCoordinate::ChassisZ)] = bounce;    // bouncing
-  s.qd[v.independentIndex(VehicleCoordinate::ChassisRoll)] = 0.3;    // rolling
-  s.qd[v.independentIndex(VehicleCoordinate::ChassisPitch)] = -0.1;  // pitching
-  for (WheelPosition p : kWheelPositions) s.qd[v.independentIndex(wheelSpin(p))] = 20.0 / 0.284;
-  IntegratorStatistics stats;
-  StepWorkspace workspace;
-  system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
-  EnergyDrift out;
-  out.initial = energy();
-  for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
-    step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace, inputs);
-    system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
-    out.worst = std::max(out.worst, std::abs(energy() - out.initial));
-    const double travel =
-        v.wheelHeight(Side::Left, system.coordinates()[v.coordinate(lcaAngle(Side::Left))]);
-    out.largest_front_travel = std::max(out.largest_front_travel, std::abs(travel));
-  }
-  return out;
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(14);
+  qd[v.independentIndex(VehicleCoordinate::ChassisX)] = 20.0;      // rolling forward
+  qd[v.independentIndex(VehicleCoordinate::ChassisZ)] = bounce;    // bouncing
+  qd[v.independentIndex(VehicleCoordinate::ChassisRoll)] = 0.3;    // rolling
+  qd[v.independentIndex(VehicleCoordinate::ChassisPitch)] = -0.1;  // pitching
+  for (WheelPosition p : kWheelPositions) qd[v.independentIndex(wheelSpin(p))] = 20.0 / 0.284;
+  return steercal::testing::energyDrift(spec, v, dt, qd);
 }
 
 // Without dissipation the car is conservative: a free roll with a bounce keeps its energy,

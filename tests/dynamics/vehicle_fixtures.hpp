@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "reference_car.hpp"
+#include "steercal/dynamics/mbs/energy.hpp"
 #include "steercal/dynamics/vehicle/simulation.hpp"
 #include "steercal/fit/fit.hpp"
 #include "steercal/kinematics/sweep.hpp"
@@ -126,6 +127,79 @@ inline std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> fi
     const VehicleSpec& spec, int degree_r = 1) {
   return fittedSet(spec, {{-0.03, 0.03, 13}, {-0.06, 0.06, 9}, {-0.08, 0.08, 5}}, fit::Form::Eq20,
                    degree_r);
+}
+
+/// The reference car's eq. 20 functions, fitted once per test program.
+inline const std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2>& eq20() {
+  static const auto functions = fittedEq20(referenceCar());
+  return functions;
+}
+
+/// The reference car's Model 4k functions over the full rack travel and ±80 mm of wheel
+/// travel, fitted once per test program.
+inline const std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2>& kinematic() {
+  static const auto functions = fittedKinematicSet(referenceCar(), kinematicGrid(referenceCar()));
+  return functions;
+}
+
+/// The functions model `kind` reads: Model 4's eq. 20, Model 4k's path, none for the others.
+inline const std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2>& functionsOf(
+    dynamics::VehicleModelKind kind) {
+  return kind == dynamics::VehicleModelKind::Model4k ? kinematic() : eq20();
+}
+
+/// The reference car with the tyres' lateral forces, rolling resistance and every damper
+/// off: conservative.
+inline VehicleSpec conservativeCar() {
+  VehicleSpec spec = referenceCar();
+  spec.front.damper.damping = spec.rear.damper.damping = 0.0;
+  for (TyreSpec* t : {&spec.tyres.front, &spec.tyres.rear}) {
+    t->vertical_damping = t->rolling_resistance = 0.0;
+    t->cornering_stiffness = t->camber_stiffness = 0.0;
+  }
+  return spec;
+}
+
+struct EnergyDrift {
+  double worst = 0.0, initial = 0.0;  // J
+  double largest_front_travel = 0.0;  // m, |travel| of the front left wheel
+  double largest_rack = 0.0;          // m, |r|
+};
+
+/// A free motion of `v` from its static rest with independent speeds `qd` for 1 s under RK4
+/// at `dt`, at zero time-dependent input (t = 0 throughout for the forces' inputs): the
+/// largest change of the total energy.
+inline EnergyDrift energyDrift(const VehicleSpec& spec, const dynamics::VehicleModel& v, double dt,
+                               const Eigen::VectorXd& qd) {
+  using namespace dynamics;
+  const StaticEquilibrium rest = solveStaticEquilibrium(spec, v);
+  const VehicleForces forces = makeVehicleForces(spec, v, rest.preloads);
+  Embedding<double> system(v.model, v.independent);
+  for (const auto& element : forces.elements) system.addForceElement(element);
+  const std::array<double, kVehicleInputCount> at_rest{};  // C_r(V) at V = 0
+  const IntegratorInputs inputs{at_rest, {}};
+  auto energy = [&] {
+    return kineticEnergy(v.model, system.bodies()) + gravitationalEnergy(v.model, system.bodies()) +
+           system.potentialEnergy(0.0);
+  };
+  system.setCoordinates(rest.q);
+  IntegrationState s{0.0, rest.q(v.independent), qd};
+  IntegratorStatistics stats;
+  StepWorkspace workspace;
+  system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
+  EnergyDrift out;
+  out.initial = energy();
+  for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
+    step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace, inputs);
+    system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
+    out.worst = std::max(out.worst, std::abs(energy() - out.initial));
+    const double travel =
+        v.wheelHeight(Side::Left, system.coordinates()[v.coordinate(lcaAngle(Side::Left))]);
+    out.largest_front_travel = std::max(out.largest_front_travel, std::abs(travel));
+    out.largest_rack = std::max(
+        out.largest_rack, std::abs(system.coordinates()[v.coordinate(VehicleCoordinate::Rack)]));
+  }
+  return out;
 }
 
 /// The demo's sweep (scripts/demo.sh): full rack travel, ±80 mm, ±6° of roll.

@@ -126,18 +126,19 @@ std::vector<std::pair<std::string, double>> flatten(const VehicleSpec& s) {
     add(name + ".given", v ? 1.0 : 0.0);
     add(name, v.value_or(0.0));
   };
+  const auto addStop = [&](const std::string& p, const std::optional<TravelStopSpec>& stop) {
+    add(p + ".given", stop ? 1.0 : 0.0);
+    if (!stop) return;
+    add(p + ".gap", stop->gap);
+    add(p + ".damping", stop->damping);
+    for (std::size_t i = 0; i < stop->compression.size(); ++i)
+      add(p + ".point" + std::to_string(i), stop->compression[i]);
+    for (std::size_t i = 0; i < stop->force.size(); ++i)
+      add(p + ".force" + std::to_string(i), stop->force[i]);
+  };
   const auto addStops = [&](const std::string& axle, const SuspensionStopsSpec& stops) {
-    for (const auto& [name, stop] : {std::pair{"bump", &stops.bump}, {"rebound", &stops.rebound}}) {
-      const std::string p = axle + ".stops." + name;
-      add(p + ".given", *stop ? 1.0 : 0.0);
-      if (!*stop) continue;
-      add(p + ".gap", (*stop)->gap);
-      add(p + ".damping", (*stop)->damping);
-      for (std::size_t i = 0; i < (*stop)->compression.size(); ++i)
-        add(p + ".point" + std::to_string(i), (*stop)->compression[i]);
-      for (std::size_t i = 0; i < (*stop)->force.size(); ++i)
-        add(p + ".force" + std::to_string(i), (*stop)->force[i]);
-    }
+    addStop(axle + ".stops.bump", stops.bump);
+    addStop(axle + ".stops.rebound", stops.rebound);
   };
   for (const Side side : kBothSides) {
     const std::string sn(sideName(side));
@@ -173,6 +174,16 @@ std::vector<std::pair<std::string, double>> flatten(const VehicleSpec& s) {
   add("steering.rack_pinion_gain", s.steering.rack_pinion_gain);
   add("steering.rack_mass", s.steering.rack_mass);
   add("steering.pinion_polar_inertia", s.steering.pinion_polar_inertia);
+  add("steering.column.given", s.steering.column ? 1.0 : 0.0);
+  if (s.steering.column) {
+    const SteeringColumnSpec& c = *s.steering.column;
+    add("steering.column.steering_wheel_inertia", c.steering_wheel_inertia);
+    add("steering.column.torsion_bar_stiffness", c.torsion_bar_stiffness);
+    add("steering.column.torsion_bar_damping", c.torsion_bar_damping);
+    add("steering.column.rack_friction", c.rack_friction);
+    add("steering.column.power_assist_gain", c.power_assist_gain);
+  }
+  addStop("steering.rack_end_stop", s.steering.rack_end_stop);
   addBody("chassis", s.masses.chassis);
   addBody("rear_axle", s.masses.rear_axle);
   for (const auto& [name, w] : {std::pair("front_wheel", s.masses.front_wheel),

@@ -197,7 +197,7 @@ class TyreImplementation final : public SimTK::Force::Custom::Implementation {
 /// Times inside the maneuver where the rack's prescribed velocity may jump (the ends of a
 /// ramp, the start and end of a sine, the ends of a table).
 std::vector<double> rackKinks(const Maneuver& maneuver) {
-  const SteeringProfile& p = maneuver.steering;
+  const InputProfile& p = maneuver.steering;
   std::vector<double> times;
   switch (p.shape) {
     case SteeringShape::RampStep:
@@ -261,6 +261,9 @@ struct SimbodyModel1::Impl {
   Impl(const VehicleSpec& vehicle, const Maneuver& m) : spec(vehicle), maneuver(m) {
     if (maneuver.speed_hold)
       throw std::invalid_argument("the Simbody peer of Model 1 does not model speed hold");
+    if (maneuver.torqueSteered())
+      throw std::invalid_argument("the Simbody peer of Model 1 drives the rack (angle mode); " +
+                                  maneuver.source + " steers by the steering wheel's torque");
     const double gain = spec.steering.rack_pinion_gain;
     const Maneuver copy = maneuver;
     ours = buildVehicleModel(spec, VehicleModelKind::Model1,

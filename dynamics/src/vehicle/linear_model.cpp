@@ -84,6 +84,10 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
   checkSimulationOptions(options);
   checkSimulationWork(maneuver, options);
   checkManeuverFitsVehicle(maneuver, spec);
+  if (maneuver.torqueSteered())
+    throw std::invalid_argument(maneuver.source +
+                                ": the linear model steers its wheels by the rack (angle mode) "
+                                "and has no steering system to take a torque");
   const LinearModelParameters p = linearModelParameters(spec);
   const double dt = options.integrator == IntegratorKind::Adaptive ? 1e-3 : options.dt;
   {

@@ -14,7 +14,7 @@
 
 namespace steercal::dynamics {
 
-void SteeringProfile::evaluate(double t, double& v, double& rate, double& acceleration) const {
+void InputProfile::evaluate(double t, double& v, double& rate, double& acceleration) const {
   v = rate = acceleration = 0.0;
   switch (shape) {
     case SteeringShape::RampStep:
@@ -49,6 +49,12 @@ void SteeringProfile::evaluate(double t, double& v, double& rate, double& accele
   }
 }
 
+double Maneuver::steeringWheelTorque(double t) const {
+  double torque = 0.0, rate = 0.0, acceleration = 0.0;
+  steering.evaluate(t, torque, rate, acceleration);
+  return torque;
+}
+
 void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
                 double& rddot) {
   maneuver.steering.evaluate(t, r, rdot, rddot);
@@ -60,7 +66,8 @@ void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, doub
 }
 
 LargestRack largestRack(const Maneuver& maneuver, double gain) {
-  const SteeringProfile& s = maneuver.steering;
+  const InputProfile& s = maneuver.steering;
+  if (maneuver.torqueSteered()) return {};
   const bool wheel = s.input == SteeringInput::SteeringWheel;
   const double scale = wheel ? gain : 1.0;
   const std::string suffix = wheel ? "_deg" : "";
@@ -125,12 +132,10 @@ void positiveUpTo(YamlMap& m, std::string_view key, std::string_view unit, doubl
   }
 }
 
-/// The steering input's keys for one shape; the steering wheel's angles are in degrees,
-/// under keys ending in _deg, the rack's values in m.
-void readShape(YamlMap& m, SteeringProfile& s, std::string_view suffix) {
-  const bool wheel = s.input == SteeringInput::SteeringWheel;
-  const std::string unit = wheel ? "deg" : "m";
-  const double scale = wheel ? kRadiansPerDegree : 1.0;
+/// An input's keys for one shape, under names ending in `suffix`, in `unit` (times `scale`
+/// in SI).
+void readShape(YamlMap& m, InputProfile& s, std::string_view suffix, const std::string& unit,
+               double scale) {
   const auto key = [&](std::string_view name) { return std::string(name) + std::string(suffix); };
   switch (s.shape) {
     case SteeringShape::RampStep: {
@@ -173,19 +178,32 @@ void readShape(YamlMap& m, SteeringProfile& s, std::string_view suffix) {
   }
 }
 
-void readSteering(YamlMap& m, SteeringProfile& s) {
+void readSteering(YamlMap& m, InputProfile& s) {
   const auto input = m.choice("input", kSteeringInputNames);
   const auto shape = m.choice("shape", kSteeringShapeNames);
   if (!input || !shape) {
     // Without the input or the shape the keys that belong are unknown: accept any of them.
-    for (const char* k : {"start", "end", "value", "value_deg", "amplitude", "amplitude_deg",
-                          "frequency", "cycles", "times", "values", "values_deg"})
+    for (const char* k :
+         {"start", "end", "value", "value_deg", "value_nm", "amplitude", "amplitude_deg",
+          "amplitude_nm", "frequency", "cycles", "times", "values", "values_deg", "values_nm"})
       m.has(k);
     return;
   }
   s.input = *input;
   s.shape = *shape;
-  readShape(m, s, s.input == SteeringInput::SteeringWheel ? "_deg" : "");
+  // The steering wheel's angles are in degrees under keys ending in _deg, its torques in
+  // N·m under keys ending in _nm, the rack's values in m.
+  switch (s.input) {
+    case SteeringInput::Rack:
+      readShape(m, s, "", "m", 1.0);
+      return;
+    case SteeringInput::SteeringWheel:
+      readShape(m, s, "_deg", "deg", kRadiansPerDegree);
+      return;
+    case SteeringInput::SteeringWheelTorque:
+      readShape(m, s, "_nm", "N·m", 1.0);
+      return;
+  }
 }
 
 Maneuver readManeuver(YamlReader& reader, const YAML::Node& root, const std::string& source) {

@@ -12,6 +12,7 @@
 
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/units.hpp"
+#include "steercal/dynamics/vehicle/steering_column.hpp"
 #include "steercal/dynamics/vehicle/step_stability.hpp"
 #include "steercal/kinematics/corner_solver.hpp"
 
@@ -32,10 +33,13 @@ std::vector<double> SimulationResult::column(const std::string& name) const {
   throw std::out_of_range("no output channel named '" + name + "'");
 }
 
-/// The steering system in angle mode (docs/vehicle-models.md): the rack's driving constraint
-/// is the model's last, and its multiplier the drive's force on the rack. A model without
-/// Model 1's pinion body adds the pinion's own reaction, I·(θ̈ + α·x̂)/c about its
-/// longitudinal axis, so that every model's force holds the same parts in motion.
+/// The steering system's channels (docs/vehicle-models.md, "Steering system"). The model's
+/// last constraint drives the rack: in angle mode the rack's driving constraint, whose
+/// multiplier is the drive's force on the rack; in torque mode the rack–pinion gear, whose
+/// multiplier is the pinion's. In angle mode a model without a pinion body adds the
+/// pinion's own reaction, I·(θ̈ + α·x̂)/c about its longitudinal axis, so that every model's
+/// force holds the same parts in motion, and the driver feels the drive's torque; in torque
+/// mode the driver feels the torsion bar's.
 void steeringChannels(const VehicleModel& vehicle, const Embedding<double>& system,
                       const Eigen::VectorXd& qdd, ChannelSample& sample) {
   const int driver = vehicle.model.constraintEquationCount() - 1;
@@ -43,6 +47,17 @@ void steeringChannels(const VehicleModel& vehicle, const Embedding<double>& syst
   const double c = vehicle.rack_pinion_gain;
   sample.rack_force_n =
       system.constraintValues().B(driver, rack) * system.constraintMultipliers(qdd)[driver];
+  if (vehicle.steering_mode == SteeringMode::Torque) {
+    const Eigen::VectorXd& q = system.coordinates();
+    const Eigen::VectorXd& qd = system.speeds();
+    const int wheel = vehicle.coordinate(VehicleCoordinate::SteeringWheel),
+              pinion = vehicle.coordinate(VehicleCoordinate::Pinion);
+    sample.steering_wheel_angle_rad = q[wheel];
+    sample.pinion_angle_rad = q[pinion];
+    sample.steering_wheel_torque_nm = SteeringColumnLaw{*vehicle.column}.torsionBarTorque(
+        q[wheel] - q[pinion], qd[wheel] - qd[pinion]);
+    return;
+  }
   sample.steering_wheel_angle_rad = sample.rack_m / c;
   if (vehicle.coordinates.has(VehicleCoordinate::Pinion)) {
     sample.pinion_angle_rad = system.coordinates()[vehicle.coordinate(VehicleCoordinate::Pinion)];
@@ -137,6 +152,9 @@ RackMotion rackOf(const Maneuver& maneuver, double gain) {
 std::shared_ptr<const VehicleModel> buildVehicleForManeuver(
     const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
     const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
+  if (maneuver.torqueSteered())
+    return std::make_shared<const VehicleModel>(buildTorqueSteeredVehicleModel(
+        spec, kind, [&maneuver](double t) { return maneuver.steeringWheelTorque(t); }, steering));
   return std::make_shared<const VehicleModel>(
       buildVehicleModel(spec, kind, rackOf(maneuver, spec.steering.rack_pinion_gain), steering));
 }
@@ -467,7 +485,7 @@ namespace {
 /// phase every step (at f = 1/(2 dt), at its zeros): the run would steer by an alias, or
 /// not at all.
 void checkSineSampling(const Maneuver& maneuver, const SimulationOptions& options) {
-  const SteeringProfile& s = maneuver.steering;
+  const InputProfile& s = maneuver.steering;
   if (s.shape != SteeringShape::Sine || options.integrator == IntegratorKind::Adaptive) return;
   const double nyquist = 0.5 / options.dt;
   if (s.frequency < nyquist) return;
@@ -482,7 +500,7 @@ void checkSineSampling(const Maneuver& maneuver, const SimulationOptions& option
 
 std::optional<std::string> outputAliasingWarning(const Maneuver& maneuver,
                                                  const SimulationOptions& options) {
-  const SteeringProfile& s = maneuver.steering;
+  const InputProfile& s = maneuver.steering;
   const double interval = outputInterval(options);
   if (s.shape != SteeringShape::Sine || s.frequency < 0.5 / interval) return std::nullopt;
   return fmt::format(
@@ -502,6 +520,18 @@ SimulationWork estimateSimulationWork(const Maneuver& maneuver, const Simulation
 }
 
 void checkManeuverFitsVehicle(const Maneuver& maneuver, const VehicleSpec& spec) {
+  if (maneuver.torqueSteered()) {
+    for (const auto& [key, given] :
+         {std::pair{"steering.column", spec.steering.column.has_value()},
+          std::pair{"steering.rack_end_stop", spec.steering.rack_end_stop.has_value()}})
+      if (!given)
+        throw std::invalid_argument(fmt::format(
+            "{}: steering.input: steering_wheel_torque steers in torque mode, by the driver's "
+            "torque on a steering wheel, a torsion bar and a free rack; the vehicle '{}' has no "
+            "{} for it (docs/vehicle-file.md)",
+            maneuver.source, spec.name, key));
+    return;
+  }
   const LargestRack largest = largestRack(maneuver, spec.steering.rack_pinion_gain);
   const double travel = spec.steering.rack_travel;
   if (largest.rack <= travel) return;

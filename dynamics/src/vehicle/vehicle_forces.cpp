@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "subsystems/steering_forces.hpp"
 #include "subsystems/suspension_forces.hpp"
 #include "subsystems/tyres.hpp"
 
@@ -46,6 +47,7 @@ VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& veh
                                 const SpringPreloads& preloads, const ForceOptions& options) {
   VehicleForces forces;
   addSuspensionForces(spec, vehicle, preloads, forces.elements);
+  addSteeringForces(spec, vehicle, forces.elements);
   addTyres(spec, vehicle, options.longitudinal, forces);
   if (options.speed_hold)
     forces.elements.push_back(std::make_shared<SpeedHoldDrive>(vehicle, *options.speed_hold));

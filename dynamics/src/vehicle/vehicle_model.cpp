@@ -8,6 +8,7 @@
 #include "subsystems/front_corner.hpp"
 #include "subsystems/rear_axle.hpp"
 #include "subsystems/steering.hpp"
+#include "subsystems/vehicle_build.hpp"
 
 namespace steercal::dynamics {
 
@@ -72,13 +73,30 @@ constexpr VehicleCoordinate kIndependent[] = {
 
 void chooseIndependent(VehicleModel& v, bool decoupled_spins) {
   for (VehicleCoordinate name : kIndependent) v.independent.push_back(v.coordinate(name));
+  if (v.steering_mode == SteeringMode::Torque)
+    for (VehicleCoordinate name : {VehicleCoordinate::Rack, VehicleCoordinate::SteeringWheel})
+      v.independent.push_back(v.coordinate(name));
   if (decoupled_spins)
     for (WheelPosition p : kWheelPositions) v.decoupled.push_back(v.coordinate(wheelSpin(p)));
 }
 
+/// A model's Table 1 counts in its steering mode. Table 1's freedoms include the rack's,
+/// which angle mode then drives; torque mode adds the steering wheel's, and a pinion with
+/// its gear to a model without one.
+TableOneCounts expectedCounts(const VehicleModelEntry& entry, SteeringMode mode) {
+  TableOneCounts counts = entry.counts;
+  if (mode == SteeringMode::Angle) return counts;
+  const int pinion = entry.recipe.pinion ? 0 : 1;
+  counts.bodies += 1 + pinion;
+  counts.coordinates += 1 + pinion;
+  counts.loop_equations += pinion;
+  counts.degrees_of_freedom += 1;
+  return counts;
+}
+
 /// The built model against its Table 1 row in the registry.
 void checkCounts(const VehicleModel& v, const VehicleModelEntry& entry) {
-  const TableOneCounts& want = entry.counts;
+  const TableOneCounts want = expectedCounts(entry, v.steering_mode);
   const int bodies = static_cast<int>(v.model.bodies().size()),
             coordinates = v.model.coordinateCount();
   if (bodies != want.bodies || coordinates != want.coordinates ||
@@ -99,9 +117,12 @@ Eigen::Index VehicleModel::independentIndex(VehicleCoordinate name) const {
   throw std::logic_error("coordinate is not independent");
 }
 
-VehicleModel buildVehicleModel(
-    const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
-    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering) {
+namespace {
+
+/// The model in either steering mode: `rack` drives the rack in angle mode, `torque` the
+/// steering wheel in torque mode.
+VehicleModel buildModel(const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
+                        WheelTorque torque, const SteeringFunctionPair& steering) {
   const VehicleModelEntry& entry = vehicleModel(kind);
   if (entry.needs_coefficients && (!steering[0] || !steering[1]))
     throw std::invalid_argument(std::string("Model ") + entry.name +
@@ -115,6 +136,10 @@ VehicleModel buildVehicleModel(
   VehicleModel v;
   v.kind = kind;
   v.steering = steering;
+  if (torque) {
+    v.steering_mode = SteeringMode::Torque;
+    v.wheel_torque = std::move(torque);
+  }
   VehicleBuild build{spec, entry.recipe, steering, v};
   const FrontCornerVariant& front = *entry.recipe.front_corner;
   // Bodies first, then the loop closures, each in the same subsystem order.
@@ -126,10 +151,31 @@ VehicleModel buildVehicleModel(
   addRearLinks(build);
   addRackPinionGear(build);
   v.loop_equations = v.model.constraintEquationCount();
-  addRackDriver(build, std::move(rack));
+  if (v.steering_mode == SteeringMode::Angle) addRackDriver(build, std::move(rack));
   chooseIndependent(v, entry.recipe.decoupled_spins);
   checkCounts(v, entry);
   return v;
+}
+
+}  // namespace
+
+VehicleModel buildVehicleModel(const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
+                               const SteeringFunctionPair& steering) {
+  return buildModel(spec, kind, std::move(rack), {}, steering);
+}
+
+VehicleModel buildTorqueSteeredVehicleModel(const VehicleSpec& spec, VehicleModelKind kind,
+                                            WheelTorque torque,
+                                            const SteeringFunctionPair& steering) {
+  const char* missing = !spec.steering.column          ? "steering.column"
+                        : !spec.steering.rack_end_stop ? "steering.rack_end_stop"
+                                                       : nullptr;
+  if (missing)
+    throw std::invalid_argument(std::string("torque mode steers the car by the driver's torque "
+                                            "on a steering wheel, a torsion bar and a free rack: "
+                                            "the vehicle file '") +
+                                spec.name + "' needs " + missing + " (docs/vehicle-file.md)");
+  return buildModel(spec, kind, {}, std::move(torque), steering);
 }
 
 }  // namespace steercal::dynamics

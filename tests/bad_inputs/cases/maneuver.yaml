@@ -34,7 +34,27 @@
     - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["input: rack", "input: wheel"], to: "@WORK@/m.yaml"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
   exit: 1
-  stderr: ["m.yaml:10:10", "steering.input: got wheel", "rack or steering_wheel"]
+  stderr: ["m.yaml:10:10", "steering.input: got wheel", "rack, steering_wheel or steering_wheel_torque"]
+
+# Torque mode: the torque's keys end in _nm, and the car must have a steering column.
+- name: maneuver_torque_value_without_its_unit
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["input: rack", "input: steering_wheel_torque"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["2 problem(s)", "steering.value_nm: got nothing (key missing)", "a number in N·m", "steering.value: got an unknown key", "did you mean value_nm?"]
+
+- name: maneuver_torque_on_a_car_without_a_column
+  derive:
+    - from: "@DATA@/maneuvers/step-steer-100kph.yaml"
+      replace: [["input: rack", "input: steering_wheel_torque"], ["value: -0.006    # m", "value_nm: 2.0"]]
+      to: "@WORK@/m.yaml"
+    - from: "@DATA@/vehicles/reference.yaml"
+      replace: ["  column:                             # torque mode (docs/vehicle-models.md, \"Steering system\")\n    steering_wheel_inertia: 0.04      # kg·m², above the torsion bar\n    torsion_bar_stiffness: 115        # N·m/rad\n    torsion_bar_damping: 0.5          # N·m·s/rad\n    rack_friction: 300                # N, smoothed Coulomb\n    power_assist_gain: 0              # none; 3 for a typical assist\n", ""]
+      to: "@WORK@/v.yaml"
+  args: [simulate, --vehicle, "@WORK@/v.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml: steering.input: steering_wheel_torque steers in torque mode", "has no steering.column for it"]
 
 - name: maneuver_ramp_ends_before_it_starts
   derive:

@@ -102,7 +102,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:74:21", "bodies.chassis.mass: got .nan", "a finite number in kg"]
+  stderr: ["v.yaml:84:21", "bodies.chassis.mass: got .nan", "a finite number in kg"]
 
 - name: vehicle_infinity
   derive:
@@ -127,7 +127,7 @@
     - {from: "@DATA@/vehicles/reference.yaml", replace: ["mass: 1280,", "mass: 1e400,"], to: "@WORK@/v.yaml"}
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:74:21", "bodies.chassis.mass: got 1e400", "a finite number in kg"]
+  stderr: ["v.yaml:84:21", "bodies.chassis.mass: got 1e400", "a finite number in kg"]
 
 # Plausible ranges
 - name: vehicle_mass_1e300
@@ -135,7 +135,7 @@
     - {from: "@DATA@/vehicles/reference.yaml", replace: ["mass: 1280,", "mass: 1e300,"], to: "@WORK@/v.yaml"}
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:74:21", "bodies.chassis.mass: got 1e+300 kg", "from 20 kg to 100000 kg"]
+  stderr: ["v.yaml:84:21", "bodies.chassis.mass: got 1e+300 kg", "from 20 kg to 100000 kg"]
 
 - name: vehicle_spring_1e308
   derive:
@@ -151,7 +151,7 @@
     - {from: "@DATA@/vehicles/reference.yaml", replace: ["mass: 14,", "mass: -14,"], to: "@WORK@/v.yaml"}
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:77:21", "bodies.knuckle.mass: got -14 kg", "from 0.01 kg to 1000 kg"]
+  stderr: ["v.yaml:87:21", "bodies.knuckle.mass: got -14 kg", "from 0.01 kg to 1000 kg"]
 
 # A gain typed in mm/rad.
 - name: vehicle_rack_gain_in_mm_per_rad
@@ -170,7 +170,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:77:62", "bodies.knuckle.inertia", "radii of gyration 26.7261", "from 0.001 to 10 m"]
+  stderr: ["v.yaml:87:62", "bodies.knuckle.inertia", "radii of gyration 26.7261", "from 0.001 to 10 m"]
 
 - name: vehicle_tyre_friction_of_30
   derive:
@@ -180,7 +180,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:90:27", "tyres.front.friction_coefficient: got 30", "from 0.05 to 3"]
+  stderr: ["v.yaml:100:27", "tyres.front.friction_coefficient: got 30", "from 0.05 to 3"]
 
 - name: vehicle_point_at_1e200
   derive:
@@ -235,7 +235,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:57:19", "rear.hardpoints.LOWER_LINK_A", "on its own side of the car"]
+  stderr: ["v.yaml:67:19", "rear.hardpoints.LOWER_LINK_A", "on its own side of the car"]
 
 # LCA_U + 3 (UCA_U - LCA_U): on the kingpin axis, inboard of TIEROD_U.
 - name: vehicle_tie_rod_on_the_kingpin_axis
@@ -310,7 +310,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:75:62", "bodies.lca.inertia: got principal moments (-0.0604988, 0.07, 0.140499)", "positive-definite"]
+  stderr: ["v.yaml:85:62", "bodies.lca.inertia: got principal moments (-0.0604988, 0.07, 0.140499)", "positive-definite"]
 
 - name: vehicle_inertia_triangle_inequality
   derive:
@@ -319,7 +319,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:76:62", "bodies.uca.inertia: got principal moments (0.01, 0.02, 0.05)", "triangle inequality"]
+  stderr: ["v.yaml:86:62", "bodies.uca.inertia: got principal moments (0.01, 0.02, 0.05)", "triangle inequality"]
 
 - name: vehicle_wheel_inertia_triangle_inequality
   derive:
@@ -328,7 +328,7 @@
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
-  stderr: ["v.yaml:79:66", "bodies.front_wheel.transverse_inertia: got 0.4", "2·transverse >= spin"]
+  stderr: ["v.yaml:89:66", "bodies.front_wheel.transverse_inertia: got 0.4", "2·transverse >= spin"]
 
 # The file itself
 - name: vehicle_alias_bomb
@@ -387,7 +387,7 @@
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
   timeout: 10
-  stderr: ["v.yaml: 17005600 bytes, more than the 16777216"]
+  stderr: ["v.yaml: 17006235 bytes, more than the 16777216"]
 
 # Through the other commands: the same message, and no output written.
 - name: vehicle_bad_in_sweep_writes_nothing
@@ -412,6 +412,42 @@
   args: [pipeline, --vehicle, "@WORK@/v.yaml", --out, "@OUT@"]
   exit: 1
   stderr: ["stage 'check' failed", "bodies.chassis.mass: got 1e+300 kg", "command: steercal check"]
+
+# Torque mode's steering column and the rack's end stops.
+- name: vehicle_steering_wheel_heavier_than_its_column
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["steering_wheel_inertia: 0.04 ", "steering_wheel_inertia: 0.06 "], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["steering.column.steering_wheel_inertia: got 0.06 kg·m²", "at most steering.pinion_polar_inertia (0.04 kg·m²)"]
+
+- name: vehicle_torsion_bar_in_the_wrong_unit
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["torsion_bar_stiffness: 115 ", "torsion_bar_stiffness: 2.0 "], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["steering.column.torsion_bar_stiffness: got 2 N·m/rad", "from 10 N·m/rad to 100000 N·m/rad", "power-steering torsion bars"]
+
+- name: vehicle_negative_rack_friction
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["rack_friction: 300 ", "rack_friction: -300 "], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["steering.column.rack_friction: got -300 N", "from 0 N to 5000 N"]
+
+- name: vehicle_rack_end_stop_with_a_gap
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["  rack_end_stop:                      # beyond ±rack_travel\n", "  rack_end_stop:                      # beyond ±rack_travel\n    gap: 0.07\n"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["v.yaml:57:5", "steering.rack_end_stop.gap: got an unknown key", "compression, force, damping"]
+
+- name: vehicle_rack_end_stop_force_falls
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["force: [0.0, 3000.0, 12000.0]", "force: [0.0, 3000.0, 2000.0]"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["steering.rack_end_stop.force[2]: got 2000 N", "not below the one before"]
 
 # The stops: the former bump_stop, and tables that are not a stop's.
 - name: vehicle_former_bump_stop

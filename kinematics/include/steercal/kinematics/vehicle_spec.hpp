@@ -155,11 +155,26 @@ struct TyreSpec {
   double longitudinal_stiffness = 0.0;  // N per unit slip ratio at the nominal load (slip mode)
 };
 
+/// The steering column of torque mode (docs/vehicle-models.md, "Steering system"): the
+/// steering wheel on a torsion bar down to the pinion, the rack's friction and the power
+/// assist's boost on the torsion bar's torque.
+struct SteeringColumnSpec {
+  double steering_wheel_inertia = 0.0;  // kg·m² above the torsion bar, part of the column's
+  double torsion_bar_stiffness = 0.0;   // N·m/rad
+  double torsion_bar_damping = 0.0;     // N·m·s/rad
+  double rack_friction = 0.0;           // N, the Coulomb level of the smoothed friction
+  double power_assist_gain = 0.0;       // the assist adds gain × the torsion bar's torque
+};
+
 struct SteeringSpec {
   double rack_travel = 0.0;           // m each way from centre
   double rack_pinion_gain = 0.0;      // m of rack per rad of pinion (r = c·θ_pinion)
   double rack_mass = 0.0;             // kg; the rack translates along y only
-  double pinion_polar_inertia = 0.0;  // kg·m² of pinion and column about their axis
+  double pinion_polar_inertia = 0.0;  // kg·m² of the whole column, steering wheel to pinion
+  /// Torque mode's column; absent: the car can only be steered in angle mode.
+  std::optional<SteeringColumnSpec> column;
+  /// The rack's end stops, one each way, beyond ±rack_travel (gap = rack_travel).
+  std::optional<TravelStopSpec> rack_end_stop;
 };
 
 struct FrontSuspensionSpec {

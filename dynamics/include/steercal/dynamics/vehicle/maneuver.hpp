@@ -2,9 +2,11 @@
 // Maneuver files (YAML, schema steercal.maneuver/1; docs/maneuver-file.md): the steering
 // input, the initial speed, speed hold and the duration (docs/reference-car.md, paper Fig. 2–3).
 //
-// The steering input is always applied as the rack's driving constraint r = r(t) (paper
-// §2): a steering-wheel angle θ_sw(t) becomes r = c·θ_sw with the vehicle's rack–pinion
-// gain c. Rack displacement is positive to the left (+y).
+// The steering input is an angle or a torque (docs/vehicle-models.md, "Steering system"). In
+// angle mode it is the rack's driving constraint r = r(t) (paper §2): a steering-wheel angle
+// θ_sw(t) becomes r = c·θ_sw with the vehicle's rack–pinion gain c. In torque mode the
+// driver's torque on the steering wheel is applied, and the rack moves as the dynamics
+// make it. Rack displacement is positive to the left (+y).
 
 #include <filesystem>
 #include <string>
@@ -17,20 +19,23 @@
 
 namespace steercal::dynamics {
 
-enum class SteeringInput { Rack, SteeringWheel };
+enum class SteeringInput { Rack, SteeringWheel, SteeringWheelTorque };
 enum class SteeringShape { RampStep, Sine, Table };
 
-inline constexpr EnumNames<SteeringInput, 2> kSteeringInputNames{
-    {{"rack", SteeringInput::Rack}, {"steering_wheel", SteeringInput::SteeringWheel}}};
+inline constexpr EnumNames<SteeringInput, 3> kSteeringInputNames{
+    {{"rack", SteeringInput::Rack},
+     {"steering_wheel", SteeringInput::SteeringWheel},
+     {"steering_wheel_torque", SteeringInput::SteeringWheelTorque}}};
 inline constexpr EnumNames<SteeringShape, 3> kSteeringShapeNames{
     {{"ramp_step", SteeringShape::RampStep},
      {"sine", SteeringShape::Sine},
      {"table", SteeringShape::Table}}};
 
-struct SteeringProfile {
+/// One driver input over time.
+struct InputProfile {
   SteeringInput input = SteeringInput::Rack;
   SteeringShape shape = SteeringShape::RampStep;
-  // In the input's unit: m for the rack, rad for the steering wheel.
+  // In the input's unit: m for the rack, rad for the steering wheel, N·m for its torque.
   double start = 0.0;        // s: ramp start, or sine start
   double end = 0.0;          // s: ramp end
   double value = 0.0;        // ramp: the held value
@@ -50,7 +55,11 @@ struct Maneuver {
   double initial_speed = 0.0;  // m/s
   double duration = 0.0;       // s
   bool speed_hold = false;     // PI drive holding the initial speed
-  SteeringProfile steering;
+  InputProfile steering;
+  /// Torque mode: the steering is given as the driver's torque on the steering wheel.
+  bool torqueSteered() const { return steering.input == SteeringInput::SteeringWheelTorque; }
+  /// The driver's torque on the steering wheel at t, N·m (torque mode).
+  double steeringWheelTorque(double t) const;
 };
 
 class ManeuverFileError : public InputFileError {
@@ -64,11 +73,13 @@ class ManeuverFileError : public InputFileError {
 Maneuver loadManeuverFile(const std::filesystem::path& path);
 Maneuver parseManeuverText(const std::string& text, const std::string& source_name);
 
-/// The rack motion of a maneuver for a vehicle with rack–pinion gain `gain` (m/rad).
+/// The rack motion of a maneuver for a vehicle with rack–pinion gain `gain` (m/rad), in
+/// angle mode.
 void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
                 double& rddot);
 
-/// The largest |r| the maneuver asks of the rack (m), with the file key that sets it.
+/// The largest |r| the maneuver asks of the rack (m), with the file key that sets it; zero in
+/// torque mode, where the rack is free.
 struct LargestRack {
   double rack = 0.0;
   std::string key;  // "steering.value", "steering.amplitude_deg", ...

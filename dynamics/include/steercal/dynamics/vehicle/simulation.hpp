@@ -64,7 +64,8 @@ SimulationWork estimateSimulationWork(const Maneuver& maneuver, const Simulation
 /// Nyquist frequency (the steps would sample an alias of it).
 void checkSimulationWork(const Maneuver& maneuver, const SimulationOptions& options);
 /// Throws std::invalid_argument when the maneuver moves the rack beyond the vehicle's travel,
-/// naming the maneuver's key and the vehicle's.
+/// naming the maneuver's key and the vehicle's, or steers by torque a vehicle without the
+/// steering column and rack end stops that torque mode needs.
 void checkManeuverFitsVehicle(const Maneuver& maneuver, const VehicleSpec& spec);
 /// A warning when the output rows sample a sine steer below its Nyquist rate (the run is
 /// right, its CSV shows an alias).

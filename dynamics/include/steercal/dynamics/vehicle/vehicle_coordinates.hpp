@@ -21,6 +21,7 @@ enum class VehicleCoordinate {
   ChassisYaw,  // free joint to ground
   Pinion,
   Rack,
+  SteeringWheel,  // torque mode: the steering wheel above the torsion bar
   LcaLeft,
   LcaRight,  // LCA angles, right-hand rule about LCA_B → LCA_F
   UcaLeft,

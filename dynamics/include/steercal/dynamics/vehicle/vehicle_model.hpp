@@ -20,6 +20,12 @@
 // |   4k  |   11   |     19      |       4        | 15  |
 // The rack's driving constraint r = r(t) comes on top of the loop equations. The registry
 // holds these counts, and the builder checks every model it builds against them.
+//
+// In torque mode (docs/vehicle-models.md, "Steering system") the rack is free: no driving
+// constraint, and two more bodies' worth of freedom: a steering wheel on the chassis, on a
+// torsion bar down to the pinion, and the rack. Every model then has a pinion geared to the
+// rack (Models 4 and 4k gain it, with its gear equation), so the pinion's share of the
+// column's inertia is in each; the rack and the steering wheel are independent coordinates.
 
 #include <array>
 #include <functional>
@@ -51,6 +57,12 @@ struct WheelSteeringFunctions {
 
 /// The prescribed rack displacement r(t) with its first two derivatives.
 using RackMotion = std::function<void(double t, double& r, double& rdot, double& rddot)>;
+/// The driver's torque on the steering wheel at time t, N·m (torque mode).
+using WheelTorque = std::function<double(double t)>;
+
+/// How the steering is driven: the rack's motion prescribed (angle mode, the paper's), or the
+/// driver's torque on the steering wheel, the rack free (torque mode).
+enum class SteeringMode { Angle, Torque };
 
 enum class WheelPosition { FrontLeft, FrontRight, RearLeft, RearRight };
 inline constexpr std::array<WheelPosition, 4> kWheelPositions = {
@@ -88,14 +100,21 @@ enum VehicleInput { kSteeringSpeed = 0, kVehicleInputCount };
 
 struct VehicleModel {
   VehicleModelKind kind = VehicleModelKind::Model1;
-  Model model;                    // with the rack's driving constraint as its last constraint
+  SteeringMode steering_mode = SteeringMode::Angle;
+  /// Its last constraint is the rack's driving constraint in angle mode, the rack–pinion
+  /// gear in torque mode: either way, the one through which the steering drives the rack.
+  Model model;
   int loop_equations = 0;         // Table 1's count: constraint equations without the driver
   CoordinateHandles coordinates;  // where each named coordinate is in q
-  std::vector<int> independent;   // 14: chassis 6, LCA angles 2, axle z and roll, 4 spins
+  std::vector<int> independent;   // 14: chassis 6, LCA angles 2, axle z and roll, 4 spins;
+                                  // torque mode: then the rack and the steering wheel
   std::vector<int> decoupled;     // Models 3 and 4: the spin coordinates
   int chassis = 0, rack = 0, rear_axle = 0;
-  double rack_pinion_gain = 0.0;         // m of rack per rad of pinion and steering wheel
-  double pinion_polar_inertia = 0.0;     // kg·m², pinion and column, a body only in Model 1
+  double rack_pinion_gain = 0.0;      // m of rack per rad of pinion and steering wheel
+  double pinion_polar_inertia = 0.0;  // kg·m², the column's, in angle mode a body in 1–3
+  /// Torque mode: the column's torsion bar, friction and assist, and the driver's torque.
+  std::optional<SteeringColumnSpec> column;
+  WheelTorque wheel_torque;
   std::array<int, 2> lca{};              // by side
   std::array<WheelIndices, 4> wheels{};  // by WheelPosition
   SuspensionAttachments attachments;
@@ -119,6 +138,12 @@ struct VehicleModel {
 /// the others ignore them. Throws std::invalid_argument when they are missing.
 VehicleModel buildVehicleModel(
     const VehicleSpec& spec, VehicleModelKind kind, RackMotion rack,
+    const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
+/// The same in torque mode, steered by the driver's torque on the steering wheel. Throws
+/// std::invalid_argument when the vehicle file has no steering.column or
+/// steering.rack_end_stop.
+VehicleModel buildTorqueSteeredVehicleModel(
+    const VehicleSpec& spec, VehicleModelKind kind, WheelTorque torque,
     const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {});
 
 /// Mass, CG and inertia about the CG of rigidly joined parts, chassis frame.
