@@ -27,6 +27,7 @@ add_library(steercal_vehicle
   src/vehicle/subsystems/front_rs_composite.cpp
   src/vehicle/subsystems/front_swing_arm.cpp
   src/vehicle/subsystems/rear_axle.cpp
+  src/vehicle/subsystems/brakes.cpp
   src/vehicle/subsystems/suspension_forces.cpp
   src/vehicle/subsystems/steering_forces.cpp
   src/vehicle/subsystems/tyres.cpp

@@ -87,6 +87,7 @@ void requireFinite(const VehicleSpec& v) {
   requireFinite(v.rear.spring.stiffness);
   requireFinite(v.rear.damper.damping);
   requireFinite(v.rear.stops);
+  if (v.brakes) requireFinite(v.brakes->front_max_torque + v.brakes->rear_max_torque);
   const steercal::MassSpec& m = v.masses;
   requireFinite(m.chassis);
   for (const auto* side : {&m.lca, &m.uca, &m.knuckle})

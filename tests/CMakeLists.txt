@@ -53,6 +53,7 @@ steercal_add_test(test_dynamics
   dynamics/test_vehicle.cpp
   dynamics/test_model4k.cpp
   dynamics/test_steering_torque.cpp
+  dynamics/test_driver_controls.cpp
   dynamics/test_tyre_maneuver.cpp
   dynamics/test_simbody_vehicle.cpp
   LIBS steercal_vehicle steercal_simbody_peer

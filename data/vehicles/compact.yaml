@@ -89,6 +89,7 @@ tyres:
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
     longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode)
+    longitudinal_relaxation_length: 0.22  # m, slip mode: C_κ over a carcass of about 3e5 N/m (docs/forces.md)
   rear:
     unloaded_radius: 0.300        # m
     vertical_stiffness: 240000    # N/m
@@ -100,3 +101,8 @@ tyres:
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
     longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode)
+    longitudinal_relaxation_length: 0.22  # m, slip mode: C_κ over a carcass of about 3e5 N/m (docs/forces.md)
+
+brakes:                               # N·m per wheel at full brake input (docs/forces.md)
+  front_max_torque: 1100
+  rear_max_torque: 450

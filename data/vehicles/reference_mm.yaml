@@ -86,6 +86,7 @@ tyres:
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
     longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)
+    longitudinal_relaxation_length: 0.25  # m, slip mode: C_κ over a carcass of about 3e5 N/m (docs/forces.md)
   rear:
     unloaded_radius: 0.300        # m
     vertical_stiffness: 240000    # N/m
@@ -97,3 +98,8 @@ tyres:
     pneumatic_trail: 0.04         # m
     rolling_resistance: 0.012
     longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)
+    longitudinal_relaxation_length: 0.25  # m, slip mode: C_κ over a carcass of about 3e5 N/m (docs/forces.md)
+
+brakes:                               # N·m per wheel at full brake input (docs/forces.md)
+  front_max_torque: 1500
+  rear_max_torque: 600

@@ -56,34 +56,45 @@ void step(Embedding<double>& system, IntegrationState& s, double dt, FixedStepMe
   const long newton_before = system.statistics().newton_iterations;
   const double t0 = s.t;
   auxiliaryRates(s, inputs, w.z_rate);
-  // z is held over the step: every stage reads its value at the step's start.
-  const EvaluationInputs held{inputs.u, s.z};
-  evaluate(system, s.q, s.qd, s.t, held, stats, w.a1);
+  // z is held over the step: every stage reads its value at the step's start; x is a
+  // stage's own.
+  const auto at = [&](const Eigen::VectorXd& x) { return EvaluationInputs{inputs.u, s.z, x}; };
+  evaluate(system, s.q, s.qd, s.t, at(s.x), stats, w.a1);
   const long repartitions = stats.repartitions;
-  carryOverPartition(system, s, held, stats);
-  if (stats.repartitions != repartitions) evaluate(system, s.q, s.qd, s.t, held, stats, w.a1);
+  carryOverPartition(system, s, at(s.x), stats);
+  if (stats.repartitions != repartitions) evaluate(system, s.q, s.qd, s.t, at(s.x), stats, w.a1);
+  w.x1 = system.stateRates();
   switch (method) {
     case FixedStepMethod::ExplicitEuler:
       s.q += dt * s.qd;
       s.qd += dt * w.a1;
+      s.x += dt * w.x1;
       break;
     case FixedStepMethod::SemiImplicitEuler:
       s.qd += dt * w.a1;
       s.q += dt * s.qd;
+      s.x += dt * w.x1;
       break;
     case FixedStepMethod::RungeKutta4: {
-      // Stage k: position q + c·dt·v_(k−1), speed v_k = q̇ + c·dt·a_(k−1).
+      // Stage k: position q + c·dt·v_(k−1), speed v_k = q̇ + c·dt·a_(k−1), x + c·dt·ẋ_(k−1).
       w.v2 = s.qd + 0.5 * dt * w.a1;
       w.q_stage = s.q + 0.5 * dt * s.qd;
-      evaluate(system, w.q_stage, w.v2, s.t + 0.5 * dt, held, stats, w.a2);
+      w.x_stage = s.x + 0.5 * dt * w.x1;
+      evaluate(system, w.q_stage, w.v2, s.t + 0.5 * dt, at(w.x_stage), stats, w.a2);
+      w.x2 = system.stateRates();
       w.v3 = s.qd + 0.5 * dt * w.a2;
       w.q_stage = s.q + 0.5 * dt * w.v2;
-      evaluate(system, w.q_stage, w.v3, s.t + 0.5 * dt, held, stats, w.a3);
+      w.x_stage = s.x + 0.5 * dt * w.x2;
+      evaluate(system, w.q_stage, w.v3, s.t + 0.5 * dt, at(w.x_stage), stats, w.a3);
+      w.x3 = system.stateRates();
       w.v4 = s.qd + dt * w.a3;
       w.q_stage = s.q + dt * w.v3;
-      evaluate(system, w.q_stage, w.v4, s.t + dt, held, stats, w.a4);
+      w.x_stage = s.x + dt * w.x3;
+      evaluate(system, w.q_stage, w.v4, s.t + dt, at(w.x_stage), stats, w.a4);
+      w.x4 = system.stateRates();
       s.q += dt / 6.0 * (s.qd + 2.0 * w.v2 + 2.0 * w.v3 + w.v4);
       s.qd += dt / 6.0 * (w.a1 + 2.0 * w.a2 + 2.0 * w.a3 + w.a4);
+      s.x += dt / 6.0 * (w.x1 + 2.0 * w.x2 + 2.0 * w.x3 + w.x4);
       break;
     }
   }
@@ -117,9 +128,19 @@ void integrateAdaptive(Embedding<double>& system, IntegrationState& s, double t_
   Eigen::VectorXd z_rate;
   auxiliaryRates(s, inputs, z_rate);
   const Eigen::VectorXd z_held = s.z;
-  const EvaluationInputs held{inputs.u, z_held};
   double h = options.initial_step;
-  Eigen::VectorXd kq[7], kv[7];
+  Eigen::VectorXd kq[7], kv[7], kx[7];
+  // The error of one component of the 5th-order step against the 4th-order one, in tolerances.
+  const auto scaledError = [&](const Eigen::VectorXd& before, const Eigen::VectorXd& after,
+                               const Eigen::VectorXd& difference) {
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < before.size(); ++i)
+      worst = std::max(
+          worst, std::abs(difference[i]) / (options.absolute_tolerance +
+                                            options.relative_tolerance *
+                                                std::max(std::abs(before[i]), std::abs(after[i]))));
+    return worst;
+  };
   while (s.t < t_end) {
     h = std::min(h, t_end - s.t);
     if (h < options.min_step)
@@ -127,36 +148,35 @@ void integrateAdaptive(Embedding<double>& system, IntegrationState& s, double t_
                                fmt::format("{:g}", options.min_step) +
                                " s at t = " + fmt::format("{:g}", s.t) + " s");
     for (int i = 0; i < 7; ++i) {
-      Eigen::VectorXd q = s.q, v = s.qd;
+      Eigen::VectorXd q = s.q, v = s.qd, x = s.x;
       for (int j = 0; j < i; ++j) {
         q += h * a[i][j] * kq[j];
         v += h * a[i][j] * kv[j];
+        x += h * a[i][j] * kx[j];
       }
       kq[i] = v;
-      kv[i] = evaluate(system, q, v, s.t + c[i] * h, held, stats);
+      kv[i] = evaluate(system, q, v, s.t + c[i] * h, {inputs.u, z_held, x}, stats);
+      kx[i] = system.stateRates();
     }
-    Eigen::VectorXd q5 = s.q, v5 = s.qd, error_q = Eigen::VectorXd::Zero(n),
-                    error_v = Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd q5 = s.q, v5 = s.qd, x5 = s.x, error_q = Eigen::VectorXd::Zero(n),
+                    error_v = Eigen::VectorXd::Zero(n), error_x = Eigen::VectorXd::Zero(s.x.size());
     for (int i = 0; i < 7; ++i) {
       q5 += h * b5[i] * kq[i];
       v5 += h * b5[i] * kv[i];
+      x5 += h * b5[i] * kx[i];
       error_q += h * (b5[i] - b4[i]) * kq[i];
       error_v += h * (b5[i] - b4[i]) * kv[i];
+      error_x += h * (b5[i] - b4[i]) * kx[i];
     }
-    double error = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double sq = options.absolute_tolerance +
-                        options.relative_tolerance * std::max(std::abs(s.q[i]), std::abs(q5[i]));
-      const double sv = options.absolute_tolerance +
-                        options.relative_tolerance * std::max(std::abs(s.qd[i]), std::abs(v5[i]));
-      error = std::max({error, std::abs(error_q[i]) / sq, std::abs(error_v[i]) / sv});
-    }
+    const double error = std::max({scaledError(s.q, q5, error_q), scaledError(s.qd, v5, error_v),
+                                   scaledError(s.x, x5, error_x)});
     if (error <= 1.0) {
       s.t += h;
       s.q = q5;
       s.qd = v5;
+      s.x = x5;
       ++stats.steps;
-      carryOverPartition(system, s, held, stats);
+      carryOverPartition(system, s, {inputs.u, z_held, s.x}, stats);
       if (observer) observer(s);
     } else {
       ++stats.rejected_steps;

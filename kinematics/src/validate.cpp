@@ -481,6 +481,10 @@ void checkTyre(Checks& checks, const std::string& path, const TyreSpec& tyre) {
   for (const auto& f : fields::kTyre) {
     checks.plausible(cat(path, ".", f.key), tyre.*f.member, f.unit, f.range);
   }
+  if (tyre.longitudinal_relaxation_length)
+    checks.plausible(cat(path, ".longitudinal_relaxation_length"),
+                     *tyre.longitudinal_relaxation_length, "m",
+                     {0.01, 3.0, "car tyres build their force over 0.1-0.7 m of rolling"});
 }
 
 /// Solved at design, the corner must show the file's toe and camber: loops that close on
@@ -579,6 +583,12 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
                          1e6, "car anti-roll bars have 1e2-1e5 N·m/rad");
 
   checkSteering(checks, spec.steering);
+  if (spec.brakes)
+    for (const auto& [key, torque] :
+         {std::pair{"brakes.front_max_torque", spec.brakes->front_max_torque},
+          {"brakes.rear_max_torque", spec.brakes->rear_max_torque}})
+      checks.nonNegativeUpTo(key, torque, "N·m", 1e5,
+                             "car brakes give hundreds to a few thousand N·m per wheel");
 
   const RearSuspensionSpec& rear = spec.rear;
   checks.bothSides([&](Side side) { return checkRearCorner(rear.corner(side), side); });

@@ -347,6 +347,7 @@ MassSpec readBodies(MapView& m) {
 TyreSpec readTyre(MapView& m) {
   TyreSpec tyre;
   for (const auto& f : fields::kTyre) m.number(f.key, f.unit, tyre.*f.member);
+  m.number("longitudinal_relaxation_length", "m", tyre.longitudinal_relaxation_length);
   return tyre;
 }
 
@@ -377,6 +378,15 @@ VehicleSpec readVehicle(YamlReader& reader, const YAML::Node& root) {
     m.map("front", [&](MapView& t) { spec.tyres.front = readTyre(t); });
     m.map("rear", [&](MapView& t) { spec.tyres.rear = readTyre(t); });
   });
+  top.map(
+      "brakes",
+      [&](MapView& m) {
+        BrakeSpec brakes;
+        m.number("front_max_torque", "N·m", brakes.front_max_torque);
+        m.number("rear_max_torque", "N·m", brakes.rear_max_torque);
+        spec.brakes = brakes;
+      },
+      Need::Optional);
   map.rejectUnknownKeys();
   return spec;
 }

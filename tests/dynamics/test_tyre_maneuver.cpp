@@ -19,12 +19,13 @@ const TyreSpec& tyre() {
 
 /// A wheel upright at the given deflection, rolling along x at 20 m/s with a lateral
 /// velocity `vy` (so tan α = vy/√(20² + v_α²), v_α = 0.5 m/s the low-speed floor).
+/// In slip mode, with the contact patch deflected by `patch`, m.
 TyreForces<double> rolling(double deflection, double vy,
                            LongitudinalMode mode = LongitudinalMode::Rolling,
-                           double spin_factor = 1.0) {
+                           double spin_factor = 1.0, double patch = 0.0) {
   const double radius = tyre().unloaded_radius - deflection;
   return tyreForces<double>(tyre(), mode, Vec3(0, 0, radius), Vec3::UnitY(), Vec3(20.0, vy, 0.0),
-                            Vec3::Zero(), spin_factor * 20.0 / radius);
+                            Vec3::Zero(), spin_factor * 20.0 / radius, patch);
 }
 
 TEST(Tyre, VerticalSpringAndNoForceInTheAir) {
@@ -116,15 +117,29 @@ TEST(Tyre, RollingResistanceAndSlipMode) {
   const double deflection = 0.015;
   const TyreForces<double> f = rolling(deflection, 0.0);
   EXPECT_NEAR(f.fx, -tyre().rolling_resistance * f.fz, 1e-4 * f.fz);  // v_x = 20 m/s ≫ v_ε
-  // Slip mode: a wheel spinning 1 % fast pushes forward with C_κ·κ; free rolling gives none.
-  EXPECT_NEAR(rolling(deflection, 0.0, LongitudinalMode::Slip).fx, 0.0, 1e-9);
-  const TyreForces<double> driven = rolling(deflection, 0.0, LongitudinalMode::Slip, 1.01);
+  // Slip mode, transient: free rolling with the patch undeflected gives no force and leaves
+  // the patch as it is.
+  const double sigma = *tyre().longitudinal_relaxation_length;
+  const TyreForces<double> free = rolling(deflection, 0.0, LongitudinalMode::Slip);
+  EXPECT_NEAR(free.fx, 0.0, 1e-9);
+  EXPECT_NEAR(free.patch_deflection_rate, 0.0, 1e-12);
+  // A wheel spinning 1 % fast deflects its patch at the slip velocity, 0.2 m/s; once the patch
+  // holds σ·κ it deflects no further and pushes with the steady law's C_κ·κ.
+  const TyreForces<double> starting = rolling(deflection, 0.0, LongitudinalMode::Slip, 1.01);
+  EXPECT_NEAR(starting.fx, 0.0, 1e-9);
+  EXPECT_NEAR(starting.patch_deflection_rate, 0.01 * 20.0, 1e-9);
+  const TyreForces<double> driven =
+      rolling(deflection, 0.0, LongitudinalMode::Slip, 1.01, 0.01 * sigma);
+  EXPECT_NEAR(driven.patch_deflection_rate, 0.0, 1e-9);
   EXPECT_NEAR(driven.fx, tyre().longitudinal_stiffness * driven.fz / tyre().nominal_load * 0.01,
               1e-6 * driven.fz);
-  // The friction ellipse holds the resultant to μ·Fz.
-  const TyreForces<double> locked = rolling(deflection, 3.0, LongitudinalMode::Slip, 0.0);
+  // The friction ellipse holds the resultant to μ·Fz, and a sliding patch deflects no further.
+  const double sliding_patch = 0.5 * sigma;
+  const TyreForces<double> locked =
+      rolling(deflection, 3.0, LongitudinalMode::Slip, 0.0, -sliding_patch);
   EXPECT_NEAR(std::hypot(locked.fx, locked.fy), tyre().friction_coefficient * locked.fz,
               1e-9 * locked.fz);
+  EXPECT_EQ(locked.patch_deflection_rate, 0.0);
 }
 
 TEST(Maneuver, ReferenceFileAndRampShape) {

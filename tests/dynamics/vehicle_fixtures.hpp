@@ -186,12 +186,12 @@ inline EnergyDrift energyDrift(const VehicleSpec& spec, const dynamics::VehicleM
   IntegrationState s{0.0, rest.q(v.independent), qd};
   IntegratorStatistics stats;
   StepWorkspace workspace;
-  system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
+  system.accelerations(s.q, s.qd, s.t, {at_rest, {}, {}});
   EnergyDrift out;
   out.initial = energy();
   for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
     step(system, s, dt, FixedStepMethod::RungeKutta4, stats, workspace, inputs);
-    system.accelerations(s.q, s.qd, s.t, {at_rest, {}});
+    system.accelerations(s.q, s.qd, s.t, {at_rest, {}, {}});
     out.worst = std::max(out.worst, std::abs(energy() - out.initial));
     const double travel =
         v.wheelHeight(Side::Left, system.coordinates()[v.coordinate(lcaAngle(Side::Left))]);

@@ -205,6 +205,12 @@ std::vector<std::pair<std::string, double>> flatten(const VehicleSpec& s) {
     add(p + ".pneumatic_trail", t.pneumatic_trail);
     add(p + ".rolling_resistance", t.rolling_resistance);
     add(p + ".longitudinal_stiffness", t.longitudinal_stiffness);
+    add(p + ".longitudinal_relaxation_length", t.longitudinal_relaxation_length.value_or(-1.0));
+  }
+  add("brakes.given", s.brakes ? 1.0 : 0.0);
+  if (s.brakes) {
+    add("brakes.front_max_torque", s.brakes->front_max_torque);
+    add("brakes.rear_max_torque", s.brakes->rear_max_torque);
   }
   return out;
 }

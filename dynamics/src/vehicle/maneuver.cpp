@@ -55,6 +55,13 @@ double Maneuver::steeringWheelTorque(double t) const {
   return torque;
 }
 
+double Maneuver::brakeAt(double t) const {
+  if (!brake) return 0.0;
+  double b = 0.0, rate = 0.0, acceleration = 0.0;
+  brake->evaluate(t, b, rate, acceleration);
+  return std::clamp(b, 0.0, 1.0);
+}
+
 void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
                 double& rddot) {
   maneuver.steering.evaluate(t, r, rdot, rddot);
@@ -206,6 +213,22 @@ void readSteering(YamlMap& m, InputProfile& s) {
   }
 }
 
+/// The brake's profile: a fraction of full brake, 0 to 1.
+void readBrake(YamlMap& m, InputProfile& s) {
+  const auto shape = m.choice("shape", kBrakeShapeNames);
+  if (!shape) {
+    for (const char* k : {"start", "end", "value", "times", "values"}) m.has(k);
+    return;
+  }
+  s.shape = *shape;
+  readShape(m, s, "", "", 1.0);
+  const auto fraction = [](double b) { return b >= 0.0 && b <= 1.0; };
+  const char* const rule = "a fraction of full brake, from 0 to 1";
+  if (s.shape == SteeringShape::RampStep && !fraction(s.value)) m.fail("value", rule);
+  for (std::size_t i = 0; i < s.table_values.size(); ++i)
+    if (!fraction(s.table_values[i])) m.fail("values", rule, i);
+}
+
 Maneuver readManeuver(YamlReader& reader, const YAML::Node& root, const std::string& source) {
   Maneuver m;
   m.source = source;
@@ -232,6 +255,13 @@ Maneuver readManeuver(YamlReader& reader, const YAML::Node& root, const std::str
                "a maneuver lasts seconds to minutes (1e5 s is more than a day)", m.duration);
   top.boolean("speed_hold", m.speed_hold);
   top.map("steering", [&](YamlMap& steering) { readSteering(steering, m.steering); });
+  top.map(
+      "brake",
+      [&](YamlMap& brake) {
+        m.brake.emplace();
+        readBrake(brake, *m.brake);
+      },
+      Need::Optional);
   top.rejectUnknownKeys();
   return m;
 }

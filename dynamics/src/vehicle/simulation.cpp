@@ -74,7 +74,8 @@ void steeringChannels(const VehicleModel& vehicle, const Embedding<double>& syst
 /// One output row at the system's last evaluation.
 std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces,
                                     const Embedding<double>& system,
-                                    const Eigen::VectorXd& qdd_independent, double t) {
+                                    const Eigen::VectorXd& qdd_independent, double t,
+                                    const EvaluationInputs& inputs) {
   const auto& bodies = system.bodies();
   const Eigen::VectorXd& q = system.coordinates();
   Eigen::VectorXd qdd;
@@ -106,8 +107,7 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
   sample.delta_fr_rad = steer(1);
   sample.ax_mps2 = acceleration.x();
   sample.pitch_rad = q[vehicle.coordinate(VehicleCoordinate::ChassisPitch)];
-  const ForceInput<double> in{vehicle.model,   bodies, q,
-                              system.speeds(), t,      {}};  // tyres read no inputs
+  const ForceInput<double> in{vehicle.model, bodies, q, system.speeds(), t, inputs};
   for (std::size_t k = 0; k < forces.tyres.size(); ++k) {
     const TyreForces<double> f = forces.tyres[k]->evaluate(in);
     sample.fx_n[k] = f.fx;
@@ -188,6 +188,16 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   front_stops_ = spec.front.stops;
   if (!(options_.dt > 0.0))
     throw std::invalid_argument(fmt::format("the step must be positive, got {:g} s", options_.dt));
+  // In rolling mode the tyres have no slip ratio: a brake would stop the wheels, not the car.
+  if (maneuver.brake && options_.longitudinal != LongitudinalMode::Slip)
+    throw std::invalid_argument(
+        "the maneuver " + maneuver.source +
+        " brakes, which needs the tyres' slip mode (--longitudinal slip): in rolling mode they "
+        "have no slip ratio, so a brake would stop the wheels and not the car");
+  if (maneuver.brake && !spec.brakes)
+    throw std::invalid_argument("the maneuver " + maneuver.source +
+                                " brakes, but the vehicle file has no brakes: give it brakes: "
+                                "{front_max_torque, rear_max_torque}");
   ForceOptions force_options{options_.longitudinal, std::nullopt};
   double total_mass = 0.0;
   for (const Body& b : vehicle.model.bodies()) total_mass += b.mass;
@@ -201,6 +211,8 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
     };
   }
   integrator_inputs_.u = u_;
+  if (options_.longitudinal == LongitudinalMode::Slip)
+    state_.x = Eigen::VectorXd::Zero(kTyreStateCount);  // the patches start undeflected
   // A set tuned with the front anti-roll bar brings its own (docs/calibration.md); the bar
   // acts on the LCA angle difference, which is zero at the static equilibrium.
   VehicleSpec with_set = spec;
@@ -224,12 +236,13 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
 }
 
 EvaluationInputs VehicleRun::inputs() const {
-  return {u_, state_.z};
+  return {u_, state_.z, state_.x};
 }
 
 void VehicleRun::advance(double until) {
   // u held over the step: the speed of the last evaluation.
   u_[kSteeringSpeed] = forwardSpeed(*vehicle_, system_.bodies());
+  u_[kBrakeInput] = maneuver_.brakeAt(state_.t);
   const double t0 = state_.t;
   try {
     if (options_.integrator == IntegratorKind::Adaptive) {
@@ -321,7 +334,7 @@ std::vector<double> VehicleRun::channels() {
   } catch (const std::runtime_error& e) {
     throw stopped(e);
   }
-  return vehicleChannels(*vehicle_, forces_, system_, qdd_, state_.t);
+  return vehicleChannels(*vehicle_, forces_, system_, qdd_, state_.t, inputs());
 }
 
 Eigen::VectorXcd VehicleRun::linearizedEigenvalues() {

@@ -45,7 +45,7 @@ StaticEquilibrium solveStaticEquilibrium(const VehicleSpec& spec, const VehicleM
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.coordinateCount());
   // At rest: C_r(V) at V = 0.
   const std::array<double, kVehicleInputCount> speed_zero{};
-  const EvaluationInputs at_rest{speed_zero, {}};
+  const EvaluationInputs at_rest{speed_zero, {}, {}};
   auto evaluate = [&](const Eigen::Matrix<double, kUnknowns, 1>& u) {
     Evaluation e;
     e.forces = makeVehicleForces(spec, vehicle, preloadsOf(u), {mode, std::nullopt});

@@ -1,7 +1,10 @@
 #include "steercal/dynamics/vehicle/vehicle_forces.hpp"
 
 #include <stdexcept>
+#include <string>
+#include <utility>
 
+#include "subsystems/brakes.hpp"
 #include "subsystems/steering_forces.hpp"
 #include "subsystems/suspension_forces.hpp"
 #include "subsystems/tyres.hpp"
@@ -45,10 +48,20 @@ class SpeedHoldDrive final : public ForceElement<double> {
 
 VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle,
                                 const SpringPreloads& preloads, const ForceOptions& options) {
+  if (options.longitudinal == LongitudinalMode::Slip)
+    for (const auto& [axle, tyre] :
+         {std::pair{"front", &spec.tyres.front}, std::pair{"rear", &spec.tyres.rear}})
+      if (!tyre->longitudinal_relaxation_length)
+        throw std::invalid_argument(
+            std::string("slip mode builds each tyre's longitudinal force over its relaxation "
+                        "length, and the vehicle '") +
+            spec.name + "' has no tyres." + axle +
+            ".longitudinal_relaxation_length (docs/vehicle-file.md)");
   VehicleForces forces;
   addSuspensionForces(spec, vehicle, preloads, forces.elements);
   addSteeringForces(spec, vehicle, forces.elements);
   addTyres(spec, vehicle, options.longitudinal, forces);
+  addBrakes(spec, vehicle, forces.elements);
   if (options.speed_hold)
     forces.elements.push_back(std::make_shared<SpeedHoldDrive>(vehicle, *options.speed_hold));
   return forces;

@@ -184,3 +184,18 @@
   exit: 1
   timeout: 3
   stderr: ["m.yaml:7:11", "duration: got 1e9"]
+
+# The brake: a fraction of full brake, in slip mode only.
+- name: maneuver_brake_above_full
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["speed_hold: false", "speed_hold: false\nbrake: {shape: ramp_step, start: 1.0, end: 1.2, value: 1.5}"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --longitudinal, slip, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["brake.value: got 1.5", "a fraction of full brake, from 0 to 1"]
+
+- name: maneuver_brake_in_rolling_mode
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["speed_hold: false", "speed_hold: false\nbrake: {shape: ramp_step, start: 1.0, end: 1.2, value: 1.0}"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml", "needs the tyres' slip mode (--longitudinal slip)"]

@@ -175,8 +175,8 @@
 - name: vehicle_tyre_friction_of_30
   derive:
     - from: "@DATA@/vehicles/reference.yaml"
-      replace: ["friction_coefficient: 0.9\n    camber_stiffness: 3000        # N/rad\n    pneumatic_trail: 0.04         # m\n    rolling_resistance: 0.012\n    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)\n  rear:",
-                "friction_coefficient: 30\n    camber_stiffness: 3000        # N/rad\n    pneumatic_trail: 0.04         # m\n    rolling_resistance: 0.012\n    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)\n  rear:"]
+      replace: ["friction_coefficient: 0.9\n    camber_stiffness: 3000        # N/rad\n    pneumatic_trail: 0.04         # m\n    rolling_resistance: 0.012\n    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)\n    longitudinal_relaxation_length: 0.25  # m, slip mode: C_κ over a carcass of about 3e5 N/m (docs/forces.md)\n  rear:",
+                "friction_coefficient: 30\n    camber_stiffness: 3000        # N/rad\n    pneumatic_trail: 0.04         # m\n    rolling_resistance: 0.012\n    longitudinal_stiffness: 80000 # N per unit slip ratio at the nominal load (slip mode; docs/reference-car.md)\n    longitudinal_relaxation_length: 0.25  # m, slip mode: C_κ over a carcass of about 3e5 N/m (docs/forces.md)\n  rear:"]
       to: "@WORK@/v.yaml"
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
@@ -387,7 +387,7 @@
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
   timeout: 10
-  stderr: ["v.yaml: 17006235 bytes, more than the 16777216"]
+  stderr: ["v.yaml: 17006600 bytes, more than the 16777216"]
 
 # Through the other commands: the same message, and no output written.
 - name: vehicle_bad_in_sweep_writes_nothing
@@ -448,6 +448,28 @@
   args: [check, --vehicle, "@WORK@/v.yaml"]
   exit: 1
   stderr: ["steering.rack_end_stop.force[2]: got 2000 N", "not below the one before"]
+
+# Brakes and the tyres' relaxation length.
+- name: vehicle_brake_torque_negative
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["  rear_max_torque: 600", "  rear_max_torque: -600"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["brakes.rear_max_torque: got -600 N·m", "hundreds to a few thousand N·m per wheel"]
+
+- name: vehicle_relaxation_length_in_millimetres
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["    longitudinal_relaxation_length: 0.25  # m, slip mode: C_κ over a carcass of about 3e5 N/m (docs/forces.md)\n  rear:", "    longitudinal_relaxation_length: 250\n  rear:"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["tyres.front.longitudinal_relaxation_length: got 250 m", "from 0.01 m to 3 m"]
+
+- name: vehicle_slip_mode_without_a_relaxation_length
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["    longitudinal_relaxation_length: 0.25  # m, slip mode: C_κ over a carcass of about 3e5 N/m (docs/forces.md)\n\nbrakes", "\nbrakes"], to: "@WORK@/v.yaml"}
+  args: [simulate, --vehicle, "@WORK@/v.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, "1", --longitudinal, slip, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["slip mode builds each tyre's longitudinal force over its relaxation length", "has no tyres.rear.longitudinal_relaxation_length"]
 
 # The stops: the former bump_stop, and tables that are not a stop's.
 - name: vehicle_former_bump_stop

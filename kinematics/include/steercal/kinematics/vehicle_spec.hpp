@@ -153,6 +153,9 @@ struct TyreSpec {
   double pneumatic_trail = 0.0;         // m at zero slip
   double rolling_resistance = 0.0;      // f_r, dimensionless
   double longitudinal_stiffness = 0.0;  // N per unit slip ratio at the nominal load (slip mode)
+  /// σ_κ, m: the distance the tyre rolls while its longitudinal force builds up (slip mode;
+  /// absent: the car runs in rolling mode only).
+  std::optional<double> longitudinal_relaxation_length;
 };
 
 /// The steering column of torque mode (docs/vehicle-models.md, "Steering system"): the
@@ -211,6 +214,13 @@ struct TyresSpec {
   TyreSpec rear;
 };
 
+/// Friction brakes (docs/forces.md): the torque each wheel's brake gives at full brake
+/// input; a brake input b ∈ [0, 1] scales it.
+struct BrakeSpec {
+  double front_max_torque = 0.0;  // N·m per front wheel
+  double rear_max_torque = 0.0;   // N·m per rear wheel
+};
+
 struct VehicleSpec {
   std::string name;
   FrontSuspensionSpec front;
@@ -218,6 +228,7 @@ struct VehicleSpec {
   RearSuspensionSpec rear;
   MassSpec masses;
   TyresSpec tyres;
+  std::optional<BrakeSpec> brakes;  // none: the car cannot brake
 };
 
 inline std::size_t sideIndex(Side side) {

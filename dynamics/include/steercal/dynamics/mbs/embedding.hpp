@@ -90,6 +90,7 @@ struct EmbeddingData {
       bd_inverse;
   VectorX<T> generalized, step_m, step_i, qd_dep, gamma_d, reduced_rhs, coupled_rhs, coupled_qdd,
       dep_time_rate;
+  VectorX<T> state_rates;  // ẋ of the last evaluation, as long as its x
   // The Newton predictor's linearization (double only): valid after an evaluation, until
   // the partition changes.
   bool predictor_valid = false;
@@ -268,6 +269,8 @@ class Embedding {
   /// {R} of the last evaluation: the generalized forces on the independent coordinates
   /// (zero at a static equilibrium, with q̇ = 0).
   const VectorX<T>& reducedRightHandSide() const { return data_.reduced_rhs; }
+  /// ẋ of the last evaluation: the rates its force elements wrote for the states x.
+  const VectorX<T>& stateRates() const { return data_.state_rates; }
   const ConstraintValues<T>& constraintValues() const { return data_.constraints; }
   /// B_d's reciprocal condition (see EmbeddingOptions) at the last repartition check.
   double lastReciprocalCondition() const { return data_.last_rcond; }

@@ -136,7 +136,8 @@ void EmbeddingModel<T>::accelerations(EmbeddingData<T>& data, const VectorX<T>& 
   data.generalized.setZero(n);
   for (auto& load : data.loads) load = BodyLoad<T>{};
   const ForceInput<T> in{model_, data.bodies, data.q, data.qd, t, inputs};
-  ForceOutput<T> out{data.loads, data.generalized};
+  data.state_rates.setZero(static_cast<Eigen::Index>(inputs.x.size()));
+  ForceOutput<T> out{data.loads, data.generalized, data.state_rates};
   for (const auto& element : elements_) element->apply(in, out);
   // [A] and {R} body by body on the embedded columns (B_di = [I; −E], γ_d = [0; γ_D]).
   assembleEmbeddedKane(model_, data.pattern, data.independent, data.dependent, data.bodies,

@@ -5,7 +5,10 @@
 //   u  exogenous inputs, held over a step (a vehicle's speed for C_r(V)); each model
 //      documents its own layout (vehicle_model.hpp: VehicleInput),
 //   z  auxiliary states that the integrator advances beside q and q̇ (integrators.hpp),
-//      such as a controller's integral.
+//      such as a controller's integral, at a rate held over each step;
+//   x  first-order states of the force elements (a tyre's contact-patch deflection), which
+//      the integrator advances with q and q̇ in every stage, at the rates the elements
+//      write (ForceOutput::state_rates).
 
 #include <Eigen/Core>
 #include <array>
@@ -32,7 +35,7 @@ class ValueView {
 };
 
 struct EvaluationInputs {
-  ValueView u, z;
+  ValueView u, z, x;
 };
 
 }  // namespace steercal::dynamics

@@ -30,11 +30,13 @@ struct ForceInput {
 };
 
 /// Where an element writes: one load per body and one generalized force per coordinate,
-/// both accumulated (every element adds to what is there).
+/// both accumulated (every element adds to what is there), and the rates ẋ of the
+/// first-order states it owns (evaluation_inputs.hpp), one per state of the evaluation's x.
 template <typename T>
 struct ForceOutput {
   std::vector<BodyLoad<T>>& loads;
   VectorX<T>& generalized;
+  VectorX<T>& state_rates;
 };
 
 template <typename T>

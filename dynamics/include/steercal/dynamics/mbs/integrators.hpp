@@ -1,11 +1,14 @@
 #pragma once
 // Time integration of the embedded equations (docs/dynamics.md): fixed-step explicit Euler,
 // semi-implicit (symplectic) Euler and classical RK4, as in paper §6, and an adaptive
-// Dormand–Prince 5(4) for reference solutions. The state is (t, q_i, q̇_i, z): z are
+// Dormand–Prince 5(4) for reference solutions. The state is (t, q_i, q̇_i, z, x): z are
 // auxiliary states (a controller's integral) whose rates ż, like the exogenous inputs u,
 // are evaluated once at the start of a step (of a whole adaptive call) and held over it, so
-// z advances by Δt·ż: the zero-order hold of a discrete controller. Each integrator's
-// stage storage is its caller's (StepWorkspace), so nothing is shared between runs.
+// z advances by Δt·ż: the zero-order hold of a discrete controller. x are the force
+// elements' first-order states (a tyre's contact-patch deflection), integrated with q and
+// q̇ by the same method at every stage, at the rates ẋ the elements write. Each
+// integrator's stage storage is its caller's (StepWorkspace), so nothing is shared between
+// runs.
 
 #include <functional>
 #include <optional>
@@ -18,11 +21,16 @@ namespace steercal::dynamics {
 struct IntegrationState {
   IntegrationState() = default;
   IntegrationState(double time, Eigen::VectorXd coordinates, Eigen::VectorXd speeds,
-                   Eigen::VectorXd auxiliary = {})
-      : t(time), q(std::move(coordinates)), qd(std::move(speeds)), z(std::move(auxiliary)) {}
+                   Eigen::VectorXd auxiliary = {}, Eigen::VectorXd first_order = {})
+      : t(time),
+        q(std::move(coordinates)),
+        qd(std::move(speeds)),
+        z(std::move(auxiliary)),
+        x(std::move(first_order)) {}
   double t = 0.0;
   Eigen::VectorXd q, qd;  // independent coordinates and speeds
   Eigen::VectorXd z;      // auxiliary states (none unless the caller sizes it)
+  Eigen::VectorXd x;      // the force elements' first-order states (none unless sized)
 };
 
 /// What a run feeds its integrator besides the state: the exogenous inputs u, and ż as a
@@ -35,6 +43,7 @@ struct IntegratorInputs {
 /// Stage storage of the fixed-step methods, the caller's, reused from step to step.
 struct StepWorkspace {
   Eigen::VectorXd a1, a2, a3, a4, v2, v3, v4, q_stage, z_rate;
+  Eigen::VectorXd x1, x2, x3, x4, x_stage;  // ẋ of each stage, and a stage's x
 };
 
 struct IntegratorStatistics {

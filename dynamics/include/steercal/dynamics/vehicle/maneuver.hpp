@@ -9,6 +9,7 @@
 // make it. Rack displacement is positive to the left (+y).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,16 +27,19 @@ inline constexpr EnumNames<SteeringInput, 3> kSteeringInputNames{
     {{"rack", SteeringInput::Rack},
      {"steering_wheel", SteeringInput::SteeringWheel},
      {"steering_wheel_torque", SteeringInput::SteeringWheelTorque}}};
+inline constexpr EnumNames<SteeringShape, 2> kBrakeShapeNames{
+    {{"ramp_step", SteeringShape::RampStep}, {"table", SteeringShape::Table}}};
 inline constexpr EnumNames<SteeringShape, 3> kSteeringShapeNames{
     {{"ramp_step", SteeringShape::RampStep},
      {"sine", SteeringShape::Sine},
      {"table", SteeringShape::Table}}};
 
-/// One driver input over time.
+/// One driver input over time: the steering's, or the brake's.
 struct InputProfile {
-  SteeringInput input = SteeringInput::Rack;
+  SteeringInput input = SteeringInput::Rack;  // the steering's; unused for the brake
   SteeringShape shape = SteeringShape::RampStep;
-  // In the input's unit: m for the rack, rad for the steering wheel, N·m for its torque.
+  // In the input's unit: m for the rack, rad for the steering wheel, N·m for its torque, a
+  // fraction for the brake.
   double start = 0.0;        // s: ramp start, or sine start
   double end = 0.0;          // s: ramp end
   double value = 0.0;        // ramp: the held value
@@ -60,6 +64,10 @@ struct Maneuver {
   bool torqueSteered() const { return steering.input == SteeringInput::SteeringWheelTorque; }
   /// The driver's torque on the steering wheel at t, N·m (torque mode).
   double steeringWheelTorque(double t) const;
+  /// The brake input b ∈ [0, 1] (1: each wheel's full brake torque); none: never braked.
+  std::optional<InputProfile> brake;
+  /// b at t: the profile clamped to [0, 1] (a table's spline may overshoot between points).
+  double brakeAt(double t) const;
 };
 
 class ManeuverFileError : public InputFileError {

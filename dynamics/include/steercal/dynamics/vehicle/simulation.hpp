@@ -93,10 +93,11 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// One output row of a model at the system's last evaluation (with its q̈_i).
+/// One output row of a model at the system's last evaluation (with its q̈_i and inputs).
 std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces,
                                     const Embedding<double>& system,
-                                    const Eigen::VectorXd& qdd_independent, double t);
+                                    const Eigen::VectorXd& qdd_independent, double t,
+                                    const EvaluationInputs& inputs);
 
 /// A vehicle model built for a maneuver, to be shared (read only) by any number of runs,
 /// also on several threads. Its rack follows `maneuver`, which must outlive it.

@@ -15,8 +15,12 @@
 //   camber thrust C_γ·ε·Fz/Fz,nom along y, ε the wheel plane's lean toward +y;
 //   Mz = −t_p(α)·Fy,slip, t_p falling linearly from t_p0 at α = 0 to 0 at α_sl;
 //   rolling mode: Fx = −f_r·Fz·v_x/√(v_x² + v_ε²) along x at the wheel centre;
-//   slip mode: Fx = Cκ(Fz)·κ with κ = (ω·R_e − v_x)/max(|v_x|, v_min), and (Fx, Fy) held
-//       inside the friction ellipse of radius μFz, at the contact point.
+//   slip mode, transient (Pacejka's single-contact-point model, docs/forces.md): the contact
+//       patch's longitudinal deflection u is a state, u̇ = (ω·R_e − v_x) − |v_x|·u/σ_κ, and
+//       Fx = Cκ(Fz)·u/σ_κ, plus a damping on the slip velocity that fades out by v_low;
+//       (Fx, Fy) held inside the friction ellipse of radius μFz, at the contact point. At
+//       speed u settles at σ_κ·κ, κ = (ω·R_e − v_x)/|v_x|, the steady slip law; at rest the
+//       patch is a spring Cκ/σ_κ, so a braked or driven wheel at standstill is not stiff.
 // Deviations from the plain law (docs/forces.md), all for tyres in the air or at rest: camber
 // thrust scales with Fz/Fz,nom (C_γ is its value at nominal load) so a wheel in the air has none;
 // sign(v_x) is smoothed over v_ε = 0.1 m/s; and the slip angle's denominator has a floor v_α = 0.5
@@ -34,10 +38,13 @@ namespace steercal::dynamics {
 /// The tyre law alone, from the wheel's state in the ground frame: its centre, unit spin
 /// axis s, centre velocity, the carrier's angular velocity (the wheel's, spin excluded) and
 /// the spin rate about s. Shared with the Simbody peer model, so both use the same law.
+/// In slip mode the contact patch's longitudinal deflection u, m, is the tyre's state, and
+/// the result holds its rate u̇ (patch_deflection_rate).
 template <typename T>
 TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vector3<T>& centre,
                          const Vector3<T>& s, const Vector3<T>& centre_velocity,
-                         const Vector3<T>& carrier_omega, const T& spin_rate) {
+                         const Vector3<T>& carrier_omega, const T& spin_rate,
+                         const T& patch_deflection = T(0.0)) {
   using std::abs;
   using std::atan;
   using std::atan2;
@@ -45,7 +52,8 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   using std::sqrt;
   using std::tan;
   constexpr double kRestSpeed = 0.1;             // m/s, smoothing of sign(v_x)
-  constexpr double kMinSlipSpeed = 1.0;          // m/s, floor of the slip ratio's denominator
+  constexpr double kLowSpeed = 3.0;              // m/s, v_low: the patch's damping fades out by it
+  constexpr double kLowSpeedDampingTime = 8e-3;  // s: damping over the patch's stiffness
   constexpr double kSlipAngleSpeed = 0.5;        // m/s, v_α
   constexpr double kContactDampingDepth = 1e-3;  // m
   const Vector3<T> n = Vector3<T>::UnitZ();
@@ -97,11 +105,26 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
     f.fx =
         -T(spec.rolling_resistance) * f.fz * f.vx / sqrt(f.vx * f.vx + T(kRestSpeed * kRestSpeed));
   } else {
+    using std::cos;
     const T rolling_radius = T(spec.unloaded_radius) - f.deflection;
-    const T slip = (spin_rate * rolling_radius - f.vx) /
-                   (abs(f.vx) > T(kMinSlipSpeed) ? abs(f.vx) : T(kMinSlipSpeed));
+    const T slip_velocity = spin_rate * rolling_radius - f.vx;  // positive when driven
     const T c_kappa = T(spec.longitudinal_stiffness) * f.fz / T(spec.nominal_load);
-    f.fx = c_kappa * slip;
+    const T sigma = T(spec.longitudinal_relaxation_length.value_or(0.0));
+    const T patch_stiffness = c_kappa / sigma;
+    // Below v_low the relaxation no longer damps the patch (|v_x|/σ → 0): a damping on the
+    // slip velocity, fading out as ½(1 + cos(π|v_x|/v_low)), keeps a wheel at rest from
+    // ringing on it (Pacejka's low-speed correction).
+    const T fade = abs(f.vx) < T(kLowSpeed)
+                       ? T(0.5) * (T(1.0) + cos(T(M_PI) * abs(f.vx) / T(kLowSpeed)))
+                       : T(0.0);
+    f.fx = patch_stiffness * patch_deflection +
+           fade * patch_stiffness * T(kLowSpeedDampingTime) * slip_velocity;
+    f.patch_deflection_rate = slip_velocity - abs(f.vx) * patch_deflection / sigma;
+    // A patch that slides deflects no further: u stays within the deflection at which the
+    // patch alone would carry μFz, so that it lets go at once when the slip reverses.
+    if (abs(patch_stiffness * patch_deflection) >= mu_fz &&
+        patch_deflection * f.patch_deflection_rate > T(0.0))
+      f.patch_deflection_rate = T(0.0);
     const T total = sqrt(f.fx * f.fx + f.fy * f.fy);
     if (total > mu_fz) {
       f.fx *= mu_fz / total;
@@ -119,8 +142,9 @@ struct FialaTyreLaw {
   template <typename T>
   TyreForces<T> forces(LongitudinalMode mode, const Vector3<T>& centre, const Vector3<T>& s,
                        const Vector3<T>& centre_velocity, const Vector3<T>& carrier_omega,
-                       const T& spin_rate) const {
-    return tyreForces(spec, mode, centre, s, centre_velocity, carrier_omega, spin_rate);
+                       const T& spin_rate, const T& patch_deflection) const {
+    return tyreForces(spec, mode, centre, s, centre_velocity, carrier_omega, spin_rate,
+                      patch_deflection);
   }
   /// The radial spring's energy at a deflection Δ > 0, ½·k·Δ².
   double radialEnergy(double deflection) const {

@@ -23,6 +23,7 @@ struct TyreForces {
   Vector3<T> heading_x, heading_y;  // heading frame (z is the road normal)
   T deflection = T(0.0), fz = T(0.0), fx = T(0.0), fy = T(0.0), fy_slip = T(0.0), mz = T(0.0);
   T slip_angle = T(0.0), camber = T(0.0), vx = T(0.0);
+  T patch_deflection_rate = T(0.0);  // slip mode: u̇ of the contact patch's deflection, m/s
 };
 
 /// The tyre's force and its moment about `point`, ground frame: Fz, Fy (and Fx in slip

@@ -2,7 +2,8 @@
 // The registry of tyre laws. A tyre law is a type with
 //   static constexpr const char* kName;  // as a vehicle file names it
 //   template <typename T> TyreForces<T> forces(LongitudinalMode, centre, spin axis s,
-//       centre velocity, carrier angular velocity, spin rate) const;  // ground frame
+//       centre velocity, carrier angular velocity, spin rate, patch deflection) const;
+//       // ground frame; the patch's longitudinal deflection is slip mode's state
 //   double radialEnergy(double deflection) const;  // its radial spring's energy, Δ > 0
 // and the tyre element (tyre.hpp) holds one in a std::variant: a visit, not a virtual
 // call, per evaluation, and the law stays templated on the scalar. Adding a law: its own

@@ -40,6 +40,9 @@ struct SpeedHold {
 /// The speed hold's integral in the auxiliary states z, and their count with a speed hold.
 inline constexpr int kSpeedHoldIntegral = 0;
 inline constexpr int kSpeedHoldStateCount = 1;
+/// Slip mode's first-order states x: the four tyres' contact-patch deflections, m, by
+/// WheelPosition (tyre_fiala.hpp).
+inline constexpr int kTyreStateCount = 4;
 
 struct ForceOptions {
   LongitudinalMode longitudinal = LongitudinalMode::Rolling;
@@ -51,6 +54,8 @@ struct VehicleForces {
   ForceElements<double> elements;                            // all of them, tyres included
 };
 
+/// Throws std::invalid_argument in slip mode when a tyre section has no
+/// longitudinal_relaxation_length, naming it.
 VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle,
                                 const SpringPreloads& preloads, const ForceOptions& options = {});
 

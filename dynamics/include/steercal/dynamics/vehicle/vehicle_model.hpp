@@ -95,8 +95,9 @@ struct SuspensionAttachments {
 
 /// The layout of a vehicle model's exogenous inputs u (evaluation_inputs.hpp), which every
 /// evaluation is given: the forward speed, m/s, that Model 4's eq. 19 correction C_r(V) is
-/// evaluated at (the simulation holds it over each step; the static setup uses 0).
-enum VehicleInput { kSteeringSpeed = 0, kVehicleInputCount };
+/// evaluated at, and the brake input b ∈ [0, 1], the maneuver's. The simulation holds both
+/// over each step; the static setup uses 0.
+enum VehicleInput { kSteeringSpeed = 0, kBrakeInput, kVehicleInputCount };
 
 struct VehicleModel {
   VehicleModelKind kind = VehicleModelKind::Model1;
