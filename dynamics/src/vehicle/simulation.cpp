@@ -338,23 +338,31 @@ std::vector<double> VehicleRun::channels() {
 }
 
 Eigen::VectorXcd VehicleRun::linearizedEigenvalues() {
-  const Eigen::Index n = state_.q.size();
-  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-  jacobian.topRightCorner(n, n).setIdentity();  // d(q̇)/d(q̇)
-  Eigen::VectorXd q = state_.q, qd = state_.qd, plus, minus;
-  for (Eigen::Index k = 0; k < 2 * n; ++k) {
-    double& x = k < n ? q[k] : qd[k - n];
-    const double x0 = x, h = 1e-6 * (1.0 + std::abs(x0));
+  // ẋ = f(x) in x = (q_i, q̇_i, and the force elements' first-order states), whose rates
+  // come with every evaluation.
+  const Eigen::Index n = state_.q.size(), m = state_.x.size();
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(2 * n + m, 2 * n + m);
+  jacobian.block(0, n, n, n).setIdentity();  // d(q̇)/d(q̇)
+  Eigen::VectorXd q = state_.q, qd = state_.qd, x = state_.x, qdd;
+  const auto rates = [&](Eigen::VectorXd& out) {
+    system_.accelerations(q, qd, state_.t, qdd, {u_, state_.z, x});
+    out.resize(n + m);
+    out << qdd, system_.stateRates();
+  };
+  Eigen::VectorXd plus, minus;
+  for (Eigen::Index k = 0; k < 2 * n + m; ++k) {
+    double& value = k < n ? q[k] : k < 2 * n ? qd[k - n] : x[k - 2 * n];
+    const double x0 = value, h = 1e-6 * (1.0 + std::abs(x0));
     try {
-      x = x0 + h;
-      system_.accelerations(q, qd, state_.t, plus, inputs());
-      x = x0 - h;
-      system_.accelerations(q, qd, state_.t, minus, inputs());
+      value = x0 + h;
+      rates(plus);
+      value = x0 - h;
+      rates(minus);
     } catch (const std::runtime_error& e) {
       throw stopped(e);
     }
-    x = x0;
-    jacobian.col(k).tail(n) = (plus - minus) / (2.0 * h);
+    value = x0;
+    jacobian.col(k).tail(n + m) = (plus - minus) / (2.0 * h);
   }
   system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());  // back to the state
   return Eigen::EigenSolver<Eigen::MatrixXd>(jacobian, false).eigenvalues();

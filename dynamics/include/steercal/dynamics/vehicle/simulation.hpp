@@ -127,8 +127,9 @@ class VehicleRun {
   /// The output channels at the current state.
   std::vector<double> channels();
   /// Eigenvalues of the equations linearised about the current state, ẋ = f(x) in
-  /// x = (q_i, q̇_i), from central differences of the accelerations; the step check reads
-  /// them (step_stability.hpp). Costs 4·n_i right-hand sides.
+  /// x = (q_i, q̇_i, the force elements' first-order states), from central differences of
+  /// the right-hand side; the step check reads them (step_stability.hpp). Costs
+  /// 2·(2·n_i + n_x) right-hand sides.
   Eigen::VectorXcd linearizedEigenvalues();
   /// Model 4: a message when a front wheel is outside its coefficient files' ranges, or the
   /// speed outside a C_r(V) correction's fitted speeds (SteeringFunction::covers).
