@@ -30,6 +30,7 @@ add_library(steercal_vehicle
   src/vehicle/subsystems/brakes.cpp
   src/vehicle/subsystems/suspension_forces.cpp
   src/vehicle/subsystems/steering_forces.cpp
+  src/vehicle/subsystems/powertrain.cpp
   src/vehicle/subsystems/tyres.cpp
   src/vehicle/maneuver.cpp
   src/vehicle/vehicle_forces.cpp

@@ -23,7 +23,7 @@ void require(bool condition) {
 }
 
 void check(const Maneuver& m) {
-  require(std::isfinite(m.initial_speed) && m.initial_speed > 0.0);
+  require(std::isfinite(m.initial_speed) && m.initial_speed >= 0.0);
   require(std::isfinite(m.duration) && m.duration > 0.0);
   const InputProfile& s = m.steering;
   switch (s.shape) {

@@ -62,7 +62,7 @@ void addModelOptions(CLI::App& command, ModelArguments& args) {
       ->check(kPositiveNumber);
   command
       .add_option("--max-rows", args.max_rows,
-                  "Refuse a run of more output rows than this (about 360 bytes of CSV each)")
+                  "Refuse a run of more output rows than this (about 420 bytes of CSV each)")
       ->check(kPositiveNumber);
 }
 

@@ -106,3 +106,24 @@ tyres:
 brakes:                               # N·m per wheel at full brake input (docs/forces.md)
   front_max_torque: 1100
   rear_max_torque: 450
+
+powertrain:                           # docs/forces.md, "Powertrain"
+  driven_axle: front
+  engine:                             # a 1.4 L petrol engine
+    speeds_rpm: [1000, 2000, 3000, 4000, 5000, 6000, 6300]
+    torques:    [  90,  125,  135,  132,  125,  112,  100]   # N·m at full throttle
+    idle_rpm: 850
+    limit_rpm: 6300
+    inertia: 0.11                     # kg·m²
+    friction_torque: 15               # N·m
+  clutch:
+    capacity: 300                     # N·m
+    engage_rpm: 1000
+    engaged_rpm: 1900
+  gearbox:
+    ratios: [3.55, 2.05, 1.38, 1.03, 0.84]
+    reverse_ratio: 3.3
+    final_drive: 4.06
+    efficiency: 0.92
+    shift_up_rpm: 5800
+    shift_down_rpm: 1900

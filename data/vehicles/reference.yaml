@@ -119,3 +119,24 @@ tyres:
 brakes:                               # N·m per wheel at full brake input (docs/forces.md)
   front_max_torque: 1500
   rear_max_torque: 600
+
+powertrain:                           # docs/forces.md, "Powertrain"
+  driven_axle: front
+  engine:                             # a 2.0 L petrol engine
+    speeds_rpm: [1000, 2000, 3000, 4000, 5000, 6000, 6500]
+    torques:    [ 120,  180,  200,  200,  190,  170,  150]   # N·m at full throttle
+    idle_rpm: 800
+    limit_rpm: 6500
+    inertia: 0.15                     # kg·m², crankshaft and flywheel
+    friction_torque: 20               # N·m with the throttle closed (engine braking)
+  clutch:                             # automatic launch clutch
+    capacity: 400                     # N·m, twice the engine's peak torque
+    engage_rpm: 1000
+    engaged_rpm: 2000
+  gearbox:
+    ratios: [3.45, 1.94, 1.29, 0.97, 0.78]
+    reverse_ratio: 3.2
+    final_drive: 3.9
+    efficiency: 0.92
+    shift_up_rpm: 6000
+    shift_down_rpm: 2000

@@ -477,6 +477,79 @@ void checkSteering(Checks& checks, const SteeringSpec& steering) {
   }
 }
 
+/// A speed in rad/s reported in rpm, as the file gives it.
+std::string rpmText(double speed) {
+  return withUnit(general(speed / kRadiansPerSecondPerRpm), "rpm");
+}
+
+void checkEngine(Checks& checks, const EngineSpec& e) {
+  const std::string at = "powertrain.engine";
+  if (e.speeds.size() < 2 || e.speeds.size() != e.torques.size() || e.speeds.size() > 64) {
+    checks.add(at + ".torques",
+               std::to_string(e.torques.size()) + " values for " + std::to_string(e.speeds.size()) +
+                   " speeds",
+               "a torque curve of 2 to 64 points, one torque per speed");
+    return;
+  }
+  for (std::size_t i = 0; i < e.speeds.size(); ++i) {
+    const std::string k = "[" + std::to_string(i) + "]";
+    if (!(e.speeds[i] > (i ? e.speeds[i - 1] : 0.0)) || e.speeds[i] > 2500.0)
+      checks.add(at + ".speeds_rpm" + k, rpmText(e.speeds[i]),
+                 "increasing from the one before, above 0 and at most 24000 rpm");
+    if (!(e.torques[i] >= 0.0) || e.torques[i] > 1e4)
+      checks.add(at + ".torques" + k, withUnit(general(e.torques[i]), "N·m"),
+                 "0 to 10000 N·m: from a scooter's engine to a truck's");
+  }
+  if (!(e.idle_speed >= 0.5 * e.speeds.front() && e.idle_speed < e.limit_speed))
+    checks.add(at + ".idle_rpm", rpmText(e.idle_speed),
+               "below limit_rpm and at least half the torque curve's first speed (" +
+                   rpmText(e.speeds.front()) + "), below which its first torque is held");
+  if (!(e.limit_speed <= e.speeds.back()))
+    checks.add(at + ".limit_rpm", rpmText(e.limit_speed),
+               "within the torque curve (up to " + rpmText(e.speeds.back()) + ")");
+  checks.plausible(at + ".inertia", e.inertia, "kg·m²",
+                   {1e-3, 10.0, "an engine's crankshaft and flywheel have 0.05-1 kg·m²"});
+  checks.nonNegativeUpTo(at + ".friction_torque", e.friction_torque, "N·m", 2000.0,
+                         "an engine's friction is a tenth of its torque or so");
+}
+
+void checkPowertrain(Checks& checks, const PowertrainSpec& p) {
+  checkEngine(checks, p.engine);
+  const ClutchSpec& c = p.clutch;
+  checks.plausible("powertrain.clutch.capacity", c.capacity, "N·m",
+                   {1.0, 2e4, "a clutch holds more than the engine's torque: hundreds of N·m"});
+  if (!(c.engage_speed >= p.engine.idle_speed && c.engaged_speed > c.engage_speed))
+    checks.add("powertrain.clutch.engaged_rpm", rpmText(c.engaged_speed),
+               "above engage_rpm, which is at least the engine's idle_rpm: the car creeps "
+               "from neither at idle");
+  const GearboxSpec& g = p.gearbox;
+  if (g.ratios.empty() || g.ratios.size() > 12)
+    checks.add("powertrain.gearbox.ratios", std::to_string(g.ratios.size()) + " gears",
+               "1 to 12 forward gears");
+  for (std::size_t i = 0; i < g.ratios.size(); ++i)
+    if (!(g.ratios[i] > 0.0 && g.ratios[i] <= 20.0 && (i == 0 || g.ratios[i] < g.ratios[i - 1])))
+      checks.add("powertrain.gearbox.ratios[" + std::to_string(i) + "]", general(g.ratios[i]),
+                 "above 0, at most 20, and below the gear before: first gear first");
+  checks.plausible("powertrain.gearbox.reverse_ratio", g.reverse_ratio, "",
+                   {0.1, 20.0, "a reverse gear is about as low as first"});
+  checks.plausible("powertrain.gearbox.final_drive", g.final_drive, "",
+                   {0.5, 20.0, "final drives are 2.5-5 in cars"});
+  checks.plausible("powertrain.gearbox.efficiency", g.efficiency, "",
+                   {0.5, 1.0, "gearboxes and final drives pass 85-98 % of the power"});
+  if (!(g.shift_down_speed > p.engine.idle_speed && g.shift_up_speed > g.shift_down_speed &&
+        g.shift_up_speed <= p.engine.limit_speed))
+    checks.add("powertrain.gearbox.shift_up_rpm", rpmText(g.shift_up_speed),
+               "above shift_down_rpm (" + rpmText(g.shift_down_speed) +
+                   "), which is above idle, and at most the engine's limit_rpm");
+  // An upshift must land above the downshift speed, or the schedule hunts between gears.
+  for (std::size_t i = 0; i + 1 < g.ratios.size(); ++i)
+    if (g.shift_up_speed * g.ratios[i + 1] / g.ratios[i] <= g.shift_down_speed)
+      checks.add("powertrain.gearbox.shift_down_rpm", rpmText(g.shift_down_speed),
+                 "below the speed an upshift from gear " + std::to_string(i + 1) + " lands at (" +
+                     rpmText(g.shift_up_speed * g.ratios[i + 1] / g.ratios[i]) +
+                     "), or the shifts hunt");
+}
+
 void checkTyre(Checks& checks, const std::string& path, const TyreSpec& tyre) {
   for (const auto& f : fields::kTyre) {
     checks.plausible(cat(path, ".", f.key), tyre.*f.member, f.unit, f.range);
@@ -589,6 +662,8 @@ std::vector<ValidationProblem> validateVehicle(const VehicleSpec& spec) {
           {"brakes.rear_max_torque", spec.brakes->rear_max_torque}})
       checks.nonNegativeUpTo(key, torque, "N·m", 1e5,
                              "car brakes give hundreds to a few thousand N·m per wheel");
+
+  if (spec.powertrain) checkPowertrain(checks, *spec.powertrain);
 
   const RearSuspensionSpec& rear = spec.rear;
   checks.bothSides([&](Side side) { return checkRearCorner(rear.corner(side), side); });

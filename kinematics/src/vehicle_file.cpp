@@ -351,6 +351,40 @@ TyreSpec readTyre(MapView& m) {
   return tyre;
 }
 
+/// A speed given in rpm under `key`, in rad/s.
+void rpm(MapView& m, std::string_view key, double& out) {
+  m.number(key, "rpm", out);
+  out *= kRadiansPerSecondPerRpm;
+}
+
+PowertrainSpec readPowertrain(MapView& m) {
+  PowertrainSpec p;
+  p.front_wheel_drive = m.choice("driven_axle", {"front", "rear"}).value_or("front") == "front";
+  m.map("engine", [&](MapView& e) {
+    e.numbers("speeds_rpm", "rpm", p.engine.speeds);
+    for (double& w : p.engine.speeds) w *= kRadiansPerSecondPerRpm;
+    e.numbers("torques", "N·m", p.engine.torques);
+    rpm(e, "idle_rpm", p.engine.idle_speed);
+    rpm(e, "limit_rpm", p.engine.limit_speed);
+    e.number("inertia", "kg·m²", p.engine.inertia);
+    e.number("friction_torque", "N·m", p.engine.friction_torque);
+  });
+  m.map("clutch", [&](MapView& c) {
+    c.number("capacity", "N·m", p.clutch.capacity);
+    rpm(c, "engage_rpm", p.clutch.engage_speed);
+    rpm(c, "engaged_rpm", p.clutch.engaged_speed);
+  });
+  m.map("gearbox", [&](MapView& g) {
+    g.numbers("ratios", "", p.gearbox.ratios);
+    g.number("reverse_ratio", "", p.gearbox.reverse_ratio);
+    g.number("final_drive", "", p.gearbox.final_drive);
+    g.number("efficiency", "", p.gearbox.efficiency);
+    rpm(g, "shift_up_rpm", p.gearbox.shift_up_speed);
+    rpm(g, "shift_down_rpm", p.gearbox.shift_down_speed);
+  });
+  return p;
+}
+
 /// hardpoint_unit comes first: every point read after it is scaled by it.
 void readHardpointUnit(MapView& top) {
   if (top.choice("hardpoint_unit", {"m", "mm"}) == "mm") top.unit() = {1000.0, "mm"};
@@ -387,6 +421,8 @@ VehicleSpec readVehicle(YamlReader& reader, const YAML::Node& root) {
         spec.brakes = brakes;
       },
       Need::Optional);
+  top.map(
+      "powertrain", [&](MapView& m) { spec.powertrain = readPowertrain(m); }, Need::Optional);
   map.rejectUnknownKeys();
   return spec;
 }

@@ -31,7 +31,9 @@ TEST(Channels, TheCsvHeaderIsTheTablesNamesInOrder) {
             "ax_mps2,pitch_rad,fx_fl_n,fy_fl_n,fz_fl_n,fx_fr_n,fy_fr_n,fz_fr_n,fx_rl_n,fy_rl_n,fz_"
             "rl_n,fx_rr_n,fy_rr_n,"
             "fz_rr_n,travel_fl_m,travel_fr_m,travel_rl_m,travel_rr_m,rack_force_n,"
-            "steering_wheel_angle_rad,steering_wheel_torque_nm,pinion_angle_rad");
+            "steering_wheel_angle_rad,steering_wheel_torque_nm,pinion_angle_rad,throttle,brake,"
+            "engine_speed_rpm,gear,drive_torque_fl_nm,drive_torque_fr_nm,drive_torque_rl_nm,"
+            "drive_torque_rr_nm");
   std::set<std::string> names;
   for (const dynamics::Channel& c : dynamics::channelTable()) {
     EXPECT_TRUE(names.insert(c.name).second) << c.name;
@@ -54,6 +56,8 @@ TEST(Channels, ARowReadsEachFieldOfTheSampleIntoItsColumn) {
   }
   s.rack_force_n = 29, s.steering_wheel_angle_rad = 30, s.steering_wheel_torque_nm = 31,
   s.pinion_angle_rad = 32;
+  s.throttle = 33, s.brake = 34, s.engine_speed_rpm = 35, s.gear = 36;
+  for (std::size_t w = 0; w < 4; ++w) s.drive_torque_nm[w] = 37.0 + static_cast<double>(w);
   const std::vector<double> row = dynamics::channelRow(s);
   ASSERT_EQ(row.size(), dynamics::kChannelCount);
   for (std::size_t c = 0; c < row.size(); ++c)

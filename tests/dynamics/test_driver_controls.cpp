@@ -1,7 +1,10 @@
-// The driver's pedals (docs/vehicle-models.md, "Brakes"): full braking from 100 km/h on
-// μ = 0.9 stops the car within 10 % of v²/(2a), a computed in the test from the brake
-// torques, the tyre limit and the load transfer; and the car then stays stopped, without
-// chattering, on the slip mode's transient tyres.
+// The driver's pedals (docs/vehicle-models.md, "Brakes" and "Powertrain"): full braking from
+// 100 km/h on μ = 0.9 stops the car within 10 % of v²/(2a), a computed in the test from the
+// brake torques, the tyre limit and the load transfer, and the car then stays stopped,
+// without chattering, on the slip mode's transient tyres. Full throttle from rest reaches
+// 100 km/h within 10 % of the time a point-mass estimate from the torque curve, the gears,
+// the mass and the tyre limit gives; and its shifts keep the state continuous and the
+// engine's energy balance.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -11,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "steercal/common/units.hpp"
+#include "steercal/dynamics/vehicle/powertrain_law.hpp"
 #include "steercal/dynamics/vehicle/simulation.hpp"
 #include "vehicle_fixtures.hpp"
 
@@ -31,11 +36,14 @@ Maneuver fullBraking() {
       "full-braking.yaml");
 }
 
-/// The deceleration the brakes and tyres allow, m/s²: each axle brakes with the lesser of
-/// its brakes' force at the loaded radius and μ times its load, which the deceleration moves
-/// forward by M·a·h/L; a fixed point, as a = (F_f + F_r)/M.
-double estimatedDeceleration(const VehicleSpec& spec, const VehicleModel& vehicle,
-                             const StaticEquilibrium& rest) {
+/// The car as a point mass for the estimates: its mass, CG height, wheelbase, loaded radius
+/// and static axle loads.
+struct PointMass {
+  double mass, height, wheelbase, radius, front_load, rear_load;
+};
+
+PointMass pointMass(const VehicleSpec& spec, const VehicleModel& vehicle,
+                    const StaticEquilibrium& rest) {
   std::vector<RigidBodySpec> parts;
   for (std::size_t k = 0; k < vehicle.model.bodies().size(); ++k) {
     const Body& b = vehicle.model.bodies()[k];
@@ -43,18 +51,26 @@ double estimatedDeceleration(const VehicleSpec& spec, const VehicleModel& vehicl
   }
   const RigidBodySpec car = combineBodies(parts);
   const double radius = spec.tyres.front.unloaded_radius - rest.tyre_deflection[0];
-  const double height = car.cg.z() + radius;  // the chassis origin is at the wheel centres
-  const double wheelbase = -vehicle.designPosition({vehicle.rear_axle, Vec3::Zero()}).x();
-  const double front_load = rest.wheel_load[0] + rest.wheel_load[1],
-               rear_load = rest.wheel_load[2] + rest.wheel_load[3];
+  return {car.mass,
+          car.cg.z() + radius,  // the chassis origin is at the front wheel centres
+          -vehicle.designPosition({vehicle.rear_axle, Vec3::Zero()}).x(),
+          radius,
+          rest.wheel_load[0] + rest.wheel_load[1],
+          rest.wheel_load[2] + rest.wheel_load[3]};
+}
+
+/// The deceleration the brakes and tyres allow, m/s²: each axle brakes with the lesser of
+/// its brakes' force at the loaded radius and μ times its load, which the deceleration moves
+/// forward by M·a·h/L; a fixed point, as a = (F_f + F_r)/M.
+double estimatedDeceleration(const VehicleSpec& spec, const PointMass& car) {
   const double mu = spec.tyres.front.friction_coefficient;
   double a = 0.0;
   for (int iteration = 0; iteration < 100; ++iteration) {
-    const double transfer = car.mass * a * height / wheelbase;
-    const double front = std::min(2.0 * spec.brakes->front_max_torque / radius,
-                                  mu * (front_load + transfer)),
-                 rear = std::min(2.0 * spec.brakes->rear_max_torque / radius,
-                                 mu * (rear_load - transfer));
+    const double transfer = car.mass * a * car.height / car.wheelbase;
+    const double front = std::min(2.0 * spec.brakes->front_max_torque / car.radius,
+                                  mu * (car.front_load + transfer)),
+                 rear = std::min(2.0 * spec.brakes->rear_max_torque / car.radius,
+                                 mu * (car.rear_load - transfer));
     a = (front + rear) / car.mass;
   }
   return a;
@@ -74,7 +90,7 @@ TEST(Brakes, FullBrakingStopsWithinTenPercentOfTheEstimateAndStaysStopped) {
     const VehicleModel vehicle = buildVehicleModel(
         spec, kind, [](double, double& x, double& v, double& a) { x = v = a = 0.0; },
         functionsOf(kind));
-    const double a = estimatedDeceleration(spec, vehicle, r.equilibrium);
+    const double a = estimatedDeceleration(spec, pointMass(spec, vehicle, r.equilibrium));
     const std::vector<double> t = r.column("t_s"), v = r.column("speed_mps"),
                               fx = r.column("fx_fl_n");
     std::size_t full = 0, stopped = 0;
@@ -104,6 +120,123 @@ TEST(Brakes, FullBrakingStopsWithinTenPercentOfTheEstimateAndStaysStopped) {
     EXPECT_LT(std::abs(moved), 1e-4) << "m: the car creeps";
     EXPECT_LT(force_swing, 1.0) << "N: the tyre force chatters at standstill";
   }
+}
+
+/// Full throttle from rest, straight ahead, for `duration` s.
+Maneuver fullThrottle(double duration) {
+  return parseManeuverText(fmt::format("schema: steercal.maneuver/1\n"
+                                       "initial_speed: 0\n"
+                                       "duration: {}\n"
+                                       "steering: {{input: rack, shape: ramp_step, start: 0.5, "
+                                       "end: 0.7, value: 0.0}}\n"
+                                       "throttle: {{shape: ramp_step, start: 0.0, end: 0.2, "
+                                       "value: 1.0}}\n",
+                                       duration),
+                           "full-throttle.yaml");
+}
+
+/// The time to 100 km/h of the car as a point mass at full throttle from t = 0.1 s (halfway
+/// up the throttle's ramp), s. The engine turns at the wheels' speed through the gear, or at
+/// least at the speed where the launch clutch holds its full torque; the drive force is
+/// η·T(ω)·i/R, no more than μ times the front axle's load less the load transfer M·a·h/L;
+/// the rotating inertias (wheels, and the engine through the gear) add to the mass; it
+/// shifts up, at once, at the shift speed. The tyres' slip mode has no rolling resistance.
+double estimatedTimeTo100(const VehicleSpec& spec, const PointMass& car) {
+  const PowertrainLaw law{*spec.powertrain};
+  const PowertrainSpec& p = law.spec;
+  const double wheels =
+      2.0 * (spec.masses.front_wheel.spin_inertia + spec.masses.rear_wheel.spin_inertia);
+  // The launch: where the clutch's capacity (smoothstep in the engine's speed) meets the
+  // engine's full-load torque.
+  double launch = p.clutch.engage_speed;
+  for (double s = 0.0; s < 1.0; s += 1e-4) {
+    launch = p.clutch.engage_speed + s * (p.clutch.engaged_speed - p.clutch.engage_speed);
+    if (p.clutch.capacity * s * s * (3.0 - 2.0 * s) >= law.fullLoadTorque(launch)) break;
+  }
+  const double mu = spec.tyres.front.friction_coefficient, dt = 1e-4;
+  double v = 0.0, t = 0.1, a = 0.0;
+  int gear = 1;
+  while (v < 100.0 / 3.6) {
+    const double ratio = law.overallRatio(gear);
+    double engine = std::max(launch, v / car.radius * ratio);
+    if (engine > p.gearbox.shift_up_speed && gear < static_cast<int>(p.gearbox.ratios.size())) {
+      ++gear;
+      continue;
+    }
+    engine = std::min(engine, p.engine.limit_speed);
+    const double drive = p.gearbox.efficiency * law.fullLoadTorque(engine) * ratio / car.radius;
+    const double front = car.front_load - car.mass * a * car.height / car.wheelbase;
+    const double mass =
+        car.mass + (wheels + p.engine.inertia * ratio * ratio) / (car.radius * car.radius);
+    a = std::min(drive, mu * front) / mass;
+    v += a * dt;
+    t += dt;
+  }
+  return t;
+}
+
+// Full throttle from rest to 100 km/h against the point-mass estimate; each shift keeps the
+// car's speed and the engine's speed continuous (both are states: a gear change only
+// changes the torques), and the engine's energy balance, ΔE = ∫(T_engine − T_clutch)·ω dt,
+// holds across it.
+TEST(Powertrain, FullThrottleReaches100KphInTheEstimatedTimeAndShiftsSmoothly) {
+  const VehicleSpec& spec = referenceCar();
+  SimulationOptions options;
+  options.longitudinal = LongitudinalMode::Slip;
+  const SimulationResult r = simulate(spec, VehicleModelKind::Model1, fullThrottle(12.0), options);
+  const VehicleModel vehicle =
+      buildVehicleModel(spec, VehicleModelKind::Model1,
+                        [](double, double& x, double& v, double& a) { x = v = a = 0.0; });
+  const double estimate = estimatedTimeTo100(spec, pointMass(spec, vehicle, r.equilibrium));
+  const std::vector<double> t = r.column("t_s"), v = r.column("speed_mps"),
+                            rpm = r.column("engine_speed_rpm"), gear = r.column("gear"),
+                            throttle = r.column("throttle"), drive = r.column("drive_torque_fl_nm");
+  std::size_t reached = 0;
+  while (reached < v.size() && v[reached] < 100.0 / 3.6) ++reached;
+  ASSERT_LT(reached, v.size()) << "not at 100 km/h in 12 s";
+  fmt::print("0-100 km/h: {:.2f} s against an estimate of {:.2f} s; in gear {} at {:.0f} rpm\n",
+             t[reached], estimate, gear[reached], rpm[reached]);
+  EXPECT_NEAR(t[reached] / estimate, 1.0, 0.10);
+  const PowertrainLaw law{*spec.powertrain};
+  const double inertia = spec.powertrain->engine.inertia;
+  int shifts = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (gear[i] == gear[i - 1]) continue;
+    ++shifts;
+    const double dt = t[i] - t[i - 1];
+    EXPECT_LT(std::abs(v[i] - v[i - 1]), 10.0 * dt) << "the car's speed steps at " << t[i];
+    // The engine's speed changes at no more than its torques allow.
+    const double most = (200.0 + spec.powertrain->clutch.capacity) / inertia;
+    EXPECT_LT(std::abs(rpm[i] - rpm[i - 1]) * kRadiansPerSecondPerRpm, most * dt)
+        << "the engine's speed steps at " << t[i];
+    // From 0.1 s before the shift to 0.5 s after it, every 1 ms. A row holds the gear of the
+    // step before it; over [t_k, t_k+1] the gear of row k+1 acts, so the clutch's torque at
+    // row k is taken in that gear, from the wheels' spin its own gear's torque implies.
+    double work = 0.0;
+    const std::size_t from = i - 100, to = i + 500;
+    const auto net = [&](std::size_t k, int acting) {
+      const double omega = rpm[k] * kRadiansPerSecondPerRpm;
+      const int own = static_cast<int>(gear[k]);
+      const double clutch = 2.0 * drive[k] / (law.overallRatio(own) * law.spec.gearbox.efficiency);
+      const double spin = (omega - PowertrainLaw::kClutchSlipSpeed *
+                                       std::atanh(clutch / law.clutchCapacity(omega))) /
+                          law.overallRatio(own);
+      const PowertrainLaw::Torques in_gear = law.evaluate(throttle[k], acting, omega, spin);
+      return (in_gear.engine - in_gear.clutch) * omega;
+    };
+    for (std::size_t k = from; k < to; ++k) {
+      const int acting = static_cast<int>(gear[k + 1]);
+      work += 0.5 * (net(k, acting) + net(k + 1, acting)) * (t[k + 1] - t[k]);
+    }
+    const double w0 = rpm[from] * kRadiansPerSecondPerRpm, w1 = rpm[to] * kRadiansPerSecondPerRpm;
+    const double change = 0.5 * inertia * (w1 * w1 - w0 * w0);
+    fmt::print(
+        "  shift to gear {} at {:.2f} s: {:.0f} -> {:.0f} rpm; the engine's energy changes "
+        "{:.1f} J, its net torque's work {:.1f} J\n",
+        gear[i], t[i], rpm[i - 1], rpm[i + 100], change, work);
+    EXPECT_NEAR(work, change, 1e-3 * std::abs(change) + 1.0) << "at " << t[i];
+  }
+  EXPECT_GE(shifts, 2) << "0-100 km/h takes second and third gear";
 }
 
 }  // namespace

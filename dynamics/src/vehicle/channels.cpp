@@ -21,12 +21,18 @@ template <std::size_t wheel>
 double travel(const Sample& s) {
   return s.travel_m[wheel];
 }
+template <std::size_t wheel>
+double driveTorque(const Sample& s) {
+  return s.drive_torque_nm[wheel];
+}
 
 constexpr const char* kFx = "longitudinal tyre force, along the wheel's heading (road plane)";
 constexpr const char* kFy = "lateral tyre force, across the wheel's heading (road plane)";
 constexpr const char* kFz = "tyre normal load";
 constexpr const char* kFrontTravel =
     "wheel travel: LCA_U's height change from design, chassis axes";
+constexpr const char* kDriveTorque =
+    "the powertrain's torque on the wheel about its spin axis (an open differential's half)";
 constexpr const char* kRearTravel =
     "wheel travel: the wheel centre's height change from design, chassis axes";
 
@@ -84,6 +90,18 @@ constexpr std::array<Channel, kChannelCount> kChannels = {{
     {"pinion_angle_rad", "rad",
      "pinion angle, positive to the left; the steering wheel's while the column is rigid",
      [](const Sample& s) { return s.pinion_angle_rad; }},
+    {"throttle", "1", "throttle input, a fraction of full travel",
+     [](const Sample& s) { return s.throttle; }},
+    {"brake", "1", "brake input, a fraction of full travel",
+     [](const Sample& s) { return s.brake; }},
+    {"engine_speed_rpm", "rpm", "engine speed (with a throttle input; 0 otherwise)",
+     [](const Sample& s) { return s.engine_speed_rpm; }},
+    {"gear", "1", "engaged gear: 1 first, 0 neutral, -1 reverse (with a throttle input)",
+     [](const Sample& s) { return s.gear; }},
+    {"drive_torque_fl_nm", "N·m", kDriveTorque, driveTorque<0>},
+    {"drive_torque_fr_nm", "N·m", kDriveTorque, driveTorque<1>},
+    {"drive_torque_rl_nm", "N·m", kDriveTorque, driveTorque<2>},
+    {"drive_torque_rr_nm", "N·m", kDriveTorque, driveTorque<3>},
 }};
 
 }  // namespace

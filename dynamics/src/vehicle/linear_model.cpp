@@ -84,6 +84,10 @@ SimulationResult simulateLinear(const VehicleSpec& spec, const Maneuver& maneuve
   checkSimulationOptions(options);
   checkSimulationWork(maneuver, options);
   checkManeuverFitsVehicle(maneuver, spec);
+  if (!(maneuver.initial_speed > 0.0))
+    throw std::invalid_argument(maneuver.source +
+                                ": the linear model's slip angles are over the forward speed, so "
+                                "it cannot start from rest");
   if (maneuver.torqueSteered())
     throw std::invalid_argument(maneuver.source +
                                 ": the linear model steers its wheels by the rack (angle mode) "

@@ -55,11 +55,30 @@ double Maneuver::steeringWheelTorque(double t) const {
   return torque;
 }
 
-double Maneuver::brakeAt(double t) const {
-  if (!brake) return 0.0;
+namespace {
+
+/// A pedal's fraction at t, clamped to [0, 1]; 0 without the pedal.
+double pedalAt(const std::optional<InputProfile>& pedal, double t) {
+  if (!pedal) return 0.0;
   double b = 0.0, rate = 0.0, acceleration = 0.0;
-  brake->evaluate(t, b, rate, acceleration);
+  pedal->evaluate(t, b, rate, acceleration);
   return std::clamp(b, 0.0, 1.0);
+}
+
+}  // namespace
+
+double Maneuver::brakeAt(double t) const {
+  return pedalAt(brake, t);
+}
+
+double Maneuver::throttleAt(double t) const {
+  return pedalAt(throttle, t);
+}
+
+int Maneuver::manualGearAt(double t) const {
+  std::size_t k = 0;
+  while (k + 1 < manual_gear_times.size() && manual_gear_times[k + 1] <= t) ++k;
+  return manual_gears.empty() ? 0 : manual_gears[k];
 }
 
 void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
@@ -127,15 +146,19 @@ void positive(YamlMap& m, std::string_view key, std::string_view unit, double& o
   }
 }
 
-/// A positive number up to a plausible `high`, with the reason for the bound.
+/// A positive number (or, when `zero_allowed`, zero too) up to a plausible `high`, with the
+/// reason for the bound.
 void positiveUpTo(YamlMap& m, std::string_view key, std::string_view unit, double high,
-                  std::string_view reason, double& out) {
+                  std::string_view reason, double& out, bool zero_allowed = false) {
   const auto x = numberOf(m, key, unit);
   if (!x) return;
-  if (*x > 0.0 && *x <= high) {
+  if ((*x > 0.0 || (zero_allowed && *x == 0.0)) && *x <= high) {
     out = *x;
   } else {
-    m.fail(key, fmt::format("a positive number up to {:g} {}: {}", high, unit, reason));
+    m.fail(key,
+           fmt::format("{} up to {:g} {}: {}",
+                       zero_allowed ? "0 (from rest) or a positive number" : "a positive number",
+                       high, unit, reason));
   }
 }
 
@@ -213,8 +236,8 @@ void readSteering(YamlMap& m, InputProfile& s) {
   }
 }
 
-/// The brake's profile: a fraction of full brake, 0 to 1.
-void readBrake(YamlMap& m, InputProfile& s) {
+/// A pedal's profile (the brake's or the throttle's): a fraction of full travel, 0 to 1.
+void readPedal(YamlMap& m, InputProfile& s, const char* pedal) {
   const auto shape = m.choice("shape", kBrakeShapeNames);
   if (!shape) {
     for (const char* k : {"start", "end", "value", "times", "values"}) m.has(k);
@@ -223,10 +246,40 @@ void readBrake(YamlMap& m, InputProfile& s) {
   s.shape = *shape;
   readShape(m, s, "", "", 1.0);
   const auto fraction = [](double b) { return b >= 0.0 && b <= 1.0; };
-  const char* const rule = "a fraction of full brake, from 0 to 1";
+  const std::string rule = std::string("a fraction of full ") + pedal + ", from 0 to 1";
   if (s.shape == SteeringShape::RampStep && !fraction(s.value)) m.fail("value", rule);
   for (std::size_t i = 0; i < s.table_values.size(); ++i)
     if (!fraction(s.table_values[i])) m.fail("values", rule, i);
+}
+
+/// `gear: drive | neutral | reverse | manual` (drive when absent), and with manual
+/// `manual_gears: {times, gears}`: from each time on, the gear of the same index.
+void readGear(YamlMap& top, Maneuver& m) {
+  if (top.has("gear"))
+    if (const auto selector = top.choice("gear", kGearSelectorNames)) m.gear = *selector;
+  const Need need = m.gear == GearSelector::Manual ? Need::Required : Need::Optional;
+  top.map(
+      "manual_gears",
+      [&](YamlMap& g) {
+        g.numbers("times", "s", m.manual_gear_times, 1);
+        std::vector<double> gears;
+        g.numbers("gears", "", gears, 1);
+        for (std::size_t i = 1; i < m.manual_gear_times.size(); ++i)
+          if (!(m.manual_gear_times[i] > m.manual_gear_times[i - 1]))
+            g.fail("times", "times strictly increasing", i);
+        if (gears.size() != m.manual_gear_times.size()) {
+          g.fail("gears", std::to_string(m.manual_gear_times.size()) + " gears, one per time");
+          return;
+        }
+        for (std::size_t i = 0; i < gears.size(); ++i) {
+          if (gears[i] != std::round(gears[i]) || gears[i] < -1.0 || gears[i] > 12.0)
+            g.fail("gears", "a gear number: 1 first, 0 neutral, -1 reverse", i);
+          m.manual_gears.push_back(static_cast<int>(gears[i]));
+        }
+      },
+      need);
+  if (m.gear != GearSelector::Manual && !m.manual_gear_times.empty())
+    top.fail("manual_gears", "gear: manual with manual_gears");
 }
 
 Maneuver readManeuver(YamlReader& reader, const YAML::Node& root, const std::string& source) {
@@ -245,10 +298,10 @@ Maneuver readManeuver(YamlReader& reader, const YAML::Node& root, const std::str
     top.fail(in_mps ? "initial_speed_kph" : "initial_speed",
              "exactly one of initial_speed (m/s) and initial_speed_kph (km/h)");
   } else if (in_mps) {
-    positiveUpTo(top, "initial_speed", "m/s", 140.0, kTopSpeedReason, m.initial_speed);
+    positiveUpTo(top, "initial_speed", "m/s", 140.0, kTopSpeedReason, m.initial_speed, true);
   } else {
     double kph = 0.0;
-    positiveUpTo(top, "initial_speed_kph", "km/h", 500.0, kTopSpeedReason, kph);
+    positiveUpTo(top, "initial_speed_kph", "km/h", 500.0, kTopSpeedReason, kph, true);
     m.initial_speed = kph / 3.6;
   }
   positiveUpTo(top, "duration", "s", 1e5,
@@ -256,12 +309,12 @@ Maneuver readManeuver(YamlReader& reader, const YAML::Node& root, const std::str
   top.boolean("speed_hold", m.speed_hold);
   top.map("steering", [&](YamlMap& steering) { readSteering(steering, m.steering); });
   top.map(
-      "brake",
-      [&](YamlMap& brake) {
-        m.brake.emplace();
-        readBrake(brake, *m.brake);
-      },
+      "brake", [&](YamlMap& brake) { readPedal(brake, m.brake.emplace(), "brake"); },
       Need::Optional);
+  top.map(
+      "throttle", [&](YamlMap& throttle) { readPedal(throttle, m.throttle.emplace(), "throttle"); },
+      Need::Optional);
+  readGear(top, m);
   top.rejectUnknownKeys();
   return m;
 }

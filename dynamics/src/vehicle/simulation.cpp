@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "steercal/common/atomic_file.hpp"
@@ -71,6 +72,27 @@ void steeringChannels(const VehicleModel& vehicle, const Embedding<double>& syst
   sample.steering_wheel_torque_nm = sample.rack_force_n * c;
 }
 
+/// The pedals, and with a throttle the engine's speed, the gear and each driven wheel's
+/// torque, from the powertrain's laws at the evaluation's inputs and states.
+void powertrainChannels(const VehicleModel& vehicle, const VehicleForces& forces,
+                        const Embedding<double>& system, const EvaluationInputs& inputs,
+                        ChannelSample& sample) {
+  sample.brake = inputs.u[kBrakeInput];
+  sample.throttle = inputs.u[kThrottleInput];
+  if (!forces.powertrain || inputs.x.size() <= static_cast<std::size_t>(kEngineSpeedState)) return;
+  const PowertrainLaw& law = *forces.powertrain;
+  const double engine = inputs.x[kEngineSpeedState];
+  const int gear = static_cast<int>(inputs.u[kGearInput]);
+  const PowertrainLaw::Torques t =
+      law.evaluate(sample.throttle, gear, engine,
+                   drivenWheelSpin(vehicle, law.spec.front_wheel_drive, system.speeds()));
+  sample.engine_speed_rpm = engine / kRadiansPerSecondPerRpm;
+  sample.gear = gear;
+  for (std::size_t k = 0; k < 4; ++k)
+    if (vehicle.wheels[k].front == law.spec.front_wheel_drive)
+      sample.drive_torque_nm[k] = 0.5 * t.wheels;
+}
+
 /// One output row at the system's last evaluation.
 std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces,
                                     const Embedding<double>& system,
@@ -118,6 +140,7 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
     sample.travel_m[sideIndex(side)] =
         vehicle.wheelHeight(side, q[vehicle.coordinate(lcaAngle(side))]);
   steeringChannels(vehicle, system, qdd, sample);
+  powertrainChannels(vehicle, forces, system, inputs, sample);
   const Vec3 origin = bodies[static_cast<std::size_t>(vehicle.chassis)].origin;
   for (std::size_t k = 2; k < 4; ++k) {
     const WheelIndices& w = vehicle.wheels[k];
@@ -180,6 +203,44 @@ VehicleRun::VehicleRun(std::shared_ptr<const VehicleModel> vehicle, const Vehicl
   setUp(spec);
 }
 
+namespace {
+
+/// The pedals need the tyres' slip mode (in rolling mode the tyres have no slip ratio: a
+/// brake or the engine would turn the wheels, not the car) and the vehicle's brakes or
+/// powertrain; a throttle replaces the speed hold's hidden drive.
+void checkPedals(const Maneuver& maneuver, const VehicleSpec& spec, LongitudinalMode mode) {
+  for (const auto& [pedal, given, has_part, part] :
+       {std::tuple{"brakes", maneuver.brake.has_value(), spec.brakes.has_value(),
+                   "brakes: {front_max_torque, rear_max_torque}"},
+        std::tuple{"opens the throttle", maneuver.throttle.has_value(), spec.powertrain.has_value(),
+                   "powertrain: {driven_axle, engine, clutch, gearbox}"}}) {
+    if (!given) continue;
+    if (mode != LongitudinalMode::Slip)
+      throw std::invalid_argument(fmt::format(
+          "the maneuver {} {}, which needs the tyres' slip mode (--longitudinal slip): in "
+          "rolling mode they have no slip ratio, so a brake or the engine would turn the wheels "
+          "and not the car",
+          maneuver.source, pedal));
+    if (!has_part)
+      throw std::invalid_argument(
+          fmt::format("the maneuver {} {}, but the vehicle file '{}' has no {}", maneuver.source,
+                      pedal, spec.name, part));
+  }
+  if (maneuver.throttle && maneuver.speed_hold)
+    throw std::invalid_argument(
+        "the maneuver " + maneuver.source +
+        " has both a throttle and speed_hold: true; the speed hold drives the wheels by a force "
+        "of its own, so give one or the other");
+  if (maneuver.throttle && maneuver.gear == GearSelector::Manual)
+    for (std::size_t i = 0; i < maneuver.manual_gears.size(); ++i)
+      if (maneuver.manual_gears[i] > static_cast<int>(spec.powertrain->gearbox.ratios.size()))
+        throw std::invalid_argument(fmt::format(
+            "{}: manual_gears.gears[{}]: got gear {}; the gearbox has {} forward gears",
+            maneuver.source, i, maneuver.manual_gears[i], spec.powertrain->gearbox.ratios.size()));
+}
+
+}  // namespace
+
 void VehicleRun::setUp(const VehicleSpec& spec) {
   const VehicleModel& vehicle = *vehicle_;
   const Maneuver& maneuver = maneuver_;
@@ -188,17 +249,8 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   front_stops_ = spec.front.stops;
   if (!(options_.dt > 0.0))
     throw std::invalid_argument(fmt::format("the step must be positive, got {:g} s", options_.dt));
-  // In rolling mode the tyres have no slip ratio: a brake would stop the wheels, not the car.
-  if (maneuver.brake && options_.longitudinal != LongitudinalMode::Slip)
-    throw std::invalid_argument(
-        "the maneuver " + maneuver.source +
-        " brakes, which needs the tyres' slip mode (--longitudinal slip): in rolling mode they "
-        "have no slip ratio, so a brake would stop the wheels and not the car");
-  if (maneuver.brake && !spec.brakes)
-    throw std::invalid_argument("the maneuver " + maneuver.source +
-                                " brakes, but the vehicle file has no brakes: give it brakes: "
-                                "{front_max_torque, rear_max_torque}");
-  ForceOptions force_options{options_.longitudinal, std::nullopt};
+  checkPedals(maneuver, spec, options_.longitudinal);
+  ForceOptions force_options{options_.longitudinal, std::nullopt, maneuver.throttle.has_value()};
   double total_mass = 0.0;
   for (const Body& b : vehicle.model.bodies()) total_mass += b.mass;
   if (maneuver.speed_hold) {
@@ -211,8 +263,9 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
     };
   }
   integrator_inputs_.u = u_;
+  // The patches start undeflected; the engine's state follows them.
   if (options_.longitudinal == LongitudinalMode::Slip)
-    state_.x = Eigen::VectorXd::Zero(kTyreStateCount);  // the patches start undeflected
+    state_.x = Eigen::VectorXd::Zero(kTyreStateCount + (force_options.powertrain ? 1 : 0));
   // A set tuned with the front anti-roll bar brings its own (docs/calibration.md); the bar
   // acts on the LCA angle difference, which is zero at the static equilibrium.
   VehicleSpec with_set = spec;
@@ -232,7 +285,41 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   // The first evaluation sees V = 0, as the static setup; outputs from then on see the
   // initial speed, and each step the speed of the evaluation before it.
   system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());
+  if (force_options.powertrain) setUpPowertrain(spec);
   u_[kSteeringSpeed] = maneuver.initial_speed;
+}
+
+double VehicleRun::drivenSpin() const {
+  return drivenWheelSpin(*vehicle_, powertrain_->spec.front_wheel_drive, system_.speeds());
+}
+
+void VehicleRun::setUpPowertrain(const VehicleSpec& spec) {
+  powertrain_.emplace(PowertrainLaw{*spec.powertrain});
+  gear_ = 1;
+  for (int up = nextGear(); up != gear_; up = nextGear()) gear_ = up;  // the initial speed's
+  const double engine = powertrain_->overallRatio(gear_) * drivenSpin();
+  state_.x[kEngineSpeedState] = std::max(spec.powertrain->engine.idle_speed, engine);
+  u_[kGearInput] = gear_;
+  u_[kThrottleInput] = maneuver_.throttleAt(0.0);
+  system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());
+}
+
+int VehicleRun::nextGear() const {
+  // A shift takes its effect through the clutch's slip; the schedule waits this long
+  // between shifts, so that it acts on the speeds that follow one.
+  constexpr double kShiftInterval = 0.5;  // s
+  switch (maneuver_.gear) {
+    case GearSelector::Neutral:
+      return 0;
+    case GearSelector::Reverse:
+      return -1;
+    case GearSelector::Manual:
+      return maneuver_.manualGearAt(state_.t);
+    case GearSelector::Drive:
+      break;
+  }
+  if (state_.t - last_shift_ < kShiftInterval) return gear_;
+  return powertrain_->scheduledGear(std::max(gear_, 1), drivenSpin());
 }
 
 EvaluationInputs VehicleRun::inputs() const {
@@ -243,6 +330,13 @@ void VehicleRun::advance(double until) {
   // u held over the step: the speed of the last evaluation.
   u_[kSteeringSpeed] = forwardSpeed(*vehicle_, system_.bodies());
   u_[kBrakeInput] = maneuver_.brakeAt(state_.t);
+  if (powertrain_) {
+    const int gear = nextGear();
+    if (gear != gear_) last_shift_ = state_.t;
+    gear_ = gear;
+    u_[kGearInput] = gear_;
+    u_[kThrottleInput] = maneuver_.throttleAt(state_.t);
+  }
   const double t0 = state_.t;
   try {
     if (options_.integrator == IntegratorKind::Adaptive) {
@@ -572,12 +666,12 @@ void checkSimulationWork(const Maneuver& maneuver, const SimulationOptions& opti
         "{} is {:.3g} steps; the limit is {:.3g} steps (raise it with --max-steps, or take a "
         "larger step)",
         run, work.steps, options.max_steps));
-  // A row is about 360 bytes of CSV (channels.hpp's columns at 10 digits).
+  // A row is about 420 bytes of CSV (channels.hpp's columns at 10 digits).
   if (work.rows > options.max_rows)
     throw std::invalid_argument(fmt::format(
         "{} writes {:.3g} rows, about {:.3g} GB of CSV; the limit is {:.3g} rows (raise it with "
         "--max-rows, or set a longer --output-dt)",
-        run, work.rows, work.rows * 360e-9, options.max_rows));
+        run, work.rows, work.rows * 420e-9, options.max_rows));
 }
 
 SimulationResult simulate(

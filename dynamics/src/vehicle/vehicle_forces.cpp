@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "subsystems/brakes.hpp"
+#include "subsystems/powertrain.hpp"
 #include "subsystems/steering_forces.hpp"
 #include "subsystems/suspension_forces.hpp"
 #include "subsystems/tyres.hpp"
@@ -16,6 +17,13 @@ double forwardSpeed(const VehicleModel& vehicle, const std::vector<BodyMotion<do
   const Vec3 rho =
       c.rotation * vehicle.model.bodies()[static_cast<std::size_t>(vehicle.chassis)].com;
   return c.rotation.col(0).dot(c.velocity + c.omega.cross(rho));
+}
+
+double drivenWheelSpin(const VehicleModel& vehicle, bool front_axle, const Eigen::VectorXd& qd) {
+  double sum = 0.0;
+  for (const WheelIndices& w : vehicle.wheels)
+    if (w.front == front_axle) sum += qd[w.spin_coordinate];
+  return 0.5 * sum;
 }
 
 namespace {
@@ -62,6 +70,10 @@ VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& veh
   addSteeringForces(spec, vehicle, forces.elements);
   addTyres(spec, vehicle, options.longitudinal, forces);
   addBrakes(spec, vehicle, forces.elements);
+  if (options.powertrain) {
+    addPowertrain(spec, vehicle, forces.elements);
+    forces.powertrain = PowertrainLaw{*spec.powertrain};
+  }
   if (options.speed_hold)
     forces.elements.push_back(std::make_shared<SpeedHoldDrive>(vehicle, *options.speed_hold));
   return forces;

@@ -221,6 +221,41 @@ struct BrakeSpec {
   double rear_max_torque = 0.0;   // N·m per rear wheel
 };
 
+/// The engine (docs/forces.md, "Powertrain"): full-throttle torque against speed, the idle
+/// and limiting speeds, its inertia and its friction (engine braking). Speeds in rad/s (the
+/// file gives rpm).
+struct EngineSpec {
+  std::vector<double> speeds;                  // rad/s, increasing
+  std::vector<double> torques;                 // N·m at full throttle at each speed
+  double idle_speed = 0.0, limit_speed = 0.0;  // rad/s
+  double inertia = 0.0;                        // kg·m², crankshaft and flywheel
+  double friction_torque = 0.0;                // N·m with the throttle closed
+};
+
+/// The automatic launch clutch between the engine and the gearbox: its capacity rises with
+/// the engine's speed, from nothing at engage_speed to `capacity` at engaged_speed.
+struct ClutchSpec {
+  double capacity = 0.0;                           // N·m, fully engaged
+  double engage_speed = 0.0, engaged_speed = 0.0;  // rad/s
+};
+
+/// The gearbox, final drive and open differential on the driven axle, with the automatic
+/// shift schedule on the engine speed the wheels imply.
+struct GearboxSpec {
+  std::vector<double> ratios;  // forward gears, first first
+  double reverse_ratio = 0.0;
+  double final_drive = 0.0;
+  double efficiency = 0.0;                              // gearbox and final drive together
+  double shift_up_speed = 0.0, shift_down_speed = 0.0;  // rad/s of the engine
+};
+
+struct PowertrainSpec {
+  bool front_wheel_drive = true;  // the driven axle: front or rear
+  EngineSpec engine;
+  ClutchSpec clutch;
+  GearboxSpec gearbox;
+};
+
 struct VehicleSpec {
   std::string name;
   FrontSuspensionSpec front;
@@ -228,7 +263,8 @@ struct VehicleSpec {
   RearSuspensionSpec rear;
   MassSpec masses;
   TyresSpec tyres;
-  std::optional<BrakeSpec> brakes;  // none: the car cannot brake
+  std::optional<BrakeSpec> brakes;           // none: the car cannot brake
+  std::optional<PowertrainSpec> powertrain;  // none: the car cannot drive itself
 };
 
 inline std::size_t sideIndex(Side side) {

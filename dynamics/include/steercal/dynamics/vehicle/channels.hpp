@@ -32,6 +32,11 @@ struct ChannelSample {
   double rack_force_n = 0.0;
   double steering_wheel_angle_rad = 0.0, steering_wheel_torque_nm = 0.0;
   double pinion_angle_rad = 0.0;
+  // The driver's pedals and the powertrain.
+  double throttle = 0.0, brake = 0.0;  // fractions of full travel
+  double engine_speed_rpm = 0.0;
+  double gear = 0.0;                        // 1 first, 0 neutral, -1 reverse
+  std::array<double, 4> drive_torque_nm{};  // the powertrain's, about each wheel's spin axis
 };
 
 struct Channel {
@@ -41,7 +46,7 @@ struct Channel {
   double (*extract)(const ChannelSample&);
 };
 
-inline constexpr std::size_t kChannelCount = 32;
+inline constexpr std::size_t kChannelCount = 40;
 
 /// The channels, in CSV column order.
 const std::array<Channel, kChannelCount>& channelTable();

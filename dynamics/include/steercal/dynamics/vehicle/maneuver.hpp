@@ -34,9 +34,17 @@ inline constexpr EnumNames<SteeringShape, 3> kSteeringShapeNames{
      {"sine", SteeringShape::Sine},
      {"table", SteeringShape::Table}}};
 
-/// One driver input over time: the steering's, or the brake's.
+/// The gear selector (docs/maneuver-file.md): drive (the automatic shift schedule), neutral,
+/// reverse, or manual (the maneuver's gear numbers).
+enum class GearSelector { Drive, Neutral, Reverse, Manual };
+inline constexpr EnumNames<GearSelector, 4> kGearSelectorNames{{{"drive", GearSelector::Drive},
+                                                                {"neutral", GearSelector::Neutral},
+                                                                {"reverse", GearSelector::Reverse},
+                                                                {"manual", GearSelector::Manual}}};
+
+/// One driver input over time: the steering's, or a pedal's.
 struct InputProfile {
-  SteeringInput input = SteeringInput::Rack;  // the steering's; unused for the brake
+  SteeringInput input = SteeringInput::Rack;  // the steering's; unused for a pedal
   SteeringShape shape = SteeringShape::RampStep;
   // In the input's unit: m for the rack, rad for the steering wheel, N·m for its torque, a
   // fraction for the brake.
@@ -66,8 +74,19 @@ struct Maneuver {
   double steeringWheelTorque(double t) const;
   /// The brake input b ∈ [0, 1] (1: each wheel's full brake torque); none: never braked.
   std::optional<InputProfile> brake;
+  /// The throttle input ∈ [0, 1] (1: the engine's full-load torque); none: the engine is
+  /// not driven, and the car coasts or holds its speed as speed_hold says.
+  std::optional<InputProfile> throttle;
+  GearSelector gear = GearSelector::Drive;
+  /// Manual: from each time on, the gear of the same index (1 first; 0 neutral; -1 reverse).
+  std::vector<double> manual_gear_times;
+  std::vector<int> manual_gears;
   /// b at t: the profile clamped to [0, 1] (a table's spline may overshoot between points).
   double brakeAt(double t) const;
+  /// The throttle at t, clamped to [0, 1].
+  double throttleAt(double t) const;
+  /// Manual: the gear selected at t (the first one before the first time).
+  int manualGearAt(double t) const;
 };
 
 class ManeuverFileError : public InputFileError {

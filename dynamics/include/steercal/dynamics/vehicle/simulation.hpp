@@ -18,6 +18,7 @@
 #include "steercal/dynamics/mbs/integrators.hpp"
 #include "steercal/dynamics/vehicle/channels.hpp"
 #include "steercal/dynamics/vehicle/maneuver.hpp"
+#include "steercal/dynamics/vehicle/powertrain_law.hpp"
 #include "steercal/dynamics/vehicle/static_equilibrium.hpp"
 #include "steercal/kinematics/corner_geometry.hpp"
 
@@ -46,7 +47,7 @@ struct SimulationOptions {
   // Work limits (docs/reliability.md): a run is estimated before it starts and refused above
   // them; an adaptive run, whose steps are not known in advance, stops on reaching max_steps.
   double max_steps = 1e8;  // about 20 min of Model 1 at 10 µs per right-hand side
-  double max_rows = 2e6;   // about 0.7 GB of CSV, or of memory when the rows are kept
+  double max_rows = 2e6;   // about 0.8 GB of CSV, or of memory when the rows are kept
 };
 
 /// Receives each output row as it is made. A run given one keeps no rows, so its memory
@@ -153,6 +154,13 @@ class VehicleRun {
   /// a step ahead at its rates: what, where, and the likely cause.
   std::optional<std::string> cornerBeyondReach() const;
 
+  /// With a throttle, the powertrain: its checks, the engine's state and the first gear.
+  void setUpPowertrain(const VehicleSpec& spec);
+  /// The gear for the next step: the selector's, the manual table's, or the schedule's.
+  int nextGear() const;
+  /// The driven wheels' mean spin, rad/s.
+  double drivenSpin() const;
+
   Maneuver maneuver_;
   SimulationOptions options_;
   std::shared_ptr<const VehicleModel> vehicle_;
@@ -162,6 +170,10 @@ class VehicleRun {
   IntegrationState state_;
   // u: the speed for C_r(V), held over each step; ż: the speed hold's, if any.
   std::array<double, kVehicleInputCount> u_{};
+  // The gearbox, a sampled controller's state: the engaged gear and when it last shifted.
+  std::optional<PowertrainLaw> powertrain_;
+  int gear_ = 0;
+  double last_shift_ = -1e300;
   IntegratorInputs integrator_inputs_;
   StepWorkspace workspace_;
   IntegratorStatistics statistics_;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "steercal/dynamics/mbs/embedding.hpp"
+#include "steercal/dynamics/vehicle/powertrain_law.hpp"
 #include "steercal/dynamics/vehicle/tyre.hpp"
 #include "steercal/dynamics/vehicle/vehicle_model.hpp"
 
@@ -43,21 +44,29 @@ inline constexpr int kSpeedHoldStateCount = 1;
 /// Slip mode's first-order states x: the four tyres' contact-patch deflections, m, by
 /// WheelPosition (tyre_fiala.hpp).
 inline constexpr int kTyreStateCount = 4;
+/// With the powertrain, the engine's speed, rad/s, follows them.
+inline constexpr int kEngineSpeedState = kTyreStateCount;
 
 struct ForceOptions {
   LongitudinalMode longitudinal = LongitudinalMode::Rolling;
   std::optional<SpeedHold> speed_hold;  // none: coasting
+  bool powertrain = false;              // the vehicle file's, driven by the throttle and gear
 };
 
 struct VehicleForces {
   std::array<std::shared_ptr<const Tyre<double>>, 4> tyres;  // by WheelPosition
   ForceElements<double> elements;                            // all of them, tyres included
+  std::optional<PowertrainLaw> powertrain;                   // when it drives, its laws
 };
 
 /// Throws std::invalid_argument in slip mode when a tyre section has no
 /// longitudinal_relaxation_length, naming it.
 VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& vehicle,
                                 const SpringPreloads& preloads, const ForceOptions& options = {});
+
+/// The mean spin of the driven axle's wheels (front or rear), rad/s, from the full q̇: what an
+/// open differential turns at.
+double drivenWheelSpin(const VehicleModel& vehicle, bool front_axle, const Eigen::VectorXd& qd);
 
 /// The chassis's centre-of-mass velocity along its own x axis, m/s.
 double forwardSpeed(const VehicleModel& vehicle, const std::vector<BodyMotion<double>>& bodies);

@@ -95,9 +95,16 @@ struct SuspensionAttachments {
 
 /// The layout of a vehicle model's exogenous inputs u (evaluation_inputs.hpp), which every
 /// evaluation is given: the forward speed, m/s, that Model 4's eq. 19 correction C_r(V) is
-/// evaluated at, and the brake input b ∈ [0, 1], the maneuver's. The simulation holds both
-/// over each step; the static setup uses 0.
-enum VehicleInput { kSteeringSpeed = 0, kBrakeInput, kVehicleInputCount };
+/// evaluated at; the brake and throttle inputs ∈ [0, 1], the maneuver's; and the engaged
+/// gear (1 first, 0 neutral, -1 reverse), the selector's or the shift schedule's. The
+/// simulation holds them over each step; the static setup uses 0.
+enum VehicleInput {
+  kSteeringSpeed = 0,
+  kBrakeInput,
+  kThrottleInput,
+  kGearInput,
+  kVehicleInputCount
+};
 
 struct VehicleModel {
   VehicleModelKind kind = VehicleModelKind::Model1;
