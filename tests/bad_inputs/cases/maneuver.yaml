@@ -199,3 +199,25 @@
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
   exit: 1
   stderr: ["m.yaml", "needs the tyres' slip mode (--longitudinal slip)"]
+
+# The throttle: with the powertrain, instead of the speed hold, in gears the gearbox has.
+- name: maneuver_throttle_and_speed_hold
+  derive:
+    - {from: "@DATA@/maneuvers/sine-steer-80kph.yaml", replace: ["speed_hold: true", "speed_hold: true\nthrottle: {shape: ramp_step, start: 0.0, end: 0.2, value: 1.0}"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --longitudinal, slip, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["m.yaml has both a throttle and speed_hold: true", "give one or the other"]
+
+- name: maneuver_manual_gear_the_gearbox_lacks
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["speed_hold: false", "speed_hold: false\nthrottle: {shape: ramp_step, start: 0.0, end: 0.2, value: 1.0}\ngear: manual\nmanual_gears: {times: [0, 2], gears: [1, 7]}"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --longitudinal, slip, --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["manual_gears.gears[1]: got gear 7; the gearbox has 5 forward gears"]
+
+- name: maneuver_manual_without_its_gears
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["speed_hold: false", "speed_hold: false\ngear: manual"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["manual_gears: got nothing (key missing)", "a map"]

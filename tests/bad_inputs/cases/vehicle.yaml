@@ -471,6 +471,28 @@
   exit: 1
   stderr: ["slip mode builds each tyre's longitudinal force over its relaxation length", "has no tyres.rear.longitudinal_relaxation_length"]
 
+# The powertrain.
+- name: vehicle_gear_ratios_not_first_gear_first
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["ratios: [3.45, 1.94, 1.29, 0.97, 0.78]", "ratios: [3.45, 1.29, 1.94, 0.97, 0.78]"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["powertrain.gearbox.ratios[2]: got 1.94", "below the gear before: first gear first"]
+
+- name: vehicle_shift_schedule_that_hunts
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["shift_down_rpm: 2000", "shift_down_rpm: 3500"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["powertrain.gearbox.shift_down_rpm: got 3500 rpm", "below the speed an upshift from gear 1 lands at (3373.91 rpm), or the shifts hunt"]
+
+- name: vehicle_engine_curve_lengths_differ
+  derive:
+    - {from: "@DATA@/vehicles/reference.yaml", replace: ["torques:    [ 120,  180,  200,  200,  190,  170,  150]", "torques:    [ 120,  180,  200,  200,  190,  170]"], to: "@WORK@/v.yaml"}
+  args: [check, --vehicle, "@WORK@/v.yaml"]
+  exit: 1
+  stderr: ["powertrain.engine.torques: got 6 values for 7 speeds", "one torque per speed"]
+
 # The stops: the former bump_stop, and tables that are not a stop's.
 - name: vehicle_former_bump_stop
   derive:
