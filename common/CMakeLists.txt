@@ -8,6 +8,7 @@ add_library(steercal_common
   src/cubic_spline.cpp
   src/pchip.cpp
   src/input_error.cpp
+  src/csv_line.cpp
   src/yaml_input.cpp
   src/json_input.cpp
   src/worker_pool.cpp

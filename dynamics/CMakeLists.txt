@@ -33,6 +33,7 @@ add_library(steercal_vehicle
   src/vehicle/subsystems/powertrain.cpp
   src/vehicle/subsystems/tyres.cpp
   src/vehicle/maneuver.cpp
+  src/vehicle/driver_inputs.cpp
   src/vehicle/vehicle_forces.cpp
   src/vehicle/static_equilibrium.cpp
   src/vehicle/channels.cpp

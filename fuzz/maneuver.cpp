@@ -37,6 +37,7 @@ void check(const Maneuver& m) {
       require(std::isfinite(s.cycles) && s.cycles >= 0.0);
       break;
     case SteeringShape::Table:
+    case SteeringShape::Linear:
       require(s.table_times.size() >= 2 && s.table_values.size() == s.table_times.size());
       for (std::size_t i = 0; i < s.table_times.size(); ++i) {
         require(std::isfinite(s.table_times[i]) && std::isfinite(s.table_values[i]));

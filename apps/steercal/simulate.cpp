@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "steercal/commands.hpp"
@@ -23,6 +24,7 @@ namespace {
 
 struct SimulateArguments {
   std::string vehicle, maneuver, out;
+  std::string inputs, record_inputs;  // recorded driver inputs to play, and to write
   ModelArguments model;
 };
 
@@ -38,6 +40,13 @@ void addSimulateCommand(CLI::App& app) {
       ->required()
       ->check(CLI::IsMember(modelChoices(true)));
   command->add_option("--out", args->out, "Output CSV (written atomically)")->required();
+  command->add_option("--inputs", args->inputs,
+                      "Recorded driver inputs (CSV: t_s, the maneuver's steering column, and "
+                      "optionally throttle, brake, gear; docs/maneuver-file.md) played in "
+                      "place of the maneuver's own");
+  command->add_option("--record-inputs", args->record_inputs,
+                      "Write the driver inputs each step applied (CSV at full precision, "
+                      "written atomically); played with --inputs it replays the run");
   addModelOptions(*command, args->model);
   // Runs while parsing, before the required options are checked: it needs none of them.
   command->add_flag_callback(
@@ -50,7 +59,14 @@ void addSimulateCommand(CLI::App& app) {
   command->callback([args] {
     const LoadedVehicle vehicle = loadVehicleFileWithDigest(args->vehicle);
     const VehicleSpec& spec = vehicle.spec;
-    const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
+    dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args->maneuver);
+    if (!args->inputs.empty())
+      maneuver = dynamics::withDriverInputs(
+          maneuver, dynamics::loadDriverInputs(args->inputs, maneuver.steering.input));
+    if (!args->record_inputs.empty() && args->model.integrator == "adaptive")
+      throw CommandError(
+          "--record-inputs records the inputs of each fixed step; the adaptive integrator "
+          "chooses its own steps, so its record would not replay the run");
     if (!args->model.coeffs.empty())
       checkSetIsForVehicle("simulate", args->model.coeffs, args->vehicle, vehicle,
                            args->model.strict);
@@ -59,21 +75,34 @@ void addSimulateCommand(CLI::App& app) {
     // The rows stream into the output as they are made, so memory stays flat however long
     // the run; the file appears only when the run has finished.
     AtomicOutputFile csv(out);
+    std::optional<AtomicOutputFile> record;
+    const dynamics::RecordedColumns recorded = dynamics::recordedColumns(maneuver);
+    if (!args->record_inputs.empty()) {
+      record.emplace(args->record_inputs);
+      record->stream() << dynamics::driverInputsHeader(recorded);
+    }
     csv.stream() << dynamics::simulationCsvHeader(dynamics::simulationChannels());
     std::vector<double> last;
     long rows = 0;
     const auto start = std::chrono::steady_clock::now();
     const dynamics::SimulationResult result = runModel(
-        spec, maneuver, args->model.model, args->model, [&](const std::vector<double>& row) {
+        spec, maneuver, args->model.model, args->model,
+        [&](const std::vector<double>& row) {
           csv.stream() << dynamics::simulationCsvRow(row);
           if (!csv.stream()) csv.sync();  // throws the write's reason (a full disk) at once
           last = row;
           ++rows;
-        });
+        },
+        record ? dynamics::InputSink([&](const dynamics::AppliedInputs& applied) {
+          record->stream() << dynamics::driverInputsRow(recorded, applied);
+          if (!record->stream()) record->sync();
+        })
+               : dynamics::InputSink{});
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     printWarnings("steercal simulate: warning: ", result);
     csv.commit();
+    if (record) record->commit();
     fmt::print(
         "model {}, {}, {} at dt = {:g} s: {} steps, {} right-hand sides, {} Newton iterations, "
         "{:.3f} s wall\n",

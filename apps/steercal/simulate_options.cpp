@@ -81,9 +81,13 @@ dynamics::SimulationOptions simulationOptions(const ModelArguments& args) {
 
 dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver,
                                     const std::string& model, const ModelArguments& args,
-                                    const dynamics::RowSink& sink) {
+                                    const dynamics::RowSink& sink,
+                                    const dynamics::InputSink& inputs) {
   const dynamics::SimulationOptions options = simulationOptions(args);
-  if (model == "linear") return dynamics::simulateLinear(spec, maneuver, options, sink);
+  if (model == "linear") {
+    if (inputs) throw CommandError("--record-inputs: the linear model is driven by the rack alone");
+    return dynamics::simulateLinear(spec, maneuver, options, sink);
+  }
   const dynamics::VehicleModelEntry* entry = dynamics::findVehicleModel(model);
   if (!entry) throw CommandError("--model '" + model + "': expected " + modelChoiceText(true));
   std::array<std::shared_ptr<const dynamics::WheelSteeringFunctions>, 2> steering;
@@ -93,7 +97,7 @@ dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Man
                          " needs --coeffs PREFIX: " + coefficientSetText(*entry));
     steering = dynamics::loadSteeringFiles(args.coeffs, entry->needs_wheel_path);
   }
-  return dynamics::simulate(spec, entry->kind, maneuver, options, steering, sink);
+  return dynamics::simulate(spec, entry->kind, maneuver, options, steering, sink, inputs);
 }
 
 void printWarnings(const std::string& prefix, const dynamics::SimulationResult& result) {

@@ -41,7 +41,8 @@ dynamics::SimulationOptions simulationOptions(const ModelArguments& args);
 /// With a `sink`, the rows go to it (dynamics::simulate).
 dynamics::SimulationResult runModel(const VehicleSpec& spec, const dynamics::Maneuver& maneuver,
                                     const std::string& model, const ModelArguments& args,
-                                    const dynamics::RowSink& sink = {});
+                                    const dynamics::RowSink& sink = {},
+                                    const dynamics::InputSink& inputs = {});
 
 /// A run's warnings on stderr, each after `prefix`, and the count of those not kept (a run
 /// keeps the first SimulationResult::kMaxKeptWarnings).

@@ -11,30 +11,12 @@
 #include <sstream>
 #include <utility>
 
+#include "steercal/common/csv_line.hpp"
 #include "steercal/common/file_bytes.hpp"
 #include "steercal/kinematics/sweep.hpp"
 
 namespace steercal {
 namespace {
-
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-      cells.back() += '"';
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      cells.emplace_back();
-    } else {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
 
 /// The grid coordinates' bound, m or rad: far beyond any suspension's travel, and small enough
 /// that the grid's spacing is a finite number.

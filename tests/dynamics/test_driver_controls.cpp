@@ -4,7 +4,7 @@
 // without chattering, on the slip mode's transient tyres. Full throttle from rest reaches
 // 100 km/h within 10 % of the time a point-mass estimate from the torque curve, the gears,
 // the mass and the tyre limit gives; and its shifts keep the state continuous and the
-// engine's energy balance.
+// engine's energy balance. A run's recorded inputs, replayed, replay bit for bit.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "steercal/common/units.hpp"
+#include "steercal/dynamics/vehicle/driver_inputs.hpp"
 #include "steercal/dynamics/vehicle/powertrain_law.hpp"
 #include "steercal/dynamics/vehicle/simulation.hpp"
 #include "vehicle_fixtures.hpp"
@@ -237,6 +238,59 @@ TEST(Powertrain, FullThrottleReaches100KphInTheEstimatedTimeAndShiftsSmoothly) {
     EXPECT_NEAR(work, change, 1e-3 * std::abs(change) + 1.0) << "at " << t[i];
   }
   EXPECT_GE(shifts, 2) << "0-100 km/h takes second and third gear";
+}
+
+/// A run with its inputs recorded, and its rows.
+struct RecordedRun {
+  SimulationResult result;
+  std::string record;  // the --record-inputs CSV
+};
+
+RecordedRun recordedRun(const Maneuver& maneuver, const SimulationOptions& options) {
+  RecordedRun run;
+  const RecordedColumns columns = recordedColumns(maneuver);
+  run.record = driverInputsHeader(columns);
+  run.result = simulate(
+      referenceCar(), VehicleModelKind::Model1, maneuver, options, {}, {},
+      [&](const AppliedInputs& applied) { run.record += driverInputsRow(columns, applied); });
+  return run;
+}
+
+// Replayed from its own record, through the CSV at full precision, a run gives the same bits:
+// every channel of every row. Its first replay, of a maneuver's smooth steering table and
+// pedal ramps sampled at each step, follows the maneuver's run to the sampling's accuracy.
+TEST(Replay, ARunsRecordedInputsReplayItBitForBit) {
+  Maneuver m = fullThrottle(4.0);
+  m.steering.shape = SteeringShape::Table;
+  m.steering.table_times = {0.0, 1.0, 2.0, 3.0, 4.0};
+  m.steering.table_values = {0.0, 0.0, -0.004, -0.004, 0.0};
+  m.steering.table = NaturalCubicSpline(m.steering.table_times, m.steering.table_values);
+  m.brake = m.throttle;  // ramped in too, at 3 s, with the throttle closing
+  m.brake->start = 3.0, m.brake->end = 3.2, m.brake->value = 0.5;
+  m.throttle->shape = SteeringShape::Table;
+  m.throttle->table_times = {0.0, 0.2, 2.8, 3.0};
+  m.throttle->table_values = {0.0, 1.0, 1.0, 0.0};
+  m.throttle->table = NaturalCubicSpline(m.throttle->table_times, m.throttle->table_values);
+  SimulationOptions options;
+  options.longitudinal = LongitudinalMode::Slip;
+  options.dt = 2e-3;
+  const RecordedRun first = recordedRun(m, options);
+  const auto replay = [&](const RecordedRun& of) {
+    return recordedRun(
+        withDriverInputs(m, parseDriverInputs(of.record, "record.csv", m.steering.input)), options);
+  };
+  const RecordedRun second = replay(first), third = replay(second);
+  EXPECT_EQ(second.record, third.record);
+  ASSERT_EQ(second.result.rows.size(), third.result.rows.size());
+  for (std::size_t i = 0; i < second.result.rows.size(); ++i)
+    ASSERT_EQ(second.result.rows[i], third.result.rows[i]) << "row " << i;
+  for (const char* channel : {"ay_mps2", "speed_mps", "engine_speed_rpm", "rack_m"}) {
+    const auto e = steercal::testing::channelError(second.result.column(channel),
+                                                   first.result.column(channel));
+    fmt::print("replay against the maneuver's run, {}: {:.3g} RMS of peak {:.4g}\n", channel,
+               e.relative(), e.peak);
+    EXPECT_LT(e.relative(), 1e-3) << channel;
+  }
 }
 
 }  // namespace

@@ -210,6 +210,9 @@ std::vector<double> rackKinks(const Maneuver& maneuver) {
     case SteeringShape::Table:
       if (!p.table_times.empty()) times = {p.table_times.front(), p.table_times.back()};
       break;
+    case SteeringShape::Linear:  // straight lines: the speed jumps at every point
+      times = p.table_times;
+      break;
   }
   std::vector<double> inside;
   for (double t : times)

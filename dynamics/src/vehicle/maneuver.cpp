@@ -36,6 +36,7 @@ void InputProfile::evaluate(double t, double& v, double& rate, double& accelerat
       return;
     }
     case SteeringShape::Table:
+    case SteeringShape::Linear: {
       if (t <= table_times.front()) {
         v = table_values.front();
         return;
@@ -44,8 +45,18 @@ void InputProfile::evaluate(double t, double& v, double& rate, double& accelerat
         v = table_values.back();
         return;
       }
-      table.evaluate(t, v, rate, acceleration);
+      if (shape == SteeringShape::Table) {
+        table.evaluate(t, v, rate, acceleration);
+        return;
+      }
+      const auto k = static_cast<std::size_t>(
+          std::upper_bound(table_times.begin(), table_times.end(), t) - table_times.begin());
+      rate = (table_values[k] - table_values[k - 1]) / (table_times[k] - table_times[k - 1]);
+      // At a sample, its value exactly: a replay applies what was recorded.
+      v = t == table_times[k - 1] ? table_values[k - 1]
+                                  : table_values[k - 1] + rate * (t - table_times[k - 1]);
       return;
+    }
   }
 }
 
@@ -103,6 +114,7 @@ LargestRack largestRack(const Maneuver& maneuver, double gain) {
     case SteeringShape::Sine:
       return {std::abs(s.amplitude) * scale, "steering.amplitude" + suffix};
     case SteeringShape::Table:
+    case SteeringShape::Linear:
       break;
   }
   // A cubic spline may overshoot its samples: look between them too.
@@ -185,7 +197,8 @@ void readShape(YamlMap& m, InputProfile& s, std::string_view suffix, const std::
       m.number("cycles", "", s.cycles, Need::Optional);
       if (s.cycles < 0.0) m.fail("cycles", "0 or more (0: to the end of the maneuver)");
       return;
-    case SteeringShape::Table: {
+    case SteeringShape::Table:
+    case SteeringShape::Linear: {
       m.numbers("times", "s", s.table_times, 2);
       std::vector<double> values;
       m.numbers(key("values"), unit, values, 2);
@@ -202,7 +215,8 @@ void readShape(YamlMap& m, InputProfile& s, std::string_view suffix, const std::
       if (!ok || values.size() != s.table_times.size()) return;
       for (double& v : values) v *= scale;
       s.table_values = std::move(values);
-      s.table = NaturalCubicSpline(s.table_times, s.table_values);
+      if (s.shape == SteeringShape::Table)
+        s.table = NaturalCubicSpline(s.table_times, s.table_values);
       return;
     }
   }

@@ -287,6 +287,9 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());
   if (force_options.powertrain) setUpPowertrain(spec);
   u_[kSteeringSpeed] = maneuver.initial_speed;
+  double steering = 0.0, rate = 0.0, acceleration = 0.0;
+  maneuver.steering.evaluate(0.0, steering, rate, acceleration);
+  applied_ = {0.0, steering, u_[kThrottleInput], u_[kBrakeInput], gear_};
 }
 
 double VehicleRun::drivenSpin() const {
@@ -326,7 +329,7 @@ EvaluationInputs VehicleRun::inputs() const {
   return {u_, state_.z, state_.x};
 }
 
-void VehicleRun::advance(double until) {
+void VehicleRun::applyInputs() {
   // u held over the step: the speed of the last evaluation.
   u_[kSteeringSpeed] = forwardSpeed(*vehicle_, system_.bodies());
   u_[kBrakeInput] = maneuver_.brakeAt(state_.t);
@@ -337,6 +340,13 @@ void VehicleRun::advance(double until) {
     u_[kGearInput] = gear_;
     u_[kThrottleInput] = maneuver_.throttleAt(state_.t);
   }
+  double steering = 0.0, rate = 0.0, acceleration = 0.0;
+  maneuver_.steering.evaluate(state_.t, steering, rate, acceleration);
+  applied_ = {state_.t, steering, u_[kThrottleInput], u_[kBrakeInput], gear_};
+}
+
+void VehicleRun::advance(double until) {
+  applyInputs();
   const double t0 = state_.t;
   try {
     if (options_.integrator == IntegratorKind::Adaptive) {
@@ -523,7 +533,8 @@ void checkStableStep(VehicleRun& run, const SimulationOptions& options) {
 
 /// The run through its maneuver, with the output rows every interval.
 SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
-                             const SimulationOptions& options, const RowSink& sink) {
+                             const SimulationOptions& options, const RowSink& sink,
+                             const InputSink& input_sink) {
   const VehicleModelKind kind = run.vehicle().kind;
   SimulationResult result;
   result.columns = simulationChannels();
@@ -554,6 +565,7 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
   const double end = maneuver.duration;
   while (run.state().t < end - 1e-12) {
     run.advance(adaptive ? std::min(end, next_output) : end);
+    if (input_sink) input_sink(run.applied());
     if (static_cast<double>(run.statistics().steps) > options.max_steps)
       throw SimulationError(
           fmt::format("Model {} stopped at t = {:.6g} s after {} steps, the limit (raise it with "
@@ -570,6 +582,16 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
       record();
       next_output += interval;
     }
+  }
+  if (input_sink) {
+    // The end time's, so that a replay's straight lines reach the last step's end.
+    AppliedInputs last = run.applied();
+    double rate = 0.0, acceleration = 0.0;
+    last.t = run.state().t;
+    maneuver.steering.evaluate(last.t, last.steering, rate, acceleration);
+    last.throttle = maneuver.throttleAt(last.t);
+    last.brake = maneuver.brakeAt(last.t);
+    input_sink(last);
   }
   result.statistics = run.statistics();
   return result;
@@ -678,22 +700,22 @@ SimulationResult simulate(
     const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
     const SimulationOptions& options,
     const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering,
-    const RowSink& sink) {
+    const RowSink& sink, const InputSink& inputs) {
   checkSimulationOptions(options);
   checkSimulationWork(maneuver, options);
   checkManeuverFitsVehicle(maneuver, spec);
   VehicleRun run(spec, kind, maneuver, options, steering);
-  return simulateRun(run, maneuver, options, sink);
+  return simulateRun(run, maneuver, options, sink, inputs);
 }
 
 SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
                           const Maneuver& maneuver, const SimulationOptions& options,
-                          const RowSink& sink) {
+                          const RowSink& sink, const InputSink& inputs) {
   checkSimulationOptions(options);
   checkSimulationWork(maneuver, options);
   checkManeuverFitsVehicle(maneuver, spec);
   VehicleRun run(std::move(vehicle), spec, maneuver, options);
-  return simulateRun(run, maneuver, options, sink);
+  return simulateRun(run, maneuver, options, sink, inputs);
 }
 
 std::string simulationCsvHeader(const std::vector<std::string>& columns) {

@@ -27,7 +27,7 @@
     - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["shape: ramp_step", "shape: ramp"], to: "@WORK@/m.yaml"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, linear, --out, "@OUT@/run.csv"]
   exit: 1
-  stderr: ["m.yaml:11:10", "steering.shape: got ramp", "ramp_step, sine or table"]
+  stderr: ["m.yaml:11:10", "steering.shape: got ramp", "ramp_step, sine, table or linear"]
 
 - name: maneuver_unknown_input
   derive:
@@ -221,3 +221,23 @@
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --out, "@OUT@/run.csv"]
   exit: 1
   stderr: ["manual_gears: got nothing (key missing)", "a map"]
+
+# Recorded driver inputs (simulate --inputs).
+- name: inputs_with_values_out_of_their_rules
+  derive:
+    - {text: "t_s,rack_m,throttle\n0,0,0\n0.1,0.001,1.5\n0.1,x,0\n", to: "@WORK@/inputs.csv"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, "1", --inputs, "@WORK@/inputs.csv", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["driver inputs file", "3 problem(s)", "inputs.csv:3:1: throttle: got 1.5; expected a fraction of full throttle, from 0 to 1", "inputs.csv:4:1: rack_m: got \"x\"; expected a finite number", "t_s: got 0.1; expected times strictly increasing"]
+
+- name: inputs_without_the_maneuvers_steering
+  derive:
+    - {text: "t_s,steering_wheel_angle_rad\n0,0\n1,0.1\n", to: "@WORK@/inputs.csv"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, "1", --inputs, "@WORK@/inputs.csv", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["inputs.csv:1:1: rack_m: got nothing (column missing)", "rack_m (rack)"]
+
+- name: record_inputs_of_an_adaptive_run
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, "1", --integrator, adaptive, --record-inputs, "@OUT@/inputs.csv", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["--record-inputs records the inputs of each fixed step"]

@@ -21,18 +21,21 @@
 namespace steercal::dynamics {
 
 enum class SteeringInput { Rack, SteeringWheel, SteeringWheelTorque };
-enum class SteeringShape { RampStep, Sine, Table };
+enum class SteeringShape { RampStep, Sine, Table, Linear };
 
 inline constexpr EnumNames<SteeringInput, 3> kSteeringInputNames{
     {{"rack", SteeringInput::Rack},
      {"steering_wheel", SteeringInput::SteeringWheel},
      {"steering_wheel_torque", SteeringInput::SteeringWheelTorque}}};
-inline constexpr EnumNames<SteeringShape, 2> kBrakeShapeNames{
-    {{"ramp_step", SteeringShape::RampStep}, {"table", SteeringShape::Table}}};
-inline constexpr EnumNames<SteeringShape, 3> kSteeringShapeNames{
+inline constexpr EnumNames<SteeringShape, 3> kBrakeShapeNames{
+    {{"ramp_step", SteeringShape::RampStep},
+     {"table", SteeringShape::Table},
+     {"linear", SteeringShape::Linear}}};
+inline constexpr EnumNames<SteeringShape, 4> kSteeringShapeNames{
     {{"ramp_step", SteeringShape::RampStep},
      {"sine", SteeringShape::Sine},
-     {"table", SteeringShape::Table}}};
+     {"table", SteeringShape::Table},
+     {"linear", SteeringShape::Linear}}};
 
 /// The gear selector (docs/maneuver-file.md): drive (the automatic shift schedule), neutral,
 /// reverse, or manual (the maneuver's gear numbers).
@@ -55,6 +58,7 @@ struct InputProfile {
   double frequency = 0.0;    // sine, Hz
   double cycles = 0.0;       // sine; 0 runs to the end of the maneuver
   NaturalCubicSpline table;  // table: value over time, held constant beyond its ends
+  // table and linear: the points; linear joins them by straight lines (recorded samples)
   std::vector<double> table_times, table_values;
 
   /// The input and its first two time derivatives at t.

@@ -17,6 +17,7 @@
 
 #include "steercal/dynamics/mbs/integrators.hpp"
 #include "steercal/dynamics/vehicle/channels.hpp"
+#include "steercal/dynamics/vehicle/driver_inputs.hpp"
 #include "steercal/dynamics/vehicle/maneuver.hpp"
 #include "steercal/dynamics/vehicle/powertrain_law.hpp"
 #include "steercal/dynamics/vehicle/static_equilibrium.hpp"
@@ -53,6 +54,9 @@ struct SimulationOptions {
 /// Receives each output row as it is made. A run given one keeps no rows, so its memory
 /// stays flat however long it runs.
 using RowSink = std::function<void(const std::vector<double>& row)>;
+/// Receives the driver inputs each step applied (`simulate --record-inputs`), and at the end
+/// those at the end time.
+using InputSink = std::function<void(const AppliedInputs& applied)>;
 
 /// The work of a run, estimated before it starts.
 struct SimulationWork {
@@ -143,6 +147,9 @@ class VehicleRun {
   EvaluationInputs inputs() const;
   const StaticEquilibrium& equilibrium() const { return equilibrium_; }
   const IntegratorStatistics& statistics() const { return statistics_; }
+  /// The driver inputs the last step applied, from its start; before any step, those of the
+  /// first.
+  const AppliedInputs& applied() const { return applied_; }
 
  private:
   /// The forces, the initial state and the first evaluation, after the members are built.
@@ -174,6 +181,9 @@ class VehicleRun {
   std::optional<PowertrainLaw> powertrain_;
   int gear_ = 0;
   double last_shift_ = -1e300;
+  AppliedInputs applied_;
+  /// Sets the inputs u of the step from the current state: speed, pedals, gear.
+  void applyInputs();
   IntegratorInputs integrator_inputs_;
   StepWorkspace workspace_;
   IntegratorStatistics statistics_;
@@ -193,12 +203,12 @@ SimulationResult simulate(
     const VehicleSpec& spec, VehicleModelKind kind, const Maneuver& maneuver,
     const SimulationOptions& options,
     const std::array<std::shared_ptr<const WheelSteeringFunctions>, 2>& steering = {},
-    const RowSink& sink = {});
+    const RowSink& sink = {}, const InputSink& inputs = {});
 /// The same on a shared model built for `maneuver` (buildVehicleForManeuver); runs on one
 /// model may go on side by side on several threads.
 SimulationResult simulate(std::shared_ptr<const VehicleModel> vehicle, const VehicleSpec& spec,
                           const Maneuver& maneuver, const SimulationOptions& options,
-                          const RowSink& sink = {});
+                          const RowSink& sink = {}, const InputSink& inputs = {});
 
 /// The result as CSV (one header line), written atomically.
 std::string simulationCsv(const SimulationResult& result);
