@@ -37,6 +37,7 @@ void requireFinite(const steercal::TyreSpec& t) {
                    t.cornering_stiffness, t.friction_coefficient, t.camber_stiffness,
                    t.pneumatic_trail, t.rolling_resistance, t.longitudinal_stiffness})
     requireFinite(x);
+  if (t.longitudinal_relaxation_length) requireFinite(*t.longitudinal_relaxation_length);
 }
 void requireFinite(const std::optional<steercal::TravelStopSpec>& stop) {
   if (!stop) return;
@@ -61,6 +62,19 @@ void requireFinite(const steercal::SteeringSpec& s) {
 }
 void requireFinite(const std::optional<double>& x) {
   if (x) requireFinite(*x);
+}
+void requireFinite(const std::vector<double>& xs) {
+  for (double x : xs) requireFinite(x);
+}
+void requireFinite(const steercal::PowertrainSpec& p) {
+  requireFinite(p.engine.speeds);
+  requireFinite(p.engine.torques);
+  requireFinite(p.gearbox.ratios);
+  for (double x : {p.engine.idle_speed, p.engine.limit_speed, p.engine.inertia,
+                   p.engine.friction_torque, p.clutch.capacity, p.clutch.engage_speed,
+                   p.clutch.engaged_speed, p.gearbox.reverse_ratio, p.gearbox.final_drive,
+                   p.gearbox.efficiency, p.gearbox.shift_up_speed, p.gearbox.shift_down_speed})
+    requireFinite(x);
 }
 void requireFinite(const steercal::Alignment& a) {
   requireFinite(a.toe);
@@ -88,6 +102,7 @@ void requireFinite(const VehicleSpec& v) {
   requireFinite(v.rear.damper.damping);
   requireFinite(v.rear.stops);
   if (v.brakes) requireFinite(v.brakes->front_max_torque + v.brakes->rear_max_torque);
+  if (v.powertrain) requireFinite(*v.powertrain);
   const steercal::MassSpec& m = v.masses;
   requireFinite(m.chassis);
   for (const auto* side : {&m.lca, &m.uca, &m.knuckle})
