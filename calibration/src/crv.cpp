@@ -122,11 +122,6 @@ CrvResult fitCrv(const VehicleSpec& spec, const SteeringSet& eq19,
           : std::abs(steadyMean(dynamics::simulate(spec, dynamics::VehicleModelKind::Model1,
                                                    maneuver, options.simulation),
                                 "ay_mps2"));
-  if (maneuver.torqueSteered())
-    throw std::invalid_argument(
-        "C_r(V) corrects the rack's steer, so it is fitted with the rack "
-        "driven; " +
-        maneuver.source + " steers by the steering wheel's torque");
   if (options.hold_lateral_acceleration && !(target_ay > 0.1))
     throw std::invalid_argument(fmt::format(
         "C_r(V): a steady lateral acceleration of {:.3g} m/s² is too small to fit against",

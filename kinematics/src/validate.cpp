@@ -493,7 +493,8 @@ void checkEngine(Checks& checks, const EngineSpec& e) {
   }
   for (std::size_t i = 0; i < e.speeds.size(); ++i) {
     const std::string k = "[" + std::to_string(i) + "]";
-    if (!(e.speeds[i] > (i ? e.speeds[i - 1] : 0.0)) || e.speeds[i] > 2500.0)
+    if (!(e.speeds[i] > (i ? e.speeds[i - 1] : 0.0)) ||
+        e.speeds[i] > 24000.0 * kRadiansPerSecondPerRpm)
       checks.add(at + ".speeds_rpm" + k, rpmText(e.speeds[i]),
                  "increasing from the one before, above 0 and at most 24000 rpm");
     if (!(e.torques[i] >= 0.0) || e.torques[i] > 1e4)
@@ -518,10 +519,20 @@ void checkPowertrain(Checks& checks, const PowertrainSpec& p) {
   const ClutchSpec& c = p.clutch;
   checks.plausible("powertrain.clutch.capacity", c.capacity, "N·m",
                    {1.0, 2e4, "a clutch holds more than the engine's torque: hundreds of N·m"});
-  if (!(c.engage_speed >= p.engine.idle_speed && c.engaged_speed > c.engage_speed))
+  if (!(c.engage_speed >= p.engine.idle_speed))
+    checks.add("powertrain.clutch.engage_rpm", rpmText(c.engage_speed),
+               "at least the engine's idle_rpm (" + rpmText(p.engine.idle_speed) +
+                   "): the car does not creep at idle");
+  if (!(c.engaged_speed > c.engage_speed))
     checks.add("powertrain.clutch.engaged_rpm", rpmText(c.engaged_speed),
-               "above engage_rpm, which is at least the engine's idle_rpm: the car creeps "
-               "from neither at idle");
+               "above engage_rpm (" + rpmText(c.engage_speed) + ")");
+  if (!p.engine.torques.empty()) {
+    const double peak = *std::max_element(p.engine.torques.begin(), p.engine.torques.end());
+    if (!(c.capacity > peak))
+      checks.add("powertrain.clutch.capacity", withUnit(general(c.capacity), "N·m"),
+                 "more than the engine's peak torque (" + withUnit(general(peak), "N·m") +
+                     "), or the engaged clutch slips at full throttle");
+  }
   const GearboxSpec& g = p.gearbox;
   if (g.ratios.empty() || g.ratios.size() > 12)
     checks.add("powertrain.gearbox.ratios", std::to_string(g.ratios.size()) + " gears",

@@ -293,5 +293,25 @@ TEST(Replay, ARunsRecordedInputsReplayItBitForBit) {
   }
 }
 
+// A run's output CSV plays as inputs: its columns are found by name among the others, a
+// spreadsheet's CRLF line ends are read, and its pedal columns, all zero for a maneuver
+// without pedals, leave the maneuver without them.
+TEST(Replay, AnOutputCsvPlaysWithoutThePedalsItNeverPressed) {
+  const std::string csv =
+      "t_s,ay_mps2,rack_m,throttle,brake,gear\r\n0,0,0,0,0,0\r\n0.5,1,-0.002,0,0,0\r\n";
+  const Maneuver m = steercal::testing::referenceManeuver();
+  const Maneuver played = withDriverInputs(m, parseDriverInputs(csv, "out.csv", m.steering.input));
+  EXPECT_EQ(played.steering.shape, SteeringShape::Linear);
+  EXPECT_EQ(played.steering.table_values.back(), -0.002);
+  EXPECT_FALSE(played.throttle.has_value());
+  EXPECT_FALSE(played.brake.has_value());
+  EXPECT_EQ(played.gear, GearSelector::Drive);
+  // A column that presses a pedal plays it.
+  const Maneuver braked = withDriverInputs(
+      m, parseDriverInputs("t_s,rack_m,brake\n0,0,0\n1,0,0.5\n", "in.csv", m.steering.input));
+  ASSERT_TRUE(braked.brake.has_value());
+  EXPECT_EQ(braked.brakeAt(0.5), 0.25);
+}
+
 }  // namespace
 }  // namespace steercal::dynamics

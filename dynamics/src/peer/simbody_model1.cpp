@@ -264,6 +264,11 @@ struct SimbodyModel1::Impl {
   Impl(const VehicleSpec& vehicle, const Maneuver& m) : spec(vehicle), maneuver(m) {
     if (maneuver.speed_hold)
       throw std::invalid_argument("the Simbody peer of Model 1 does not model speed hold");
+    if (maneuver.brake || maneuver.throttle)
+      throw std::invalid_argument(
+          "the Simbody peer of Model 1 rolls in rolling mode, without "
+          "brakes or a powertrain; " +
+          maneuver.source + " has a brake or a throttle");
     if (maneuver.torqueSteered())
       throw std::invalid_argument("the Simbody peer of Model 1 drives the rack (angle mode); " +
                                   maneuver.source + " steers by the steering wheel's torque");

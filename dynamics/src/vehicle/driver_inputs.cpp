@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -65,7 +66,13 @@ DriverInputs parseDriverInputs(const std::string& text, const std::string& sourc
       {"gear", -1.0, 12.0, "a gear number: 1 first, 0 neutral, -1 reverse", true}};
   std::istringstream in(text);
   std::string line;
-  if (!std::getline(in, line)) line.clear();
+  // A line's end may be CRLF, a spreadsheet's.
+  const auto next = [&] {
+    if (!std::getline(in, line)) return false;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  };
+  if (!next()) line.clear();
   const std::vector<std::string> header = splitCsvLine(line);
   std::map<std::string, std::size_t> where;
   for (std::size_t k = 0; k < header.size(); ++k) where.emplace(header[k], k);
@@ -79,7 +86,7 @@ DriverInputs parseDriverInputs(const std::string& text, const std::string& sourc
   problems.throwIfAny<DriverInputsError>();
   std::vector<std::vector<double>> columns(rules.size());
   int number = 1;
-  while (std::getline(in, line)) {
+  while (next()) {
     ++number;
     if (line.empty()) continue;
     const std::vector<std::string> cells = splitCsvLine(line);
@@ -132,13 +139,28 @@ InputProfile linearThrough(SteeringInput input, const std::vector<double>& times
 
 }  // namespace
 
+namespace {
+
+/// Whether a pedal's column drives the replay: when the maneuver has the pedal, or the column
+/// ever presses it. A run's output CSV has every pedal's column, at 0 for those it did not use.
+bool pedalPlays(const std::optional<InputProfile>& in_maneuver,
+                const std::optional<std::vector<double>>& column) {
+  if (!column) return false;
+  return in_maneuver.has_value() ||
+         std::any_of(column->begin(), column->end(), [](double x) { return x > 0.0; });
+}
+
+}  // namespace
+
 Maneuver withDriverInputs(Maneuver maneuver, const DriverInputs& inputs) {
   maneuver.steering = linearThrough(inputs.steering_input, inputs.times, inputs.steering);
-  if (inputs.throttle)
+  const bool throttle = pedalPlays(maneuver.throttle, inputs.throttle);
+  if (throttle)
     maneuver.throttle = linearThrough(SteeringInput::Rack, inputs.times, *inputs.throttle);
-  if (inputs.brake)
+  if (pedalPlays(maneuver.brake, inputs.brake))
     maneuver.brake = linearThrough(SteeringInput::Rack, inputs.times, *inputs.brake);
-  if (inputs.gear) {
+  // The gear, with the throttle that drives through it.
+  if (throttle && inputs.gear) {
     maneuver.gear = GearSelector::Manual;
     maneuver.manual_gear_times = inputs.times;
     maneuver.manual_gears.assign(inputs.gear->begin(), inputs.gear->end());

@@ -226,11 +226,11 @@ void checkPedals(const Maneuver& maneuver, const VehicleSpec& spec, Longitudinal
           fmt::format("the maneuver {} {}, but the vehicle file '{}' has no {}", maneuver.source,
                       pedal, spec.name, part));
   }
-  if (maneuver.throttle && maneuver.speed_hold)
+  if ((maneuver.throttle || maneuver.brake) && maneuver.speed_hold)
     throw std::invalid_argument(
         "the maneuver " + maneuver.source +
-        " has both a throttle and speed_hold: true; the speed hold drives the wheels by a force "
-        "of its own, so give one or the other");
+        " has a pedal and speed_hold: true; the speed hold drives the wheels by a force of its "
+        "own, which a throttle replaces and a brake would fight, so give one or the other");
   if (maneuver.throttle && maneuver.gear == GearSelector::Manual)
     for (std::size_t i = 0; i < maneuver.manual_gears.size(); ++i)
       if (maneuver.manual_gears[i] > static_cast<int>(spec.powertrain->gearbox.ratios.size()))
@@ -250,6 +250,10 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   if (!(options_.dt > 0.0))
     throw std::invalid_argument(fmt::format("the step must be positive, got {:g} s", options_.dt));
   checkPedals(maneuver, spec, options_.longitudinal);
+  if (spec.brakes)
+    for (std::size_t k = 0; k < 4; ++k)
+      brake_torques_[k] =
+          vehicle.wheels[k].front ? spec.brakes->front_max_torque : spec.brakes->rear_max_torque;
   ForceOptions force_options{options_.longitudinal, std::nullopt, maneuver.throttle.has_value()};
   double total_mass = 0.0;
   for (const Body& b : vehicle.model.bodies()) total_mass += b.mass;
@@ -292,8 +296,39 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   applied_ = {0.0, steering, u_[kThrottleInput], u_[kBrakeInput], gear_};
 }
 
+std::vector<double> VehicleRun::pedalModeRates() const {
+  std::vector<double> rates;
+  const auto spinInertia = [&](const WheelIndices& w) {
+    const Body& b = vehicle_->model.bodies()[static_cast<std::size_t>(w.body)];
+    return w.spin_axis_in_body.dot(b.inertia * w.spin_axis_in_body);
+  };
+  if (maneuver_.brake)
+    for (std::size_t k = 0; k < 4; ++k)
+      rates.push_back(brake_torques_[k] /
+                      (kBrakeStandstillSpin * spinInertia(vehicle_->wheels[k])));
+  if (powertrain_) {
+    // The engaged clutch's slope between the engine and the driven wheels turning freely,
+    // through the largest ratio (open differential: each wheel takes half the torque).
+    double ratio = std::abs(powertrain_->overallRatio(-1));
+    for (int g = 1; g <= static_cast<int>(powertrain_->spec.gearbox.ratios.size()); ++g)
+      ratio = std::max(ratio, std::abs(powertrain_->overallRatio(g)));
+    double wheels = 0.0;
+    for (const WheelIndices& w : vehicle_->wheels)
+      if (w.front == powertrain_->spec.front_wheel_drive) wheels += spinInertia(w);
+    rates.push_back(powertrain_->spec.clutch.capacity / PowertrainLaw::kClutchSlipSpeed *
+                    (1.0 / powertrain_->spec.engine.inertia + ratio * ratio / wheels));
+  }
+  return rates;
+}
+
 double VehicleRun::drivenSpin() const {
-  return drivenWheelSpin(*vehicle_, powertrain_->spec.front_wheel_drive, system_.speeds());
+  // From the state, not the last evaluation's speeds (a step's last stage, or an output
+  // row's), so that the schedule sees the same spin however the rows are taken.
+  double sum = 0.0;
+  for (WheelPosition p : kWheelPositions)
+    if (vehicle_->wheels[static_cast<std::size_t>(p)].front == powertrain_->spec.front_wheel_drive)
+      sum += state_.qd[vehicle_->independentIndex(wheelSpin(p))];
+  return 0.5 * sum;
 }
 
 void VehicleRun::setUpPowertrain(const VehicleSpec& spec) {
@@ -515,20 +550,22 @@ void checkStableStep(VehicleRun& run, const SimulationOptions& options) {
                                     ? ExplicitMethod::RungeKutta4
                                     : ExplicitMethod::Euler;
   const Eigen::VectorXcd lambda = run.linearizedEigenvalues();
-  const std::span<const std::complex<double>> modes(lambda.data(),
-                                                    static_cast<std::size_t>(lambda.size()));
+  std::vector<std::complex<double>> modes(lambda.data(), lambda.data() + lambda.size());
+  const std::vector<double> pedals = run.pedalModeRates();
+  for (double rate : pedals) modes.emplace_back(-rate, 0.0);
   if (stableAtStep(modes, method, options.dt)) return;
   const double limit = largestStableStep(modes, method);
   std::complex<double> fastest;
   for (const auto& l : modes)
     if (l.real() < 0.0 && std::abs(l) > std::abs(fastest)) fastest = l;
   throw std::invalid_argument(fmt::format(
-      "the step {:g} s is beyond Model {}'s stability limit at its initial state: {} is stable "
+      "the step {:g} s is beyond Model {}'s stability limit at its initial state{}: {} is stable "
       "up to {:.3g} s for the model's decaying modes (the fastest: lambda = {:.4g} {:+.4g}i "
       "1/s), and a larger step gives a diverging run or plausible-looking nonsense; use a "
       "smaller step",
-      options.dt, vehicleModelName(run.vehicle().kind), integratorName(options.integrator), limit,
-      fastest.real(), fastest.imag()));
+      options.dt, vehicleModelName(run.vehicle().kind),
+      pedals.empty() ? "" : " or with its pedals pressed (brakes on, clutch engaged)",
+      integratorName(options.integrator), limit, fastest.real(), fastest.imag()));
 }
 
 /// The run through its maneuver, with the output rows every interval.

@@ -206,7 +206,7 @@
     - {from: "@DATA@/maneuvers/sine-steer-80kph.yaml", replace: ["speed_hold: true", "speed_hold: true\nthrottle: {shape: ramp_step, start: 0.0, end: 0.2, value: 1.0}"], to: "@WORK@/m.yaml"}
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --longitudinal, slip, --out, "@OUT@/run.csv"]
   exit: 1
-  stderr: ["m.yaml has both a throttle and speed_hold: true", "give one or the other"]
+  stderr: ["m.yaml has a pedal and speed_hold: true", "give one or the other"]
 
 - name: maneuver_manual_gear_the_gearbox_lacks
   derive:
@@ -241,3 +241,10 @@
   args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --model, "1", --integrator, adaptive, --record-inputs, "@OUT@/inputs.csv", --out, "@OUT@/run.csv"]
   exit: 1
   stderr: ["--record-inputs records the inputs of each fixed step"]
+
+- name: pedals_at_a_step_their_modes_cannot_take
+  derive:
+    - {from: "@DATA@/maneuvers/step-steer-100kph.yaml", replace: ["speed_hold: false", "speed_hold: false\nbrake: {shape: ramp_step, start: 1.0, end: 1.2, value: 1.0}"], to: "@WORK@/m.yaml"}
+  args: [simulate, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@WORK@/m.yaml", --model, "1", --longitudinal, slip, --dt, "0.008", --out, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["the step 0.008 s is beyond Model 1's stability limit at its initial state or with its pedals pressed", "use a smaller step"]

@@ -12,8 +12,6 @@ namespace {
 /// I·ω₀/T_max above a millisecond for the bundled cars.
 class Brakes final : public ForceElement<double> {
  public:
-  static constexpr double kStandstillSpin = 2.0;  // rad/s, ω₀: 0.6 m/s at a 0.3 m wheel
-
   Brakes(const VehicleModel& vehicle, const BrakeSpec& spec) {
     for (std::size_t k = 0; k < 4; ++k) {
       spin_[k] = vehicle.wheels[k].spin_coordinate;
@@ -25,7 +23,7 @@ class Brakes final : public ForceElement<double> {
     if (b == 0.0) return;
     for (std::size_t k = 0; k < 4; ++k)
       out.generalized[spin_[k]] -=
-          b * max_torque_[k] * std::tanh(in.qd[spin_[k]] / kStandstillSpin);
+          b * max_torque_[k] * std::tanh(in.qd[spin_[k]] / kBrakeStandstillSpin);
   }
 
  private:

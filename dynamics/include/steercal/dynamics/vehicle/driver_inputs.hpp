@@ -45,7 +45,8 @@ DriverInputs parseDriverInputs(const std::string& text, const std::string& sourc
                                SteeringInput input);
 DriverInputs loadDriverInputs(const std::filesystem::path& path, SteeringInput input);
 
-/// The maneuver with its steering, pedals and (when given) gear taken from the samples.
+/// The maneuver with its steering taken from the samples, and each pedal's when the maneuver
+/// has the pedal or its column ever presses it (with the throttle, the gear too).
 Maneuver withDriverInputs(Maneuver maneuver, const DriverInputs& inputs);
 
 /// One step's applied driver inputs, at its start: what a record holds and a replay plays.

@@ -147,6 +147,10 @@ class VehicleRun {
   EvaluationInputs inputs() const;
   const StaticEquilibrium& equilibrium() const { return equilibrium_; }
   const IntegratorStatistics& statistics() const { return statistics_; }
+  /// The decay rates, 1/s, of the pedals' stiffest modes, which the initial state may not
+  /// show: each braked wheel's smoothed brake at standstill (b = 1), and the engaged clutch
+  /// between the engine and freely turning driven wheels. The step check adds them.
+  std::vector<double> pedalModeRates() const;
   /// The driver inputs the last step applied, from its start; before any step, those of the
   /// first.
   const AppliedInputs& applied() const { return applied_; }
@@ -182,6 +186,7 @@ class VehicleRun {
   int gear_ = 0;
   double last_shift_ = -1e300;
   AppliedInputs applied_;
+  std::array<double, 4> brake_torques_{};  // N·m at full brake, by WheelPosition
   /// Sets the inputs u of the step from the current state: speed, pedals, gear.
   void applyInputs();
   IntegratorInputs integrator_inputs_;

@@ -56,6 +56,7 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   constexpr double kLowSpeedDampingTime = 8e-3;  // s: damping over the patch's stiffness
   constexpr double kSlipAngleSpeed = 0.5;        // m/s, v_α
   constexpr double kContactDampingDepth = 1e-3;  // m
+  constexpr double kAirborneRelaxTime = 0.01;    // s: a patch off the road lets go
   const Vector3<T> n = Vector3<T>::UnitZ();
   TyreForces<T> f;
   f.centre = centre;
@@ -74,6 +75,8 @@ TyreForces<T> tyreForces(const TyreSpec& spec, LongitudinalMode mode, const Vect
   f.vx = f.heading_x.dot(v);
   const T vy = f.heading_y.dot(v);
   f.camber = atan2(-s.dot(n), sqrt(T(1.0) - s.dot(n) * s.dot(n)));
+  // Off the road (in the air, or unloaded), the patch's deflection relaxes to nothing.
+  f.patch_deflection_rate = -patch_deflection / T(kAirborneRelaxTime);
   if (!(f.deflection > T(0.0))) return f;  // in the air
   const T penetration_rate = -v.dot(n);
   // The damping rises over the first millimetre of deflection, so that a wheel that lifted

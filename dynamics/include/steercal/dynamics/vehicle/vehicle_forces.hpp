@@ -41,6 +41,10 @@ struct SpeedHold {
 /// The speed hold's integral in the auxiliary states z, and their count with a speed hold.
 inline constexpr int kSpeedHoldIntegral = 0;
 inline constexpr int kSpeedHoldStateCount = 1;
+/// The brakes' smoothing of Coulomb friction, ω₀ of τ = −b·T_max·tanh(ω/ω₀): 0.6 m/s at a
+/// 0.3 m wheel (docs/forces.md).
+inline constexpr double kBrakeStandstillSpin = 2.0;  // rad/s
+
 /// Slip mode's first-order states x: the four tyres' contact-patch deflections, m, by
 /// WheelPosition (tyre_fiala.hpp).
 inline constexpr int kTyreStateCount = 4;
