@@ -45,12 +45,7 @@ struct PointMass {
 
 PointMass pointMass(const VehicleSpec& spec, const VehicleModel& vehicle,
                     const StaticEquilibrium& rest) {
-  std::vector<RigidBodySpec> parts;
-  for (std::size_t k = 0; k < vehicle.model.bodies().size(); ++k) {
-    const Body& b = vehicle.model.bodies()[k];
-    parts.push_back({b.mass, vehicle.designPosition({static_cast<int>(k), b.com}), b.inertia});
-  }
-  const RigidBodySpec car = combineBodies(parts);
+  const RigidBodySpec car = wholeVehicle(vehicle);
   const double radius = spec.tyres.front.unloaded_radius - rest.tyre_deflection[0];
   return {car.mass,
           car.cg.z() + radius,  // the chassis origin is at the front wheel centres

@@ -18,12 +18,7 @@ LinearModelParameters linearModelParameters(const VehicleSpec& spec) {
   const VehicleModel full = buildVehicleModel(
       spec, VehicleModelKind::Model1,
       [](double, double& r, double& rdot, double& rddot) { r = rdot = rddot = 0.0; });
-  std::vector<RigidBodySpec> parts;
-  for (std::size_t k = 0; k < full.model.bodies().size(); ++k) {
-    const Body& b = full.model.bodies()[k];
-    parts.push_back({b.mass, full.designPosition({static_cast<int>(k), b.com}), b.inertia});
-  }
-  const RigidBodySpec car = combineBodies(parts);
+  const RigidBodySpec car = wholeVehicle(full);
   p.mass = car.mass;
   p.yaw_inertia = car.inertia(2, 2);
   const double rear_axle_x = full.designPosition({full.wheels[2].body, Vec3::Zero()}).x();

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "steercal/common/file_bytes.hpp"
+#include "steercal/common/linear_table.hpp"
 #include "steercal/common/units.hpp"
 #include "steercal/common/yaml_input.hpp"
 
@@ -36,7 +37,6 @@ void InputProfile::evaluate(double t, double& v, double& rate, double& accelerat
       return;
     }
     case SteeringShape::Table:
-    case SteeringShape::Linear: {
       if (t <= table_times.front()) {
         v = table_values.front();
         return;
@@ -45,16 +45,12 @@ void InputProfile::evaluate(double t, double& v, double& rate, double& accelerat
         v = table_values.back();
         return;
       }
-      if (shape == SteeringShape::Table) {
-        table.evaluate(t, v, rate, acceleration);
-        return;
-      }
-      const auto k = static_cast<std::size_t>(
-          std::upper_bound(table_times.begin(), table_times.end(), t) - table_times.begin());
-      rate = (table_values[k] - table_values[k - 1]) / (table_times[k] - table_times[k - 1]);
-      // At a sample, its value exactly: a replay applies what was recorded.
-      v = t == table_times[k - 1] ? table_values[k - 1]
-                                  : table_values[k - 1] + rate * (t - table_times[k - 1]);
+      table.evaluate(t, v, rate, acceleration);
+      return;
+    case SteeringShape::Linear: {
+      const LinearSample s = linearAt(table_times, table_values, t);
+      v = s.value;
+      rate = s.slope;
       return;
     }
   }
@@ -252,7 +248,7 @@ void readSteering(YamlMap& m, InputProfile& s) {
 
 /// A pedal's profile (the brake's or the throttle's): a fraction of full travel, 0 to 1.
 void readPedal(YamlMap& m, InputProfile& s, const char* pedal) {
-  const auto shape = m.choice("shape", kBrakeShapeNames);
+  const auto shape = m.choice("shape", kPedalShapeNames);
   if (!shape) {
     for (const char* k : {"start", "end", "value", "times", "values"}) m.has(k);
     return;

@@ -254,7 +254,8 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
     for (std::size_t k = 0; k < 4; ++k)
       brake_torques_[k] =
           vehicle.wheels[k].front ? spec.brakes->front_max_torque : spec.brakes->rear_max_torque;
-  ForceOptions force_options{options_.longitudinal, std::nullopt, maneuver.throttle.has_value()};
+  ForceOptions force_options{options_.longitudinal, std::nullopt, maneuver.throttle.has_value(),
+                             maneuver.brake.has_value()};
   double total_mass = 0.0;
   for (const Body& b : vehicle.model.bodies()) total_mass += b.mass;
   if (maneuver.speed_hold) {
@@ -291,9 +292,13 @@ void VehicleRun::setUp(const VehicleSpec& spec) {
   system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());
   if (force_options.powertrain) setUpPowertrain(spec);
   u_[kSteeringSpeed] = maneuver.initial_speed;
+  applied_ = appliedAt(0.0);
+}
+
+AppliedInputs VehicleRun::appliedAt(double t) const {
   double steering = 0.0, rate = 0.0, acceleration = 0.0;
-  maneuver.steering.evaluate(0.0, steering, rate, acceleration);
-  applied_ = {0.0, steering, u_[kThrottleInput], u_[kBrakeInput], gear_};
+  maneuver_.steering.evaluate(t, steering, rate, acceleration);
+  return {t, steering, powertrain_ ? maneuver_.throttleAt(t) : 0.0, maneuver_.brakeAt(t), gear_};
 }
 
 std::vector<double> VehicleRun::pedalModeRates() const {
@@ -375,9 +380,7 @@ void VehicleRun::applyInputs() {
     u_[kGearInput] = gear_;
     u_[kThrottleInput] = maneuver_.throttleAt(state_.t);
   }
-  double steering = 0.0, rate = 0.0, acceleration = 0.0;
-  maneuver_.steering.evaluate(state_.t, steering, rate, acceleration);
-  applied_ = {state_.t, steering, u_[kThrottleInput], u_[kBrakeInput], gear_};
+  applied_ = appliedAt(state_.t);
 }
 
 void VehicleRun::advance(double until) {
@@ -622,13 +625,7 @@ SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,
   }
   if (input_sink) {
     // The end time's, so that a replay's straight lines reach the last step's end.
-    AppliedInputs last = run.applied();
-    double rate = 0.0, acceleration = 0.0;
-    last.t = run.state().t;
-    maneuver.steering.evaluate(last.t, last.steering, rate, acceleration);
-    last.throttle = maneuver.throttleAt(last.t);
-    last.brake = maneuver.brakeAt(last.t);
-    input_sink(last);
+    input_sink(run.appliedAt(run.state().t));
   }
   result.statistics = run.statistics();
   return result;

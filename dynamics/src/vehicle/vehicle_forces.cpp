@@ -69,7 +69,7 @@ VehicleForces makeVehicleForces(const VehicleSpec& spec, const VehicleModel& veh
   addSuspensionForces(spec, vehicle, preloads, forces.elements);
   addSteeringForces(spec, vehicle, forces.elements);
   addTyres(spec, vehicle, options.longitudinal, forces);
-  addBrakes(spec, vehicle, forces.elements);
+  if (options.brakes) addBrakes(spec, vehicle, forces.elements);
   if (options.powertrain) {
     addPowertrain(spec, vehicle, forces.elements);
     forces.powertrain = PowertrainLaw{*spec.powertrain};

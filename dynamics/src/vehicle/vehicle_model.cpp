@@ -53,6 +53,15 @@ RigidBodySpec combineBodies(const std::vector<RigidBodySpec>& parts) {
   return total;
 }
 
+RigidBodySpec wholeVehicle(const VehicleModel& vehicle) {
+  std::vector<RigidBodySpec> parts;
+  for (std::size_t k = 0; k < vehicle.model.bodies().size(); ++k) {
+    const Body& b = vehicle.model.bodies()[k];
+    parts.push_back({b.mass, vehicle.designPosition({static_cast<int>(k), b.com}), b.inertia});
+  }
+  return combineBodies(parts);
+}
+
 Mat3 wheelInertia(const WheelInertiaSpec& wheel, const Vec3& spin_axis) {
   const Mat3 axial = spin_axis * spin_axis.transpose();
   return wheel.spin_inertia * axial + wheel.transverse_inertia * (Mat3::Identity() - axial);

@@ -27,7 +27,7 @@ inline constexpr EnumNames<SteeringInput, 3> kSteeringInputNames{
     {{"rack", SteeringInput::Rack},
      {"steering_wheel", SteeringInput::SteeringWheel},
      {"steering_wheel_torque", SteeringInput::SteeringWheelTorque}}};
-inline constexpr EnumNames<SteeringShape, 3> kBrakeShapeNames{
+inline constexpr EnumNames<SteeringShape, 3> kPedalShapeNames{
     {{"ramp_step", SteeringShape::RampStep},
      {"table", SteeringShape::Table},
      {"linear", SteeringShape::Linear}}};

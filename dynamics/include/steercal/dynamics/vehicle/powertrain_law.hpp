@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "steercal/common/linear_table.hpp"
 #include "steercal/kinematics/vehicle_spec.hpp"
 
 namespace steercal::dynamics {
@@ -54,18 +55,8 @@ struct PowertrainLaw {
   /// cut by the rev limiter above the limiting speed.
   double fullLoadTorque(double engine_speed) const {
     const EngineSpec& e = spec.engine;
-    const auto upper = std::upper_bound(e.speeds.begin(), e.speeds.end(), engine_speed);
-    double torque;
-    if (upper == e.speeds.begin()) {
-      torque = e.torques.front();
-    } else if (upper == e.speeds.end()) {
-      torque = e.torques.back();
-    } else {
-      const auto k = static_cast<std::size_t>(upper - e.speeds.begin());
-      const double s = (engine_speed - e.speeds[k - 1]) / (e.speeds[k] - e.speeds[k - 1]);
-      torque = e.torques[k - 1] + s * (e.torques[k] - e.torques[k - 1]);
-    }
-    return torque * std::clamp(1.0 - (engine_speed - e.limit_speed) / kLimiterBand, 0.0, 1.0);
+    return linearAt(e.speeds, e.torques, engine_speed).value *
+           std::clamp(1.0 - (engine_speed - e.limit_speed) / kLimiterBand, 0.0, 1.0);
   }
 
   /// The launch clutch's capacity, N·m, at the engine's speed: a smoothstep from nothing at

@@ -154,6 +154,8 @@ class VehicleRun {
   /// The driver inputs the last step applied, from its start; before any step, those of the
   /// first.
   const AppliedInputs& applied() const { return applied_; }
+  /// The driver inputs the maneuver gives at t, in the current gear.
+  AppliedInputs appliedAt(double t) const;
 
  private:
   /// The forces, the initial state and the first evaluation, after the members are built.

@@ -55,6 +55,7 @@ struct ForceOptions {
   LongitudinalMode longitudinal = LongitudinalMode::Rolling;
   std::optional<SpeedHold> speed_hold;  // none: coasting
   bool powertrain = false;              // the vehicle file's, driven by the throttle and gear
+  bool brakes = false;                  // the vehicle file's, driven by the brake input
 };
 
 struct VehicleForces {

@@ -156,6 +156,8 @@ VehicleModel buildTorqueSteeredVehicleModel(
 
 /// Mass, CG and inertia about the CG of rigidly joined parts, chassis frame.
 RigidBodySpec combineBodies(const std::vector<RigidBodySpec>& parts);
+/// The whole vehicle as one rigid body at design, chassis frame: every body of its model.
+RigidBodySpec wholeVehicle(const VehicleModel& vehicle);
 /// An axisymmetric wheel's inertia tensor about its centre, for a unit spin axis.
 Mat3 wheelInertia(const WheelInertiaSpec& wheel, const Vec3& spin_axis);
 
