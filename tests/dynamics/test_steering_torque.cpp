@@ -209,7 +209,7 @@ TEST(TorqueMode, ConservesEnergyWithoutDissipation) {
   spec.steering.rack_end_stop->gap = 0.002;  // reached within the second
   for (VehicleModelKind kind : {VehicleModelKind::Model1, VehicleModelKind::Model4k}) {
     const VehicleModel v = buildTorqueSteeredVehicleModel(
-        spec, kind, [](double) { return 0.0; }, functionsOf(kind));
+        spec, kind, [](double, ValueView) { return 0.0; }, functionsOf(kind));
     Eigen::VectorXd qd = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(v.independent.size()));
     qd[v.independentIndex(VehicleCoordinate::ChassisX)] = 10.0;
     for (WheelPosition p : kWheelPositions) qd[v.independentIndex(wheelSpin(p))] = 10.0 / 0.284;

@@ -96,11 +96,14 @@ int Maneuver::manualGearAt(double t) const {
 void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
                 double& rddot) {
   maneuver.steering.evaluate(t, r, rdot, rddot);
-  if (maneuver.steering.input == SteeringInput::SteeringWheel) {
-    r *= gain;
-    rdot *= gain;
-    rddot *= gain;
-  }
+  steeringToRack(maneuver.steering.input, gain, r, rdot, rddot);
+}
+
+void steeringToRack(SteeringInput input, double gain, double& r, double& rdot, double& rddot) {
+  if (input != SteeringInput::SteeringWheel) return;
+  r *= gain;
+  rdot *= gain;
+  rddot *= gain;
 }
 
 LargestRack largestRack(const Maneuver& maneuver, double gain) {

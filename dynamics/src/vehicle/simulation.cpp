@@ -15,6 +15,7 @@
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/units.hpp"
 #include "steercal/dynamics/vehicle/linear_model.hpp"
+#include "steercal/dynamics/vehicle/live_steering.hpp"
 #include "steercal/dynamics/vehicle/steering_column.hpp"
 #include "steercal/dynamics/vehicle/step_stability.hpp"
 #include "steercal/kinematics/corner_solver.hpp"
@@ -44,12 +45,13 @@ std::vector<double> SimulationResult::column(const std::string& name) const {
 /// force holds the same parts in motion, and the driver feels the drive's torque; in torque
 /// mode the driver feels the torsion bar's.
 void steeringChannels(const VehicleModel& vehicle, const Embedding<double>& system,
-                      const Eigen::VectorXd& qdd, ChannelSample& sample) {
+                      const Eigen::VectorXd& qdd, ChannelWorkspace& workspace,
+                      ChannelSample& sample) {
   const int driver = vehicle.model.constraintEquationCount() - 1;
   const int rack = vehicle.coordinate(VehicleCoordinate::Rack);
   const double c = vehicle.rack_pinion_gain;
-  sample.rack_force_n =
-      system.constraintValues().B(driver, rack) * system.constraintMultipliers(qdd)[driver];
+  system.constraintMultipliers(qdd, workspace.multipliers, workspace.lambda);
+  sample.rack_force_n = system.constraintValues().B(driver, rack) * workspace.lambda[driver];
   if (vehicle.steering_mode == SteeringMode::Torque) {
     const Eigen::VectorXd& q = system.coordinates();
     const Eigen::VectorXd& qd = system.speeds();
@@ -95,21 +97,44 @@ void powertrainChannels(const VehicleModel& vehicle, const VehicleForces& forces
       sample.drive_torque_nm[k] = 0.5 * t.wheels;
 }
 
+Vec3 pointAcceleration(const std::vector<BodyMotion<double>>& bodies, const BodyPoint& point,
+                       const Eigen::VectorXd& qdd) {
+  PointMotion<double> p;
+  pointMotion(bodies, point, 0, p, false);
+  const BodyMotion<double>& b = bodies[static_cast<std::size_t>(point.body)];
+  Vec3 linear = Vec3::Zero(), angular = Vec3::Zero();
+  for (int c : *b.support) {  // V and W are zero elsewhere
+    linear += b.V.col(c) * qdd[c];
+    angular += b.W.col(c) * qdd[c];
+  }
+  return linear + angular.cross(p.offset) + p.accel_bias;
+}
+
 /// One output row at the system's last evaluation.
 std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleForces& forces,
                                     const Embedding<double>& system,
                                     const Eigen::VectorXd& qdd_independent, double t,
                                     const EvaluationInputs& inputs) {
+  ChannelWorkspace workspace;
+  ChannelSample sample;
+  vehicleChannelSample(vehicle, forces, system, qdd_independent, t, inputs, workspace, sample);
+  return channelRow(sample);
+}
+
+void vehicleChannelSample(const VehicleModel& vehicle, const VehicleForces& forces,
+                          const Embedding<double>& system, const Eigen::VectorXd& qdd_independent,
+                          double t, const EvaluationInputs& inputs, ChannelWorkspace& workspace,
+                          ChannelSample& sample) {
   const auto& bodies = system.bodies();
   const Eigen::VectorXd& q = system.coordinates();
-  Eigen::VectorXd qdd;
+  Eigen::VectorXd& qdd = workspace.qdd;
   system.fullAccelerations(qdd_independent, qdd);
-  const int n = vehicle.model.coordinateCount();
   const BodyPoint cg{vehicle.chassis,
                      vehicle.model.bodies()[static_cast<std::size_t>(vehicle.chassis)].com};
-  const PointMotion<double> c = pointMotion(bodies, cg, n);
+  PointMotion<double> c;
+  pointMotion(bodies, cg, 0, c, false);
   const Mat3& r = bodies[static_cast<std::size_t>(vehicle.chassis)].rotation;
-  const Vec3 acceleration = r.transpose() * (c.V * qdd + c.accel_bias);
+  const Vec3 acceleration = r.transpose() * pointAcceleration(bodies, cg, qdd);
   const Vec3 velocity = r.transpose() * c.velocity;
   const Vec3 omega = r.transpose() * bodies[static_cast<std::size_t>(vehicle.chassis)].omega;
   auto steer = [&](std::size_t wheel) {
@@ -118,7 +143,7 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
         r.transpose() * bodies[static_cast<std::size_t>(w.body)].rotation * w.spin_axis_in_body;
     return std::atan2(-s.x(), s.y());
   };
-  ChannelSample sample;
+  sample = ChannelSample{};
   sample.t_s = t;
   sample.ay_mps2 = acceleration.y();
   sample.yaw_rate_radps = omega.z();
@@ -141,7 +166,7 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
   for (Side side : kBothSides)
     sample.travel_m[sideIndex(side)] =
         vehicle.wheelHeight(side, q[vehicle.coordinate(lcaAngle(side))]);
-  steeringChannels(vehicle, system, qdd, sample);
+  steeringChannels(vehicle, system, qdd, workspace, sample);
   powertrainChannels(vehicle, forces, system, inputs, sample);
   const Vec3 origin = bodies[static_cast<std::size_t>(vehicle.chassis)].origin;
   for (std::size_t k = 2; k < 4; ++k) {
@@ -149,7 +174,6 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
     const Vec3 centre = r.transpose() * (bodies[static_cast<std::size_t>(w.body)].origin - origin);
     sample.travel_m[k] = centre.z() - vehicle.designPosition({w.body, Vec3::Zero()}).z();
   }
-  return channelRow(sample);
 }
 
 namespace {
@@ -167,6 +191,16 @@ std::string stateText(const IntegrationState& s, const std::vector<int>& indepen
 namespace {
 
 RackMotion rackOf(const Maneuver& maneuver, double gain) {
+  if (maneuver.live)
+    return [input = maneuver.steering.input, gain](double t, ValueView u, double& r, double& rdot,
+                                                   double& rddot) {
+      r = rdot = rddot = 0.0;
+      if (u.size() < kVehicleInputCount) return;  // the static setup: the rack at centre
+      const LinearSample s = liveSteeringAt(u, t);
+      r = s.value;
+      rdot = s.slope;
+      steeringToRack(input, gain, r, rdot, rddot);
+    };
   if (maneuver.driverSteers())
     return [](double t, ValueView u, double& r, double& rdot, double& rddot) {
       if (u.size() < kVehicleInputCount) {  // the static setup: the rack at centre
@@ -190,7 +224,12 @@ std::shared_ptr<const VehicleModel> buildVehicleForManeuver(
   checkManeuverFitsVehicle(maneuver, spec);
   if (maneuver.torqueSteered())
     return std::make_shared<const VehicleModel>(buildTorqueSteeredVehicleModel(
-        spec, kind, [&maneuver](double t) { return maneuver.steeringWheelTorque(t); }, steering));
+        spec, kind,
+        [&maneuver](double t, ValueView u) {
+          if (!maneuver.live) return maneuver.steeringWheelTorque(t);
+          return u.size() < kVehicleInputCount ? 0.0 : liveSteeringAt(u, t).value;
+        },
+        steering));
   return std::make_shared<const VehicleModel>(
       buildVehicleModel(spec, kind, rackOf(maneuver, spec.steering.rack_pinion_gain), steering));
 }
@@ -383,16 +422,34 @@ DriverObservation VehicleRun::observation() const {
 
 double VehicleRun::throttleAt(double t) const {
   if (!powertrain_) return 0.0;
+  if (maneuver_.live) return live_.throttle;
   return maneuver_.driverPedals() ? driver_state_.throttle : maneuver_.throttleAt(t);
 }
 
 double VehicleRun::brakeAt(double t) const {
+  if (maneuver_.live) return maneuver_.brake ? live_.brake : 0.0;
   return maneuver_.driverPedals() ? driver_state_.brake : maneuver_.brakeAt(t);
+}
+
+void VehicleRun::setLiveControls(const LiveControls& controls) {
+  if (!maneuver_.live) throw std::logic_error("setLiveControls on a run without live inputs");
+  live_ = controls;
+}
+
+void VehicleRun::shiftLiveSteering() {
+  u_[kLiveSteeringBeforeTime] = u_[kLiveSteeringStartTime];
+  u_[kLiveSteeringBefore] = u_[kLiveSteeringStart];
+  u_[kLiveSteeringStartTime] = u_[kLiveSteeringEndTime];
+  u_[kLiveSteeringStart] = u_[kLiveSteeringEnd];
+  u_[kLiveSteeringEndTime] = static_cast<double>(steps_ + 1) * options_.dt;  // as advance()'s
+  u_[kLiveSteeringEnd] = live_.steering;
 }
 
 AppliedInputs VehicleRun::appliedAt(double t) const {
   double steering = 0.0, rate = 0.0, acceleration = 0.0;
-  if (driver_) {
+  if (maneuver_.live) {
+    steering = liveSteeringAt(u_, t).value;
+  } else if (driver_) {
     driver_state_.rack.at(t, steering, rate, acceleration);
     steering /= vehicle_->rack_pinion_gain;
   } else {
@@ -448,6 +505,7 @@ void VehicleRun::setUpPowertrain(const VehicleSpec& spec) {
 }
 
 int VehicleRun::nextGear() const {
+  if (maneuver_.live && live_.gear) return *live_.gear;
   // A shift takes its effect through the clutch's slip; the schedule waits this long
   // between shifts, so that it acts on the speeds that follow one.
   constexpr double kShiftInterval = 0.5;  // s
@@ -472,6 +530,7 @@ EvaluationInputs VehicleRun::inputs() const {
 void VehicleRun::applyInputs() {
   // u held over the step: the speed of the last evaluation.
   u_[kSteeringSpeed] = forwardSpeed(*vehicle_, system_.bodies());
+  if (maneuver_.live) shiftLiveSteering();
   if (driver_) {
     if (state_.t > driver_state_.last_sample) driver_->sample(observation(), driver_state_);
     holdDriverRack();
@@ -575,12 +634,16 @@ std::optional<std::string> VehicleRun::cornerBeyondReach() const {
   return std::nullopt;
 }
 
-std::vector<double> VehicleRun::channels() {
+void VehicleRun::evaluateAtState() {
   try {
     system_.accelerations(state_.q, state_.qd, state_.t, qdd_, inputs());
   } catch (const std::runtime_error& e) {
     throw stopped(e);
   }
+}
+
+std::vector<double> VehicleRun::channels() {
+  evaluateAtState();
   return vehicleChannels(*vehicle_, forces_, system_, qdd_, state_.t, inputs());
 }
 
@@ -647,9 +710,11 @@ double outputInterval(const SimulationOptions& options) {
   return options.integrator == IntegratorKind::Adaptive ? 0.01 : options.dt;
 }
 
-/// An explicit fixed step must keep the model's decaying modes decaying, at the initial
-/// state (step_stability.hpp): at 50 ms Model 1's wheel hop grows under RK4, and Newton
-/// then fails mid-run; a step just inside that would run and give nonsense.
+}  // namespace
+
+// An explicit fixed step must keep the model's decaying modes decaying, at the initial
+// state (step_stability.hpp): at 50 ms Model 1's wheel hop grows under RK4, and Newton
+// then fails mid-run; a step just inside that would run and give nonsense.
 void checkStableStep(VehicleRun& run, const SimulationOptions& options) {
   if (options.integrator != IntegratorKind::RungeKutta4 &&
       options.integrator != IntegratorKind::ExplicitEuler)
@@ -675,6 +740,8 @@ void checkStableStep(VehicleRun& run, const SimulationOptions& options) {
       pedals.empty() ? "" : " or with its pedals pressed (brakes on, clutch engaged)",
       integratorName(options.integrator), limit, fastest.real(), fastest.imag()));
 }
+
+namespace {
 
 /// The run through its maneuver, with the output rows every interval.
 SimulationResult simulateRun(VehicleRun& run, const Maneuver& maneuver,

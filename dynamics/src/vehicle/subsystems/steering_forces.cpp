@@ -21,7 +21,7 @@ class SteeringColumn final : public ForceElement<double> {
   void apply(const ForceInput<double>& in, ForceOutput<double>& out) const override {
     const double torsion =
         law_.torsionBarTorque(in.q[wheel_] - in.q[pinion_], in.qd[wheel_] - in.qd[pinion_]);
-    out.generalized[wheel_] += driver_(in.t) - torsion;
+    out.generalized[wheel_] += driver_(in.t, in.inputs.u) - torsion;
     out.generalized[pinion_] += law_.pinionTorque(torsion);
     const double r = in.q[rack_], rate = in.qd[rack_];
     // Each end stop pushes the rack back towards centre (stop_law.hpp).

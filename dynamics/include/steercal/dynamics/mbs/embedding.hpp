@@ -62,6 +62,16 @@ struct EmbeddingStatistics {
   double last_velocity_residual = 0.0;  // max-norm of B q̇ − g
 };
 
+/// The buffers of constraintMultipliers: Kane's full a and f, the dependent rows, and B_dᵀ's
+/// LU. Sized by the first call and reused.
+template <typename T>
+struct MultiplierWorkspace {
+  MatrixX<T> mass, b_d_transposed;
+  VectorX<T> rhs, residual, residual_d;
+  KaneScratch<T> scratch;
+  Eigen::PartialPivLU<MatrixX<T>> lu;
+};
+
 /// Everything an Embedding's evaluations write: the per-evaluation workspace (sized on the
 /// first evaluation, then reused, so the right-hand side allocates nothing), the motion of
 /// the last evaluation (the warm start of the next), the Newton predictor, the statistics,
@@ -158,6 +168,10 @@ class EmbeddingModel {
   /// Constraint k's generalized force is B_kᵀ·λ_k; a driving constraint's λ is the drive's
   /// force on its coordinate. For outputs (allocating).
   VectorX<T> constraintMultipliers(const EmbeddingData<T>& data, const VectorX<T>& qdd) const;
+  /// The same into `lambda`, in a workspace that, once sized by a first call, makes later
+  /// calls allocate nothing (a real-time loop's outputs).
+  void constraintMultipliers(const EmbeddingData<T>& data, const VectorX<T>& qdd,
+                             MultiplierWorkspace<T>& workspace, VectorX<T>& lambda) const;
 
   /// Positions of the decoupled coordinates in the Data's independent set; each must be in
   /// it.
@@ -249,6 +263,10 @@ class Embedding {
   }
   VectorX<T> constraintMultipliers(const VectorX<T>& qdd) const {
     return model_.constraintMultipliers(data_, qdd);
+  }
+  void constraintMultipliers(const VectorX<T>& qdd, MultiplierWorkspace<T>& workspace,
+                             VectorX<T>& lambda) const {
+    model_.constraintMultipliers(data_, qdd, workspace, lambda);
   }
   MatrixX<T> massMatrix() const { return model_.fullKane(data_).first; }
   VectorX<T> kaneRightHandSide() const { return model_.fullKane(data_).second; }

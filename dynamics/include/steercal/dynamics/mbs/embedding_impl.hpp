@@ -236,17 +236,31 @@ std::pair<MatrixX<T>, VectorX<T>> EmbeddingModel<T>::fullKane(const EmbeddingDat
 template <typename T>
 VectorX<T> EmbeddingModel<T>::constraintMultipliers(const EmbeddingData<T>& data,
                                                     const VectorX<T>& qdd) const {
-  const auto [a, f] = fullKane(data);
-  const VectorX<T> residual = a * qdd - f;
+  MultiplierWorkspace<T> workspace;
+  VectorX<T> lambda;
+  constraintMultipliers(data, qdd, workspace, lambda);
+  return lambda;
+}
+
+template <typename T>
+void EmbeddingModel<T>::constraintMultipliers(const EmbeddingData<T>& data, const VectorX<T>& qdd,
+                                              MultiplierWorkspace<T>& w, VectorX<T>& lambda) const {
+  assembleKane(model_, data.bodies, data.loads, data.generalized, w.mass, w.rhs, w.scratch);
+  w.residual.resize(qdd.size());
+  w.residual.noalias() = w.mass * qdd;
+  w.residual -= w.rhs;
   const auto m = static_cast<Eigen::Index>(data.dependent.size());
-  MatrixX<T> b_d_transposed(m, m);
-  VectorX<T> residual_d(m);
+  w.b_d_transposed.resize(m, m);
+  w.residual_d.resize(m);
   for (Eigen::Index r = 0; r < m; ++r) {
     const int coordinate = data.dependent[static_cast<std::size_t>(r)];
-    residual_d[r] = residual[coordinate];
-    b_d_transposed.row(r) = data.constraints.B.col(coordinate).transpose();
+    w.residual_d[r] = w.residual[coordinate];
+    w.b_d_transposed.row(r) = data.constraints.B.col(coordinate).transpose();
   }
-  return b_d_transposed.partialPivLu().solve(residual_d);
+  if (w.lu.rows() != m) w.lu = Eigen::PartialPivLU<MatrixX<T>>(m);
+  w.lu.compute(w.b_d_transposed);
+  lambda.resize(m);
+  lambda = w.lu.solve(w.residual_d);
 }
 
 template <typename T>

@@ -128,6 +128,10 @@ struct Maneuver {
   /// place of `steering`, and with a target speed presses the pedals.
   std::optional<DriverSpec> driver;
   std::optional<CourseSpec> course;
+  /// Live inputs (docs/realtime.md): the steering, the pedals the maneuver has and the gear
+  /// come, step by step, from the caller of the run (VehicleRun::setLiveControls), in place
+  /// of the profiles; the maneuver gives the start, the steering input and the pedals.
+  bool live = false;
   bool driverSteers() const { return driver.has_value(); }
   bool driverPedals() const { return driver && driver->controlsSpeed(); }
   /// Whether the run has a throttle (the maneuver's or the driver's) and a brake.
@@ -150,6 +154,9 @@ Maneuver parseManeuverText(const std::string& text, const std::string& source_na
 /// angle mode.
 void rackMotion(const Maneuver& maneuver, double gain, double t, double& r, double& rdot,
                 double& rddot);
+/// A steering input's value and derivatives as the rack's: a steering-wheel angle times the
+/// gain, a rack displacement as it is.
+void steeringToRack(SteeringInput input, double gain, double& r, double& rdot, double& rddot);
 
 /// The largest |r| the maneuver asks of the rack (m), with the file key that sets it; zero in
 /// torque mode, where the rack is free.

@@ -109,6 +109,26 @@ std::vector<double> vehicleChannels(const VehicleModel& vehicle, const VehicleFo
                                     const Embedding<double>& system,
                                     const Eigen::VectorXd& qdd_independent, double t,
                                     const EvaluationInputs& inputs);
+/// The buffers of vehicleChannelSample; after a call, `qdd` holds all of q̈.
+struct ChannelWorkspace {
+  Eigen::VectorXd qdd, lambda;
+  MultiplierWorkspace<double> multipliers;
+};
+/// The same into a sample, allocating nothing once the workspace is sized (a live run).
+void vehicleChannelSample(const VehicleModel& vehicle, const VehicleForces& forces,
+                          const Embedding<double>& system, const Eigen::VectorXd& qdd_independent,
+                          double t, const EvaluationInputs& inputs, ChannelWorkspace& workspace,
+                          ChannelSample& sample);
+/// A body point's acceleration, ground axes, at the last evaluation's motion and all of q̈.
+Vec3 pointAcceleration(const std::vector<BodyMotion<double>>& bodies, const BodyPoint& point,
+                       const Eigen::VectorXd& qdd);
+
+/// One step's live driver inputs (Maneuver::live), sampled at the step's start.
+struct LiveControls {
+  double steering = 0.0;               // in the maneuver's steering input's SI unit
+  double throttle = 0.0, brake = 0.0;  // 0–1; applied when the maneuver has the pedal
+  std::optional<int> gear;             // 1 first, 0 neutral, -1 reverse; none: the selector's
+};
 
 /// A vehicle model built for a maneuver, to be shared (read only) by any number of runs,
 /// also on several threads. Its rack follows `maneuver`, which must outlive it. Throws
@@ -139,6 +159,15 @@ class VehicleRun {
   void advance(double until);
   /// The output channels at the current state.
   std::vector<double> channels();
+  /// Evaluates the model at the current state, as channels() does first; then system()
+  /// holds that evaluation and qddIndependent() its independent accelerations.
+  void evaluateAtState();
+  const Eigen::VectorXd& qddIndependent() const { return qdd_; }
+  const VehicleForces& forces() const { return forces_; }
+  /// A live run's inputs for the next advance() (docs/realtime.md, "Timing"): the steering
+  /// moves on a straight line to `controls.steering` over the step, the pedals and the gear
+  /// hold over it. Throws std::logic_error when the maneuver is not live.
+  void setLiveControls(const LiveControls& controls);
   /// Eigenvalues of the equations linearised about the current state, ẋ = f(x) in
   /// x = (q_i, q̇_i, the force elements' first-order states), from central differences of
   /// the right-hand side; the step check reads them (step_stability.hpp). Costs
@@ -221,6 +250,10 @@ class VehicleRun {
   std::optional<CourseMonitor> course_;
   /// The state's pose to the course's monitor.
   void observeCourse();
+  LiveControls live_;
+  /// A live run's steering window in u: the step's start becomes the sample before, its end
+  /// the start, and the new sample its end, at the step's end time.
+  void shiftLiveSteering();
   std::optional<PathDriver> driver_;
   DriverState driver_state_;  // a sampled controller's state, as the gearbox's
   /// Sets the inputs u of the step from the current state: speed, pedals, gear.
@@ -236,6 +269,11 @@ class VehicleRun {
   double lca_rotation_range_ = 0.0;
   SuspensionStopsSpec front_stops_;
 };
+
+/// Throws std::invalid_argument when the run's fixed step is beyond the explicit method's
+/// stability limit for the model's decaying modes at its initial state (step_stability.hpp).
+/// simulate() checks every run; a live run calls it once before its first step.
+void checkStableStep(VehicleRun& run, const SimulationOptions& options);
 
 /// Runs `kind` built from `spec` through `maneuver`. Model 4 needs both front wheels'
 /// steering functions.

@@ -59,8 +59,9 @@ struct WheelSteeringFunctions {
 /// evaluation's inputs u (the closed-loop driver's command, VehicleInput).
 using RackMotion =
     std::function<void(double t, ValueView u, double& r, double& rdot, double& rddot)>;
-/// The driver's torque on the steering wheel at time t, N·m (torque mode).
-using WheelTorque = std::function<double(double t)>;
+/// The driver's torque on the steering wheel at time t, N·m (torque mode), given the
+/// evaluation's inputs u (a live driver's samples, VehicleInput).
+using WheelTorque = std::function<double(double t, ValueView u)>;
 
 /// How the steering is driven: the rack's motion prescribed (angle mode, the paper's), or the
 /// driver's torque on the steering wheel, the rack free (torque mode).
@@ -100,8 +101,10 @@ struct SuspensionAttachments {
 /// evaluated at; the brake and throttle inputs ∈ [0, 1], the maneuver's; and the engaged
 /// gear (1 first, 0 neutral, -1 reverse), the selector's or the shift schedule's; and the
 /// closed-loop driver's rack segment since its last sample (path_driver.hpp: RackSegment),
-/// which a driven run's rack follows. The simulation holds them over each step; the static
-/// setup uses 0.
+/// which a driven run's rack follows; and a live run's steering (live_steering.hpp): the
+/// samples at the step's start, the one before it, and the step's end, in the steering
+/// input's unit, joined by straight lines. The simulation holds them over each step; the
+/// static setup uses none (an empty u).
 enum VehicleInput {
   kSteeringSpeed = 0,
   kBrakeInput,
@@ -111,6 +114,12 @@ enum VehicleInput {
   kDriverRack,              // m
   kDriverRackRate,          // m/s
   kDriverRackAcceleration,  // m/s²
+  kLiveSteeringBeforeTime,  // s, the sample before the step's start
+  kLiveSteeringBefore,
+  kLiveSteeringStartTime,  // s, the step's start
+  kLiveSteeringStart,
+  kLiveSteeringEndTime,  // s, the step's end
+  kLiveSteeringEnd,
   kVehicleInputCount
 };
 
