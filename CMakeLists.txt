@@ -119,6 +119,9 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 configure_file(common/include/steercal/common/version.hpp.in
                ${CMAKE_BINARY_DIR}/generated/steercal/common/version.hpp @ONLY)
 
+# Every library is also linked into the installed shared library (realtime/CMakeLists.txt).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 add_subdirectory(common)
 add_subdirectory(kinematics)
 add_subdirectory(fit)
@@ -128,6 +131,7 @@ if(STEERCAL_FUZZ)
   add_subdirectory(fuzz)
 else()
   add_subdirectory(calibration)
+  add_subdirectory(realtime)
   add_subdirectory(apps)
   add_subdirectory(bench)
   if(STEERCAL_BUILD_TESTS)

@@ -18,6 +18,7 @@ add_library(steercal_cli
   steercal/tune.cpp
   steercal/pipeline.cpp
   steercal/pipeline_state.cpp
+  steercal/drive.cpp
   report/gnuplot.cpp
   report/report_files.cpp
   report/sweep_report.cpp
@@ -26,8 +27,12 @@ add_library(steercal_cli
 )
 target_include_directories(steercal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(steercal_cli
-  PUBLIC steercal_kinematics steercal_fit steercal_vehicle steercal_calibration steercal_simbody_peer CLI11::CLI11
+  PUBLIC steercal_kinematics steercal_fit steercal_vehicle steercal_calibration steercal_realtime
+         steercal_simbody_peer CLI11::CLI11
   PRIVATE steercal_warnings nlohmann_json::nlohmann_json)
 
 add_executable(steercal steercal/main.cpp)
 target_link_libraries(steercal PRIVATE steercal_cli steercal_warnings)
+
+include(GNUInstallDirs)
+install(TARGETS steercal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

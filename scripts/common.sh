@@ -5,7 +5,7 @@
 STEERCAL_PACKAGES=(
   g++ cmake ninja-build make ccache pkg-config
   libeigen3-dev libceres-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libssl-dev
-  libgtest-dev libsimbody-dev libnlopt-cxx-dev gnuplot-nox clang-format-14
+  libgtest-dev libsimbody-dev libnlopt-cxx-dev gnuplot-nox clang-format-14 libsdl2-dev
 )
 
 steercal_install_dependencies() {

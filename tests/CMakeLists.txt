@@ -81,6 +81,15 @@ steercal_add_test(test_apps
        Commands.CrvAndTuneWriteCalibratedSetsAndRefuseTheWrongForm)
 add_dependencies(test_apps steercal)
 
+# The real-time layer: the library API, packets, inputs, the loop, and `steercal drive` end to
+# end on 127.0.0.1.
+find_package(SDL2 REQUIRED)
+steercal_add_test(test_realtime
+  realtime/test_live_vehicle.cpp
+  realtime/test_drive.cpp
+  LIBS steercal_realtime steercal_cli SDL2::SDL2 nlohmann_json::nlohmann_json)
+add_dependencies(test_realtime steercal)
+
 steercal_share_precompiled_headers(test_core test_dynamics test_apps EXTRA <gtest/gtest.h>)
 
 # The peer comparison with Simbody's own corner. Debian's Simbody needs its consumers
@@ -122,3 +131,9 @@ add_dependencies(test_bad_inputs steercal)
 set_target_properties(test_bad_inputs PROPERTIES LINK_DEPENDS "${bad_input_manifests}")
 gtest_discover_tests(test_bad_inputs DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS bad_input)
+
+# The installed package: `cmake --install`, a consumer project built against it with
+# find_package(steercal), and one second driven with it.
+add_test(NAME consumer_project
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/consumer_check.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_BINARY_DIR}/consumer_check)

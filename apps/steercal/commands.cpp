@@ -43,6 +43,7 @@ void addCommands(CLI::App& app) {
   addCrvCommand(app);
   addTuneCommand(app);
   addBenchCommand(app);
+  addDriveCommand(app);
   addPipelineCommand(app);
 }
 

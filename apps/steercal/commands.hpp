@@ -29,6 +29,7 @@ void addCompareCommand(CLI::App& app);
 void addCrvCommand(CLI::App& app);
 void addTuneCommand(CLI::App& app);
 void addPipelineCommand(CLI::App& app);
+void addDriveCommand(CLI::App& app);
 
 /// Parses and runs; returns the process exit code. Errors go to stderr.
 int runCommandLine(int argc, const char* const* argv);

@@ -55,6 +55,9 @@ void step(Embedding<double>& system, IntegrationState& s, double dt, FixedStepMe
           std::optional<double> t_end) {
   const long newton_before = system.statistics().newton_iterations;
   const double t0 = s.t;
+  // The step's end as the caller counts it (k·dt), also for the last stage: a stage at
+  // t0 + dt may round past a sample that the step ends on and read the next one's line.
+  const double t1 = t_end ? *t_end : t0 + dt;
   auxiliaryRates(s, inputs, w.z_rate);
   // z is held over the step: every stage reads its value at the step's start; x is a
   // stage's own.
@@ -90,7 +93,7 @@ void step(Embedding<double>& system, IntegrationState& s, double dt, FixedStepMe
       w.v4 = s.qd + dt * w.a3;
       w.q_stage = s.q + dt * w.v3;
       w.x_stage = s.x + dt * w.x3;
-      evaluate(system, w.q_stage, w.v4, s.t + dt, at(w.x_stage), stats, w.a4);
+      evaluate(system, w.q_stage, w.v4, t1, at(w.x_stage), stats, w.a4);
       w.x4 = system.stateRates();
       s.q += dt / 6.0 * (s.qd + 2.0 * w.v2 + 2.0 * w.v3 + w.v4);
       s.qd += dt / 6.0 * (w.a1 + 2.0 * w.a2 + 2.0 * w.a3 + w.a4);
@@ -98,7 +101,7 @@ void step(Embedding<double>& system, IntegrationState& s, double dt, FixedStepMe
       break;
     }
   }
-  s.t = t_end ? *t_end : s.t + dt;
+  s.t = t1;
   s.z += (s.t - t0) * w.z_rate;
   ++stats.steps;
   stats.newton_iterations += system.statistics().newton_iterations - newton_before;

@@ -1,0 +1,26 @@
+#pragma once
+// The driver's inputs from a recorded table (`drive --input file:inputs.csv`): the CSV that
+// `simulate --inputs` plays (driver_inputs.hpp), sampled at each step's start. The steering
+// then reaches each sample a step later than in `simulate --inputs`, as any live input does
+// (live_steering.hpp).
+
+#include <filesystem>
+
+#include "steercal/dynamics/vehicle/driver_inputs.hpp"
+#include "steercal/realtime/input_source.hpp"
+
+namespace steercal::realtime {
+
+class FileInput final : public InputSource {
+ public:
+  FileInput(const std::filesystem::path& path, dynamics::SteeringInput steering);
+  DriverControls sample(double t, std::int64_t now_ns, int engaged_gear) override;
+  std::string status() const override;
+  InputCounters counters() const override { return counts_; }
+
+ private:
+  dynamics::DriverInputs table_;
+  InputCounters counts_;
+};
+
+}  // namespace steercal::realtime

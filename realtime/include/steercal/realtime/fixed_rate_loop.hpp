@@ -1,0 +1,93 @@
+#pragma once
+// The fixed-rate loop of `steercal drive` (docs/realtime.md, "Timing"). Step k's period ends
+// at the absolute deadline start + (k + 1)·period on the monotonic clock; the loop sleeps to
+// it with clock_nanosleep(TIMER_ABSTIME), so that sleeping errors do not add up. A step that
+// ends after its deadline is a missed deadline: the next step starts at once, and the
+// physics still advances by exactly one period, so a run is deterministic whatever the
+// machine does.
+
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace steercal::realtime {
+
+/// Nanoseconds on CLOCK_MONOTONIC.
+std::int64_t monotonicNow();
+
+/// Durations in 100 ns bins up to 100 ms (one overflow bin above), with the exact maximum:
+/// percentiles of any run length in fixed memory, allocated once.
+class TimeHistogram {
+ public:
+  TimeHistogram();
+  void add(std::int64_t ns);
+  long count() const { return count_; }
+  /// The q-quantile (0–1), ns: the upper edge of the bin it falls in, at most the maximum.
+  double quantile(double q) const;
+  double max() const { return static_cast<double>(max_); }
+
+ private:
+  static constexpr std::int64_t kBinNs = 100;
+  std::vector<std::uint32_t> bins_;
+  long count_ = 0;
+  std::int64_t max_ = 0;
+};
+
+struct LoopOptions {
+  double rate_hz = 1000.0;
+  long max_steps = std::numeric_limits<long>::max();  // the duration, in steps
+  double status_interval_s = 1.0;
+};
+
+struct LoopStatistics {
+  long steps = 0;
+  long missed_deadlines = 0;
+  TimeHistogram compute;  // each step's work
+  TimeHistogram wakeup;   // how late each sleep ended after its deadline
+  double wall_s = 0.0;
+  double period_s = 0.0;
+};
+
+/// Runs step(k) for k = 0, 1, … at the rate, until max_steps, `stop`, or step returning
+/// false; status(statistics, elapsed_s) every status interval, after a step.
+template <typename Step, typename Status>
+void runFixedRate(const LoopOptions& options, const std::atomic<bool>& stop, LoopStatistics& s,
+                  Step&& step, Status&& status);
+
+// --- implementation ---
+
+void sleepUntil(std::int64_t deadline_ns, const std::atomic<bool>& stop);
+
+template <typename Step, typename Status>
+void runFixedRate(const LoopOptions& options, const std::atomic<bool>& stop, LoopStatistics& s,
+                  Step&& step, Status&& status) {
+  const double period_ns = 1e9 / options.rate_hz;
+  s.period_s = 1.0 / options.rate_hz;
+  const std::int64_t start = monotonicNow();
+  const auto interval_ns = static_cast<std::int64_t>(options.status_interval_s * 1e9);
+  std::int64_t next_status = start + interval_ns;
+  for (long k = 0; k < options.max_steps && !stop.load(std::memory_order_relaxed); ++k) {
+    const std::int64_t begin = monotonicNow();
+    const bool go_on = step(k);
+    const std::int64_t end = monotonicNow();
+    s.compute.add(end - begin);
+    ++s.steps;
+    const std::int64_t deadline =
+        start + static_cast<std::int64_t>(static_cast<double>(k + 1) * period_ns);
+    if (end > deadline) ++s.missed_deadlines;
+    if (end >= next_status) {
+      s.wall_s = 1e-9 * static_cast<double>(end - start);
+      status(s, s.wall_s);
+      next_status += interval_ns;
+    }
+    if (!go_on) break;
+    if (monotonicNow() < deadline) {
+      sleepUntil(deadline, stop);
+      s.wakeup.add(monotonicNow() - deadline);
+    }
+  }
+  s.wall_s = 1e-9 * static_cast<double>(monotonicNow() - start);
+}
+
+}  // namespace steercal::realtime
