@@ -28,3 +28,8 @@ target_link_libraries(bench_model4k PRIVATE steercal_vehicle steercal_fit steerc
 target_include_directories(bench_model4k PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics
                                                  ${PROJECT_SOURCE_DIR}/tests/dynamics)
 target_compile_definitions(bench_model4k PRIVATE STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The real-time loop at 1 kHz: Models 1, 4 and 4k against an empty loop.
+add_executable(bench_realtime bench_realtime.cpp)
+target_link_libraries(bench_realtime PRIVATE steercal_realtime steercal_bench_support steercal_warnings)
+target_compile_definitions(bench_realtime PRIVATE STEERCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

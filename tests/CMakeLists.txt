@@ -89,6 +89,8 @@ steercal_add_test(test_realtime
   realtime/test_drive.cpp
   LIBS steercal_realtime steercal_cli SDL2::SDL2 nlohmann_json::nlohmann_json)
 add_dependencies(test_realtime steercal)
+# Replaces malloc to count every allocation, so it stays an executable of its own.
+steercal_add_test(test_live_allocation realtime/test_live_allocation.cpp LIBS steercal_realtime)
 
 steercal_share_precompiled_headers(test_core test_dynamics test_apps EXTRA <gtest/gtest.h>)
 
@@ -137,3 +139,9 @@ gtest_discover_tests(test_bad_inputs DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 6
 add_test(NAME consumer_project
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/consumer_check.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_BINARY_DIR}/consumer_check)
+
+# examples/drive_client.py, the standard-library client, against `steercal drive`.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME drive_client_example
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/drive_client_check.sh $<TARGET_FILE:steercal>
+                 ${PROJECT_BINARY_DIR}/drive_client_check)

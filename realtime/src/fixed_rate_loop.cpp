@@ -1,5 +1,6 @@
 #include "steercal/realtime/fixed_rate_loop.hpp"
 
+#include <sys/prctl.h>
 #include <time.h>
 
 #include <algorithm>
@@ -20,6 +21,10 @@ void sleepUntil(std::int64_t deadline_ns, const std::atomic<bool>& stop) {
   // A signal ends the sleep early (EINTR); sleep on unless it asked the loop to stop.
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR)
     if (stop.load(std::memory_order_relaxed)) return;
+}
+
+void useExactTimers() {
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
 }
 
 TimeHistogram::TimeHistogram() : bins_(100'000'000 / kBinNs + 1, 0) {}

@@ -58,10 +58,14 @@ void runFixedRate(const LoopOptions& options, const std::atomic<bool>& stop, Loo
 // --- implementation ---
 
 void sleepUntil(std::int64_t deadline_ns, const std::atomic<bool>& stop);
+/// The calling thread's timer slack to 1 ns: Linux lets a normal thread's sleep end up to
+/// 50 µs late by default, to merge wake-ups.
+void useExactTimers();
 
 template <typename Step, typename Status>
 void runFixedRate(const LoopOptions& options, const std::atomic<bool>& stop, LoopStatistics& s,
                   Step&& step, Status&& status) {
+  useExactTimers();
   const double period_ns = 1e9 / options.rate_hz;
   s.period_s = 1.0 / options.rate_hz;
   const std::int64_t start = monotonicNow();
