@@ -20,5 +20,15 @@ steercal_add_fuzzer(fuzz_pipeline_state pipeline_state.cpp steercal_common)
 target_sources(fuzz_pipeline_state PRIVATE ${PROJECT_SOURCE_DIR}/apps/steercal/pipeline_state.cpp)
 target_include_directories(fuzz_pipeline_state PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 
+# The real-time layer's two readers (realtime/), which the fuzz build leaves out with SDL2:
+# their sources are compiled into the harnesses.
+steercal_add_fuzzer(fuzz_input_packet input_packet.cpp steercal_common)
+target_sources(fuzz_input_packet PRIVATE ${PROJECT_SOURCE_DIR}/realtime/src/packets.cpp)
+target_include_directories(fuzz_input_packet PRIVATE ${PROJECT_SOURCE_DIR}/realtime/include)
+steercal_add_fuzzer(fuzz_joystick_mapping joystick_mapping.cpp steercal_common)
+target_sources(fuzz_joystick_mapping PRIVATE ${PROJECT_SOURCE_DIR}/realtime/src/joystick_mapping.cpp)
+target_include_directories(fuzz_joystick_mapping PRIVATE ${PROJECT_SOURCE_DIR}/realtime/include)
+
 add_custom_target(steercal_fuzzers DEPENDS fuzz_vehicle fuzz_maneuver fuzz_coefficients fuzz_sweep
-                                           fuzz_sweep_sidecar fuzz_pipeline_state)
+                                           fuzz_sweep_sidecar fuzz_pipeline_state fuzz_input_packet
+                                           fuzz_joystick_mapping)

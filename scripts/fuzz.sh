@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the six input readers (docs/reliability.md#fuzzing): `scripts/fuzz.sh SECONDS`
+# Fuzzes the eight input readers (docs/reliability.md#fuzzing): `scripts/fuzz.sh SECONDS`
 # installs what is missing, builds the libFuzzer harnesses of fuzz/ with Clang in
 # build-fuzz/, replays the regression inputs of fuzz/regressions/, then runs each harness for
 # SECONDS seconds, one after the other. It fails if any harness finds a crash, a sanitizer
@@ -13,7 +13,7 @@ STEERCAL_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$STEERCAL_ROOT/scripts/common.sh"
 
 if [ $# -ne 1 ] || ! [[ $1 =~ ^[1-9][0-9]*$ ]]; then
-  echo "usage: scripts/fuzz.sh SECONDS   (the time each of the six harnesses runs)" >&2
+  echo "usage: scripts/fuzz.sh SECONDS   (the time each of the eight harnesses runs)" >&2
   exit 2
 fi
 seconds=$1
@@ -37,6 +37,8 @@ declare -A data_seeds=(
   [sweep]=
   [sweep_sidecar]=
   [pipeline_state]=
+  [input_packet]=
+  [joystick_mapping]="$STEERCAL_ROOT/data/joystick"
 )
 export UBSAN_OPTIONS=print_stacktrace=1
 
@@ -55,7 +57,8 @@ seed_corpus() {
 
 failed=()
 summary=()
-for reader in vehicle maneuver coefficients sweep sweep_sidecar pipeline_state; do
+for reader in vehicle maneuver coefficients sweep sweep_sidecar pipeline_state input_packet \
+  joystick_mapping; do
   fuzzer="$build_dir/fuzz/fuzz_$reader"
   corpus="$build_dir/corpus/$reader"
   artifacts="$build_dir/artifacts/$reader"

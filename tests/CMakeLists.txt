@@ -87,6 +87,7 @@ find_package(SDL2 REQUIRED)
 steercal_add_test(test_realtime
   realtime/test_live_vehicle.cpp
   realtime/test_drive.cpp
+  realtime/test_packets.cpp
   LIBS steercal_realtime steercal_cli SDL2::SDL2 nlohmann_json::nlohmann_json)
 add_dependencies(test_realtime steercal)
 # Replaces malloc to count every allocation, so it stays an executable of its own.

@@ -247,6 +247,9 @@ void runDrive(const DriveArguments& args) {
   if (recorder) {
     row.applied = car.appliedNow();
     recorder->push(row);
+    row.applied = car.appliedAhead();
+    row.has_outputs = false;
+    recorder->push(row);
     recorder->finish();
   }
   nlohmann::json summary{
@@ -324,6 +327,13 @@ void addDriveCommand(CLI::App& app) {
         throw CLI::Success();
       },
       "List the steering wheels and gamepads SDL sees, and exit");
+  c->add_flag_callback(
+      "--list-packet-fields",
+      [] {
+        std::cout << outputPacketMarkdown();
+        throw CLI::Success();
+      },
+      "Print the state packet's fields (field, offset, unit, description) as Markdown, and exit");
   c->add_option("--send", args->send, "Send the state to udp:ADDR:PORT");
   c->add_option("--send-rate", args->send_rate, "Packets per second (default: every step)")
       ->check(kPositiveNumber);

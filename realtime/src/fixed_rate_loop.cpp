@@ -43,9 +43,10 @@ double TimeHistogram::quantile(double q) const {
   long seen = 0;
   for (std::size_t b = 0; b < bins_.size(); ++b) {
     seen += bins_[b];
-    if (seen >= std::max(rank, 1L))
-      return std::min(static_cast<double>((static_cast<std::int64_t>(b) + 1) * kBinNs),
-                      static_cast<double>(max_));
+    if (seen < std::max(rank, 1L)) continue;
+    if (b + 1 == bins_.size()) break;  // the overflow bin: only the maximum is known
+    return std::min(static_cast<double>((static_cast<std::int64_t>(b) + 1) * kBinNs),
+                    static_cast<double>(max_));
   }
   return static_cast<double>(max_);
 }

@@ -211,6 +211,10 @@ AppliedControls LiveVehicle::appliedNow() const {
   return fromApplied(impl_->run->appliedAt(impl_->run->state().t));
 }
 
+AppliedControls LiveVehicle::appliedAhead() const {
+  return fromApplied(impl_->run->liveSteeringAhead());
+}
+
 double LiveVehicle::stepSize() const {
   return impl_->options.dt;
 }

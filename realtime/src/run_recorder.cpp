@@ -68,8 +68,10 @@ void RunRecorder::write() {
     line = dynamics::driverInputsRow(columns_, {a.time_s, a.steering, a.throttle, a.brake, a.gear});
     line.pop_back();
     for (std::size_t c = 0; c < row.channels.size(); ++c)
-      if (channel_written_[c])
-        fmt::format_to(std::back_inserter(line), ",{:.17g}", row.channels[c]);
+      if (channel_written_[c]) {
+        line += ',';
+        if (row.has_outputs) fmt::format_to(std::back_inserter(line), "{:.17g}", row.channels[c]);
+      }
     line += '\n';
     tail_.store(tail + 1, std::memory_order_release);
     if (error_.empty() && !(file_.stream() << line)) error_ = "the record could not be written";

@@ -162,9 +162,10 @@ TEST(Drive, LoopbackAt1kHzWithAClientAt100HzAndItsRecordReplaysBitForBit) {
     const double t = std::bit_cast<double>(get64(p, kOutputPacketHeaderSize));
     EXPECT_NEAR(t, 0.01 * static_cast<double>(k + 1), 1e-9) << "the time field";
   }
-  // The record: a row per step and one at the end, steered as the client said.
+  // The record: a row per step, one at the end and the last sample's, steered as the client
+  // said.
   const Csv run = readCsv(dir / "run.csv");
-  ASSERT_EQ(run.rows.size(), 5001u);
+  ASSERT_EQ(run.rows.size(), 5002u);
   EXPECT_GT(std::abs(run.at(2600, "steering_wheel_angle_rad")), 0.05);
   // `simulate --inputs` replays it: the same inputs, bit for bit, and the same outputs.
   const int replay =
@@ -176,10 +177,10 @@ TEST(Drive, LoopbackAt1kHzWithAClientAt100HzAndItsRecordReplaysBitForBit) {
   ASSERT_EQ(replay, 0) << readText(dir / "err.txt");
   const Csv inputs = readCsv(dir / "replay_inputs.csv");
   const Csv outputs = readCsv(dir / "replay.csv");
-  ASSERT_EQ(inputs.rows.size(), run.rows.size());
-  ASSERT_EQ(outputs.rows.size(), run.rows.size());
+  ASSERT_EQ(inputs.rows.size(), run.rows.size() - 1) << "all but the sample beyond the run";
+  ASSERT_EQ(outputs.rows.size(), run.rows.size() - 1);
   long differing = 0;
-  for (std::size_t r = 0; r < run.rows.size(); ++r) {
+  for (std::size_t r = 0; r < inputs.rows.size(); ++r) {
     for (std::size_t c = 0; c < inputs.header.size(); ++c)
       if (inputs.rows[r][c] != run.rows[r][run.column(inputs.header[c])] && differing++ < 5)
         ADD_FAILURE() << "row " << r << ", " << inputs.header[c] << ": replay "
@@ -255,7 +256,7 @@ TEST(Drive, MalformedPacketsAreCountedAndChangeNothing) {
   EXPECT_EQ(summary["inputs"]["accepted"], 0);
   // With nothing taken, every step applied the safe state.
   const Csv run = readCsv(dir / "run.csv");
-  ASSERT_EQ(run.rows.size(), 1501u);
+  ASSERT_EQ(run.rows.size(), 1502u);
   for (std::size_t r = 0; r < run.rows.size(); ++r) {
     ASSERT_EQ(run.at(r, "steering_wheel_angle_rad"), 0.0) << r;
     ASSERT_EQ(run.at(r, "throttle"), 0.0) << r;
@@ -297,7 +298,7 @@ TEST(Drive, AClientThatStopsPutsTheCarInTheSafeStateWithinTheTimeout) {
   // misses are expected at this load, and each would add at most a step's work).
   EXPECT_LE(*first_safe_after - *last_live,
             0.1 + 0.002 + 0.001 * summary["missed_deadlines"].get<double>());
-  const std::size_t end = run.rows.size() - 1;
+  const std::size_t end = run.rows.size() - 2;  // the run's last row, before the sample beyond
   EXPECT_EQ(run.at(end, "brake"), kSafeStateBrake);
   EXPECT_EQ(run.at(end, "throttle"), 0.0);
   EXPECT_EQ(run.at(end, "steering_wheel_angle_rad"), 0.1) << "the steering is held";
@@ -318,7 +319,7 @@ TEST(Drive, SigtermEndsTheRunWithItsSummaryAndRecord) {
   const long steps = summary["steps"];
   EXPECT_GT(steps, 200);
   EXPECT_LT(steps, 20000);
-  EXPECT_EQ(readCsv(dir / "run.csv").rows.size(), static_cast<std::size_t>(steps + 1));
+  EXPECT_EQ(readCsv(dir / "run.csv").rows.size(), static_cast<std::size_t>(steps + 2));
 }
 
 TEST(Drive, AVirtualSteeringWheelSteersTheRecordedRun) {
@@ -355,11 +356,12 @@ TEST(Drive, AVirtualSteeringWheelSteersTheRecordedRun) {
   ASSERT_EQ(result.code, 0) << result.err;
   EXPECT_NE(result.err.find("has no force feedback"), std::string::npos) << result.err;
   const Csv run = readCsv(dir / "run.csv");
-  ASSERT_EQ(run.rows.size(), 1001u);
+  ASSERT_EQ(run.rows.size(), 1002u);
   const double half_left = 16384.0 / 32767.0 * std::numbers::pi / 2.0,
                quarter_right = -8192.0 / 32767.0 * std::numbers::pi / 2.0;
-  // The first step starts from the centred wheel and reaches the first sample at its end.
-  EXPECT_EQ(run.at(1, "steering_wheel_angle_rad"), half_left);
+  // The run starts from the centred wheel; the first sample reaches the car two steps on.
+  EXPECT_EQ(run.at(1, "steering_wheel_angle_rad"), 0.0);
+  EXPECT_EQ(run.at(2, "steering_wheel_angle_rad"), half_left);
   EXPECT_EQ(run.at(1000, "steering_wheel_angle_rad"), quarter_right);
   EXPECT_EQ(run.at(1000, "brake"), 1.0);
   EXPECT_EQ(run.at(1, "brake"), 0.0);

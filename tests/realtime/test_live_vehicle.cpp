@@ -58,6 +58,7 @@ void expectReplayIsBitForBit(const std::string& input, dynamics::SteeringInput s
     car.channels(live.back().data());
   }
   write(car.appliedNow());
+  write(car.appliedAhead());
 
   const VehicleSpec spec = loadVehicleFile(kReference);
   const dynamics::Maneuver replay =
@@ -106,7 +107,8 @@ TEST(LiveVehicle, LimitsTheSteeringToTheRackAndRefusesWhatIsNotANumber) {
   c.throttle = 1.5;
   car.step(c);
   car.step(c);
-  EXPECT_EQ(car.applied().steering, limit) << "the second step starts where the first reached";
+  car.step(c);
+  EXPECT_EQ(car.applied().steering, limit) << "a sample reaches the car two steps on";
   EXPECT_EQ(car.applied().throttle, 1.0);
   const VehicleOutputs before = car.outputs();
   for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {

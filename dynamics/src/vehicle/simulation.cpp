@@ -437,12 +437,21 @@ void VehicleRun::setLiveControls(const LiveControls& controls) {
 }
 
 void VehicleRun::shiftLiveSteering() {
-  u_[kLiveSteeringBeforeTime] = u_[kLiveSteeringStartTime];
-  u_[kLiveSteeringBefore] = u_[kLiveSteeringStart];
-  u_[kLiveSteeringStartTime] = u_[kLiveSteeringEndTime];
-  u_[kLiveSteeringStart] = u_[kLiveSteeringEnd];
-  u_[kLiveSteeringEndTime] = static_cast<double>(steps_ + 1) * options_.dt;  // as advance()'s
-  u_[kLiveSteeringEnd] = live_.steering;
+  // The times as advance() counts them, k·dt, so that they are the record's to the bit.
+  const auto at = [this](long k) { return static_cast<double>(k) * options_.dt; };
+  u_[kLiveSteeringTime0] = at(steps_);
+  u_[kLiveSteering0] = u_[kLiveSteering1];
+  u_[kLiveSteeringTime1] = at(steps_ + 1);
+  u_[kLiveSteering1] = u_[kLiveSteering2];
+  u_[kLiveSteeringTime2] = at(steps_ + 2);
+  u_[kLiveSteering2] = live_.steering;
+}
+
+AppliedInputs VehicleRun::liveSteeringAhead() const {
+  AppliedInputs ahead = appliedAt(state_.t);
+  ahead.t = u_[kLiveSteeringTime2];
+  ahead.steering = u_[kLiveSteering2];
+  return ahead;
 }
 
 AppliedInputs VehicleRun::appliedAt(double t) const {

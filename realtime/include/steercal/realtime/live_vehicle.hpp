@@ -32,7 +32,8 @@ inline constexpr int kGearAutomatic = 127;
 struct DriverControls {
   /// Angle mode: the steering-wheel angle, rad, positive as a positive rack; torque mode:
   /// the driver's torque on the steering wheel, N·m. Which one the maneuver's steering.input
-  /// says (LiveVehicle::torqueSteered()). The angle moves to this value over the step.
+  /// says (LiveVehicle::torqueSteered()). It is joined to the samples before it by straight
+  /// lines and reaches the car two steps later (docs/realtime.md, "Timing").
   double steering = 0.0;
   double throttle = 0.0;  // 0 released – 1 full load; held over the step
   double brake = 0.0;     // 0 released – 1 each wheel's full brake torque; held over the step
@@ -120,6 +121,9 @@ class STEERCAL_API LiveVehicle {
   AppliedControls applied() const;
   /// The inputs at the current time: the steering the last step reached, its pedals and gear.
   AppliedControls appliedNow() const;
+  /// The last sample taken, at the end of the step after the current time, with the current
+  /// pedals and gear: a record's last row, which the replay of the last step needs.
+  AppliedControls appliedAhead() const;
 
   double stepSize() const;
   bool torqueSteered() const;

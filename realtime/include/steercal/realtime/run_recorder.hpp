@@ -4,8 +4,10 @@
 // its own so that the disk never holds up the loop. The input columns come first, named and
 // written as `simulate --record-inputs` writes them (17 significant digits), so that
 // `simulate --inputs run.csv` replays the run bit for bit; then every output channel of
-// `simulate` whose name is not an input column's, also at 17 digits. The file appears,
-// atomically, when the recorder is finished.
+// `simulate` whose name is not an input column's, also at 17 digits. A live run's record ends
+// with a row of inputs alone: the last sample, a step beyond the run, on whose line the last
+// step ended (live_steering.hpp). The file appears, atomically, when the recorder is
+// finished.
 
 #include <array>
 #include <atomic>
@@ -25,6 +27,7 @@ namespace steercal::realtime {
 struct RecordRow {
   AppliedControls applied;
   std::array<double, dynamics::kChannelCount> channels{};
+  bool has_outputs = true;  // false: the last row, the sample beyond the run (empty cells)
 };
 
 class RunRecorder {

@@ -165,9 +165,13 @@ class VehicleRun {
   const Eigen::VectorXd& qddIndependent() const { return qdd_; }
   const VehicleForces& forces() const { return forces_; }
   /// A live run's inputs for the next advance() (docs/realtime.md, "Timing"): the steering
-  /// moves on a straight line to `controls.steering` over the step, the pedals and the gear
-  /// hold over it. Throws std::logic_error when the maneuver is not live.
+  /// reaches `controls.steering` two steps on, by straight lines; the pedals and the gear
+  /// hold over the step. Throws std::logic_error when the maneuver is not live.
   void setLiveControls(const LiveControls& controls);
+  /// A live run's last sample, at the end of the step after the current time, with the
+  /// current pedals and gear: a record's last row, without which the last step's end could
+  /// not be replayed (live_steering.hpp).
+  AppliedInputs liveSteeringAhead() const;
   /// Eigenvalues of the equations linearised about the current state, ẋ = f(x) in
   /// x = (q_i, q̇_i, the force elements' first-order states), from central differences of
   /// the right-hand side; the step check reads them (step_stability.hpp). Costs
@@ -251,8 +255,8 @@ class VehicleRun {
   /// The state's pose to the course's monitor.
   void observeCourse();
   LiveControls live_;
-  /// A live run's steering window in u: the step's start becomes the sample before, its end
-  /// the start, and the new sample its end, at the step's end time.
+  /// A live run's samples in u for the next step: those at its start and end carried on,
+  /// the new one at the end of the step after (live_steering.hpp).
   void shiftLiveSteering();
   std::optional<PathDriver> driver_;
   DriverState driver_state_;  // a sampled controller's state, as the gearbox's

@@ -102,9 +102,9 @@ struct SuspensionAttachments {
 /// gear (1 first, 0 neutral, -1 reverse), the selector's or the shift schedule's; and the
 /// closed-loop driver's rack segment since its last sample (path_driver.hpp: RackSegment),
 /// which a driven run's rack follows; and a live run's steering (live_steering.hpp): the
-/// samples at the step's start, the one before it, and the step's end, in the steering
-/// input's unit, joined by straight lines. The simulation holds them over each step; the
-/// static setup uses none (an empty u).
+/// samples at the step's start, its end and the step after, in the steering input's unit,
+/// joined by straight lines. The simulation holds them over each step; the static setup
+/// uses none (an empty u).
 enum VehicleInput {
   kSteeringSpeed = 0,
   kBrakeInput,
@@ -114,12 +114,12 @@ enum VehicleInput {
   kDriverRack,              // m
   kDriverRackRate,          // m/s
   kDriverRackAcceleration,  // m/s²
-  kLiveSteeringBeforeTime,  // s, the sample before the step's start
-  kLiveSteeringBefore,
-  kLiveSteeringStartTime,  // s, the step's start
-  kLiveSteeringStart,
-  kLiveSteeringEndTime,  // s, the step's end
-  kLiveSteeringEnd,
+  kLiveSteeringTime0,       // s, the step's start
+  kLiveSteering0,
+  kLiveSteeringTime1,  // s, its end
+  kLiveSteering1,
+  kLiveSteeringTime2,  // s, the next step's end
+  kLiveSteering2,
   kVehicleInputCount
 };
 
