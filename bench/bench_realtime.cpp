@@ -7,9 +7,10 @@
 // The coefficient sets are the demo's (scripts/demo.sh): eq20_* for Model 4, 4k_* for Model
 // 4k. Each step is what `drive --send` does every step: the driver's inputs (a steering sine
 // sampled at 100 Hz, a little throttle), one RK4 step, and the state packet's encoding.
-// Reported: missed deadlines, and the percentiles of the step's compute time and of the
+// Reported: missed deadlines; overruns, the steps whose own work in CPU time took longer
+// than the period; the percentiles of the step's compute time (wall and CPU) and of the
 // wake-up latency (how late each sleep ended after its deadline). A miss the empty loop
-// also has is the machine's, not the model's.
+// also has is the machine's, not the model's, and so is a miss without an overrun.
 
 #include <fmt/format.h>
 
@@ -35,12 +36,13 @@ constexpr double kRate = 1000.0;
 void report(const std::string& name, const LoopStatistics& s) {
   const auto us = [](const TimeHistogram& h, double q) { return 1e-3 * h.quantile(q); };
   fmt::print(
-      "{:<10} {:>7} steps {:>4} missed | compute p50 {:6.1f} p99 {:6.1f} p99.9 {:6.1f} max "
-      "{:7.1f} us (p99 {:4.1f} % of the period) | wake-up p50 {:5.1f} p99 {:6.1f} p99.9 {:6.1f} "
-      "max {:7.1f} us\n",
-      name, s.steps, s.missed_deadlines, us(s.compute, 0.5), us(s.compute, 0.99),
+      "{:<9} {:>6} steps {:>4} missed {:>3} overruns | compute p50 {:5.1f} p99 {:5.1f} p99.9 "
+      "{:6.1f} max {:7.1f} us, p99 {:4.1f} % of the period; CPU time p99.9 {:6.1f} max {:6.1f} "
+      "us | wake-up p50 {:5.1f} p99 {:6.1f} p99.9 {:6.1f} max {:7.1f} us\n",
+      name, s.steps, s.missed_deadlines, s.overruns, us(s.compute, 0.5), us(s.compute, 0.99),
       us(s.compute, 0.999), 1e-3 * s.compute.max(), 1e-4 * us(s.compute, 0.99) / s.period_s,
-      us(s.wakeup, 0.5), us(s.wakeup, 0.99), us(s.wakeup, 0.999), 1e-3 * s.wakeup.max());
+      us(s.compute_cpu, 0.999), 1e-3 * s.compute_cpu.max(), us(s.wakeup, 0.5), us(s.wakeup, 0.99),
+      us(s.wakeup, 0.999), 1e-3 * s.wakeup.max());
   std::fflush(stdout);
 }
 

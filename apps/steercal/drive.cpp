@@ -80,8 +80,15 @@ class StopOnSignals {
   }, old_term_{};
 };
 
+/// What --realtime and --cpu obtained.
+struct Scheduling {
+  bool memory_locked = false, sched_fifo = false;
+  std::optional<int> cpu;
+};
+
 /// --realtime and --cpu: what the process could have, said once. Neither is needed to run.
-void applyScheduling(const DriveArguments& args) {
+Scheduling applyScheduling(const DriveArguments& args) {
+  Scheduling got;
   if (args.cpu) {
     const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
     if (*args.cpu < 0 || *args.cpu >= cpus)
@@ -90,22 +97,27 @@ void applyScheduling(const DriveArguments& args) {
     cpu_set_t set;
     CPU_ZERO(&set);
     CPU_SET(*args.cpu, &set);
-    if (sched_setaffinity(0, sizeof set, &set) != 0)
+    if (sched_setaffinity(0, sizeof set, &set) == 0)
+      got.cpu = *args.cpu;
+    else
       std::cerr << fmt::format("steercal drive: --cpu {}: not pinned ({}); running unpinned\n",
                                *args.cpu, std::strerror(errno));
   }
-  if (!args.realtime) return;
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+  if (!args.realtime) return got;
+  got.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  if (!got.memory_locked)
     std::cerr << fmt::format(
         "steercal drive: --realtime: memory not locked (mlockall: {}); running without it\n",
         std::strerror(errno));
   sched_param priority{};
   priority.sched_priority = 80;
-  if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0)
+  got.sched_fifo = sched_setscheduler(0, SCHED_FIFO, &priority) == 0;
+  if (!got.sched_fifo)
     std::cerr << fmt::format(
         "steercal drive: --realtime: no SCHED_FIFO priority ({}); running at normal priority "
         "(docs/realtime.md, \"Real-time priority\")\n",
         std::strerror(errno));
+  return got;
 }
 
 std::unique_ptr<InputSource> makeInput(const DriveArguments& args, const LiveVehicle& car,
@@ -209,7 +221,7 @@ void runDrive(const DriveArguments& args) {
   car.channels(row.channels.data());
   std::string failure;
   LoopStatistics stats;
-  applyScheduling(args);
+  const Scheduling scheduling = applyScheduling(args);
   {
     const StopOnSignals signals;
     const auto step = [&](long k) {
@@ -266,10 +278,24 @@ void runDrive(const DriveArguments& args) {
       {"wall_s", stats.wall_s},
       {"real_time_ratio", stats.wall_s > 0 ? car.outputs().time_s / stats.wall_s : 0.0},
       {"missed_deadlines", stats.missed_deadlines},
+      {"overruns", stats.overruns},
       {"compute_us", percentiles(stats.compute)},
+      {"compute_cpu_us", percentiles(stats.compute_cpu)},
       {"wakeup_latency_us", percentiles(stats.wakeup)},
-      {"realtime_requested", args.realtime}};
+      {"scheduling",
+       {{"realtime_requested", args.realtime},
+        {"memory_locked", scheduling.memory_locked},
+        {"sched_fifo", scheduling.sched_fifo},
+        {"cpu", scheduling.cpu ? nlohmann::json(*scheduling.cpu) : nlohmann::json()}}}};
   if (!failure.empty()) summary["error"] = failure;
+  if (car.rangeViolations() > 0) {
+    summary["outside_coefficient_range"] = {{"steps", car.rangeViolations()},
+                                            {"first", car.firstRangeViolation()}};
+    std::cerr << fmt::format(
+        "steercal drive: warning: {} steps ended outside the coefficient set's validity range, "
+        "where its functions extrapolate; the first: {}\n",
+        car.rangeViolations(), car.firstRangeViolation());
+  }
   if (input) {
     const InputCounters c = input->counters();
     summary["inputs"] = {{"source", args.input},

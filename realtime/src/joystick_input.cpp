@@ -60,7 +60,8 @@ std::vector<std::string> listJoysticks() {
       lines.push_back(fmt::format("{}: cannot open: {}", i, SDL_GetError()));
       continue;
     }
-    lines.push_back(fmt::format("{}: {}, {} axes, {} buttons{}", i, SDL_JoystickName(j),
+    const char* name = SDL_JoystickName(j);
+    lines.push_back(fmt::format("{}: {}, {} axes, {} buttons{}", i, name ? name : "(unnamed)",
                                 SDL_JoystickNumAxes(j), SDL_JoystickNumButtons(j),
                                 SDL_JoystickIsHaptic(j) == 1 ? ", force feedback" : ""));
     SDL_JoystickClose(j);
@@ -86,11 +87,11 @@ JoystickInput::JoystickInput(int index, JoystickMapping mapping, bool torque_ste
   if (!device_->joystick)
     throw std::runtime_error(fmt::format("joystick {}: cannot open: {}", index, SDL_GetError()));
   SDL_Joystick* j = device_->joystick;
+  name_ = SDL_JoystickName(j) ? SDL_JoystickName(j) : "(unnamed)";
   const auto need = [&](const char* what, int wanted, int has, const char* kind) {
     if (wanted >= has)
       throw std::runtime_error(fmt::format("{}: {}: {} {} of '{}', which has {} {}s (0–{})", file,
-                                           what, kind, wanted, SDL_JoystickName(j), has, kind,
-                                           has - 1));
+                                           what, kind, wanted, name_, has, kind, has - 1));
   };
   const int axes = SDL_JoystickNumAxes(j), buttons = SDL_JoystickNumButtons(j);
   need("steering.axis", mapping_.steering.axis, axes, "axis");
@@ -100,7 +101,7 @@ JoystickInput::JoystickInput(int index, JoystickMapping mapping, bool torque_ste
   if (mapping_.gear_down) need("gear_down.button", *mapping_.gear_down, buttons, "button");
   if (!mapping_.force_feedback) return;
   if (SDL_JoystickIsHaptic(j) != 1) {
-    feedback_note_ = fmt::format("'{}' has no force feedback", SDL_JoystickName(j));
+    feedback_note_ = fmt::format("'{}' has no force feedback", name_);
     return;
   }
   if (SDL_InitSubSystem(SDL_INIT_HAPTIC) != 0) {
@@ -109,7 +110,7 @@ JoystickInput::JoystickInput(int index, JoystickMapping mapping, bool torque_ste
   }
   device_->haptic = SDL_HapticOpenFromJoystick(j);
   if (!device_->haptic || !(SDL_HapticQuery(device_->haptic) & SDL_HAPTIC_CONSTANT)) {
-    feedback_note_ = fmt::format("'{}' has no constant-force effect", SDL_JoystickName(j));
+    feedback_note_ = fmt::format("'{}' has no constant-force effect", name_);
     return;
   }
   SDL_HapticEffect& e = device_->constant;
@@ -130,6 +131,13 @@ DriverControls JoystickInput::sample(double, std::int64_t, int engaged_gear) {
   SDL_JoystickUpdate();
   SDL_Joystick* j = device_->joystick;
   ++counts_.received;
+  // A device unplugged reads 0 on every axis: half throttle on a pedal that rests at -1. The
+  // inputs go to the safe state instead, the steering held, until the run ends.
+  if (SDL_JoystickGetAttached(j) != SDL_TRUE) {
+    if (!detached_) ++counts_.timeouts;
+    detached_ = true;
+    return {last_.steering, 0.0, kSafeStateBrake, last_.gear};
+  }
   ++counts_.accepted;
   DriverControls c;
   const SteeringAxis& s = mapping_.steering;
@@ -150,11 +158,12 @@ DriverControls JoystickInput::sample(double, std::int64_t, int engaged_gear) {
     down_was_down_ = down;
   }
   c.gear = manual_gear_;
+  last_ = c;
   return c;
 }
 
 void JoystickInput::feedback(double torque_nm) {
-  if (device_->effect < 0) return;
+  if (device_->effect < 0 || detached_) return;
   const std::int64_t now = monotonicNow();
   if (now - last_feedback_ns_ < kFeedbackIntervalNs) return;
   last_feedback_ns_ = now;
@@ -165,8 +174,9 @@ void JoystickInput::feedback(double torque_nm) {
 }
 
 std::string JoystickInput::status() const {
-  return fmt::format("joystick '{}'{}", SDL_JoystickName(device_->joystick),
-                     manual_gear_ == kGearAutomatic ? "" : fmt::format(", gear {}", manual_gear_));
+  return fmt::format("joystick '{}'{}{}", name_,
+                     manual_gear_ == kGearAutomatic ? "" : fmt::format(", gear {}", manual_gear_),
+                     detached_ ? ", DISCONNECTED: safe state" : "");
 }
 
 }  // namespace steercal::realtime

@@ -74,6 +74,8 @@ struct LiveVehicle::Impl {
   Vec3 cueing_point = Vec3::Zero();
   double steering_limit = std::numeric_limits<double>::infinity();
   int forward_gears = 0;
+  long range_violations = 0;
+  std::optional<VehicleRun::RangeViolation> first_range_violation;
 
   Impl(const std::filesystem::path& vehicle_file, const std::filesystem::path& maneuver_file,
        const LiveVehicleOptions& o)
@@ -185,6 +187,10 @@ const VehicleOutputs& LiveVehicle::step(const DriverControls& controls) {
     impl_->run->setLiveControls(live);
     impl_->run->advance(std::numeric_limits<double>::infinity());
     impl_->update();
+    if (const auto violation = impl_->run->findRangeViolation()) {
+      ++impl_->range_violations;
+      if (!impl_->first_range_violation) impl_->first_range_violation = violation;
+    }
   } catch (const std::exception& e) {
     throw LiveVehicleError(e.what());
   }
@@ -213,6 +219,14 @@ AppliedControls LiveVehicle::appliedNow() const {
 
 AppliedControls LiveVehicle::appliedAhead() const {
   return fromApplied(impl_->run->liveSteeringAhead());
+}
+
+long LiveVehicle::rangeViolations() const {
+  return impl_->range_violations;
+}
+
+std::string LiveVehicle::firstRangeViolation() const {
+  return impl_->first_range_violation ? impl_->first_range_violation->text() : std::string();
 }
 
 double LiveVehicle::stepSize() const {

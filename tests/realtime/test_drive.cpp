@@ -342,28 +342,37 @@ TEST(Drive, AVirtualSteeringWheelSteersTheRecordedRun) {
   std::thread loop([&] {
     result =
         cli::testing::run({"drive", "--vehicle", kReference.string(), "--maneuver",
-                           testing::liveManeuver(dir, 1.0, "live").string(), "--input",
+                           testing::liveManeuver(dir, 2.0, "live").string(), "--input",
                            "joystick:" + std::to_string(index), "--joystick-map",
                            (dir / "wheel.yaml").string(), "--record", (dir / "run.csv").string()});
   });
   std::this_thread::sleep_for(600ms);
   SDL_JoystickSetVirtualAxis(wheel, 0, -8192);  // a quarter right
   SDL_JoystickSetVirtualAxis(wheel, 2, 32767);  // full brake
+  std::this_thread::sleep_for(600ms);
+  SDL_JoystickSetVirtualAxis(wheel, 2, -32768);  // the brake released,
+  SDL_JoystickDetachVirtual(index);              // and the wheel unplugged
   loop.join();
   SDL_JoystickClose(wheel);
-  SDL_JoystickDetachVirtual(index);
   SDL_QuitSubSystem(SDL_INIT_JOYSTICK);
   ASSERT_EQ(result.code, 0) << result.err;
   EXPECT_NE(result.err.find("has no force feedback"), std::string::npos) << result.err;
+  const nlohmann::json summary = nlohmann::json::parse(result.out);
+  EXPECT_TRUE(summary["inputs"]["safe_state_at_end"].get<bool>()) << summary.dump();
+  EXPECT_EQ(summary["inputs"]["timeouts"], 1);
   const Csv run = readCsv(dir / "run.csv");
-  ASSERT_EQ(run.rows.size(), 1002u);
+  ASSERT_EQ(run.rows.size(), 2002u);
+  // Unplugged, the wheel's axes read 0: the run goes to the safe state, not to half throttle.
+  EXPECT_EQ(run.at(2000, "brake"), kSafeStateBrake);
+  EXPECT_EQ(run.at(2000, "throttle"), 0.0);
+  EXPECT_EQ(run.at(2000, "steering_wheel_angle_rad"), -8192.0 / 32767.0 * std::numbers::pi / 2.0);
   const double half_left = 16384.0 / 32767.0 * std::numbers::pi / 2.0,
                quarter_right = -8192.0 / 32767.0 * std::numbers::pi / 2.0;
   // The run starts from the centred wheel; the first sample reaches the car two steps on.
   EXPECT_EQ(run.at(1, "steering_wheel_angle_rad"), 0.0);
   EXPECT_EQ(run.at(2, "steering_wheel_angle_rad"), half_left);
-  EXPECT_EQ(run.at(1000, "steering_wheel_angle_rad"), quarter_right);
-  EXPECT_EQ(run.at(1000, "brake"), 1.0);
+  EXPECT_EQ(run.at(800, "steering_wheel_angle_rad"), quarter_right);
+  EXPECT_EQ(run.at(800, "brake"), 1.0);
   EXPECT_EQ(run.at(1, "brake"), 0.0);
 }
 

@@ -257,3 +257,42 @@ TEST(TimeHistogram, QuantilesOfKnownDurations) {
 
 }  // namespace
 }  // namespace steercal::realtime
+
+namespace steercal::realtime {
+namespace {
+
+// A step that works past its period is an overrun and a missed deadline; one that waits
+// past it (the machine's doing, as a preemption) is a missed deadline only. Either way the
+// loop takes every step and keeps to its absolute deadlines.
+TEST(FixedRateLoop, TellsTheModelsOverrunsFromTheMachinesDelays) {
+  const std::atomic<bool> stop{false};
+  LoopOptions options;
+  options.rate_hz = 1000.0;
+  options.max_steps = 40;
+  LoopStatistics s;
+  long statuses = 0;
+  const std::int64_t start = monotonicNow();
+  runFixedRate(
+      options, stop, s,
+      [](long k) {
+        if (k == 10) {  // 3 ms of work
+          const std::int64_t from = threadCpuNow();
+          while (threadCpuNow() - from < 3'000'000) {
+          }
+        }
+        if (k == 25) std::this_thread::sleep_for(std::chrono::milliseconds(3));  // 3 ms waiting
+        return true;
+      },
+      [&](const LoopStatistics&, double) { ++statuses; });
+  EXPECT_EQ(s.steps, 40);
+  EXPECT_EQ(s.overruns, 1);
+  EXPECT_GE(s.missed_deadlines, 2);
+  EXPECT_GE(s.compute_cpu.max(), 3e6);
+  EXPECT_GE(s.compute.max(), 3e6);
+  // 40 periods of 1 ms end no earlier than 40 ms after the start.
+  EXPECT_GE(monotonicNow() - start, 40'000'000);
+  EXPECT_EQ(statuses, 0) << "the status interval, 1 s, is longer than the run";
+}
+
+}  // namespace
+}  // namespace steercal::realtime

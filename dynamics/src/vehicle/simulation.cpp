@@ -687,7 +687,7 @@ Eigen::VectorXcd VehicleRun::linearizedEigenvalues() {
   return Eigen::EigenSolver<Eigen::MatrixXd>(jacobian, false).eigenvalues();
 }
 
-std::optional<std::string> VehicleRun::rangeViolation() const {
+std::optional<VehicleRun::RangeViolation> VehicleRun::findRangeViolation() const {
   if (!vehicleModel(vehicle_->kind).needs_coefficients) return std::nullopt;
   const Eigen::VectorXd& q = system_.coordinates();
   const double speed = forwardSpeed(*vehicle_, system_.bodies());
@@ -702,13 +702,23 @@ std::optional<std::string> VehicleRun::rangeViolation() const {
     for (const fit::SteeringFunction* function : functions) {
       if (function == nullptr) break;
       if (!function->covers(z, r, phi, speed))
-        return fmt::format(
-            "t = {:.4g} s: the {} front wheel left its coefficient files' validity range at z = "
-            "{:.4g} m, r = {:.4g} m, roll = {:.4g} rad, speed = {:.4g} m/s",
-            state_.t, std::string(sideName(side)).c_str(), z, r, phi, speed);
+        return RangeViolation{state_.t, side, z, r, phi, speed};
     }
   }
   return std::nullopt;
+}
+
+std::string VehicleRun::RangeViolation::text() const {
+  return fmt::format(
+      "t = {:.4g} s: the {} front wheel left its coefficient files' validity range at z = "
+      "{:.4g} m, r = {:.4g} m, roll = {:.4g} rad, speed = {:.4g} m/s",
+      t, std::string(sideName(side)).c_str(), z, rack, roll, speed);
+}
+
+std::optional<std::string> VehicleRun::rangeViolation() const {
+  const auto violation = findRangeViolation();
+  if (!violation) return std::nullopt;
+  return violation->text();
 }
 
 namespace {

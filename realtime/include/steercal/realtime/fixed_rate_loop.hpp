@@ -15,6 +15,9 @@ namespace steercal::realtime {
 
 /// Nanoseconds on CLOCK_MONOTONIC.
 std::int64_t monotonicNow();
+/// The calling thread's CPU time, ns (CLOCK_THREAD_CPUTIME_ID): its work without the time
+/// the machine gave to others.
+std::int64_t threadCpuNow();
 
 /// Durations in 100 ns bins up to 100 ms (one overflow bin above), with the exact maximum:
 /// percentiles of any run length in fixed memory, allocated once.
@@ -43,8 +46,12 @@ struct LoopOptions {
 struct LoopStatistics {
   long steps = 0;
   long missed_deadlines = 0;
-  TimeHistogram compute;  // each step's work
-  TimeHistogram wakeup;   // how late each sleep ended after its deadline
+  /// Steps whose own work, in CPU time, took longer than the period: the misses that are
+  /// the model's. The others are the machine's (late wake-ups, preemption).
+  long overruns = 0;
+  TimeHistogram compute;      // each step's work, wall time
+  TimeHistogram compute_cpu;  // the same in the thread's CPU time
+  TimeHistogram wakeup;       // how late each sleep ended after its deadline
   double wall_s = 0.0;
   double period_s = 0.0;
 };
@@ -72,10 +79,14 @@ void runFixedRate(const LoopOptions& options, const std::atomic<bool>& stop, Loo
   const auto interval_ns = static_cast<std::int64_t>(options.status_interval_s * 1e9);
   std::int64_t next_status = start + interval_ns;
   for (long k = 0; k < options.max_steps && !stop.load(std::memory_order_relaxed); ++k) {
-    const std::int64_t begin = monotonicNow();
+    // The CPU clock outside the wall clock's interval: reading it is a system call, about
+    // 1.5 µs on this VM, which the step's wall time should not carry.
+    const std::int64_t cpu_begin = threadCpuNow(), begin = monotonicNow();
     const bool go_on = step(k);
-    const std::int64_t end = monotonicNow();
+    const std::int64_t end = monotonicNow(), cpu = threadCpuNow() - cpu_begin;
     s.compute.add(end - begin);
+    s.compute_cpu.add(cpu);
+    if (static_cast<double>(cpu) > period_ns) ++s.overruns;
     ++s.steps;
     const std::int64_t deadline =
         start + static_cast<std::int64_t>(static_cast<double>(k + 1) * period_ns);

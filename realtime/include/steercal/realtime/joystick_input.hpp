@@ -23,6 +23,8 @@ class JoystickInput final : public InputSource {
   JoystickInput(int index, JoystickMapping mapping, bool torque_steered, int forward_gears);
   ~JoystickInput() override;
   DriverControls sample(double t, std::int64_t now_ns, int engaged_gear) override;
+  /// After the device was unplugged: the safe state, for the rest of the run.
+  bool safeState() const override { return detached_; }
   std::string status() const override;
   InputCounters counters() const override { return counts_; }
   void feedback(double torque_nm) override;
@@ -33,9 +35,12 @@ class JoystickInput final : public InputSource {
   struct Device;
   std::unique_ptr<Device> device_;
   JoystickMapping mapping_;
+  std::string name_;
   int forward_gears_;
   int manual_gear_ = kGearAutomatic;
   bool up_was_down_ = false, down_was_down_ = false;
+  bool detached_ = false;
+  DriverControls last_;
   InputCounters counts_;
   std::string feedback_note_;
   std::int64_t last_feedback_ns_ = 0;

@@ -125,6 +125,12 @@ class STEERCAL_API LiveVehicle {
   /// pedals and gear: a record's last row, which the replay of the last step needs.
   AppliedControls appliedAhead() const;
 
+  /// Models 4 and 4k: the steps that ended with a front wheel outside its coefficient
+  /// set's validity range (the functions extrapolate there), and where the first one was;
+  /// 0 and empty for the others.
+  long rangeViolations() const;
+  std::string firstRangeViolation() const;
+
   double stepSize() const;
   bool torqueSteered() const;
   /// Angle mode: the largest steering-wheel angle, rad, each way (the rack's travel).

@@ -180,6 +180,14 @@ class VehicleRun {
   /// Model 4: a message when a front wheel is outside its coefficient files' ranges, or the
   /// speed outside a C_r(V) correction's fitted speeds (SteeringFunction::covers).
   std::optional<std::string> rangeViolation() const;
+  /// The same as numbers, allocating nothing (a live run's count of them).
+  struct RangeViolation {
+    double t = 0.0;
+    Side side = Side::Left;
+    double z = 0.0, rack = 0.0, roll = 0.0, speed = 0.0;
+    std::string text() const;
+  };
+  std::optional<RangeViolation> findRangeViolation() const;
 
   const IntegrationState& state() const { return state_; }
   const Embedding<double>& system() const { return system_; }
