@@ -28,6 +28,8 @@ const CLI::Validator kPositiveNumber =
     numberCheck([](double x) { return std::isfinite(x) && x > 0.0; }, "a finite number above 0");
 const CLI::Validator kNonNegativeNumber =
     numberCheck([](double x) { return std::isfinite(x) && x >= 0.0; }, "a finite number >= 0");
+const CLI::Validator kFiniteNumber =
+    numberCheck([](double x) { return std::isfinite(x); }, "a finite number");
 
 namespace {
 

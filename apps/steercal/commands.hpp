@@ -18,6 +18,7 @@ class CommandError : public std::runtime_error {
 /// PositiveNumber and NonNegativeNumber print the range's upper end, DBL_MAX, in 309 digits.
 extern const CLI::Validator kPositiveNumber;
 extern const CLI::Validator kNonNegativeNumber;
+extern const CLI::Validator kFiniteNumber;
 
 void addCheckCommand(CLI::App& app);
 void addCornerCommand(CLI::App& app);

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -22,12 +23,14 @@
 #include "steercal/common/atomic_file.hpp"
 #include "steercal/common/version.hpp"
 #include "steercal/dynamics/vehicle/maneuver.hpp"
+#include "steercal/dynamics/vehicle/model_registry.hpp"
 #include "steercal/realtime/file_input.hpp"
 #include "steercal/realtime/fixed_rate_loop.hpp"
 #include "steercal/realtime/joystick_input.hpp"
 #include "steercal/realtime/run_recorder.hpp"
 #include "steercal/realtime/udp_input.hpp"
 #include "steercal/set_vehicle_check.hpp"
+#include "steercal/simulate_options.hpp"
 
 namespace steercal::cli {
 namespace {
@@ -127,8 +130,10 @@ std::unique_ptr<InputSource> makeInput(const DriveArguments& args, const LiveVeh
   if (in.rfind("udp:", 0) == 0)
     return std::make_unique<UdpInput>(
         UdpEndpoint::parse(in.substr(4), "--input udp"),
-        car.torqueSteered() ? SteeringKind::Torque : SteeringKind::Angle, args.input_timeout);
-  if (in.rfind("file:", 0) == 0) return std::make_unique<FileInput>(in.substr(5), steering);
+        car.torqueSteered() ? SteeringKind::Torque : SteeringKind::Angle, args.input_timeout,
+        car.forwardGears());
+  if (in.rfind("file:", 0) == 0)
+    return std::make_unique<FileInput>(in.substr(5), steering, car.forwardGears());
   if (in == "joystick" || in.rfind("joystick:", 0) == 0) {
     int index = 0;
     if (in.size() > 9) {
@@ -183,7 +188,8 @@ Sender makeSender(const DriveArguments& args) {
     throw CommandError("--send '" + args.send + "': expected udp:ADDR:PORT");
   const double rate = args.send_rate > 0.0 ? args.send_rate : args.rate;
   const double every = args.rate / rate;
-  if (std::abs(every - std::round(every)) > 1e-9 * every || every < 1.0)
+  // A rate typed to five digits (333.33 Hz for every third step of 1 kHz) is meant exactly.
+  if (std::abs(every - std::round(every)) > 1e-4 * every || every < 0.5)
     throw CommandError(fmt::format(
         "--send-rate {:g} Hz: the loop runs at {:g} Hz and sends after whole steps, so the "
         "send rate must divide it (such as {:g} Hz)",
@@ -193,7 +199,100 @@ Sender makeSender(const DriveArguments& args) {
   return sender;
 }
 
+/// The option checks CLI11's validators do not make: ranges, and options that need others.
+void checkDriveArguments(const DriveArguments& args) {
+  const auto refuse = [](const std::string& why) { throw CommandError(why); };
+  if (args.rate > 1e6)
+    refuse(fmt::format("--rate {:g} Hz: at most 1e+06 Hz (a step of 1 µs)", args.rate));
+  if (args.duration && *args.duration * args.rate < 1.0)
+    refuse(fmt::format("--duration {:g} s: shorter than one step of {:g} s", *args.duration,
+                       1.0 / args.rate));
+  if (args.duration && *args.duration > 1e7)
+    refuse(fmt::format("--duration {:g} s: at most 1e+07 s (116 days)", *args.duration));
+  if (args.status_interval > 86400.0)
+    refuse(fmt::format("--status-interval {:g} s: at most 86400 s (a day)", args.status_interval));
+  if (args.send_rate > 0.0 && args.send.empty())
+    refuse("--send-rate needs --send udp:ADDR:PORT, the address the state goes to");
+  if (!args.record.empty() && args.record == args.summary)
+    refuse("--record and --summary name the same file, " + args.record);
+  const dynamics::VehicleModelEntry* entry = dynamics::findVehicleModel(args.model);
+  if (entry && entry->needs_coefficients && args.coeffs.empty())
+    refuse("--model " + args.model + " needs --coeffs PREFIX: " + coefficientSetText(*entry));
+}
+
+/// An output's directory, made if missing (as simulate makes its --out's).
+void makeParentDirectory(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!path.empty() && !parent.empty()) std::filesystem::create_directories(parent);
+}
+
+/// The record's last rows (the end, and the sample beyond it) and its commit; the error, if
+/// any, so that the summary is written first.
+std::string finishRecord(RunRecorder& recorder, const LiveVehicle& car, RecordRow& row) {
+  row.applied = car.appliedNow();
+  recorder.push(row, g_stop);
+  row.applied = car.appliedAhead();
+  row.has_outputs = false;
+  recorder.push(row, g_stop);
+  try {
+    recorder.finish();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+nlohmann::json runSummary(const DriveArguments& args, const LiveVehicle& car,
+                          const LoopStatistics& stats, const Scheduling& scheduling) {
+  return {{"steercal", kToolVersion},
+          {"vehicle", args.vehicle},
+          {"maneuver", args.maneuver},
+          {"model", args.model},
+          {"rate_hz", args.rate},
+          {"steps", stats.steps},
+          {"simulated_s", car.outputs().time_s},
+          {"wall_s", stats.wall_s},
+          {"real_time_ratio", stats.wall_s > 0 ? car.outputs().time_s / stats.wall_s : 0.0},
+          {"missed_deadlines", stats.missed_deadlines},
+          {"overruns", stats.overruns},
+          {"resyncs", stats.resyncs},
+          {"resync_skipped_s", stats.skipped_s},
+          {"compute_us", percentiles(stats.compute)},
+          {"compute_cpu_us", percentiles(stats.compute_cpu)},
+          {"wakeup_latency_us", percentiles(stats.wakeup)},
+          {"scheduling",
+           {{"realtime_requested", args.realtime},
+            {"memory_locked", scheduling.memory_locked},
+            {"sched_fifo", scheduling.sched_fifo},
+            {"cpu", scheduling.cpu ? nlohmann::json(*scheduling.cpu) : nlohmann::json()}}}};
+}
+
+/// Models 4 and 4k outside their set's validity: in the summary, and said on stderr.
+void addRangeViolations(const LiveVehicle& car, nlohmann::json& summary) {
+  if (car.rangeViolations() == 0) return;
+  summary["outside_coefficient_range"] = {{"steps", car.rangeViolations()},
+                                          {"first", car.firstRangeViolation()}};
+  std::cerr << fmt::format(
+      "steercal drive: warning: {} steps ended outside the coefficient set's validity range, "
+      "where its functions extrapolate; the first: {}\n",
+      car.rangeViolations(), car.firstRangeViolation());
+}
+
+nlohmann::json inputSummary(const std::string& source, const InputSource& input) {
+  const InputCounters c = input.counters();
+  nlohmann::json s{{"source", source},
+                   {"received", c.received},
+                   {"accepted", c.accepted},
+                   {"dropped", c.dropped},
+                   {"malformed", c.malformed},
+                   {"timeouts", c.timeouts},
+                   {"safe_state_at_end", input.safeState()}};
+  if (!input.lastProblem().empty()) s["last_malformed"] = input.lastProblem();
+  return s;
+}
+
 void runDrive(const DriveArguments& args) {
+  checkDriveArguments(args);
   if (!args.coeffs.empty()) {
     const LoadedVehicle loaded = loadVehicleFileWithDigest(args.vehicle);
     checkSetIsForVehicle("drive", args.coeffs, args.vehicle, loaded, args.strict);
@@ -208,6 +307,8 @@ void runDrive(const DriveArguments& args) {
   const double duration = args.duration.value_or(maneuver.duration);
   std::unique_ptr<InputSource> input = makeInput(args, car, maneuver.steering.input);
   Sender sender = makeSender(args);
+  makeParentDirectory(args.record);
+  makeParentDirectory(args.summary);
   std::optional<RunRecorder> recorder;
   if (!args.record.empty()) recorder.emplace(args.record, dynamics::recordedColumns(maneuver));
   std::optional<AtomicOutputFile> summary_file;
@@ -232,7 +333,7 @@ void runDrive(const DriveArguments& args) {
         const VehicleOutputs& out = car.step(controls);
         if (recorder) {
           row.applied = car.applied();
-          recorder->push(row);
+          recorder->push(row, g_stop);
           car.channels(row.channels.data());
         }
         sender.maybeSend(k, out);
@@ -247,71 +348,32 @@ void runDrive(const DriveArguments& args) {
     const auto status = [&](const LoopStatistics& s, double wall) {
       std::cerr << fmt::format(
           "{}t = {:.2f} s, real time x{:.3f}, step p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us, "
-          "{} missed{}{}",
+          "{} missed{}{}{}",
           tty ? "\r" : "", car.outputs().time_s, car.outputs().time_s / wall,
           1e-3 * s.compute.quantile(0.5), 1e-3 * s.compute.quantile(0.99), 1e-3 * s.compute.max(),
-          s.missed_deadlines, input ? ", " + input->status() : "", tty ? "   " : "\n");
+          s.missed_deadlines, s.resyncs ? fmt::format(", {} resyncs", s.resyncs) : "",
+          input ? ", " + input->status() : "", tty ? "   " : "\n");
     };
     runFixedRate(loop, g_stop, stats, step, status);
     if (tty) std::cerr << '\n';
   }
   const bool interrupted = g_stop.load();
-  if (recorder) {
-    row.applied = car.appliedNow();
-    recorder->push(row);
-    row.applied = car.appliedAhead();
-    row.has_outputs = false;
-    recorder->push(row);
-    recorder->finish();
-  }
-  nlohmann::json summary{
-      {"steercal", kToolVersion},
-      {"vehicle", args.vehicle},
-      {"maneuver", args.maneuver},
-      {"model", args.model},
-      {"rate_hz", args.rate},
-      {"ended_by", !failure.empty() ? "error"
-                   : interrupted    ? "signal"
-                                    : "duration"},
-      {"steps", stats.steps},
-      {"simulated_s", car.outputs().time_s},
-      {"wall_s", stats.wall_s},
-      {"real_time_ratio", stats.wall_s > 0 ? car.outputs().time_s / stats.wall_s : 0.0},
-      {"missed_deadlines", stats.missed_deadlines},
-      {"overruns", stats.overruns},
-      {"compute_us", percentiles(stats.compute)},
-      {"compute_cpu_us", percentiles(stats.compute_cpu)},
-      {"wakeup_latency_us", percentiles(stats.wakeup)},
-      {"scheduling",
-       {{"realtime_requested", args.realtime},
-        {"memory_locked", scheduling.memory_locked},
-        {"sched_fifo", scheduling.sched_fifo},
-        {"cpu", scheduling.cpu ? nlohmann::json(*scheduling.cpu) : nlohmann::json()}}}};
+  const std::string record_error = recorder ? finishRecord(*recorder, car, row) : "";
+  nlohmann::json summary = runSummary(args, car, stats, scheduling);
+  summary["ended_by"] = !failure.empty() ? "error" : interrupted ? "signal" : "duration";
   if (!failure.empty()) summary["error"] = failure;
-  if (car.rangeViolations() > 0) {
-    summary["outside_coefficient_range"] = {{"steps", car.rangeViolations()},
-                                            {"first", car.firstRangeViolation()}};
-    std::cerr << fmt::format(
-        "steercal drive: warning: {} steps ended outside the coefficient set's validity range, "
-        "where its functions extrapolate; the first: {}\n",
-        car.rangeViolations(), car.firstRangeViolation());
-  }
-  if (input) {
-    const InputCounters c = input->counters();
-    summary["inputs"] = {{"source", args.input},
-                         {"received", c.received},
-                         {"accepted", c.accepted},
-                         {"dropped", c.dropped},
-                         {"malformed", c.malformed},
-                         {"timeouts", c.timeouts},
-                         {"safe_state_at_end", input->safeState()}};
-  }
+  addRangeViolations(car, summary);
+  if (input) summary["inputs"] = inputSummary(args.input, *input);
   if (sender.socket)
     summary["outputs"] = {
         {"send", args.send}, {"packets", sender.sequence}, {"send_failures", sender.failures}};
-  if (recorder)
-    summary["record"] = {
-        {"file", args.record}, {"rows", recorder->rows()}, {"queue_waits", recorder->waits()}};
+  if (recorder) {
+    summary["record"] = {{"file", args.record},
+                         {"rows", recorder->rowsWritten()},
+                         {"rows_dropped", recorder->dropped()},
+                         {"queue_waits", recorder->waits()}};
+    if (!record_error.empty()) summary["record"]["error"] = record_error;
+  }
   const std::string text = summary.dump(2) + "\n";
   if (summary_file) {
     summary_file->stream() << text;
@@ -319,6 +381,12 @@ void runDrive(const DriveArguments& args) {
   }
   std::cout << text;
   if (!failure.empty()) throw CommandError("the run stopped: " + failure);
+  if (!record_error.empty()) throw CommandError("the record " + args.record + ": " + record_error);
+  if (recorder && recorder->dropped() > 0)
+    throw CommandError(fmt::format(
+        "the record {} lost {} rows while its disk or pipe held the loop at the run's end; it "
+        "does not replay the run",
+        args.record, recorder->dropped()));
 }
 
 }  // namespace
@@ -368,7 +436,8 @@ void addDriveCommand(CLI::App& app) {
   c->add_option("--summary", args->summary, "Also write the JSON summary here");
   c->add_option("--cueing-point", args->cueing_point,
                 "The cueing point X Y Z, m, chassis frame (default: its origin)")
-      ->expected(3);
+      ->expected(3)
+      ->check(kFiniteNumber);
   c->add_flag("--realtime", args->realtime, "Ask for locked memory and SCHED_FIFO priority");
   c->add_option("--cpu", args->cpu, "Pin the loop to this CPU");
   c->add_option("--status-interval", args->status_interval, "Seconds between status lines")

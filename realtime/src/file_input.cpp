@@ -3,13 +3,22 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "steercal/common/linear_table.hpp"
 
 namespace steercal::realtime {
 
-FileInput::FileInput(const std::filesystem::path& path, dynamics::SteeringInput steering)
-    : table_(dynamics::loadDriverInputs(path, steering)) {}
+FileInput::FileInput(const std::filesystem::path& path, dynamics::SteeringInput steering,
+                     int forward_gears)
+    : table_(dynamics::loadDriverInputs(path, steering)) {
+  if (!table_.gear || forward_gears == 0) return;
+  for (std::size_t k = 0; k < table_.gear->size(); ++k)
+    if ((*table_.gear)[k] > forward_gears)
+      throw std::invalid_argument(
+          fmt::format("{}: gear {} at t_s = {:g} (data row {}): the gearbox has {} forward gears",
+                      path.string(), (*table_.gear)[k], table_.times[k], k + 1, forward_gears));
+}
 
 DriverControls FileInput::sample(double t, std::int64_t, int) {
   ++counts_.received;

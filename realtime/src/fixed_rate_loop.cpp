@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 
 namespace steercal::realtime {
 
@@ -38,7 +39,7 @@ TimeHistogram::TimeHistogram() : bins_(100'000'000 / kBinNs + 1, 0) {}
 void TimeHistogram::add(std::int64_t ns) {
   ns = std::max<std::int64_t>(ns, 0);
   const auto bin = std::min<std::size_t>(static_cast<std::size_t>(ns / kBinNs), bins_.size() - 1);
-  ++bins_[bin];
+  if (bins_[bin] < UINT32_MAX) ++bins_[bin];  // saturates after 49 days in one bin at 1 kHz
   ++count_;
   max_ = std::max(max_, ns);
 }

@@ -151,7 +151,8 @@ struct LiveVehicle::Impl {
       throw LiveVehicleError(fmt::format(
           "the driver's inputs must be finite numbers, got steering {}, throttle {}, brake {}",
           c.steering, c.throttle, c.brake));
-    const bool automatic = c.gear == kGearAutomatic;
+    // Without a powertrain the gear is not used.
+    const bool automatic = c.gear == kGearAutomatic || forward_gears == 0;
     if (!automatic && (c.gear < -1 || c.gear > forward_gears))
       throw LiveVehicleError(
           fmt::format("gear {}: expected -1 (reverse), 0 (neutral), 1 to {} or {} (automatic)",

@@ -33,31 +33,37 @@ RunRecorder::RunRecorder(const std::filesystem::path& path,
 }
 
 RunRecorder::~RunRecorder() {
-  done_ = true;
+  done_.store(true, std::memory_order_release);
   wake_.notify_one();
   if (writer_.joinable()) writer_.join();
 }
 
-void RunRecorder::push(const RecordRow& row) {
+void RunRecorder::push(const RecordRow& row, const std::atomic<bool>& stop) {
   const std::size_t head = head_.load(std::memory_order_relaxed);
   if (head - tail_.load(std::memory_order_acquire) >= ring_.size()) {
     ++waits_;
     while (head - tail_.load(std::memory_order_acquire) >= ring_.size()) {
+      if (stop.load(std::memory_order_relaxed)) {
+        ++dropped_;
+        return;
+      }
       wake_.notify_one();
       std::this_thread::yield();
     }
   }
   ring_[head % ring_.size()] = row;
   head_.store(head + 1, std::memory_order_release);
-  ++pushed_;
 }
 
 void RunRecorder::write() {
   std::string line;
   for (;;) {
     const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    // done_ before head_: finish() sets it after the last push, so once it reads true, the
+    // head read after it holds every row.
+    const bool done = done_.load(std::memory_order_acquire);
     if (tail == head_.load(std::memory_order_acquire)) {
-      if (done_) return;
+      if (done) return;
       std::unique_lock lock(mutex_);
       // Woken by finish(), or every 2 ms to look for rows: the loop never takes the lock.
       wake_.wait_for(lock, std::chrono::milliseconds(2));
@@ -75,11 +81,12 @@ void RunRecorder::write() {
     line += '\n';
     tail_.store(tail + 1, std::memory_order_release);
     if (error_.empty() && !(file_.stream() << line)) error_ = "the record could not be written";
+    if (error_.empty()) ++written_;
   }
 }
 
 void RunRecorder::finish() {
-  done_ = true;
+  done_.store(true, std::memory_order_release);
   wake_.notify_one();
   if (writer_.joinable()) writer_.join();
   if (!error_.empty()) file_.sync();  // throws the write's reason (a full disk)

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 namespace steercal::realtime {
 namespace {
@@ -15,12 +16,23 @@ const char* kindName(SteeringKind kind) {
   return kind == SteeringKind::Angle ? "angle" : "torque";
 }
 
+std::int64_t timeoutNs(double timeout_s) {
+  if (!(timeout_s >= 1e-6 && timeout_s <= 3600.0))
+    throw std::invalid_argument(fmt::format(
+        "--input-timeout {:g} s: expected from 1e-06 s to 3600 s (an hour without a packet is "
+        "a sender that is gone)",
+        timeout_s));
+  return std::llround(timeout_s * 1e9);
+}
+
 }  // namespace
 
-UdpInput::UdpInput(const UdpEndpoint& local, SteeringKind expected, double timeout_s)
+UdpInput::UdpInput(const UdpEndpoint& local, SteeringKind expected, double timeout_s,
+                   int forward_gears)
     : socket_(UdpSocket::bound(local)),
       expected_(expected),
-      timeout_ns_(static_cast<std::int64_t>(std::llround(timeout_s * 1e9))) {}
+      timeout_ns_(timeoutNs(timeout_s)),
+      forward_gears_(forward_gears) {}
 
 void UdpInput::consider(std::span<const std::uint8_t> bytes, long size, std::int64_t now_ns) {
   ++counts_.received;
@@ -33,12 +45,18 @@ void UdpInput::consider(std::span<const std::uint8_t> bytes, long size, std::int
     decoded = {std::nullopt,
                fmt::format("steering kind {}; this run is steered by {}",
                            kindName(decoded.packet->steering_kind), kindName(expected_))};
+  // Without a powertrain the gear is not used; with one it must be the gearbox's.
+  if (decoded.packet && forward_gears_ > 0 && decoded.packet->gear != kGearAutomatic &&
+      decoded.packet->gear > forward_gears_)
+    decoded = {std::nullopt, fmt::format("gear {}; the gearbox has {} forward gears",
+                                         decoded.packet->gear, forward_gears_)};
   if (!decoded.packet) {
     ++counts_.malformed;
     last_problem_ = std::move(decoded.problem);
     return;
   }
-  if (!safe_ && last_sequence_ && decoded.packet->sequence <= *last_sequence_) {
+  const std::uint64_t sequence = decoded.packet->sequence;
+  if (!safe_ && last_sequence_ && sequence != 0 && sequence <= *last_sequence_) {
     ++counts_.dropped;
     return;
   }

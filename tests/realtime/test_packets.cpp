@@ -126,12 +126,13 @@ TEST(OutputPacket, DriveListsItsFieldsAndTheDocsShowThatTable) {
 
 /// A UDP input on a free port, and a socket that sends to it.
 struct Loopback {
-  UdpInput input{{"127.0.0.1", 0}, SteeringKind::Angle, 0.1};
+  UdpInput input{{"127.0.0.1", 0}, SteeringKind::Angle, 0.1, 5};
   UdpSocket sender = UdpSocket::connected({"127.0.0.1", input.port()});
-  void send(std::uint64_t sequence, double steering) {
+  void send(std::uint64_t sequence, double steering, int gear = kGearAutomatic) {
     InputPacket p;
     p.sequence = sequence;
     p.steering = steering;
+    p.gear = gear;
     p.throttle = 0.5;
     sender.send(encodeInputPacket(p));
     std::this_thread::sleep_for(std::chrono::milliseconds(2));  // on the loopback, delivered
@@ -173,6 +174,28 @@ TEST(UdpInput, SilenceBeyondTheTimeoutIsTheSafeStateAndARestartedSenderIsHeard) 
   c = l.input.sample(0.0, 150 * kMs, 0);
   EXPECT_FALSE(l.input.safeState());
   EXPECT_EQ(c.steering, -0.1);
+}
+
+TEST(UdpInput, ASenderThatRestartsFromZeroIsHeardAtOnce) {
+  Loopback l;
+  l.send(500, 0.2);
+  l.input.sample(0.0, 0, 0);
+  l.send(0, -0.3);  // restarted
+  const DriverControls c = l.input.sample(0.0, 10 * kMs, 0);
+  EXPECT_FALSE(l.input.safeState());
+  EXPECT_EQ(c.steering, -0.3);
+  EXPECT_EQ(l.input.counters().dropped, 0);
+}
+
+TEST(UdpInput, AGearTheGearboxLacksIsMalformedNotTheEndOfTheRun) {
+  Loopback l;  // a five-speed box
+  l.send(1, 0.1, 5);
+  l.send(2, 0.2, 6);
+  const DriverControls c = l.input.sample(0.0, 1 * kMs, 0);
+  EXPECT_EQ(c.gear, 5);
+  EXPECT_EQ(c.steering, 0.1);
+  EXPECT_EQ(l.input.counters().malformed, 1);
+  EXPECT_EQ(l.input.lastProblem(), "gear 6; the gearbox has 5 forward gears");
 }
 
 TEST(UdpInput, AMalformedPacketIsCountedAndNeverTrusted) {
@@ -292,6 +315,37 @@ TEST(FixedRateLoop, TellsTheModelsOverrunsFromTheMachinesDelays) {
   // 40 periods of 1 ms end no earlier than 40 ms after the start.
   EXPECT_GE(monotonicNow() - start, 40'000'000);
   EXPECT_EQ(statuses, 0) << "the status interval, 1 s, is longer than the run";
+}
+
+}  // namespace
+}  // namespace steercal::realtime
+
+namespace steercal::realtime {
+namespace {
+
+// A stall longer than the largest lag (0.1 s) is not followed by a burst of steps faster
+// than real time: the schedule restarts from the step after it.
+TEST(FixedRateLoop, RestartsItsScheduleAfterAStallRatherThanRaceToCatchUp) {
+  const std::atomic<bool> stop{false};
+  LoopOptions options;
+  options.rate_hz = 1000.0;
+  options.max_steps = 60;
+  LoopStatistics s;
+  const std::int64_t start = monotonicNow();
+  runFixedRate(
+      options, stop, s,
+      [](long k) {
+        if (k == 10) std::this_thread::sleep_for(std::chrono::milliseconds(250));
+        return true;
+      },
+      [](const LoopStatistics&, double) {});
+  const double wall = 1e-9 * static_cast<double>(monotonicNow() - start);
+  EXPECT_GE(s.resyncs, 1);  // a loaded machine may stall again
+  EXPECT_GT(s.skipped_s, 0.14);
+  // 11 periods, the stall, then 49 periods kept to the clock again: racing to catch up
+  // would run them at once, ending at about 0.26 s, each of them a missed deadline.
+  EXPECT_GE(wall, 0.250 + 0.049);
+  EXPECT_LT(s.missed_deadlines, 40);
 }
 
 }  // namespace

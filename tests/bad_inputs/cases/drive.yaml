@@ -48,7 +48,7 @@
 - name: drive_model4_without_coefficients
   args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --model, "4", --record, "@OUT@/run.csv"]
   exit: 1
-  stderr: ["model 4 needs its coefficient set", "P_{delta,gamma}_{left,right}.json"]
+  stderr: ["--model 4 needs --coeffs PREFIX", "PREFIX_{delta,gamma}_{left,right}.json"]
 
 - name: drive_unknown_model
   args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --model, "7", --record, "@OUT@/run.csv"]
@@ -64,3 +64,45 @@
   args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --input, "file:@WORK@/none.csv", --record, "@OUT@/run.csv"]
   exit: 1
   stderr: ["driver inputs file", "none.csv", "No such file or directory"]
+
+- name: drive_duration_beyond_the_limit
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --duration, "1e300", --record, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["--duration 1e+300 s: at most 1e+07 s"]
+
+- name: drive_duration_below_one_step
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --duration, "1e-9", --record, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["--duration 1e-09 s: shorter than one step of 0.001 s"]
+
+- name: drive_input_timeout_of_1e10_s
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --input, "udp:127.0.0.1:0", --input-timeout, "1e10", --record, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["--input-timeout 1e+10 s: expected from 1e-06 s to 3600 s"]
+
+- name: drive_status_interval_of_1e10_s
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --status-interval, "1e10", --record, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["--status-interval 1e+10 s: at most 86400 s"]
+
+- name: drive_cueing_point_not_a_number
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --cueing-point, "1e400", "0", "0", --record, "@OUT@/run.csv"]
+  exit: 105
+  stderr: ["--cueing-point", "got 1e400; expected a finite number"]
+
+- name: drive_send_rate_without_send
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --send-rate, "100", --record, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["--send-rate needs --send udp:ADDR:PORT"]
+
+- name: drive_record_and_summary_the_same_file
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --record, "@OUT@/run.csv", --summary, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["--record and --summary name the same file"]
+
+- name: drive_input_table_gear_beyond_the_gearbox
+  derive:
+    - {text: "t_s,steering_wheel_angle_rad,throttle,gear,brake\n0,0,0.1,2,0\n0.5,0.1,0.1,9,0\n", to: "@WORK@/in.csv"}
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --input, "file:@WORK@/in.csv", --record, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["in.csv: gear 9 at t_s = 0.5 (data row 2): the gearbox has 5 forward gears"]

@@ -13,7 +13,9 @@ namespace steercal::realtime {
 
 class FileInput final : public InputSource {
  public:
-  FileInput(const std::filesystem::path& path, dynamics::SteeringInput steering);
+  /// Throws DriverInputsError for a table that cannot be read, and std::invalid_argument
+  /// for a gear the gearbox (`forward_gears`; 0: not used) does not have.
+  FileInput(const std::filesystem::path& path, dynamics::SteeringInput steering, int forward_gears);
   DriverControls sample(double t, std::int64_t now_ns, int engaged_gear) override;
   std::string status() const override;
   InputCounters counters() const override { return counts_; }

@@ -34,6 +34,8 @@ class InputSource {
   /// A few words for the status line: what the source has had.
   virtual std::string status() const = 0;
   virtual InputCounters counters() const { return {}; }
+  /// Why the last malformed input was refused; empty when none was.
+  virtual std::string lastProblem() const { return {}; }
   /// The steering feedback torque for a force-feedback device, N·m, once a step.
   virtual void feedback(double /*torque_nm*/) {}
 };

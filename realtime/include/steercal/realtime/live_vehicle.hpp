@@ -37,7 +37,8 @@ struct DriverControls {
   double steering = 0.0;
   double throttle = 0.0;  // 0 released – 1 full load; held over the step
   double brake = 0.0;     // 0 released – 1 each wheel's full brake torque; held over the step
-  /// 1…n a forward gear, 0 neutral, -1 reverse, or kGearAutomatic.
+  /// 1…n a forward gear, 0 neutral, -1 reverse, or kGearAutomatic; not used without a
+  /// powertrain (a maneuver without a throttle).
   int gear = kGearAutomatic;
 };
 

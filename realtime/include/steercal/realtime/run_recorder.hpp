@@ -39,12 +39,15 @@ class RunRecorder {
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
-  /// Queues a row, allocating nothing; waits while the queue is full (counted).
-  void push(const RecordRow& row);
+  /// Queues a row, allocating nothing; waits while the queue is full (counted), unless
+  /// `stop` is set: a stalled disk or FIFO must not keep the loop from its signal. Then the
+  /// row is dropped (counted), and the record no longer replays the run.
+  void push(const RecordRow& row, const std::atomic<bool>& stop);
   /// Writes what is queued, and commits the file. Throws on an I/O failure.
   void finish();
-  long rows() const { return pushed_; }
+  long rowsWritten() const { return written_.load(); }
   long waits() const { return waits_; }
+  long dropped() const { return dropped_; }
 
  private:
   void write();
@@ -57,7 +60,8 @@ class RunRecorder {
   std::atomic<bool> done_{false};
   std::mutex mutex_;
   std::condition_variable wake_;
-  long pushed_ = 0, waits_ = 0;
+  long waits_ = 0, dropped_ = 0;
+  std::atomic<long> written_{0};
   std::string error_;  // the writer's, reported by finish()
   std::thread writer_;
 };
