@@ -136,10 +136,13 @@ gtest_discover_tests(test_bad_inputs DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 6
   PROPERTIES LABELS bad_input)
 
 # The installed package: `cmake --install`, a consumer project built against it with
-# find_package(steercal), and one second driven with it.
-add_test(NAME consumer_project
-         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/consumer_check.sh ${PROJECT_BINARY_DIR}
-                 ${PROJECT_BINARY_DIR}/consumer_check)
+# find_package(steercal), and one second driven with it. Not under the sanitizers: the
+# consumer is not instrumented, and an instrumented library needs the ASan runtime first.
+if(NOT STEERCAL_SANITIZE)
+  add_test(NAME consumer_project
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/consumer_check.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_BINARY_DIR}/consumer_check)
+endif()
 
 # examples/drive_client.py, the standard-library client, against `steercal drive`.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
