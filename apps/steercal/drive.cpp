@@ -145,6 +145,11 @@ std::unique_ptr<InputSource> makeInput(const DriveArguments& args, const LiveVeh
         throw CommandError("--input " + in + ": expected joystick or joystick:INDEX");
       }
     }
+    if (steering == dynamics::SteeringInput::Rack)
+      throw CommandError("--input " + in + ": " + args.maneuver +
+                         " steers by the rack (steering.input: rack), and a joystick turns a "
+                         "steering wheel; give the maneuver steering.input: steering_wheel or "
+                         "steering_wheel_torque");
     if (args.joystick_map.empty())
       throw CommandError("--input " + in +
                          " needs --joystick-map FILE: which axes steer and brake "

@@ -106,3 +106,8 @@
   args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/drive-80kph.yaml", --input, "file:@WORK@/in.csv", --record, "@OUT@/run.csv"]
   exit: 1
   stderr: ["in.csv: gear 9 at t_s = 0.5 (data row 2): the gearbox has 5 forward gears"]
+
+- name: drive_joystick_on_a_rack_steered_maneuver
+  args: [drive, --vehicle, "@DATA@/vehicles/reference.yaml", --maneuver, "@DATA@/maneuvers/step-steer-100kph.yaml", --input, joystick, --joystick-map, "@DATA@/joystick/wheel.yaml", --record, "@OUT@/run.csv"]
+  exit: 1
+  stderr: ["step-steer-100kph.yaml steers by the rack", "give the maneuver steering.input: steering_wheel"]
