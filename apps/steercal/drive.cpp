@@ -321,7 +321,7 @@ void runDrive(const DriveArguments& args) {
 
   LoopOptions loop;
   loop.rate_hz = args.rate;
-  loop.max_steps = std::llround(duration * args.rate);
+  loop.max_steps = std::max(1L, static_cast<long>(std::llround(duration * args.rate)));
   loop.status_interval_s = args.status_interval;
   RecordRow row;
   car.channels(row.channels.data());
