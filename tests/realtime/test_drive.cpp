@@ -338,18 +338,31 @@ TEST(Drive, AVirtualSteeringWheelSteersTheRecordedRun) {
                                        "throttle: {axis: 1, released: -1, pressed: 1}\n"
                                        "brake: {axis: 2, released: -1, pressed: 1}\n"
                                        "force_feedback: {gain: 1.0, max_torque_nm: 5}\n";
+  // The phases follow the run's simulated time, read from its state packets, so that a slow
+  // build (a sanitizer's) sees them at the same times.
+  Receiver rx;
+  const auto awaitSimulatedTime = [&](double t) {
+    const auto limit = std::chrono::steady_clock::now() + 60s;
+    for (double now = 0.0; now < t && std::chrono::steady_clock::now() < limit;) {
+      rx.drain();
+      if (!rx.packets.empty())
+        now = std::bit_cast<double>(get64(rx.packets.back(), kOutputPacketHeaderSize));
+      std::this_thread::sleep_for(1ms);
+    }
+  };
   cli::testing::CommandRun result{};
   std::thread loop([&] {
-    result =
-        cli::testing::run({"drive", "--vehicle", kReference.string(), "--maneuver",
-                           testing::liveManeuver(dir, 2.0, "live").string(), "--input",
-                           "joystick:" + std::to_string(index), "--joystick-map",
-                           (dir / "wheel.yaml").string(), "--record", (dir / "run.csv").string()});
+    result = cli::testing::run(
+        {"drive", "--vehicle", kReference.string(), "--maneuver",
+         testing::liveManeuver(dir, 2.0, "live").string(), "--input",
+         "joystick:" + std::to_string(index), "--joystick-map", (dir / "wheel.yaml").string(),
+         "--record", (dir / "run.csv").string(), "--send",
+         "udp:127.0.0.1:" + std::to_string(rx.socket.localPort()), "--send-rate", "100"});
   });
-  std::this_thread::sleep_for(600ms);
+  awaitSimulatedTime(0.5);
   SDL_JoystickSetVirtualAxis(wheel, 0, -8192);  // a quarter right
   SDL_JoystickSetVirtualAxis(wheel, 2, 32767);  // full brake
-  std::this_thread::sleep_for(600ms);
+  awaitSimulatedTime(1.2);
   SDL_JoystickSetVirtualAxis(wheel, 2, -32768);  // the brake released,
   SDL_JoystickDetachVirtual(index);              // and the wheel unplugged
   loop.join();
@@ -371,8 +384,8 @@ TEST(Drive, AVirtualSteeringWheelSteersTheRecordedRun) {
   // The run starts from the centred wheel; the first sample reaches the car two steps on.
   EXPECT_EQ(run.at(1, "steering_wheel_angle_rad"), 0.0);
   EXPECT_EQ(run.at(2, "steering_wheel_angle_rad"), half_left);
-  EXPECT_EQ(run.at(800, "steering_wheel_angle_rad"), quarter_right);
-  EXPECT_EQ(run.at(800, "brake"), 1.0);
+  EXPECT_EQ(run.at(1000, "steering_wheel_angle_rad"), quarter_right);
+  EXPECT_EQ(run.at(1000, "brake"), 1.0);
   EXPECT_EQ(run.at(1, "brake"), 0.0);
 }
 
