@@ -25,14 +25,16 @@ int readIndex(YamlMap& m, std::string_view key) {
 
 void readSteering(YamlMap& m, SteeringAxis& s) {
   s.axis = readIndex(m, "axis");
-  std::optional<double> degrees, torque;
-  m.number("full_scale_deg", "deg", degrees);
-  m.number("full_scale_nm", "N·m", torque);
-  if (degrees.has_value() == torque.has_value())
+  // Which keys are written decides "exactly one"; a value that is no number is its own
+  // problem, not also a missing key.
+  if (m.has("full_scale_deg") == m.has("full_scale_nm"))
     m.fail("full_scale_deg",
            "exactly one of full_scale_deg (angle mode: the steering-wheel angle at full "
            "deflection) and full_scale_nm (torque mode)");
-  else if (!(degrees.value_or(1.0) > 0.0) || !(torque.value_or(1.0) > 0.0))
+  std::optional<double> degrees, torque;
+  m.number("full_scale_deg", "deg", degrees);
+  m.number("full_scale_nm", "N·m", torque);
+  if (!(degrees.value_or(1.0) > 0.0) || !(torque.value_or(1.0) > 0.0))
     m.fail(degrees ? "full_scale_deg" : "full_scale_nm", "a positive number");
   if (degrees) s.full_scale_angle = *degrees * std::numbers::pi / 180.0;
   s.full_scale_torque = torque;
@@ -41,11 +43,20 @@ void readSteering(YamlMap& m, SteeringAxis& s) {
 
 void readPedal(YamlMap& m, PedalAxis& p) {
   p.axis = readIndex(m, "axis");
-  m.number("released", "", p.released);
-  m.number("pressed", "", p.pressed);
-  for (const auto& [key, value] : {std::pair{"released", p.released}, {"pressed", p.pressed}})
-    if (value < -1.0 || value > 1.0) m.fail(key, "an axis reading from -1 to 1");
-  if (p.released == p.pressed) m.fail("pressed", "a reading other than released's");
+  std::optional<double> released, pressed;
+  for (const auto& [key, value] : {std::pair{"released", &released}, {"pressed", &pressed}}) {
+    if (!m.has(key)) m.fail(key, "an axis reading from -1 to 1 (required)");
+    m.number(key, "", *value);
+    if (*value && (**value < -1.0 || **value > 1.0)) {
+      m.fail(key, "an axis reading from -1 to 1");
+      value->reset();
+    }
+  }
+  // Compared only when both are numbers, so that one bad value is one problem.
+  if (released && pressed && *released == *pressed)
+    m.fail("pressed", "a reading other than released's");
+  p.released = released.value_or(p.released);
+  p.pressed = pressed.value_or(p.pressed);
 }
 
 void readFeedback(YamlMap& m, ForceFeedback& f) {

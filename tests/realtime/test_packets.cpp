@@ -265,6 +265,20 @@ TEST(JoystickMapping, ReadsAWheelAndReportsEveryProblemAtItsLine) {
   }
 }
 
+TEST(JoystickMapping, OneBadValueIsOneProblem) {
+  for (const char* text :
+       {"schema: steercal.joystick/1\nsteering: {axis: 0, full_scale_deg: .inf}\n",
+        "schema: steercal.joystick/1\nsteering: {axis: 0, full_scale_nm: 2}\n"
+        "brake: {axis: 1, released: .nan, pressed: -1}\n"}) {
+    try {
+      parseJoystickMapping(text, "one.yaml");
+      ADD_FAILURE() << "accepted:\n" << text;
+    } catch (const JoystickMappingError& e) {
+      EXPECT_EQ(e.problems().size(), 1u) << e.what();
+    }
+  }
+}
+
 TEST(TimeHistogram, QuantilesOfKnownDurations) {
   TimeHistogram h;
   for (int k = 1; k <= 1000; ++k) h.add(1000 * k);  // 1 µs … 1 ms

@@ -754,10 +754,10 @@ void checkStableStep(VehicleRun& run, const SimulationOptions& options) {
       "the step {:g} s is beyond Model {}'s stability limit at its initial state{}: {} is stable "
       "up to {:.3g} s for the model's decaying modes (the fastest: lambda = {:.4g} {:+.4g}i "
       "1/s), and a larger step gives a diverging run or plausible-looking nonsense; use a "
-      "smaller step",
+      "smaller step (for a loop at a rate, 1/step: above {:.4g} Hz)",
       options.dt, vehicleModelName(run.vehicle().kind),
       pedals.empty() ? "" : " or with its pedals pressed (brakes on, clutch engaged)",
-      integratorName(options.integrator), limit, fastest.real(), fastest.imag()));
+      integratorName(options.integrator), limit, fastest.real(), fastest.imag(), 1.0 / limit));
 }
 
 namespace {
