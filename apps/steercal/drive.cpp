@@ -124,7 +124,7 @@ Scheduling applyScheduling(const DriveArguments& args) {
 }
 
 std::unique_ptr<InputSource> makeInput(const DriveArguments& args, const LiveVehicle& car,
-                                       dynamics::SteeringInput steering) {
+                                       const dynamics::Maneuver& maneuver) {
   const std::string& in = args.input;
   if (in == "none") return nullptr;
   if (in.rfind("udp:", 0) == 0)
@@ -133,7 +133,7 @@ std::unique_ptr<InputSource> makeInput(const DriveArguments& args, const LiveVeh
         car.torqueSteered() ? SteeringKind::Torque : SteeringKind::Angle, args.input_timeout,
         car.forwardGears());
   if (in.rfind("file:", 0) == 0)
-    return std::make_unique<FileInput>(in.substr(5), steering, car.forwardGears());
+    return std::make_unique<FileInput>(in.substr(5), maneuver, car.forwardGears());
   if (in == "joystick" || in.rfind("joystick:", 0) == 0) {
     int index = 0;
     if (in.size() > 9) {
@@ -145,7 +145,7 @@ std::unique_ptr<InputSource> makeInput(const DriveArguments& args, const LiveVeh
         throw CommandError("--input " + in + ": expected joystick or joystick:INDEX");
       }
     }
-    if (steering == dynamics::SteeringInput::Rack)
+    if (maneuver.steering.input == dynamics::SteeringInput::Rack)
       throw CommandError("--input " + in + ": " + args.maneuver +
                          " steers by the rack (steering.input: rack), and a joystick turns a "
                          "steering wheel; give the maneuver steering.input: steering_wheel or "
@@ -310,7 +310,7 @@ void runDrive(const DriveArguments& args) {
   LiveVehicle car(args.vehicle, args.maneuver, options);
   const dynamics::Maneuver maneuver = dynamics::loadManeuverFile(args.maneuver);
   const double duration = args.duration.value_or(maneuver.duration);
-  std::unique_ptr<InputSource> input = makeInput(args, car, maneuver.steering.input);
+  std::unique_ptr<InputSource> input = makeInput(args, car, maneuver);
   Sender sender = makeSender(args);
   makeParentDirectory(args.record);
   makeParentDirectory(args.summary);

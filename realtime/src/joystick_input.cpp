@@ -136,7 +136,7 @@ DriverControls JoystickInput::sample(double, std::int64_t, int engaged_gear) {
   if (SDL_JoystickGetAttached(j) != SDL_TRUE) {
     if (!detached_) ++counts_.timeouts;
     detached_ = true;
-    return {last_.steering, 0.0, kSafeStateBrake, last_.gear};
+    return safeStateFrom(last_);
   }
   ++counts_.accepted;
   DriverControls c;

@@ -122,7 +122,8 @@ struct LiveVehicle::Impl {
     out.yaw_rad = q[v.coordinate(VehicleCoordinate::ChassisYaw)];
     out.velocity_mps = toArray(to_chassis * chassis.velocity);
     out.angular_rate_radps = toArray(to_chassis * chassis.omega);
-    const Vec3 cue = pointAcceleration(bodies, {v.chassis, cueing_point}, workspace.qdd);
+    PointMotion<double> cueing;
+    const Vec3 cue = pointAcceleration(bodies, {v.chassis, cueing_point}, workspace.qdd, cueing);
     out.cueing_acceleration_mps2 = toArray(to_chassis * cue);
     out.cueing_specific_force_mps2 = toArray(to_chassis * (cue - v.model.gravity));
     for (std::size_t k = 0; k < 4; ++k) {

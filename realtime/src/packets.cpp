@@ -43,10 +43,12 @@ std::array<std::uint8_t, kInputPacketSize> encodeInputPacket(const InputPacket& 
   return bytes;
 }
 
+std::string inputPacketSizeProblem(std::size_t size) {
+  return fmt::format("{} bytes; an input packet has {}", size, kInputPacketSize);
+}
+
 DecodedInput decodeInputPacket(std::span<const std::uint8_t> bytes) {
-  if (bytes.size() != kInputPacketSize)
-    return {std::nullopt,
-            fmt::format("{} bytes; an input packet has {}", bytes.size(), kInputPacketSize)};
+  if (bytes.size() != kInputPacketSize) return {std::nullopt, inputPacketSizeProblem(bytes.size())};
   const std::uint8_t* b = bytes.data();
   if (get(b, 4) != kInputPacketMagic)
     return {std::nullopt,

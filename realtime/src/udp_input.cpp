@@ -36,11 +36,11 @@ UdpInput::UdpInput(const UdpEndpoint& local, SteeringKind expected, double timeo
 
 void UdpInput::consider(std::span<const std::uint8_t> bytes, long size, std::int64_t now_ns) {
   ++counts_.received;
-  DecodedInput decoded = size > static_cast<long>(bytes.size())
-                             ? DecodedInput{std::nullopt, fmt::format("{} bytes; an input "
-                                                                      "packet has {}",
-                                                                      size, kInputPacketSize)}
-                             : decodeInputPacket(bytes.first(static_cast<std::size_t>(size)));
+  // A datagram longer than the buffer is judged by its real size (MSG_TRUNC).
+  DecodedInput decoded =
+      size > static_cast<long>(bytes.size())
+          ? DecodedInput{std::nullopt, inputPacketSizeProblem(static_cast<std::size_t>(size))}
+          : decodeInputPacket(bytes.first(static_cast<std::size_t>(size)));
   if (decoded.packet && decoded.packet->steering_kind != expected_)
     decoded = {std::nullopt,
                fmt::format("steering kind {}; this run is steered by {}",
@@ -78,8 +78,8 @@ DriverControls UdpInput::sample(double, std::int64_t now_ns, int) {
   const bool was_safe = safe_;
   safe_ = !taken_any_ || now_ns - last_taken_ns_ > timeout_ns_;
   if (safe_ && !was_safe) ++counts_.timeouts;
-  if (safe_) return {latest_.steering, 0.0, kSafeStateBrake, latest_.gear};
-  return {latest_.steering, latest_.throttle, latest_.brake, latest_.gear};
+  const DriverControls latest{latest_.steering, latest_.throttle, latest_.brake, latest_.gear};
+  return safe_ ? safeStateFrom(latest) : latest;
 }
 
 std::string UdpInput::status() const {

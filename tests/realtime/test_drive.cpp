@@ -391,3 +391,28 @@ TEST(Drive, AVirtualSteeringWheelSteersTheRecordedRun) {
 
 }  // namespace
 }  // namespace steercal::realtime
+
+namespace steercal::realtime {
+namespace {
+
+// `--input file:` reads its table as `simulate --inputs` does, each sample reaching the car
+// two steps after the step that took it.
+TEST(Drive, ARecordedTableDrivesTheRunTwoStepsBehindItsSamples) {
+  const auto dir = freshDirectory("file_input");
+  std::ofstream(dir / "table.csv") << "t_s,steering_wheel_angle_rad,throttle,brake\n"
+                                      "0,0,0,0\n0.1,0.2,0.5,0\n1,0.2,0.5,0\n";
+  const cli::testing::CommandRun r = cli::testing::run(
+      {"drive", "--vehicle", testing::kReference.string(), "--maneuver",
+       testing::liveManeuver(dir, 0.3, "live").string(), "--input",
+       "file:" + (dir / "table.csv").string(), "--record", (dir / "run.csv").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Csv run = readCsv(dir / "run.csv");
+  ASSERT_EQ(run.rows.size(), 302u);
+  EXPECT_NEAR(run.at(52, "steering_wheel_angle_rad"), 0.1, 1e-15) << "the sample at 0.050 s";
+  EXPECT_EQ(run.at(200, "steering_wheel_angle_rad"), 0.2);
+  EXPECT_NEAR(run.at(50, "throttle"), 0.25, 1e-15) << "the pedals at once";
+  EXPECT_EQ(run.at(200, "throttle"), 0.5);
+}
+
+}  // namespace
+}  // namespace steercal::realtime

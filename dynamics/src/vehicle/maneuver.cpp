@@ -280,6 +280,19 @@ void readPedal(YamlMap& m, InputProfile& s, const char* pedal) {
 
 /// `gear: drive | neutral | reverse | manual` (drive when absent), and with manual
 /// `manual_gears: {times, gears}`: from each time on, the gear of the same index.
+/// A time table's two lists, `times` and `values_key`, at least `min_count` of each, the
+/// times increasing; returns whether they pair up, one value (a `noun`) per time.
+bool readTimeTable(YamlMap& m, std::string_view values_key, std::string_view unit,
+                   std::size_t min_count, std::vector<double>& times, std::vector<double>& values,
+                   std::string_view noun) {
+  m.numbers("times", "s", times, min_count);
+  m.numbers(values_key, unit, values, min_count);
+  timesIncrease(m, times);
+  if (values.size() == times.size()) return true;
+  m.fail(values_key, fmt::format("{} {}, one per time", times.size(), noun));
+  return false;
+}
+
 void readGear(YamlMap& top, Maneuver& m) {
   if (top.has("gear"))
     if (const auto selector = top.choice("gear", kGearSelectorNames)) m.gear = *selector;
@@ -287,14 +300,8 @@ void readGear(YamlMap& top, Maneuver& m) {
   top.map(
       "manual_gears",
       [&](YamlMap& g) {
-        g.numbers("times", "s", m.manual_gear_times, 1);
         std::vector<double> gears;
-        g.numbers("gears", "", gears, 1);
-        timesIncrease(g, m.manual_gear_times);
-        if (gears.size() != m.manual_gear_times.size()) {
-          g.fail("gears", std::to_string(m.manual_gear_times.size()) + " gears, one per time");
-          return;
-        }
+        if (!readTimeTable(g, "gears", "", 1, m.manual_gear_times, gears, "gears")) return;
         for (std::size_t i = 0; i < gears.size(); ++i) {
           if (gears[i] != std::round(gears[i]) || gears[i] < -1.0 || gears[i] > 12.0)
             g.fail("gears", "a gear number: 1 first, 0 neutral, -1 reverse", i);
@@ -342,14 +349,8 @@ void readDriver(YamlMap& m, DriverSpec& d) {
   m.map(
       "target_speed",
       [&](YamlMap& speed) {
-        speed.numbers("times", "s", d.speed_times, 2);
         std::vector<double> kph;
-        speed.numbers("speeds_kph", "km/h", kph, 2);
-        timesIncrease(speed, d.speed_times);
-        if (kph.size() != d.speed_times.size()) {
-          speed.fail("speeds_kph", std::to_string(d.speed_times.size()) + " speeds, one per time");
-          return;
-        }
+        if (!readTimeTable(speed, "speeds_kph", "km/h", 2, d.speed_times, kph, "speeds")) return;
         for (std::size_t i = 0; i < kph.size(); ++i)
           if (!(kph[i] >= 0.0 && kph[i] <= kTopSpeedKph))
             speed.fail("speeds_kph", "0 to 500 km/h: " + std::string(kTopSpeedReason), i);

@@ -98,8 +98,7 @@ void powertrainChannels(const VehicleModel& vehicle, const VehicleForces& forces
 }
 
 Vec3 pointAcceleration(const std::vector<BodyMotion<double>>& bodies, const BodyPoint& point,
-                       const Eigen::VectorXd& qdd) {
-  PointMotion<double> p;
+                       const Eigen::VectorXd& qdd, PointMotion<double>& p) {
   pointMotion(bodies, point, 0, p, false);
   const BodyMotion<double>& b = bodies[static_cast<std::size_t>(point.body)];
   Vec3 linear = Vec3::Zero(), angular = Vec3::Zero();
@@ -132,9 +131,8 @@ void vehicleChannelSample(const VehicleModel& vehicle, const VehicleForces& forc
   const BodyPoint cg{vehicle.chassis,
                      vehicle.model.bodies()[static_cast<std::size_t>(vehicle.chassis)].com};
   PointMotion<double> c;
-  pointMotion(bodies, cg, 0, c, false);
   const Mat3& r = bodies[static_cast<std::size_t>(vehicle.chassis)].rotation;
-  const Vec3 acceleration = r.transpose() * pointAcceleration(bodies, cg, qdd);
+  const Vec3 acceleration = r.transpose() * pointAcceleration(bodies, cg, qdd, c);
   const Vec3 velocity = r.transpose() * c.velocity;
   const Vec3 omega = r.transpose() * bodies[static_cast<std::size_t>(vehicle.chassis)].omega;
   auto steer = [&](std::size_t wheel) {

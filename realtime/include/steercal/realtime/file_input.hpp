@@ -1,8 +1,9 @@
 #pragma once
 // The driver's inputs from a recorded table (`drive --input file:inputs.csv`): the CSV that
-// `simulate --inputs` plays (driver_inputs.hpp), sampled at each step's start. The steering
-// then reaches each sample a step later than in `simulate --inputs`, as any live input does
-// (live_steering.hpp).
+// `simulate --inputs` plays (driver_inputs.hpp), read as that replay reads it
+// (withDriverInputs: the same lines, clamps and held gears), sampled at each step's start.
+// The steering then reaches each sample two steps later than in `simulate --inputs`, as any
+// live input does (live_steering.hpp).
 
 #include <filesystem>
 
@@ -13,15 +14,18 @@ namespace steercal::realtime {
 
 class FileInput final : public InputSource {
  public:
-  /// Throws DriverInputsError for a table that cannot be read, and std::invalid_argument
-  /// for a gear the gearbox (`forward_gears`; 0: not used) does not have.
-  FileInput(const std::filesystem::path& path, dynamics::SteeringInput steering, int forward_gears);
+  /// Plays the table in place of `maneuver`'s inputs. Throws DriverInputsError for a table
+  /// that cannot be read, and std::invalid_argument for a gear the gearbox
+  /// (`forward_gears`; 0: not used) does not have.
+  FileInput(const std::filesystem::path& path, const dynamics::Maneuver& maneuver,
+            int forward_gears);
   DriverControls sample(double t, std::int64_t now_ns, int engaged_gear) override;
   std::string status() const override;
   InputCounters counters() const override { return counts_; }
 
  private:
-  dynamics::DriverInputs table_;
+  dynamics::Maneuver played_;
+  std::size_t samples_ = 0;
   InputCounters counts_;
 };
 

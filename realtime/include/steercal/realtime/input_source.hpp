@@ -14,6 +14,11 @@ namespace steercal::realtime {
 /// brake, the steering held where it was and the gear kept.
 inline constexpr double kSafeStateBrake = 0.3;
 
+/// The safe state from the last inputs taken.
+inline DriverControls safeStateFrom(const DriverControls& last) {
+  return {last.steering, 0.0, kSafeStateBrake, last.gear};
+}
+
 /// A source's counts, for the run's summary.
 struct InputCounters {
   long received = 0;   // datagrams or events read

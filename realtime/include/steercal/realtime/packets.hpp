@@ -48,6 +48,8 @@ struct DecodedInput {
   std::string problem;
 };
 DecodedInput decodeInputPacket(std::span<const std::uint8_t> bytes);
+/// The rule a datagram of `size` bytes breaks: "N bytes; an input packet has 48".
+std::string inputPacketSizeProblem(std::size_t size);
 
 /// The output packet, version 1: a 16-byte header and outputPacketFields()'s values as f64,
 /// in its order.

@@ -119,9 +119,10 @@ void vehicleChannelSample(const VehicleModel& vehicle, const VehicleForces& forc
                           const Embedding<double>& system, const Eigen::VectorXd& qdd_independent,
                           double t, const EvaluationInputs& inputs, ChannelWorkspace& workspace,
                           ChannelSample& sample);
-/// A body point's acceleration, ground axes, at the last evaluation's motion and all of q̈.
+/// A body point's acceleration, ground axes, at the last evaluation's motion and all of q̈;
+/// `motion` gets the point's position, velocity and bias (without the partials).
 Vec3 pointAcceleration(const std::vector<BodyMotion<double>>& bodies, const BodyPoint& point,
-                       const Eigen::VectorXd& qdd);
+                       const Eigen::VectorXd& qdd, PointMotion<double>& motion);
 
 /// One step's live driver inputs (Maneuver::live), sampled at the step's start.
 struct LiveControls {
